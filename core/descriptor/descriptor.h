@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/skeleton/pose.h"
 #include "core/skeleton/skeleton.h"
 
 namespace sketchmo {
@@ -43,14 +44,6 @@ enum class DescriptorStatus : std::uint8_t {
   kNonFiniteInput,  // a joint coordinate is NaN or infinite; the output is left untouched
   kBadParams,       // DescriptorParams::Validate() failed; the output is left untouched
 };
-
-struct Point2 {
-  double x = 0.0;
-  double y = 0.0;
-};
-
-// A 2D posture: one point per joint, indexed by Joint, y pointing up, any unit.
-using Posture2D = std::array<Point2, kJointCount>;
 
 // A descriptor ready for the index: every dimension in [0, 1].
 using Descriptor = std::array<float, kDimensionCount>;
