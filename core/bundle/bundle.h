@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// Reader of the posture bundle (FORMAT.md beside this file). Loading allocates; nothing here
+// is on the query path: the index is built from `features` once, after Load().
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/descriptor/descriptor.h"
+#include "core/skeleton/pose.h"
+
+struct sqlite3;
+
+namespace sketchmo {
+
+inline constexpr int kBundleFormatVersion = 1;
+
+struct BundleMotion {
+  std::string name;  // "49_02"
+  int subject = 0, trial = 0;
+  std::string description, categories, source_file, source_format;
+  double source_fps = 0;
+  int source_frame_offset = 0, source_frames = 0;
+  double playback_fps = 0;
+  int playback_frames = 0;
+  std::size_t first_playback_frame = 0;  // index into Bundle::playback
+  int first_keypose = 0, keypose_count = 0;  // range in Bundle::keyposes
+};
+
+struct BundleKeypose {
+  int motion = 0;
+  int source_frame = 0;
+  double time_s = 0;
+  std::array<float, kJointCount * 3> pose{};  // metres, Y up
+};
+
+struct Bundle {
+  // Parameters the bundle was built with.
+  DescriptorParams params;
+  int dims = 0;
+  std::vector<int> selected_dims;  // dims entries, indices into the 783-dim descriptor
+  std::vector<std::string> selected_names;
+  std::vector<double> selected_scores;
+  std::string selection;  // smallest | highest | all
+  double playback_fps = 0;
+  bool every_frame = false;
+  std::vector<std::pair<std::string, std::string>> meta;  // every meta row, key order
+
+  std::vector<BundleMotion> motions;
+  std::vector<BundleKeypose> keyposes;
+  std::vector<float> playback;  // all motions' frames, 12 x 3 floats each
+
+  // Index points: point i is (point_keypose[i], point_view[i]) with features at
+  // features[i * dims .. (i + 1) * dims).
+  std::vector<std::int32_t> point_keypose;
+  std::vector<std::uint8_t> point_view;
+  std::vector<float> features;
+
+  std::size_t point_count() const { return point_keypose.size(); }
+  // Frame f of a motion's playback as a Pose3D.
+  Pose3D PlaybackFrame(const BundleMotion& m, int f) const;
+  Pose3D KeyposePose(int keypose) const;
+  const std::string* Meta(const std::string& key) const;
+};
+
+struct BundleLoadResult {
+  bool ok = false;
+  std::string error;  // "PATH: what"
+};
+
+// Opens PATH read-only, checks the format version, descriptor version and parameters, and
+// every blob's size; fills `out` only when all of it is sound.
+BundleLoadResult LoadBundle(const std::string& path, Bundle* out);
+
+// FNV-1a 64 over the bundle's content as FORMAT.md defines it, as 16 hex digits; "" with
+// `error` set when a table cannot be read. Shared by the writer and the readers.
+std::string ComputeBundleContentHash(sqlite3* db, std::string* error);
+
+// Incremental FNV-1a 64, for the corpus hash and the content hash.
+struct Fnv1a64 {
+  std::uint64_t state = 0xcbf29ce484222325ull;
+  void Add(const void* data, std::size_t size);
+  void AddString(const std::string& s);  // length-prefixed, so "ab"+"c" != "a"+"bc"
+  std::string Hex() const;
+};
+
+// Little-endian float32 blobs (the bundle's only number encoding).
+void AppendFloat32LE(std::vector<std::uint8_t>* out, float v);
+float ReadFloat32LE(const std::uint8_t* p);
+
+}  // namespace sketchmo
