@@ -1,0 +1,335 @@
+// SPDX-License-Identifier: MIT
+#include "tools/selection/laplacian_score.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <new>
+#include <numeric>
+#include <random>
+#include <string>
+#include <thread>
+#include <utility>
+
+namespace sketchmo::selection {
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Rows per Gram block. Fixed, so that the rounding of every block product (and therefore the
+// result) does not depend on the thread count.
+constexpr int kBlockRows = 128;
+// Slack on Gram-trick distances when collecting kNN candidates, relative to the squared norms;
+// far above the rounding of a double dot product, so no true neighbour is missed.
+constexpr double kCandidateSlack = 1e-8;
+// f~'Df~ at or below this fraction of sum_i D_i f_i^2 counts as constant (SELECTION.md).
+constexpr double kConstantRelEps = 1e-24;
+
+struct Neighbour {
+  double d2;
+  int j;
+};
+
+struct Edge {
+  int i, j;  // sample positions, i < j
+  double w;
+};
+
+// Uniform integer in [0, bound) from the raw, standard-specified mt19937_64 stream by rejection,
+// so the sample is the same with every standard library (std::uniform_int_distribution is not).
+std::uint64_t Below(std::mt19937_64& rng, std::uint64_t bound) {
+  const std::uint64_t excess = (std::uint64_t{0} - bound) % bound;  // 2^64 mod bound
+  const std::uint64_t last_accepted = std::numeric_limits<std::uint64_t>::max() - excess;
+  std::uint64_t x;
+  do {
+    x = rng();
+  } while (x > last_accepted);
+  return x % bound;
+}
+
+double ExactSquaredDistance(const float* a, const float* b, int d) {
+  double s = 0;
+  for (int c = 0; c < d; ++c) {
+    const double diff = static_cast<double>(a[c]) - static_cast<double>(b[c]);
+    s += diff * diff;
+  }
+  return s;
+}
+
+std::string PairText(int index, const LabelledPair& p) {
+  return "pair " + std::to_string(index) + " (" + std::to_string(p.a) + ", " + std::to_string(p.b) +
+         ")";
+}
+
+std::string Validate(const float* X, int n, int d, const std::vector<LabelledPair>& pairs,
+                     const LaplacianScoreParams& params) {
+  if (n < 2) return "laplacian score: need at least 2 samples, got n = " + std::to_string(n);
+  if (d < 1) return "laplacian score: need at least 1 dimension, got d = " + std::to_string(d);
+  if (X == nullptr) return "laplacian score: X is null";
+  if (params.k < 1) return "laplacian score: k must be >= 1, got " + std::to_string(params.k);
+  if (!std::isfinite(params.t) || params.t < 0)
+    return "laplacian score: t must be finite and >= 0, got " + std::to_string(params.t);
+  if (params.max_samples < 2)
+    return "laplacian score: max_samples must be >= 2, got " + std::to_string(params.max_samples);
+  if (params.threads < 1)
+    return "laplacian score: threads must be >= 1, got " + std::to_string(params.threads);
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const LabelledPair& q = pairs[p];
+    if (q.a < 0 || q.a >= n || q.b < 0 || q.b >= n)
+      return "laplacian score: " + PairText(static_cast<int>(p), q) + " has a row outside [0, " +
+             std::to_string(n) + ")";
+    if (q.a == q.b)
+      return "laplacian score: " + PairText(static_cast<int>(p), q) + " joins a row to itself";
+  }
+  return {};
+}
+
+// SELECTION.md "Sampling": rows of labelled pairs first (pair by pair while both fit), then a
+// partial Fisher-Yates draw over the other rows; ascending.
+std::vector<int> ChooseSample(int n, const std::vector<LabelledPair>& pairs,
+                              const LaplacianScoreParams& params) {
+  std::vector<int> rows;
+  if (n <= params.max_samples) {
+    rows.resize(n);
+    std::iota(rows.begin(), rows.end(), 0);
+    return rows;
+  }
+  std::vector<char> taken(n, 0);
+  int count = 0;
+  for (const LabelledPair& p : pairs) {
+    const int extra = (taken[p.a] ? 0 : 1) + (taken[p.b] ? 0 : 1);
+    if (count + extra > params.max_samples) continue;
+    for (int r : {p.a, p.b}) {
+      if (!taken[r]) {
+        taken[r] = 1;
+        rows.push_back(r);
+        ++count;
+      }
+    }
+  }
+  std::vector<int> pool;
+  pool.reserve(n - count);
+  for (int r = 0; r < n; ++r)
+    if (!taken[r]) pool.push_back(r);
+  std::mt19937_64 rng(params.seed);
+  const int wanted = params.max_samples - count;
+  for (int i = 0; i < wanted; ++i) {
+    const auto j = i + static_cast<int>(Below(rng, pool.size() - i));
+    std::swap(pool[i], pool[j]);
+    rows.push_back(pool[i]);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// Exact k nearest neighbours of every sample position, by (squared distance, position).
+// Candidates come from Gram-trick distances on centred data (one Eigen product per block of
+// rows); the candidates are re-ranked on exact distances computed from the float input.
+std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
+                                                      const std::vector<int>& rows, int k,
+                                                      int threads) {
+  const int m = static_cast<int>(rows.size());
+  const int kk = std::min(k, m - 1);
+  RowMatrix xc(m, d);
+  for (int i = 0; i < m; ++i)
+    for (int c = 0; c < d; ++c) xc(i, c) = X[static_cast<size_t>(rows[i]) * d + c];
+  xc.rowwise() -= xc.colwise().mean();
+  const Eigen::VectorXd norms = xc.rowwise().squaredNorm();
+  const double max_norm = norms.maxCoeff();
+
+  std::vector<std::vector<Neighbour>> knn(m);
+  const int blocks = (m + kBlockRows - 1) / kBlockRows;
+  std::atomic<bool> failed{false};
+  auto work = [&](int first_block) {
+    try {
+      std::vector<double> g(m);
+      std::vector<int> order(m - 1);
+      std::vector<Neighbour> cand;
+      for (int b = first_block; b < blocks; b += threads) {
+        const int r0 = b * kBlockRows;
+        const int rn = std::min(kBlockRows, m - r0);
+        const RowMatrix gram = xc.middleRows(r0, rn) * xc.transpose();
+        for (int li = 0; li < rn; ++li) {
+          const int i = r0 + li;
+          for (int j = 0; j < m; ++j) g[j] = norms[i] + norms[j] - 2 * gram(li, j);
+          int o = 0;
+          for (int j = 0; j < m; ++j)
+            if (j != i) order[o++] = j;
+          std::nth_element(order.begin(), order.begin() + (kk - 1), order.end(),
+                           [&](int a, int c) { return g[a] < g[c]; });
+          const double limit = g[order[kk - 1]] + kCandidateSlack * (norms[i] + max_norm);
+          cand.clear();
+          const float* xi = X + static_cast<size_t>(rows[i]) * d;
+          for (int j = 0; j < m; ++j) {
+            if (j == i || g[j] > limit) continue;
+            cand.push_back({ExactSquaredDistance(xi, X + static_cast<size_t>(rows[j]) * d, d), j});
+          }
+          std::sort(cand.begin(), cand.end(), [](const Neighbour& a, const Neighbour& c) {
+            return a.d2 < c.d2 || (a.d2 == c.d2 && a.j < c.j);
+          });
+          knn[i].assign(cand.begin(), cand.begin() + kk);
+        }
+      }
+    } catch (const std::bad_alloc&) {
+      failed = true;
+    }
+  };
+  if (threads == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    for (std::thread& t : pool) t.join();
+  }
+  if (failed) throw std::bad_alloc();
+  return knn;
+}
+
+LaplacianScoreResult Compute(const float* X, int n, int d, const std::vector<LabelledPair>& pairs,
+                             const LaplacianScoreParams& params) {
+  LaplacianScoreResult result;
+  result.sample_rows = ChooseSample(n, pairs, params);
+  const std::vector<int>& rows = result.sample_rows;
+  const int m = static_cast<int>(rows.size());
+  for (int i = 0; i < m; ++i) {
+    const float* x = X + static_cast<size_t>(rows[i]) * d;
+    for (int c = 0; c < d; ++c) {
+      if (!std::isfinite(x[c])) {
+        result.error = "laplacian score: non-finite value at row " + std::to_string(rows[i]) +
+                       ", column " + std::to_string(c);
+        return result;
+      }
+    }
+  }
+
+  // kNN edges, symmetrised, each once as (i < j), with their exact squared lengths.
+  const int threads = std::min(params.threads, std::max(1, (m + kBlockRows - 1) / kBlockRows));
+  const auto knn = NearestNeighbours(X, d, rows, params.k, threads);
+  std::vector<Edge> edges;
+  for (int i = 0; i < m; ++i)
+    for (const Neighbour& nb : knn[i])
+      edges.push_back({std::min(i, nb.j), std::max(i, nb.j), nb.d2});
+  auto by_ends = [](const Edge& a, const Edge& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  };
+  auto same_ends = [](const Edge& a, const Edge& b) { return a.i == b.i && a.j == b.j; };
+  std::sort(edges.begin(), edges.end(), by_ends);
+  edges.erase(std::unique(edges.begin(), edges.end(), same_ends), edges.end());
+
+  double t = params.t;
+  if (t == 0) {
+    double sum = 0;
+    for (const Edge& e : edges) sum += e.w;
+    t = sum / static_cast<double>(edges.size());
+    if (!(t > 0)) t = 1;  // every kNN edge has length 0: all weights are 1 for any t
+  }
+  result.t_used = t;
+  for (Edge& e : edges) e.w = std::exp(-e.w / t);
+
+  // Labelled pairs whose rows are both sampled: weight 1, overriding or adding the edge.
+  std::vector<int> position(n, -1);
+  for (int i = 0; i < m; ++i) position[rows[i]] = i;
+  std::vector<Edge> labelled;
+  for (const LabelledPair& p : pairs) {
+    const int a = position[p.a], b = position[p.b];
+    if (a >= 0 && b >= 0) labelled.push_back({std::min(a, b), std::max(a, b), 1.0});
+  }
+  std::sort(labelled.begin(), labelled.end(), by_ends);
+  labelled.erase(std::unique(labelled.begin(), labelled.end(), same_ends), labelled.end());
+  result.pairs_used = static_cast<int>(labelled.size());
+  std::vector<Edge> merged;
+  merged.reserve(edges.size() + labelled.size());
+  auto e = edges.begin();
+  for (const Edge& l : labelled) {
+    while (e != edges.end() && by_ends(*e, l)) merged.push_back(*e++);
+    if (e != edges.end() && same_ends(*e, l)) ++e;
+    merged.push_back(l);
+  }
+  merged.insert(merged.end(), e, edges.end());
+  result.edges = static_cast<int>(merged.size());
+
+  // D = diag(S 1). f~'Lf~ = sum over undirected edges of w (f_i - f_j)^2 (L1 = 0, so the
+  // centring does not change it); f~'Df~ from values shifted by the first sampled row, which is
+  // exact for constant columns and leaves f~ unchanged.
+  std::vector<double> degree(m, 0);
+  for (const Edge& ed : merged) {
+    degree[ed.i] += ed.w;
+    degree[ed.j] += ed.w;
+  }
+  const double total = std::accumulate(degree.begin(), degree.end(), 0.0);
+  auto value = [&](int i, int c) {
+    return static_cast<double>(X[static_cast<size_t>(rows[i]) * d + c]);
+  };
+  std::vector<double> num(d, 0), mean(d, 0), den(d, 0), second(d, 0);
+  for (const Edge& ed : merged) {
+    for (int c = 0; c < d; ++c) {
+      const double diff = value(ed.i, c) - value(ed.j, c);
+      num[c] += ed.w * diff * diff;
+    }
+  }
+  for (int i = 0; i < m; ++i)
+    for (int c = 0; c < d; ++c) mean[c] += degree[i] * (value(i, c) - value(0, c));
+  for (int c = 0; c < d; ++c) mean[c] /= total;
+  for (int i = 0; i < m; ++i) {
+    for (int c = 0; c < d; ++c) {
+      const double f = value(i, c);
+      const double centred = f - value(0, c) - mean[c];
+      den[c] += degree[i] * centred * centred;
+      second[c] += degree[i] * f * f;
+    }
+  }
+  result.score.resize(d);
+  result.constant.resize(d);
+  for (int c = 0; c < d; ++c) {
+    result.constant[c] = den[c] <= kConstantRelEps * second[c];
+    result.score[c] =
+        result.constant[c] ? std::numeric_limits<double>::quiet_NaN() : num[c] / den[c];
+  }
+  return result;
+}
+
+}  // namespace
+
+LaplacianScoreResult ComputeLaplacianScore(const float* X, int n, int d,
+                                           const std::vector<LabelledPair>& pairs,
+                                           const LaplacianScoreParams& params) {
+  LaplacianScoreResult result;
+  result.error = Validate(X, n, d, pairs, params);
+  if (!result.ok()) return result;
+  try {
+    result = Compute(X, n, d, pairs, params);
+  } catch (const std::bad_alloc&) {
+    result = LaplacianScoreResult{};
+    result.error = "laplacian score: out of memory for n = " + std::to_string(n) +
+                   ", d = " + std::to_string(d);
+  }
+  if (!result.ok()) {
+    const std::string error = std::move(result.error);
+    result = LaplacianScoreResult{};
+    result.error = error;
+  }
+  return result;
+}
+
+std::vector<int> RankDimensions(const LaplacianScoreResult& result, bool highest) {
+  std::vector<int> dims;
+  for (size_t c = 0; c < result.score.size(); ++c) {
+    const bool constant = c < result.constant.size() && result.constant[c];
+    if (!constant && std::isfinite(result.score[c])) dims.push_back(static_cast<int>(c));
+  }
+  std::stable_sort(dims.begin(), dims.end(), [&](int a, int b) {
+    return highest ? result.score[a] > result.score[b] : result.score[a] < result.score[b];
+  });
+  return dims;
+}
+
+std::vector<int> SelectDimensions(const LaplacianScoreResult& result, int count, bool highest) {
+  std::vector<int> dims = RankDimensions(result, highest);
+  dims.resize(std::min<size_t>(dims.size(), static_cast<size_t>(std::max(count, 0))));
+  std::sort(dims.begin(), dims.end());
+  return dims;
+}
+
+}  // namespace sketchmo::selection
