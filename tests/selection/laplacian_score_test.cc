@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: MIT
+#include "tools/selection/laplacian_score.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace sketchmo::selection {
+namespace {
+
+// Row-major n x d data.
+struct Data {
+  int n = 0, d = 0;
+  std::vector<float> x;
+  float& at(int i, int c) { return x[static_cast<size_t>(i) * d + c]; }
+};
+
+Data RandomData(int n, int d, unsigned seed) {
+  Data data{n, d, std::vector<float>(static_cast<size_t>(n) * d)};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (float& v : data.x) v = u(rng);
+  return data;
+}
+
+struct Reference {
+  std::vector<double> score;
+  std::vector<bool> constant;
+  double t = 0;
+  int edges = 0;
+};
+
+// The definition, literally: dense n x n S, D and L, O(n^2) memory, kNN by sorting every row.
+Reference DenseLaplacianScore(const Data& data, const std::vector<LabelledPair>& pairs, int k,
+                              double t) {
+  const int n = data.n;
+  Eigen::MatrixXd x(n, data.d);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < data.d; ++c) x(i, c) = data.x[static_cast<size_t>(i) * data.d + c];
+  Eigen::MatrixXd d2(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) d2(i, j) = (x.row(i) - x.row(j)).squaredNorm();
+  Eigen::MatrixXd adjacent = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    std::vector<int> others;
+    for (int j = 0; j < n; ++j)
+      if (j != i) others.push_back(j);
+    std::sort(others.begin(), others.end(),
+              [&](int a, int b) { return d2(i, a) < d2(i, b) || (d2(i, a) == d2(i, b) && a < b); });
+    for (int q = 0; q < std::min<int>(k, others.size()); ++q)
+      adjacent(i, others[q]) = adjacent(others[q], i) = 1;
+  }
+  Reference ref;
+  if (t == 0) {
+    double sum = 0;
+    int count = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        if (adjacent(i, j) != 0) sum += d2(i, j), ++count;
+    t = sum / count;
+  }
+  ref.t = t;
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (adjacent(i, j) != 0) s(i, j) = std::exp(-d2(i, j) / t);
+  for (const LabelledPair& p : pairs) s(p.a, p.b) = s(p.b, p.a) = 1;
+  s.diagonal().setZero();
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) ref.edges += s(i, j) != 0;
+  const Eigen::VectorXd one = Eigen::VectorXd::Ones(n);
+  const Eigen::MatrixXd dm = (s * one).asDiagonal();
+  const Eigen::MatrixXd l = dm - s;
+  for (int c = 0; c < data.d; ++c) {
+    const Eigen::VectorXd f = x.col(c);
+    const Eigen::VectorXd ft = f - (f.dot(dm * one) / one.dot(dm * one)) * one;
+    const double den = ft.dot(dm * ft);
+    ref.constant.push_back(den <= 1e-20 * f.dot(dm * f));
+    ref.score.push_back(ft.dot(l * ft) / den);
+  }
+  return ref;
+}
+
+void ExpectMatchesReference(const LaplacianScoreResult& r, const Reference& ref) {
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.score.size(), ref.score.size());
+  EXPECT_NEAR(r.t_used, ref.t, 1e-12 * ref.t);
+  EXPECT_EQ(r.edges, ref.edges);
+  for (size_t c = 0; c < ref.score.size(); ++c) {
+    EXPECT_EQ(r.constant[c], ref.constant[c]) << "dimension " << c;
+    if (ref.constant[c]) {
+      EXPECT_TRUE(std::isnan(r.score[c])) << "dimension " << c;
+    } else {
+      EXPECT_NEAR(r.score[c], ref.score[c], 1e-9 * std::abs(ref.score[c])) << "dimension " << c;
+    }
+  }
+}
+
+TEST(LaplacianScore, MatchesDenseDefinitionOnRandomData) {
+  Data data = RandomData(200, 30, 11);
+  for (int i = 0; i < data.n; ++i) data.at(i, 7) = 0.25f;  // a constant column
+  const std::vector<LabelledPair> pairs = {{0, 199}, {3, 50}, {10, 11}, {50, 3}, {120, 7}};
+  LaplacianScoreParams params;
+  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 200, 30, pairs, params);
+  const Reference ref = DenseLaplacianScore(data, pairs, params.k, 0);
+  ExpectMatchesReference(r, ref);
+  EXPECT_TRUE(r.constant[7]);
+  EXPECT_EQ(std::count(r.constant.begin(), r.constant.end(), true), 1);
+  EXPECT_EQ(r.pairs_used, 4);  // {3,50} and {50,3} are one pair
+  EXPECT_EQ(r.sample_rows.size(), 200u);
+}
+
+TEST(LaplacianScore, MatchesDenseDefinitionWithGivenTAndLargerK) {
+  const Data data = RandomData(150, 12, 5);
+  LaplacianScoreParams params;
+  params.k = 9;
+  params.t = 0.7;
+  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 150, 12, {{1, 2}}, params);
+  ExpectMatchesReference(r, DenseLaplacianScore(data, {{1, 2}}, 9, 0.7));
+  EXPECT_EQ(r.t_used, 0.7);
+}
+
+// Values on a 3-level grid: many duplicate rows and equal distances, so the kNN tie rule
+// (lower row first) decides the graph.
+TEST(LaplacianScore, MatchesDenseDefinitionWithTies) {
+  Data data = RandomData(90, 5, 3);
+  for (float& v : data.x) v = std::round(v * 2) / 2;
+  const LaplacianScoreResult r =
+      ComputeLaplacianScore(data.x.data(), 90, 5, {{4, 80}}, LaplacianScoreParams{});
+  ExpectMatchesReference(r, DenseLaplacianScore(data, {{4, 80}}, 5, 0));
+}
+
+// Four points, k = 1: feature 0 takes 0, 1, 3, 6; feature 1 is 7 everywhere.
+//   nearest: 0->1 (d2 1), 1->0 (1 < 4), 2->1 (4 < 9), 3->2 (9)
+//   edges {0,1} d2 1, {1,2} d2 4, {2,3} d2 9;  t = (1 + 4 + 9) / 3 = 14/3
+//   w = exp(-3/14) = 0.807118, exp(-12/14) = 0.424373, exp(-27/14) = 0.145356
+//   D = (0.807118, 1.231491, 0.569729, 0.145356), 1'D1 = 2.753693
+//   mean = (1 * 1.231491 + 3 * 0.569729 + 6 * 0.145356) / 2.753693 = 1.384617
+//   f~'Lf~ = 0.807118 * 1 + 0.424373 * 4 + 0.145356 * 9 = 3.812810
+//   f~'Df~ = sum D_i (f_i - 1.384617)^2 = 6.312569;  LS_0 = 0.604003
+// With the pair (0, 1) labelled similar, w01 becomes 1 (t stays 14/3, edges stay 3):
+//   D = (1, 1.424373, 0.569729, 0.145356), mean = 1.275919,
+//   f~'Lf~ = 4.005693, f~'Df~ = 6.673796, LS_0 = 0.600212
+TEST(LaplacianScore, HandComputedTinyCase) {
+  const std::vector<float> x = {0, 7, 1, 7, 3, 7, 6, 7};
+  LaplacianScoreParams params;
+  params.k = 1;
+  const LaplacianScoreResult r = ComputeLaplacianScore(x.data(), 4, 2, {}, params);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_NEAR(r.t_used, 14.0 / 3.0, 1e-12);
+  EXPECT_EQ(r.edges, 3);
+  EXPECT_NEAR(r.score[0], 0.6040029344098882, 1e-12);
+  EXPECT_FALSE(r.constant[0]);
+  EXPECT_TRUE(r.constant[1]);
+  EXPECT_TRUE(std::isnan(r.score[1]));
+
+  const LaplacianScoreResult p = ComputeLaplacianScore(x.data(), 4, 2, {{0, 1}}, params);
+  ASSERT_TRUE(p.ok()) << p.error;
+  EXPECT_NEAR(p.t_used, 14.0 / 3.0, 1e-12);
+  EXPECT_EQ(p.edges, 3);
+  EXPECT_EQ(p.pairs_used, 1);
+  EXPECT_NEAR(p.score[0], 0.6002120435936977, 1e-12);
+}
+
+TEST(LaplacianScore, ConstantColumnsAreFlaggedAndNeverSelected) {
+  Data data = RandomData(80, 8, 9);
+  for (int i = 0; i < data.n; ++i) {
+    data.at(i, 0) = 0.0f;
+    data.at(i, 3) = 0.3f;
+    data.at(i, 6) = 1000.5f;
+  }
+  const LaplacianScoreResult r =
+      ComputeLaplacianScore(data.x.data(), 80, 8, {{2, 70}}, LaplacianScoreParams{});
+  ASSERT_TRUE(r.ok()) << r.error;
+  for (int c = 0; c < 8; ++c) EXPECT_EQ(r.constant[c], c == 0 || c == 3 || c == 6) << c;
+  for (bool highest : {false, true}) {
+    const std::vector<int> all = SelectDimensions(r, 8, highest);
+    EXPECT_EQ(all, (std::vector<int>{1, 2, 4, 5, 7}));
+    EXPECT_EQ(RankDimensions(r, highest).size(), 5u);
+  }
+}
+
+TEST(SelectDimensions, SmallestAndHighestOnKnownScores) {
+  LaplacianScoreResult r;
+  // Dimension 2 is constant (with a score that would otherwise win both ways).
+  r.score = {0.5, 0.2, 0.0, 0.2, 0.9, 0.1};
+  r.constant = {false, false, true, false, false, false};
+  EXPECT_EQ(RankDimensions(r, false), (std::vector<int>{5, 1, 3, 0, 4}));
+  EXPECT_EQ(RankDimensions(r, true), (std::vector<int>{4, 0, 1, 3, 5}));
+  EXPECT_EQ(SelectDimensions(r, 2, false), (std::vector<int>{1, 5}));  // 1 beats 3 on the tie
+  EXPECT_EQ(SelectDimensions(r, 3, false), (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(SelectDimensions(r, 2, true), (std::vector<int>{0, 4}));
+  EXPECT_EQ(SelectDimensions(r, 3, true), (std::vector<int>{0, 1, 4}));  // 1 beats 3 again
+  EXPECT_EQ(SelectDimensions(r, 10, true), (std::vector<int>{0, 1, 3, 4, 5}));
+  EXPECT_TRUE(SelectDimensions(r, 0, false).empty());
+  EXPECT_TRUE(SelectDimensions(r, -3, false).empty());
+}
+
+// The documented sampling, written again from SELECTION.md.
+std::vector<int> DocumentedSample(int n, const std::vector<LabelledPair>& pairs, int max_samples,
+                                  std::uint64_t seed) {
+  std::vector<int> rows;
+  std::set<int> taken;
+  for (const LabelledPair& p : pairs) {
+    const int extra = !taken.count(p.a) + !taken.count(p.b);
+    if (static_cast<int>(taken.size()) + extra > max_samples) continue;
+    for (int r : {p.a, p.b})
+      if (taken.insert(r).second) rows.push_back(r);
+  }
+  std::vector<int> pool;
+  for (int r = 0; r < n; ++r)
+    if (!taken.count(r)) pool.push_back(r);
+  std::mt19937_64 rng(seed);
+  for (int i = 0; static_cast<int>(rows.size()) < max_samples; ++i) {
+    const std::uint64_t bound = pool.size() - i;
+    const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+    const std::uint64_t rem = (max % bound + 1) % bound;  // 2^64 mod bound
+    std::uint64_t v = rng();
+    while (v > max - rem) v = rng();
+    std::swap(pool[i], pool[i + v % bound]);
+    rows.push_back(pool[i]);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+TEST(LaplacianScore, SamplingIsDeterministicAndKeepsPairRows) {
+  const Data data = RandomData(500, 6, 21);
+  const std::vector<LabelledPair> pairs = {{5, 400}, {17, 499}};
+  LaplacianScoreParams params;
+  params.max_samples = 100;
+  params.seed = 7;
+  const LaplacianScoreResult a = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  const LaplacianScoreResult b = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  ASSERT_TRUE(a.ok()) << a.error;
+  EXPECT_EQ(a.sample_rows, b.sample_rows);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(a.sample_rows, DocumentedSample(500, pairs, 100, 7));
+  EXPECT_EQ(a.sample_rows.size(), 100u);
+  EXPECT_TRUE(std::is_sorted(a.sample_rows.begin(), a.sample_rows.end()));
+  EXPECT_EQ(std::set<int>(a.sample_rows.begin(), a.sample_rows.end()).size(), 100u);
+  for (int row : {5, 400, 17, 499})
+    EXPECT_TRUE(std::binary_search(a.sample_rows.begin(), a.sample_rows.end(), row)) << row;
+  EXPECT_EQ(a.pairs_used, 2);
+
+  // The scores are those of the graph on the sampled rows alone.
+  Data sub{100, 6, {}};
+  std::vector<int> position(500, -1);
+  for (int i = 0; i < 100; ++i) {
+    position[a.sample_rows[i]] = i;
+    for (int c = 0; c < 6; ++c) sub.x.push_back(data.x[a.sample_rows[i] * 6 + c]);
+  }
+  ExpectMatchesReference(
+      a, DenseLaplacianScore(sub, {{position[5], position[400]}, {position[17], position[499]}},
+                             params.k, 0));
+
+  params.seed = 8;
+  const LaplacianScoreResult c = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  EXPECT_NE(c.sample_rows, a.sample_rows);
+  EXPECT_EQ(c.sample_rows, DocumentedSample(500, pairs, 100, 8));
+}
+
+TEST(LaplacianScore, PairsThatDoNotFitTheSampleAreDropped) {
+  const Data data = RandomData(50, 3, 2);
+  LaplacianScoreParams params;
+  params.max_samples = 3;
+  const std::vector<LabelledPair> pairs = {{0, 1}, {2, 3}, {4, 5}};
+  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 50, 3, pairs, params);
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.sample_rows.size(), 3u);
+  EXPECT_EQ(r.sample_rows[0], 0);
+  EXPECT_EQ(r.sample_rows[1], 1);
+  EXPECT_EQ(r.pairs_used, 1);
+}
+
+TEST(LaplacianScore, ThreadCountDoesNotChangeTheResult) {
+  const Data data = RandomData(300, 20, 4);  // 3 Gram blocks
+  LaplacianScoreParams params;
+  const LaplacianScoreResult one = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  params.threads = 2;
+  const LaplacianScoreResult two = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  params.threads = 7;
+  const LaplacianScoreResult seven = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  ASSERT_TRUE(one.ok() && two.ok() && seven.ok());
+  EXPECT_EQ(one.score, two.score);
+  EXPECT_EQ(one.score, seven.score);
+  EXPECT_EQ(one.edges, two.edges);
+  EXPECT_EQ(one.t_used, seven.t_used);
+}
+
+// Two clusters 10 apart on feature 0, noise elsewhere; k = 3 keeps the graph inside the
+// clusters. A pair joining one point of each adds an edge of weight 1 across a gap of ~10 in
+// feature 0, so f~'Lf~ of feature 0 grows by ~100 and its score rises many times over, while
+// the noise features, whose values differ by < 1 across the pair, barely move.
+TEST(LaplacianScore, LabelledPairAcrossClustersRaisesTheSeparatingFeature) {
+  Data data = RandomData(40, 3, 8);
+  for (int i = 0; i < 40; ++i) data.at(i, 0) = (i < 20 ? 0.0f : 10.0f) + 0.1f * data.at(i, 0);
+  LaplacianScoreParams params;
+  params.k = 3;
+  const LaplacianScoreResult before = ComputeLaplacianScore(data.x.data(), 40, 3, {}, params);
+  const LaplacianScoreResult after = ComputeLaplacianScore(data.x.data(), 40, 3, {{0, 39}}, params);
+  ASSERT_TRUE(before.ok() && after.ok());
+  EXPECT_EQ(after.edges, before.edges + 1);
+  EXPECT_EQ(after.t_used, before.t_used);
+  EXPECT_GT(after.score[0], 10 * before.score[0]);
+  for (int c : {1, 2}) EXPECT_NEAR(after.score[c], before.score[c], 0.2 * before.score[c]) << c;
+  // The selection follows: feature 0 is the most graph-respecting before the pair.
+  EXPECT_EQ(RankDimensions(before, false).front(), 0);
+  ExpectMatchesReference(after, DenseLaplacianScore(data, {{0, 39}}, 3, 0));
+}
+
+TEST(LaplacianScore, RejectsBadInputWithAMessage) {
+  Data data = RandomData(10, 3, 1);
+  const float* x = data.x.data();
+  LaplacianScoreParams ok;
+  auto error = [&](const float* xs, int n, int d, std::vector<LabelledPair> pairs,
+                   LaplacianScoreParams p) {
+    const LaplacianScoreResult r = ComputeLaplacianScore(xs, n, d, pairs, p);
+    EXPECT_TRUE(r.score.empty() && r.sample_rows.empty());
+    return r.error;
+  };
+  EXPECT_NE(error(x, 1, 3, {}, ok).find("at least 2 samples"), std::string::npos);
+  EXPECT_NE(error(x, 10, 0, {}, ok).find("at least 1 dimension"), std::string::npos);
+  EXPECT_NE(error(nullptr, 10, 3, {}, ok).find("null"), std::string::npos);
+  LaplacianScoreParams p = ok;
+  p.k = 0;
+  EXPECT_NE(error(x, 10, 3, {}, p).find("k must be"), std::string::npos);
+  p = ok;
+  p.t = -1;
+  EXPECT_NE(error(x, 10, 3, {}, p).find("t must be"), std::string::npos);
+  p.t = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(error(x, 10, 3, {}, p).find("t must be"), std::string::npos);
+  p = ok;
+  p.max_samples = 1;
+  EXPECT_NE(error(x, 10, 3, {}, p).find("max_samples"), std::string::npos);
+  p = ok;
+  p.threads = 0;
+  EXPECT_NE(error(x, 10, 3, {}, p).find("threads"), std::string::npos);
+  EXPECT_NE(error(x, 10, 3, {{0, 1}, {2, 10}}, ok).find("pair 1 (2, 10)"), std::string::npos);
+  EXPECT_NE(error(x, 10, 3, {{-1, 1}}, ok).find("pair 0"), std::string::npos);
+  EXPECT_NE(error(x, 10, 3, {{4, 4}}, ok).find("itself"), std::string::npos);
+  data.at(2, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(error(x, 10, 3, {}, ok).find("row 2, column 1"), std::string::npos);
+  // Fewer rows than k + 1: every other row is a neighbour.
+  const LaplacianScoreResult small = ComputeLaplacianScore(x, 2, 3, {}, ok);
+  ASSERT_TRUE(small.ok()) << small.error;
+  EXPECT_EQ(small.edges, 1);
+}
+
+}  // namespace
+}  // namespace sketchmo::selection
