@@ -90,13 +90,15 @@ const char* SketchStatusMessage(SketchStatus status);
 // Tuning of LabelSketch(). Lengths in pixels; fractions are of the body stroke's arc length
 // unless said otherwise.
 struct SketchParams {
-  int resample_points = 64;           // in [8, kMaxResampledPoints]
-  int smoothing_passes = 2;           // in [0, 16]; 2 passes = the [1 4 6 4 1]/16 kernel
-  double min_body_length_px = 40.0;   // the body stroke must be at least this long
-  double min_limb_length_px = 8.0;    // every limb at least this long ...
-  double min_limb_fraction = 0.1;     // ... and at least this fraction of the body
-  double straight_fraction = 0.05;    // elbow/knee deviation below this x limb length: straight
-  double attach_far_fraction = 0.3;   // a root farther than this from its anchor: too far
+  int resample_points = 64;          // in [8, kMaxResampledPoints]
+  int smoothing_passes = 2;          // in [0, 16]; 2 passes = the [1 4 6 4 1]/16 kernel
+  double min_body_length_px = 40.0;  // the body stroke must be at least this long
+  double min_limb_length_px = 8.0;   // every limb at least this long ...
+  double min_limb_fraction = 0.1;    // ... and at least this fraction of the body
+  double straight_fraction = 0.05;   // elbow/knee deviation below this x limb length: straight
+  // A root farther than this from its anchor is too far. 0.35 > 1 - kNeckFraction, so arms drawn
+  // from the very top of the body (the head end) are still accepted.
+  double attach_far_fraction = 0.35;
   double ambiguity_fraction = 0.05;   // arm vs leg anchor distances closer than this: ambiguous
   double head_margin_fraction = 0.1;  // cost gap (and level body test) deciding the head
   // True when every field is in its range (fractions in (0, 1], lengths >= 0, all finite).

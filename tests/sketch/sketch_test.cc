@@ -1,0 +1,621 @@
+// SPDX-License-Identifier: MIT
+#include "core/sketch/sketch.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tests/support/alloc_counter.h"
+
+namespace sketchmo {
+namespace {
+
+using Stroke = std::vector<Point2>;
+
+// Points every `spacing` px along the polyline through `corners` (screen pixels, y down).
+Stroke Dense(std::initializer_list<Point2> corners, double spacing = 2.0) {
+  Stroke out;
+  const Point2* c = corners.begin();
+  for (std::size_t s = 1; s < corners.size(); ++s) {
+    const Point2 a = c[s - 1], b = c[s];
+    const int steps =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / spacing)));
+    for (int i = 0; i < steps; ++i) {
+      const double t = static_cast<double>(i) / steps;
+      out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    }
+  }
+  out.push_back(c[corners.size() - 1]);
+  return out;
+}
+
+Stroke Reversed(Stroke s) {
+  std::reverse(s.begin(), s.end());
+  return s;
+}
+
+std::vector<StrokeView> Views(const std::vector<Stroke>& strokes) {
+  std::vector<StrokeView> v;
+  for (const Stroke& s : strokes) v.push_back({s.data(), static_cast<int>(s.size())});
+  return v;
+}
+
+// Screen point (y down) -> the output convention (y up).
+Point2 Up(Point2 screen) { return {screen.x, -screen.y}; }
+double Dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// The reference figure, head up, body 200 px from (200,100) to (200,300).
+// Neck at kNeckFraction of 200 px above the pelvis, Spine at kSpineFraction.
+constexpr Point2 kHeadPt{200, 100};
+constexpr Point2 kPelvisPt{200, 300};
+constexpr Point2 kNeckPt{200, 300 - kNeckFraction * 200};
+constexpr Point2 kSpinePt{200, 300 - kSpineFraction * 200};
+// Screen-right arm (the left arm by convention), bent at a right angle with the forearm up.
+constexpr Point2 kLElbowPt{260, kNeckPt.y};
+constexpr Point2 kLHandPt{260, 100};
+// Screen-left arm, straight.
+constexpr Point2 kRHandPt{130, 210};
+// Screen-right leg (the left leg), bent knee; screen-left leg, straight.
+constexpr Point2 kLKneePt{240, 370};
+constexpr Point2 kLFootPt{235, 450};
+constexpr Point2 kRFootPt{160, 450};
+
+Point2 Mid(Point2 a, Point2 b) { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
+
+// The four limbs in a fixed order: L arm, R arm, L leg, R leg, each drawn from its root.
+std::array<Stroke, 4> ReferenceLimbs() {
+  return {Dense({kNeckPt, kLElbowPt, kLHandPt}), Dense({kNeckPt, kRHandPt}),
+          Dense({kPelvisPt, kLKneePt, kLFootPt}), Dense({kPelvisPt, kRFootPt})};
+}
+
+// Where each joint of the reference figure should land (y up), and how close it must be, px.
+struct Expected {
+  Posture2D joints;
+  std::array<double, kJointCount> tol;
+};
+Expected ReferenceJoints() {
+  Expected e;
+  e.joints[kPelvis] = Up(kPelvisPt);
+  e.joints[kSpine] = Up(kSpinePt);
+  e.joints[kNeck] = Up(kNeckPt);
+  e.joints[kHead] = Up(kHeadPt);
+  e.joints[kLElbow] = Up(kLElbowPt);
+  e.joints[kLHand] = Up(kLHandPt);
+  e.joints[kRElbow] = Up(Mid(kNeckPt, kRHandPt));
+  e.joints[kRHand] = Up(kRHandPt);
+  e.joints[kLKnee] = Up(kLKneePt);
+  e.joints[kLFoot] = Up(kLFootPt);
+  e.joints[kRKnee] = Up(Mid(kPelvisPt, kRFootPt));
+  e.joints[kRFoot] = Up(kRFootPt);
+  // Ends and the straight body are exact; a smoothed corner moves by about a sample (~2 px).
+  e.tol.fill(1e-6);
+  e.tol[kLElbow] = e.tol[kLKnee] = 3.0;
+  e.tol[kRElbow] = e.tol[kRKnee] = 1.0;
+  return e;
+}
+
+void ExpectJoints(const LabelledSketch& got, const Expected& want, double extra_tol = 0.0) {
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_LE(Dist(got.joints[j], want.joints[j]), want.tol[j] + extra_tol)
+        << kJointNames[j] << " at (" << got.joints[j].x << ", " << got.joints[j].y << "), want ("
+        << want.joints[j].x << ", " << want.joints[j].y << ")";
+  }
+}
+
+bool AllFinite(const LabelledSketch& s) {
+  for (const Point2& p : s.joints)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return std::isfinite(s.body_length_px);
+}
+
+SketchStatus Label(const std::vector<Stroke>& strokes, LabelledSketch* out,
+                   const SketchParams& params = {}) {
+  const std::vector<StrokeView> views = Views(strokes);
+  return LabelSketch(views, params, out);
+}
+
+// Reference body, then limbs in the order R arm, L leg, L arm, R leg.
+std::vector<Stroke> ReferenceSketch() {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  return {Dense({kHeadPt, kPelvisPt}), l[1], l[2], l[0], l[3]};
+}
+
+TEST(SketchLabel, BodyDrawnHeadToPelvis) {
+  LabelledSketch s;
+  ASSERT_EQ(Label(ReferenceSketch(), &s), SketchStatus::kOk);
+  ExpectJoints(s, ReferenceJoints());
+  EXPECT_EQ(s.body_stroke, 0);
+  EXPECT_TRUE(s.head_first);
+  EXPECT_NEAR(s.body_length_px, 200.0, 1e-6);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{3, 1, 2, 4}));
+  EXPECT_EQ(s.root_first, (std::array<bool, 4>{true, true, true, true}));
+  EXPECT_EQ(s.straight, (std::array<bool, 4>{false, true, false, true}));
+  EXPECT_EQ(s.bad_stroke, -1);
+}
+
+TEST(SketchLabel, BodyDrawnPelvisToHead) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[0] = Reversed(strokes[0]);
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  ExpectJoints(s, ReferenceJoints());
+  EXPECT_FALSE(s.head_first);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{3, 1, 2, 4}));
+}
+
+// Every order of the four limbs, every direction of each, both body directions: 768 sketches.
+TEST(SketchLabel, LimbsInEveryOrderAndDirection) {
+  const std::array<Stroke, 4> limbs = ReferenceLimbs();
+  const Expected want = ReferenceJoints();
+  std::array<int, 4> order = {0, 1, 2, 3};
+  int checked = 0;
+  do {
+    for (int mask = 0; mask < 16; ++mask) {
+      for (const bool head_first : {true, false}) {
+        std::vector<Stroke> strokes = {head_first ? Dense({kHeadPt, kPelvisPt})
+                                                  : Dense({kPelvisPt, kHeadPt})};
+        for (int k = 0; k < 4; ++k) {
+          const Stroke& l = limbs[order[k]];
+          strokes.push_back((mask >> k) & 1 ? Reversed(l) : l);
+        }
+        LabelledSketch s;
+        ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.head_first, head_first);
+        for (int limb = 0; limb < 4; ++limb) {
+          const int pos =
+              static_cast<int>(std::find(order.begin(), order.end(), limb) - order.begin());
+          EXPECT_EQ(s.stroke_for_limb[limb], pos + 1);
+          EXPECT_EQ(s.root_first[limb], ((mask >> pos) & 1) == 0);
+        }
+        ++checked;
+      }
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(checked, 768);
+}
+
+// Pen jitter: every point moved by up to 1.5 px in x and y (uniform), points every 3 px, 50
+// sketches from one fixed seed. Ends are off by at most the jitter (2.2 px); elbows, knees,
+// Spine and Neck are asserted within 5 px.
+TEST(SketchLabel, WobblyPenLines) {
+  std::mt19937 rng(2015);
+  std::uniform_real_distribution<double> jitter(-1.5, 1.5);
+  const std::array<Stroke, 4> clean_limbs = {
+      Dense({kNeckPt, kLElbowPt, kLHandPt}, 3.0), Dense({kNeckPt, kRHandPt}, 3.0),
+      Dense({kPelvisPt, kLKneePt, kLFootPt}, 3.0), Dense({kPelvisPt, kRFootPt}, 3.0)};
+  const Stroke clean_body = Dense({kHeadPt, kPelvisPt}, 3.0);
+  Expected want = ReferenceJoints();
+  for (double& t : want.tol) t = 2.2;
+  for (const int j : {kSpine, kNeck, kLElbow, kRElbow, kLKnee, kRKnee}) want.tol[j] = 5.0;
+  std::array<double, kJointCount> worst{};
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<Stroke> strokes = {clean_body, clean_limbs[2], clean_limbs[0], clean_limbs[3],
+                                   clean_limbs[1]};
+    for (Stroke& s : strokes)
+      for (Point2& p : s) p = {p.x + jitter(rng), p.y + jitter(rng)};
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << "trial " << trial;
+    ExpectJoints(s, want);
+    for (int j = 0; j < kJointCount; ++j)
+      worst[j] = std::max(worst[j], Dist(s.joints[j], want.joints[j]));
+    EXPECT_EQ(s.straight, (std::array<bool, 4>{false, true, false, true}));
+  }
+  for (int j = 0; j < kJointCount; ++j)
+    std::printf("wobbly worst %-7s %.2f px\n", std::string(kJointNames[j]).c_str(), worst[j]);
+}
+
+// An arm from the neck with a bend of each angle: the elbow is found near the true bend.
+TEST(SketchLabel, BentElbowFoundAtTheBend) {
+  constexpr double kPi = std::numbers::pi;
+  for (const double interior_deg : {30.0, 60.0, 90.0, 120.0, 150.0, 165.0}) {
+    // Upper arm 60 px to screen-right, forearm 70 px turning up by (180 - interior) degrees.
+    const Point2 elbow{kNeckPt.x + 60, kNeckPt.y};
+    const double turn = (180.0 - interior_deg) * kPi / 180.0;
+    const Point2 hand{elbow.x + 70 * std::cos(turn), elbow.y - 70 * std::sin(turn)};
+    std::vector<Stroke> strokes = ReferenceSketch();
+    strokes[3] = Dense({kNeckPt, elbow, hand});
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << interior_deg;
+    ASSERT_EQ(s.stroke_for_limb[kLArm], 3) << interior_deg;
+    EXPECT_FALSE(s.straight[kLArm]) << interior_deg;
+    EXPECT_LE(Dist(s.joints[kLElbow], Up(elbow)), 3.0) << interior_deg;
+    EXPECT_LE(Dist(s.joints[kLHand], Up(hand)), 1e-6) << interior_deg;
+  }
+}
+
+// Straight and nearly straight limbs (a bow of 2% of the length, under the 5% threshold) put
+// the elbow/knee at the arc-length middle.
+TEST(SketchLabel, StraightLimbsBendAtTheMiddle) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  const Point2 hand{kNeckPt.x + 100, kNeckPt.y};
+  strokes[3] = Dense({kNeckPt, {kNeckPt.x + 50, kNeckPt.y - 2}, hand});  // bow: 2 px of 100
+  strokes[2] = Dense({kPelvisPt, {240, 450}});
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.straight, (std::array<bool, 4>{true, true, true, true}));
+  EXPECT_LE(Dist(s.joints[kLElbow], Up({kNeckPt.x + 50, kNeckPt.y - 2})), 1.0);
+  EXPECT_LE(Dist(s.joints[kLKnee], Up({220, 375})), 1.0);
+  EXPECT_LE(Dist(s.joints[kRElbow], Up(Mid(kNeckPt, kRHandPt))), 1.0);
+  // A bow of 8% of the length is a bend, found at its apex.
+  strokes[3] = Dense({kNeckPt, {kNeckPt.x + 50, kNeckPt.y - 8}, hand});
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_FALSE(s.straight[kLArm]);
+  EXPECT_LE(Dist(s.joints[kLElbow], Up({kNeckPt.x + 50, kNeckPt.y - 8})), 2.0);
+}
+
+// The head is where the arms attach, not where the screen's top is: an upside-down figure.
+TEST(SketchLabel, UpsideDownFigureFindsTheHeadByItsArms) {
+  // Mirror the reference through y = 400 (screen): head at the bottom.
+  const auto flip = [](Point2 p) { return Point2{p.x, 800 - p.y}; };
+  std::vector<Stroke> strokes = ReferenceSketch();
+  for (Stroke& st : strokes)
+    for (Point2& p : st) p = flip(p);
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_TRUE(s.head_first);
+  EXPECT_LE(Dist(s.joints[kHead], Up(flip(kHeadPt))), 1e-6);
+  EXPECT_LE(Dist(s.joints[kNeck], Up(flip(kNeckPt))), 1e-6);
+  // Head down, so "right of the pelvis->neck axis" is screen-left: the screen-right limbs of
+  // the reference (still screen-right after the flip) are now the right ones.
+  EXPECT_LE(Dist(s.joints[kRHand], Up(flip(kLHandPt))), 1e-6);
+  EXPECT_LE(Dist(s.joints[kRFoot], Up(flip(kLFootPt))), 1e-6);
+  EXPECT_LE(Dist(s.joints[kLHand], Up(flip(kRHandPt))), 1e-6);
+}
+
+// Arms drawn from the very top of a vertical body: both readings fit equally, and the upper end
+// of the body is taken as the head.
+TEST(SketchLabel, ArmsFromTheHeadEndUseTheUpperEnd) {
+  std::vector<Stroke> strokes = {Dense({kPelvisPt, kHeadPt}), Dense({kHeadPt, {260, 180}}),
+                                 Dense({kHeadPt, {140, 180}}), Dense({kPelvisPt, kLFootPt}),
+                                 Dense({kPelvisPt, kRFootPt})};
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_FALSE(s.head_first);
+  EXPECT_LE(Dist(s.joints[kHead], Up(kHeadPt)), 1e-6);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{1, 2, 3, 4}));
+}
+
+TEST(SketchLabel, LeftIsScreenRightForAHeadUpFigure) {
+  // Both arms to screen-left, one further: the one whose hand is more to the right is "L".
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[1] = Dense({kNeckPt, {100, 160}});
+  strokes[3] = Dense({kNeckPt, {150, 250}});
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.stroke_for_limb[kLArm], 3);
+  EXPECT_EQ(s.stroke_for_limb[kRArm], 1);
+  // Identical arms: the stroke drawn first is "L".
+  strokes[3] = strokes[1];
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.stroke_for_limb[kLArm], 1);
+  EXPECT_EQ(s.stroke_for_limb[kRArm], 3);
+  // A figure lying with its head to screen-left: "right of the axis" is screen-up.
+  std::vector<Stroke> lying = {Dense({{100, 300}, {300, 300}}),
+                               Dense({{160.42, 300}, {180, 240}}),  // arm up on the screen
+                               Dense({{160.42, 300}, {180, 360}}),  // arm down
+                               Dense({{300, 300}, {420, 260}}), Dense({{300, 300}, {420, 340}})};
+  ASSERT_EQ(Label(lying, &s), SketchStatus::kOk);
+  EXPECT_TRUE(s.head_first);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{1, 2, 3, 4}));
+}
+
+// ---- refusals -------------------------------------------------------------------------------
+
+void ExpectRefused(const std::vector<Stroke>& strokes, SketchStatus want, int bad_stroke,
+                   const SketchParams& params = {}) {
+  LabelledSketch s;
+  s.joints[kHead] = {1, 2};
+  EXPECT_EQ(Label(strokes, &s, params), want) << SketchStatusMessage(want);
+  EXPECT_EQ(s.bad_stroke, bad_stroke) << SketchStatusMessage(want);
+  EXPECT_TRUE(AllFinite(s));
+  EXPECT_EQ(s.joints[kHead].x, 0.0);  // reset, not a stale posture
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{-1, -1, -1, -1}));
+}
+
+TEST(SketchRefuse, WrongStrokeCount) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes.pop_back();
+  ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
+  strokes.push_back(strokes[1]);
+  strokes.push_back(strokes[1]);
+  ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
+  ExpectRefused({}, SketchStatus::kWrongStrokeCount, -1);
+}
+
+TEST(SketchRefuse, TooManyPoints) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  // The straight right leg again, with the most points allowed.
+  Stroke many(kMaxStrokeInputPoints);
+  for (int i = 0; i < kMaxStrokeInputPoints; ++i) {
+    const double t = static_cast<double>(i) / (kMaxStrokeInputPoints - 1);
+    many[i] = {kPelvisPt.x + t * (kRFootPt.x - kPelvisPt.x),
+               kPelvisPt.y + t * (kRFootPt.y - kPelvisPt.y)};
+  }
+  strokes[2] = many;
+  LabelledSketch s;
+  EXPECT_EQ(Label(strokes, &s), SketchStatus::kOk);  // exactly at the limit: accepted
+  strokes[2].push_back(strokes[2].back());
+  ExpectRefused(strokes, SketchStatus::kTooManyPoints, 2);
+}
+
+TEST(SketchRefuse, NonFinitePoints) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const Point2 bad :
+       {Point2{kNaN, 0}, Point2{0, kNaN}, Point2{kInf, 0}, Point2{0, -kInf}, Point2{2e6, 0}}) {
+    for (const int stroke : {0, 4}) {
+      std::vector<Stroke> strokes = ReferenceSketch();
+      strokes[stroke][3] = bad;
+      ExpectRefused(strokes, SketchStatus::kNonFinite, stroke);
+    }
+  }
+}
+
+TEST(SketchRefuse, StrokeTooShort) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  // Body under the 40 px minimum.
+  std::vector<Stroke> tiny = strokes;
+  tiny[0] = Dense({{200, 100}, {200, 130}});
+  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 0);
+  // A limb under 10% of the 200 px body (19 px), though above the 8 px minimum.
+  tiny = strokes;
+  tiny[3] = Dense({kNeckPt, {kNeckPt.x + 19, kNeckPt.y}});
+  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 3);
+  // Zero length, a single point, no points, a null pointer.
+  tiny = strokes;
+  tiny[2] = Stroke(20, kNeckPt);
+  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  tiny[2] = Stroke(1, kNeckPt);
+  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  tiny[2].clear();
+  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  std::vector<StrokeView> views = Views(strokes);
+  views[4] = {nullptr, 10};
+  LabelledSketch s;
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
+  EXPECT_EQ(s.bad_stroke, 4);
+  views[4] = {strokes[4].data(), -3};
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
+}
+
+TEST(SketchRefuse, LimbFarFromTheBody) {
+  // A leg floating 100 px (50% of the body) to the side of the pelvis.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[4] = Dense({{300, 300}, {320, 450}});
+  ExpectRefused(strokes, SketchStatus::kStrokeFarFromBody, 4);
+  // An arm 75 px (37.5%) from the neck: near no anchor of the chosen reading.
+  strokes = ReferenceSketch();
+  strokes[1] = Dense({{125, kNeckPt.y}, {60, 200}});
+  ExpectRefused(strokes, SketchStatus::kStrokeFarFromBody, 1);
+}
+
+TEST(SketchRefuse, LimbsAmbiguous) {
+  // Three limbs start at the neck, one at the pelvis.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[4] = Dense({kNeckPt, {150, 100}});
+  ExpectRefused(strokes, SketchStatus::kLimbsAmbiguous, -1);
+  // A limb from the neck to the pelvis, beside the body: it fits both anchors.
+  strokes = ReferenceSketch();
+  strokes[2] = Dense({{205, kNeckPt.y}, {205, 300}});
+  ExpectRefused(strokes, SketchStatus::kLimbsAmbiguous, 2);
+}
+
+TEST(SketchRefuse, HeadAmbiguous) {
+  // A level body with two limbs at each end: either end could be the head.
+  const std::vector<Stroke> strokes = {
+      Dense({{100, 300}, {300, 300}}), Dense({{100, 300}, {40, 250}}),
+      Dense({{100, 300}, {40, 350}}), Dense({{300, 300}, {360, 250}}),
+      Dense({{300, 300}, {360, 350}})};
+  ExpectRefused(strokes, SketchStatus::kHeadAmbiguous, -1);
+}
+
+TEST(SketchRefuse, BadParams) {
+  SketchParams p;
+  p.resample_points = kMaxResampledPoints + 1;
+  ExpectRefused(ReferenceSketch(), SketchStatus::kBadParams, -1, p);
+  p = {};
+  p.straight_fraction = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefused(ReferenceSketch(), SketchStatus::kBadParams, -1, p);
+  p = {};
+  p.min_body_length_px = -1;
+  EXPECT_FALSE(p.Validate());
+  EXPECT_TRUE(SketchParams{}.Validate());
+}
+
+TEST(SketchRefuse, EveryStatusHasItsOwnSentence) {
+  std::set<std::string> seen;
+  for (int k = 0; k <= static_cast<int>(SketchStatus::kBadParams); ++k) {
+    const std::string m = SketchStatusMessage(static_cast<SketchStatus>(k));
+    EXPECT_GT(m.size(), 10u) << k;
+    EXPECT_TRUE(std::isupper(static_cast<unsigned char>(m.front()))) << m;
+    EXPECT_EQ(m.back(), '.') << m;
+    seen.insert(m);
+  }
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(SketchStatus::kBadParams) + 1);
+  EXPECT_NE(std::string(SketchStatusMessage(static_cast<SketchStatus>(200))), "");
+  EXPECT_EQ(std::string(SketchStatusMessage(SketchStatus::kWrongStrokeCount)),
+            "Please draw exactly five lines: the body first, then two arms and two legs.");
+}
+
+// ---- garbage --------------------------------------------------------------------------------
+
+TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-500.0, 1500.0);
+  std::uniform_int_distribution<int> count(0, 40), kind(0, 9), strokes_n(3, 7);
+  int ok = 0, total = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<Stroke> strokes(strokes_n(rng) == 3 ? 4 : 5);
+    for (Stroke& s : strokes) {
+      const int k = kind(rng);
+      s.resize(count(rng));
+      for (Point2& p : s) p = {coord(rng), coord(rng)};
+      if (k == 0 && !s.empty()) std::fill(s.begin(), s.end(), s[0]);  // zero length
+      if (k == 1 && !s.empty()) s[s.size() / 2].x = std::numeric_limits<double>::quiet_NaN();
+      if (k == 2 && s.size() > 1) s[1] = s[0];  // duplicate points
+    }
+    LabelledSketch out;
+    const SketchStatus st = Label(strokes, &out);
+    EXPECT_LE(static_cast<int>(st), static_cast<int>(SketchStatus::kBadParams));
+    ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
+    if (st == SketchStatus::kOk) {
+      ++ok;
+      std::array<int, 4> sorted = out.stroke_for_limb;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
+    }
+    ++total;
+  }
+  std::printf("garbage: %d of %d random sketches labelled, the rest refused\n", ok, total);
+}
+
+// Reference sketches with every limb moved and bent at random: whatever the verdict, the output
+// is finite, and a labelled sketch uses each limb stroke once.
+TEST(SketchGarbage, DistortedFiguresNeverYieldNaN) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> shift(-90.0, 90.0);
+  std::array<int, static_cast<int>(SketchStatus::kBadParams) + 1> by_status{};
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<Stroke> strokes = ReferenceSketch();
+    for (std::size_t i = 1; i < strokes.size(); ++i) {
+      const Point2 a{strokes[i].front().x + shift(rng), strokes[i].front().y + shift(rng)};
+      const Point2 b{strokes[i].back().x + shift(rng), strokes[i].back().y + shift(rng)};
+      const Point2 m{(a.x + b.x) / 2 + shift(rng), (a.y + b.y) / 2 + shift(rng)};
+      strokes[i] = trial % 2 ? Dense({a, m, b}) : Dense({b, m, a});
+    }
+    LabelledSketch out;
+    const SketchStatus st = Label(strokes, &out);
+    ++by_status[static_cast<int>(st)];
+    ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
+    if (st == SketchStatus::kOk) {
+      std::array<int, 4> sorted = out.stroke_for_limb;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
+    }
+  }
+  EXPECT_GT(by_status[static_cast<int>(SketchStatus::kOk)], 0);
+  for (std::size_t k = 0; k < by_status.size(); ++k)
+    std::printf("distorted: %-60s %d\n", SketchStatusMessage(static_cast<SketchStatus>(k)),
+                by_status[k]);
+}
+
+TEST(SketchGarbage, DegenerateButValidShapes) {
+  // A limb that doubles back on itself (ends together) and a loop-shaped body.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[1] = Dense({kNeckPt, {140, 200}, {kNeckPt.x - 5, kNeckPt.y + 1}});
+  LabelledSketch s;
+  const SketchStatus st = Label(strokes, &s);
+  EXPECT_TRUE(AllFinite(s));
+  EXPECT_TRUE(st == SketchStatus::kOk || st == SketchStatus::kLimbsAmbiguous);
+  strokes = ReferenceSketch();
+  strokes[0] = Dense({kHeadPt, {260, 200}, {200, 300}, {140, 200}, kHeadPt});
+  Label(strokes, &s);
+  EXPECT_TRUE(AllFinite(s));
+}
+
+// ---- the four labellings and allocation -----------------------------------------------------
+
+TEST(SketchLabellings, FourPermutations) {
+  Posture2D p;
+  for (int j = 0; j < kJointCount; ++j) p[j] = {static_cast<double>(j), 100.0 + j};
+  const std::array<Posture2D, 4> l = LeftRightLabellings(p);
+  const auto same = [](Point2 a, Point2 b) { return a.x == b.x && a.y == b.y; };
+  for (int j = 0; j < kJointCount; ++j) EXPECT_TRUE(same(l[0][j], p[j]));
+  for (const int j : {kPelvis, kSpine, kNeck, kHead})
+    for (int k = 0; k < 4; ++k) EXPECT_TRUE(same(l[k][j], p[j]));
+  EXPECT_TRUE(same(l[1][kLElbow], p[kRElbow]) && same(l[1][kLHand], p[kRHand]));
+  EXPECT_TRUE(same(l[1][kRElbow], p[kLElbow]) && same(l[1][kRHand], p[kLHand]));
+  EXPECT_TRUE(same(l[1][kLKnee], p[kLKnee]) && same(l[1][kRFoot], p[kRFoot]));
+  EXPECT_TRUE(same(l[2][kLKnee], p[kRKnee]) && same(l[2][kLFoot], p[kRFoot]));
+  EXPECT_TRUE(same(l[2][kRKnee], p[kLKnee]) && same(l[2][kRFoot], p[kLFoot]));
+  EXPECT_TRUE(same(l[2][kLHand], p[kLHand]) && same(l[2][kRElbow], p[kRElbow]));
+  for (int j = 0; j < kJointCount; ++j) EXPECT_TRUE(same(l[3][j], p[kMirrorJoint[j]]));
+  EXPECT_EQ(kLabellingJoint[3], kMirrorJoint);
+  // Each labelling is a permutation and an involution.
+  for (const auto& table : kLabellingJoint) {
+    std::set<int> image(table.begin(), table.end());
+    EXPECT_EQ(image.size(), static_cast<std::size_t>(kJointCount));
+    for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(table[table[j]], j);
+  }
+}
+
+TEST(SketchAlloc, LabelSketchDoesNotAllocate) {
+  const std::vector<Stroke> good = ReferenceSketch();
+  std::vector<Stroke> bad = good;
+  bad[4][2].y = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<StrokeView> good_views = Views(good), bad_views = Views(bad);
+  LabelledSketch s;
+  std::array<Posture2D, 4> labellings;
+  testing::AllocationScope scope;
+  const SketchStatus a = LabelSketch(good_views, {}, &s);
+  labellings = LeftRightLabellings(s.joints);
+  const SketchStatus b = LabelSketch(bad_views, {}, &s);
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_EQ(a, SketchStatus::kOk);
+  EXPECT_EQ(b, SketchStatus::kNonFinite);
+  EXPECT_EQ(labellings[1][kLHand].x, kRHandPt.x);
+}
+
+// ---- the measured fractions -----------------------------------------------------------------
+
+// Bone lengths by name from an ASF file's :bonedata; empty when the file is missing or its
+// :version is not 1.10.
+std::map<std::string, double> ReadAsfLengths(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::string, double> lengths;
+  std::string token, version, bone;
+  bool in_bones = false;
+  while (in >> token) {
+    if (token == ":version") in >> version;
+    if (token == ":bonedata") in_bones = true;
+    if (token == ":hierarchy") in_bones = false;
+    if (!in_bones) continue;
+    if (token == "name") in >> bone;
+    if (token == "length") in >> lengths[bone];
+  }
+  if (version != "1.10") lengths.clear();
+  return lengths;
+}
+
+TEST(SketchFractions, SpineAndNeckFractionsMatchTheCmuSkeletons) {
+  const std::array<const char*, 6> chain = {"lowerback", "upperback", "thorax",
+                                            "lowerneck", "upperneck", "head"};
+  double spine_sum = 0, neck_sum = 0;
+  int subjects = 0;
+  for (const char* id :
+       {"01", "02", "05", "07", "09", "11", "55", "87", "93", "104", "131", "135"}) {
+    const std::map<std::string, double> len =
+        ReadAsfLengths(std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/sketch/" + id + ".asf");
+    ASSERT_EQ(len.size(), 30u) << id;  // 30 bones in every CMU skeleton
+    std::array<double, 6> l{};
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_TRUE(len.count(chain[i])) << id << " " << chain[i];
+      l[i] = len.at(chain[i]);
+      ASSERT_GT(l[i], 0.0);
+    }
+    const double total = l[0] + l[1] + l[2] + l[3] + l[4] + l[5];
+    const double spine = (l[0] + l[1]) / total, neck = (l[0] + l[1] + l[2] + l[3]) / total;
+    EXPECT_NEAR(spine, kSpineFraction, 0.04) << id;  // every subject within ~2.5 s.d.
+    EXPECT_NEAR(neck, kNeckFraction, 0.04) << id;
+    spine_sum += spine;
+    neck_sum += neck;
+    ++subjects;
+  }
+  ASSERT_EQ(subjects, 12);
+  EXPECT_NEAR(spine_sum / subjects, kSpineFraction, 1e-3);
+  EXPECT_NEAR(neck_sum / subjects, kNeckFraction, 1e-3);
+  std::printf("measured: spine %.5f neck %.5f\n", spine_sum / subjects, neck_sum / subjects);
+}
+
+}  // namespace
+}  // namespace sketchmo
