@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// The offline bundle builder: motion files in, a posture bundle (core/bundle/FORMAT.md) out.
+// Used by the sketchmo-build command and by the tests and the evaluation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/descriptor/descriptor.h"
+
+namespace sketchmo::builder {
+
+inline constexpr const char* kBuilderVersion = "sketchmo-build 1";
+
+struct BuildOptions {
+  std::vector<std::string> inputs;  // files, folders (searched recursively) or glob patterns
+  std::string out;                  // bundle path
+  std::string index_csv;            // CMU index.csv; "" = the first index.csv(.gz) in an input folder
+  int threads = 2;
+  int dims = 81;                    // selected dimensions; 783 or more keeps all
+  bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
+  double keypose_error_m = 0.05;    // key-posture error bound
+  bool every_frame = false;         // index every playback frame instead of key postures
+  double playback_fps = 30;
+  DescriptorParams params;
+  // Laplacian Score graph and sample.
+  int ls_k = 5;
+  int ls_samples = 2400;            // (key posture, view) rows sampled for the graph
+  std::uint64_t seed = 1;
+  // Automatic labelled similar pairs (METHOD.md §3); each source switchable.
+  double pair_azimuth_deg = 5;      // same posture at an azimuth this far off; 0 = off
+  double pair_proportion = 0.15;    // same posture with bone lengths scaled by up to this; 0 = off
+  bool pair_consecutive = true;     // consecutive key postures closer than 2x the error bound
+  std::string labels_csv;           // curator pairs: motion_a,time_a,motion_b,time_b
+  bool strict = false;              // the first bad input file is fatal
+  bool progress = true;             // progress on stderr
+};
+
+struct MotionReport {
+  std::string id;
+  int frames_in = 0;
+  int keyposes = 0;
+  double max_error_m = 0;
+};
+
+struct BuildReport {
+  std::vector<MotionReport> motions;
+  std::vector<std::string> skipped;  // "file:line: what" of each skipped input file
+  long long frames = 0, keyposes = 0, points = 0;
+  int dims = 0;
+  int labelled_pairs = 0;
+  double max_error_m = 0;
+  double seconds_parse = 0, seconds_keyposes = 0, seconds_descriptors = 0, seconds_selection = 0,
+         seconds_write = 0, seconds_total = 0;
+  long peak_rss_kib = 0;
+  std::string content_hash;
+};
+
+// Builds the bundle at options.out (written to a temporary file and renamed into place only
+// when complete). Returns false with *error set on a fatal problem: no input, no motion
+// imported, a bad labels file, a bad input file with strict, or a write failure.
+bool BuildBundle(const BuildOptions& options, BuildReport* report, std::string* error);
+
+struct InputFile {
+  std::string path;  // as found
+  std::string name;  // relative to the folder argument it was found under (or the file name)
+};
+
+// Files that `inputs` name, sorted by name then path: every .amc/.bvh (optionally .gz) found.
+// False with *error set when an input does not exist or a pattern matches nothing.
+bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>* files,
+                  std::string* error);
+
+}  // namespace sketchmo::builder

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// sketchmo-build: motion-capture files in, a posture bundle out (core/bundle/FORMAT.md).
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+#include "tools/builder/build_bundle.h"
+#include "tools/builder/bundle_writer.h"
+
+namespace {
+
+// An interrupted build must not leave its temporary file behind (the bundle at --out is never
+// touched before the final rename, so it needs no care).
+void OnSignal(int sig) {
+  const char* tmp = sketchmo::builder::BundleTempPathInProgress();
+  if (tmp[0]) ::unlink(tmp);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sketchmo::builder::BuildOptions o;
+  bool quiet = false;
+  CLI::App app{"sketchmo-build: builds a posture bundle from CMU motion capture (ASF/AMC, BVH)"};
+  app.add_option("inputs", o.inputs, "motion files, folders (searched recursively) or globs")
+      ->required();
+  app.add_option("--out,-o", o.out, "bundle to write")->required();
+  app.add_option("--index", o.index_csv, "CMU index.csv (default: found beside the inputs)");
+  app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
+  app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
+      ->check(CLI::Range(1, 783));
+  app.add_flag("--select-highest", o.select_highest,
+               "keep the largest Laplacian Scores (the paper's literal wording)");
+  app.add_option("--keypose-error", o.keypose_error_m, "key-posture error bound, metres")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--every-frame", o.every_frame,
+               "index every playback frame instead of key postures (scale tests)");
+  app.add_option("--playback-fps", o.playback_fps, "frame rate of stored playback")
+      ->check(CLI::Range(1.0, 240.0));
+  app.add_option("--distance-bins", o.params.distance_bins, "n_d");
+  app.add_option("--angle-bins", o.params.angle_bins, "n_a");
+  app.add_option("--direction-sectors", o.params.direction_sectors, "n_s (even)");
+  app.add_option("--ls-k", o.ls_k, "neighbours in the Laplacian Score graph")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--ls-samples", o.ls_samples, "(key posture, view) rows in the graph")
+      ->check(CLI::Range(2, 20000));
+  app.add_option("--seed", o.seed, "seed of the sample and perturbations");
+  app.add_option("--pair-azimuth", o.pair_azimuth_deg, "degrees; 0 disables azimuth pairs");
+  app.add_option("--pair-proportion", o.pair_proportion, "0 disables proportion pairs");
+  bool no_consecutive = false;
+  app.add_flag("--no-consecutive-pairs", no_consecutive, "no consecutive-key-posture pairs");
+  app.add_option("--labels", o.labels_csv, "curator CSV of similar pairs");
+  app.add_flag("--strict", o.strict, "stop at the first bad input file");
+  app.add_flag("--quiet,-q", quiet, "no progress output");
+  CLI11_PARSE(app, argc, argv);
+  o.pair_consecutive = !no_consecutive;
+  o.progress = !quiet;
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  sketchmo::builder::BuildReport r;
+  std::string error;
+  const bool ok = sketchmo::builder::BuildBundle(o, &r, &error);
+  for (const std::string& s : r.skipped) std::fprintf(stderr, "skipped: %s\n", s.c_str());
+  if (!ok) {
+    std::fprintf(stderr, "sketchmo-build: %s\n", error.c_str());
+    return 1;
+  }
+  for (const auto& m : r.motions)
+    std::printf("%-8s frames %6d  key postures %5d  max error %.4f m\n", m.id.c_str(),
+                m.frames_in, m.keyposes, m.max_error_m);
+  std::printf(
+      "bundle %s\n  motions %zu (files skipped %zu), frames %lld, key postures %lld, index "
+      "points %lld\n  selected dims %d, labelled pairs %d, largest key-posture error %.4f m\n"
+      "  time %.2f s (parse %.2f, key postures %.2f, selection %.2f, descriptors %.2f, write "
+      "%.2f), peak memory %.1f MiB\n  content hash %s\n",
+      o.out.c_str(), r.motions.size(), r.skipped.size(), r.frames, r.keyposes, r.points, r.dims,
+      r.labelled_pairs, r.max_error_m, r.seconds_total, r.seconds_parse, r.seconds_keyposes,
+      r.seconds_selection, r.seconds_descriptors, r.seconds_write, r.peak_rss_kib / 1024.0,
+      r.content_hash.c_str());
+  return 0;
+}

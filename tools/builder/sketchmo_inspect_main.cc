@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+// sketchmo-inspect BUNDLE: the bundle's summary, its selected dimensions, and SQLite's
+// integrity check plus our content hash check. Exit 1 when any check fails.
+#include <sqlite3.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "core/bundle/bundle.h"
+
+int main(int argc, char** argv) {
+  std::string path;
+  CLI::App app{"sketchmo-inspect: summary and checks of a posture bundle"};
+  app.add_option("bundle", path, "bundle file")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  sketchmo::Bundle b;
+  const sketchmo::BundleLoadResult load = sketchmo::LoadBundle(path, &b);
+  if (!load.ok) {
+    std::fprintf(stderr, "sketchmo-inspect: %s\n", load.error.c_str());
+    return 1;
+  }
+  std::printf("bundle %s\n", path.c_str());
+  for (const auto& [k, v] : b.meta) std::printf("  %-20s %s\n", k.c_str(), v.c_str());
+  std::printf("motions %zu, key postures %zu, index points %zu, dims %d\n", b.motions.size(),
+              b.keyposes.size(), b.point_count(), b.dims);
+  std::printf("selected dimensions (rank, dim, name, Laplacian Score):\n");
+  for (int i = 0; i < b.dims; ++i)
+    std::printf("  %3d %4d %-44s %.6g\n", i, b.selected_dims[i], b.selected_names[i].c_str(),
+                b.selected_scores[i]);
+
+  sqlite3* db = nullptr;
+  int failures = 0;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db, "PRAGMA integrity_check", -1, &st, nullptr);
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      const char* row = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+      std::printf("integrity_check: %s\n", row);
+      failures += std::string(row) != "ok";
+    }
+    sqlite3_finalize(st);
+    std::string error;
+    const std::string hash = sketchmo::ComputeBundleContentHash(db, &error);
+    const std::string* stored = b.Meta("content_hash");
+    const bool match = stored && *stored == hash;
+    std::printf("content_hash: %s (%s)\n", hash.c_str(), match ? "matches" : "MISMATCH");
+    failures += !match;
+  } else {
+    ++failures;
+  }
+  sqlite3_close(db);
+  return failures ? 1 : 0;
+}
