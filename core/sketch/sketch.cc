@@ -193,6 +193,7 @@ const char* SketchStatusMessage(SketchStatus status) {
 
 SketchStatus LabelSketch(std::span<const StrokeView> strokes, const SketchParams& params,
                          LabelledSketch* out) {
+  if (out == nullptr) return SketchStatus::kBadParams;
   *out = LabelledSketch{};
   if (!params.Validate()) return SketchStatus::kBadParams;
   if (strokes.size() != kSketchStrokeCount) return SketchStatus::kWrongStrokeCount;

@@ -125,7 +125,7 @@ struct LabelledSketch {
 
 // Labels a 5-stroke sketch (see the top of this file). Returns kOk and fills `out`, or a
 // refusal whose message can be shown as it stands; `out->bad_stroke` says which stroke, if one.
-// Never allocates; never leaves a NaN in `out`. `out` must not be null.
+// Never allocates; never leaves a NaN in `out`. A null `out` returns kBadParams.
 SketchStatus LabelSketch(std::span<const StrokeView> strokes, const SketchParams& params,
                          LabelledSketch* out);
 

@@ -430,6 +430,8 @@ TEST(SketchRefuse, BadParams) {
   p.min_body_length_px = -1;
   EXPECT_FALSE(p.Validate());
   EXPECT_TRUE(SketchParams{}.Validate());
+  const std::vector<Stroke> strokes = ReferenceSketch();
+  EXPECT_EQ(LabelSketch(Views(strokes), {}, nullptr), SketchStatus::kBadParams);
 }
 
 TEST(SketchRefuse, EveryStatusHasItsOwnSentence) {
