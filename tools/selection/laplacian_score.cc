@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -180,7 +181,13 @@ std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
     work(0);
   } else {
     std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    int started = 0;
+    try {
+      for (; started < threads; ++started) pool.emplace_back(work, started);
+    } catch (const std::system_error&) {
+      // No more threads: this one does the missing shares (same blocks, same result).
+    }
+    for (int t = started; t < threads; ++t) work(t);
     for (std::thread& t : pool) t.join();
   }
   if (failed) throw std::bad_alloc();
