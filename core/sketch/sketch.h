@@ -34,6 +34,12 @@
 // body "screen-right" means "to the right of the pelvis -> neck direction". Ties go to the limb
 // whose elbow/knee lies more to the right, then to the limb drawn first.
 //
+// Refusals, checked in this order (the first that applies is returned): bad params, not 5
+// strokes, too many points, a bad point, a stroke too short (body: min_body_length_px; limb:
+// the larger of min_limb_length_px and min_limb_fraction of the body), a limb near no possible
+// anchor (kStrokeFarFromBody), no valid reading (kLimbsAmbiguous), head undecidable, and last a
+// limb farther than attach_far_fraction from the anchor the chosen reading gave it.
+//
 // Output coordinates: pixels with y UP, i.e. (x, -y) of the screen point (y down).
 #pragma once
 
