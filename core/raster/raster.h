@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: MIT
+// Software rasterisation into a caller-owned RGBA buffer: clear, anti-aliased filled
+// rectangles, thick round-capped lines, discs, rings and variable-width polylines, blended with
+// straight alpha. SDL only presents the buffer. Nothing here allocates, reads a clock or keeps
+// state between calls; RASTER.md beside this file specifies the pixel format, the coverage rule
+// and the blend.
+//
+// Coordinates are float pixels, x right and y down; pixel (x, y) covers [x, x+1) x [y, y+1) and
+// is sampled at its centre (x + 0.5, y + 0.5). Every call clips to the canvas and touches only
+// pixels near the primitive.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+namespace sketchmo::raster {
+
+// A view of the caller's pixels: 4 bytes per pixel in memory order R, G, B, A (SDL's
+// SDL_PIXELFORMAT_RGBA32), rows `stride_bytes` apart, top row first. Not owned.
+struct Canvas {
+  std::uint8_t* pixels = nullptr;
+  int width = 0;
+  int height = 0;
+  int stride_bytes = 0;
+};
+
+// Straight (not premultiplied) colour; a = 255 is opaque.
+struct Rgba {
+  std::uint8_t r = 0, g = 0, b = 0, a = 255;
+};
+
+struct Vec2 {
+  float x = 0, y = 0;
+};
+
+// One point of a pen stroke: position and the full stroke width there, in pixels.
+struct StrokePoint {
+  float x = 0, y = 0, width = 0;
+};
+
+// A filled shape: the convex hull of the disc of radius ra at a and the disc of radius rb at b
+// (a round-capped segment; a tapered one when ra != rb; a disc when a == b).
+struct Capsule {
+  Vec2 a, b;
+  float ra = 0, rb = 0;
+};
+
+// Axis-aligned rectangles: float for AA fills, int for pixel regions.
+struct RectF {
+  float x = 0, y = 0, w = 0, h = 0;
+};
+struct RectI {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+
+inline constexpr int kMaxCanvasSide = 16384;
+// Line widths and radii above this, and more shapes or points per call, are rejected (kBadSize).
+inline constexpr float kMaxShapeSize = 65536.0f;
+inline constexpr int kMaxShapes = 1 << 24;
+
+enum class RasterStatus : std::uint8_t {
+  kOk = 0,
+  kBadCanvas,       // null pixels, a side outside [1, kMaxCanvasSide] or stride < 4 * width
+  kNonFiniteInput,  // a coordinate is NaN or infinite; nothing was drawn
+  kBadSize,         // a width or radius is negative, not finite or too large; too many shapes
+  kTargetTooSmall,  // the target rectangle cannot hold the figure (stick_figure.h)
+};
+
+// What went wrong and where: `index` is the first offending point/shape/joint, or -1.
+struct RasterResult {
+  RasterStatus status = RasterStatus::kOk;
+  int index = -1;
+  bool ok() const { return status == RasterStatus::kOk; }
+};
+
+// A readable message for a status ("ok", "coordinate is not finite", ...).
+const char* RasterStatusMessage(RasterStatus status);
+
+// kOk when `canvas` can be drawn into (see kBadCanvas).
+RasterResult ValidateCanvas(const Canvas& canvas);
+
+// The view of the part of `rect` that lies on `canvas` (pixel (0, 0) of the view is canvas pixel
+// (max(rect.x, 0), max(rect.y, 0))). Draw into it to clip to a region; shift coordinates by that
+// origin. An empty intersection gives a canvas with width or height 0, which draw calls reject
+// with kBadCanvas.
+Canvas Crop(const Canvas& canvas, const RectI& rect);
+
+// Every pixel set to `colour` (no blending).
+RasterResult Clear(const Canvas& canvas, Rgba colour);
+
+// Filled rectangle; a pixel's coverage is the area of it inside `rect` (exact AA for fractional
+// edges). w or h <= 0 draws nothing.
+RasterResult FillRect(const Canvas& canvas, const RectF& rect, Rgba colour);
+
+// Thick line from a to b with round caps; coverage falls linearly from 1 to 0 over the pixel
+// that straddles the edge (RASTER.md). A zero-length line is a disc of diameter `width`.
+RasterResult DrawLine(const Canvas& canvas, Vec2 a, Vec2 b, float width, Rgba colour);
+
+RasterResult FillDisc(const Canvas& canvas, Vec2 centre, float radius, Rgba colour);
+
+// A ring whose outer edge has radius `radius` and whose band is `thickness` wide (inwards).
+RasterResult DrawRing(const Canvas& canvas, Vec2 centre, float radius, float thickness,
+                      Rgba colour);
+
+// The union of the shapes in one colour: each pixel takes the largest coverage of any shape and
+// is blended once, so overlaps and joins of translucent shapes show no darker seams.
+RasterResult FillCapsules(const Canvas& canvas, std::span<const Capsule> shapes, Rgba colour);
+
+// A pen stroke: round-capped segments between consecutive points whose width varies linearly
+// from one point's width to the next; drawn as one union (see FillCapsules). One point draws a
+// disc; none draws nothing. Cost grows with (stroke bounding box / 64^2) x points.
+RasterResult DrawPolyline(const Canvas& canvas, std::span<const StrokePoint> points, Rgba colour);
+// The same with one width for every point.
+RasterResult DrawPolyline(const Canvas& canvas, std::span<const Vec2> points, float width,
+                          Rgba colour);
+
+}  // namespace sketchmo::raster

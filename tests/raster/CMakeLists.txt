@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: MIT
+sketchmo_add_test(raster_test SOURCES raster_test.cc LIBS sketchmo_raster sketchmo_alloc_counter)
