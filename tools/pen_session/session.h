@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+// A recorded pen session: the evdev device as a recording describes it, and its raw events.
+// Readers: evemu.h (evemu-record text) and libinput_record.h (`libinput record` YAML v1);
+// writer: evemu.h. Specs: EVEMU.md and LIBINPUT_RECORD.md beside this file.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/input/device.h"
+#include "core/input/pen_state_machine.h"
+
+namespace sketchmo::pen_session {
+
+// A value, or an error message "file:line: what".
+template <class T>
+struct Result {
+  std::optional<T> value;
+  std::string error;
+  bool ok() const { return value.has_value(); }
+  static Result Fail(std::string message) { return Result{std::nullopt, std::move(message)}; }
+};
+
+// Everything evemu-device needs to recreate the device.
+struct EvdevDevice {
+  std::string name;
+  std::uint16_t bustype = 0;
+  std::uint16_t vendor = 0;
+  std::uint16_t product = 0;
+  std::uint16_t version = 0;
+  // EVIOCGBIT bytes per event type, as the B: lines give them; bits[0] holds the event types.
+  std::map<int, std::vector<std::uint8_t>> bits;
+  std::vector<std::uint8_t> properties;       // INPUT_PROP_* bytes (P: lines)
+  std::map<int, AbsInfo> absinfo;             // per ABS_* code (A: lines)
+  std::vector<std::pair<int, int>> leds;      // L: code value
+  std::vector<std::pair<int, int>> switches;  // S: code value
+
+  bool HasCode(int type, int code) const;
+  // Marks `code` of `type` (and `type` itself in bits[0]) as supported.
+  void SetCode(int type, int code);
+  bool HasProperty(int prop) const;
+  void SetProperty(int prop);
+  // The part the pen state machine needs.
+  DeviceDescription Description() const;
+  friend bool operator==(const EvdevDevice&, const EvdevDevice&) = default;
+};
+
+struct Session {
+  EvdevDevice device;
+  std::vector<InputEvent> events;  // in file order, times as the file gives them
+};
+
+// Reads a whole file into `text`; false (and an error "path: why") when it cannot.
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error);
+
+// Feeds every event of `session` to `machine`, times made relative to the first event, and
+// calls on_event(const PenEvent&) for each pen event. Returns the number of frames fed.
+template <class F>
+std::int64_t Replay(const Session& session, PenStateMachine& machine, F&& on_event) {
+  std::int64_t frames = 0;
+  const std::int64_t t0 = session.events.empty() ? 0 : session.events.front().time_us;
+  for (InputEvent e : session.events) {
+    e.time_us -= t0;
+    frames += e.type == evcode::kEvSyn && e.code == evcode::kSynReport;
+    for (const PenEvent& p : machine.Feed(e)) on_event(p);
+  }
+  return frames;
+}
+
+}  // namespace sketchmo::pen_session
