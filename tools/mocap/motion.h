@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+// Motion-capture importers (offline code): CMU ASF/AMC and the BVH conversions of CMU, read into
+// per-frame positions of the 12 joints of core/skeleton (metres, Y up). What each format and
+// naming convention accepts, the joint mapping tables, units, the frame-rate rule, the T-pose
+// rule and bad frames are specified in FORMATS.md beside this file.
+//
+// Nothing here throws on bad input: every failure comes back as an ImportError saying which
+// file, which line (0 when not tied to one) and what.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/skeleton/pose.h"
+
+namespace sketchmo::mocap {
+
+// Bump when the meaning of RawMotion's fields or the joint mapping changes; bundles record it.
+inline constexpr int kImporterVersion = 1;
+
+struct ImportError {
+  std::string file;
+  int line = 0;  // 1-based; 0 when the error is not tied to a line
+  std::string what;
+  // "file:line: what".
+  std::string ToString() const;
+};
+
+struct RawMotion {
+  std::string id;  // "49_02": subject_trial from the file name, each at least 2 digits
+  int subject = 0;
+  int trial = 0;
+  std::string source_file;  // the path as given
+  // "amc", "bvh-motionbuilder", "bvh-3dsmax", "bvh-daz", "bvh-asfnames".
+  std::string format;
+  double fps = 0;  // the rate used: the index's (fps_hint) when known, else the file's, else 120
+  double file_fps = 0;          // the rate the file itself states (BVH Frame Time); 0 if none
+  int source_frame_offset = 0;  // index in the file's frame list of frames[0] (1: T-pose dropped)
+  std::vector<sketchmo::Pose3D> frames;  // the 12 joints per frame, metres, Y up
+  std::vector<bool> bad_frame;           // same size as frames: true for frames to skip
+  int BadFrameCount() const;
+};
+
+struct ImportResult {
+  bool ok = false;
+  RawMotion motion;
+  ImportError error;
+};
+
+// Options beyond the frame rate. The defaults are what the product uses.
+struct ImportOptions {
+  double fps_hint = 0;  // the CMU index's frame rate; 0 = unknown
+  // ASF bones treated as length zero during forward kinematics (AMC only). Used to compare an
+  // AMC with the cgspeed BVH conversions, which leave out CMU's "thorax".
+  std::vector<std::string> zero_length_bones;
+  // Keep every frame of the file even where FORMATS.md says a T-pose frame is dropped.
+  bool keep_tpose_frame = false;
+};
+
+// Reads one file by extension: .amc (needs the subject's .asf, looked up as <dir>/SS.asf then
+// <dir>/../asf/SS.asf, each also as .asf.gz), .bvh; each also as .gz read through zlib.
+// fps_hint: the frame rate from the CMU index (0 = unknown: the file's own, else 120).
+ImportResult ImportMotionFile(const std::string& path, double fps_hint);
+ImportResult ImportMotionFile(const std::string& path, const ImportOptions& options);
+
+// The CMU motion index (index.csv): description and frame rate per (subject, trial).
+struct IndexEntry {
+  int subject, trial;
+  std::string description;
+  double fps;
+};
+struct MotionIndex {
+  std::vector<IndexEntry> entries;
+  // nullptr when the index has no such trial. Pointers stay valid until entries changes.
+  const IndexEntry* Find(int subject, int trial) const;
+};
+// Reads index.csv (plain or .gz): header row, then subject, trial, "description", framerate,
+// any further columns ignored. Returns false with *error set on a malformed row.
+bool LoadMotionIndex(const std::string& csv_path, MotionIndex* out, ImportError* error);
+
+}  // namespace sketchmo::mocap
