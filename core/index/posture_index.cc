@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "core/index/posture_index.h"
+
+#include <nanoflann.hpp>
+
+#include <limits>
+#include <variant>
+
+namespace sketchmo {
+namespace {
+
+// The dataset as nanoflann sees it: n points of `padded` dims, reading zeros past `dims`.
+struct Dataset {
+  const float* data;
+  std::size_t n;
+  int dims;
+  std::size_t kdtree_get_point_count() const { return n; }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return d < static_cast<std::size_t>(dims) ? data[i * dims + d] : 0.0f;
+  }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
+
+// nanoflann's result-set protocol, forwarded to our sink.
+struct SinkAdaptor {
+  ResultSink* sink;
+  bool addPoint(float dist, std::uint32_t index) {
+    sink->Add(dist, index);
+    return true;
+  }
+  float worstDist() const { return sink->WorstDistSq(); }
+  bool full() const { return true; }
+};
+
+template <int kDim>
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Dataset>,
+                                                   Dataset, kDim, std::uint32_t>;
+
+// Supported compile-time sizes; a bundle's dims is padded up to the first that fits.
+constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, 783};
+
+}  // namespace
+
+struct PostureIndex::Tree {
+  Dataset dataset;
+  std::variant<std::unique_ptr<KdTree<16>>, std::unique_ptr<KdTree<32>>,
+               std::unique_ptr<KdTree<64>>, std::unique_ptr<KdTree<81>>,
+               std::unique_ptr<KdTree<96>>, std::unique_ptr<KdTree<128>>,
+               std::unique_ptr<KdTree<256>>, std::unique_ptr<KdTree<783>>>
+      tree;
+  int padded = 0;
+};
+
+PostureIndex::PostureIndex() = default;
+PostureIndex::~PostureIndex() = default;
+
+bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string* error) {
+  if (dims < 1 || dims > kMaxDims) {
+    *error = "index: dims " + std::to_string(dims) + " outside 1.." + std::to_string(kMaxDims);
+    return false;
+  }
+  if (n == 0 || n > std::numeric_limits<std::uint32_t>::max()) {
+    *error = "index: " + std::to_string(n) + " points";
+    return false;
+  }
+  auto tree = std::make_unique<Tree>();
+  tree->dataset = {data, n, dims};
+  const nanoflann::KDTreeSingleIndexAdaptorParams params(16);
+  bool built = false;
+  auto make = [&]<int kDim>() {
+    if (built || dims > kDim) return;
+    tree->tree = std::make_unique<KdTree<kDim>>(kDim, tree->dataset, params);
+    tree->padded = kDim;
+    built = true;
+  };
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (make.template operator()<kSizes[I]>(), ...);
+  }(std::make_index_sequence<std::size(kSizes)>{});
+  tree_ = std::move(tree);
+  data_ = data;
+  n_ = n;
+  dims_ = dims;
+  return true;
+}
+
+void PostureIndex::Search(const float* query, ResultSink& sink) const {
+  if (!tree_) return;
+  // The tree reads tree_->padded dims: pad the query with zeros on the stack (thread-safe, no
+  // allocation).
+  float padded[kMaxDims] = {};
+  for (int d = 0; d < dims_; ++d) padded[d] = query[d];
+  SinkAdaptor adaptor{&sink};
+  std::visit([&](const auto& t) { t->findNeighbors(adaptor, padded, nanoflann::SearchParams()); },
+             tree_->tree);
+}
+
+void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const {
+  for (std::size_t i = 0; i < n_; ++i) {
+    const float* p = data_ + i * static_cast<std::size_t>(dims_);
+    float d2 = 0;
+    for (int d = 0; d < dims_; ++d) {
+      const float diff = p[d] - query[d];
+      d2 += diff * diff;
+    }
+    if (d2 < sink.WorstDistSq()) sink.Add(d2, static_cast<std::uint32_t>(i));
+  }
+}
+
+}  // namespace sketchmo

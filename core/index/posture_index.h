@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Nearest-neighbour search over the bundle's index points: a nanoflann k-d tree behind this one
+// header (Debian ships nanoflann 1.4.3; nothing else in sketchmo includes it), and a brute-force
+// search with the same interface, the reference in tests and benchmarks.
+//
+// Build() allocates (once, at bundle load). Search() does not allocate: the tree's dimension
+// is a compile-time constant (the data is zero-padded to the next supported size) so nanoflann
+// keeps its per-query state on the stack, and results go to a caller's ResultSink.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace sketchmo {
+
+// Receives candidate points during a search. The search skips every point whose squared
+// distance is not below WorstDistSq(), so a sink that keeps "the best k of something" makes
+// the search exact for that something (e.g. k distinct motions).
+class ResultSink {
+ public:
+  virtual ~ResultSink() = default;
+  virtual void Add(float dist_sq, std::uint32_t point) = 0;
+  virtual float WorstDistSq() const = 0;
+};
+
+class PostureIndex {
+ public:
+  PostureIndex();
+  ~PostureIndex();
+  PostureIndex(const PostureIndex&) = delete;
+  PostureIndex& operator=(const PostureIndex&) = delete;
+
+  // Builds the tree over n points of `dims` floats each (row-major, not copied: `data` must
+  // outlive the index). False with *error when dims is outside [1, kMaxDims] or n is 0.
+  bool Build(const float* data, std::size_t n, int dims, std::string* error);
+
+  // Exact search with the k-d tree: every point closer than the sink's worst is offered.
+  void Search(const float* query, ResultSink& sink) const;
+  // The same result by scanning every point.
+  void SearchBruteForce(const float* query, ResultSink& sink) const;
+
+  std::size_t size() const { return n_; }
+  int dims() const { return dims_; }
+  static constexpr int kMaxDims = 783;
+
+ private:
+  struct Tree;
+  std::unique_ptr<Tree> tree_;
+  const float* data_ = nullptr;
+  std::size_t n_ = 0;
+  int dims_ = 0;
+};
+
+}  // namespace sketchmo

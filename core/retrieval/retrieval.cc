@@ -1,0 +1,310 @@
+// SPDX-License-Identifier: MIT
+#include "core/retrieval/retrieval.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/projection/projection.h"
+#include "core/sketch/sketch.h"
+
+namespace sketchmo {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Keeps the k nearest points offered, sorted; with `distinct`, at most one per motion.
+class BestSink final : public ResultSink {
+ public:
+  BestSink(int k, bool distinct, const std::int32_t* point_motion)
+      : k_(k), distinct_(distinct), point_motion_(point_motion) {}
+  void set_labelling(int l) { labelling_ = l; }
+
+  void Add(float d2, std::uint32_t point) override {
+    const int motion = point_motion_[point];
+    int slot = count_;  // where the new entry would start before sifting up
+    if (distinct_) {
+      for (int i = 0; i < count_; ++i) {
+        if (entry_[i].motion != motion) continue;
+        if (d2 >= entry_[i].d2) return;  // that motion already has a nearer point
+        slot = i;                        // replace it, then move it up
+        break;
+      }
+    }
+    if (slot == count_) {
+      if (count_ == k_) {
+        if (d2 >= entry_[k_ - 1].d2) return;
+        slot = k_ - 1;  // evict the worst
+      } else {
+        ++count_;
+      }
+    }
+    entry_[slot] = {d2, point, motion, labelling_};
+    for (int i = slot; i > 0 && entry_[i].d2 < entry_[i - 1].d2; --i)
+      std::swap(entry_[i], entry_[i - 1]);
+  }
+  float WorstDistSq() const override { return count_ < k_ ? kInf : entry_[k_ - 1].d2; }
+
+  struct Entry {
+    float d2;
+    std::uint32_t point;
+    int motion;
+    int labelling;
+  };
+  int count() const { return count_; }
+  const Entry& entry(int i) const { return entry_[i]; }
+
+ private:
+  int k_;
+  bool distinct_;
+  const std::int32_t* point_motion_;
+  int labelling_ = 0;
+  int count_ = 0;
+  std::array<Entry, kMaxTopK> entry_{};
+};
+
+bool NeighbourViews(int a, int b) {  // views 1..8 on a circle
+  const int d = std::abs(a - b);
+  return d <= 1 || d == kViewCount - 1;
+}
+
+}  // namespace
+
+const char* QueryStatusMessage(QueryStatus status) {
+  switch (status) {
+    case QueryStatus::kOk:
+      return "ok";
+    case QueryStatus::kNonFinite:
+      return "the posture has a coordinate that is not a finite number";
+    case QueryStatus::kBadOptions:
+      return "query options out of range";
+    case QueryStatus::kTooManySketches:
+      return "a sequence has 1 to 8 sketches";
+  }
+  return "unknown query status";
+}
+
+bool Engine::Init(const Bundle* bundle, std::string* error) {
+  bundle_ = bundle;
+  if (PrepareQuantiser(bundle->params, &quantiser_) != DescriptorStatus::kOk) {
+    *error = "bundle descriptor parameters are out of range";
+    return false;
+  }
+  // FORMAT.md stores points key posture by key posture, views 1..8 in order; the sequence
+  // search relies on it to find a (key posture, view) without a lookup table.
+  const std::size_t n = bundle->point_count();
+  if (n != bundle->keyposes.size() * kViewCount) {
+    *error = "bundle points are not 8 views per key posture";
+    return false;
+  }
+  point_motion_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::size_t kp = p / kViewCount;
+    if (bundle->point_keypose[p] != static_cast<std::int32_t>(kp) ||
+        bundle->point_view[p] != p % kViewCount + 1) {
+      *error = "bundle point " + std::to_string(p) + " is out of key posture/view order";
+      return false;
+    }
+    point_motion_[p] = bundle->keyposes[kp].motion;
+  }
+  max_keyposes_ = 0;
+  for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
+  const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount;
+  cost_.assign(cells * kMaxSequence, kInf);
+  best_.assign(cells * kMaxSequence, kInf);
+  back_.assign(cells * kMaxSequence, -1);
+  return index_.Build(bundle->features.data(), n, bundle->dims, error);
+}
+
+QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) const {
+  const std::array<Posture2D, 4> labellings = LeftRightLabellings(sketch);
+  for (int l = 0; l < kLabellingCount; ++l) {
+    Descriptor d;
+    if (ComputeDescriptor(labellings[l], quantiser_, &d) != DescriptorStatus::kOk)
+      return QueryStatus::kNonFinite;
+    for (int i = 0; i < bundle_->dims; ++i) out->features[l][i] = d[bundle_->selected_dims[i]];
+  }
+  return QueryStatus::kOk;
+}
+
+float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const {
+  const int dims = bundle_->dims;
+  const float* p = &bundle_->features[static_cast<std::size_t>(point) * dims];
+  float best = kInf;
+  for (int l = 0; l < kLabellingCount; ++l) {
+    float d2 = 0;
+    for (int i = 0; i < dims; ++i) {
+      const float diff = p[i] - q.features[l][i];
+      d2 += diff * diff;
+    }
+    if (d2 < best) {
+      best = d2;
+      *labelling = l;
+    }
+  }
+  return best;
+}
+
+int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
+                         std::span<Candidate> out) const {
+  const int k = std::min<int>({options.top_k, kMaxTopK, static_cast<int>(out.size())});
+  if (k < 1) return 0;
+  // One sink across the four labellings: it keeps each point's (or motion's) best.
+  BestSink sink(k, options.distinct_motions, point_motion_.data());
+  for (int l = 0; l < kLabellingCount; ++l) {
+    sink.set_labelling(l);
+    if (options.brute_force) {
+      index_.SearchBruteForce(query.features[l].data(), sink);
+    } else {
+      index_.Search(query.features[l].data(), sink);
+    }
+  }
+  for (int i = 0; i < sink.count(); ++i) {
+    const auto& e = sink.entry(i);
+    Candidate& c = out[i];
+    c.point = e.point;
+    c.keypose = bundle_->point_keypose[e.point];
+    c.motion = e.motion;
+    c.view = bundle_->point_view[e.point];
+    c.distance = std::sqrt(e.d2);
+    c.labelling = e.labelling;
+  }
+  return sink.count();
+}
+
+int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                          const SequenceOptions& options, std::span<SequenceMatch> out,
+                          QueryStatus* status) {
+  *status = QueryStatus::kOk;
+  const int n = static_cast<int>(sketches.size());
+  if (n < 1 || n > kMaxSequence) {
+    *status = QueryStatus::kTooManySketches;
+    return 0;
+  }
+  if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
+      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0)) {
+    *status = QueryStatus::kBadOptions;
+    return 0;
+  }
+  for (const Pick& p : picks) {
+    if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count()) {
+      *status = QueryStatus::kBadOptions;
+      return 0;
+    }
+  }
+  // 1. Each sketch's neighbours give its "found" radius and the candidate motions.
+  std::array<float, kMaxSequence> radius_sq{};
+  std::array<int, kMaxSequence * kMaxTopK> motions{};
+  int motion_count = 0;
+  QueryOptions q;
+  q.top_k = options.candidates_per_sketch;
+  std::array<Candidate, kMaxTopK> cands;
+  for (int i = 0; i < n; ++i) {
+    const int found = QueryPosture(sketches[i], q, cands);
+    const float r = found ? cands[found - 1].distance * static_cast<float>(options.found_slack) : 0;
+    radius_sq[i] = r * r;
+    for (int c = 0; c < found; ++c) motions[motion_count++] = cands[c].motion;
+  }
+  // Picks pin the search to their motions.
+  if (!picks.empty()) {
+    motion_count = 0;
+    for (const Pick& p : picks) motions[motion_count++] = point_motion_[p.point];
+  }
+  std::sort(motions.begin(), motions.begin() + motion_count);
+  motion_count = static_cast<int>(std::unique(motions.begin(), motions.begin() + motion_count) -
+                                  motions.begin());
+
+  // 2. Per candidate motion: DP over its key postures in time order. best[i][cell] is the
+  // least cost of an ordered match of a subsequence of sketches 0..i that ends with sketch i
+  // at `cell` (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match
+  // always beats a partial one and partial matches rank by how many sketches they found.
+  constexpr float kSkip = 1e6f;
+  const int limit = std::min<int>(options.top_k, static_cast<int>(out.size()));
+  int written = 0;
+  for (int mc = 0; mc < motion_count; ++mc) {
+    const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motions[mc])];
+    const int cells = m.keypose_count * kViewCount;
+    const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
+    bool pinned_elsewhere = false;
+    for (const Pick& p : picks) pinned_elsewhere |= point_motion_[p.point] != motions[mc];
+    if (pinned_elsewhere) continue;
+    for (int i = 0; i < n; ++i) {
+      const Pick* pick = nullptr;
+      for (const Pick& p : picks)
+        if (p.sketch == i) pick = &p;
+      for (int c = 0; c < cells; ++c) {
+        int l = 0;
+        const std::uint32_t point = first + static_cast<std::uint32_t>(c);
+        float d2 = pick ? (pick->point == point ? BestDistSq(sketches[i], point, &l) : kInf)
+                        : BestDistSq(sketches[i], point, &l);
+        if (!pick && d2 > radius_sq[i]) d2 = kInf;  // not found here
+        cost_[static_cast<std::size_t>(i) * cells + c] = d2 == kInf ? kInf : std::sqrt(d2);
+      }
+    }
+    float best_total = kInf;
+    int best_i = -1, best_cell = -1;
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < cells; ++c) {
+        const std::size_t at = static_cast<std::size_t>(i) * cells + c;
+        best_[at] = kInf;
+        back_[at] = -1;
+        const float own = cost_[at];
+        if (own == kInf) continue;
+        float prev = kSkip * i;  // nothing matched before sketch i
+        int prev_at = -1;
+        const int kp = c / kViewCount, view = c % kViewCount + 1;
+        for (int j = 0; j < i; ++j) {
+          for (int c2 = 0; c2 < kp * kViewCount; ++c2) {  // strictly earlier
+            const int view2 = c2 % kViewCount + 1;
+            if (options.neighbour_views ? !NeighbourViews(view, view2) : view != view2) continue;
+            const std::size_t at2 = static_cast<std::size_t>(j) * cells + c2;
+            const float v = best_[at2] + kSkip * (i - j - 1);
+            if (v < prev) {
+              prev = v;
+              prev_at = static_cast<int>(at2);
+            }
+          }
+        }
+        best_[at] = own + prev;
+        back_[at] = prev_at;
+        const float total = best_[at] + kSkip * (n - 1 - i);
+        if (total < best_total) {
+          best_total = total;
+          best_i = i;
+          best_cell = c;
+        }
+      }
+    }
+    if (best_i < 0) continue;
+    SequenceMatch match;
+    match.motion = motions[mc];
+    match.keypose.fill(-1);
+    match.view.fill(0);
+    match.distance.fill(0);
+    match.matched = 0;
+    match.cost = 0;
+    for (int at = best_i * cells + best_cell; at >= 0; at = back_[static_cast<std::size_t>(at)]) {
+      const int i = at / cells, c = at % cells;
+      match.keypose[i] = m.first_keypose + c / kViewCount;
+      match.view[i] = c % kViewCount + 1;
+      match.distance[i] = cost_[static_cast<std::size_t>(at)];
+      match.cost += match.distance[i];
+      ++match.matched;
+    }
+    // Insert into the ranked output: more sketches found first, then lower cost.
+    auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
+      return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+    };
+    if (written < limit) {
+      out[written++] = match;
+    } else if (better(match, out[written - 1])) {
+      out[written - 1] = match;
+    } else {
+      continue;
+    }
+    for (int i = written - 1; i > 0 && better(out[i], out[i - 1]); --i) std::swap(out[i], out[i - 1]);
+  }
+  return written;
+}
+
+}  // namespace sketchmo
