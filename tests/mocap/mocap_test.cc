@@ -231,7 +231,7 @@ TEST(MocapCrosscheck, MotionBuilderBvhMatchesAmcAfterTposeDrop) {
   ASSERT_EQ(amc.frames.size(), bvh.frames.size());
   // Joints below the thorax agree to the BVH's printed precision (5 decimals of ASF units).
   for (int j : {kPelvis, kSpine, kLKnee, kLFoot, kRKnee, kRFoot})
-    EXPECT_LT(MaxJointError(amc, bvh, j), 2e-5) << kJointNames[j];
+    EXPECT_LT(MaxJointError(amc, bvh, j), 1e-5) << kJointNames[j];  // measured 4.9e-6
   // Above it they sit lower by the thorax, 02.asf: 2.06807 units.
   for (int j : {kNeck, kHead, kLElbow, kLHand, kRElbow, kRHand}) {
     for (size_t f = 0; f < amc.frames.size(); f += 50)
@@ -244,7 +244,7 @@ TEST(MocapCrosscheck, MotionBuilderBvhMatchesAmcAfterTposeDrop) {
   const ImportResult shortened = ImportMotionFile(kData + "02_01.amc.gz", no_thorax);
   ASSERT_TRUE(shortened.ok) << shortened.error.ToString();
   for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT(MaxJointError(shortened.motion, bvh, j), 1e-4) << kJointNames[j];
+    EXPECT_LT(MaxJointError(shortened.motion, bvh, j), 1e-5) << kJointNames[j];  // measured 4.4e-6
   // Keeping the T-pose frame shifts everything by one: frame 0 is the added pose.
   ImportOptions keep;
   keep.fps_hint = 120;
