@@ -244,6 +244,10 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
   ++counters_.frames;
   const std::uint32_t old_keys = keys_;
   keys_ = (keys_ & ~pending_key_mask_) | (pending_keys_ & pending_key_mask_);
+  // A tool key sent as 0 is a release even when we never saw it pressed (the recording began
+  // with the pen in proximity).
+  const bool tool_released = (pending_key_mask_ & ~pending_keys_ & kToolBits) != 0;
+  const bool tool_key_sent = (pending_key_mask_ & kToolBits) != 0;
   const std::uint64_t abs_changed = pending_abs_mask_;
   for (int code = 0; code < kAbsCount; ++code) {
     if (abs_changed & (1ull << code)) abs_[code] = pending_abs_[code];
@@ -251,9 +255,7 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
   pending_key_mask_ = 0;
   pending_abs_mask_ = 0;
 
-  const bool tool_key_changed = ((old_keys ^ keys_) & kToolBits) != 0;
-  const bool tool_released = (old_keys & ~keys_ & kToolBits) != 0;
-  if (tool_key_changed || (authoritative && has_tool_keys_)) seen_tool_key_ = true;
+  if (tool_key_sent || (authoritative && has_tool_keys_)) seen_tool_key_ = true;
   state_.tilt_x = abs_[kAbsTiltX];
   state_.tilt_y = abs_[kAbsTiltY];
 
@@ -264,9 +266,12 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
   float pressure = 1.0f;
   if (mode_ == InputMode::kTouch) {
     if (touch_uses_slots_) {
-      if (finger_slot_ >= 0 && slots_[finger_slot_].tracking_id < 0) finger_slot_ = -1;
-      for (int i = 0; i < kMaxTouchSlots && finger_slot_ < 0; ++i) {
-        if (slots_[i].tracking_id >= 0) finger_slot_ = i;
+      if (finger_slot_ >= 0 && slots_[finger_slot_].tracking_id < 0) {
+        finger_slot_ = -1;  // lifted; another finger may take over from the next frame
+      } else if (finger_slot_ < 0) {
+        for (int i = 0; i < kMaxTouchSlots && finger_slot_ < 0; ++i) {
+          if (slots_[i].tracking_id >= 0) finger_slot_ = i;
+        }
       }
       touching = finger_slot_ >= 0;
       if (touching) {
