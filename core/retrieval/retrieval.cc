@@ -21,15 +21,16 @@ class BestSink final : public ResultSink {
   void set_labelling(int l) { labelling_ = l; }
 
   void Add(float d2, std::uint32_t point) override {
+    // The four labellings offer the same point up to four times; keep each key (a motion, or
+    // a point when not diversifying) once, at its best distance.
     const int motion = point_motion_[point];
+    const std::int64_t key = distinct_ ? motion : static_cast<std::int64_t>(point);
     int slot = count_;  // where the new entry would start before sifting up
-    if (distinct_) {
-      for (int i = 0; i < count_; ++i) {
-        if (entry_[i].motion != motion) continue;
-        if (d2 >= entry_[i].d2) return;  // that motion already has a nearer point
-        slot = i;                        // replace it, then move it up
-        break;
-      }
+    for (int i = 0; i < count_; ++i) {
+      if (entry_[i].key != key) continue;
+      if (d2 >= entry_[i].d2) return;  // already there, at least as near
+      slot = i;                        // replace it, then move it up
+      break;
     }
     if (slot == count_) {
       if (count_ == k_) {
@@ -39,7 +40,7 @@ class BestSink final : public ResultSink {
         ++count_;
       }
     }
-    entry_[slot] = {d2, point, motion, labelling_};
+    entry_[slot] = {d2, point, motion, labelling_, key};
     for (int i = slot; i > 0 && entry_[i].d2 < entry_[i - 1].d2; --i)
       std::swap(entry_[i], entry_[i - 1]);
   }
@@ -50,6 +51,7 @@ class BestSink final : public ResultSink {
     std::uint32_t point;
     int motion;
     int labelling;
+    std::int64_t key;
   };
   int count() const { return count_; }
   const Entry& entry(int i) const { return entry_[i]; }
@@ -192,12 +194,15 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       return 0;
     }
   }
-  // 1. Each sketch's neighbours give its "found" radius and the candidate motions.
+  // 1. Each sketch's nearest points (several per motion) give its "found" radius and the
+  // candidate motions: a sketch is found in a motion where it comes about as near as its
+  // candidates_per_sketch-th nearest point anywhere.
   std::array<float, kMaxSequence> radius_sq{};
   std::array<int, kMaxSequence * kMaxTopK> motions{};
   int motion_count = 0;
   QueryOptions q;
   q.top_k = options.candidates_per_sketch;
+  q.distinct_motions = false;
   std::array<Candidate, kMaxTopK> cands;
   for (int i = 0; i < n; ++i) {
     const int found = QueryPosture(sketches[i], q, cands);

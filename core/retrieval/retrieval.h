@@ -52,10 +52,11 @@ struct Pick {
 
 struct SequenceOptions {
   int top_k = 4;                  // motions returned, 1..kMaxTopK
-  int candidates_per_sketch = 16;  // distinct motions taken from each sketch's neighbours
+  int candidates_per_sketch = 64;  // nearest index points taken per sketch (several per motion)
   // A sketch counts as found in a motion when its distance there is at most this times the
-  // distance of its candidates_per_sketch-th candidate overall.
-  double found_slack = 1.25;
+  // distance of its candidates_per_sketch-th nearest point overall; the motions of those
+  // points are the ones searched.
+  double found_slack = 1.1;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
 };
 
