@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 namespace sketchmo {
@@ -61,13 +62,48 @@ double Length(Point2 a, Point2 b) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
-// Bin of v in [0, 1] among n equal bins, half-open on the right, the last bin closed; returns
-// the bin's upper edge (k + 1) / n.
-float UpperEdge(double v, int n, double inv_n) {
-  // v >= 0, so truncation is floor (and avoids a libm call without SSE4.1).
-  int k = static_cast<int>(v * n);
-  k = std::min(k, n - 1);
-  return static_cast<float>((k + 1) * inv_n);
+// Equal bins over [0, 1], half-open on the right with the last closed; a value is replaced by
+// its bin's upper edge (k + 1) / n. Values outside [0, 1] (and NaN) go to the end bins.
+class Bins {
+ public:
+  Bins(int n, double inv_n) : n_(n), last_(n - 1), inv_n_(inv_n) {}
+  float UpperEdge(double v) const {
+    double x = v * n_;
+    x = x > 0.0 ? x : 0.0;
+    x = x < last_ ? x : last_;
+    // x >= 0, so truncation is floor (and needs no SSE4.1).
+    const int k = static_cast<int>(x);
+    return static_cast<float>((k + 1) * inv_n_);
+  }
+
+ private:
+  double n_, last_, inv_n_;
+};
+
+// The largest of a few non-negative values, in two lanes to halve the dependency chain.
+template <std::size_t N>
+double MaxOf(const std::array<double, N>& v) {
+  double m0 = 0.0, m1 = 0.0;
+  for (std::size_t i = 0; i + 1 < N; i += 2) {
+    m0 = std::max(m0, v[i]);
+    m1 = std::max(m1, v[i + 1]);
+  }
+  if (N % 2) m0 = std::max(m0, v[N - 1]);
+  return std::max(m0, m1);
+}
+
+// atan2 within 0.007 rad (an odd cubic on the reduced octant): enough to bracket a direction
+// between two sector centres at most 2 pi / 64 = 0.098 rad apart.
+double RoughAtan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const double num = swap ? ax : ay;
+  const double den = swap ? ay : (ax > 0.0 ? ax : 1.0);
+  const double t = num / den;
+  double phi = t * (0.9673981633974482 - 0.182 * t * t);
+  phi = swap ? kPi / 2 - phi : phi;
+  phi = x < 0.0 ? kPi - phi : phi;
+  return std::copysign(phi, y);
 }
 
 float Clamp01(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
@@ -111,17 +147,25 @@ const std::array<LinePair, kLinePairCount>& LinePairTable() { return kLinePairs;
 int JointPairIndex(int a, int b) { return kPairIndex[a][b]; }
 
 DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
-  for (const Point2& q : p) {
-    if (!std::isfinite(q.x) || !std::isfinite(q.y)) return DescriptorStatus::kNonFiniteInput;
+  bool finite = true;
+  for (const Point2& q : p) finite &= std::isfinite(q.x) & std::isfinite(q.y);
+  if (!finite) return DescriptorStatus::kNonFiniteInput;
+
+  // Structure of arrays throughout, so that the loops vectorise with baseline SSE2.
+  std::array<double, kJointCount> px, py;
+  for (int j = 0; j < kJointCount; ++j) {
+    px[j] = p[j].x;
+    py[j] = p[j].y;
   }
 
   // Pair distances first: lines, H and the joint-line distances all reuse them.
-  std::array<double, kJointPairCount> len;
-  double longest = 0.0;
+  std::array<double, kJointPairCount> dx, dy, len;
   for (int i = 0; i < kJointPairCount; ++i) {
-    len[i] = Length(p[kPairs[i].from], p[kPairs[i].to]);
-    longest = std::max(longest, len[i]);
+    dx[i] = px[kPairs[i].to] - px[kPairs[i].from];
+    dy[i] = py[kPairs[i].to] - py[kPairs[i].from];
   }
+  for (int i = 0; i < kJointPairCount; ++i) len[i] = std::sqrt(dx[i] * dx[i] + dy[i] * dy[i]);
+  const double longest = MaxOf(len);
   auto pair_len = [&](int a, int b) { return len[kPairIndex[a][b]]; };
 
   const Point2 mid_feet = {(p[kLFoot].x + p[kRFoot].x) / 2, (p[kLFoot].y + p[kRFoot].y) / 2};
@@ -139,87 +183,105 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
 
   for (int i = 0; i < kJointPairCount; ++i) {
     out->distance[i] = std::min(len[i] * inv_h, 1.0);
-    const Point2 a = p[kPairs[i].from], b = p[kPairs[i].to];
     const double inv_len = len[i] <= zero ? 0.0 : 1.0 / len[i];  // (0, 0) when coincident
-    out->direction[i] = {(b.x - a.x) * inv_len, (b.y - a.y) * inv_len};
+    out->direction[i] = {dx[i] * inv_len, dy[i] * inv_len};
   }
 
   // Line directions as angles, so that a line-line angle is one subtraction.
-  std::array<double, kLineCount> theta;
-  std::array<double, kLineCount> inv_base;  // 0 for a zero-length line
-  std::array<bool, kLineCount> degenerate;
+  std::array<double, kLineCount> lx, ly, base, theta, inv_base;  // inv_base 0: zero-length
   for (int l = 0; l < kLineCount; ++l) {
-    const Point2 a = p[kLines[l].from], b = p[kLines[l].to];
-    const double base = pair_len(kLines[l].from, kLines[l].to);
-    degenerate[l] = base <= zero;
-    theta[l] = degenerate[l] ? 0.0 : std::atan2(b.y - a.y, b.x - a.x);
-    inv_base[l] = degenerate[l] ? 0.0 : inv_h / base;
+    lx[l] = px[kLines[l].to] - px[kLines[l].from];
+    ly[l] = py[kLines[l].to] - py[kLines[l].from];
+    base[l] = pair_len(kLines[l].from, kLines[l].to);
   }
-
-  for (int i = 0; i < kJointLineCount; ++i) {
-    const int l = kJointLines[i].line;
-    const JointPair line = kLines[l];
-    const Point2 a = p[line.from], b = p[line.to], q = p[kJointLines[i].joint];
-    double d;
-    if (degenerate[l]) {
-      d = pair_len(line.from, kJointLines[i].joint) * inv_h;
-    } else {
-      // Twice the triangle's area over its base (more accurate than Heron's formula for the
-      // thin triangles that near-collinear limbs make).
-      d = std::abs((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)) * inv_base[l];
-    }
-    out->joint_line[i] = std::min(d, 1.0);
-  }
-
-  // Branch-free on the common path: random postures make `a > pi` a coin flip.
   bool any_degenerate = false;
-  for (int l = 0; l < kLineCount; ++l) any_degenerate |= degenerate[l];
-  for (int i = 0; i < kLinePairCount; ++i) {
-    const double a = std::abs(theta[kLinePairs[i].first] - theta[kLinePairs[i].second]);
-    out->angle[i] = std::clamp(std::min(a, 2 * kPi - a), 0.0, kPi);
+  for (int l = 0; l < kLineCount; ++l) {
+    const bool degenerate = base[l] <= zero;
+    any_degenerate |= degenerate;
+    theta[l] = degenerate ? 0.0 : std::atan2(ly[l], lx[l]);
+    inv_base[l] = degenerate ? 0.0 : inv_h / base[l];
   }
+
+  // Every joint against every line (the 52 joint-on-own-line values are dropped below).
+  // Twice the triangle's area over its base: more accurate than Heron's formula for the thin
+  // triangles that near-collinear limbs make.
+  std::array<std::array<double, kJointCount>, kLineCount> jl;
+  for (int l = 0; l < kLineCount; ++l) {
+    const double ax = px[kLines[l].from], ay = py[kLines[l].from];
+    for (int j = 0; j < kJointCount; ++j) {
+      const double cross = lx[l] * (py[j] - ay) - ly[l] * (px[j] - ax);
+      jl[l][j] = std::min(std::abs(cross) * inv_base[l], 1.0);
+    }
+  }
+  for (int i = 0; i < kJointLineCount; ++i) {
+    out->joint_line[i] = jl[kJointLines[i].line][kJointLines[i].joint];
+  }
+
+  // Row by row over the line pairs, so that the inner loop runs over contiguous memory.
+  int row = 0;
+#pragma GCC unroll 1  // unrolled, the inner loops stop vectorising and their mins turn to branches
+  for (int a = 0; a < kLineCount; ++a) {
+    double* angle = out->angle.data() + row;
+    for (int b = a + 1; b < kLineCount; ++b) {
+      const double d = std::abs(theta[a] - theta[b]);
+      angle[b - a - 1] = std::clamp(std::min(d, 2 * kPi - d), 0.0, kPi);
+    }
+    row += kLineCount - 1 - a;
+  }
+
   if (any_degenerate) {
+    // Rare, so off the vectorised path: a zero-length line acts as its first point.
+    for (int i = 0; i < kJointLineCount; ++i) {
+      const JointPair line = kLines[kJointLines[i].line];
+      if (inv_base[kJointLines[i].line] == 0.0)
+        out->joint_line[i] = std::min(pair_len(line.from, kJointLines[i].joint) * inv_h, 1.0);
+    }
     for (int i = 0; i < kLinePairCount; ++i) {
-      if (degenerate[kLinePairs[i].first] || degenerate[kLinePairs[i].second])
+      if (inv_base[kLinePairs[i].first] == 0.0 || inv_base[kLinePairs[i].second] == 0.0)
         out->angle[i] = kPi / 2;
     }
   }
   return DescriptorStatus::kOk;
 }
 
-void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q,
-                          Descriptor* out) {
+void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q, Descriptor* out) {
   Descriptor& d = *out;
-  const int n_d = q.params_.distance_bins, n_a = q.params_.angle_bins;
-  const int n_s = q.params_.direction_sectors;
+  const Bins distance_bins(q.params_.distance_bins, q.inv_distance_bins_);
+  const Bins angle_bins(q.params_.angle_bins, q.inv_angle_bins_);
   for (int i = 0; i < kJointPairCount; ++i) {
-    d[kDistanceOffset + i] = UpperEdge(raw.distance[i], n_d, q.inv_distance_bins_);
-    const Point2 u = raw.direction[i];
-    float cx = 0.5f, cy = 0.5f;
-    if (u.x != 0.0 || u.y != 0.0) {
-      // The nearest sector centre has the largest dot product; at most 64 of them, and no
-      // atan2/cos/sin per direction.
-      int best = 0;
-      double best_dot = -2.0;
-      for (int s = 0; s < n_s; ++s) {
-        const double dot = u.x * q.centre_x_[s] + u.y * q.centre_y_[s];
-        if (dot > best_dot) {
-          best_dot = dot;
-          best = s;
-        }
-      }
-      cx = static_cast<float>((q.centre_x_[best] + 1) / 2);
-      cy = static_cast<float>((q.centre_y_[best] + 1) / 2);
-    }
-    d[kDirectionOffset + 2 * i] = cx;
-    d[kDirectionOffset + 2 * i + 1] = cy;
+    d[kDistanceOffset + i] = distance_bins.UpperEdge(raw.distance[i]);
   }
   for (int i = 0; i < kJointLineCount; ++i) {
-    d[kJointLineOffset + i] = UpperEdge(raw.joint_line[i], n_d, q.inv_distance_bins_);
+    d[kJointLineOffset + i] = distance_bins.UpperEdge(raw.joint_line[i]);
   }
   const double inv_pi = 1.0 / kPi;
   for (int i = 0; i < kLinePairCount; ++i) {
-    d[kAngleOffset + i] = UpperEdge(raw.angle[i] * inv_pi, n_a, q.inv_angle_bins_);
+    d[kAngleOffset + i] = angle_bins.UpperEdge(raw.angle[i] * inv_pi);
+  }
+
+  // The nearest sector centre is the one with the largest dot product. A rough angle brackets
+  // the direction between two adjacent centres; the same two dot products as a full search
+  // then decide, so rounding and ties come out as they would over all n_s centres.
+  const int n_s = q.params_.direction_sectors;
+  const double sectors_per_radian = n_s / (2 * kPi);
+  std::array<double, kJointPairCount> sector;  // in about [n_s / 2, 3 n_s / 2]
+  for (int i = 0; i < kJointPairCount; ++i) {
+    const Point2 u = raw.direction[i];
+    const double s = RoughAtan2(u.y, u.x) * sectors_per_radian + n_s;
+    sector[i] = (s >= 0.0) & (s < 2.0 * n_s) ? s : 0.0;  // NaN
+  }
+  for (int i = 0; i < kJointPairCount; ++i) {
+    const Point2 u = raw.direction[i];
+    const int k = static_cast<int>(sector[i]);
+    const int lo = k - n_s * (k >= n_s);
+    const int hi = (lo + 1) * (lo + 1 != n_s);
+    const double dot_lo = u.x * q.centre_x_[lo] + u.y * q.centre_y_[lo];
+    const double dot_hi = u.x * q.centre_x_[hi] + u.y * q.centre_y_[hi];
+    const int take_hi = (dot_hi > dot_lo) | ((dot_hi == dot_lo) & (hi < lo));
+    const int best = lo + take_hi * (hi - lo);
+    const bool none = (u.x == 0.0) & (u.y == 0.0);
+    d[kDirectionOffset + 2 * i] = none ? 0.5f : static_cast<float>((q.centre_x_[best] + 1) / 2);
+    d[kDirectionOffset + 2 * i + 1] = none ? 0.5f : static_cast<float>((q.centre_y_[best] + 1) / 2);
   }
 }
 
@@ -231,7 +293,8 @@ void ScaleDescriptor(const RawDescriptor& raw, Descriptor* out) {
     d[kDirectionOffset + 2 * i + 1] = Clamp01((raw.direction[i].y + 1) / 2);
   }
   for (int i = 0; i < kJointLineCount; ++i) d[kJointLineOffset + i] = Clamp01(raw.joint_line[i]);
-  for (int i = 0; i < kLinePairCount; ++i) d[kAngleOffset + i] = Clamp01(raw.angle[i] * (1.0 / kPi));
+  for (int i = 0; i < kLinePairCount; ++i)
+    d[kAngleOffset + i] = Clamp01(raw.angle[i] * (1.0 / kPi));
 }
 
 DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorQuantiser& quantiser,
@@ -262,8 +325,7 @@ std::string DimensionName(int dim) {
   if (dim < kJointLineOffset) {
     const int k = dim - kDirectionOffset;
     const JointPair q = kPairs[k / 2];
-    return std::string(k % 2 ? "jj_dir_y(" : "jj_dir_x(") + joint(q.from) + "," + joint(q.to) +
-           ")";
+    return std::string(k % 2 ? "jj_dir_y(" : "jj_dir_x(") + joint(q.from) + "," + joint(q.to) + ")";
   }
   if (dim < kAngleOffset) {
     const JointLineEntry e = kJointLines[dim - kJointLineOffset];
