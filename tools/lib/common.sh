@@ -35,3 +35,21 @@ sketchmo_build() {
   cmake -S "$SKETCHMO_ROOT" -B "$dir" -G Ninja "$@" >/dev/null
   cmake --build "$dir" -- -j"$(nproc)"
 }
+
+# sketchmo_default_bundle BUILD_DIR: prints the path of the default bundle, building it first
+# when it is missing or stale. Stale = the shipped corpus or the builder binary changed since
+# it was built (a stamp beside the bundle holds their sha256 sums).
+sketchmo_default_bundle() {
+  local build=$1
+  local bundle="$build/default.sketchmo"
+  local builder="$build/tools/builder/sketchmo-build"
+  local stamp
+  stamp=$(cd "$SKETCHMO_ROOT" && sha256sum "$builder" $(find assets/cmu -type f | sort) |
+          sed "s|$build|BUILD|" | sha256sum | cut -d' ' -f1)
+  if [ ! -f "$bundle" ] || [ "$(cat "$bundle.stamp" 2>/dev/null)" != "$stamp" ]; then
+    echo "sketchmo: building the default bundle from assets/cmu" >&2
+    "$builder" "$SKETCHMO_ROOT/assets/cmu" --out "$bundle" --threads "$(nproc)" -q >&2
+    echo "$stamp" >"$bundle.stamp"
+  fi
+  echo "$bundle"
+}
