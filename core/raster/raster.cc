@@ -30,19 +30,27 @@ inline std::uint8_t* PixelAt(const Canvas& c, int x, int y) {
 }
 
 // Straight-alpha "over" of `colour` at coverage cov[i] onto n pixels (RASTER.md §Blending).
-// Opaque destinations (the screen) take the short form; others divide by the new alpha.
+// Runs over an opaque destination (the screen) take a branch-free loop that vectorises; others
+// divide by the new alpha.
 void BlendSpan(std::uint8_t* px, const std::uint8_t* cov, int n, Rgba colour) {
   const std::uint32_t src[3] = {colour.r, colour.g, colour.b};
+  unsigned alpha_and = 255;
+  for (int i = 0; i < n; ++i) alpha_and &= px[4 * i + 3];
+  if (alpha_and == 255) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = Div255(cov[i] * std::uint32_t{colour.a});
+      const std::uint32_t inv = 255 - a;
+      std::uint8_t* p = px + 4 * i;
+      for (int ch = 0; ch < 3; ++ch) {
+        p[ch] = static_cast<std::uint8_t>(Div255(src[ch] * a + p[ch] * inv));
+      }
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i, px += 4) {
     const std::uint32_t a = Div255(cov[i] * std::uint32_t{colour.a});
     if (a == 0) continue;
     const std::uint32_t inv = 255 - a;
-    if (px[3] == 255) {
-      for (int ch = 0; ch < 3; ++ch) {
-        px[ch] = static_cast<std::uint8_t>(Div255(src[ch] * a + px[ch] * inv));
-      }
-      continue;
-    }
     // 255 * new alpha, kept exact so the colour division does not round twice.
     const std::uint32_t dst_weight = px[3] * inv;
     const std::uint32_t den = a * 255 + dst_weight;
@@ -60,15 +68,19 @@ inline std::uint8_t ToCoverage(float c) {
 bool Finite(float v) { return std::isfinite(v); }
 bool GoodSize(float v) { return std::isfinite(v) && v >= 0.0f && v <= kMaxShapeSize; }
 
+// floor() for v >= -65536 without a libm call: truncation of a positive double. Exact for
+// every float in range.
+inline int FloorSmall(float v) { return static_cast<int>(double{v} + 65536.0) - 65536; }
+
 // First pixel index whose centre is >= v, and one past the last whose centre is <= v, with v
-// clamped to [lo, hi] first so the conversion cannot overflow.
+// clamped to [lo, hi] first (lo >= -1) so the conversion is cheap and cannot overflow.
 int FirstCentreAtOrAfter(float v, int lo, int hi) {
   v = std::clamp(v, static_cast<float>(lo), static_cast<float>(hi));
-  return static_cast<int>(std::ceil(v - 0.5f));
+  return -FloorSmall(0.5f - v);
 }
 int PastLastCentreAtOrBefore(float v, int lo, int hi) {
   v = std::clamp(v, static_cast<float>(lo), static_cast<float>(hi));
-  return static_cast<int>(std::floor(v - 0.5f)) + 1;
+  return FloorSmall(v - 0.5f) + 1;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -264,27 +276,30 @@ bool CapsuleSpan(const CapsuleGeom& g, float r, float yc, float* lo, float* hi) 
   return *lo <= *hi;
 }
 
-// Coverage of pixels [xs, xe) of row y (centre yc), merged into out[0 ..) with max.
+// Coverage of pixels [xs, xe) of row y (centre yc), merged into out[0 ..) with max. Both end
+// distances are computed and selected without branches so the loop vectorises.
 void CapsuleEdgeCoverage(const CapsuleGeom& g, float yc, int xs, int xe, std::uint8_t* out) {
   const float qy = yc - g.ay;
-  for (int x = xs; x < xe; ++x) {
-    const float qx = static_cast<float>(x) + 0.5f - g.ax;
+  const int n = xe - xs;
+  for (int i = 0; i < n; ++i) {
+    const float qx = static_cast<float>(xs + i) + 0.5f - g.ax;
     const float s = qx * g.ux + qy * g.uy;
     const float t = std::fabs(qy * g.ux - qx * g.uy);
     const float side = s * g.c - t * g.k;
-    float d;
-    if (side < 0.0f) {
-      d = std::sqrt(s * s + t * t) - g.ra;
-    } else if (side > g.reach) {
-      const float sb = s - g.len;
-      d = std::sqrt(sb * sb + t * t) - g.rb;
-    } else {
-      d = s * g.k + t * g.c - g.ra;
-    }
-    std::uint8_t& o = out[x - xs];
-    o = std::max(o, ToCoverage(0.5f - d));
+    const float sb = s - g.len;
+    const float da = std::sqrt(s * s + t * t) - g.ra;
+    const float db = std::sqrt(sb * sb + t * t) - g.rb;
+    const float dm = s * g.k + t * g.c - g.ra;
+    float d = side < 0.0f ? da : dm;
+    d = side > g.reach ? db : d;
+    const float cov = std::min(std::max(0.5f - d, 0.0f), 1.0f);
+    const int v = static_cast<int>(cov * 255.0f + 0.5f);
+    out[i] = static_cast<std::uint8_t>(std::max<int>(out[i], v));
   }
 }
+
+// Below this inner radius the full-coverage run is too short to pay for finding it.
+constexpr float kMinInnerRun = 3.0f;
 
 void RasteriseCapsule(const CapsuleGeom& g, Tile* tile) {
   const float by = g.ay + g.len * g.uy;
@@ -300,7 +315,7 @@ void RasteriseCapsule(const CapsuleGeom& g, Tile* tile) {
     const int xe = std::min(tile->x1, PastLastCentreAtOrBefore(hi, tile->x0 - 1, tile->x1 + 1));
     if (xs >= xe) continue;
     int is = xs, ie = xs;  // pixels whose coverage is certainly 1: no distance needed
-    if (CapsuleSpan(g, g.r_in, yc, &lo, &hi)) {
+    if (g.r_in >= kMinInnerRun && CapsuleSpan(g, g.r_in, yc, &lo, &hi)) {
       is = std::clamp(FirstCentreAtOrAfter(lo, tile->x0 - 1, tile->x1 + 1), xs, xe);
       ie = std::clamp(PastLastCentreAtOrBefore(hi, tile->x0 - 1, tile->x1 + 1), is, xe);
     }
