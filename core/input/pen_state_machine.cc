@@ -15,7 +15,6 @@ constexpr std::uint32_t kDrawToolBits =
 constexpr std::uint32_t kCursorToolBits =
     Bit(kBtnToolMouse) | Bit(kBtnToolLens) | Bit(kBtnToolFinger);
 constexpr std::uint32_t kToolBits = kDrawToolBits | kCursorToolBits | Bit(kBtnToolRubber);
-constexpr std::uint64_t kXYBits = (1ull << kAbsX) | (1ull << kAbsY);
 constexpr bool IsSlotCode(int code) { return code >= kAbsMtSlot && code <= kAbsMax; }
 
 }  // namespace
@@ -32,7 +31,8 @@ const char* PenStatusMessage(PenStatus status) {
     case PenStatus::kOk:
       return "ok";
     case PenStatus::kBadConfig:
-      return "bad pen config: need 0 <= pressure_up <= pressure_down < 1";
+      return "bad pen config: need 0 <= pressure_up <= pressure_down < 1 and two distinct "
+             "position axes below ABS_MT_SLOT";
     case PenStatus::kBadStore:
       return "no stroke store, or fewer than 2 points per stroke";
     case PenStatus::kNoPosition:
@@ -71,7 +71,7 @@ PenStatus PenStateMachine::Init(const DeviceDescription& device, const PenConfig
   config_ = config;
   store_ = store;
 
-  const bool pos = device.HasAbs(kAbsX) && device.HasAbs(kAbsY);
+  const bool pos = device.HasAbs(config.x_axis) && device.HasAbs(config.y_axis);
   const bool slots = device.HasAbs(kAbsMtSlot) && device.HasAbs(kAbsMtTrackingId) &&
                      device.HasAbs(kAbsMtPositionX) && device.HasAbs(kAbsMtPositionY);
   const bool pen_signs = device.HasKey(kBtnToolPen) || device.HasKey(kBtnToolRubber) ||
@@ -262,7 +262,7 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
   PenTool tool = PenTool::kNone;
   bool implicit = false;
   bool touching = false;
-  std::int32_t x = abs_[kAbsX], y = abs_[kAbsY];
+  std::int32_t x = abs_[config_.x_axis], y = abs_[config_.y_axis];
   float pressure = 1.0f;
   if (mode_ == InputMode::kTouch) {
     if (touch_uses_slots_) {
@@ -295,7 +295,8 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
     const bool tool_known_absent = has_tool_keys_ && (tool_released || authoritative);
     if (tool == PenTool::kNone && !tool_known_absent) {
       // No tool key: a tablet without them, or a pen that was hovering before we started.
-      const bool moved = (abs_changed & kXYBits) != 0;
+      const std::uint64_t xy = (1ull << config_.x_axis) | (1ull << config_.y_axis);
+      const bool moved = (abs_changed & xy) != 0;
       if (state_.implicit_tool || touching || (moved && (!seen_tool_key_ || !has_tool_keys_))) {
         tool = PenTool::kPen;
         implicit = true;

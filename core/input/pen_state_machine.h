@@ -40,8 +40,13 @@ struct PenConfig {
   // contact starts above `pressure_down` and ends at or below `pressure_up`.
   float pressure_down = 0.02f;
   float pressure_up = 0.01f;
+  // The axes that carry the position (single-touch and pen modes). Some devices put it
+  // elsewhere: an eGalax touch controller reports on ABS_Z/ABS_RX and never on ABS_X/ABS_Y.
+  std::uint16_t x_axis = evcode::kAbsX;
+  std::uint16_t y_axis = evcode::kAbsY;
   bool Validate() const {
-    return pressure_up >= 0 && pressure_up <= pressure_down && pressure_down < 1;
+    return pressure_up >= 0 && pressure_up <= pressure_down && pressure_down < 1 &&
+           x_axis < evcode::kAbsMtSlot && y_axis < evcode::kAbsMtSlot && x_axis != y_axis;
   }
 };
 
