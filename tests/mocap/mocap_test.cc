@@ -406,6 +406,26 @@ TEST(MocapErrors, MalformedInputsSayFileLineWhat) {
   EXPECT_NE(no_bone.error.what.find("lradius"), std::string::npos) << no_bone.error.ToString();
 }
 
+// Cut anywhere, a file is refused or read, never a crash (run under the sanitizers too).
+TEST(MocapErrors, TruncatedAnywhereNeverCrashes) {
+  TempDir dir;
+  const std::string asf = ReadAll(kData + "02.asf");
+  const std::string amc = AmcPrefix(ReadAll(kData + "02_01.amc.gz"), 3);
+  const std::string bvh = BvhPrefix(ReadAll(kData + "02_01.bvh.gz"), 3);
+  int refused = 0, cases = 0;
+  for (size_t cut = 0; cut < asf.size(); cut += 97, ++cases) {
+    dir.Write("02.asf", asf.substr(0, cut));
+    refused += ImportMotionFile(dir.Write("02_01.amc", amc), 120).ok ? 0 : 1;
+  }
+  dir.Write("02.asf", asf);
+  for (size_t cut = 0; cut < amc.size(); cut += 31, ++cases)
+    refused += ImportMotionFile(dir.Write("02_01.amc", amc.substr(0, cut)), 120).ok ? 0 : 1;
+  for (size_t cut = 0; cut < bvh.size(); cut += 53, ++cases)
+    refused += ImportMotionFile(dir.Write("02_01.bvh", bvh.substr(0, cut)), 120).ok ? 0 : 1;
+  // Nearly every cut is refused; a cut that happens to end a frame or bone list may read.
+  EXPECT_GT(refused, cases * 9 / 10);
+}
+
 TEST(MocapIndex, LoadsCmuIndex) {
   MotionIndex index;
   ImportError error;

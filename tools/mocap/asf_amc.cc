@@ -173,6 +173,7 @@ class AsfParser {
       while (NextToken(&rest, &t)) {
         int dof = 0;
         if (!ParseDof(t, &dof)) return Fail("unknown root channel '" + std::string(t) + "'");
+        if (s->root_order.size() == 6) return Fail("more than 6 root channels");
         s->root_order.push_back(dof);
       }
     } else if (EqualsNoCase(key, "axis")) {
@@ -232,6 +233,7 @@ class AsfParser {
         while (NextToken(&rest, &t)) {
           int dof = 0;
           if (!ParseDof(t, &dof)) return Fail("unsupported dof '" + std::string(t) + "'");
+          if (bone.dofs.size() == 6) return Fail("more than 6 dofs in bone '" + bone.name + "'");
           bone.dofs.push_back(dof);
         }
       }
