@@ -284,6 +284,71 @@ TEST(PenSessionLibinput, ReadsAMinimalRecording) {
   EXPECT_FALSE(s.device.HasCode(0, kEvMsc));
 }
 
+// The layout of a real recording: indented device list, comment blocks, keys we ignore (hid,
+// udev, quirks, hid report events), several devices.
+TEST(PenSessionLibinput, IgnoresKeysItDoesNotNeedAndReadsEveryDevice) {
+  const std::string text =
+      "version: 1\n"
+      "ndevices: 2\n"
+      "libinput:\n"
+      "  version: 1.22.0\n"
+      "system:\n"
+      "  os: \"debian:12\"\n"
+      "  dmi: \"dmi:bvnX:bvrY:\"\n"
+      "devices:\n"
+      "  - node: /dev/input/event4\n"
+      "    evdev:\n"
+      "      # Name: Some Tablet Pen\n"
+      "      # Supported Events:\n"
+      "      name: Some Tablet Pen\n"
+      "      id: [3, 9580, 109, 256]\n"
+      "      codes:\n"
+      "        0: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15] # EV_SYN\n"
+      "        1: [320, 330, 331] # EV_KEY\n"
+      "        3: [0, 1, 24] # EV_ABS\n"
+      "      absinfo:\n"
+      "        0: [0, 50800, 0, 0, 200]\n"
+      "        1: [0, 31750, 0, 0, 200]\n"
+      "        24: [0, 8191, 0, 0, 0]\n"
+      "      properties: []\n"
+      "    hid: [5, 13, 9, 2, 161, 1]\n"
+      "    udev:\n"
+      "      properties:\n"
+      "      - ID_INPUT=1\n"
+      "      - ID_INPUT_TABLET=1\n"
+      "    quirks:\n"
+      "      - AttrPressureRange=10:8\n"
+      "    events:\n"
+      "      # Current time is 10:00:00\n"
+      "      - hid:\n"
+      "          time: [ 0, 0]\n"
+      "          hidraw3: [2, 161, 0]\n"
+      "      - evdev:\n"
+      "        - [  0,      0,   3,   0,   25400] # EV_ABS / ABS_X  25400\n"
+      "        - [  0,      0,   1, 320,       1] # EV_KEY / BTN_TOOL_PEN  1\n"
+      "        - [  0,      0,   0,   0,       0] # ------------ SYN_REPORT (0) ------- +0ms\n"
+      "  # second device\n"
+      "  - node: /dev/input/event5\n"
+      "    evdev:\n"
+      "      name: \"Some Tablet Pad\"\n"
+      "      id: [3, 9580, 109, 256]\n"
+      "      codes:\n"
+      "        1: [256, 257]\n"
+      "    events: []\n";
+  const Result<std::vector<Session>> r = ParseLibinputRecord(text, "full.yml");
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(r.value->size(), 2u);
+  const Session& pen = (*r.value)[0];
+  EXPECT_EQ(pen.device.name, "Some Tablet Pen");
+  ASSERT_EQ(pen.events.size(), 3u);
+  EXPECT_EQ(pen.events[1], (InputEvent{0, kEvKey, kBtnToolPen, 1}));
+  EXPECT_EQ(pen.device.absinfo.at(kAbsPressure).maximum, 8191);
+  EXPECT_FALSE(pen.device.Description().direct);
+  EXPECT_EQ((*r.value)[1].device.name, "Some Tablet Pad");
+  EXPECT_TRUE((*r.value)[1].events.empty());
+  EXPECT_TRUE((*r.value)[1].device.Description().HasKey(257));
+}
+
 TEST(PenSessionLibinput, MalformedFilesNameTheFileAndLine) {
   const std::string dev(kYamlDevice);
   EXPECT_EQ(YamlError("version: 2\ndevices:\n- evdev: {}\n"),
