@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "tests/raster/test_canvas.h"
@@ -324,6 +325,66 @@ TEST(RasterCapsules, TaperedSegmentContainedInItsBigEndIsThatDisc) {
   ASSERT_TRUE(FillCapsules(caps.canvas(), inside, kWhite).ok());
   ASSERT_TRUE(FillDisc(disc.canvas(), {20, 20}, 8, kWhite).ok());
   EXPECT_EQ(caps.bytes(), disc.bytes());
+}
+
+// Outside a tapered segment, the distance to it is the smallest |p - c(t)| - r(t) over the discs
+// interpolated along it; found by search, that checks the tangent-side formula pixel by pixel
+// wherever the coverage is partial or zero.
+TEST(RasterCapsules, TaperedCoverageMatchesDistanceToDiscs) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> pos(5, 55), rad(0, 12);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Capsule c{{pos(rng), pos(rng)}, {pos(rng), pos(rng)}, rad(rng), rad(rng)};
+    GuardedCanvas g(60, 60);
+    ASSERT_TRUE(FillCapsules(g.canvas(), std::span<const Capsule>(&c, 1), kWhite).ok());
+    int checked = 0;
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 60; ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        auto f = [&](double t) {
+          const double cx = c.a.x + t * (c.b.x - c.a.x), cy = c.a.y + t * (c.b.y - c.a.y);
+          return std::hypot(px - cx, py - cy) - (c.ra + t * (c.rb - c.ra));
+        };
+        // f is convex in t (a norm of an affine map minus an affine map): ternary search.
+        double lo = 0, hi = 1;
+        for (int i = 0; i < 40; ++i) {
+          const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+          if (f(m1) < f(m2)) {
+            hi = m2;
+          } else {
+            lo = m1;
+          }
+        }
+        const double d = std::min({f(0), f(1), f(0.5 * (lo + hi))});
+        if (d < 0.02) continue;  // inside: the sampled minimum is not the distance there
+        const double expected = std::clamp(0.5 - d, 0.0, 1.0) * 255;
+        ASSERT_NEAR(g.A(x, y), expected, 1.5) << trial << " at " << x << "," << y;
+        ++checked;
+      }
+    EXPECT_GT(checked, 100);
+  }
+}
+
+// Random shapes, many partly or far off a small odd-sized canvas: nothing outside is written.
+TEST(RasterClip, RandomShapesNeverWriteOutside) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> pos(-80, 160), rad(0, 40), far(-1e8f, 1e8f);
+  for (int size : {1, 2, 37}) {
+    GuardedCanvas g(size, size + 2);
+    const Canvas c = g.canvas();
+    for (int i = 0; i < 300; ++i) {
+      const Vec2 a{pos(rng), pos(rng)};
+      const Vec2 b = i % 5 == 0 ? Vec2{far(rng), far(rng)} : Vec2{pos(rng), pos(rng)};
+      const Rgba col{static_cast<std::uint8_t>(i), 80, 160, static_cast<std::uint8_t>(i * 7)};
+      ASSERT_TRUE(DrawLine(c, a, b, rad(rng), col).ok());
+      ASSERT_TRUE(FillDisc(c, a, rad(rng), col).ok());
+      ASSERT_TRUE(DrawRing(c, b, rad(rng), rad(rng) / 4, col).ok());
+      ASSERT_TRUE(FillRect(c, {a.x, a.y, b.x - a.x, b.y - a.y}, col).ok());
+      const StrokePoint stroke[] = {{a.x, a.y, rad(rng)}, {b.x, b.y, rad(rng)}, {a.y, a.x, 0}};
+      ASSERT_TRUE(DrawPolyline(c, stroke, col).ok());
+    }
+    EXPECT_TRUE(g.GuardsIntact()) << size;
+  }
 }
 
 TEST(RasterAllocation, DrawingAllocatesNothing) {
