@@ -192,12 +192,15 @@ std::vector<Recording> WithTwins() {
 INSTANTIATE_TEST_SUITE_P(All, PenRecordings, ::testing::ValuesIn(kRecordings), TestName);
 INSTANTIATE_TEST_SUITE_P(All, PenRecordingTwins, ::testing::ValuesIn(WithTwins()), TestName);
 
-TEST(PenRecordingsQuirks, HoverAtStartOf22HdtIsAnImplicitPen) {
-  const Result<Session> read =
-      ReadEvemuFile(kData + "wacom-cintiq_22hdt_pen_long_session-evemu_devices.evemu");
-  ASSERT_TRUE(read.ok()) << read.error;
+Replayed ReplayFile(const std::string& file) {
+  const Result<Session> read = ReadEvemuFile(kData + file);
+  EXPECT_TRUE(read.ok()) << read.error;
   PenStateMachine machine;
-  const Replayed r = ReplayThroughMachine(*read.value, &machine);
+  return read.ok() ? ReplayThroughMachine(*read.value, &machine) : Replayed{};
+}
+
+TEST(PenRecordingsQuirks, HoverAtStartOf22HdtIsAnImplicitPen) {
+  const Replayed r = ReplayFile("wacom-cintiq_22hdt_pen_long_session-evemu_devices.evemu");
   ASSERT_FALSE(r.events.empty());
   EXPECT_EQ(r.events.front().kind, PenEventKind::kProximityIn);
   EXPECT_EQ(r.events.front().tool, PenTool::kPen);
@@ -212,11 +215,7 @@ TEST(PenRecordingsQuirks, HoverAtStartOf22HdtIsAnImplicitPen) {
 }
 
 TEST(PenRecordingsQuirks, DellCanvasSideButtonsAndTiltAreCarried) {
-  const Result<Session> read =
-      ReadEvemuFile(kData + "wacom-isdv4_4200_dell_canvas_pen-evemu_devices.evemu");
-  ASSERT_TRUE(read.ok()) << read.error;
-  PenStateMachine machine;
-  const Replayed r = ReplayThroughMachine(*read.value, &machine);
+  const Replayed r = ReplayFile("wacom-isdv4_4200_dell_canvas_pen-evemu_devices.evemu");
   int presses = 0;
   for (const PenEvent& e : r.events) presses += e.kind == PenEventKind::kButton && e.pressed;
   EXPECT_EQ(presses, 2);  // BTN_STYLUS and BTN_STYLUS2, once each (README)

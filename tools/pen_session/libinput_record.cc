@@ -54,11 +54,13 @@ class Reader {
     return false;
   }
 
+  static bool Int(std::string_view s, std::int64_t* out) {
+    const char* end = s.data() + s.size();
+    const auto r = std::from_chars(s.data(), end, *out);
+    return !s.empty() && r.ec == std::errc() && r.ptr == end;
+  }
   static bool Int(const YamlNode& n, std::int64_t* out) {
-    if (!n.is_scalar() || n.scalar.empty()) return false;
-    const char* end = n.scalar.data() + n.scalar.size();
-    const auto r = std::from_chars(n.scalar.data(), end, *out);
-    return r.ec == std::errc() && r.ptr == end;
+    return n.is_scalar() && Int(n.scalar, out);
   }
 
   // A flow or block list of integers in [lo, hi].
@@ -99,10 +101,8 @@ class Reader {
     const YamlNode* codes = evdev->Find("codes");
     if (codes == nullptr || !codes->is_map()) return Error(*evdev, "evdev: missing 'codes'");
     for (const auto& [type_text, list] : codes->map) {
-      YamlNode key;
-      key.scalar = type_text;
       std::int64_t type = 0;
-      if (!Int(key, &type) || type < 0 || type > evcode::kEvMax) {
+      if (!Int(type_text, &type) || type < 0 || type > evcode::kEvMax) {
         return Error(list, "codes: bad event type '" + type_text + "'");
       }
       if (!Ints(list, 0, 0, evcode::kKeyMax, &v, "codes")) return false;
@@ -118,10 +118,8 @@ class Reader {
       constexpr std::int64_t kMin = std::numeric_limits<std::int32_t>::min();
       constexpr std::int64_t kMax = std::numeric_limits<std::int32_t>::max();
       for (const auto& [code_text, list] : absinfo->map) {
-        YamlNode key;
-        key.scalar = code_text;
         std::int64_t code = 0;
-        if (!Int(key, &code) || code < 0 || code > evcode::kAbsMax) {
+        if (!Int(code_text, &code) || code < 0 || code > evcode::kAbsMax) {
           return Error(list, "absinfo: bad axis code '" + code_text + "'");
         }
         if (!Ints(list, 5, kMin, kMax, &v, "absinfo [min, max, fuzz, flat, resolution]")) {
