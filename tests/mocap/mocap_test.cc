@@ -449,6 +449,28 @@ TEST(MocapIndex, LoadsCmuIndex) {
   EXPECT_EQ(error.ToString(), bad + ":3: bad subject or trial number");
 }
 
+// CMU's own frame counts (trials.csv of the BVH release, rows for the shipped trials) equal what
+// we import for every format: evidence for the T-pose rule of each convention.
+TEST(MocapCorpus, FrameCountsMatchCmuTrialList) {
+  const std::string csv = ReadAll(kData + "trials_shipped.csv");
+  detail::LineCursor lines(csv);
+  std::string_view line;
+  lines.Next(&line);  // header
+  int checked = 0;
+  while (lines.Next(&line)) {
+    // "02/02_01.bvh,343,0.0083333,2.85"
+    const std::string row(line);
+    const std::string id = row.substr(row.find('/') + 1, row.find('.') - row.find('/') - 1);
+    const int frames = std::stoi(row.substr(row.find(',') + 1));
+    std::string path = kAssets + "amc/" + id + ".amc.gz";
+    if (!fs::exists(path)) path = kAssets + "bvh/" + id + ".bvh.gz";
+    SCOPED_TRACE(path);
+    EXPECT_EQ(static_cast<int>(MustImport(path).motion.frames.size()), frames);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 40);
+}
+
 // Every shipped motion imports, has an index entry, and the whole corpus parses quickly.
 TEST(MocapCorpus, ShippedCorpusImportsFast) {
   MotionIndex index;
