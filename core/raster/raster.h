@@ -108,7 +108,8 @@ RasterResult FillCapsules(const Canvas& canvas, std::span<const Capsule> shapes,
 
 // A pen stroke: round-capped segments between consecutive points whose width varies linearly
 // from one point's width to the next; drawn as one union (see FillCapsules). One point draws a
-// disc; none draws nothing. Cost grows with (stroke bounding box / 64^2) x points.
+// disc; none draws nothing. Cost: the pixels near each segment, plus for every 64x64 tile of the
+// stroke's bounding box one box test per chunk of 32 points (and per point of chunks that hit).
 RasterResult DrawPolyline(const Canvas& canvas, std::span<const StrokePoint> points, Rgba colour);
 // The same with one width for every point.
 RasterResult DrawPolyline(const Canvas& canvas, std::span<const Vec2> points, float width,

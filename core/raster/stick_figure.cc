@@ -37,6 +37,14 @@ bool GoodStyle(const StickFigureStyle& s) {
          std::isfinite(s.margin) && s.margin >= 0 && s.margin < 0.5f;
 }
 
+// The first joint with a NaN or infinite coordinate, or -1.
+int FirstNonFiniteJoint(const Posture2D& posture) {
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!std::isfinite(posture[j].x) || !std::isfinite(posture[j].y)) return j;
+  }
+  return -1;
+}
+
 // The largest s with s * den <= room; -1 when room < 0 (nothing fits), +inf when den is 0.
 double Limit(double room, double den) {
   if (room < 0) return -1;
@@ -87,10 +95,8 @@ RasterResult FitFigure(const Bounds2& content, const RectI& target, const StickF
 RasterResult DrawStickFigure(const Canvas& canvas, const Posture2D& posture, const FigureFit& fit,
                              const RectI& clip, const StickFigureStyle& style) {
   if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!std::isfinite(posture[j].x) || !std::isfinite(posture[j].y)) {
-      return {RasterStatus::kNonFiniteInput, j};
-    }
+  if (const int j = FirstNonFiniteJoint(posture); j >= 0) {
+    return {RasterStatus::kNonFiniteInput, j};
   }
   if (!GoodStyle(style)) return {RasterStatus::kBadSize, -1};
   const Canvas view = Crop(canvas, clip);
@@ -126,10 +132,8 @@ RasterResult DrawStickFigure(const Canvas& canvas, const Posture2D& posture, con
 
 RasterResult DrawStickFigure(const Canvas& canvas, const Posture2D& posture, const RectI& target,
                              const StickFigureStyle& style) {
-  for (int j = 0; j < kJointCount; ++j) {
-    if (!std::isfinite(posture[j].x) || !std::isfinite(posture[j].y)) {
-      return {RasterStatus::kNonFiniteInput, j};
-    }
+  if (const int j = FirstNonFiniteJoint(posture); j >= 0) {
+    return {RasterStatus::kNonFiniteInput, j};
   }
   FigureFit fit;
   if (RasterResult r = FitFigure(PostureBounds(posture), target, style, &fit); !r.ok()) return r;

@@ -22,21 +22,13 @@ using testing::GuardedCanvas;
 
 constexpr double kPi = std::numbers::pi;
 
-// A "T" with straight legs apart, y up (the descriptor tests' posture A).
+// A "T" with straight legs apart, y up, in joint order Pelvis, Spine, Neck, Head, LElbow, LHand,
+// RElbow, RHand, LKnee, LFoot, RKnee, RFoot.
 Posture2D TPose() {
+  constexpr double kXY[kJointCount][2] = {{0, 0},  {0, 1},  {0, 2},  {0, 3},  {1, 2},   {2, 2},
+                                          {-1, 2}, {-2, 2}, {1, -2}, {1, -4}, {-1, -2}, {-1, -4}};
   Posture2D p;
-  p[kPelvis] = {0, 0};
-  p[kSpine] = {0, 1};
-  p[kNeck] = {0, 2};
-  p[kHead] = {0, 3};
-  p[kLElbow] = {1, 2};
-  p[kLHand] = {2, 2};
-  p[kRElbow] = {-1, 2};
-  p[kRHand] = {-2, 2};
-  p[kLKnee] = {1, -2};
-  p[kLFoot] = {1, -4};
-  p[kRKnee] = {-1, -2};
-  p[kRFoot] = {-1, -4};
+  for (int j = 0; j < kJointCount; ++j) p[j] = {kXY[j][0], kXY[j][1]};
   return p;
 }
 
