@@ -549,7 +549,7 @@ RasterResult DrawPolyline(const Canvas& canvas, std::span<const StrokePoint> poi
   };
   for (int i = 0; i < n; ++i) {
     if (!Finite(p[i].x) || !Finite(p[i].y)) return {RasterStatus::kNonFiniteInput, i};
-    if (!GoodSize(p[i].width)) return {RasterStatus::kBadSize, i};
+    if (!GoodSize(0.5f * p[i].width)) return {RasterStatus::kBadSize, i};
   }
   return FillCapsuleSet(canvas, std::max(n - 1, std::min(n, 1)), get, colour);
 }
@@ -564,7 +564,7 @@ RasterResult DrawPolyline(const Canvas& canvas, std::span<const Vec2> points, fl
   for (int i = 0; i < n; ++i) {
     if (!Finite(p[i].x) || !Finite(p[i].y)) return {RasterStatus::kNonFiniteInput, i};
   }
-  if (!GoodSize(width)) return {RasterStatus::kBadSize, 0};
+  if (!GoodSize(r)) return {RasterStatus::kBadSize, 0};
   return FillCapsuleSet(canvas, std::max(n - 1, std::min(n, 1)), get, colour);
 }
 

@@ -54,7 +54,8 @@ struct RectI {
 };
 
 inline constexpr int kMaxCanvasSide = 16384;
-// Line widths and radii above this, and more shapes or points per call, are rejected (kBadSize).
+// Radii (half line widths) above this, and more shapes or points per call, are rejected
+// (kBadSize).
 inline constexpr float kMaxShapeSize = 65536.0f;
 inline constexpr int kMaxShapes = 1 << 24;
 
