@@ -276,8 +276,8 @@ bool CapsuleSpan(const CapsuleGeom& g, float r, float yc, float* lo, float* hi) 
   return *lo <= *hi;
 }
 
-// Coverage of pixels [xs, xe) of row y (centre yc), merged into out[0 ..) with max. Both end
-// distances are computed and selected without branches so the loop vectorises.
+// Coverage of pixels [xs, xe) of row y (centre yc), merged into out[0 ..) with max. The
+// regions are selected without branches so the loop vectorises.
 void CapsuleEdgeCoverage(const CapsuleGeom& g, float yc, int xs, int xe, std::uint8_t* out) {
   const float qy = yc - g.ay;
   const int n = xe - xs;
@@ -286,12 +286,12 @@ void CapsuleEdgeCoverage(const CapsuleGeom& g, float yc, int xs, int xe, std::ui
     const float s = qx * g.ux + qy * g.uy;
     const float t = std::fabs(qy * g.ux - qx * g.uy);
     const float side = s * g.c - t * g.k;
-    const float sb = s - g.len;
-    const float da = std::sqrt(s * s + t * t) - g.ra;
-    const float db = std::sqrt(sb * sb + t * t) - g.rb;
+    // Past the end of the side: the distance to end b's disc; before it, to a's; one sqrt.
+    const bool at_b = side > g.reach;
+    const float se = at_b ? s - g.len : s;
+    const float de = std::sqrt(se * se + t * t) - (at_b ? g.rb : g.ra);
     const float dm = s * g.k + t * g.c - g.ra;
-    float d = side < 0.0f ? da : dm;
-    d = side > g.reach ? db : d;
+    const float d = (side < 0.0f || at_b) ? de : dm;
     const float cov = std::min(std::max(0.5f - d, 0.0f), 1.0f);
     const int v = static_cast<int>(cov * 255.0f + 0.5f);
     out[i] = static_cast<std::uint8_t>(std::max<int>(out[i], v));
