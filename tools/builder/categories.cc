@@ -14,13 +14,14 @@ struct Category {
   std::array<std::string_view, 10> keys;  // substrings of the lower-cased description
 };
 
-// The categories of ../shared/cmu/README.md, as data. Order is the output order.
+// The categories of ../shared/cmu/README.md, as data. Order is the output order. "kick" alone
+// is not martial arts: CMU's soccer trials kick balls.
 constexpr std::array<Category, 11> kCategories = {{
     {"walk", {"walk", "stroll", "march", "stride"}},
     {"run", {"run", "jog", "sprint"}},
     {"jump", {"jump", "hop", "leap", "jete"}},
     {"dance", {"dance", "salsa", "waltz", "ballet", "pirouette", "charleston", "tango"}},
-    {"martial_arts", {"kick", "punch", "karate", "sword", "fight", "martial", "box", "taichi",
+    {"martial_arts", {"jab", "punch", "karate", "sword", "fight", "martial", "box", "taichi",
                       "tai chi", "kung"}},
     {"basketball", {"basketball", "dribble", "shoot", "layup"}},
     {"climb", {"climb", "ladder", "hang", "swing"}},

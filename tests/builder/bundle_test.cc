@@ -1,0 +1,343 @@
+// SPDX-License-Identifier: MIT
+// The bundle built from part of the shipped corpus (tests/builder/CMakeLists.txt): what it
+// stores is checked against the source files re-imported here, and the engine and the query
+// protocol are checked on it.
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "core/bundle/bundle.h"
+#include "core/projection/projection.h"
+#include "core/retrieval/retrieval.h"
+#include "tools/builder/build_bundle.h"
+#include "tools/mocap/motion.h"
+#include "tools/query/query_json.h"
+
+namespace fs = std::filesystem;
+
+namespace sketchmo {
+namespace {
+
+const std::string kAssets = std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu";
+
+const Bundle& TestBundle() {
+  static Bundle* bundle = [] {
+    auto* b = new Bundle;
+    const BundleLoadResult r = LoadBundle(SKETCHMO_TEST_BUNDLE, b);
+    EXPECT_TRUE(r.ok) << r.error;
+    return b;
+  }();
+  return *bundle;
+}
+
+fs::path TempDir() {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("sketchmo_bundle_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string SourcePath(const BundleMotion& m) {
+  for (const char* sub : {"/amc/", "/bvh/"}) {
+    const std::string p = kAssets + sub + m.source_file;
+    if (fs::exists(p)) return p;
+  }
+  return "";
+}
+
+TEST(BuiltBundle, HoldsEveryFormatOfTheInputs) {
+  const Bundle& b = TestBundle();
+  std::set<std::string> formats;
+  for (const BundleMotion& m : b.motions) formats.insert(m.source_format);
+  EXPECT_EQ(formats, (std::set<std::string>{"amc", "bvh-3dsmax", "bvh-asfnames", "bvh-daz",
+                                            "bvh-motionbuilder"}));
+  EXPECT_EQ(b.dims, 81);
+  EXPECT_EQ(b.point_count(), b.keyposes.size() * 8);
+  EXPECT_EQ(b.selection, "smallest");
+}
+
+TEST(BuiltBundle, KeyposesPlaybackAndFeaturesMatchTheSourceFiles) {
+  const Bundle& b = TestBundle();
+  DescriptorQuantiser q;
+  ASSERT_EQ(PrepareQuantiser(b.params, &q), DescriptorStatus::kOk);
+  for (const BundleMotion& m : b.motions) {
+    SCOPED_TRACE(m.name);
+    const std::string path = SourcePath(m);
+    ASSERT_FALSE(path.empty()) << m.source_file;
+    const mocap::ImportResult r = mocap::ImportMotionFile(path, m.source_fps);
+    ASSERT_TRUE(r.ok) << r.error.ToString();
+    const mocap::RawMotion& raw = r.motion;
+    EXPECT_EQ(m.source_frames, static_cast<int>(raw.frames.size()));
+    EXPECT_EQ(m.source_frame_offset, raw.source_frame_offset);
+    EXPECT_EQ(m.playback_frames,
+              static_cast<int>(std::floor((raw.frames.size() - 1) / raw.fps * 30 + 1e-9)) + 1);
+    ASSERT_GT(m.keypose_count, 1);
+    for (int k = m.first_keypose; k < m.first_keypose + m.keypose_count; ++k) {
+      const BundleKeypose& kp = b.keyposes[k];
+      const int f = kp.source_frame - raw.source_frame_offset;
+      ASSERT_GE(f, 0);
+      ASSERT_LT(f, static_cast<int>(raw.frames.size()));
+      EXPECT_FALSE(raw.bad_frame[f]);
+      EXPECT_NEAR(kp.time_s, f / raw.fps, 1e-9);
+      for (int j = 0; j < kJointCount; ++j) {
+        EXPECT_NEAR(kp.pose[3 * j], raw.frames[f][j].x, 1e-5);
+        EXPECT_NEAR(kp.pose[3 * j + 2], raw.frames[f][j].z, 1e-5);
+      }
+      // Stored features = the selected dimensions of the descriptor of each view.
+      for (int v = 1; v <= 8; k == m.first_keypose ? ++v : v += 3) {
+        Descriptor d;
+        ASSERT_EQ(ComputeDescriptor(ProjectPose(raw.frames[f], ViewAzimuth(v)), q, &d),
+                  DescriptorStatus::kOk);
+        const std::size_t p = static_cast<std::size_t>(k) * 8 + v - 1;
+        ASSERT_EQ(b.point_view[p], v);
+        for (int i = 0; i < b.dims; ++i)
+          ASSERT_EQ(b.features[p * b.dims + i], d[b.selected_dims[i]]) << i;
+      }
+    }
+    // Playback frame 1 (t = 1/30 s) interpolates the source frames around it.
+    const double s = raw.fps / 30;
+    const int i0 = static_cast<int>(s);
+    const Pose3D p1 = b.PlaybackFrame(m, 1);
+    if (!raw.bad_frame[i0] && !raw.bad_frame[i0 + 1]) {
+      const double t = s - i0;
+      EXPECT_NEAR(p1[kHead].y, raw.frames[i0][kHead].y * (1 - t) + raw.frames[i0 + 1][kHead].y * t,
+                  1e-5);
+    }
+  }
+}
+
+builder::BuildOptions SmallBuild(const std::string& out) {
+  builder::BuildOptions o;
+  o.inputs = {kAssets + "/bvh/02_02.bvh.gz", kAssets + "/amc/11_01.amc.gz"};
+  o.index_csv = kAssets + "/index.csv";
+  o.out = out;
+  o.progress = false;
+  return o;
+}
+
+TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
+  const fs::path dir = TempDir();
+  builder::BuildOptions a = SmallBuild((dir / "a.sketchmo").string());
+  a.threads = 1;
+  builder::BuildOptions b = SmallBuild((dir / "b.sketchmo").string());
+  b.threads = 2;
+  builder::BuildReport ra, rb, rc;
+  std::string error;
+  ASSERT_TRUE(builder::BuildBundle(a, &ra, &error)) << error;
+  ASSERT_TRUE(builder::BuildBundle(b, &rb, &error)) << error;
+  EXPECT_EQ(ra.content_hash, rb.content_hash);
+  EXPECT_EQ(ra.content_hash.size(), 16u);
+  builder::BuildOptions c = SmallBuild((dir / "c.sketchmo").string());
+  c.dims = 40;
+  ASSERT_TRUE(builder::BuildBundle(c, &rc, &error)) << error;
+  EXPECT_NE(ra.content_hash, rc.content_hash);
+  Bundle loaded;
+  ASSERT_TRUE(LoadBundle(a.out, &loaded).ok);
+  EXPECT_EQ(*loaded.Meta("content_hash"), ra.content_hash);
+  EXPECT_EQ(loaded.dims, 81);
+  EXPECT_EQ(static_cast<long long>(loaded.keyposes.size()), ra.keyposes);
+  fs::remove_all(dir);
+}
+
+// Starts sketchmo-build on the whole shipped corpus, every frame (several seconds), kills it
+// with `sig` once its temporary file exists, and returns that temporary file's path.
+std::string KillBuildMidway(const std::string& out, int sig) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl(SKETCHMO_BUILD_TOOL, SKETCHMO_BUILD_TOOL, kAssets.c_str(), "--every-frame", "-q",
+            "--threads", "1", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string tmp = out + ".tmp-" + std::to_string(pid);
+  for (int i = 0; i < 3000 && !fs::exists(tmp); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(fs::exists(tmp)) << "the build never started writing";
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status)) << "the build finished before it could be interrupted";
+  return tmp;
+}
+
+TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
+  const fs::path dir = TempDir();
+  const std::string out = (dir / "kept.sketchmo").string();
+  builder::BuildReport report;
+  std::string error;
+  ASSERT_TRUE(builder::BuildBundle(SmallBuild(out), &report, &error)) << error;
+  const auto bytes_before = fs::file_size(out);
+  for (int sig : {SIGKILL, SIGTERM}) {
+    const std::string tmp = KillBuildMidway(out, sig);
+    Bundle b;
+    const BundleLoadResult r = LoadBundle(out, &b);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(*b.Meta("content_hash"), report.content_hash);
+    EXPECT_EQ(fs::file_size(out), bytes_before);
+    // A catchable signal also removes the temporary file; SIGKILL cannot be caught.
+    if (sig == SIGTERM) {
+      EXPECT_FALSE(fs::exists(tmp));
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// Copies the test bundle, applies `sql` to the copy and returns LoadBundle's error.
+std::string LoadError(const std::string& sql) {
+  const fs::path dir = TempDir();
+  const fs::path copy = dir / "edited.sketchmo";
+  fs::copy_file(SKETCHMO_TEST_BUNDLE, copy, fs::copy_options::overwrite_existing);
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+  sqlite3_close(db);
+  Bundle b;
+  const BundleLoadResult r = LoadBundle(copy.string(), &b);
+  fs::remove_all(dir);
+  EXPECT_FALSE(r.ok);
+  return r.error;
+}
+
+TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
+  EXPECT_NE(LoadError("PRAGMA user_version=2").find(
+                "format version 2, this sketchmo reads version 1"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE meta SET value='99' WHERE key='descriptor_version'")
+                .find("descriptor version 99, this sketchmo computes version 1"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE selected_dims SET name='jj_dist(Head,Head)' WHERE rank=0")
+                .find("does not match this sketchmo's descriptor"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE points SET features=substr(features,1,8) WHERE id=3")
+                .find("point 3: features blob has 8 bytes, expected 324"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE meta SET value='7' WHERE key='direction_sectors'")
+                .find("descriptor parameters out of range"),
+            std::string::npos);
+  Bundle b;
+  EXPECT_NE(LoadBundle("/nonexistent/x.sketchmo", &b).error.find("/nonexistent/x.sketchmo: "),
+            std::string::npos);
+}
+
+class RealEngine : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(engine_.Init(&TestBundle(), &error)) << error;
+  }
+  int MotionIndex(const std::string& name) const {
+    for (std::size_t i = 0; i < TestBundle().motions.size(); ++i)
+      if (TestBundle().motions[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+  Engine engine_;
+};
+
+TEST_F(RealEngine, KdTreeEqualsBruteForce) {
+  const Bundle& b = TestBundle();
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(b.keyposes.size()) - 1);
+  std::uniform_real_distribution<double> azimuth(0, 2 * M_PI);
+  for (int trial = 0; trial < 40; ++trial) {
+    SketchQuery q;
+    ASSERT_EQ(engine_.PrepareQuery(ProjectPose(b.KeyposePose(pick(rng)), azimuth(rng)), &q),
+              QueryStatus::kOk);
+    for (bool distinct : {true, false}) {
+      std::array<Candidate, 8> tree, brute;
+      QueryOptions o;
+      o.top_k = 8;
+      o.distinct_motions = distinct;
+      ASSERT_EQ(engine_.QueryPosture(q, o, tree), 8);
+      o.brute_force = true;
+      ASSERT_EQ(engine_.QueryPosture(q, o, brute), 8);
+      for (int i = 0; i < 8; ++i) EXPECT_NEAR(tree[i].distance, brute[i].distance, 1e-4);
+    }
+  }
+}
+
+TEST_F(RealEngine, AKeyPostureInOneOfTheViewsFindsItsMotionFirst) {
+  const Bundle& b = TestBundle();
+  for (const BundleMotion& m : b.motions) {
+    const int k = m.first_keypose + m.keypose_count / 2;
+    for (int v : {1, 4, 7}) {
+      SketchQuery q;
+      ASSERT_EQ(engine_.PrepareQuery(ProjectPose(b.KeyposePose(k), ViewAzimuth(v)), &q),
+                QueryStatus::kOk);
+      std::array<Candidate, 4> c;
+      ASSERT_EQ(engine_.QueryPosture(q, QueryOptions{}, c), 4);
+      EXPECT_EQ(b.motions[c[0].motion].name, m.name) << "view " << v;
+      EXPECT_FLOAT_EQ(c[0].distance, 0.0f);
+    }
+  }
+}
+
+TEST_F(RealEngine, ThreePosturesInOrderFindTheirMotionAndReversedDoNot) {
+  const Bundle& b = TestBundle();
+  const int m = MotionIndex("11_01");  // a single soccer kick: no repeated cycle
+  ASSERT_GE(m, 0);
+  const BundleMotion& motion = b.motions[m];
+  std::vector<SketchQuery> seq(3);
+  for (int i = 0; i < 3; ++i) {
+    const int k = motion.first_keypose + motion.keypose_count * (i + 1) / 4;
+    ASSERT_EQ(engine_.PrepareQuery(ProjectPose(b.KeyposePose(k), ViewAzimuth(2)), &seq[i]),
+              QueryStatus::kOk);
+  }
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  ASSERT_GE(engine_.QuerySequence(seq, {}, SequenceOptions{}, out, &status), 1);
+  EXPECT_EQ(out[0].motion, m);
+  EXPECT_EQ(out[0].matched, 3);
+  EXPECT_LT(b.keyposes[out[0].keypose[0]].time_s, b.keyposes[out[0].keypose[2]].time_s);
+  std::reverse(seq.begin(), seq.end());
+  const int n = engine_.QuerySequence(seq, {}, SequenceOptions{}, out, &status);
+  ASSERT_EQ(status, QueryStatus::kOk);
+  EXPECT_FALSE(n > 0 && out[0].motion == m && out[0].matched == 3);
+}
+
+TEST_F(RealEngine, QueryProtocolAnswersAndRefuses) {
+  const Bundle& b = TestBundle();
+  const int m = MotionIndex("02_01");
+  ASSERT_GE(m, 0);
+  const Posture2D p = ProjectPose(b.KeyposePose(b.motions[m].first_keypose + 3), ViewAzimuth(3));
+  nlohmann::ordered_json joints;
+  for (int j = 0; j < kJointCount; ++j)
+    joints[std::string(kJointNames[j])] = {400 + 200 * p[j].x, 500 - 200 * p[j].y};
+  const nlohmann::ordered_json query = {{"id", "q1"}, {"sketches", {{{"joints", joints}}}}};
+  query::Options options;
+  const auto answer = nlohmann::json::parse(query::AnswerLine(engine_, query.dump(), 1, options));
+  ASSERT_TRUE(answer["ok"].get<bool>()) << answer.dump();
+  EXPECT_EQ(answer["id"], "q1");
+  ASSERT_EQ(answer["candidates"].size(), 1u);
+  ASSERT_EQ(answer["candidates"][0].size(), 4u);
+  EXPECT_EQ(answer["candidates"][0][0]["motion"], "02_01");
+  EXPECT_EQ(answer["candidates"][0][0]["distance"], 0.0);
+  EXPECT_FALSE(answer.contains("motions"));
+
+  auto refusal = [&](const std::string& line) {
+    const auto a = nlohmann::json::parse(query::AnswerLine(engine_, line, 7, options));
+    EXPECT_FALSE(a["ok"].get<bool>()) << line;
+    return a["error"].get<std::string>();
+  };
+  EXPECT_NE(refusal("{oops").find("line 7: invalid JSON"), std::string::npos);
+  EXPECT_NE(refusal(R"({"id": 1})").find("\"sketches\" must be a non-empty array"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"id": 1, "sketches": [{"joints": {"Head": [1, 2]}}]})")
+                .find("sketch 1: joint Pelvis is missing"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"id": 1, "sketches": [{"strokes": [[[0,0],[0,100]]]}]})")
+                .find("sketch 1: "),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"id": 1, "sketches": [{"pen": 3}]})").find("needs \"strokes\" or \"joints\""),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sketchmo
