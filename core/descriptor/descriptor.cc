@@ -194,11 +194,14 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
     ly[l] = py[kLines[l].to] - py[kLines[l].from];
     base[l] = pair_len(kLines[l].from, kLines[l].to);
   }
+  // std::atan2 itself: a faster approximation would move angles that sit exactly on a bin edge
+  // (integer sketches make many) into the other bin.
+  for (int l = 0; l < kLineCount; ++l) theta[l] = std::atan2(ly[l], lx[l]);
   bool any_degenerate = false;
   for (int l = 0; l < kLineCount; ++l) {
     const bool degenerate = base[l] <= zero;
     any_degenerate |= degenerate;
-    theta[l] = degenerate ? 0.0 : std::atan2(ly[l], lx[l]);
+    theta[l] = degenerate ? 0.0 : theta[l];
     inv_base[l] = degenerate ? 0.0 : inv_h / base[l];
   }
 
@@ -264,24 +267,28 @@ void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q
   // then decide, so rounding and ties come out as they would over all n_s centres.
   const int n_s = q.params_.direction_sectors;
   const double sectors_per_radian = n_s / (2 * kPi);
-  std::array<double, kJointPairCount> sector;  // in about [n_s / 2, 3 n_s / 2]
+  std::array<double, kJointPairCount> ux, uy, sector;  // sector: in about [n_s / 2, 3 n_s / 2]
   for (int i = 0; i < kJointPairCount; ++i) {
-    const Point2 u = raw.direction[i];
-    const double s = RoughAtan2(u.y, u.x) * sectors_per_radian + n_s;
+    ux[i] = raw.direction[i].x;
+    uy[i] = raw.direction[i].y;
+  }
+  for (int i = 0; i < kJointPairCount; ++i) {
+    const double s = RoughAtan2(uy[i], ux[i]) * sectors_per_radian + n_s;
     sector[i] = (s >= 0.0) & (s < 2.0 * n_s) ? s : 0.0;  // NaN
   }
   for (int i = 0; i < kJointPairCount; ++i) {
-    const Point2 u = raw.direction[i];
     const int k = static_cast<int>(sector[i]);
     const int lo = k - n_s * (k >= n_s);
     const int hi = (lo + 1) * (lo + 1 != n_s);
-    const double dot_lo = u.x * q.centre_x_[lo] + u.y * q.centre_y_[lo];
-    const double dot_hi = u.x * q.centre_x_[hi] + u.y * q.centre_y_[hi];
+    const double dot_lo = ux[i] * q.centre_x_[lo] + uy[i] * q.centre_y_[lo];
+    const double dot_hi = ux[i] * q.centre_x_[hi] + uy[i] * q.centre_y_[hi];
     const int take_hi = (dot_hi > dot_lo) | ((dot_hi == dot_lo) & (hi < lo));
     const int best = lo + take_hi * (hi - lo);
-    const bool none = (u.x == 0.0) & (u.y == 0.0);
-    d[kDirectionOffset + 2 * i] = none ? 0.5f : static_cast<float>((q.centre_x_[best] + 1) / 2);
-    d[kDirectionOffset + 2 * i + 1] = none ? 0.5f : static_cast<float>((q.centre_y_[best] + 1) / 2);
+    const float cx = static_cast<float>((q.centre_x_[best] + 1) / 2);
+    const float cy = static_cast<float>((q.centre_y_[best] + 1) / 2);
+    const bool none = (ux[i] == 0.0) & (uy[i] == 0.0);
+    d[kDirectionOffset + 2 * i] = none ? 0.5f : cx;
+    d[kDirectionOffset + 2 * i + 1] = none ? 0.5f : cy;
   }
 }
 
