@@ -193,6 +193,33 @@ TEST(PenSessionEvemu, WriterOutputLooksLikeEvemuRecord) {
   EXPECT_EQ(lines, 12u);
 }
 
+TEST(PenSessionEvemu, StreamedPiecesMakeTheSameFileAndADescriptionConverts) {
+  const Session s = ReadEvemuOrDie(kData + "wacom-dth2242_pen_strokes-evemu_devices.evemu");
+  std::string streamed = FormatEvemuHeader(s.device);
+  for (const InputEvent& e : s.events) streamed += FormatEvemuEvent(e);
+  EXPECT_EQ(streamed, FormatEvemu(s));
+  // A session cut short after the header and a few events is still a valid file.
+  const std::string cut = FormatEvemuHeader(s.device) + FormatEvemuEvent(s.events[0]);
+  const Result<Session> back = ParseEvemu(cut, "cut.evemu");
+  ASSERT_TRUE(back.ok()) << back.error;
+  EXPECT_EQ(back.value->events.size(), 1u);
+  // The kiosk's path: a DeviceDescription from libevdev back to an evemu device.
+  const DeviceDescription d = s.device.Description();
+  EvdevDevice dev = EvdevDevice::FromDescription(d);
+  dev.name = "Recorded";
+  const DeviceDescription again = dev.Description();
+  EXPECT_EQ(again.keys, d.keys);
+  EXPECT_EQ(again.abs, d.abs);
+  EXPECT_EQ(again.direct, d.direct);
+  EXPECT_EQ(again.absinfo[kAbsPressure], d.absinfo[kAbsPressure]);
+  EXPECT_TRUE(dev.HasCode(0, kEvKey) && dev.HasCode(0, kEvAbs) && !dev.HasCode(0, kEvRel));
+  // A name with a newline cannot break the line structure.
+  dev.name = "two\nlines";
+  const Result<Session> named = ParseEvemu(FormatEvemuHeader(dev), "n.evemu");
+  ASSERT_TRUE(named.ok()) << named.error;
+  EXPECT_EQ(named.value->device.name, "two lines");
+}
+
 TEST(PenSessionYaml, ParsesTheSubsetLibinputRecordWrites) {
   const std::string text =
       "# comment\n"

@@ -233,17 +233,20 @@ Result<Session> ReadEvemuFile(const std::string& path) {
   return ParseEvemu(text, path);
 }
 
-std::string FormatEvemu(const Session& session) {
-  const EvdevDevice& d = session.device;
+std::string FormatEvemuHeader(const EvdevDevice& d) {
+  std::string name = d.name;
+  for (char& ch : name) {
+    if (ch == '\n' || ch == '\r') ch = ' ';  // one line per name
+  }
   std::string out;
   char buf[160];
   out += "# EVEMU 1.3\n";
   out += "# Written by sketchmo tools/pen_session (see its EVEMU.md)\n";
-  out += "# Input device name: \"" + d.name + "\"\n";
+  out += "# Input device name: \"" + name + "\"\n";
   std::snprintf(buf, sizeof buf, "# Input device ID: bus %#x vendor %#x product %#x version %#x\n",
                 d.bustype, d.vendor, d.product, d.version);
   out += buf;
-  out += "N: " + d.name + "\n";
+  out += "N: " + name + "\n";
   std::snprintf(buf, sizeof buf, "I: %04x %04x %04x %04x\n", d.bustype, d.vendor, d.product,
                 d.version);
   out += buf;
@@ -268,12 +271,20 @@ std::string FormatEvemu(const Session& session) {
   out += "################################\n";
   out += "#      Waiting for events      #\n";
   out += "################################\n";
-  for (const InputEvent& e : session.events) {
-    const std::int64_t t = e.time_us < 0 ? 0 : e.time_us;  // evemu times are unsigned
-    std::snprintf(buf, sizeof buf, "E: %" PRId64 ".%06" PRId64 " %04x %04x %04d\n", t / 1000000,
-                  t % 1000000, e.type, e.code, e.value);
-    out += buf;
-  }
+  return out;
+}
+
+std::string FormatEvemuEvent(const InputEvent& e) {
+  char buf[80];
+  const std::int64_t t = e.time_us < 0 ? 0 : e.time_us;  // evemu times are unsigned
+  std::snprintf(buf, sizeof buf, "E: %" PRId64 ".%06" PRId64 " %04x %04x %04d\n", t / 1000000,
+                t % 1000000, e.type, e.code, e.value);
+  return buf;
+}
+
+std::string FormatEvemu(const Session& session) {
+  std::string out = FormatEvemuHeader(session.device);
+  for (const InputEvent& e : session.events) out += FormatEvemuEvent(e);
   return out;
 }
 

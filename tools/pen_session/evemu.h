@@ -20,6 +20,10 @@ Result<Session> ReadEvemuFile(const std::string& path);
 
 // The session as "# EVEMU 1.3" text that evemu-device / evemu-play accept.
 std::string FormatEvemu(const Session& session);
+// The same in pieces, for a recorder that streams to a file and may stop at any moment: the
+// description (everything before the first event), then one "E:" line per event.
+std::string FormatEvemuHeader(const EvdevDevice& device);
+std::string FormatEvemuEvent(const InputEvent& event);
 // Writes FormatEvemu() to `path`; false with `error` set when it cannot.
 bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error);
 

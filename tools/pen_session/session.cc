@@ -56,6 +56,23 @@ DeviceDescription EvdevDevice::Description() const {
   return d;
 }
 
+EvdevDevice EvdevDevice::FromDescription(const DeviceDescription& d) {
+  EvdevDevice dev;
+  dev.SetCode(0, evcode::kEvSyn);  // bits[0] is the set of event types
+  for (int code = 0; code < evcode::kKeyCount; ++code) {
+    if (d.keys[code]) dev.SetCode(evcode::kEvKey, code);
+  }
+  for (int code = 0; code < evcode::kAbsCount; ++code) {
+    if (!d.abs[code]) continue;
+    dev.SetCode(evcode::kEvAbs, code);
+    dev.absinfo[code] = d.absinfo[code];
+    dev.absinfo[code].value = 0;  // evemu does not store values
+  }
+  dev.properties.assign(8, 0);
+  if (d.direct) dev.SetProperty(evcode::kInputPropDirect);
+  return dev;
+}
+
 bool ReadTextFile(const std::string& path, std::string* text, std::string* error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -46,6 +46,9 @@ struct EvdevDevice {
   void SetProperty(int prop);
   // The part the pen state machine needs.
   DeviceDescription Description() const;
+  // A device with the keys, axes and DIRECT property of `d` (name and ids left empty), e.g.
+  // for the kiosk to record what libevdev told it.
+  static EvdevDevice FromDescription(const DeviceDescription& d);
   friend bool operator==(const EvdevDevice&, const EvdevDevice&) = default;
 };
 
