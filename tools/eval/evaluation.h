@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+// The evaluation of sketchmo-eval: simulated sketches of bundle frames, sent through the kiosk's
+// path (LabelSketch -> Engine), scored against the 3D truth, for several retrieval methods on
+// the same queries. Protocol and definitions: EVAL.md beside this file.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/bundle/bundle.h"
+#include "core/retrieval/retrieval.h"
+#include "tools/eval/simulator.h"
+
+namespace sketchmo::eval {
+
+// Mean joint error between two 3D poses in body heights (ChainHeight of `query`), after moving
+// both pelvises to the origin and turning `candidate` about Y to fit `query` best (least
+// squares). With any_labelling, the least error over the four left/right labellings of the
+// candidate (a stick figure does not say which limb is left); otherwise the labels as they are.
+double PoseError(const Pose3D& query, const Pose3D& candidate, bool any_labelling);
+
+// Angular distance in degrees of an azimuth (radians) from the nearest of the 8 views, [0, 22.5].
+double ViewOffsetDeg(double azimuth);
+
+// Baseline features of a 2D posture (EVAL.md §Baselines), written to out[0..count).
+inline constexpr int kLimbDirectionDims = 2 * kBoneCount;     // 22
+inline constexpr int kJointCoordinateDims = 2 * kJointCount;  // 24
+void LimbDirectionFeatures(const Posture2D& posture, float* out);
+void JointCoordinateFeatures(const Posture2D& posture, float* out);
+
+struct EvalOptions {
+  std::uint64_t seed = 1;
+  int queries = 1000;           // single-posture queries
+  int sequences = 300;          // sequence queries (2..4 sketches)
+  double accept_error = 0.10;   // acceptable: PoseError <= this (body heights)
+  double same_motion_s = 0.5;   // "same motion" window
+  double sequence_gap_s = 0.5;  // least time between two postures of a sequence
+  SimulatorParams sim;
+  bool brute_force = false;  // exact either way; only speed differs
+};
+
+// One simulated query, shared by every method.
+struct SingleQuery {
+  int motion = 0, frame = 0;  // playback frame of the motion
+  double time_s = 0, azimuth = 0, elevation = 0, view_offset_deg = 0;
+  Pose3D pose{};          // the frame's 3D pose
+  bool labelled = false;  // LabelSketch accepted the strokes
+  int sketch_status = 0;  // its SketchStatus
+  Posture2D joints{};     // its output (pixels, y up)
+};
+
+struct SequenceQuery {
+  int motion = 0;
+  std::vector<int> frames;
+  double azimuth = 0, elevation = 0;
+  bool labelled = false;  // every sketch of it was accepted
+  std::vector<Posture2D> joints;
+};
+
+// Simulated queries from the bundle's playback frames: a motion uniformly, then a frame
+// uniformly; azimuth uniform on the circle, elevation uniform in [0, max]. The choice of
+// frames and views and each sketch's distortions come from separate streams of the seed, so
+// changing a simulator strength changes nothing else.
+std::vector<SingleQuery> MakeSingleQueries(const Bundle& bundle, const EvalOptions& options);
+std::vector<SequenceQuery> MakeSequenceQueries(const Bundle& bundle, const EvalOptions& options);
+
+enum class FeatureKind : std::uint8_t { k2gpd, kLimbDirections, kJointCoordinates };
+
+// A retrieval method: an engine over its own index (a bundle sharing the main bundle's motions
+// and key postures but with its own features), or over the main bundle itself.
+class Method {
+ public:
+  // The loaded bundle as it is: the kiosk's method.
+  static std::unique_ptr<Method> FromBundle(std::string name, const Bundle* bundle,
+                                            std::string* error);
+  // The 2GPD restricted to `dims` (indices into the 783), from a precomputed full matrix
+  // (KeyposeDescriptors) of `base`'s index points.
+  static std::unique_ptr<Method> From2gpd(std::string name, const Bundle& base,
+                                          const std::vector<float>& full,
+                                          const std::vector<int>& dims, std::string* error);
+  static std::unique_ptr<Method> FromFeatures(std::string name, const Bundle& base,
+                                              FeatureKind kind, std::string* error);
+
+  const std::string& name() const { return name_; }
+  int dims() const { return engine_.bundle().dims; }
+  FeatureKind kind() const { return kind_; }
+  // The query for a labelled sketch in all four labellings; false when not finite.
+  bool Prepare(const Posture2D& joints, SketchQuery* out) const;
+  Engine& engine() { return engine_; }
+
+ private:
+  std::string name_;
+  FeatureKind kind_ = FeatureKind::k2gpd;
+  std::unique_ptr<Bundle> owned_;
+  Engine engine_;
+};
+
+// The full 783-dim 2GPD of every index point of `bundle` (point-major), computed from its key
+// postures with its descriptor parameters, exactly as the builder does.
+std::vector<float> KeyposeDescriptors(const Bundle& bundle);
+
+struct SingleOutcome {
+  bool top1 = false, top4 = false;    // an acceptable posture among the first 1 / 4
+  bool top4_strict = false;           // ... with the labels as drawn
+  bool same1 = false, same4 = false;  // same motion within +-same_motion_s
+  bool top4_several = false;          // top 4 without one-per-motion diversification
+  double best_error = 0;              // least PoseError among the 4 (9 when refused)
+};
+
+struct MethodResult {
+  std::string name;
+  int dims = 0;
+  std::vector<SingleOutcome> single;   // per SingleQuery
+  std::vector<std::uint8_t> seq_rank;  // per SequenceQuery: 1-based rank of the motion, 0 = none
+  double seconds = 0;
+};
+
+MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
+                       const std::vector<SequenceQuery>& sequences, const EvalOptions& options);
+
+// Share of `singles` for which some key posture of the bundle is acceptable: the ceiling of
+// top-k success that the key-posture sampling leaves.
+double OracleShare(const Bundle& bundle, const std::vector<SingleQuery>& singles,
+                   double accept_error);
+
+}  // namespace sketchmo::eval

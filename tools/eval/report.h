@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// sketchmo-eval's outputs: counts per method and breakdown, the results CSV (RESULTS.md beside
+// this file), hand-written SVG plots and the markdown report.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/eval/evaluation.h"
+
+namespace sketchmo::eval {
+
+inline constexpr int kResultsVersion = 1;
+
+// Counts over a subset of the queries.
+struct Tally {
+  int n = 0, refused = 0, top1 = 0, top4 = 0, strict4 = 0, same1 = 0, same4 = 0, several4 = 0;
+  int seq_n = 0, seq1 = 0, seq4 = 0;
+  void AddSingle(const SingleQuery& q, const SingleOutcome& s);
+  void AddSequence(const SequenceQuery& q, int rank);
+};
+
+// A percentage and its 95% normal-approximation half width, e.g. "95.3 ±1.3".
+std::string Percent(int hits, int n, bool with_interval = false);
+
+// One row of the tuning table: a build option changed, the default method's figures.
+struct TuneRow {
+  std::string variant, setting;
+  Tally tally;
+  double build_seconds = 0;
+};
+
+struct ReportInput {
+  std::string command;      // the exact regeneration command
+  std::string bundle_note;  // what the bundle is
+  EvalOptions options;
+  std::vector<SingleQuery> singles;
+  std::vector<SequenceQuery> sequences;
+  std::vector<std::string> categories;  // per motion, space-separated ("" = none)
+  std::vector<MethodResult> methods;    // methods[0] is the default (kiosk) method
+  std::vector<MethodResult> sweep;      // LS smallest at growing dims
+  std::vector<TuneRow> tune;
+  std::vector<TuneRow> ablation;  // the default method with one distortion off
+  double oracle = 0;
+  std::string notes;  // extra lines for the report (checks, mismatches)
+};
+
+// Writes results.csv, sweep.svg, view_offset.svg and report.md into `dir` (created). False
+// with *error set when a file cannot be written.
+bool WriteReport(const std::string& dir, const ReportInput& in, std::string* error);
+
+}  // namespace sketchmo::eval
