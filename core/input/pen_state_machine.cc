@@ -256,6 +256,7 @@ void PenStateMachine::ApplyFrame(std::int64_t time_us, bool authoritative) {
   pending_abs_mask_ = 0;
 
   if (tool_key_sent || (authoritative && has_tool_keys_)) seen_tool_key_ = true;
+  if (stroke_ >= 0 && !store_->has_open_stroke()) stroke_ = -1;  // the caller cleared the store
   state_.tilt_x = abs_[kAbsTiltX];
   state_.tilt_y = abs_[kAbsTiltY];
 

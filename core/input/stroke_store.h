@@ -61,6 +61,8 @@ class StrokeStore {
   // True when the last stroke is still being drawn.
   bool has_open_stroke() const { return count_ > 0 && strokes_[count_ - 1].open; }
 
+  // Forgets every stroke. A stroke being drawn is dropped too; the rest of that contact draws
+  // nothing.
   void Clear() { count_ = 0; }
 
   // Opens a stroke; returns its index, or -1 when the store is full, invalid, or a stroke is

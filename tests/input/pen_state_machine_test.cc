@@ -517,6 +517,19 @@ TEST(PenMachine, FullStoreRefusesNewStrokesGracefully) {
   EXPECT_EQ(h.Count(K::kStrokeBegin), 3);
 }
 
+TEST(PenMachine, ClearingTheStoreMidStrokeDropsThatStroke) {
+  Harness h(WacomPen());
+  h.Frame(0, {{kEvAbs, kAbsX, 10}, {kEvAbs, kAbsY, 10}, {kEvKey, kBtnToolPen, 1}});
+  h.Frame(1, {{kEvKey, kBtnTouch, 1}});
+  h.store().Clear();
+  EXPECT_TRUE(h.Frame(2, {{kEvAbs, kAbsX, 20}}).empty());
+  EXPECT_TRUE(h.Frame(3, {{kEvKey, kBtnTouch, 0}}).empty());
+  EXPECT_EQ(h.store().size(), 0);
+  const auto e = h.Frame(4, {{kEvKey, kBtnTouch, 1}});
+  ASSERT_EQ(Kinds(e), (std::vector<K>{K::kStrokeBegin}));
+  EXPECT_EQ(e[0].stroke, 0);
+}
+
 TEST(PenMachine, TouchScreenSingleTouchAxesDrawWithOneFinger) {
   Harness h(TouchScreen(true));
   auto e = h.Frame(0, {{kEvAbs, kAbsMtSlot, 0},
