@@ -1,36 +1,62 @@
 // SPDX-License-Identifier: MIT
-// Placeholder kiosk: opens a window (or runs headless) until the kiosk issue replaces it.
-#include <SDL2/SDL.h>
-
+// sketchmo-kiosk: the museum kiosk. Live on a display with a pen tablet, or headless on a
+// recorded session (--headless --replay FILE) for tests and scripts.
+#include <CLI/CLI.hpp>
 #include <cstdio>
-#include <cstring>
 
-#include "core/descriptor/descriptor.h"
+#include "firmware_app/app/headless.h"
+#include "firmware_app/app/options.h"
+#include "firmware_app/sdl/live.h"
 
 int main(int argc, char** argv) {
-  bool headless = false;
-  for (int i = 1; i < argc; ++i) headless |= std::strcmp(argv[i], "--headless") == 0;
-  if (headless) SDL_setenv("SDL_VIDEODRIVER", "dummy", 1);
-  if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-    std::fprintf(stderr, "sketchmo-kiosk: cannot start video: %s\n", SDL_GetError());
-    return 1;
+  sketchmo::kiosk::KioskOptions o;
+  CLI::App app{"sketchmo-kiosk: sketch a stick figure, find motions that contain it"};
+  app.set_config("--config", "", "read these options from a file (INI/TOML: key = value)");
+  app.add_option("--bundle,-b", o.bundle, "posture bundle (sketchmo-build output)")->required();
+  app.add_flag("--headless", o.headless, "no display: replay a session and report");
+  app.add_option("--replay", o.replay, "recorded session: evemu text or libinput record YAML");
+  app.add_option("--screenshot", o.screenshot, "write the final frame as PNG");
+  app.add_option("--report", o.report, "write the session report as JSON (REPORT.md)");
+  app.add_option("--record-dir", o.record_dir, "record each visitor session (evemu) here");
+  app.add_flag("--allow-exit", o.allow_exit, "let the operator quit: Ctrl+Alt+Shift+Q");
+  app.add_option("--device", o.device,
+                 "pen device /dev/input/eventN (default: find by capability)");
+  app.add_option("--rotate", o.rotate, "tablet mounted turned clockwise by 0|90|180|270 degrees")
+      ->check(CLI::IsMember({0, 90, 180, 270}));
+  app.add_option("--idle-timeout", o.idle_timeout_s, "seconds without input before attract")
+      ->check(CLI::Range(1.0, 86400.0));
+  app.add_option("--width", o.width, "canvas width (headless frame; windowed mode)")
+      ->check(CLI::Range(64, 8192));
+  app.add_option("--height", o.height, "canvas height")->check(CLI::Range(64, 8192));
+  app.add_flag("--windowed", o.windowed, "a window instead of full screen");
+  app.add_option("--font", o.font, "TrueType font file");
+  app.add_option("--x-axis", o.x_axis, "ABS code carrying x (default 0 = ABS_X)")
+      ->check(CLI::Range(0, 0x2e));
+  app.add_option("--y-axis", o.y_axis, "ABS code carrying y (default 1 = ABS_Y)")
+      ->check(CLI::Range(0, 0x2e));
+  app.add_flag("--quiet,-q", o.quiet, "headless: print nothing but errors");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!o.headless) {
+    if (!o.replay.empty()) {
+      std::fprintf(stderr, "sketchmo-kiosk: --replay needs --headless\n");
+      return 2;
+    }
+    return sketchmo::kiosk::RunLive(o);
   }
-  std::printf("sketchmo-kiosk: descriptor v%d, %d dimensions\n", sketchmo::kDescriptorVersion,
-              sketchmo::kDimensionCount);
-  SDL_Window* window = SDL_CreateWindow("sketchmo", SDL_WINDOWPOS_CENTERED,
-                                        SDL_WINDOWPOS_CENTERED, 960, 540, 0);
-  if (!window) {
-    std::fprintf(stderr, "sketchmo-kiosk: cannot open a window: %s\n", SDL_GetError());
-    SDL_Quit();
-    return 1;
+  if (o.replay.empty()) {
+    std::fprintf(stderr, "sketchmo-kiosk: --headless needs --replay FILE\n");
+    return 2;
   }
-  bool running = !headless;
-  while (running) {
-    SDL_Event e;
-    while (SDL_PollEvent(&e)) running &= e.type != SDL_QUIT;
-    SDL_Delay(16);
+  const sketchmo::kiosk::HeadlessResult r = sketchmo::kiosk::RunHeadless(o);
+  if (r.exit_code != 0) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s\n", r.error.c_str());
+    return r.exit_code;
   }
-  SDL_DestroyWindow(window);
-  SDL_Quit();
+  if (!o.quiet) {
+    std::fputs(r.summary.c_str(), stdout);
+    if (!o.screenshot.empty()) std::printf("screenshot: %s\n", o.screenshot.c_str());
+    if (!o.report.empty()) std::printf("report: %s\n", o.report.c_str());
+  }
   return 0;
 }

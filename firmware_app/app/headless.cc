@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "firmware_app/app/headless.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "firmware_app/app/frame.h"
+#include "firmware_app/app/image.h"
+#include "firmware_app/app/kiosk_core.h"
+#include "firmware_app/app/pen_input.h"
+#include "firmware_app/app/report.h"
+#include "tools/pen_session/evemu.h"
+#include "tools/pen_session/libinput_record.h"
+
+namespace sketchmo::kiosk {
+namespace {
+
+HeadlessResult Fail(std::string why) {
+  HeadlessResult r;
+  r.exit_code = 1;
+  r.error = std::move(why);
+  return r;
+}
+
+// The first device of a libinput recording, or the evemu session.
+bool ReadSession(const std::string& path, pen_session::Session* out, std::string* error) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".yml" || ext == ".yaml") {
+    auto r = pen_session::ReadLibinputRecordFile(path);
+    if (!r.ok()) {
+      *error = r.error;
+      return false;
+    }
+    if (r.value->empty()) {
+      *error = path + ": no device in the recording";
+      return false;
+    }
+    *out = std::move(r.value->front());
+    return true;
+  }
+  auto r = pen_session::ReadEvemuFile(path);
+  if (!r.ok()) {
+    *error = r.error;
+    return false;
+  }
+  *out = std::move(*r.value);
+  return true;
+}
+
+}  // namespace
+
+HeadlessResult RunHeadless(const KioskOptions& options) {
+  if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
+  pen_session::Session session;
+  std::string error;
+  if (!ReadSession(options.replay, &session, &error)) return Fail(error);
+
+  KioskCore core;
+  if (!core.Load(options, &error)) return Fail(error);
+  Flow& flow = *core.flow;
+
+  PenPipeline pen;
+  PenConfig config;
+  config.x_axis = static_cast<std::uint16_t>(options.x_axis);
+  config.y_axis = static_cast<std::uint16_t>(options.y_axis);
+  if (!pen.Init(session.device.Description(), config, options.rotate, &flow,
+                !options.record_dir.empty(), &error)) {
+    return Fail(options.replay + ": " + session.device.name + ": " + error);
+  }
+
+  // Virtual time: microseconds since the first event. Each frame is handled at its own time,
+  // with the flow ticked first so timeouts and playback see the gap before it.
+  const std::int64_t t0 = session.events.empty() ? 0 : session.events.front().time_us;
+  std::int64_t now = 0;
+  flow.Tick(0);
+  for (InputEvent e : session.events) {
+    e.time_us -= t0;
+    if (e.time_us < now) e.time_us = now;  // a clock step back in a recording: hold the time
+    now = e.time_us;
+    if (e.type == evcode::kEvSyn && e.code == evcode::kSynReport) flow.Tick(now);
+    pen.Feed(e);
+  }
+  const bool lost = pen.contact();
+  if (lost) flow.DeviceLost(now);
+  flow.Tick(now);
+
+  FrameBuffer frame(options.width, options.height);
+  TextList text;
+  TtfText ttf;
+  std::string font_error;
+  if (!ttf.Open(options.font, &font_error) && !options.quiet) {
+    std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
+  }
+  const raster::RasterResult drawn = RenderFrame(flow, &ttf, &text, &frame);
+  if (!drawn.ok()) {
+    return Fail(std::string("rendering failed: ") + raster::RasterStatusMessage(drawn.status));
+  }
+
+  HeadlessResult result;
+  if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
+    return Fail(error);
+  }
+  if (!options.record_dir.empty()) {
+    pen_session::Session rec{session.device, pen.recorded()};
+    const std::string stem = std::filesystem::path(options.replay).stem().string();
+    result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();
+    if (!pen_session::WriteEvemuFile(rec, result.recorded_path, &error)) return Fail(error);
+  }
+  ReportInputs in;
+  in.session = options.replay;
+  in.device_name = session.device.name;
+  in.events = static_cast<long long>(session.events.size());
+  in.duration_s = now * 1e-6;
+  in.pen = pen.counts();
+  in.device_lost = lost;
+  in.frame_width = options.width;
+  in.frame_height = options.height;
+  in.pixel_hash = PixelHash(frame.canvas());
+  in.thumbnail = LumaThumbnail(frame.canvas());
+  in.screenshot = options.screenshot;
+  result.report = BuildReport(flow, in);
+  result.summary = SummaryText(result.report);
+  if (!options.report.empty()) {
+    std::ofstream out(options.report);
+    out << result.report.dump(2) << '\n';
+    if (!out) return Fail(options.report + ": cannot write the report");
+  }
+  return result;
+}
+
+}  // namespace sketchmo::kiosk

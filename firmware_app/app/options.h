@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// The kiosk's settings: command-line flags, or the same keys in an optional config file
+// (--config FILE, INI/TOML as CLI11 reads it). See main.cc for the flag list.
+#pragma once
+
+#include <string>
+
+#include "firmware_app/sdl/ttf_text.h"
+
+namespace sketchmo::kiosk {
+
+struct KioskOptions {
+  std::string bundle;
+  bool headless = false;
+  std::string replay;      // evemu (.evemu/.txt) or libinput record (.yml/.yaml)
+  std::string screenshot;  // PNG of the final frame (headless) or of every exit (live)
+  std::string report;      // JSON report (REPORT.md)
+  std::string record_dir;  // write each visitor session as evemu here ("" = off)
+  bool allow_exit = false;
+  std::string device;  // /dev/input/eventN ("" = find by capability)
+  int rotate = 0;
+  double idle_timeout_s = 90;
+  int width = 1920, height = 1080;  // canvas (headless: frame size; live: the window's)
+  bool windowed = false;            // live: a window instead of full screen
+  std::string font = kDefaultFont;
+  int x_axis = 0, y_axis = 1;  // evdev ABS codes carrying the position
+  bool quiet = false;
+};
+
+}  // namespace sketchmo::kiosk

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: MIT
+// The kiosk's screens as a state machine: attract -> drawing -> candidates -> key-posture strip
+// -> results -> playback, and back to attract after an idle timeout. Pure logic: pointer input
+// in canvas pixels and the time (microseconds, any origin, never decreasing) are passed in;
+// nothing here reads a clock, a device or a file, or draws. Searches go through a Retriever so
+// tests can run it without a bundle. Fixed-size: strokes, candidates and the sequence live in
+// the Flow object (make it once; it is large).
+//
+// Gestures: a contact that starts on a button of the current screen is a tap (the button fires
+// when the contact ends over it); on the drawing screen any other contact that starts in the
+// drawing area is a stroke; in attract, any contact starts drawing and becomes the first
+// stroke. The fifth stroke submits the sketch by itself; Search submits whatever is drawn
+// (a refusal says why). Undo (eraser, side button, Undo button) removes the last stroke.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/bundle/bundle.h"
+#include "core/retrieval/retrieval.h"
+#include "core/sketch/sketch.h"
+#include "firmware_app/flow/layout.h"
+
+namespace sketchmo::kiosk {
+
+// The searches the flow needs (an Engine in the kiosk, a fake in tests).
+class Retriever {
+ public:
+  virtual ~Retriever() = default;
+  virtual QueryStatus Prepare(const Posture2D& sketch, SketchQuery* out) = 0;
+  // Best candidates, distinct motions, nearest first; returns how many.
+  virtual int Candidates(const SketchQuery& query, std::span<Candidate> out) = 0;
+  virtual int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                       std::span<SequenceMatch> out, QueryStatus* status) = 0;
+};
+
+// The kiosk's Retriever: an Engine over a loaded bundle.
+class EngineRetriever final : public Retriever {
+ public:
+  explicit EngineRetriever(Engine* engine) : engine_(engine) {}
+  QueryStatus Prepare(const Posture2D& sketch, SketchQuery* out) override;
+  int Candidates(const SketchQuery& query, std::span<Candidate> out) override;
+  int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+               std::span<SequenceMatch> out, QueryStatus* status) override;
+
+ private:
+  Engine* engine_;
+};
+
+struct FlowConfig {
+  int width = 1920;  // canvas pixels
+  int height = 1080;
+  std::int64_t idle_timeout_us = 90'000'000;
+  double min_stroke_px = 4.0;  // shorter contacts in the drawing area are ignored (a tap)
+  SketchParams sketch{};
+  bool Validate() const {
+    return width >= 64 && height >= 64 && idle_timeout_us > 0 && sketch.Validate();
+  }
+};
+
+// One pointer sample in canvas pixels (y down); pressure in [0, 1].
+struct PointerSample {
+  float x = 0, y = 0;
+  float pressure = 1.0f;
+  std::int64_t time_us = 0;
+};
+
+inline constexpr int kMaxFlowStrokes = 16;
+inline constexpr int kMaxFlowStrokePoints = 1024;
+
+struct FlowStroke {
+  int count = 0;
+  std::array<Point2, kMaxFlowStrokePoints> points;  // canvas pixels, y down
+  std::array<float, kMaxFlowStrokePoints> pressure;
+};
+
+// What happened to one submitted sketch (for the report and the screen).
+struct SketchOutcome {
+  std::int64_t time_us = 0;
+  int strokes = 0;
+  bool answered = false;
+  std::string refusal;  // the visitor-facing reason when refused
+  std::vector<Candidate> candidates;
+  int picked = -1;     // index into candidates, or -1
+  bool added = false;  // went into the key-posture strip
+};
+
+struct SequenceEntry {
+  SketchQuery query;
+  Posture2D posture{};  // as labelled (y up)
+  bool has_pick = false;
+  Candidate pick{};
+};
+
+struct PlaybackState {
+  int motion = -1;  // bundle motion index
+  double time_s = 0;
+  bool playing = true;
+  double speed = 1.0;
+  bool loop = true;
+  double azimuth = 0, elevation = 0.15;      // radians
+  std::array<int, kMaxSequence> keyposes{};  // matched key postures, -1 = none
+  int keypose_count = 0;
+};
+
+class Flow {
+ public:
+  // `bundle` may be null (no attract animation, no playback); `retriever` must outlive the
+  // flow. False (with *error) on a bad config.
+  bool Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,
+            std::string* error);
+
+  // Pointer: a contact (pen tip, mouse button, finger) and its samples.
+  void PointerDown(const PointerSample& p);
+  void PointerMove(const PointerSample& p);
+  void PointerUp(const PointerSample& p);
+  // The pen hovers at (x, y) / left proximity (cursor shown / hidden).
+  void Hover(float x, float y, std::int64_t time_us);
+  void HoverEnd(std::int64_t time_us);
+  // Eraser contact or side button: remove the last stroke (drawing screen only).
+  void Undo(std::int64_t time_us);
+  // The tablet went away (an open stroke is dropped) / came back.
+  void DeviceLost(std::int64_t time_us);
+  void DeviceBack(std::int64_t time_us);
+  // Advances playback and checks the idle timeout. Call once per frame.
+  void Tick(std::int64_t time_us);
+
+  // State for the renderer and the report.
+  Screen screen() const { return screen_; }
+  const FlowConfig& config() const { return config_; }
+  const Bundle* bundle() const { return bundle_; }
+  int stroke_count() const { return stroke_count_; }
+  const FlowStroke& stroke(int i) const { return strokes_[static_cast<std::size_t>(i)]; }
+  bool drawing_stroke() const { return in_stroke_; }
+  // Joints recognised so far: the body's Head, Neck and Pelvis after stroke 1, all 12 once a
+  // 5-stroke sketch was labelled. Screen pixels, y down.
+  int overlay_joint_count() const { return overlay_count_; }
+  const std::array<Point2, kJointCount>& overlay() const { return overlay_; }
+  const std::string& message() const { return message_; }  // refusal or notice, "" = none
+  bool hovering() const { return hovering_; }
+  Point2 hover_point() const { return hover_; }
+  bool device_connected() const { return connected_; }
+  Button pressed_button() const { return pressed_; }
+
+  std::span<const Candidate> candidates() const {
+    return {candidates_.data(), static_cast<std::size_t>(candidate_count_)};
+  }
+  const Posture2D& sketch_posture() const { return sketch_posture_; }
+  int sequence_size() const { return sequence_size_; }
+  const SequenceEntry& sequence(int i) const { return sequence_[static_cast<std::size_t>(i)]; }
+  std::span<const SequenceMatch> results() const {
+    return {results_.data(), static_cast<std::size_t>(result_count_)};
+  }
+  const PlaybackState& playback() const { return playback_; }
+  // The attract loop's motion and its time (seconds into it).
+  int attract_motion() const { return attract_motion_; }
+  double attract_time_s() const { return attract_time_s_; }
+  std::int64_t now_us() const { return now_us_; }
+  // Seconds since the current screen was entered.
+  double screen_age_s() const { return (now_us_ - screen_since_us_) * 1e-6; }
+
+  // Every sketch submitted since Init, oldest first (kept to the last kMaxOutcomes).
+  static constexpr int kMaxOutcomes = 256;
+  const std::vector<SketchOutcome>& outcomes() const { return outcomes_; }
+  int timeouts() const { return timeouts_; }
+
+  // Actions (the buttons call these; tests may too).
+  void Press(Button button, std::int64_t time_us);
+  void PickCandidate(int i, std::int64_t time_us);
+  void RemovePosture(int i, std::int64_t time_us);
+  void OpenResult(int i, std::int64_t time_us);
+  void ScrubTo(double fraction);
+
+ private:
+  void Enter(Screen s, std::int64_t time_us);
+  void Activity(std::int64_t time_us);
+  void ResetToAttract(std::int64_t time_us);
+  void ClearStrokes();
+  void Submit(std::int64_t time_us);
+  void AddToSequence(const Candidate* pick, std::int64_t time_us);
+  void FindMotions(std::int64_t time_us);
+  void UpdateBodyOverlay();
+  void BeginStroke(const PointerSample& p);
+  void AppendToStroke(const PointerSample& p);
+  double MotionDuration(int motion) const;
+  float Fx(float x) const { return x / static_cast<float>(config_.width); }
+  float Fy(float y) const { return y / static_cast<float>(config_.height); }
+
+  FlowConfig config_{};
+  const Bundle* bundle_ = nullptr;
+  Retriever* retriever_ = nullptr;
+  bool ready_ = false;
+
+  Screen screen_ = Screen::kAttract;
+  std::int64_t now_us_ = 0, last_activity_us_ = 0, screen_since_us_ = 0, last_tick_us_ = 0;
+  bool started_ = false;
+
+  std::array<FlowStroke, kMaxFlowStrokes> strokes_{};
+  int stroke_count_ = 0;
+  bool in_stroke_ = false;
+  std::array<Point2, kJointCount> overlay_{};
+  int overlay_count_ = 0;
+  std::string message_;
+  bool hovering_ = false;
+  Point2 hover_{};
+  bool connected_ = true;
+
+  // The contact in progress and what it means.
+  enum class Gesture : std::uint8_t { kNone, kStroke, kButton, kTile, kRemove, kOrbit, kScrub };
+  Gesture gesture_ = Gesture::kNone;
+  Button pressed_ = Button::kNone;
+  int pressed_index_ = -1;
+  Point2 last_pointer_{};
+
+  SketchQuery query_{};
+  Posture2D sketch_posture_{};
+  std::array<Candidate, kTileCount> candidates_{};
+  int candidate_count_ = 0;
+
+  std::array<SequenceEntry, kMaxSequence> sequence_{};
+  int sequence_size_ = 0;
+  std::array<SequenceMatch, kTileCount> results_{};
+  int result_count_ = 0;
+  PlaybackState playback_{};
+
+  int attract_motion_ = 0;
+  double attract_time_s_ = 0;
+
+  std::vector<SketchOutcome> outcomes_;
+  int timeouts_ = 0;
+};
+
+}  // namespace sketchmo::kiosk

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#include "firmware_app/flow/layout.h"
+
+namespace sketchmo::kiosk {
+
+const char* ScreenName(Screen screen) {
+  switch (screen) {
+    case Screen::kAttract:
+      return "attract";
+    case Screen::kDrawing:
+      return "drawing";
+    case Screen::kCandidates:
+      return "candidates";
+    case Screen::kStrip:
+      return "strip";
+    case Screen::kResults:
+      return "results";
+    case Screen::kPlayback:
+      return "playback";
+  }
+  return "unknown";
+}
+
+const char* ButtonLabel(Button button) {
+  switch (button) {
+    case Button::kNone:
+      return "";
+    case Button::kUndo:
+      return "Undo";
+    case Button::kClear:
+      return "Clear";
+    case Button::kSearch:
+      return "Search";
+    case Button::kKeepDrawing:
+      return "Keep drawing";
+    case Button::kUseSketch:
+      return "Use my sketch";
+    case Button::kAddPosture:
+      return "Add a posture";
+    case Button::kFindMotions:
+      return "Find motions";
+    case Button::kNewSketch:
+      return "Start again";
+    case Button::kBackToStrip:
+      return "Back";
+    case Button::kPlayPause:
+      return "Play / pause";
+    case Button::kSpeed:
+      return "Speed";
+    case Button::kLoop:
+      return "Loop";
+    case Button::kBackToResults:
+      return "Results";
+  }
+  return "";
+}
+
+Button HitButton(Screen screen, float fx, float fy) {
+  for (const ButtonPlace& b : kButtons) {
+    if (b.screen == screen && b.rect.Contains(fx, fy)) return b.button;
+  }
+  return Button::kNone;
+}
+
+bool FindButton(Screen screen, Button button, FracRect* out) {
+  for (const ButtonPlace& b : kButtons) {
+    if (b.screen == screen && b.button == button) {
+      *out = b.rect;
+      return true;
+    }
+  }
+  return false;
+}
+
+FracRect TileRect(int i) {
+  const float x0 = 0.03f + 0.24f * static_cast<float>(i);
+  return {x0, 0.16f, x0 + 0.22f, 0.80f};
+}
+
+FracRect StripSlotRect(int i) {
+  const float x0 = 0.02f + 0.12f * static_cast<float>(i);
+  return {x0, 0.22f, x0 + 0.11f, 0.62f};
+}
+
+FracRect StripRemoveRect(int i) {
+  const FracRect s = StripSlotRect(i);
+  return {s.x0 + 0.02f, 0.64f, s.x1 - 0.02f, 0.71f};
+}
+
+}  // namespace sketchmo::kiosk

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// Text onto the RGBA canvas with SDL2_ttf: each TextItem is rendered once into a glyph surface
+// (cached by font size, colour and text) and blended into the canvas. Works without a video
+// driver, so headless screenshots carry the same text as the screen.
+#pragma once
+
+#include <map>
+#include <string>
+#include <tuple>
+
+#include "core/raster/raster.h"
+#include "firmware_app/render/screens.h"
+
+typedef struct _TTF_Font TTF_Font;
+struct SDL_Surface;
+
+namespace sketchmo::kiosk {
+
+// The default font (Debian's fonts-dejavu-core).
+inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+class TtfText {
+ public:
+  TtfText() = default;
+  TtfText(const TtfText&) = delete;
+  TtfText& operator=(const TtfText&) = delete;
+  ~TtfText();
+  // False with *error when SDL2_ttf cannot start or the font file cannot be opened.
+  bool Open(const std::string& font_path, std::string* error);
+  bool ready() const { return ready_; }
+  void Draw(const TextList& text, const raster::Canvas& canvas);
+
+ private:
+  TTF_Font* Font(int size);
+  SDL_Surface* Rendered(const TextItem& item, int size);
+
+  bool ready_ = false;
+  bool ttf_started_ = false;
+  std::string path_;
+  std::map<int, TTF_Font*> fonts_;
+  std::map<std::tuple<int, std::uint32_t, std::string>, SDL_Surface*> cache_;
+};
+
+}  // namespace sketchmo::kiosk
