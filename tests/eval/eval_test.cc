@@ -1,0 +1,219 @@
+// SPDX-License-Identifier: MIT
+// The evaluation's parts: the generator, the sketch simulator (through the kiosk's LabelSketch),
+// the 3D acceptance measure, the view offset and the baseline features.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "core/projection/projection.h"
+#include "core/sketch/sketch.h"
+#include "tools/eval/evaluation.h"
+#include "tools/eval/report.h"
+#include "tools/eval/simulator.h"
+
+namespace sketchmo::eval {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A figure standing in the x-y plane (facing +z), arms out and bent down, legs apart and bent.
+Pose3D Figure() {
+  return {{{0, 1.0, 0},
+           {0, 1.25, 0},
+           {0, 1.5, 0},
+           {0, 1.75, 0},
+           {0.3, 1.45, 0.05},
+           {0.55, 1.2, 0.1},
+           {-0.3, 1.45, 0},
+           {-0.5, 1.65, 0},
+           {0.15, 0.55, 0.1},
+           {0.25, 0.1, 0},
+           {-0.15, 0.55, 0},
+           {-0.2, 0.1, -0.1}}};
+}
+
+Pose3D TurnAboutY(const Pose3D& p, double a) {
+  Pose3D out = p;
+  for (int j = 0; j < kJointCount; ++j)
+    out[j] = {std::cos(a) * p[j].x + std::sin(a) * p[j].z, p[j].y,
+              -std::sin(a) * p[j].x + std::cos(a) * p[j].z};
+  return out;
+}
+
+TEST(EvalRngTest, SameSeedSameStreamAndRanges) {
+  Rng a(42), b(42), c(43);
+  bool differs = false;
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint64_t x = a.Next();
+    EXPECT_EQ(x, b.Next());
+    differs |= x != c.Next();
+  }
+  EXPECT_TRUE(differs);
+  Rng r(7);
+  double sum = 0, sq = 0;
+  std::set<int> below;
+  for (int i = 0; i < 20000; ++i) {
+    const double u = r.Uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    const double n = r.Normal();
+    sum += n;
+    sq += n * n;
+    const int k = r.Below(5);
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 5);
+    below.insert(k);
+  }
+  EXPECT_NEAR(sum / 20000, 0.0, 0.03);
+  EXPECT_NEAR(sq / 20000, 1.0, 0.05);
+  EXPECT_EQ(below.size(), 5u);
+}
+
+TEST(EvalSimulatorTest, ChainHeightIsSpinePlusMeanLeg) {
+  // Spine 0.75; legs: |(0.15,-0.45,0.1)| + |(0.1,-0.45,-0.1)| and |(-0.15,-0.45,0)| +
+  // |(-0.05,-0.45,-0.1)|.
+  const double l = std::sqrt(0.0225 + 0.2025 + 0.01) + std::sqrt(0.01 + 0.2025 + 0.01);
+  const double r = std::sqrt(0.0225 + 0.2025) + std::sqrt(0.0025 + 0.2025 + 0.01);
+  EXPECT_NEAR(ChainHeight(Figure()), 0.75 + (l + r) / 2, 1e-12);
+}
+
+TEST(EvalSimulatorTest, ExactSketchIsTheProjectionAndLabelsBack) {
+  Rng rng(1);
+  const SimulatedSketch s = SimulateSketch(Figure(), 0.0, 0.0, SimulatorParams::Exact(), rng);
+  ASSERT_EQ(s.strokes.size(), 5u);
+  EXPECT_FALSE(s.mirrored_arms || s.mirrored_legs);
+  // The body stroke runs pelvis -> head (no reversal), limbs in the order LArm RArm LLeg RLeg.
+  EXPECT_NEAR(s.strokes[0].front().x, s.drawn[kPelvis].x, 1e-9);
+  EXPECT_NEAR(-s.strokes[0].front().y, s.drawn[kPelvis].y, 1e-9);
+  EXPECT_NEAR(s.strokes[0].back().x, s.drawn[kHead].x, 1e-9);
+  EXPECT_NEAR(-s.strokes[2].back().y, s.drawn[kRHand].y, 1e-9);
+  // Drawn = projection scaled: the head-pelvis distance is the scale times 0.75 m.
+  const double scale =
+      std::hypot(s.drawn[kHead].x - s.drawn[kPelvis].x, s.drawn[kHead].y - s.drawn[kPelvis].y) /
+      0.75;
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_NEAR(s.drawn[j].x - s.drawn[kPelvis].x, scale * s.projected[j].x, 1e-9) << j;
+    EXPECT_NEAR(s.drawn[j].y - s.drawn[kPelvis].y, scale * s.projected[j].y, 1e-9) << j;
+  }
+  // The kiosk's labeller finds the drawn hands, feet, elbows and knees (up to left/right).
+  std::vector<StrokeView> views;
+  for (const auto& st : s.strokes) views.push_back({st.data(), static_cast<int>(st.size())});
+  LabelledSketch out;
+  ASSERT_EQ(LabelSketch(views, SketchParams{}, &out), SketchStatus::kOk);
+  double best = 1e9;
+  for (const Posture2D& l : LeftRightLabellings(out.joints)) {
+    double worst = 0;
+    for (int j : {kPelvis, kHead, kLElbow, kLHand, kRElbow, kRHand, kLKnee, kLFoot, kRKnee, kRFoot})
+      worst = std::max(worst, std::hypot(l[j].x - s.drawn[j].x, l[j].y - s.drawn[j].y));
+    best = std::min(best, worst);
+  }
+  EXPECT_LT(best, 0.03 * scale);  // smoothing rounds the elbow/knee corners a little
+}
+
+TEST(EvalSimulatorTest, DeterministicFinitePointsAndBodyFirst) {
+  SimulatorParams sp;
+  sp.lr_confusion = 0.5;
+  Rng a(9), b(9);
+  int reversed = 0, mirrored = 0;
+  for (int i = 0; i < 50; ++i) {
+    const SimulatedSketch x = SimulateSketch(Figure(), 0.3 * i, 0.1, sp, a);
+    const SimulatedSketch y = SimulateSketch(Figure(), 0.3 * i, 0.1, sp, b);
+    ASSERT_EQ(x.strokes.size(), 5u);
+    for (std::size_t k = 0; k < 5; ++k) {
+      ASSERT_EQ(x.strokes[k].size(), y.strokes[k].size());
+      ASSERT_GE(x.strokes[k].size(), 2u);
+      for (std::size_t p = 0; p < x.strokes[k].size(); ++p) {
+        ASSERT_EQ(x.strokes[k][p].x, y.strokes[k][p].x);
+        ASSERT_TRUE(std::isfinite(x.strokes[k][p].x) && std::isfinite(x.strokes[k][p].y));
+        ASSERT_GE(x.strokes[k][p].x, 0);  // on the canvas
+        ASSERT_LE(x.strokes[k][p].y, 800);
+      }
+    }
+    // Stroke 0 is the body: one of its ends is near the drawn head, the other near the pelvis.
+    const Point2 f = x.strokes[0].front(), e = x.strokes[0].back();
+    const double dh = std::min(std::hypot(f.x - x.drawn[kHead].x, -f.y - x.drawn[kHead].y),
+                               std::hypot(e.x - x.drawn[kHead].x, -e.y - x.drawn[kHead].y));
+    EXPECT_LT(dh, 60);
+    reversed += std::hypot(f.x - x.drawn[kHead].x, -f.y - x.drawn[kHead].y) == dh;
+    mirrored += x.mirrored_arms || x.mirrored_legs;
+  }
+  EXPECT_GT(reversed, 10);  // both directions occur
+  EXPECT_LT(reversed, 40);
+  EXPECT_GT(mirrored, 10);
+  EXPECT_LT(mirrored, 40);
+}
+
+TEST(EvalSimulatorTest, ElevationAndAzimuthReachTheProjection) {
+  Rng rng(3);
+  const SimulatedSketch s = SimulateSketch(Figure(), 1.0, 0.2, SimulatorParams::Exact(), rng);
+  const Posture2D p = ProjectPose(Figure(), 1.0, 0.2);
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_DOUBLE_EQ(s.projected[j].x, p[j].x);
+    EXPECT_DOUBLE_EQ(s.projected[j].y, p[j].y);
+  }
+}
+
+TEST(EvalPoseErrorTest, InvariantToRootAndYawAndLabelling) {
+  const Pose3D a = Figure();
+  EXPECT_NEAR(PoseError(a, a, false), 0, 1e-12);
+  Pose3D moved = TurnAboutY(a, 1.3);
+  for (Point3& p : moved) p = {p.x + 4, p.y + 0.2, p.z - 7};
+  EXPECT_NEAR(PoseError(a, moved, false), 0, 1e-9);
+  Pose3D swapped;  // the legs' labels exchanged: the same figure, another labelling
+  for (int j = 0; j < kJointCount; ++j) swapped[j] = a[kLabellingJoint[2][j]];
+  EXPECT_NEAR(PoseError(a, swapped, true), 0, 1e-12);
+  EXPECT_GT(PoseError(a, swapped, false), 0.05);
+}
+
+TEST(EvalPoseErrorTest, KnownOffsetInBodyHeights) {
+  const Pose3D a = Figure();
+  Pose3D b = a;
+  for (int j = 1; j < kJointCount; ++j) b[j].y += 0.1;  // every joint but the root, straight up
+  // Vertical offsets cannot be turned away: the mean error is 11/12 x 0.1 m.
+  EXPECT_NEAR(PoseError(a, b, false), 11.0 / 12 * 0.1 / ChainHeight(a), 1e-9);
+}
+
+TEST(EvalViewOffsetTest, DistanceFromNearestView) {
+  const double deg = kPi / 180;
+  EXPECT_NEAR(ViewOffsetDeg(0), 0, 1e-9);
+  EXPECT_NEAR(ViewOffsetDeg(22.5 * deg), 22.5, 1e-9);
+  EXPECT_NEAR(ViewOffsetDeg(50 * deg), 5, 1e-9);
+  EXPECT_NEAR(ViewOffsetDeg(-10 * deg), 10, 1e-9);
+  EXPECT_NEAR(ViewOffsetDeg(ViewAzimuth(7) + 3 * deg), 3, 1e-9);
+}
+
+TEST(EvalBaselineFeaturesTest, LimbDirectionsAndJointCoordinates) {
+  Posture2D p{};
+  // Pelvis (0,0) Spine (0,1) Neck (0,2) Head (0,3); LElbow (1,2) LHand (2,2) RElbow = RHand
+  // (-1,2) (a zero-length forearm); legs straight down to (+-1,-4).
+  p[kSpine] = {0, 1}, p[kNeck] = {0, 2}, p[kHead] = {0, 3};
+  p[kLElbow] = {1, 2}, p[kLHand] = {2, 2}, p[kRElbow] = {-1, 2}, p[kRHand] = {-1, 2};
+  p[kLKnee] = {1, -2}, p[kLFoot] = {1, -4}, p[kRKnee] = {-1, -2}, p[kRFoot] = {-1, -4};
+  float d[kLimbDirectionDims];
+  LimbDirectionFeatures(p, d);
+  EXPECT_FLOAT_EQ(d[0], 0.5f);  // Pelvis -> Spine is (0, 1) -> (0.5, 1)
+  EXPECT_FLOAT_EQ(d[1], 1.0f);
+  EXPECT_FLOAT_EQ(d[8], 1.0f);  // LElbow -> LHand is (1, 0)
+  EXPECT_FLOAT_EQ(d[9], 0.5f);
+  EXPECT_FLOAT_EQ(d[12], 0.5f);  // RElbow -> RHand has no length: (0, 0)
+  EXPECT_FLOAT_EQ(d[13], 0.5f);
+  EXPECT_FLOAT_EQ(d[17], 0.0f);  // LKnee -> LFoot points down
+  float c[kJointCoordinateDims];
+  JointCoordinateFeatures(p, c);
+  // H = Head to mid-feet = 7: Head (0, 3/7) -> (0.5, (3/7 + 1) / 2).
+  EXPECT_FLOAT_EQ(c[2 * kHead], 0.5f);
+  EXPECT_NEAR(c[2 * kHead + 1], (3.0 / 7 + 1) / 2, 1e-6);
+  EXPECT_NEAR(c[2 * kLHand], (2.0 / 7 + 1) / 2, 1e-6);
+}
+
+TEST(EvalReportTest, PercentWithInterval) {
+  EXPECT_EQ(Percent(0, 0), "-");
+  EXPECT_EQ(Percent(953, 1000), "95.3");
+  EXPECT_EQ(Percent(500, 100, false), "500.0");
+  EXPECT_EQ(Percent(50, 100, true), "50.0 ±9.8");
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
