@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <new>
 #include <numbers>
 
 namespace sketchmo {
@@ -306,10 +307,14 @@ void ScaleDescriptor(const RawDescriptor& raw, Descriptor* out) {
 
 DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorQuantiser& quantiser,
                                    Descriptor* out) {
-  RawDescriptor raw;
-  const DescriptorStatus status = ComputeRawDescriptor(posture, &raw);
+  // Raw storage rather than `RawDescriptor raw;`, whose member initialisers would clear 6 KB
+  // per call that ComputeRawDescriptor overwrites anyway (a byte array implicitly creates the
+  // aggregate, C++20 [intro.object]).
+  alignas(RawDescriptor) std::byte storage[sizeof(RawDescriptor)];
+  RawDescriptor* raw = std::launder(reinterpret_cast<RawDescriptor*>(storage));
+  const DescriptorStatus status = ComputeRawDescriptor(posture, raw);
   if (status != DescriptorStatus::kOk) return status;
-  DiscretiseDescriptor(raw, quantiser, out);
+  DiscretiseDescriptor(*raw, quantiser, out);
   return DescriptorStatus::kOk;
 }
 
