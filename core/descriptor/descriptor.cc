@@ -64,15 +64,16 @@ double Length(Point2 a, Point2 b) {
 }
 
 // Equal bins over [0, 1], half-open on the right with the last closed; a value is replaced by
-// its bin's upper edge (k + 1) / n. Values outside [0, 1] (and NaN) go to the end bins.
+// its bin's upper edge (k + 1) / n. Above 1 and NaN go to the last bin. Below 0 (never in a raw
+// descriptor) gives 1/n down to -1/n, and 0 below that.
 class Bins {
  public:
   Bins(int n, double inv_n) : n_(n), last_(n - 1), inv_n_(inv_n) {}
   float UpperEdge(double v) const {
     double x = v * n_;
-    x = x > 0.0 ? x : 0.0;
     x = x < last_ ? x : last_;
-    // x >= 0, so truncation is floor (and needs no SSE4.1).
+    x = x > -1.0 ? x : -1.0;  // cheaper than 0 here, and keeps the cast defined
+    // x >= 0: truncation is floor, and needs no SSE4.1.
     const int k = static_cast<int>(x);
     return static_cast<float>((k + 1) * inv_n_);
   }
