@@ -175,6 +175,17 @@ TEST(EvalPoseErrorTest, KnownOffsetInBodyHeights) {
   EXPECT_NEAR(PoseError(a, b, false), 11.0 / 12 * 0.1 / ChainHeight(a), 1e-9);
 }
 
+TEST(EvalPoseErrorTest, ViewErrorSeesOnlyTheDrawing) {
+  const Pose3D a = Figure();
+  EXPECT_NEAR(ViewError(a, ViewAzimuth(3), 0, a, 3), 0, 1e-12);
+  EXPECT_GT(ViewError(a, ViewAzimuth(3), 0, a, 4), 0.02);
+  // Seen from the side (view 3 looks along x), a depth change in x is invisible in 2D.
+  Pose3D deeper = a;
+  deeper[kLHand].x += 0.3;
+  EXPECT_NEAR(ViewError(a, ViewAzimuth(3), 0, deeper, 3), 0, 1e-12);
+  EXPECT_GT(PoseError(a, deeper, true), 0.01);
+}
+
 TEST(EvalViewOffsetTest, DistanceFromNearestView) {
   const double deg = kPi / 180;
   EXPECT_NEAR(ViewOffsetDeg(0), 0, 1e-9);

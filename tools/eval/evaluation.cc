@@ -64,6 +64,21 @@ double PoseError(const Pose3D& query, const Pose3D& candidate, bool any_labellin
   return best;
 }
 
+double ViewError(const Pose3D& query, double azimuth, double elevation, const Pose3D& candidate,
+                 int view) {
+  const double h = std::max(ChainHeight(query), 1e-9);
+  const Posture2D a = ProjectPose(query, azimuth, elevation);
+  const std::array<Posture2D, 4> bs =
+      LeftRightLabellings(ProjectPose(candidate, ViewAzimuth(view)));
+  double best = std::numeric_limits<double>::infinity();
+  for (const Posture2D& b : bs) {
+    double sum = 0;
+    for (int j = 0; j < kJointCount; ++j) sum += std::hypot(a[j].x - b[j].x, a[j].y - b[j].y);
+    best = std::min(best, sum / kJointCount / h);
+  }
+  return best;
+}
+
 double ViewOffsetDeg(double azimuth) {
   const double step = 2 * kPi / kViewCount;
   double r = std::fmod(azimuth, step);
@@ -259,14 +274,13 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
   std::vector<Candidate> cands(kMaxTopK);
   for (const SingleQuery& q : singles) {
     SingleOutcome s;
-    s.best_error = 9;
     SketchQuery sq;
     if (q.labelled && method.Prepare(q.joints, &sq)) {
       for (const bool several : {false, true}) {
         QueryOptions qo;
         qo.top_k = 4;
         qo.distinct_motions = !several;
-        qo.brute_force = o.brute_force;
+        qo.brute_force = o.brute_force || method.dims() > 128;
         const int found = method.engine().QueryPosture(sq, qo, cands);
         for (int c = 0; c < found; ++c) {
           const Pose3D cand = b.KeyposePose(cands[c].keypose);
@@ -277,8 +291,13 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
             continue;
           }
           s.best_error = std::min(s.best_error, e);
+          if (c == 0) s.first_error = e;
           s.top4 |= ok;
           s.top1 |= ok && c == 0;
+          const bool view_ok =
+              ViewError(q.pose, q.azimuth, q.elevation, cand, cands[c].view) <= o.accept_error;
+          s.view4 |= view_ok;
+          s.view1 |= view_ok && c == 0;
           s.top4_strict |= PoseError(q.pose, cand, false) <= o.accept_error;
           const bool same = cands[c].motion == q.motion &&
                             std::abs(b.keyposes[static_cast<std::size_t>(cands[c].keypose)].time_s -

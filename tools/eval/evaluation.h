@@ -38,7 +38,8 @@ struct EvalOptions {
   double same_motion_s = 0.5;   // "same motion" window
   double sequence_gap_s = 0.5;  // least time between two postures of a sequence
   SimulatorParams sim;
-  bool brute_force = false;  // exact either way; only speed differs
+  bool brute_force = false;  // exact either way; only speed differs (above 128 dims single
+                             // postures always scan: there the tree is slower)
 };
 
 // One simulated query, shared by every method.
@@ -106,8 +107,17 @@ struct SingleOutcome {
   bool top4_strict = false;           // ... with the labels as drawn
   bool same1 = false, same4 = false;  // same motion within +-same_motion_s
   bool top4_several = false;          // top 4 without one-per-motion diversification
-  double best_error = 0;              // least PoseError among the 4 (9 when refused)
+  bool view1 = false, view4 = false;  // 2D: the candidate as seen from its view (ViewError)
+  double best_error = 9;              // least PoseError among the 4 (9 when refused or none)
+  double first_error = 9;             // PoseError of the first candidate
 };
+
+// Mean 2D joint error in body heights (ChainHeight of `query`) between `query` seen from
+// (azimuth, elevation) and `candidate` seen from database view `view`, both pelvis-centred,
+// the least over the candidate's four labellings: "looks like the drawing's target from where
+// the user stood", which the 3D measure cannot see when two poses differ only in depth.
+double ViewError(const Pose3D& query, double azimuth, double elevation, const Pose3D& candidate,
+                 int view);
 
 struct MethodResult {
   std::string name;

@@ -22,6 +22,12 @@ std::string OffsetLabel(int b) {
 
 double Share(int hits, int n) { return n ? static_cast<double>(hits) / n : 0; }
 
+// Acceptance thresholds (body heights) of the sensitivity table.
+constexpr double kThresholds[] = {0.05, 0.075, 0.1, 0.15, 0.2};
+int Below(const std::vector<double>& v, double thr) {
+  return static_cast<int>(std::count_if(v.begin(), v.end(), [&](double e) { return e <= thr; }));
+}
+
 std::vector<std::string> Words(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream in(s);
@@ -33,8 +39,7 @@ std::vector<std::string> Words(const std::string& s) {
 Tally Total(const ReportInput& in, const MethodResult& m) {
   Tally t;
   for (std::size_t i = 0; i < in.singles.size(); ++i) t.AddSingle(in.singles[i], m.single[i]);
-  for (std::size_t i = 0; i < in.sequences.size(); ++i)
-    t.AddSequence(in.sequences[i], m.seq_rank[i]);
+  for (std::size_t i = 0; i < m.seq_rank.size(); ++i) t.AddSequence(in.sequences[i], m.seq_rank[i]);
   return t;
 }
 
@@ -44,7 +49,7 @@ std::map<std::string, Tally> ByCategory(const ReportInput& in, const MethodResul
     for (const std::string& w :
          Words(in.categories[static_cast<std::size_t>(in.singles[i].motion)]))
       out[w].AddSingle(in.singles[i], m.single[i]);
-  for (std::size_t i = 0; i < in.sequences.size(); ++i)
+  for (std::size_t i = 0; i < m.seq_rank.size(); ++i)
     for (const std::string& w :
          Words(in.categories[static_cast<std::size_t>(in.sequences[i].motion)]))
       out[w].AddSequence(in.sequences[i], m.seq_rank[i]);
@@ -74,8 +79,18 @@ void CsvTally(std::ostream& o, const std::string& section, const std::string& me
     row("same_motion_top4", t.same4, t.n);
     row("single_top4_several_per_motion", t.several4, t.n);
     row("refused", t.refused, t.n);
+    row("view_top1", t.view1, t.n);
+    row("view_top4", t.view4, t.n);
+    for (double thr : kThresholds) {
+      char top1[40], top4[40];  // (snprintf: GCC 12 warns falsely on string +, -Wrestrict)
+      std::snprintf(top1, sizeof top1, "single_top1@%g", thr);
+      std::snprintf(top4, sizeof top4, "single_top4@%g", thr);
+      row(top1, Below(t.first_error, thr), t.n);
+      row(top4, Below(t.best_error, thr), t.n);
+    }
   }
   if (t.seq_n) {
+    row("sequence_refused", t.seq_refused, t.seq_n);
     row("sequence_top1", t.seq1, t.seq_n);
     row("sequence_top4", t.seq4, t.seq_n);
   }
@@ -167,10 +182,15 @@ void Tally::AddSingle(const SingleQuery& q, const SingleOutcome& s) {
   same1 += s.same1;
   same4 += s.same4;
   several4 += s.top4_several;
+  view1 += s.view1;
+  view4 += s.view4;
+  best_error.push_back(s.best_error);
+  first_error.push_back(s.first_error);
 }
 
-void Tally::AddSequence(const SequenceQuery&, int rank) {
+void Tally::AddSequence(const SequenceQuery& q, int rank) {
   ++seq_n;
+  seq_refused += !q.labelled;
   seq1 += rank == 1;
   seq4 += rank >= 1 && rank <= 4;
 }
@@ -287,28 +307,45 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
                 static_cast<int>(in.singles.size()))
      << "% of queries some key posture of the bundle is acceptable\n";
   md << in.notes << "\n";
-  md << "## Summary\n\n| method | dims | single top-1 % | single top-4 % (95% CI) | top-4, labels "
-        "as drawn % | same motion ±0.5 s top-4 % | top-4 several per motion % | sequence "
-        "top-1 % | sequence top-4 % | refused % | seconds |\n|---|---|---|---|---|---|---|---|"
-        "---|---|---|\n";
+  md << "## Summary\n\nSingle: an acceptable posture (3D) among the first 1 / 4 candidates "
+        "(one per motion); refused sketches count as failures. 2D view: the candidate seen from "
+        "its database view within the threshold of the target seen from the query's view.\n\n"
+        "| method | dims | single top-1 % | single top-4 % (95% CI) | top-4, labels "
+        "as drawn % | 2D view top-4 % | same motion ±0.5 s top-4 % | top-4 several per motion % "
+        "| sequence top-1 % | sequence top-4 % (95% CI) | refused % (single / sequence) | "
+        "seconds |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MethodResult& m : in.methods) {
     const Tally t = Total(in, m);
     char secs[16];
     std::snprintf(secs, sizeof secs, "%.1f", m.seconds);
     md << "| " << m.name << " | " << m.dims << " | " << Percent(t.top1, t.n) << " | "
        << Percent(t.top4, t.n, true) << " | " << Percent(t.strict4, t.n) << " | "
-       << Percent(t.same4, t.n) << " | " << Percent(t.several4, t.n) << " | "
-       << Percent(t.seq1, t.seq_n) << " | " << Percent(t.seq4, t.seq_n, true) << " | "
-       << Percent(t.refused, t.n) << " | " << secs << " |\n";
+       << Percent(t.view4, t.n) << " | " << Percent(t.same4, t.n) << " | "
+       << Percent(t.several4, t.n) << " | " << Percent(t.seq1, t.seq_n) << " | "
+       << Percent(t.seq4, t.seq_n, true) << " | " << Percent(t.refused, t.n) << " / "
+       << Percent(t.seq_refused, t.seq_n) << " | " << secs << " |\n";
+  }
+  md << "\n### Acceptance threshold sensitivity (single top-1 / top-4 %)\n\n| method |";
+  for (double thr : kThresholds) md << " <= " << thr << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < std::size(kThresholds); ++i) md << "---|";
+  md << "\n";
+  for (const MethodResult& m : in.methods) {
+    const Tally t = Total(in, m);
+    md << "| " << m.name << " |";
+    for (double thr : kThresholds)
+      md << ' ' << Percent(Below(t.first_error, thr), t.n) << " / "
+         << Percent(Below(t.best_error, thr), t.n) << " |";
+    md << "\n";
   }
   md << "\n![single-posture success vs dimensions](sweep.svg)\n\n";
   if (!in.sweep.empty()) {
-    md << "## Dimension sweep (LS smallest)\n\n| dims | single top-1 % | single top-4 % | "
-          "sequence top-4 % |\n|---|---|---|---|\n";
+    md << "## Dimension sweep (LS smallest, single postures)\n\n| dims | single top-1 % | "
+          "single top-4 % | 2D view top-4 % |\n|---|---|---|---|\n";
     for (const MethodResult& m : in.sweep) {
       const Tally t = Total(in, m);
       md << "| " << m.dims << " | " << Percent(t.top1, t.n) << " | " << Percent(t.top4, t.n)
-         << " | " << Percent(t.seq4, t.seq_n) << " |\n";
+         << " | " << Percent(t.view4, t.n) << " |\n";
     }
     md << "\n";
   }

@@ -15,7 +15,9 @@ inline constexpr int kResultsVersion = 1;
 // Counts over a subset of the queries.
 struct Tally {
   int n = 0, refused = 0, top1 = 0, top4 = 0, strict4 = 0, same1 = 0, same4 = 0, several4 = 0;
-  int seq_n = 0, seq1 = 0, seq4 = 0;
+  int view1 = 0, view4 = 0;
+  int seq_n = 0, seq_refused = 0, seq1 = 0, seq4 = 0;
+  std::vector<double> best_error, first_error;  // per single query, for other thresholds
   void AddSingle(const SingleQuery& q, const SingleOutcome& s);
   void AddSequence(const SequenceQuery& q, int rank);
 };

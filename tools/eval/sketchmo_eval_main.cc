@@ -233,7 +233,12 @@ int main(int argc, char** argv) {
         auto m = Method::From2gpd("ls-smallest-" + std::to_string(k), bundle, full,
                                   Prefix(ranked_small, k), &error);
         if (!m) return fail(error);
-        in.sweep.push_back(run(m.get()));
+        // Single postures only: the sweep is the paper's accuracy-vs-dimension curve, and
+        // sequences at hundreds of dims cost minutes (the sequence search uses the tree).
+        MethodResult r = RunMethod(*m, in.singles, {}, eo);
+        r.seq_rank.clear();
+        Log(r, in.singles, {});
+        in.sweep.push_back(std::move(r));
       }
     }
   }
