@@ -1,0 +1,416 @@
+// SPDX-License-Identifier: MIT
+// sketchmo-session-gen: writes the kiosk's recorded test sessions (tests/data/sessions/) as
+// evemu files, on the description of a real tablet, from key postures of a bundle built from
+// the shipped corpus. Each session gets NAME.evemu and NAME.expect.json; the expectation's
+// "intent" fields (what the script does by construction) are (re)written here, the observed
+// fields (candidates, motions, thumbnail) are kept: tests/kiosk fills them on request.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/bundle/bundle.h"
+#include "core/projection/projection.h"
+#include "tools/pen_session/evemu.h"
+#include "tools/session_gen/pen_script.h"
+
+namespace sketchmo::session_gen {
+namespace {
+
+using json = nlohmann::ordered_json;
+using Strokes = std::vector<std::vector<CanvasPoint>>;
+
+constexpr int kWidth = 1920, kHeight = 1080;
+constexpr double kFigureHeightPx = 560, kCentreX = 960, kCentreY = 520, kStepPx = 6;
+
+struct Posture {
+  std::string motion;
+  int keypose = 0;
+  int view = 1;
+  Posture2D joints{};  // canvas pixels, y down
+};
+
+Posture PostureOf(const Bundle& b, const std::string& motion, double fraction, int view) {
+  Posture p;
+  p.motion = motion;
+  p.view = view;
+  for (const BundleMotion& m : b.motions) {
+    if (m.name != motion) continue;
+    p.keypose = m.first_keypose + static_cast<int>(fraction * (m.keypose_count - 1));
+    const Posture2D q = ProjectPose(b.KeyposePose(p.keypose), ViewAzimuth(view));
+    double y0 = 1e9, y1 = -1e9, x0 = 1e9, x1 = -1e9;
+    for (const Point2& j : q) {
+      y0 = std::min(y0, j.y), y1 = std::max(y1, j.y);
+      x0 = std::min(x0, j.x), x1 = std::max(x1, j.x);
+    }
+    const double s = kFigureHeightPx / std::max(1e-6, y1 - y0);
+    for (int i = 0; i < kJointCount; ++i) {
+      p.joints[i] = {kCentreX + s * (q[i].x - (x0 + x1) / 2),
+                     kCentreY - s * (q[i].y - (y0 + y1) / 2)};
+    }
+    return p;
+  }
+  std::fprintf(stderr, "sketchmo-session-gen: no motion %s in the bundle\n", motion.c_str());
+  std::exit(1);
+}
+
+std::vector<CanvasPoint> Chain(const Posture& p, std::initializer_list<int> joints) {
+  std::vector<CanvasPoint> line;
+  const int n = static_cast<int>(joints.size());
+  int i = 0;
+  for (int j : joints) {
+    // Pressure rises into the stroke and eases off at its end, as hands do.
+    const double f = n > 1 ? double(i++) / (n - 1) : 0;
+    line.push_back({p.joints[j].x, p.joints[j].y, 0.35 + 0.4 * std::sin(3.14159 * f) + 0.1 * f});
+  }
+  return Sample(line, kStepPx);
+}
+
+// Body, left arm, right arm, left leg, right leg; the usual way to draw one.
+Strokes FigureStrokes(const Posture& p) {
+  return {Chain(p, {kHead, kNeck, kSpine, kPelvis}), Chain(p, {kNeck, kLElbow, kLHand}),
+          Chain(p, {kNeck, kRElbow, kRHand}), Chain(p, {kPelvis, kLKnee, kLFoot}),
+          Chain(p, {kPelvis, kRKnee, kRFoot})};
+}
+
+void Wobble(Strokes* strokes, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> jitter(0.0, 1.2);
+  std::uniform_real_distribution<double> phase(0, 6.28);
+  for (auto& s : *strokes) {
+    const double px = phase(rng), py = phase(rng);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s[i].x += 5 * std::sin(0.13 * i + px) + jitter(rng);
+      s[i].y += 5 * std::sin(0.11 * i + py) + jitter(rng);
+    }
+  }
+}
+
+void DrawAll(PenScript& pen, const Strokes& strokes) {
+  for (const auto& s : strokes) {
+    pen.Stroke(s);
+    pen.HoverTo({pen.cursor().x + 30, pen.cursor().y - 40, 0}, 0.25);
+  }
+}
+
+void TapNamed(PenScript& pen, const std::string& name) {
+  for (const TapTarget& t : kTapTargets) {
+    if (name == t.name) {
+      pen.HoverTo({t.fx * (kWidth - 1), t.fy * (kHeight - 1), 0}, 0.4);
+      pen.Tap(t.fx, t.fy);
+      pen.Wait(0.3);
+      return;
+    }
+  }
+  std::fprintf(stderr, "sketchmo-session-gen: no tap target %s\n", name.c_str());
+  std::exit(1);
+}
+
+void TapTile(PenScript& pen, int i) {
+  pen.HoverTo({TileCentreX(i) * (kWidth - 1), kTileCentreY * (kHeight - 1), 0}, 0.4);
+  pen.Tap(TileCentreX(i), kTileCentreY);
+  pen.Wait(0.3);
+}
+
+std::vector<CanvasPoint> Scribble(std::mt19937& rng, double cx, double cy, double r, int turns) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<CanvasPoint> line;
+  for (int i = 0; i < turns; ++i) line.push_back({cx + r * u(rng), cy + r * u(rng), 0.5});
+  return Sample(line, kStepPx);
+}
+
+struct Scenario {
+  std::string name;
+  std::string intent;
+  std::vector<std::string> args;
+  std::string source_motion;  // the motion the first sketch was drawn from ("" = none)
+  json expect;                // intent fields
+  std::function<void(PenScript&)> script;
+  int rotate = 0;
+};
+
+std::vector<Scenario> Scenarios(const Bundle& b) {
+  const Posture balance = PostureOf(b, "49_18", 0.5, 1);
+  const Posture karate = PostureOf(b, "135_06", 0.3, 2);
+  const Posture sword = PostureOf(b, "02_08", 0.5, 1);
+  const Posture cart1 = PostureOf(b, "49_07", 0.2, 1), cart2 = PostureOf(b, "49_07", 0.5, 1),
+                cart3 = PostureOf(b, "49_07", 0.8, 1);
+  std::vector<Scenario> out;
+  auto add = [&](Scenario s) { out.push_back(std::move(s)); };
+
+  add({"clean_to_playback",
+       "a clean 5-stroke posture, pick the first candidate, find motions, play the first one",
+       {},
+       "49_18",
+       json{{"strokes", 8},
+            {"final_screen", "playback"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         pen.EnterProximity({900, 300, 0});
+         DrawAll(pen, FigureStrokes(balance));
+         TapTile(pen, 0);
+         TapNamed(pen, "strip.find_motions");
+         TapTile(pen, 0);
+         pen.HoverTo({1500, 400, 0}, 2.0);
+       }});
+  add({"order_and_direction",
+       "legs first, every stroke drawn the other way round",
+       {},
+       "135_06",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         Strokes s = FigureStrokes(karate);
+         for (auto& st : s) std::reverse(st.begin(), st.end());
+         DrawAll(pen, {s[0], s[4], s[3], s[1], s[2]});
+       }});
+  add({"wobbly_hand",
+       "the same figure drawn by a shaky hand",
+       {},
+       "02_08",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         Strokes s = FigureStrokes(sword);
+         Wobble(&s, 7);
+         DrawAll(pen, s);
+       }});
+  add({"eraser_undo",
+       "a stray stroke in the middle, removed with the eraser end",
+       {},
+       "49_18",
+       json{{"strokes", 6},
+            {"undos", 1},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         std::mt19937 rng(3);
+         DrawAll(pen, {s[0], s[1]});
+         pen.Stroke(Scribble(rng, 300, 300, 60, 6));
+         pen.EraserTap({300, 300, 0});
+         pen.EnterProximity({900, 300, 0});
+         DrawAll(pen, {s[2], s[3], s[4]});
+       }});
+  add({"side_button_undo",
+       "a stray stroke removed with the pen's side button",
+       {},
+       "135_06",
+       json{{"strokes", 6},
+            {"undos", 1},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(karate);
+         std::mt19937 rng(4);
+         DrawAll(pen, {s[0], s[1], s[2]});
+         pen.Stroke(Scribble(rng, 1600, 300, 80, 5));
+         pen.HoverTo({1500, 350, 0}, 0.2);
+         pen.SideButton();
+         DrawAll(pen, {s[3], s[4]});
+       }});
+  add({"refused_four_strokes",
+       "four strokes, then Search: refused",
+       {},
+       "",
+       json{{"strokes", 5},
+            {"final_screen", "drawing"},
+            {"device_lost", false},
+            {"outcomes", {"refused"}},
+            {"refusal_contains", "5"}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         DrawAll(pen, {s[0], s[1], s[2], s[3]});
+         TapNamed(pen, "drawing.search");
+       }});
+  add({"refused_scribble",
+       "five scribbles: refused",
+       {},
+       "",
+       json{{"strokes", 5},
+            {"final_screen", "drawing"},
+            {"device_lost", false},
+            {"outcomes", {"refused"}}},
+       [=](PenScript& pen) {
+         std::mt19937 rng(11);
+         for (int i = 0; i < 5; ++i) {
+           pen.Stroke(Scribble(rng, 300 + 320 * i, 300 + 90 * (i % 3), 100, 8));
+           pen.HoverTo({300.0 + 320 * i + 150, 600, 0}, 0.2);
+         }
+       }});
+  add({"sequence_of_three",
+       "three postures of one motion in order, then find motions",
+       {},
+       "49_07",
+       json{{"strokes", 21},
+            {"final_screen", "results"},
+            {"device_lost", false},
+            {"outcomes", {"answer", "answer", "answer"}}},
+       [=](PenScript& pen) {
+         const Posture* seq[] = {&cart1, &cart2, &cart3};
+         for (int i = 0; i < 3; ++i) {
+           DrawAll(pen, FigureStrokes(*seq[i]));
+           TapNamed(pen, "candidates.use_sketch");
+           TapNamed(pen, i < 2 ? "strip.add_posture" : "strip.find_motions");
+         }
+       }});
+  add({"strip_add_remove",
+       "two postures into the strip (one as drawn, one picked), then remove the first",
+       {},
+       "49_07",
+       json{{"strokes", 14},
+            {"final_screen", "strip"},
+            {"device_lost", false},
+            {"outcomes", {"answer", "answer"}},
+            {"sequence_size", 1}},
+       [=](PenScript& pen) {
+         DrawAll(pen, FigureStrokes(cart2));
+         TapNamed(pen, "candidates.use_sketch");
+         TapNamed(pen, "strip.add_posture");
+         DrawAll(pen, FigureStrokes(cart3));
+         TapTile(pen, 0);
+         pen.HoverTo({RemoveCentreX(0) * (kWidth - 1), kRemoveCentreY * (kHeight - 1), 0}, 0.4);
+         pen.Tap(RemoveCentreX(0), kRemoveCentreY);
+         pen.HoverTo({1500, 300, 0}, 0.5);
+       }});
+  add({"syn_dropped",
+       "the kernel drops events in the middle of the third stroke",
+       {},
+       "49_18",
+       json{{"strokes", 5},
+            {"drops", 1},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         DrawAll(pen, {s[0], s[1]});
+         std::vector<CanvasPoint> a(s[2].begin(), s[2].begin() + s[2].size() / 2);
+         std::vector<CanvasPoint> rest(s[2].begin() + s[2].size() / 2, s[2].end());
+         // One contact: the first half, a drop, the second half.
+         pen.Stroke(a, false);
+         pen.DropNextFrame();
+         pen.Stroke(rest, true, false);
+         pen.HoverTo({1200, 300, 0}, 0.2);
+         DrawAll(pen, {s[3], s[4]});
+       }});
+  add({"device_vanishes",
+       "the tablet is unplugged in the middle of the third stroke",
+       {},
+       "",
+       json{{"strokes", 3},
+            {"final_screen", "drawing"},
+            {"device_lost", true},
+            {"outcomes", json::array()}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(karate);
+         DrawAll(pen, {s[0], s[1]});
+         pen.Stroke(std::vector<CanvasPoint>(s[2].begin(), s[2].begin() + s[2].size() / 2), false);
+       }});
+  add({"idle_timeout",
+       "a posture, then nobody for 95 s: back to attract",
+       {},
+       "02_08",
+       json{{"strokes", 5},
+            {"final_screen", "attract"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}},
+            {"timeouts", 1}},
+       [=](PenScript& pen) {
+         DrawAll(pen, FigureStrokes(sword));
+         pen.LeaveProximity();
+         pen.Wait(95);
+         pen.EmptyFrame();
+       }});
+  add({"pressure_noise",
+       "a clean posture with noisy pressure (line width only)",
+       {},
+       "49_18",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         pen.pressure_noise = 0.25;
+         DrawAll(pen, FigureStrokes(balance));
+       }});
+  Scenario rotated{"rotated_tablet",
+                   "the tablet mounted turned by 90 degrees (--rotate 90)",
+                   {"--rotate", "90"},
+                   "135_06",
+                   json{{"strokes", 5},
+                        {"final_screen", "candidates"},
+                        {"device_lost", false},
+                        {"outcomes", {"answer"}}},
+                   [=](PenScript& pen) { DrawAll(pen, FigureStrokes(karate)); }};
+  rotated.rotate = 90;
+  add(rotated);
+  return out;
+}
+
+}  // namespace
+}  // namespace sketchmo::session_gen
+
+int main(int argc, char** argv) {
+  using namespace sketchmo;
+  using namespace sketchmo::session_gen;
+  std::string bundle_path, device_path, out_dir, only;
+  CLI::App app{"sketchmo-session-gen: writes the kiosk's recorded test sessions"};
+  app.add_option("--bundle", bundle_path, "bundle built from assets/cmu")->required();
+  app.add_option("--device", device_path, "evemu description of a real tablet")->required();
+  app.add_option("--out-dir", out_dir, "where NAME.evemu and NAME.expect.json go")->required();
+  app.add_option("--only", only, "write only this session");
+  CLI11_PARSE(app, argc, argv);
+
+  Bundle bundle;
+  const BundleLoadResult load = LoadBundle(bundle_path, &bundle);
+  if (!load.ok) {
+    std::fprintf(stderr, "sketchmo-session-gen: %s\n", load.error.c_str());
+    return 1;
+  }
+  const auto device = pen_session::ReadEvemuFile(device_path);
+  if (!device.ok()) {
+    std::fprintf(stderr, "sketchmo-session-gen: %s\n", device.error.c_str());
+    return 1;
+  }
+  std::uint32_t seed = 1;
+  for (const Scenario& s : Scenarios(bundle)) {
+    ++seed;
+    if (!only.empty() && s.name != only) continue;
+    PenScript pen(device.value->device, kWidth, kHeight, s.rotate, seed);
+    s.script(pen);
+    const std::string base = (std::filesystem::path(out_dir) / s.name).string();
+    std::string error;
+    if (!pen_session::WriteEvemuFile(pen.session(), base + ".evemu", &error)) {
+      std::fprintf(stderr, "sketchmo-session-gen: %s\n", error.c_str());
+      return 1;
+    }
+    json e;
+    if (std::ifstream in(base + ".expect.json"); in) {
+      e = json::parse(in, nullptr, false);
+      if (e.is_discarded()) e = json::object();
+    }
+    e["session"] = s.name + ".evemu";
+    e["intent"] = s.intent;
+    e["args"] = s.args;
+    e["source_motion"] = s.source_motion.empty() ? json(nullptr) : json(s.source_motion);
+    for (auto& [k, v] : s.expect.items()) e[k] = v;
+    std::ofstream(base + ".expect.json") << e.dump(2) << '\n';
+    std::printf("%s: %zu events\n", s.name.c_str(), pen.session().events.size());
+  }
+  return 0;
+}
