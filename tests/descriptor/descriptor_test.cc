@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "tests/support/alloc_counter.h"
 
@@ -143,8 +145,7 @@ TEST(DescriptorHandValues, PostureARaw) {
   // Pelvis->LKnee (1,-2) vs LKnee->LFoot (0,-2) = atan(1/2) = 0.463648.
   EXPECT_NEAR(r.angle[Angle(Line(kPelvis, kSpine), Line(kNeck, kLElbow))], kPi / 2, 1e-12);
   EXPECT_NEAR(r.angle[Angle(Line(kPelvis, kSpine), Line(kHead, kSpine))], kPi, 1e-12);
-  EXPECT_NEAR(r.angle[Angle(Line(kPelvis, kLKnee), Line(kLKnee, kLFoot))], std::atan(0.5),
-              1e-12);
+  EXPECT_NEAR(r.angle[Angle(Line(kPelvis, kLKnee), Line(kLKnee, kLFoot))], std::atan(0.5), 1e-12);
 }
 
 TEST(DescriptorHandValues, PostureADiscretised) {
@@ -170,11 +171,9 @@ TEST(DescriptorHandValues, PostureADiscretised) {
   EXPECT_FLOAT_EQ(d[kJointLineOffset + JointLine(kPelvis, Line(kLFoot, kRFoot))], 10.0f / 16);
   // pi/2 / pi * 16 = 8 exactly: on the edge between bins 7 and 8, goes to bin 8 -> 9/16.
   // pi -> 1 -> last bin -> 1. atan(1/2)/pi * 16 = 2.36 -> bin 2 -> 3/16.
-  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kPelvis, kSpine), Line(kNeck, kLElbow))],
-                  9.0f / 16);
+  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kPelvis, kSpine), Line(kNeck, kLElbow))], 9.0f / 16);
   EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kPelvis, kSpine), Line(kHead, kSpine))], 1.0f);
-  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kPelvis, kLKnee), Line(kLKnee, kLFoot))],
-                  3.0f / 16);
+  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kPelvis, kLKnee), Line(kLKnee, kLFoot))], 3.0f / 16);
 }
 
 TEST(DescriptorHandValues, PostureBRawUsesUnfoldedHeightAndDegenerateRules) {
@@ -212,8 +211,7 @@ TEST(DescriptorHandValues, PostureBDiscretised) {
   EXPECT_FLOAT_EQ(d[DirX(kLElbow, kLHand)], 0.5f);
   EXPECT_FLOAT_EQ(d[DirX(kLElbow, kLHand) + 1], 0.5f);
   // pi/2 -> 0.5 -> bin 8 -> 9/16.
-  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kLElbow, kLHand), Line(kPelvis, kSpine))],
-                  9.0f / 16);
+  EXPECT_FLOAT_EQ(d[kAngleOffset + Angle(Line(kLElbow, kLHand), Line(kPelvis, kSpine))], 9.0f / 16);
   // Pelvis -> LKnee at pi/4 = sector 2: centre (0.707107, 0.707107) -> stored 0.853553.
   EXPECT_NEAR(d[DirX(kPelvis, kLKnee)], 0.853553, 1e-6);
   EXPECT_NEAR(d[DirX(kPelvis, kLKnee) + 1], 0.853553, 1e-6);
@@ -226,17 +224,17 @@ TEST(DescriptorDiscretisation, BinEdgesGoToTheUpperBin) {
   params.distance_bins = 4;
   params.angle_bins = 4;
   params.direction_sectors = 4;
-  r.distance[0] = 0.0;    // first edge -> bin 0 -> 0.25
-  r.distance[1] = 0.25;   // edge 1/4 -> bin 1 -> 0.5
-  r.distance[2] = 0.5;    // edge 2/4 -> bin 2 -> 0.75
-  r.distance[3] = 1.0;    // the last bin is closed -> 1
+  r.distance[0] = 0.0;        // first edge -> bin 0 -> 0.25
+  r.distance[1] = 0.25;       // edge 1/4 -> bin 1 -> 0.5
+  r.distance[2] = 0.5;        // edge 2/4 -> bin 2 -> 0.75
+  r.distance[3] = 1.0;        // the last bin is closed -> 1
   r.distance[4] = 0.2499999;  // just below the edge -> bin 0 -> 0.25
-  r.angle[0] = 0.0;        // -> 0.25
-  r.angle[1] = kPi / 2;    // 0.5 exactly -> bin 2 -> 0.75
-  r.angle[2] = kPi;        // -> 1
-  r.direction[0] = {1, 0};   // sector 0, centre +x -> (1, 0.5)
-  r.direction[1] = {0, -1};  // sector -1 (= 3), centre -y -> (0.5, 0)
-  r.direction[2] = {-1, 0};  // sector 2, centre -x -> (0, 0.5)
+  r.angle[0] = 0.0;           // -> 0.25
+  r.angle[1] = kPi / 2;       // 0.5 exactly -> bin 2 -> 0.75
+  r.angle[2] = kPi;           // -> 1
+  r.direction[0] = {1, 0};    // sector 0, centre +x -> (1, 0.5)
+  r.direction[1] = {0, -1};   // sector -1 (= 3), centre -y -> (0.5, 0)
+  r.direction[2] = {-1, 0};   // sector 2, centre -x -> (0, 0.5)
   Descriptor d;
   DescriptorQuantiser q;
   ASSERT_EQ(PrepareQuantiser(params, &q), DescriptorStatus::kOk);
@@ -336,10 +334,10 @@ TEST(DescriptorInvariance, MirrorWithSwappedLabelsPermutesFeatures) {
     for (int i = 0; i < kLinePairCount; ++i) {
       const LinePair lp = LinePairTable()[i];
       bool rev1 = false, rev2 = false;
-      const int l1 = FindLine(kMirrorJoint[kLines[lp.first].from],
-                              kMirrorJoint[kLines[lp.first].to], &rev1);
-      const int l2 = FindLine(kMirrorJoint[kLines[lp.second].from],
-                              kMirrorJoint[kLines[lp.second].to], &rev2);
+      const int l1 =
+          FindLine(kMirrorJoint[kLines[lp.first].from], kMirrorJoint[kLines[lp.first].to], &rev1);
+      const int l2 =
+          FindLine(kMirrorJoint[kLines[lp.second].from], kMirrorJoint[kLines[lp.second].to], &rev2);
       const int k = Angle(l1, l2);
       // One line reversed by the relabelling turns the angle a into pi - a.
       const double expected = rev1 != rev2 ? kPi - rp.angle[k] : rp.angle[k];
@@ -365,7 +363,7 @@ TEST(DescriptorDegenerate, AllJointsOnOnePointIsFinite) {
     ASSERT_LE(d[i], 1.0f);
   }
   EXPECT_FLOAT_EQ(d[Dist(kHead, kLFoot)], 1.0f / 16);  // distance 0 -> first bin
-  EXPECT_FLOAT_EQ(d[kAngleOffset], 9.0f / 16);          // zero-length lines -> pi/2
+  EXPECT_FLOAT_EQ(d[kAngleOffset], 9.0f / 16);         // zero-length lines -> pi/2
 }
 
 TEST(DescriptorDegenerate, ZeroBodyHeightWithOneLimbOut) {
@@ -395,9 +393,9 @@ TEST(DescriptorDegenerate, RandomCollapsedPosturesStayFiniteAndInRange) {
 }
 
 TEST(DescriptorBadInput, NonFiniteCoordinatesAreRejectedAndOutputUntouched) {
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     Posture2D p = PostureA();
     p[kRKnee].y = bad;
     Descriptor d;
@@ -442,6 +440,174 @@ TEST(DescriptorAllocation, ComputingADescriptorAllocatesNothing) {
   std::string s(100, 'x');
   EXPECT_EQ(s[50], 'x');
   EXPECT_GE(check.Count(), 1u);
+}
+
+// A second, plain implementation of the continuous descriptor, written from DESCRIPTOR.md
+// without the library's tables or tricks: obvious loops, cross products for joint-line
+// distances, acos of normalised dot products for angles (asin of the cross product near 0, pi).
+struct ReferenceDescriptor {
+  double body_height = 0.0;
+  std::vector<double> values;  // the 783 dimensions in DESCRIPTOR.md order, unscaled
+};
+
+ReferenceDescriptor ComputeReference(const Posture2D& p) {
+  auto dist = [&](int a, int b) { return std::hypot(p[b].x - p[a].x, p[b].y - p[a].y); };
+  double longest = 0.0;
+  for (int a = 0; a < kJointCount; ++a)
+    for (int b = a + 1; b < kJointCount; ++b) longest = std::max(longest, dist(a, b));
+  const double feet_x = (p[kLFoot].x + p[kRFoot].x) / 2, feet_y = (p[kLFoot].y + p[kRFoot].y) / 2;
+  const double head_to_feet = std::hypot(p[kHead].x - feet_x, p[kHead].y - feet_y);
+  const double trunk = dist(kHead, kNeck) + dist(kNeck, kSpine) + dist(kSpine, kPelvis);
+  const double legs =
+      dist(kPelvis, kLKnee) + dist(kLKnee, kLFoot) + dist(kPelvis, kRKnee) + dist(kRKnee, kRFoot);
+  double h = std::max(head_to_feet, (trunk + legs / 2) / 2);
+  if (h <= 1e-9 * longest) h = longest;
+  ReferenceDescriptor r;
+  r.body_height = h;
+  auto scaled = [&](double d) { return h > 0.0 ? std::min(d / h, 1.0) : 0.0; };
+  for (int a = 0; a < kJointCount; ++a)
+    for (int b = a + 1; b < kJointCount; ++b) r.values.push_back(scaled(dist(a, b)));
+  for (int a = 0; a < kJointCount; ++a) {
+    for (int b = a + 1; b < kJointCount; ++b) {
+      const double d = dist(a, b);
+      const bool none = d <= 1e-9 * h;
+      r.values.push_back(none ? 0.0 : (p[b].x - p[a].x) / d);
+      r.values.push_back(none ? 0.0 : (p[b].y - p[a].y) / d);
+    }
+  }
+  auto zero_length = [&](int l) { return dist(kLines[l].from, kLines[l].to) <= 1e-9 * h; };
+  for (int l = 0; l < kLineCount; ++l) {
+    const Point2 a = p[kLines[l].from], b = p[kLines[l].to];
+    for (int j = 0; j < kJointCount; ++j) {
+      if (j == kLines[l].from || j == kLines[l].to) continue;
+      const Point2 q = p[j];
+      if (zero_length(l)) {
+        r.values.push_back(scaled(dist(kLines[l].from, j)));
+      } else {
+        const double cross = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+        r.values.push_back(scaled(std::abs(cross) / dist(kLines[l].from, kLines[l].to)));
+      }
+    }
+  }
+  for (int l1 = 0; l1 < kLineCount; ++l1) {
+    for (int l2 = l1 + 1; l2 < kLineCount; ++l2) {
+      if (zero_length(l1) || zero_length(l2)) {
+        r.values.push_back(kPi / 2);
+        continue;
+      }
+      const double ux = p[kLines[l1].to].x - p[kLines[l1].from].x;
+      const double uy = p[kLines[l1].to].y - p[kLines[l1].from].y;
+      const double vx = p[kLines[l2].to].x - p[kLines[l2].from].x;
+      const double vy = p[kLines[l2].to].y - p[kLines[l2].from].y;
+      const double norms = std::hypot(ux, uy) * std::hypot(vx, vy);
+      const double c = (ux * vx + uy * vy) / norms;
+      // acos loses half the digits near 0 and pi (parallel lines, common on a grid): there the
+      // sine, from the cross product, is the well-conditioned one.
+      const double s = std::min(std::abs(ux * vy - uy * vx) / norms, 1.0);
+      const double a =
+          std::abs(c) < 0.9 ? std::acos(c) : (c > 0 ? std::asin(s) : kPi - std::asin(s));
+      r.values.push_back(a);
+    }
+  }
+  return r;
+}
+
+// The library's raw descriptor flattened into the same 783-dimension order.
+std::vector<double> Flatten(const RawDescriptor& raw) {
+  std::vector<double> v(raw.distance.begin(), raw.distance.end());
+  for (const Point2& u : raw.direction) {
+    v.push_back(u.x);
+    v.push_back(u.y);
+  }
+  v.insert(v.end(), raw.joint_line.begin(), raw.joint_line.end());
+  v.insert(v.end(), raw.angle.begin(), raw.angle.end());
+  return v;
+}
+
+TEST(DescriptorReference, MatchesAPlainSecondImplementation) {
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> grid(-3, 3);
+  int compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Posture2D p = RandomPosture(rng);
+    // Every fourth posture on a coarse grid: coincident joints, zero-length lines, right angles.
+    if (trial % 4 == 3)
+      for (Point2& q : p) q = {double(grid(rng)), double(grid(rng))};
+    RawDescriptor raw;
+    ASSERT_EQ(ComputeRawDescriptor(p, &raw), DescriptorStatus::kOk);
+    const ReferenceDescriptor ref = ComputeReference(p);
+    ASSERT_NEAR(raw.body_height, ref.body_height, 1e-12 * ref.body_height);
+    const std::vector<double> got = Flatten(raw);
+    ASSERT_EQ(got.size(), static_cast<size_t>(kDimensionCount));
+    ASSERT_EQ(ref.values.size(), static_cast<size_t>(kDimensionCount));
+    for (int d = 0; d < kDimensionCount; ++d) {
+      ASSERT_NEAR(got[d], ref.values[d], 1e-9)
+          << DimensionName(d) << " trial " << trial << " H " << ref.body_height;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 2000 * kDimensionCount);
+}
+
+// The sector search looks at two neighbouring centres only; it must pick what a search over
+// every centre picks (largest dot product, first on ties), for every allowed sector count.
+TEST(DescriptorDiscretisation, SectorMatchesAFullSearchOverAllCentres) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  RawDescriptor raw;
+  ASSERT_EQ(ComputeRawDescriptor(PostureA(), &raw), DescriptorStatus::kOk);
+  int checked = 0;
+  for (int n = 2; n <= DescriptorParams::kMaxSectors; n += 2) {
+    DescriptorParams params;
+    params.direction_sectors = n;
+    DescriptorQuantiser q;
+    ASSERT_EQ(PrepareQuantiser(params, &q), DescriptorStatus::kOk);
+    // The centres exactly as PrepareQuantiser rounds them (its tie-breaks depend on them).
+    const double width = 2 * kPi / n;
+    std::vector<double> cx(n), cy(n);
+    for (int s = 0; s < n; ++s) {
+      cx[s] = std::cos(s * width);
+      cy[s] = std::sin(s * width);
+    }
+    // Random directions, integer directions (normalised as the raw descriptor does), centres
+    // and the boundaries halfway between them.
+    std::vector<Point2> dirs;
+    for (int i = 0; i < 400; ++i) {
+      const double a = angle(rng);
+      dirs.push_back({std::cos(a), std::sin(a)});
+    }
+    for (int x = -4; x <= 4; ++x) {
+      for (int y = -4; y <= 4; ++y) {
+        if (x == 0 && y == 0) continue;
+        const double inv = 1.0 / std::sqrt(double(x * x + y * y));
+        dirs.push_back({x * inv, y * inv});
+      }
+    }
+    for (int s = 0; s < 2 * n; ++s) dirs.push_back({std::cos(s * kPi / n), std::sin(s * kPi / n)});
+    for (size_t start = 0; start < dirs.size(); start += kJointPairCount) {
+      for (int i = 0; i < kJointPairCount; ++i) raw.direction[i] = dirs[(start + i) % dirs.size()];
+      Descriptor d;
+      DiscretiseDescriptor(raw, q, &d);
+      for (int i = 0; i < kJointPairCount; ++i) {
+        const Point2 u = raw.direction[i];
+        int best = 0;
+        double best_dot = -2.0;
+        for (int s = 0; s < n; ++s) {
+          const double dot = u.x * cx[s] + u.y * cy[s];
+          if (dot > best_dot) {
+            best_dot = dot;
+            best = s;
+          }
+        }
+        ASSERT_EQ(d[kDirectionOffset + 2 * i], static_cast<float>((cx[best] + 1) / 2))
+            << "n_s " << n << " direction (" << u.x << ", " << u.y << ")";
+        ASSERT_EQ(d[kDirectionOffset + 2 * i + 1], static_cast<float>((cy[best] + 1) / 2))
+            << "n_s " << n << " direction (" << u.x << ", " << u.y << ")";
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 32 * 400);
 }
 
 }  // namespace
