@@ -104,8 +104,9 @@ DescriptorStatus PrepareQuantiser(const DescriptorParams& params, DescriptorQuan
 // Discretise a raw descriptor into [0, 1] (DESCRIPTOR.md §Discretisation):
 // distances and angles/pi go to n equal bins, half-open [k/n, (k+1)/n) with the last closed,
 // and are replaced by the bin's upper edge (k+1)/n; a direction becomes the centre unit vector
-// c of the sector whose centre is nearest (ties: the lower sector index), stored as
-// (c + 1) / 2; a (0, 0) direction is stored as (0.5, 0.5).
+// c of the sector whose centre is nearest (ties: the lower sector index, judged on the dot
+// products computed in double, see DESCRIPTOR.md), stored as (c + 1) / 2; a (0, 0) direction is
+// stored as (0.5, 0.5).
 void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& quantiser,
                           Descriptor* out);
 
