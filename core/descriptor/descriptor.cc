@@ -162,9 +162,11 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
 
   // Pair distances first: lines, H and the joint-line distances all reuse them.
   std::array<double, kJointPairCount> dx, dy, len;
-  for (int i = 0; i < kJointPairCount; ++i) {
-    dx[i] = px[kPairs[i].to] - px[kPairs[i].from];
-    dy[i] = py[kPairs[i].to] - py[kPairs[i].from];
+  for (int a = 0, i = 0; a < kJointCount; ++a) {  // kPairs order, contiguous in b
+    for (int b = a + 1; b < kJointCount; ++b, ++i) {
+      dx[i] = px[b] - px[a];
+      dy[i] = py[b] - py[a];
+    }
   }
   for (int i = 0; i < kJointPairCount; ++i) len[i] = std::sqrt(dx[i] * dx[i] + dy[i] * dy[i]);
   const double longest = MaxOf(len);
