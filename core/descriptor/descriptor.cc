@@ -192,7 +192,7 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
   }
 
   // Line directions as angles, so that a line-line angle is one subtraction.
-  std::array<double, kLineCount> lx, ly, base, theta, inv_base;  // inv_base 0: zero-length
+  std::array<double, kLineCount> lx, ly, base, theta, inv_base;
   for (int l = 0; l < kLineCount; ++l) {
     lx[l] = px[kLines[l].to] - px[kLines[l].from];
     ly[l] = py[kLines[l].to] - py[kLines[l].from];
@@ -201,12 +201,13 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
   // std::atan2 itself: a faster approximation would move angles that sit exactly on a bin edge
   // (integer sketches make many) into the other bin.
   for (int l = 0; l < kLineCount; ++l) theta[l] = std::atan2(ly[l], lx[l]);
+  std::array<bool, kLineCount> degenerate;  // zero-length
   bool any_degenerate = false;
   for (int l = 0; l < kLineCount; ++l) {
-    const bool degenerate = base[l] <= zero;
-    any_degenerate |= degenerate;
-    theta[l] = degenerate ? 0.0 : theta[l];
-    inv_base[l] = degenerate ? 0.0 : inv_h / base[l];
+    degenerate[l] = base[l] <= zero;
+    any_degenerate |= degenerate[l];
+    theta[l] = degenerate[l] ? 0.0 : theta[l];
+    inv_base[l] = degenerate[l] ? 0.0 : inv_h / base[l];
   }
 
   // Every joint against every line (the 52 joint-on-own-line values are dropped below).
@@ -240,11 +241,11 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
     // Rare, so off the vectorised path: a zero-length line acts as its first point.
     for (int i = 0; i < kJointLineCount; ++i) {
       const JointPair line = kLines[kJointLines[i].line];
-      if (inv_base[kJointLines[i].line] == 0.0)
+      if (degenerate[kJointLines[i].line])
         out->joint_line[i] = std::min(pair_len(line.from, kJointLines[i].joint) * inv_h, 1.0);
     }
     for (int i = 0; i < kLinePairCount; ++i) {
-      if (inv_base[kLinePairs[i].first] == 0.0 || inv_base[kLinePairs[i].second] == 0.0)
+      if (degenerate[kLinePairs[i].first] || degenerate[kLinePairs[i].second])
         out->angle[i] = kPi / 2;
     }
   }
