@@ -45,6 +45,24 @@ void BM_RawOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_RawOnly);
 
+// The discretisation alone, over varied raw descriptors (the same one every time would let the
+// branch predictor learn it).
+void BM_DiscretiseOnly(benchmark::State& state) {
+  const auto postures = Postures();
+  std::vector<sketchmo::RawDescriptor> raws(postures.size());
+  for (size_t k = 0; k < postures.size(); ++k)
+    sketchmo::ComputeRawDescriptor(postures[k], &raws[k]);
+  sketchmo::DescriptorQuantiser quantiser;
+  sketchmo::PrepareQuantiser(sketchmo::DescriptorParams{}, &quantiser);
+  sketchmo::Descriptor d;
+  size_t i = 0;
+  for (auto _ : state) {
+    sketchmo::DiscretiseDescriptor(raws[i++ % raws.size()], quantiser, &d);
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+BENCHMARK(BM_DiscretiseOnly);
+
 }  // namespace
 
 BENCHMARK_MAIN();
