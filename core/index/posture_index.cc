@@ -10,10 +10,12 @@ namespace sketchmo {
 namespace {
 
 // The dataset as nanoflann sees it: n points of `padded` dims, reading zeros past `dims`.
+// `sink` is the search in progress, so that distances can stop early (see EarlyExitL2).
 struct Dataset {
   const float* data;
   std::size_t n;
   int dims;
+  ResultSink* sink = nullptr;
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const {
     return d < static_cast<std::size_t>(dims) ? data[i * dims + d] : 0.0f;
@@ -35,9 +37,42 @@ struct SinkAdaptor {
   bool full() const { return true; }
 };
 
+// Squared L2 over the real dims, read straight from the rows, stopping as soon as the partial
+// sum passes the search's current worst: a point that far can no longer be a result, and
+// nanoflann 1.4.3 only keeps points below the worst. Padded dims are zero on both sides.
+float PartialDistSq(const float* a, const float* b, int dims, float worst) {
+  float r = 0;
+  int d = 0;
+  for (; d + 8 <= dims; d += 8) {
+    float block = 0;
+    for (int i = 0; i < 8; ++i) {
+      const float diff = a[d + i] - b[d + i];
+      block += diff * diff;
+    }
+    r += block;
+    if (r >= worst) return r;
+  }
+  for (; d < dims; ++d) r += (a[d] - b[d]) * (a[d] - b[d]);
+  return r;
+}
+
+struct EarlyExitL2 {
+  using ElementType = float;
+  using DistanceType = float;
+  const Dataset& dataset;
+  explicit EarlyExitL2(const Dataset& d) : dataset(d) {}
+  float evalMetric(const float* a, std::uint32_t index, std::size_t) const {
+    return PartialDistSq(a, dataset.data + static_cast<std::size_t>(index) * dataset.dims,
+                         dataset.dims, dataset.sink->WorstDistSq());
+  }
+  template <typename U, typename V>
+  float accum_dist(const U a, const V b, std::size_t) const {
+    return (a - b) * (a - b);
+  }
+};
+
 template <int kDim>
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Dataset>,
-                                                   Dataset, kDim, std::uint32_t>;
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<EarlyExitL2, Dataset, kDim, std::uint32_t>;
 
 // Supported compile-time sizes; a bundle's dims is padded up to the first that fits.
 constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, 783};
@@ -93,19 +128,17 @@ void PostureIndex::Search(const float* query, ResultSink& sink) const {
   float padded[kMaxDims] = {};
   for (int d = 0; d < dims_; ++d) padded[d] = query[d];
   SinkAdaptor adaptor{&sink};
+  tree_->dataset.sink = &sink;
   std::visit([&](const auto& t) { t->findNeighbors(adaptor, padded, nanoflann::SearchParams()); },
              tree_->tree);
+  tree_->dataset.sink = nullptr;
 }
 
 void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const {
   for (std::size_t i = 0; i < n_; ++i) {
-    const float* p = data_ + i * static_cast<std::size_t>(dims_);
-    float d2 = 0;
-    for (int d = 0; d < dims_; ++d) {
-      const float diff = p[d] - query[d];
-      d2 += diff * diff;
-    }
-    if (d2 < sink.WorstDistSq()) sink.Add(d2, static_cast<std::uint32_t>(i));
+    const float worst = sink.WorstDistSq();
+    const float d2 = PartialDistSq(query, data_ + i * static_cast<std::size_t>(dims_), dims_, worst);
+    if (d2 < worst) sink.Add(d2, static_cast<std::uint32_t>(i));
   }
 }
 

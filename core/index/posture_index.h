@@ -37,6 +37,7 @@ class PostureIndex {
   bool Build(const float* data, std::size_t n, int dims, std::string* error);
 
   // Exact search with the k-d tree: every point closer than the sink's worst is offered.
+  // One search at a time per index (the tree's distance reads the sink in progress).
   void Search(const float* query, ResultSink& sink) const;
   // The same result by scanning every point.
   void SearchBruteForce(const float* query, ResultSink& sink) const;

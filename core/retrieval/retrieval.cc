@@ -109,13 +109,29 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
     }
     point_motion_[p] = bundle->keyposes[kp].motion;
   }
+  const int dims = bundle->dims;
+  std::vector<double> mean(dims, 0.0), var(dims, 0.0);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int i = 0; i < dims; ++i) mean[i] += bundle->features[p * dims + i];
+  for (double& m : mean) m /= static_cast<double>(n);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int i = 0; i < dims; ++i) {
+      const double d = bundle->features[p * dims + i] - mean[i];
+      var[i] += d * d;
+    }
+  order_.resize(dims);
+  for (int i = 0; i < dims; ++i) order_[i] = i;
+  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return var[a] > var[b]; });
+  features_.resize(n * dims);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int i = 0; i < dims; ++i) features_[p * dims + i] = bundle->features[p * dims + order_[i]];
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
   const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount;
   cost_.assign(cells * kMaxSequence, kInf);
   best_.assign(cells * kMaxSequence, kInf);
   back_.assign(cells * kMaxSequence, -1);
-  return index_.Build(bundle->features.data(), n, bundle->dims, error);
+  return index_.Build(features_.data(), n, dims, error);
 }
 
 QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) const {
@@ -124,14 +140,15 @@ QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) cons
     Descriptor d;
     if (ComputeDescriptor(labellings[l], quantiser_, &d) != DescriptorStatus::kOk)
       return QueryStatus::kNonFinite;
-    for (int i = 0; i < bundle_->dims; ++i) out->features[l][i] = d[bundle_->selected_dims[i]];
+    for (int i = 0; i < bundle_->dims; ++i)
+      out->features[l][i] = d[bundle_->selected_dims[order_[i]]];
   }
   return QueryStatus::kOk;
 }
 
 float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const {
   const int dims = bundle_->dims;
-  const float* p = &bundle_->features[static_cast<std::size_t>(point) * dims];
+  const float* p = &features_[static_cast<std::size_t>(point) * dims];
   float best = kInf;
   for (int l = 0; l < kLabellingCount; ++l) {
     float d2 = 0;

@@ -24,7 +24,8 @@ inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
 
-// A sketch ready for search: the selected dimensions of its descriptor in each labelling.
+// A sketch ready for search: the selected dimensions of its descriptor in each labelling, in
+// the engine's internal dimension order.
 struct SketchQuery {
   std::array<std::array<float, kDimensionCount>, kLabellingCount> features;
 };
@@ -101,6 +102,11 @@ class Engine {
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
+  // The bundle's features with their dimensions reordered by decreasing variance, so that a
+  // partial distance passes the current worst after as few dimensions as possible; queries
+  // are laid out in the same order (order_[i] = bundle feature index at position i).
+  std::vector<int> order_;
+  std::vector<float> features_;
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
   int max_keyposes_ = 0;

@@ -85,14 +85,26 @@ class RetrievalTest : public ::testing::Test {
   static Posture2D KeyposeSeenFrom(int keypose, int view) {
     return ProjectPose(bundle_->KeyposePose(keypose), ViewAzimuth(view));
   }
+  // The query's selected features in each labelling, computed here from the posture.
+  static std::array<std::vector<float>, 4> ReferenceQuery(const Posture2D& sketch) {
+    std::array<std::vector<float>, 4> out;
+    const auto labellings = LeftRightLabellings(sketch);
+    for (int l = 0; l < 4; ++l) {
+      Descriptor d;
+      EXPECT_EQ(ComputeDescriptor(labellings[l], bundle_->params, &d), DescriptorStatus::kOk);
+      for (int dim : bundle_->selected_dims) out[l].push_back(d[dim]);
+    }
+    return out;
+  }
   // Reference: per motion, the least distance over its points and the four labellings.
-  static std::vector<float> ReferenceDistinct(const SketchQuery& q) {
+  static std::vector<float> ReferenceDistinct(const Posture2D& sketch) {
+    const auto q = ReferenceQuery(sketch);
     std::map<int, float> best;
     for (std::size_t p = 0; p < bundle_->point_count(); ++p) {
       for (int l = 0; l < kLabellingCount; ++l) {
         double d2 = 0;
         for (int i = 0; i < bundle_->dims; ++i) {
-          const double diff = bundle_->features[p * bundle_->dims + i] - q.features[l][i];
+          const double diff = bundle_->features[p * bundle_->dims + i] - q[l][i];
           d2 += diff * diff;
         }
         const int m = bundle_->keyposes[bundle_->point_keypose[p]].motion;
@@ -137,7 +149,7 @@ TEST_F(RetrievalTest, DiversifiedCandidatesMatchTheReferenceAndAreDistinctMotion
     const Posture2D sketch = ProjectPose(RandomPose(rng), trial * 0.7);
     SketchQuery q;
     ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
-    const std::vector<float> ref = ReferenceDistinct(q);
+    const std::vector<float> ref = ReferenceDistinct(sketch);
     for (bool brute : {false, true}) {
       std::array<Candidate, 10> c;
       QueryOptions o;
@@ -159,13 +171,14 @@ TEST_F(RetrievalTest, SeveralPerMotionGivesTheNearestPointsWhateverTheirMotion) 
   const Posture2D sketch = ProjectPose(RandomPose(rng), 1.0);
   SketchQuery q;
   ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
+  const auto ref = ReferenceQuery(sketch);
   std::vector<float> all;
   for (std::uint32_t p = 0; p < bundle_->point_count(); ++p) {
     float best = 1e30f;
     for (int l = 0; l < kLabellingCount; ++l) {
       double d2 = 0;
       for (int i = 0; i < bundle_->dims; ++i) {
-        const double diff = bundle_->features[p * bundle_->dims + i] - q.features[l][i];
+        const double diff = bundle_->features[p * bundle_->dims + i] - ref[l][i];
         d2 += diff * diff;
       }
       best = std::min(best, static_cast<float>(std::sqrt(d2)));
