@@ -2,8 +2,11 @@
 // The evaluation's parts: the generator, the sketch simulator (through the kiosk's LabelSketch),
 // the 3D acceptance measure, the view offset and the baseline features.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <set>
 
@@ -128,7 +131,7 @@ TEST(EvalSimulatorTest, DeterministicFinitePointsAndBodyFirst) {
         ASSERT_EQ(x.strokes[k][p].x, y.strokes[k][p].x);
         ASSERT_TRUE(std::isfinite(x.strokes[k][p].x) && std::isfinite(x.strokes[k][p].y));
         ASSERT_GE(x.strokes[k][p].x, 0);  // on the canvas
-        ASSERT_LE(x.strokes[k][p].y, 800);
+        ASSERT_LE(x.strokes[k][p].y, 1080);
       }
     }
     // Stroke 0 is the body: one of its ends is near the drawn head, the other near the pelvis.
@@ -224,6 +227,66 @@ TEST(EvalReportTest, PercentWithInterval) {
   EXPECT_EQ(Percent(953, 1000), "95.3");
   EXPECT_EQ(Percent(500, 100, false), "500.0");
   EXPECT_EQ(Percent(50, 100, true), "50.0 ±9.8");
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
+
+namespace sketchmo::eval {
+namespace {
+
+// A tiny run written and read back: the CSV carries its version and every summary figure.
+TEST(EvalReportTest, WritesAndReadsBackResults) {
+  ReportInput in;
+  in.command = "sketchmo-eval --test";
+  in.categories = {"walk", ""};
+  SingleQuery a, b;
+  a.motion = 0, a.labelled = true, a.view_offset_deg = 1;
+  b.motion = 1, b.labelled = false, b.view_offset_deg = 20;
+  in.singles = {a, b};
+  SequenceQuery s;
+  s.motion = 0, s.labelled = true;
+  in.sequences = {s};
+  MethodResult m;
+  m.name = "default", m.dims = 81;
+  SingleOutcome hit;
+  hit.top1 = hit.top4 = true, hit.best_error = hit.first_error = 0.04;
+  m.single = {hit, SingleOutcome{}};
+  m.seq_rank = {2};
+  in.methods = {m};
+  in.sweep = {m};
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("sketchmo-eval-test-" + std::to_string(getpid())))
+          .string();
+  std::string error;
+  ASSERT_TRUE(WriteReport(dir, in, &error)) << error;
+  std::vector<ResultRow> rows;
+  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error)) << error;
+  auto value = [&](const std::string& section, const std::string& group,
+                   const std::string& metric) {
+    for (const ResultRow& r : rows)
+      if (r.section == section && r.group == group && r.metric == metric) return r.value;
+    return -1.0;
+  };
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "refused"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "sequence_top1"), 0.0);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "sequence_top4"), 1.0);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4@0.05"), 0.5);
+  EXPECT_DOUBLE_EQ(value("category", "walk", "single_top1"), 1.0);
+  EXPECT_DOUBLE_EQ(value("category", "other", "single_top1"), 0.0);
+  EXPECT_DOUBLE_EQ(value("view_offset", "18.0-22.5", "single_top4"), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sweep.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/view_offset.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
+  // Another version is refused with the reason.
+  {
+    std::ofstream f(dir + "/v2.csv");
+    f << "# sketchmo-eval results 2\nsection,method,dims,group,n,metric,value\n";
+  }
+  EXPECT_FALSE(ReadResults(dir + "/v2.csv", &rows, &error));
+  EXPECT_NE(error.find("results version 2, this reader reads 1"), std::string::npos) << error;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

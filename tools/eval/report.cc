@@ -207,6 +207,46 @@ std::string Percent(int hits, int n, bool with_interval) {
   return buf;
 }
 
+bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error) {
+  std::ifstream f(path);
+  if (!f) {
+    *error = path + ":0: cannot open";
+    return false;
+  }
+  std::string line;
+  const std::string magic = "# sketchmo-eval results ";
+  if (!std::getline(f, line) || line.rfind(magic, 0) != 0) {
+    *error = path + ":1: not a sketchmo-eval results file";
+    return false;
+  }
+  if (line.substr(magic.size()) != std::to_string(kResultsVersion)) {
+    *error = path + ":1: results version " + line.substr(magic.size()) + ", this reader reads " +
+             std::to_string(kResultsVersion);
+    return false;
+  }
+  std::getline(f, line);  // header
+  rows->clear();
+  for (int n = 3; std::getline(f, line); ++n) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ResultRow r;
+    char* end = nullptr;
+    if (c.size() != 7) {
+      *error = path + ":" + std::to_string(n) + ": expected 7 fields";
+      return false;
+    }
+    r.section = c[0], r.method = c[1], r.dims = std::atoi(c[2].c_str()), r.group = c[3];
+    r.n = std::atoi(c[4].c_str()), r.metric = c[5], r.value = std::strtod(c[6].c_str(), &end);
+    if (c[6].empty() || *end) {
+      *error = path + ":" + std::to_string(n) + ": value is not a number";
+      return false;
+    }
+    rows->push_back(r);
+  }
+  return true;
+}
+
 bool WriteReport(const std::string& dir, const ReportInput& in, std::string* error) {
   namespace fs = std::filesystem;
   std::error_code ec;

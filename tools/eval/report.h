@@ -47,6 +47,19 @@ struct ReportInput {
   std::string notes;  // extra lines for the report (checks, mismatches)
 };
 
+// One row of results.csv (RESULTS.md).
+struct ResultRow {
+  std::string section, method;
+  int dims = 0;
+  std::string group;
+  int n = 0;
+  std::string metric;
+  double value = 0;
+};
+
+// Reads a results.csv; false with *error ("PATH:LINE: what") on another version or a bad row.
+bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error);
+
 // Writes results.csv, sweep.svg, view_offset.svg and report.md into `dir` (created). False
 // with *error set when a file cannot be written.
 bool WriteReport(const std::string& dir, const ReportInput& in, std::string* error);

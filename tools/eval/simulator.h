@@ -44,8 +44,8 @@ struct SimulatorParams {
   bool shuffle_limbs = true;         // the 4 limb strokes in a random order (body stays first)
   double height_px_min = 250;        // drawn body height, uniform in [min, max] pixels
   double height_px_max = 500;
-  double canvas_width_px = 1280, canvas_height_px = 800;
-  double step_px = 3;  // pen sample spacing along a stroke
+  double canvas_width_px = 1920, canvas_height_px = 1080;  // the kiosk's default canvas
+  double step_px = 3;                                      // pen sample spacing along a stroke
 
   // All strengths 0 (and no shuffle or reversal): the projection drawn as straight strokes.
   static SimulatorParams Exact();
