@@ -240,7 +240,9 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
   // least cost of an ordered match of a subsequence of sketches 0..i that ends with sketch i
   // at `cell` (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match
   // always beats a partial one and partial matches rank by how many sketches they found.
-  constexpr float kSkip = 1e6f;
+  // Larger than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of
+  // them), small enough that float keeps the costs exact to ~1e-4.
+  constexpr float kSkip = 1000.0f;
   const int limit = std::min<int>(options.top_k, static_cast<int>(out.size()));
   int written = 0;
   for (int mc = 0; mc < motion_count; ++mc) {
@@ -265,35 +267,53 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
     }
     float best_total = kInf;
     int best_i = -1, best_cell = -1;
-    for (int i = 0; i < n; ++i) {
-      for (int c = 0; c < cells; ++c) {
-        const std::size_t at = static_cast<std::size_t>(i) * cells + c;
-        best_[at] = kInf;
-        back_[at] = -1;
-        const float own = cost_[at];
-        if (own == kInf) continue;
-        float prev = kSkip * i;  // nothing matched before sketch i
-        int prev_at = -1;
-        const int kp = c / kViewCount, view = c % kViewCount + 1;
-        for (int j = 0; j < i; ++j) {
-          for (int c2 = 0; c2 < kp * kViewCount; ++c2) {  // strictly earlier
-            const int view2 = c2 % kViewCount + 1;
-            if (options.neighbour_views ? !NeighbourViews(view, view2) : view != view2) continue;
-            const std::size_t at2 = static_cast<std::size_t>(j) * cells + c2;
-            const float v = best_[at2] + kSkip * (i - j - 1);
-            if (v < prev) {
-              prev = v;
-              prev_at = static_cast<int>(at2);
+    // run_min[j][v]: least best_ of sketch j over the key postures before the current one in
+    // view v, with the cell it came from; updated after each key posture, so the DP costs
+    // O(key postures x views x sketches^2) per motion.
+    std::array<std::array<float, kViewCount>, kMaxSequence> run_min;
+    std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
+    for (auto& r : run_min) r.fill(kInf);
+    for (auto& r : run_arg) r.fill(-1);
+    for (int kp = 0; kp < m.keypose_count; ++kp) {
+      for (int i = 0; i < n; ++i) {
+        for (int v = 0; v < kViewCount; ++v) {
+          const int c = kp * kViewCount + v;
+          const std::size_t at = static_cast<std::size_t>(i) * cells + c;
+          best_[at] = kInf;
+          back_[at] = -1;
+          const float own = cost_[at];
+          if (own == kInf) continue;
+          float prev = kSkip * i;  // nothing matched before sketch i
+          int prev_at = -1;
+          for (int j = 0; j < i; ++j) {
+            for (int v2 = 0; v2 < kViewCount; ++v2) {
+              if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
+              const float value = run_min[j][v2] + kSkip * (i - j - 1);
+              if (value < prev) {
+                prev = value;
+                prev_at = j * cells + run_arg[j][v2];
+              }
             }
           }
+          best_[at] = own + prev;
+          back_[at] = prev_at;
+          const float total = best_[at] + kSkip * (n - 1 - i);
+          if (total < best_total) {
+            best_total = total;
+            best_i = i;
+            best_cell = c;
+          }
         }
-        best_[at] = own + prev;
-        back_[at] = prev_at;
-        const float total = best_[at] + kSkip * (n - 1 - i);
-        if (total < best_total) {
-          best_total = total;
-          best_i = i;
-          best_cell = c;
+      }
+      // Only now may this key posture's matches precede later ones (strictly earlier).
+      for (int i = 0; i < n; ++i) {
+        for (int v = 0; v < kViewCount; ++v) {
+          const int c = kp * kViewCount + v;
+          const float b = best_[static_cast<std::size_t>(i) * cells + c];
+          if (b < run_min[i][v]) {
+            run_min[i][v] = b;
+            run_arg[i][v] = c;
+          }
         }
       }
     }

@@ -274,6 +274,37 @@ TEST_F(RetrievalTest, SequenceInOrderFindsItsMotionFirstAndReversedDoesNot) {
   }
 }
 
+TEST_F(RetrievalTest, ASketchFoundNowhereGivesAFlaggedPartialMatch) {
+  const int m = 11, first = m * kKeyposes;
+  std::vector<SketchQuery> seq(3);
+  std::mt19937 rng(99);
+  ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(first + 3, 5), &seq[0]), QueryStatus::kOk);
+  ASSERT_EQ(engine_->PrepareQuery(ProjectPose(RandomPose(rng), 0.4), &seq[1]), QueryStatus::kOk);
+  ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(first + 14, 5), &seq[2]), QueryStatus::kOk);
+  SequenceOptions strict;
+  strict.candidates_per_sketch = 8;
+  strict.found_slack = 1.0;
+  strict.top_k = 64;
+  std::array<SequenceMatch, 64> out;
+  QueryStatus status;
+  const int n = engine_->QuerySequence(seq, {}, strict, out, &status);
+  ASSERT_EQ(status, QueryStatus::kOk);
+  const SequenceMatch* mine = nullptr;
+  for (int i = 0; i < n; ++i) {
+    if (out[i].motion == m) mine = &out[i];
+    if (i > 0) {  // ranked: more sketches found first, then cost
+      EXPECT_TRUE(out[i - 1].matched > out[i].matched ||
+                  (out[i - 1].matched == out[i].matched && out[i - 1].cost <= out[i].cost));
+    }
+  }
+  ASSERT_NE(mine, nullptr);
+  EXPECT_EQ(mine->matched, 2);
+  EXPECT_EQ(mine->keypose[0], first + 3);
+  EXPECT_EQ(mine->keypose[1], -1);
+  EXPECT_EQ(mine->keypose[2], first + 14);
+  EXPECT_NEAR(mine->cost, 0.0f, 1e-5);
+}
+
 TEST_F(RetrievalTest, APickPinsTheSequenceToItsMotionAndKeypose) {
   const int m = 5, first = m * kKeyposes;
   std::vector<SketchQuery> seq(2);

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
@@ -398,11 +399,12 @@ bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error)
     r.id = m.id;
     r.frames_in = static_cast<int>(m.frames.size());
     if (o.every_frame) {
+      // The source frame nearest each playback frame, so that time_s and source_frame keep
+      // FORMAT.md's relation exactly.
       for (int k = 0; k < static_cast<int>(playback.size()); ++k) {
-        const double time = k / o.playback_fps;
-        const int frame = std::min(static_cast<int>(std::lround(time * m.fps)),
+        const int frame = std::min(static_cast<int>(std::lround(k / o.playback_fps * m.fps)),
                                    static_cast<int>(m.frames.size()) - 1);
-        kps.push_back({mi, frame + m.source_frame_offset, time, playback[k]});
+        kps.push_back({mi, frame + m.source_frame_offset, frame / m.fps, repaired[frame]});
       }
     } else {
       const KeyposeResult kr = ExtractKeyposes(m.frames, m.bad_frame, o.keypose_error_m);
@@ -459,7 +461,7 @@ bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error)
       const SampleRow row = rows[i];
       if (o.pair_azimuth_deg > 0) {
         const double sign = (i / 4) % 2 ? 1.0 : -1.0;
-        rows.push_back({row.pose, row.azimuth + sign * o.pair_azimuth_deg * M_PI / 180});
+        rows.push_back({row.pose, row.azimuth + sign * o.pair_azimuth_deg * std::numbers::pi / 180});
         pairs.push_back({i, static_cast<int>(rows.size()) - 1});
       }
       if (o.pair_proportion > 0) {
