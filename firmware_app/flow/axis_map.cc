@@ -10,7 +10,7 @@ bool AxisMap::Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int w
       rotate_degrees != 270) {
     return false;
   }
-  if (x.maximum <= x.minimum || y.maximum <= y.minimum || width < 1 || height < 1) return false;
+  if (x.maximum <= x.minimum || y.maximum <= y.minimum || width < 2 || height < 2) return false;
   x_ = x;
   y_ = y;
   rotate_ = rotate_degrees;
@@ -22,7 +22,9 @@ bool AxisMap::Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int w
   const double ey = (static_cast<double>(y.maximum) - y.minimum) / (mm ? y.resolution : 1);
   const bool quarter = rotate_ == 90 || rotate_ == 270;
   const double tw = quarter ? ey : ex, th = quarter ? ex : ey;
-  const double tablet_aspect = tw / th, canvas_aspect = static_cast<double>(width) / height;
+  // Pixel centres span (width - 1) x (height - 1): that is the canvas's aspect here.
+  const double tablet_aspect = tw / th,
+               canvas_aspect = static_cast<double>(width - 1) / (height - 1);
   u0_ = v0_ = 0;
   u1_ = v1_ = 1;
   if (tablet_aspect > canvas_aspect) {

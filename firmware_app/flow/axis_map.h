@@ -13,7 +13,8 @@ namespace sketchmo::kiosk {
 class AxisMap {
  public:
   // False when the rotation is not one of 0/90/180/270, an axis has max <= min, or the canvas
-  // is empty. Axis resolutions (units/mm) are used for the physical aspect when both are set.
+  // has fewer than 2 pixels a side. Axis resolutions (units/mm) are used for the physical aspect
+  // when both are set.
   bool Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width, int height);
   // Raw axis values -> canvas pixels (y down).
   void Map(std::int32_t raw_x, std::int32_t raw_y, float* cx, float* cy) const;

@@ -27,7 +27,7 @@ PenScript::PenScript(const pen_session::EvdevDevice& device, int width, int heig
   const double ex = double(ax_.maximum - ax_.minimum) / (mm ? ax_.resolution : 1);
   const double ey = double(ay_.maximum - ay_.minimum) / (mm ? ay_.resolution : 1);
   const bool quarter = rotate == 90 || rotate == 270;
-  const double ta = quarter ? ey / ex : ex / ey, ca = double(width) / height;
+  const double ta = quarter ? ey / ex : ex / ey, ca = double(width - 1) / (height - 1);
   if (ta > ca) {
     u0_ = (1 - ca / ta) / 2;
     u1_ = u0_ + ca / ta;

@@ -66,12 +66,13 @@ class PenScript {
   double pressure_noise = 0;  // s.d. added to every pressure sample (clamped to [0.02, 1])
   const CanvasPoint& cursor() const { return cursor_; }
   pen_session::Session session() const { return {device_, events_}; }
+  // Canvas pixels -> raw tablet axes (the inverse of the kiosk's AxisMap).
+  void ToTablet(double cx, double cy, int* tx, int* ty) const;
 
  private:
   void Emit(int type, int code, int value);
   void Syn();
   void Position(const CanvasPoint& p);
-  void ToTablet(double cx, double cy, int* tx, int* ty) const;
 
   pen_session::EvdevDevice device_;
   AbsInfo ax_{}, ay_{}, ap_{};

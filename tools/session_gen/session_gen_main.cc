@@ -231,7 +231,7 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
             {"final_screen", "drawing"},
             {"device_lost", false},
             {"outcomes", {"refused"}},
-            {"refusal_contains", "5"}},
+            {"refusal_contains", "you drew 4"}},
        [=](PenScript& pen) {
          const Strokes s = FigureStrokes(balance);
          DrawAll(pen, {s[0], s[1], s[2], s[3]});

@@ -1,0 +1,46 @@
+# SPDX-License-Identifier: MIT
+# The kiosk: screen flow unit tests (no bundle), and headless replays on a bundle built from
+# the shipped corpus by a ctest fixture.
+sketchmo_add_test(kiosk_flow_test SOURCES flow_test.cc
+                  LIBS sketchmo_kiosk_flow sketchmo_session_gen)
+sketchmo_add_test(kiosk_image_test SOURCES image_test.cc LIBS sketchmo_kiosk_app)
+
+set(_kiosk_bundle ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.sketchmo)
+add_test(NAME kiosk_make_test_bundle
+         COMMAND sketchmo-build ${SKETCHMO_SOURCE_DIR}/assets/cmu --out ${_kiosk_bundle} -q)
+set_tests_properties(kiosk_make_test_bundle PROPERTIES FIXTURES_SETUP kiosk_bundle)
+
+# gtest_discover_tests registers the cases at build time; the fixture is attached to all
+# of them through the test name prefix below.
+add_executable(kiosk_sessions_test sessions_test.cc)
+target_link_libraries(kiosk_sessions_test PRIVATE sketchmo_kiosk_app GTest::gtest_main
+                      sketchmo_warnings)
+target_include_directories(kiosk_sessions_test PRIVATE ${SKETCHMO_SOURCE_DIR})
+target_compile_definitions(kiosk_sessions_test PRIVATE SKETCHMO_SOURCE_DIR="${SKETCHMO_SOURCE_DIR}"
+                           KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+gtest_discover_tests(kiosk_sessions_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR}
+                     DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED kiosk_bundle)
+
+# The command line: exit codes and messages.
+set(_s ${SKETCHMO_SOURCE_DIR}/tests/data/sessions)
+add_test(NAME kiosk_cli_replay_prints_results
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_replay_prints_results PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "sketch 1 \\(5 strokes\\): candidates 49_18.*final screen: playback")
+add_test(NAME kiosk_cli_missing_session_fails
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --replay ${_s}/missing.evemu)
+set_tests_properties(kiosk_cli_missing_session_fails PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  WILL_FAIL TRUE)
+add_test(NAME kiosk_cli_missing_session_says_why
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --replay ${_s}/missing.evemu)
+set_tests_properties(kiosk_cli_missing_session_says_why PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "sketchmo-kiosk: .*missing.evemu")
+add_test(NAME kiosk_cli_headless_needs_replay
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless)
+set_tests_properties(kiosk_cli_headless_needs_replay PROPERTIES
+  PASS_REGULAR_EXPRESSION "--headless needs --replay")
+add_test(NAME kiosk_cli_rejects_bad_rotation
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --rotate 45
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_rejects_bad_rotation PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,297 @@
+// SPDX-License-Identifier: MIT
+// Headless replays against expectations: the generated sessions in tests/data/sessions (motion
+// ids, end state, a tolerance-compared thumbnail of the final frame), and every real recording
+// in tests/data/pen, whose stroke count must be the contacts its own events imply.
+// SKETCHMO_UPDATE_EXPECTATIONS=1 rewrites the observed fields of the .expect.json files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "firmware_app/app/headless.h"
+#include "firmware_app/app/image.h"
+#include "tools/pen_session/evemu.h"
+#include "tools/pen_session/libinput_record.h"
+
+namespace sketchmo::kiosk {
+namespace {
+
+using json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+const std::string kRoot = SKETCHMO_SOURCE_DIR;
+const std::string kSessions = kRoot + "/tests/data/sessions/";
+const std::string kPen = kRoot + "/tests/data/pen/";
+
+constexpr double kDefaultTolerance = 3.0;
+
+KioskOptions BaseOptions() {
+  KioskOptions o;
+  o.bundle = KIOSK_TEST_BUNDLE;
+  o.headless = true;
+  o.quiet = true;
+  return o;
+}
+
+std::vector<std::string> SessionNames() {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(kSessions)) {
+    const std::string f = e.path().filename().string();
+    const std::string suffix = ".expect.json";
+    if (f.size() > suffix.size() && f.ends_with(suffix))
+      names.push_back(f.substr(0, f.size() - suffix.size()));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(KioskSessionList, AtLeastTenWithExpectations) { EXPECT_GE(SessionNames().size(), 10u); }
+
+class KioskSession : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(KioskSession, MatchesItsExpectations) {
+  const std::string base = kSessions + GetParam();
+  std::ifstream in(base + ".expect.json");
+  ASSERT_TRUE(in) << base;
+  json e = json::parse(in);
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + e["session"].get<std::string>();
+  const auto& args = e["args"];
+  for (std::size_t i = 0; i + 1 < args.size(); i += 2) {
+    ASSERT_EQ(args[i], "--rotate") << "only --rotate is supported in args";
+    o.rotate = std::stoi(args[i + 1].get<std::string>());
+  }
+  const HeadlessResult r = RunHeadless(o);
+  ASSERT_EQ(r.exit_code, 0) << r.error;
+  const json& rep = r.report;
+
+  // Facts true by construction.
+  EXPECT_EQ(rep["strokes"], e["strokes"]);
+  EXPECT_EQ(rep["final_screen"], e["final_screen"]);
+  EXPECT_EQ(rep["device_lost"], e["device_lost"]);
+  if (e.contains("undos")) {
+    EXPECT_EQ(rep["undos"], e["undos"]);
+  }
+  if (e.contains("drops")) {
+    EXPECT_EQ(rep["drops"], e["drops"]);
+  }
+  if (e.contains("timeouts")) {
+    EXPECT_EQ(rep["timeouts"], e["timeouts"]);
+  }
+  if (e.contains("sequence_size")) {
+    EXPECT_EQ(rep["sequence"].size(), e["sequence_size"].get<std::size_t>());
+  }
+  std::vector<std::string> outcomes;
+  for (const json& s : rep["sketches"]) outcomes.push_back(s["outcome"]);
+  EXPECT_EQ(json(outcomes), e["outcomes"]);
+  if (e.contains("refusal_contains")) {
+    ASSERT_FALSE(rep["sketches"].empty());
+    EXPECT_NE(rep["sketches"][0]["reason"].get<std::string>().find(
+                  e["refusal_contains"].get<std::string>()),
+              std::string::npos);
+  }
+  // The drawn posture's own motion is the best candidate.
+  if (!e["source_motion"].is_null()) {
+    ASSERT_FALSE(rep["sketches"].empty());
+    ASSERT_FALSE(rep["sketches"][0]["candidates"].empty());
+    EXPECT_EQ(rep["sketches"][0]["candidates"][0]["motion"], e["source_motion"]);
+  }
+
+  // Observed: candidates, motions, the final frame.
+  json cands = json::array();
+  for (const json& s : rep["sketches"]) {
+    json names = json::array();
+    for (const json& c : s["candidates"]) names.push_back(c["motion"]);
+    cands.push_back(names);
+  }
+  json motions = json::array();
+  for (const json& m : rep["motions"]) motions.push_back(m["motion"]);
+  const std::string thumb = rep["frame"]["thumbnail"];
+  if (std::getenv("SKETCHMO_UPDATE_EXPECTATIONS")) {
+    e["candidates"] = cands;
+    e["motions"] = motions;
+    e["thumbnail"] = thumb;
+    if (!e.contains("thumbnail_tolerance")) e["thumbnail_tolerance"] = kDefaultTolerance;
+    std::ofstream(base + ".expect.json") << e.dump(2) << '\n';
+    GTEST_SKIP() << "expectations rewritten";
+  }
+  ASSERT_TRUE(e.contains("candidates"))
+      << "no observed fields yet: run with SKETCHMO_UPDATE_EXPECTATIONS=1";
+  EXPECT_EQ(cands, e["candidates"]);
+  EXPECT_EQ(motions, e["motions"]);
+  const double d = ThumbnailDistance(thumb, e["thumbnail"]);
+  EXPECT_GE(d, 0);
+  EXPECT_LE(d, e["thumbnail_tolerance"].get<double>()) << "final frame differs";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, KioskSession, ::testing::ValuesIn(SessionNames()),
+                         [](const auto& info) { return info.param; });
+
+// Deterministic: two runs give the same report, pixels included.
+TEST(KioskHeadless, Deterministic) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "clean_to_playback.evemu";
+  const HeadlessResult a = RunHeadless(o), b = RunHeadless(o);
+  ASSERT_EQ(a.exit_code, 0) << a.error;
+  EXPECT_EQ(a.report.dump(), b.report.dump());
+}
+
+// --record-dir writes the session in evemu; replaying that file gives the same result.
+TEST(KioskHeadless, RecordedSessionReplaysTheSame) {
+  const fs::path dir = fs::path(testing::TempDir()) / "kiosk_record";
+  fs::create_directories(dir);
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "eraser_undo.evemu";
+  o.record_dir = dir.string();
+  const HeadlessResult a = RunHeadless(o);
+  ASSERT_EQ(a.exit_code, 0) << a.error;
+  ASSERT_TRUE(fs::exists(a.recorded_path));
+  KioskOptions o2 = BaseOptions();
+  o2.replay = a.recorded_path;
+  const HeadlessResult b = RunHeadless(o2);
+  ASSERT_EQ(b.exit_code, 0) << b.error;
+  json ra = a.report, rb = b.report;
+  ra.erase("session");
+  rb.erase("session");
+  EXPECT_EQ(ra.dump(), rb.dump());
+}
+
+TEST(KioskHeadless, WritesScreenshotAndReport) {
+  const fs::path dir = fs::path(testing::TempDir()) / "kiosk_out";
+  fs::create_directories(dir);
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "refused_four_strokes.evemu";
+  o.screenshot = (dir / "final.png").string();
+  o.report = (dir / "report.json").string();
+  o.width = 640;
+  o.height = 360;
+  const HeadlessResult r = RunHeadless(o);
+  ASSERT_EQ(r.exit_code, 0) << r.error;
+  std::ifstream png(o.screenshot, std::ios::binary);
+  char sig[8] = {};
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::ifstream rep(o.report);
+  const json j = json::parse(rep);
+  EXPECT_EQ(j["format"], "sketchmo-kiosk-report");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["frame"]["width"], 640);
+  EXPECT_EQ(j["sketches"][0]["outcome"], "refused");
+  EXPECT_NE(r.summary.find("refused"), std::string::npos);
+}
+
+TEST(KioskHeadless, UnprocessableInputFails) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "no_such_session.evemu";
+  HeadlessResult r = RunHeadless(o);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.error.find("no_such_session"), std::string::npos) << r.error;
+  o.replay = kSessions + "clean_to_playback.evemu";
+  o.bundle = kSessions + "README.md";  // not a bundle
+  r = RunHeadless(o);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(r.error.empty());
+  // A keyboard has no position axes: the pen machine refuses it.
+  const fs::path kb = fs::path(testing::TempDir()) / "keyboard.evemu";
+  std::ofstream(kb) << "# EVEMU 1.3\nN: keyboard\nI: 0003 0001 0001 0001\nB: 00 03 00 00 00\n"
+                       "B: 01 fe ff ff ff\n";
+  o = BaseOptions();
+  o.replay = kb.string();
+  r = RunHeadless(o);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.error.find("keyboard"), std::string::npos) << r.error;
+}
+
+// Real recordings: drawing-tool contacts counted from the raw events, independently of the
+// state machine: BTN_TOUCH 1 -> 0 while no eraser or puck is the tool; without BTN_TOUCH,
+// pressure above 2% of its range and back to 1% or below.
+int ScanDrawingContacts(const pen_session::Session& s) {
+  using namespace evcode;
+  const DeviceDescription d = s.device.Description();
+  const bool by_touch_key = d.HasKey(kBtnTouch);
+  const AbsInfo p = d.absinfo[kAbsPressure];
+  const double range = static_cast<double>(p.maximum) - p.minimum;
+  int non_drawing_tool = 0;  // the key code of an eraser or puck in proximity, else 0
+  bool down = false;
+  int contacts = 0;
+  for (const InputEvent& e : s.events) {
+    bool next = down;
+    if (e.type == kEvKey) {
+      if (e.code == kBtnToolRubber || e.code == kBtnToolLens || e.code == kBtnToolMouse) {
+        non_drawing_tool = e.value ? e.code : (non_drawing_tool == e.code ? 0 : non_drawing_tool);
+      }
+      if (by_touch_key && e.code == kBtnTouch) next = e.value != 0;
+    }
+    if (!by_touch_key && e.type == kEvAbs && e.code == kAbsPressure) {
+      const double level = (e.value - p.minimum) / range;
+      next = level > 0.02 ? true : level <= 0.01 ? false : down;
+    }
+    contacts += down && !next && non_drawing_tool == 0;
+    down = next;
+  }
+  return contacts;
+}
+
+struct Recording {
+  std::string file;  // under tests/data/pen
+  int x_axis = 0, y_axis = 1;
+};
+
+std::vector<Recording> Recordings() {
+  std::vector<Recording> out;
+  for (const char* sub : {"", "touch-fallback/", "libinput-yaml/"}) {
+    for (const auto& e : fs::directory_iterator(kPen + sub)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".evemu" && ext != ".yml") continue;
+      Recording r{std::string(sub) + e.path().filename().string()};
+      // This controller advertises ABS_X/ABS_Y but reports on ABS_Z/ABS_RX (--x-axis 2 --y-axis 3).
+      if (r.file.find("egalax") != std::string::npos) r.x_axis = 2, r.y_axis = 3;
+      out.push_back(r);
+    }
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Recording& a, const Recording& b) { return a.file < b.file; });
+  return out;
+}
+
+class KioskRealRecording : public ::testing::TestWithParam<Recording> {};
+
+TEST_P(KioskRealRecording, ReplaysWithTheStrokeCountItsEventsImply) {
+  const Recording& rec = GetParam();
+  const std::string path = kPen + rec.file;
+  pen_session::Session s;
+  if (rec.file.ends_with(".yml")) {
+    auto r = pen_session::ReadLibinputRecordFile(path);
+    ASSERT_TRUE(r.ok()) << r.error;
+    s = r.value->front();
+  } else {
+    auto r = pen_session::ReadEvemuFile(path);
+    ASSERT_TRUE(r.ok()) << r.error;
+    s = *r.value;
+  }
+  KioskOptions o = BaseOptions();
+  o.replay = path;
+  o.x_axis = rec.x_axis;
+  o.y_axis = rec.y_axis;
+  o.width = 960;
+  o.height = 540;
+  const HeadlessResult r = RunHeadless(o);
+  ASSERT_EQ(r.exit_code, 0) << r.error;
+  EXPECT_EQ(r.report["strokes"].get<int>(), ScanDrawingContacts(s)) << rec.file;
+  EXPECT_EQ(r.report["events"].get<std::size_t>(), s.events.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(All, KioskRealRecording, ::testing::ValuesIn(Recordings()),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param.file).string();
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace sketchmo::kiosk
