@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--y-axis", o.y_axis, "ABS code carrying y (default 1 = ABS_Y)")
       ->check(CLI::Range(0, 0x2e));
   app.add_flag("--quiet,-q", o.quiet, "headless: print nothing but errors");
+  app.add_option("--run-for", o.run_for_s, "live: stop after SECONDS (smoke tests, timing)")
+      ->check(CLI::Range(0.0, 1e9));
   CLI11_PARSE(app, argc, argv);
 
   if (!o.headless) {

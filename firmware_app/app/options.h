@@ -25,6 +25,7 @@ struct KioskOptions {
   std::string font = kDefaultFont;
   int x_axis = 0, y_axis = 1;  // evdev ABS codes carrying the position
   bool quiet = false;
+  double run_for_s = 0;  // live: stop after this many seconds (smoke tests, timing); 0 = never
 };
 
 }  // namespace sketchmo::kiosk

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -122,8 +123,11 @@ int RunLive(const KioskOptions& options) {
 
   bool mouse_down = false, first_frame = true;
   Screen last_screen = flow.screen();
+  const std::int64_t stop_at =
+      o.run_for_s > 0 ? start_us + static_cast<std::int64_t>(o.run_for_s * 1e6) : INT64_MAX;
   while (!g_stop) {
     const std::int64_t now = MonotonicUs();
+    if (now >= stop_at) break;
     SDL_Event e;
     while (SDL_PollEvent(&e)) {
       float x = 0, y = 0;

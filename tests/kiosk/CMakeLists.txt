@@ -44,3 +44,29 @@ add_test(NAME kiosk_cli_rejects_bad_rotation
          COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --rotate 45
                  --replay ${_s}/clean_to_playback.evemu)
 set_tests_properties(kiosk_cli_rejects_bad_rotation PROPERTIES WILL_FAIL TRUE)
+
+# Flags from a config file (CLI11 INI): the same run as kiosk_cli_replay_prints_results.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.conf
+     "bundle = ${_kiosk_bundle}\nheadless = true\nreplay = ${_s}/clean_to_playback.evemu\n")
+add_test(NAME kiosk_cli_config_file
+         COMMAND sketchmo-kiosk --config ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.conf)
+set_tests_properties(kiosk_cli_config_file PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "final screen: playback")
+
+# The live loop on SDL's dummy video driver, with no tablet: starts, draws, stops on time.
+add_test(NAME kiosk_live_dummy_driver_smoke
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --windowed --width 640 --height 360
+                 --device /nonexistent/event99 --run-for 1)
+set_tests_properties(kiosk_live_dummy_driver_smoke PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  ENVIRONMENT "SDL_VIDEODRIVER=dummy" PASS_REGULAR_EXPRESSION "first frame after.*stopped"
+  TIMEOUT 30)
+
+# The committed sessions are what tools/session_gen writes today.
+set(_regen ${CMAKE_CURRENT_BINARY_DIR}/regenerated_sessions)
+file(MAKE_DIRECTORY ${_regen})
+add_test(NAME kiosk_sessions_regenerate_identically
+         COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:sketchmo-session-gen> -DBUNDLE=${_kiosk_bundle}
+                 -DSRC=${SKETCHMO_SOURCE_DIR} -DOUT=${_regen}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_sessions.cmake)
+set_tests_properties(kiosk_sessions_regenerate_identically PROPERTIES
+  FIXTURES_REQUIRED kiosk_bundle PASS_REGULAR_EXPRESSION "sessions regenerate identically")

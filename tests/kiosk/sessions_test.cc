@@ -57,6 +57,8 @@ TEST_P(KioskSession, MatchesItsExpectations) {
   std::ifstream in(base + ".expect.json");
   ASSERT_TRUE(in) << base;
   json e = json::parse(in);
+  ASSERT_EQ(e.value("version", 0), 1)
+      << "expectation layout version (tests/data/sessions/README.md)";
   KioskOptions o = BaseOptions();
   o.replay = kSessions + e["session"].get<std::string>();
   const auto& args = e["args"];

@@ -27,6 +27,9 @@ namespace {
 using json = nlohmann::ordered_json;
 using Strokes = std::vector<std::vector<CanvasPoint>>;
 
+// Version of the NAME.expect.json layout (tests/data/sessions/README.md); tests/kiosk checks it.
+constexpr int kExpectVersion = 1;
+
 constexpr int kWidth = 1920, kHeight = 1080;
 constexpr double kFigureHeightPx = 560, kCentreX = 960, kCentreY = 520, kStepPx = 6;
 
@@ -404,6 +407,7 @@ int main(int argc, char** argv) {
       e = json::parse(in, nullptr, false);
       if (e.is_discarded()) e = json::object();
     }
+    e["version"] = kExpectVersion;
     e["session"] = s.name + ".evemu";
     e["intent"] = s.intent;
     e["args"] = s.args;
