@@ -50,25 +50,20 @@ bool ReadSession(const std::string& path, pen_session::Session* out, std::string
 
 }  // namespace
 
-HeadlessResult RunHeadless(const KioskOptions& options) {
-  if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
+bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* out,
+                   std::string* error) {
   pen_session::Session session;
-  std::string error;
-  if (!ReadSession(options.replay, &session, &error)) return Fail(error);
-
-  KioskCore core;
-  if (!core.Load(options, &error)) return Fail(error);
-  Flow& flow = *core.flow;
-
+  if (!ReadSession(options.replay, &session, error)) return false;
+  Flow& flow = *core->flow;
   PenPipeline pen;
   PenConfig config;
   config.x_axis = static_cast<std::uint16_t>(options.x_axis);
   config.y_axis = static_cast<std::uint16_t>(options.y_axis);
   if (!pen.Init(session.device.Description(), config, options.rotate, &flow,
-                !options.record_dir.empty(), &error)) {
-    return Fail(options.replay + ": " + session.device.name + ": " + error);
+                !options.record_dir.empty(), error)) {
+    *error = options.replay + ": " + session.device.name + ": " + *error;
+    return false;
   }
-
   // Virtual time: microseconds since the first event. Each frame is handled at its own time,
   // with the flow ticked first so timeouts and playback see the gap before it.
   const std::int64_t t0 = session.events.empty() ? 0 : session.events.front().time_us;
@@ -81,9 +76,26 @@ HeadlessResult RunHeadless(const KioskOptions& options) {
     if (e.type == evcode::kEvSyn && e.code == evcode::kSynReport) flow.Tick(now);
     pen.Feed(e);
   }
-  const bool lost = pen.contact();
-  if (lost) flow.DeviceLost(now);
+  out->device_lost = pen.contact();
+  if (out->device_lost) flow.DeviceLost(now);
   flow.Tick(now);
+  out->device_name = session.device.name;
+  out->events = static_cast<long long>(session.events.size());
+  out->end_us = now;
+  out->pen = pen.counts();
+  out->recorded = std::move(pen.recorded());
+  out->device = std::move(session.device);
+  return true;
+}
+
+HeadlessResult RunHeadless(const KioskOptions& options) {
+  if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
+  std::string error;
+  KioskCore core;
+  if (!core.Load(options, &error)) return Fail(error);
+  ReplayOutcome replay;
+  if (!ReplaySession(options, &core, &replay, &error)) return Fail(error);
+  const Flow& flow = *core.flow;
 
   FrameBuffer frame(options.width, options.height);
   TextList text;
@@ -102,18 +114,18 @@ HeadlessResult RunHeadless(const KioskOptions& options) {
     return Fail(error);
   }
   if (!options.record_dir.empty()) {
-    pen_session::Session rec{session.device, pen.recorded()};
+    const pen_session::Session rec{replay.device, replay.recorded};
     const std::string stem = std::filesystem::path(options.replay).stem().string();
     result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();
     if (!pen_session::WriteEvemuFile(rec, result.recorded_path, &error)) return Fail(error);
   }
   ReportInputs in;
   in.session = options.replay;
-  in.device_name = session.device.name;
-  in.events = static_cast<long long>(session.events.size());
-  in.duration_s = now * 1e-6;
-  in.pen = pen.counts();
-  in.device_lost = lost;
+  in.device_name = replay.device_name;
+  in.events = replay.events;
+  in.duration_s = replay.end_us * 1e-6;
+  in.pen = replay.pen;
+  in.device_lost = replay.device_lost;
   in.frame_width = options.width;
   in.frame_height = options.height;
   in.pixel_hash = PixelHash(frame.canvas());

@@ -11,7 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/app/options.h"
+#include "firmware_app/app/pen_input.h"
+#include "tools/pen_session/session.h"
 
 namespace sketchmo::kiosk {
 
@@ -24,5 +27,20 @@ struct HeadlessResult {
 };
 
 HeadlessResult RunHeadless(const KioskOptions& options);
+
+// The replay alone, into a loaded core (for RunHeadless and the benchmark): reads
+// options.replay, drives core->flow in virtual time. False with *error when the recording or
+// its device cannot be used.
+struct ReplayOutcome {
+  std::string device_name;
+  long long events = 0;
+  std::int64_t end_us = 0;
+  PenCounts pen{};
+  bool device_lost = false;
+  std::vector<InputEvent> recorded;  // with options.record_dir
+  pen_session::EvdevDevice device;
+};
+bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* out,
+                   std::string* error);
 
 }  // namespace sketchmo::kiosk

@@ -48,6 +48,12 @@ struct Ctx {
     return {x0, y0, static_cast<int>(std::lround(f.x1 * w)) - x0,
             static_cast<int>(std::lround(f.y1 * h)) - y0};
   }
+  // Opaque panels are set, not blended: Clear on a cropped view is several times cheaper
+  // than a blended FillRect over a third of the screen.
+  void Panel(const FracRect& f, Rgba colour) {
+    const Canvas view = raster::Crop(canvas, PxI(f));
+    if (view.width > 0 && view.height > 0) Note(raster::Clear(view, colour));
+  }
   void Text(const char* s, float fx, float fy, float size_frac, Rgba c,
             TextAlign a = TextAlign::kLeft) {
     text->Add(s, fx * w, fy * h, size_frac * h, c, a);
@@ -61,7 +67,7 @@ raster::StickFigureStyle FigureStyle(float line_width) {
 }
 
 void DrawButton(Ctx& c, const FracRect& r, const char* label, bool pressed) {
-  c.Note(raster::FillRect(c.canvas, c.Px(r), pressed ? kButtonPressed : kButtonFill));
+  c.Panel(r, pressed ? kButtonPressed : kButtonFill);
   c.Text(label, (r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2, 0.03f, kText, TextAlign::kCentre);
 }
 
@@ -193,7 +199,7 @@ void DrawOverlay(Ctx& c) {
 }
 
 void Drawing(Ctx& c) {
-  c.Note(raster::FillRect(c.canvas, c.Px({0, 0, 1, kDrawArea.y0}), kPanel));
+  c.Panel({0, 0, 1, kDrawArea.y0}, kPanel);
   c.Text(Guidance(c.flow.stroke_count()), 0.02f, 0.05f, 0.035f, kText);
   // Progress dots: one per stroke of the sketch.
   for (int i = 0; i < kSketchStrokeCount; ++i) {
@@ -220,7 +226,7 @@ void Candidates(Ctx& c) {
   const auto cands = c.flow.candidates();
   for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
     const FracRect t = TileRect(i);
-    c.Note(raster::FillRect(c.canvas, c.Px(t), kPanel));
+    c.Panel(t, kPanel);
     const Candidate& k = cands[static_cast<std::size_t>(i)];
     if (b && k.keypose >= 0 && k.keypose < static_cast<int>(b->keyposes.size())) {
       DrawPose(c, b->KeyposePose(k.keypose), ViewAzimuth(k.view), 0.0,
@@ -246,7 +252,7 @@ void Strip(Ctx& c) {
   const Bundle* b = c.flow.bundle();
   for (int i = 0; i < std::min(c.flow.sequence_size(), kStripSlots); ++i) {
     const FracRect s = StripSlotRect(i);
-    c.Note(raster::FillRect(c.canvas, c.Px(s), kPanel));
+    c.Panel(s, kPanel);
     const SequenceEntry& e = c.flow.sequence(i);
     raster::StickFigureStyle style = FigureStyle(0.006f * c.h);
     c.Note(raster::DrawStickFigure(c.canvas, e.posture, c.PxI({s.x0, s.y0, s.x1, s.y1 - 0.05f}),
@@ -271,7 +277,7 @@ void Results(Ctx& c) {
   const auto res = c.flow.results();
   for (int i = 0; i < static_cast<int>(res.size()); ++i) {
     const FracRect t = TileRect(i);
-    c.Note(raster::FillRect(c.canvas, c.Px(t), kPanel));
+    c.Panel(t, kPanel);
     const SequenceMatch& m = res[static_cast<std::size_t>(i)];
     if (!b) continue;
     const int view = m.view[0] >= 1 ? m.view[0] : 1;

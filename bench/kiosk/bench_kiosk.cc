@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MIT
+// The kiosk's frame costs at 1920x1080, start-up and memory. Targets (issue 5): frame p99
+// <= 8 ms in software for the drawing, candidates and playback screens; start-up to the first
+// frame <= 500 ms with the default bundle; resident memory <= 200 MB.
+// Each frame benchmark renders kFrames consecutive frames (time advancing 1/60 s, so playback
+// and previews animate) and reports their median and p99 as counters (milliseconds); "screen"
+// is the core/raster part, "frame" adds the text (SDL2_ttf, glyphs cached as in the kiosk).
+// The bundle: $SKETCHMO_BUNDLE, else build/release/default.sketchmo (tools/kiosk builds it).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware_app/app/frame.h"
+#include "firmware_app/app/headless.h"
+#include "firmware_app/app/kiosk_core.h"
+
+namespace {
+
+using namespace sketchmo::kiosk;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kFrames = 600;  // 10 s at 60 fps
+
+std::string BundlePath() {
+  const char* env = std::getenv("SKETCHMO_BUNDLE");
+  return env ? env : std::string(SKETCHMO_SOURCE_DIR) + "/build/release/default.sketchmo";
+}
+
+KioskOptions Options(const char* session) {
+  KioskOptions o;
+  o.bundle = BundlePath();
+  o.headless = true;
+  o.replay = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/sessions/" + session;
+  return o;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+// Memory of this process from /proc/self/status, in MB.
+double StatusMb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key, 0) == 0) return std::atof(line.c_str() + std::string(key).size()) / 1024.0;
+  }
+  return 0;
+}
+
+void FrameBench(benchmark::State& state, const char* session, bool text) {
+  KioskOptions o = Options(session);
+  KioskCore core;
+  std::string error;
+  if (!core.Load(o, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  ReplayOutcome replay;
+  if (!ReplaySession(o, &core, &replay, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  Flow& flow = *core.flow;
+  FrameBuffer frame(o.width, o.height);
+  TextList list;
+  TtfText ttf;
+  if (text && !ttf.Open(o.font, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  std::vector<double> ms;
+  std::int64_t t = replay.end_us;
+  for (auto _ : state) {
+    ms.clear();
+    for (int i = 0; i < kFrames; ++i) {
+      t += 16'667;
+      flow.Tick(t);
+      const auto a = Clock::now();
+      RenderFrame(flow, text ? &ttf : nullptr, &list, &frame);
+      benchmark::DoNotOptimize(frame.data());
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+    }
+  }
+  state.counters["median_ms"] = Percentile(ms, 0.5);
+  state.counters["p99_ms"] = Percentile(ms, 0.99);
+  state.counters["max_ms"] = Percentile(ms, 1.0);
+  state.SetLabel(ScreenName(flow.screen()));
+}
+
+void BM_Drawing(benchmark::State& s) { FrameBench(s, "refused_four_strokes.evemu", true); }
+void BM_DrawingScreenOnly(benchmark::State& s) {
+  FrameBench(s, "refused_four_strokes.evemu", false);
+}
+void BM_Candidates(benchmark::State& s) { FrameBench(s, "eraser_undo.evemu", true); }
+void BM_CandidatesScreenOnly(benchmark::State& s) { FrameBench(s, "eraser_undo.evemu", false); }
+void BM_Results(benchmark::State& s) { FrameBench(s, "sequence_of_three.evemu", true); }
+void BM_Playback(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", true); }
+void BM_PlaybackScreenOnly(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", false); }
+void BM_Attract(benchmark::State& s) { FrameBench(s, "idle_timeout.evemu", true); }
+
+// Load the bundle, build the index, start the flow, open the font, render the first frame:
+// what the kiosk does before the visitor sees anything (window creation excluded).
+void BM_StartupToFirstFrame(benchmark::State& state) {
+  std::vector<double> ms;
+  for (auto _ : state) {
+    const auto a = Clock::now();
+    auto core = std::make_unique<KioskCore>();
+    KioskOptions o = Options("clean_to_playback.evemu");
+    std::string error;
+    if (!core->Load(o, &error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    TtfText ttf;
+    ttf.Open(o.font, &error);
+    FrameBuffer frame(o.width, o.height);
+    TextList list;
+    core->flow->Tick(0);
+    RenderFrame(*core->flow, &ttf, &list, &frame);
+    benchmark::DoNotOptimize(frame.data());
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+  }
+  state.counters["median_ms"] = Percentile(ms, 0.5);
+  state.counters["max_ms"] = Percentile(ms, 1.0);
+  state.counters["rss_mb"] = StatusMb("VmRSS:");
+  state.counters["peak_rss_mb"] = StatusMb("VmHWM:");
+}
+
+BENCHMARK(BM_StartupToFirstFrame)->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Drawing)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DrawingScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Candidates)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CandidatesScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Results)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Playback)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Attract)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
