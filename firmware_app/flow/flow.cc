@@ -129,6 +129,7 @@ void Flow::Tick(std::int64_t time_us) {
 
 void Flow::UpdateBodyOverlay() {
   overlay_count_ = 0;
+  limb_guess_count_ = 0;
   if (stroke_count_ < 1) return;
   const FlowStroke& s = strokes_[0];
   if (s.count < 2) return;
@@ -157,6 +158,31 @@ void Flow::UpdateBodyOverlay() {
   overlay_[kPelvis] = head_first ? s.points[static_cast<std::size_t>(s.count - 1)] : s.points[0];
   overlay_[kNeck] = neck;
   overlay_count_ = 3;
+  for (int i = 1; i < stroke_count_; ++i) {
+    const FlowStroke& l = strokes_[static_cast<std::size_t>(i)];
+    if (l.count < 2) continue;
+    const Point2 a = l.points[0], b = l.points[static_cast<std::size_t>(l.count - 1)];
+    auto d2 = [](Point2 p, Point2 q) {
+      return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y);
+    };
+    const double near_neck = std::min(d2(a, neck), d2(b, neck));
+    const double near_pelvis = std::min(d2(a, overlay_[kPelvis]), d2(b, overlay_[kPelvis]));
+    const Point2 anchor = near_neck <= near_pelvis ? neck : overlay_[kPelvis];
+    const bool a_is_root = d2(a, anchor) <= d2(b, anchor);
+    // Elbow/knee guess: the point farthest from the chord.
+    const double cx = b.x - a.x, cy = b.y - a.y, len = std::hypot(cx, cy);
+    Point2 mid = l.points[static_cast<std::size_t>(l.count / 2)];
+    double best = -1;
+    for (int k = 0; k < l.count && len > 0; ++k) {
+      const Point2 p = l.points[static_cast<std::size_t>(k)];
+      const double dist = std::abs(cx * (p.y - a.y) - cy * (p.x - a.x)) / len;
+      if (dist > best) {
+        best = dist;
+        mid = p;
+      }
+    }
+    limb_guesses_[static_cast<std::size_t>(limb_guess_count_++)] = {anchor, mid, a_is_root ? b : a};
+  }
 }
 
 void Flow::BeginStroke(const PointerSample& p) {

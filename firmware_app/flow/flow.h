@@ -139,6 +139,14 @@ class Flow {
   // 5-stroke sketch was labelled. Screen pixels, y down.
   int overlay_joint_count() const { return overlay_count_; }
   const std::array<Point2, kJointCount>& overlay() const { return overlay_; }
+  // Limbs drawn so far, as the overlay shows them before the sketch is labelled: the body
+  // point they hang from (neck or pelvis, whichever their nearer end is closer to), their
+  // elbow/knee guess (the point farthest from the chord) and their far end.
+  struct LimbGuess {
+    Point2 anchor, mid, end;
+  };
+  int limb_guess_count() const { return limb_guess_count_; }
+  const LimbGuess& limb_guess(int i) const { return limb_guesses_[static_cast<std::size_t>(i)]; }
   const std::string& message() const { return message_; }  // refusal or notice, "" = none
   bool hovering() const { return hovering_; }
   Point2 hover_point() const { return hover_; }
@@ -203,6 +211,8 @@ class Flow {
   bool in_stroke_ = false;
   std::array<Point2, kJointCount> overlay_{};
   int overlay_count_ = 0;
+  std::array<LimbGuess, kMaxFlowStrokes> limb_guesses_{};
+  int limb_guess_count_ = 0;
   std::string message_;
   bool hovering_ = false;
   Point2 hover_{};

@@ -194,7 +194,17 @@ void DrawOverlay(Ctx& c) {
       c.Note(raster::DrawLine(c.canvas, v(b.from), v(b.to), 0.004f * c.h, kOverlay));
     for (int k = 0; k < kJointCount; ++k) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
   } else if (n == 3) {
+    c.Note(raster::DrawLine(c.canvas, v(kHead), v(kPelvis), 0.004f * c.h, kOverlay));
     for (int k : {kHead, kNeck, kPelvis}) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
+    for (int i = 0; i < c.flow.limb_guess_count(); ++i) {
+      const Flow::LimbGuess& g = c.flow.limb_guess(i);
+      const Vec2 a{float(g.anchor.x), float(g.anchor.y)}, m{float(g.mid.x), float(g.mid.y)},
+          e{float(g.end.x), float(g.end.y)};
+      c.Note(raster::DrawLine(c.canvas, a, m, 0.004f * c.h, kOverlay));
+      c.Note(raster::DrawLine(c.canvas, m, e, 0.004f * c.h, kOverlay));
+      c.Note(raster::FillDisc(c.canvas, m, r, kOverlay));
+      c.Note(raster::FillDisc(c.canvas, e, r, kOverlay));
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -147,6 +148,26 @@ TEST_F(KioskFlow, StartsInAttractAndTheFirstContactStartsDrawing) {
   EXPECT_NEAR(flow_.overlay()[kHead].y, 300, 1e-9);
   EXPECT_NEAR(flow_.overlay()[kPelvis].y, 600, 1e-9);
   EXPECT_NEAR(flow_.overlay()[kNeck].y, 600 - kNeckFraction * 300, 1e-6);
+}
+
+TEST_F(KioskFlow, LimbsShowTheirGuessedJointsBeforeLabelling) {
+  const auto f = Figure();
+  Stroke(f[0]);
+  EXPECT_EQ(flow_.limb_guess_count(), 0);
+  Stroke(f[3]);  // a leg, drawn from the hips
+  std::vector<Point2> arm = f[1];
+  std::reverse(arm.begin(), arm.end());  // an arm drawn from the hand
+  Stroke(arm);
+  ASSERT_EQ(flow_.limb_guess_count(), 2);
+  const Flow::LimbGuess& leg = flow_.limb_guess(0);
+  EXPECT_NEAR(leg.anchor.y, 600, 1e-9);  // the pelvis
+  EXPECT_NEAR(leg.mid.x, 900, 1e-9);     // the knee: farthest from the chord
+  EXPECT_NEAR(leg.end.y, 840, 1e-9);
+  const Flow::LimbGuess& a = flow_.limb_guess(1);
+  EXPECT_NEAR(a.anchor.y, 600 - kNeckFraction * 300, 1e-6);  // the neck
+  EXPECT_NEAR(a.end.x, 820, 1e-9);                           // the hand, though drawn first
+  flow_.Undo(t_ += 1000);
+  EXPECT_EQ(flow_.limb_guess_count(), 1);
 }
 
 TEST_F(KioskFlow, AttractPlaysMotionsInTurn) {

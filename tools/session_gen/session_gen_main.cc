@@ -290,6 +290,19 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          pen.Tap(RemoveCentreX(0), kRemoveCentreY);
          pen.HoverTo({1500, 300, 0}, 0.5);
        }});
+  add({"drawing_in_progress",
+       "the body and both arms drawn, the pen hovering",
+       {},
+       "",
+       json{{"strokes", 3},
+            {"final_screen", "drawing"},
+            {"device_lost", false},
+            {"outcomes", json::array()}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(karate);
+         DrawAll(pen, {s[0], s[1], s[2]});
+         pen.HoverTo({s[3][0].x + 20, s[3][0].y + 10, 0}, 0.3);
+       }});
   add({"syn_dropped",
        "the kernel drops events in the middle of the third stroke",
        {},
@@ -390,10 +403,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sketchmo-session-gen: %s\n", device.error.c_str());
     return 1;
   }
-  std::uint32_t seed = 1;
   for (const Scenario& s : Scenarios(bundle)) {
-    ++seed;
     if (!only.empty() && s.name != only) continue;
+    // The seed comes from the name, so adding a session leaves the others unchanged.
+    std::uint32_t seed = 2166136261u;
+    for (char c : s.name) seed = (seed ^ static_cast<unsigned char>(c)) * 16777619u;
     PenScript pen(device.value->device, kWidth, kHeight, s.rotate, seed);
     s.script(pen);
     const std::string base = (std::filesystem::path(out_dir) / s.name).string();
