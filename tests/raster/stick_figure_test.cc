@@ -261,10 +261,10 @@ TEST(StickFigureAllocation, FitProjectAndDrawAllocateNothing) {
   EXPECT_EQ(scope.Count(), 0u);
 }
 
-// Set SKETCHMO_RASTER_PPM to a folder to get a picture of figures and strokes to look at.
-TEST(StickFigureVisual, WritesASampleWhenAsked) {
-  const char* dir = std::getenv("SKETCHMO_RASTER_PPM");
-  if (dir == nullptr) GTEST_SKIP() << "SKETCHMO_RASTER_PPM not set";
+// Four orbit views, a pressure stroke and a ring on one canvas: each draws inside its own
+// cell and nothing outside the canvas. Set SKETCHMO_RASTER_PPM to a folder to also get the
+// picture to look at.
+TEST(StickFigureVisual, SampleSceneDrawsEveryPartInItsCell) {
   GuardedCanvas g(640, 360, {20, 24, 32, 255});
   Pose3D pose;
   pose[kPelvis] = {0, 1, 0};
@@ -295,7 +295,17 @@ TEST(StickFigureVisual, WritesASampleWhenAsked) {
   }
   ASSERT_TRUE(DrawPolyline(g.canvas(), stroke, {255, 255, 255, 140}).ok());
   ASSERT_TRUE(DrawRing(g.canvas(), {600, 40}, 25, 3, {255, 220, 0, 255}).ok());
-  g.WritePpm(std::string(dir) + "/raster_sample.ppm");
+  EXPECT_TRUE(g.GuardsIntact());
+  // Every figure cell has figure pixels (brighter than the background's red of 20).
+  for (int k = 0; k < 4; ++k) {
+    int lit = 0;
+    for (int y = 0; y < 240; ++y)
+      for (int x = k * 160; x < (k + 1) * 160; ++x) lit += g.R(x, y) > 60;
+    EXPECT_GT(lit, 500) << "cell " << k;
+  }
+  EXPECT_GT(g.R(320, 289), 100);  // the stroke at t = 0.5: y = 300 + 40 sin(6) = 288.8
+  if (const char* dir = std::getenv("SKETCHMO_RASTER_PPM"))
+    g.WritePpm(std::string(dir) + "/raster_sample.ppm");
 }
 
 }  // namespace
