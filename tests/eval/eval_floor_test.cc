@@ -17,11 +17,14 @@ namespace sketchmo::eval {
 namespace {
 
 #ifdef SKETCHMO_EVAL_SANITIZED
-// Sanitizer builds run everything several times slower: fewer queries keep the test under
-// 2 minutes. The queries are a prefix of the full run's (same seed, same streams).
-constexpr int kQueries = 100, kSequences = 20;
+// Sanitizer builds run several times slower: fewer queries (a prefix of the full run's: same
+// seed, same streams) and a smaller Laplacian Score sample (the n^2 graph dominates the build)
+// keep the test under 2 minutes. The bundle differs, so the floor does too.
+constexpr int kQueries = 100, kSequences = 20, kLsSamples = 600;
+constexpr double kTop4Floor = 0.60;  // measured 0.740 (s.e. 4.4 points at 100 queries)
 #else
-constexpr int kQueries = 400, kSequences = 80;
+constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
+constexpr double kTop4Floor = 0.73;                                // measured 0.792 (s.e. 2.0 points at 400 queries)
 #endif
 
 TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
@@ -32,6 +35,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   bo.inputs = {std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu"};
   bo.out = out;
   bo.progress = false;
+  bo.ls_samples = kLsSamples;
   builder::BuildReport report;
   std::string error;
   ASSERT_TRUE(builder::BuildBundle(bo, &report, &error)) << error;
@@ -57,12 +61,12 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   const double seq4 = static_cast<double>(t.seq4) / t.seq_n;
   std::printf("single top-1 %.3f top-4 %.3f refused %.3f, sequence top-4 %.3f\n",
               static_cast<double>(t.top1) / t.n, top4, static_cast<double>(t.refused) / t.n, seq4);
-  // FLOORS: measured on this protocol (seed 1) with the defaults of this commit, minus a
-  // margin of about 3 standard errors of the reduced sample (400 queries: s.e. ~2.1 points),
-  // so that a legitimate change elsewhere (the sketch labeller, the builder) that shifts the
-  // figure a little does not fail CI, while a real regression does. Raise them when the
-  // measured figure rises. See docs/eval/report.md for the full-size figures.
-  constexpr double kTop4Floor = 0.0;
+  // The floors (top of the file) are the figures measured on this protocol (seed 1) with the
+  // defaults of this commit, minus about 3 standard errors of the reduced sample: the run is
+  // deterministic, but a legitimate change elsewhere (the sketch labeller, the builder, the
+  // descriptor bins) moves the figure by a few points, and must not fail CI; a real
+  // regression (a broken labelling, a wrong dimension order) costs far more. Raise them when
+  // the measured figure rises. Full-size figures: docs/eval/report.md.
   EXPECT_GE(top4, kTop4Floor);
   EXPECT_GT(seq4, 0.0);  // sequences run end to end
 }

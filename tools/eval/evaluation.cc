@@ -209,6 +209,28 @@ std::unique_ptr<Method> Method::From2gpd(std::string name, const Bundle& base,
   return m;
 }
 
+namespace {
+// Engine::Init lays the dims out by decreasing variance over the index points (stable); a
+// hand-made SketchQuery must follow it. (A public Engine call taking feature vectors would
+// remove this copy: see the report.)
+std::vector<int> EngineDimensionOrder(const Bundle& b) {
+  const std::size_t n = b.point_count(), dims = static_cast<std::size_t>(b.dims);
+  std::vector<double> mean(dims, 0.0), var(dims, 0.0);
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t i = 0; i < dims; ++i) mean[i] += b.features[p * dims + i];
+  for (double& m : mean) m /= static_cast<double>(n);
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t i = 0; i < dims; ++i) {
+      const double d = b.features[p * dims + i] - mean[i];
+      var[i] += d * d;
+    }
+  std::vector<int> order(dims);
+  for (std::size_t i = 0; i < dims; ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return var[x] > var[y]; });
+  return order;
+}
+}  // namespace
+
 std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& base, FeatureKind kind,
                                              std::string* error) {
   auto m = std::make_unique<Method>();
@@ -232,8 +254,29 @@ std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& bas
     }
   }
   if (!m->engine_.Init(&b, error)) return nullptr;
+  m->order_ = EngineDimensionOrder(b);
+  // The order above copies Engine::Init's; check it on a few points, which must find
+  // themselves at distance 0, so that a change in the engine fails here and not silently.
+  for (const std::size_t p : {std::size_t{0}, n / 2, n - 1}) {
+    SketchQuery q{};
+    for (auto& l : q.features)
+      for (int i = 0; i < b.dims; ++i)
+        l[static_cast<std::size_t>(i)] = b.features[p * static_cast<std::size_t>(b.dims) +
+                                                    static_cast<std::size_t>(m->order_[i])];
+    QueryOptions qo;
+    qo.top_k = 1;
+    qo.distinct_motions = false;
+    qo.brute_force = true;
+    std::array<Candidate, 1> c;
+    if (m->engine_.QueryPosture(q, qo, c) != 1 || c[0].distance != 0) {
+      *error = "the engine's internal dimension order is not the one tools/eval assumes";
+      return nullptr;
+    }
+  }
   return m;
 }
+
+static_assert(kLimbDirectionDims <= kJointCoordinateDims);  // Prepare()'s buffer fits both
 
 bool Method::Prepare(const Posture2D& joints, SketchQuery* out) const {
   if (kind_ == FeatureKind::k2gpd) return engine_.PrepareQuery(joints, out) == QueryStatus::kOk;
@@ -241,11 +284,13 @@ bool Method::Prepare(const Posture2D& joints, SketchQuery* out) const {
   for (int l = 0; l < kLabellingCount; ++l) {
     for (const Point2& p : labellings[l])
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    float f[kJointCoordinateDims];
     if (kind_ == FeatureKind::kLimbDirections) {
-      LimbDirectionFeatures(labellings[l], out->features[l].data());
+      LimbDirectionFeatures(labellings[l], f);
     } else {
-      JointCoordinateFeatures(labellings[l], out->features[l].data());
+      JointCoordinateFeatures(labellings[l], f);
     }
+    for (std::size_t i = 0; i < order_.size(); ++i) out->features[l][i] = f[order_[i]];
   }
   return true;
 }
@@ -328,6 +373,53 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+std::vector<int> SketchFisherRanking(const Bundle& bundle, const EvalOptions& o, int samples) {
+  DescriptorQuantiser quantiser;
+  if (PrepareQuantiser(bundle.params, &quantiser) != DescriptorStatus::kOk ||
+      bundle.keyposes.empty())
+    return {};
+  Rng pick(o.seed * 2 + 5);
+  std::vector<double> sum(kDimensionCount), sum_sq(kDimensionCount), change(kDimensionCount);
+  int used = 0;
+  for (int i = 0; i < samples; ++i) {
+    const int k = pick.Below(static_cast<int>(bundle.keyposes.size()));
+    const double az = pick.Uniform(0, 2 * kPi);
+    const double el = pick.Uniform(0, o.sim.elevation_max_deg) * kPi / 180;
+    const Pose3D pose = bundle.KeyposePose(k);
+    Descriptor clean{};
+    ComputeDescriptor(ProjectPose(pose, az, el), quantiser, &clean);
+    Rng sim = SketchRng(o.seed, 3, i);
+    Posture2D joints{};
+    if (!Label(SimulateSketch(pose, az, el, o.sim, sim), &joints)) continue;
+    // The labelling nearest the clean descriptor: the engine would match that one.
+    Descriptor best{};
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const Posture2D& l : LeftRightLabellings(joints)) {
+      Descriptor d{};
+      ComputeDescriptor(l, quantiser, &d);
+      double dist = 0;
+      for (int j = 0; j < kDimensionCount; ++j) dist += (d[j] - clean[j]) * (d[j] - clean[j]);
+      if (dist < best_d) best_d = dist, best = d;
+    }
+    for (int j = 0; j < kDimensionCount; ++j) {
+      sum[j] += clean[j];
+      sum_sq[j] += clean[j] * clean[j];
+      change[j] += (best[j] - clean[j]) * (best[j] - clean[j]);
+    }
+    ++used;
+  }
+  std::vector<double> score(kDimensionCount, 0);
+  std::vector<int> ranked;
+  for (int j = 0; j < kDimensionCount && used > 1; ++j) {
+    const double mean = sum[j] / used, var = sum_sq[j] / used - mean * mean;
+    if (var <= 1e-12) continue;  // constant: never selected
+    score[j] = var / (change[j] / used + 1e-6);
+    ranked.push_back(j);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [&](int a, int b) { return score[a] > score[b]; });
+  return ranked;
 }
 
 double OracleShare(const Bundle& bundle, const std::vector<SingleQuery>& singles,

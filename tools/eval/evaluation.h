@@ -94,6 +94,7 @@ class Method {
  private:
   std::string name_;
   FeatureKind kind_ = FeatureKind::k2gpd;
+  std::vector<int> order_;  // the engine's internal dimension order (baseline features only)
   std::unique_ptr<Bundle> owned_;
   Engine engine_;
 };
@@ -129,6 +130,14 @@ struct MethodResult {
 
 MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
                        const std::vector<SequenceQuery>& sequences, const EvalOptions& options);
+
+// An experimental selection, not the paper's: dims ranked best first by a Fisher-like ratio,
+// the variance of a dimension across key postures over its mean squared change when the same
+// posture is sketched (simulator -> LabelSketch, best labelling). `samples` key postures are
+// drawn from their own stream of options.seed (stream 3), at random azimuths, so the ranking
+// never sees the evaluation's queries; it does see the same distortion model (say so with
+// its figures).
+std::vector<int> SketchFisherRanking(const Bundle& bundle, const EvalOptions& options, int samples);
 
 // Share of `singles` for which some key posture of the bundle is acceptable: the ceiling of
 // top-k success that the key-posture sampling leaves.

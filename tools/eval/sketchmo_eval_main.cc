@@ -87,6 +87,9 @@ int main(int argc, char** argv) {
   app.add_flag("--brute-force", eo.brute_force, "scan every point instead of the k-d tree");
   app.add_option("-j,--threads", cx.threads, "builder threads")->check(CLI::Range(1, 64));
   bool ablation = false;
+  int fisher_samples = 2000;
+  app.add_option("--fisher-samples", fisher_samples,
+                 "key postures sketched for the experimental sketch-fisher-81 (0: off)");
   app.add_flag("--ablation", ablation, "rerun the default method with each distortion off");
   SimulatorParams& sp = eo.sim;
   app.add_option("--sim-elevation", sp.elevation_max_deg, "largest elevation, degrees");
@@ -214,6 +217,11 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 81; ++i) std::swap(dims[i], dims[i + rng.Below(kDimensionCount - i)]);
         methods.push_back(Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full,
                                            Prefix(dims, 81), &error));
+      }
+      if (fisher_samples > 0) {
+        const std::vector<int> ranked = SketchFisherRanking(bundle, eo, fisher_samples);
+        methods.push_back(
+            Method::From2gpd("sketch-fisher-81", bundle, full, Prefix(ranked, 81), &error));
       }
       methods.push_back(
           Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections, &error));
