@@ -125,9 +125,9 @@ int RunLive(const KioskOptions& options) {
   Screen last_screen = flow.screen();
   const std::int64_t stop_at =
       o.run_for_s > 0 ? start_us + static_cast<std::int64_t>(o.run_for_s * 1e6) : INT64_MAX;
+  // (checked after each frame is presented)
   while (!g_stop) {
     const std::int64_t now = MonotonicUs();
-    if (now >= stop_at) break;
     SDL_Event e;
     while (SDL_PollEvent(&e)) {
       float x = 0, y = 0;
@@ -186,6 +186,7 @@ int RunLive(const KioskOptions& options) {
     RenderFrame(flow, &ttf, &text, &frame);
     presenter->Present(frame.data(), frame.canvas().stride_bytes);
     // Pace to about 60 Hz when the driver has no vsync (dummy, some KMSDRM set-ups).
+    if (MonotonicUs() >= stop_at) break;  // after the frame: a slow start still shows one
     const std::int64_t spent = MonotonicUs() - now;
     if (spent < 16'000) SDL_Delay(static_cast<Uint32>((16'000 - spent) / 1000));
     if (first_frame) {

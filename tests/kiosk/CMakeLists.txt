@@ -4,6 +4,7 @@
 sketchmo_add_test(kiosk_flow_test SOURCES flow_test.cc
                   LIBS sketchmo_kiosk_flow sketchmo_session_gen)
 sketchmo_add_test(kiosk_image_test SOURCES image_test.cc LIBS sketchmo_kiosk_app)
+sketchmo_add_test(kiosk_evdev_test SOURCES evdev_test.cc LIBS sketchmo_kiosk_live)
 
 set(_kiosk_bundle ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.sketchmo)
 add_test(NAME kiosk_make_test_bundle
