@@ -54,9 +54,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   auto method = Method::FromBundle("default", &bundle, &error);
   ASSERT_TRUE(method) << error;
   const MethodResult r = RunMethod(*method, singles, sequences, eo);
-  Tally t;
-  for (std::size_t i = 0; i < singles.size(); ++i) t.AddSingle(singles[i], r.single[i]);
-  for (std::size_t i = 0; i < sequences.size(); ++i) t.AddSequence(sequences[i], r.seq_rank[i]);
+  const Tally t = TallyOf(singles, sequences, r);
   const double top4 = static_cast<double>(t.top4) / t.n;
   const double seq4 = static_cast<double>(t.seq4) / t.seq_n;
   std::printf("single top-1 %.3f top-4 %.3f refused %.3f, sequence top-4 %.3f\n",

@@ -37,10 +37,7 @@ std::vector<std::string> Words(const std::string& s) {
 }
 
 Tally Total(const ReportInput& in, const MethodResult& m) {
-  Tally t;
-  for (std::size_t i = 0; i < in.singles.size(); ++i) t.AddSingle(in.singles[i], m.single[i]);
-  for (std::size_t i = 0; i < m.seq_rank.size(); ++i) t.AddSequence(in.sequences[i], m.seq_rank[i]);
-  return t;
+  return TallyOf(in.singles, in.sequences, m);
 }
 
 std::map<std::string, Tally> ByCategory(const ReportInput& in, const MethodResult& m) {
@@ -193,6 +190,16 @@ void Tally::AddSequence(const SequenceQuery& q, int rank) {
   seq_refused += !q.labelled;
   seq1 += rank == 1;
   seq4 += rank >= 1 && rank <= 4;
+}
+
+Tally TallyOf(const std::vector<SingleQuery>& singles, const std::vector<SequenceQuery>& sequences,
+              const MethodResult& m) {
+  Tally t;
+  for (std::size_t i = 0; i < singles.size() && i < m.single.size(); ++i)
+    t.AddSingle(singles[i], m.single[i]);
+  for (std::size_t i = 0; i < sequences.size() && i < m.seq_rank.size(); ++i)
+    t.AddSequence(sequences[i], m.seq_rank[i]);
+  return t;
 }
 
 std::string Percent(int hits, int n, bool with_interval) {

@@ -22,6 +22,10 @@ struct Tally {
   void AddSequence(const SequenceQuery& q, int rank);
 };
 
+// The tally of a method's result over all its queries (sequences only when it ran them).
+Tally TallyOf(const std::vector<SingleQuery>& singles, const std::vector<SequenceQuery>& sequences,
+              const MethodResult& result);
+
 // A percentage and its 95% normal-approximation half width, e.g. "95.3 ±1.3".
 std::string Percent(int hits, int n, bool with_interval = false);
 

@@ -55,9 +55,7 @@ std::vector<int> Prefix(const std::vector<int>& ranked, int k) {
 
 void Log(const MethodResult& r, const std::vector<SingleQuery>& singles,
          const std::vector<SequenceQuery>& seqs) {
-  Tally t;
-  for (std::size_t i = 0; i < singles.size(); ++i) t.AddSingle(singles[i], r.single[i]);
-  for (std::size_t i = 0; i < seqs.size(); ++i) t.AddSequence(seqs[i], r.seq_rank[i]);
+  const Tally t = TallyOf(singles, seqs, r);
   std::fprintf(stderr, "%-24s dims %3d  top-1 %5s  top-4 %5s  seq top-4 %5s  (%.1f s)\n",
                r.name.c_str(), r.dims, Percent(t.top1, t.n).c_str(), Percent(t.top4, t.n).c_str(),
                Percent(t.seq4, t.seq_n).c_str(), r.seconds);
@@ -294,10 +292,7 @@ int main(int argc, char** argv) {
       if (!m) return fail(error);
       const MethodResult r = run(m.get());
       TuneRow row{v.option, v.setting, {}, secs};
-      for (std::size_t i = 0; i < in.singles.size(); ++i)
-        row.tally.AddSingle(in.singles[i], r.single[i]);
-      for (std::size_t i = 0; i < in.sequences.size(); ++i)
-        row.tally.AddSequence(in.sequences[i], r.seq_rank[i]);
+      row.tally = TallyOf(in.singles, in.sequences, r);
       in.tune.push_back(row);
     }
   }
@@ -335,8 +330,7 @@ int main(int argc, char** argv) {
       r.name = what;
       Log(r, singles, seqs);
       TuneRow row{"simulator", what, {}, 0};
-      for (std::size_t i = 0; i < singles.size(); ++i) row.tally.AddSingle(singles[i], r.single[i]);
-      for (std::size_t i = 0; i < seqs.size(); ++i) row.tally.AddSequence(seqs[i], r.seq_rank[i]);
+      row.tally = TallyOf(singles, seqs, r);
       in.ablation.push_back(row);
     }
   }
