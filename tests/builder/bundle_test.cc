@@ -147,23 +147,31 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   fs::remove_all(dir);
 }
 
-// Starts sketchmo-build on the whole shipped corpus, every frame (several seconds), kills it
-// with `sig` once its temporary file exists, and returns that temporary file's path.
+// Starts sketchmo-build on the whole shipped corpus, every frame (a write of ~87,000 points;
+// a small selection sample so that it gets there soon, even under sanitizers), kills it with
+// `sig` once its temporary file exists, and returns that temporary file's path.
 std::string KillBuildMidway(const std::string& out, int sig) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::execl(SKETCHMO_BUILD_TOOL, SKETCHMO_BUILD_TOOL, kAssets.c_str(), "--every-frame", "-q",
-            "--threads", "1", "--out", out.c_str(), static_cast<char*>(nullptr));
+            "--threads", "1", "--ls-samples", "200", "--pair-azimuth", "0", "--pair-proportion",
+            "0", "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   const std::string tmp = out + ".tmp-" + std::to_string(pid);
-  for (int i = 0; i < 3000 && !fs::exists(tmp); ++i)
+  int status = 0;
+  bool exited = false;
+  for (int i = 0; i < 60000 && !fs::exists(tmp) && !exited; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    exited = ::waitpid(pid, &status, WNOHANG) == pid;
+  }
+  EXPECT_FALSE(exited) << "the build ended before it started writing";
   EXPECT_TRUE(fs::exists(tmp)) << "the build never started writing";
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ::kill(pid, sig);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  if (!exited) {
+    ::kill(pid, sig);
+    ::waitpid(pid, &status, 0);
+  }
   EXPECT_TRUE(WIFSIGNALED(status)) << "the build finished before it could be interrupted";
   return tmp;
 }
