@@ -146,6 +146,10 @@ QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) cons
   return QueryStatus::kOk;
 }
 
+void Engine::SetQueryFeatures(int labelling, const float* features, SketchQuery* out) const {
+  for (int i = 0; i < bundle_->dims; ++i) out->features[labelling][i] = features[order_[i]];
+}
+
 float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const {
   const int dims = bundle_->dims;
   const float* p = &features_[static_cast<std::size_t>(point) * dims];

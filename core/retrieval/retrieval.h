@@ -81,6 +81,10 @@ class Engine {
 
   QueryStatus PrepareQuery(const Posture2D& sketch, SketchQuery* out) const;
 
+  // For features computed elsewhere (baselines, tools): writes labelling `labelling` of `out`
+  // from `features`, the bundle's dims values in the bundle's order (as Bundle::features).
+  void SetQueryFeatures(int labelling, const float* features, SketchQuery* out) const;
+
   // The best top_k candidates, nearest first; returns how many were found.
   int QueryPosture(const SketchQuery& query, const QueryOptions& options,
                    std::span<Candidate> out) const;

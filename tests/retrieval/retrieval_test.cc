@@ -229,6 +229,20 @@ TEST_F(RetrievalTest, QueryAllocatesNothingAfterSetUp) {
   EXPECT_EQ(scope.Count(), 0u);
 }
 
+TEST_F(RetrievalTest, FeaturesGivenInBundleOrderFindTheirPoint) {
+  // A query made of index point 1234's stored features (bundle order) finds that point at 0.
+  SketchQuery q;
+  for (int l = 0; l < kLabellingCount; ++l)
+    engine_->SetQueryFeatures(l, &bundle_->features[1234 * bundle_->dims], &q);
+  std::array<Candidate, 1> c;
+  QueryOptions o;
+  o.top_k = 1;
+  o.distinct_motions = false;
+  ASSERT_EQ(engine_->QueryPosture(q, o, c), 1);
+  EXPECT_EQ(c[0].point, 1234u);
+  EXPECT_EQ(c[0].distance, 0.0f);
+}
+
 TEST_F(RetrievalTest, NonFinitePostureIsRefused) {
   Posture2D p = KeyposeSeenFrom(1, 1);
   p[kHead].x = std::nan("");

@@ -209,28 +209,6 @@ std::unique_ptr<Method> Method::From2gpd(std::string name, const Bundle& base,
   return m;
 }
 
-namespace {
-// Engine::Init lays the dims out by decreasing variance over the index points (stable); a
-// hand-made SketchQuery must follow it. (A public Engine call taking feature vectors would
-// remove this copy: see the report.)
-std::vector<int> EngineDimensionOrder(const Bundle& b) {
-  const std::size_t n = b.point_count(), dims = static_cast<std::size_t>(b.dims);
-  std::vector<double> mean(dims, 0.0), var(dims, 0.0);
-  for (std::size_t p = 0; p < n; ++p)
-    for (std::size_t i = 0; i < dims; ++i) mean[i] += b.features[p * dims + i];
-  for (double& m : mean) m /= static_cast<double>(n);
-  for (std::size_t p = 0; p < n; ++p)
-    for (std::size_t i = 0; i < dims; ++i) {
-      const double d = b.features[p * dims + i] - mean[i];
-      var[i] += d * d;
-    }
-  std::vector<int> order(dims);
-  for (std::size_t i = 0; i < dims; ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return var[x] > var[y]; });
-  return order;
-}
-}  // namespace
-
 std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& base, FeatureKind kind,
                                              std::string* error) {
   auto m = std::make_unique<Method>();
@@ -254,25 +232,6 @@ std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& bas
     }
   }
   if (!m->engine_.Init(&b, error)) return nullptr;
-  m->order_ = EngineDimensionOrder(b);
-  // The order above copies Engine::Init's; check it on a few points, which must find
-  // themselves at distance 0, so that a change in the engine fails here and not silently.
-  for (const std::size_t p : {std::size_t{0}, n / 2, n - 1}) {
-    SketchQuery q{};
-    for (auto& l : q.features)
-      for (int i = 0; i < b.dims; ++i)
-        l[static_cast<std::size_t>(i)] = b.features[p * static_cast<std::size_t>(b.dims) +
-                                                    static_cast<std::size_t>(m->order_[i])];
-    QueryOptions qo;
-    qo.top_k = 1;
-    qo.distinct_motions = false;
-    qo.brute_force = true;
-    std::array<Candidate, 1> c;
-    if (m->engine_.QueryPosture(q, qo, c) != 1 || c[0].distance != 0) {
-      *error = "the engine's internal dimension order is not the one tools/eval assumes";
-      return nullptr;
-    }
-  }
   return m;
 }
 
@@ -290,7 +249,7 @@ bool Method::Prepare(const Posture2D& joints, SketchQuery* out) const {
     } else {
       JointCoordinateFeatures(labellings[l], f);
     }
-    for (std::size_t i = 0; i < order_.size(); ++i) out->features[l][i] = f[order_[i]];
+    engine_.SetQueryFeatures(l, f, out);
   }
   return true;
 }

@@ -94,7 +94,6 @@ class Method {
  private:
   std::string name_;
   FeatureKind kind_ = FeatureKind::k2gpd;
-  std::vector<int> order_;  // the engine's internal dimension order (baseline features only)
   std::unique_ptr<Bundle> owned_;
   Engine engine_;
 };
