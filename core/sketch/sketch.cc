@@ -119,30 +119,63 @@ LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fractio
 // One reading of the body: where the arms and the legs attach.
 struct Reading {
   bool valid = false;
-  int first_ambiguous = -1;  // limb index (0..3) of the first limb that fits both anchors
-  double cost = 0.0;         // summed root-to-anchor distances
+  int first_ambiguous = -1;  // first limb (0..3) that fits both anchors and a close split moves
+  double cost = 0.0;         // summed root-to-anchor distances of the best 2 + 2 split
   std::array<bool, kLimbCount> is_arm{};
   std::array<bool, kLimbCount> root_first{};
   std::array<double, kLimbCount> root_dist{};
 };
 
+// Of the 6 ways to make 2 of the 4 limbs arms, the one with the least summed root-to-anchor
+// distance wins: the nearest-anchor rule alone gives 3 + 1 whenever an arm hangs to the hips or
+// a limb starts a little away from the body. A limb is taken against its nearer anchor only when
+// its root then stays within far_px; otherwise the drawing really has 3 + 1 and the reading is
+// invalid. Also invalid: a runner-up split within ambiguity_px of the best that relabels a limb
+// fitting both anchors equally (then nothing tells that limb's role).
 Reading Evaluate(Point2 neck, Point2 pelvis, const std::array<LimbShape, kLimbCount>& limbs,
-                 double ambiguity_px) {
+                 double ambiguity_px, double far_px) {
+  std::array<double, kLimbCount> d_arm{}, d_leg{};
+  std::array<bool, kLimbCount> arm_root_first{}, leg_root_first{};
   Reading r;
-  int arms = 0;
   for (int i = 0; i < kLimbCount; ++i) {
     const LimbShape& l = limbs[i];
     const double a0 = Dist(l.first, neck), a1 = Dist(l.last, neck);
     const double p0 = Dist(l.first, pelvis), p1 = Dist(l.last, pelvis);
-    const double d_arm = std::min(a0, a1), d_leg = std::min(p0, p1);
-    if (std::abs(d_arm - d_leg) < ambiguity_px && r.first_ambiguous < 0) r.first_ambiguous = i;
-    r.is_arm[i] = d_arm < d_leg;
-    r.root_first[i] = r.is_arm[i] ? a0 <= a1 : p0 <= p1;
-    r.root_dist[i] = std::min(d_arm, d_leg);
-    r.cost += r.root_dist[i];
-    arms += r.is_arm[i] ? 1 : 0;
+    d_arm[i] = std::min(a0, a1);
+    d_leg[i] = std::min(p0, p1);
+    arm_root_first[i] = a0 <= a1;
+    leg_root_first[i] = p0 <= p1;
   }
-  r.valid = r.first_ambiguous < 0 && arms == 2;
+  // The 6 arm pairs as bit masks over the limbs.
+  constexpr std::array<unsigned, 6> kArmPairs = {0x3, 0x5, 0x9, 0x6, 0xA, 0xC};
+  double best = 0.0, second = 0.0;
+  unsigned best_mask = 0, second_mask = 0;
+  for (const unsigned mask : kArmPairs) {
+    double cost = 0.0;
+    for (int i = 0; i < kLimbCount; ++i) cost += (mask >> i & 1u) ? d_arm[i] : d_leg[i];
+    if (best_mask == 0 || cost < best) {
+      second = best, second_mask = best_mask;
+      best = cost, best_mask = mask;
+    } else if (second_mask == 0 || cost < second) {
+      second = cost, second_mask = mask;
+    }
+  }
+  bool forced_far = false;
+  for (int i = 0; i < kLimbCount; ++i) {
+    r.is_arm[i] = (best_mask >> i & 1u) != 0;
+    r.root_first[i] = r.is_arm[i] ? arm_root_first[i] : leg_root_first[i];
+    r.root_dist[i] = r.is_arm[i] ? d_arm[i] : d_leg[i];
+    const bool on_nearer = r.root_dist[i] <= std::min(d_arm[i], d_leg[i]);
+    if (!on_nearer && r.root_dist[i] > far_px) forced_far = true;
+  }
+  r.cost = best;
+  // A close runner-up matters only when a limb it relabels cannot tell the anchors apart.
+  if (second - best < ambiguity_px) {
+    const unsigned differ = best_mask ^ second_mask;
+    for (int i = 0; i < kLimbCount && r.first_ambiguous < 0; ++i)
+      if ((differ >> i & 1u) && std::abs(d_arm[i] - d_leg[i]) < ambiguity_px) r.first_ambiguous = i;
+  }
+  r.valid = !forced_far && r.first_ambiguous < 0;
   return r;
 }
 
@@ -248,8 +281,8 @@ SketchStatus LabelSketch(std::span<const StrokeView> strokes, const SketchParams
     }
   }
   const double ambiguity_px = params.ambiguity_fraction * body_len;
-  const std::array<Reading, 2> readings = {Evaluate(neck0, end, limbs, ambiguity_px),
-                                           Evaluate(neck1, start, limbs, ambiguity_px)};
+  const std::array<Reading, 2> readings = {Evaluate(neck0, end, limbs, ambiguity_px, far_px),
+                                           Evaluate(neck1, start, limbs, ambiguity_px, far_px)};
   int chosen = -1;
   if (readings[0].valid && readings[1].valid) {
     const double margin_px = params.head_margin_fraction * body_len;

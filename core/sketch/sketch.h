@@ -20,12 +20,16 @@
 //   point itself is dropped: arms hang from the Neck, legs from the Pelvis.
 //
 // Which end of the body is the head: both readings are tried. Reading "head at end e" puts the
-// arm anchor at the Neck point and the leg anchor at the other end; each limb goes to the anchor
-// its nearer end is closer to, and a reading is valid when it gives 2 arms + 2 legs with no limb
-// that is equally near both anchors. Of two valid readings the one whose roots lie closer to
-// their anchors (summed) wins; when the sums differ by less than head_margin_fraction of the
-// body length, the body end higher on the screen is the head; if the body is also nearly
-// level, the sketch is refused (kHeadAmbiguous).
+// arm anchor at the Neck point and the leg anchor at the other end. Of the 6 ways to make 2 of
+// the 4 limbs arms, the reading takes the one whose roots (each limb's end nearer to its anchor)
+// lie closest to their anchors, summed. The reading is invalid when that puts a limb on its
+// farther anchor more than attach_far_fraction away (the drawing has 3 arms or 3 legs), or when
+// the runner-up split costs less than ambiguity_fraction more and relabels a limb that is equally
+// near both anchors (within ambiguity_fraction). A limb equally near both is otherwise decided by
+// the other three, e.g. an arm hanging along the body to the hip. Of two valid readings the one
+// with the smaller cost wins; when the costs differ by less than head_margin_fraction of the body
+// length, the body end higher on the screen is the head; if the body is also nearly level, the
+// sketch is refused (kHeadAmbiguous).
 //
 // Left / right: a drawing cannot tell them apart, so the labelling is a fixed convention and the
 // retrieval layer queries all four labellings (LeftRightLabellings()). The convention is that of
@@ -85,7 +89,7 @@ enum class SketchStatus : std::uint8_t {
   kNonFinite,          // a point is NaN, infinite or beyond kMaxCoordinatePx
   kStrokeTooShort,     // a stroke is empty or shorter than the minimum length
   kStrokeFarFromBody,  // a limb's root is too far from its attachment point
-  kLimbsAmbiguous,     // no reading gives 2 arms + 2 legs, or a limb fits both anchors equally
+  kLimbsAmbiguous,     // 3 arms or 3 legs, or two splits fit equally and a limb fits either
   kHeadAmbiguous,      // both ends of the body could be the head, and the body is nearly level
   kBadParams,          // SketchParams::Validate() failed
 };
@@ -105,7 +109,7 @@ struct SketchParams {
   // A root farther than this from its anchor is too far. 0.35 > 1 - kNeckFraction, so arms drawn
   // from the very top of the body (the head end) are still accepted.
   double attach_far_fraction = 0.35;
-  double ambiguity_fraction = 0.05;   // arm vs leg anchor distances closer than this: ambiguous
+  double ambiguity_fraction = 0.05;   // anchor distances / split costs closer than this: a tie
   double head_margin_fraction = 0.1;  // cost gap (and level body test) deciding the head
   // True when every field is in its range (fractions in (0, 1], lengths >= 0, all finite).
   bool Validate() const;

@@ -404,10 +404,73 @@ TEST(SketchRefuse, LimbsAmbiguous) {
   std::vector<Stroke> strokes = ReferenceSketch();
   strokes[4] = Dense({kNeckPt, {150, 100}});
   ExpectRefused(strokes, SketchStatus::kLimbsAmbiguous, -1);
-  // A limb from the neck to the pelvis, beside the body: it fits both anchors.
+  // Three limbs from the neck to the pelvis beside the body, one clear arm: each of the three
+  // fits both anchors, and any of them could be the second arm.
   strokes = ReferenceSketch();
   strokes[2] = Dense({{205, kNeckPt.y}, {205, 300}});
-  ExpectRefused(strokes, SketchStatus::kLimbsAmbiguous, 2);
+  strokes[3] = Dense({{195, kNeckPt.y}, {195, 300}});
+  strokes[4] = Dense({{210, kNeckPt.y}, {210, 300}});
+  LabelledSketch s;
+  EXPECT_EQ(Label(strokes, &s), SketchStatus::kLimbsAmbiguous);
+  EXPECT_TRUE(s.bad_stroke >= 2 && s.bad_stroke <= 4) << s.bad_stroke;
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{-1, -1, -1, -1}));
+}
+
+// A limb from the neck to the pelvis, beside the body, fits both anchors; the two arms are
+// already clear, so it is the second leg, rooted at the pelvis (it was refused before).
+TEST(SketchLabel, LimbFittingBothAnchorsIsDecidedByTheOthers) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[2] = Dense({{205, kNeckPt.y}, {205, 300}});
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{3, 1, 2, 4}));
+  EXPECT_FALSE(s.root_first[kLLeg]);
+  Expected want = ReferenceJoints();
+  want.joints[kLFoot] = Up({205, kNeckPt.y});
+  want.joints[kLKnee] = Up({205, (kNeckPt.y + 300) / 2});
+  want.tol[kLKnee] = 1.0;
+  ExpectJoints(s, want);
+}
+
+// An arm started 52 px from the neck hangs to 40 px from the pelvis: the nearest-anchor rule
+// made it a third leg (refused before); only as an arm do the limbs split 2 + 2 within reach.
+TEST(SketchLabel, ArmHangingToTheHipStartedAwayFromTheBody) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  const Point2 root{230, kNeckPt.y + 43}, hand{240, 300};
+  ASSERT_GT(Dist(root, kNeckPt), Dist(hand, kPelvisPt));
+  strokes[3] = Dense({root, hand});
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_TRUE(s.head_first);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{3, 1, 2, 4}));
+  EXPECT_TRUE(s.root_first[kLArm]);
+  Expected want = ReferenceJoints();
+  want.joints[kLHand] = Up(hand);
+  want.joints[kLElbow] = Up(Mid(root, hand));
+  want.tol[kLElbow] = 1.0;
+  ExpectJoints(s, want);
+}
+
+// Side view: both arms hang along the body to the hips, each as near the pelvis as the neck.
+// The legs are clear, so these are the arms (refused before).
+TEST(SketchLabel, BothArmsHangingAlongTheBody) {
+  std::vector<Stroke> strokes = ReferenceSketch();
+  const Point2 l_hand{207, 298}, r_hand{193, 298};
+  strokes[1] = Dense({{195, kNeckPt.y + 4}, r_hand});
+  strokes[3] = Reversed(Dense({{205, kNeckPt.y + 4}, l_hand}));
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_TRUE(s.head_first);
+  EXPECT_EQ(s.stroke_for_limb, (std::array<int, 4>{3, 1, 2, 4}));
+  EXPECT_FALSE(s.root_first[kLArm]);
+  EXPECT_TRUE(s.root_first[kRArm]);
+  Expected want = ReferenceJoints();
+  want.joints[kLHand] = Up(l_hand);
+  want.joints[kRHand] = Up(r_hand);
+  want.joints[kLElbow] = Up(Mid({205, kNeckPt.y + 4}, l_hand));
+  want.joints[kRElbow] = Up(Mid({195, kNeckPt.y + 4}, r_hand));
+  want.tol[kLElbow] = 1.0;
+  ExpectJoints(s, want);
 }
 
 TEST(SketchRefuse, HeadAmbiguous) {
