@@ -21,10 +21,14 @@ namespace {
 // seed, same streams) and a smaller Laplacian Score sample (the n^2 graph dominates the build)
 // keep the test under 2 minutes. The bundle differs, so the floor does too.
 constexpr int kQueries = 100, kSequences = 20, kLsSamples = 600;
-constexpr double kTop4Floor = 0.60;  // measured 0.740 (s.e. 4.4 points at 100 queries)
+// Measured 0.740 (s.e. 4.4 points at 100 queries) before commit 1e63732 raised the release
+// figure from 0.792 to 0.900; not re-measured under sanitizers since, so the floor stays.
+constexpr double kTop4Floor = 0.60;
 #else
 constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
-constexpr double kTop4Floor = 0.73;                                // measured 0.792 (s.e. 2.0 points at 400 queries)
+// Measured 0.900 (s.e. 1.5 points at 400 queries) after commit 1e63732; 0.85 is about 3 s.e.
+// below, so noise from a legitimate change does not trip it but a lost labelling rule does.
+constexpr double kTop4Floor = 0.85;
 #endif
 
 TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
