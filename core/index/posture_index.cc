@@ -3,6 +3,7 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
 #include <limits>
 #include <variant>
 
@@ -10,15 +11,20 @@ namespace sketchmo {
 namespace {
 
 // The dataset as nanoflann sees it: n points of `padded` dims, reading zeros past `dims`.
-// `sink` is the search in progress, so that distances can stop early (see EarlyExitL2).
+// Point i's row is data + row[i] * dims: the caller's order while the tree is built, then the
+// index's own copy in leaf order, so that a leaf's points are read from consecutive memory.
+// `worst` is the search in progress's current worst, so that distances can stop early (see
+// EarlyExitL2); kept here so that the metric does not call the sink for every point.
 struct Dataset {
-  const float* data;
-  std::size_t n;
-  int dims;
-  ResultSink* sink = nullptr;
+  const float* data = nullptr;
+  const std::uint32_t* row = nullptr;  // null: the identity
+  std::size_t n = 0;
+  int dims = 0;
+  float worst = 0;
+  std::size_t Row(std::size_t i) const { return row ? row[i] : i; }
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return d < static_cast<std::size_t>(dims) ? data[i * dims + d] : 0.0f;
+    return d < static_cast<std::size_t>(dims) ? data[Row(i) * dims + d] : 0.0f;
   }
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
@@ -29,11 +35,13 @@ struct Dataset {
 // nanoflann's result-set protocol, forwarded to our sink.
 struct SinkAdaptor {
   ResultSink* sink;
+  Dataset* dataset;
   bool addPoint(float dist, std::uint32_t index) {
     sink->Add(dist, index);
+    dataset->worst = sink->WorstDistSq();
     return true;
   }
-  float worstDist() const { return sink->WorstDistSq(); }
+  float worstDist() const { return dataset->worst; }
   bool full() const { return true; }
 };
 
@@ -62,8 +70,8 @@ struct EarlyExitL2 {
   const Dataset& dataset;
   explicit EarlyExitL2(const Dataset& d) : dataset(d) {}
   float evalMetric(const float* a, std::uint32_t index, std::size_t) const {
-    return PartialDistSq(a, dataset.data + static_cast<std::size_t>(index) * dataset.dims,
-                         dataset.dims, dataset.sink->WorstDistSq());
+    return PartialDistSq(a, dataset.data + dataset.Row(index) * dataset.dims, dataset.dims,
+                         dataset.worst);
   }
   template <typename U, typename V>
   float accum_dist(const U a, const V b, std::size_t) const {
@@ -102,8 +110,10 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
     return false;
   }
   auto tree = std::make_unique<Tree>();
-  tree->dataset = {data, n, dims};
-  const nanoflann::KDTreeSingleIndexAdaptorParams params(16);
+  tree->dataset.data = data;
+  tree->dataset.n = n;
+  tree->dataset.dims = dims;
+  const nanoflann::KDTreeSingleIndexAdaptorParams params(32);
   bool built = false;
   auto make = [&]<int kDim>() {
     if (built || dims > kDim) return;
@@ -114,8 +124,17 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (make.template operator()<kSizes[I]>(), ...);
   }(std::make_index_sequence<std::size(kSizes)>{});
+  // Copy the rows in the tree's leaf order (nanoflann's vAcc) and read them from there.
+  std::visit([&](const auto& t) { order_.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
+  rows_.resize(n * dims);
+  row_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy_n(data + static_cast<std::size_t>(order_[i]) * dims, dims, &rows_[i * dims]);
+    row_of_[order_[i]] = static_cast<std::uint32_t>(i);
+  }
+  tree->dataset.data = rows_.data();
+  tree->dataset.row = row_of_.data();
   tree_ = std::move(tree);
-  data_ = data;
   n_ = n;
   dims_ = dims;
   return true;
@@ -127,18 +146,21 @@ void PostureIndex::Search(const float* query, ResultSink& sink) const {
   // allocation).
   float padded[kMaxDims] = {};
   for (int d = 0; d < dims_; ++d) padded[d] = query[d];
-  SinkAdaptor adaptor{&sink};
-  tree_->dataset.sink = &sink;
+  tree_->dataset.worst = sink.WorstDistSq();
+  SinkAdaptor adaptor{&sink, &tree_->dataset};
   std::visit([&](const auto& t) { t->findNeighbors(adaptor, padded, nanoflann::SearchParams()); },
              tree_->tree);
-  tree_->dataset.sink = nullptr;
 }
 
 void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const {
+  // Rows in storage order (the tree's leaf order), each offered as its point.
+  float worst = sink.WorstDistSq();
   for (std::size_t i = 0; i < n_; ++i) {
-    const float worst = sink.WorstDistSq();
-    const float d2 = PartialDistSq(query, data_ + i * static_cast<std::size_t>(dims_), dims_, worst);
-    if (d2 < worst) sink.Add(d2, static_cast<std::uint32_t>(i));
+    const float d2 = PartialDistSq(query, &rows_[i * static_cast<std::size_t>(dims_)], dims_, worst);
+    if (d2 < worst) {
+      sink.Add(d2, order_[i]);
+      worst = sink.WorstDistSq();
+    }
   }
 }
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace sketchmo {
 
@@ -32,8 +33,9 @@ class PostureIndex {
   PostureIndex(const PostureIndex&) = delete;
   PostureIndex& operator=(const PostureIndex&) = delete;
 
-  // Builds the tree over n points of `dims` floats each (row-major, not copied: `data` must
-  // outlive the index). False with *error when dims is outside [1, kMaxDims] or n is 0.
+  // Builds the tree over n points of `dims` floats each (row-major), and keeps its own copy of
+  // them in the tree's leaf order. False with *error when dims is outside [1, kMaxDims] or n
+  // is 0.
   bool Build(const float* data, std::size_t n, int dims, std::string* error);
 
   // Exact search with the k-d tree: every point closer than the sink's worst is offered.
@@ -42,6 +44,10 @@ class PostureIndex {
   // The same result by scanning every point.
   void SearchBruteForce(const float* query, ResultSink& sink) const;
 
+  // Point `point`'s row (the `dims` values given to Build).
+  const float* Point(std::uint32_t point) const {
+    return &rows_[static_cast<std::size_t>(row_of_[point]) * dims_];
+  }
   std::size_t size() const { return n_; }
   int dims() const { return dims_; }
   static constexpr int kMaxDims = 783;
@@ -49,7 +55,9 @@ class PostureIndex {
  private:
   struct Tree;
   std::unique_ptr<Tree> tree_;
-  const float* data_ = nullptr;
+  std::vector<float> rows_;             // the points' rows, in leaf order
+  std::vector<std::uint32_t> order_;    // point stored in each row
+  std::vector<std::uint32_t> row_of_;   // row of each point
   std::size_t n_ = 0;
   int dims_ = 0;
 };

@@ -24,8 +24,8 @@ inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
 
-// A sketch ready for search: the selected dimensions of its descriptor in each labelling, in
-// the engine's internal dimension order.
+// A sketch ready for search: the selected dimensions of its descriptor in each labelling,
+// expressed in the engine's internal basis (see Engine::Rotate).
 struct SketchQuery {
   std::array<std::array<float, kDimensionCount>, kLabellingCount> features;
 };
@@ -103,14 +103,18 @@ class Engine {
  private:
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;
+  // Selected features (bundle order) -> the index's basis: centred on the points' mean and
+  // projected on their principal axes, largest variance first. Distances are unchanged (the
+  // basis is orthonormal), but the first coordinates carry most of the spread, so the k-d
+  // tree's splits prune more and partial distances pass the current worst sooner. Points and
+  // queries go through this one function, so equal features give bitwise-equal coordinates.
+  void Rotate(const float* in, float* out) const;
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
-  // The bundle's features with their dimensions reordered by decreasing variance, so that a
-  // partial distance passes the current worst after as few dimensions as possible; queries
-  // are laid out in the same order (order_[i] = bundle feature index at position i).
-  std::vector<int> order_;
-  std::vector<float> features_;
+  // The sampled points' mean (dims) and principal axes (row i = axis i, rows padded to a
+  // multiple of 8 with zeros), for Rotate. The index holds the rotated points.
+  std::vector<float> mean_, basis_;
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
   int max_keyposes_ = 0;

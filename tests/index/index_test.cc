@@ -79,6 +79,42 @@ TEST_P(IndexVsBruteForce, KdTreeFindsTheSameDistances) {
   }
 }
 
+TEST(PostureIndex, KeepsItsOwnCopyAndReportsTheCallersPointNumbers) {
+  // The index stores the rows in its leaf order; results and Point() must still speak of the
+  // caller's point numbers, and the caller's array may go away after Build.
+  const int dims = 24;
+  const std::size_t n = 2000;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<float> kept(n * dims);
+  for (float& v : kept) v = u(rng);
+  PostureIndex index;
+  std::string error;
+  {
+    std::vector<float> temporary = kept;
+    ASSERT_TRUE(index.Build(temporary.data(), n, dims, &error)) << error;
+    std::fill(temporary.begin(), temporary.end(), 99.0f);  // then freed
+  }
+  for (std::uint32_t p = 0; p < n; ++p)
+    ASSERT_TRUE(std::equal(kept.begin() + p * dims, kept.begin() + (p + 1) * dims, index.Point(p)))
+        << "point " << p;
+  for (int q = 0; q < 10; ++q) {
+    std::vector<float> query(dims);
+    for (float& v : query) v = u(rng);
+    for (bool brute : {false, true}) {
+      TopK sink(8);
+      brute ? index.SearchBruteForce(query.data(), sink) : index.Search(query.data(), sink);
+      ASSERT_EQ(sink.best_.size(), 8u);
+      for (const auto& [d2, point] : sink.best_) {
+        double ref = 0;
+        for (int d = 0; d < dims; ++d)
+          ref += (kept[point * dims + d] - query[d]) * (kept[point * dims + d] - query[d]);
+        EXPECT_NEAR(d2, ref, 1e-4 * (1 + ref)) << "point " << point << (brute ? " brute" : " tree");
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Dims, IndexVsBruteForce, ::testing::Values(3, 16, 40, 81, 100, 783));
 
 TEST(PostureIndex, RejectsBadSizes) {
