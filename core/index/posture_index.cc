@@ -20,6 +20,7 @@ struct Dataset {
   const std::uint32_t* row = nullptr;  // null: the identity
   std::size_t n = 0;
   int dims = 0;
+  const float* head = nullptr;  // after the build: kHead values per row, see PartialDistSq
   float worst = 0;
   std::size_t Row(std::size_t i) const { return row ? row[i] : i; }
   std::size_t kdtree_get_point_count() const { return n; }
@@ -45,22 +46,35 @@ struct SinkAdaptor {
   bool full() const { return true; }
 };
 
-// Squared L2 over the real dims, read straight from the rows, stopping as soon as the partial
-// sum passes the search's current worst: a point that far can no longer be a result, and
-// nanoflann 1.4.3 only keeps points below the worst. Padded dims are zero on both sides.
-float PartialDistSq(const float* a, const float* b, int dims, float worst) {
+// Squared L2 over the real dims, stopping as soon as the partial sum passes the search's
+// current worst: a point that far can no longer be a result, and nanoflann 1.4.3 only keeps
+// points below the worst. Padded dims are zero on both sides. The first kHead dims are read
+// from `head` (the same values as the row's, packed densely): with the points in principal
+// axes about 95% of the distances stop there (counted on the default bundle), so most of a
+// search touches 32 bytes per point instead of a whole row.
+constexpr int kHead = 8;
+
+float PartialDistSq(const float* a, const float* head, const float* row, int dims, float worst) {
   float r = 0;
   int d = 0;
+  if (dims >= kHead) {
+    for (int i = 0; i < kHead; ++i) {
+      const float diff = a[i] - head[i];
+      r += diff * diff;
+    }
+    if (r >= worst) return r;
+    d = kHead;
+  }
   for (; d + 8 <= dims; d += 8) {
     float block = 0;
     for (int i = 0; i < 8; ++i) {
-      const float diff = a[d + i] - b[d + i];
+      const float diff = a[d + i] - row[d + i];
       block += diff * diff;
     }
     r += block;
     if (r >= worst) return r;
   }
-  for (; d < dims; ++d) r += (a[d] - b[d]) * (a[d] - b[d]);
+  for (; d < dims; ++d) r += (a[d] - row[d]) * (a[d] - row[d]);
   return r;
 }
 
@@ -70,8 +84,9 @@ struct EarlyExitL2 {
   const Dataset& dataset;
   explicit EarlyExitL2(const Dataset& d) : dataset(d) {}
   float evalMetric(const float* a, std::uint32_t index, std::size_t) const {
-    return PartialDistSq(a, dataset.data + dataset.Row(index) * dataset.dims, dataset.dims,
-                         dataset.worst);
+    const std::size_t row = dataset.Row(index);
+    return PartialDistSq(a, dataset.head + row * kHead, dataset.data + row * dataset.dims,
+                         dataset.dims, dataset.worst);
   }
   template <typename U, typename V>
   float accum_dist(const U a, const V b, std::size_t) const {
@@ -113,7 +128,7 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
   tree->dataset.data = data;
   tree->dataset.n = n;
   tree->dataset.dims = dims;
-  const nanoflann::KDTreeSingleIndexAdaptorParams params(32);
+  const nanoflann::KDTreeSingleIndexAdaptorParams params(64);
   bool built = false;
   auto make = [&]<int kDim>() {
     if (built || dims > kDim) return;
@@ -127,12 +142,15 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
   // Copy the rows in the tree's leaf order (nanoflann's vAcc) and read them from there.
   std::visit([&](const auto& t) { order_.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
   rows_.resize(n * dims);
+  head_.assign(n * kHead, 0.0f);
   row_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::copy_n(data + static_cast<std::size_t>(order_[i]) * dims, dims, &rows_[i * dims]);
+    std::copy_n(&rows_[i * dims], std::min(dims, kHead), &head_[i * kHead]);
     row_of_[order_[i]] = static_cast<std::uint32_t>(i);
   }
   tree->dataset.data = rows_.data();
+  tree->dataset.head = head_.data();
   tree->dataset.row = row_of_.data();
   tree_ = std::move(tree);
   n_ = n;
@@ -156,7 +174,8 @@ void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const 
   // Rows in storage order (the tree's leaf order), each offered as its point.
   float worst = sink.WorstDistSq();
   for (std::size_t i = 0; i < n_; ++i) {
-    const float d2 = PartialDistSq(query, &rows_[i * static_cast<std::size_t>(dims_)], dims_, worst);
+    const float d2 = PartialDistSq(query, &head_[i * kHead], &rows_[i * static_cast<std::size_t>(dims_)],
+                                   dims_, worst);
     if (d2 < worst) {
       sink.Add(d2, order_[i]);
       worst = sink.WorstDistSq();

@@ -56,6 +56,7 @@ class PostureIndex {
   struct Tree;
   std::unique_ptr<Tree> tree_;
   std::vector<float> rows_;             // the points' rows, in leaf order
+  std::vector<float> head_;             // each row's first dims again, packed (see the .cc)
   std::vector<std::uint32_t> order_;    // point stored in each row
   std::vector<std::uint32_t> row_of_;   // row of each point
   std::size_t n_ = 0;
