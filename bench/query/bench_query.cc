@@ -5,6 +5,7 @@
 // bundle seen from a random azimuth with joint jitter, so they are near, not on, index points.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <random>
@@ -63,27 +64,37 @@ int main(int argc, char** argv) {
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
   std::printf("load %.1f ms, k-d tree build (Engine::Init) %.1f ms\n", load_ms, init_ms);
-  std::vector<sketchmo::Candidate> out(static_cast<std::size_t>(top_k));
-  double ratio_base = 0;
-  for (bool brute : {false, true}) {
-    sketchmo::QueryOptions o;
-    o.top_k = top_k;
-    o.brute_force = brute;
-    std::vector<double> us;
-    sketchmo::SketchQuery q;
-    for (int i = 0; i < queries; ++i) {
+  // Tree and brute force take turns on each query, so that both see the same machine noise;
+  // each timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query does.
+  std::vector<sketchmo::Candidate> tree_out(static_cast<std::size_t>(top_k)),
+      brute_out(static_cast<std::size_t>(top_k));
+  std::vector<double> prepare_us, tree_us, brute_us;
+  int disagree = 0;
+  sketchmo::SketchQuery q;
+  for (int i = 0; i < queries; ++i) {
+    for (bool brute : {false, true}) {
+      sketchmo::QueryOptions o;
+      o.top_k = top_k;
+      o.brute_force = brute;
       const auto t = Clock::now();
       engine.PrepareQuery(postures[i], &q);
-      engine.QueryPosture(q, o, out);
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t).count());
+      const auto t_prepared = Clock::now();
+      engine.QueryPosture(q, o, brute ? brute_out : tree_out);
+      const auto t_done = Clock::now();
+      (brute ? brute_us : tree_us)
+          .push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
+      if (!brute)
+        prepare_us.push_back(std::chrono::duration<double, std::micro>(t_prepared - t).count());
     }
-    const double median = Percentile(us, 0.5), p99 = Percentile(us, 0.99);
-    if (!brute) ratio_base = median;
-    std::printf("%-12s median %8.1f us   p99 %8.1f us%s\n", brute ? "brute force" : "k-d tree",
-                median, p99,
-                brute ? ("   (" + std::to_string(median / ratio_base) + "x the k-d tree median)")
-                            .c_str()
-                      : "");
+    for (int c = 0; c < top_k; ++c)
+      disagree += std::abs(tree_out[c].distance - brute_out[c].distance) > 1e-4f;
   }
-  return 0;
+  const double tree_median = Percentile(tree_us, 0.5), brute_median = Percentile(brute_us, 0.5);
+  std::printf("PrepareQuery median %8.1f us (included below)\n", Percentile(prepare_us, 0.5));
+  std::printf("k-d tree     median %8.1f us   p99 %8.1f us\n", tree_median, Percentile(tree_us, 0.99));
+  std::printf("brute force  median %8.1f us   p99 %8.1f us   (%.2fx the k-d tree median)\n",
+              brute_median, Percentile(brute_us, 0.99), brute_median / tree_median);
+  std::printf("candidates where tree and brute force distances differ: %d of %d\n", disagree,
+              queries * top_k);
+  return disagree == 0 ? 0 : 1;
 }
