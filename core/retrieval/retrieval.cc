@@ -112,11 +112,11 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
     point_motion_[p] = bundle->keyposes[kp].motion;
   }
   const int dims = bundle->dims;
-  // Principal axes of the index points (see Rotate). On the default bundle this alone took
-  // the query's p99 from 3.7 ms to 0.84 ms.
-  // The axes only steer the search (any orthonormal basis gives the same distances), so they
-  // come from an evenly spaced sample of at most kAxisSamples points: 783 dims stay well
-  // under a second at load.
+  // Principal axes of the index points (see Rotate); on the default bundle this alone took the
+  // query's p99 from 3.7 ms to 0.84 ms. The axes only steer the search (any orthonormal basis
+  // gives the same distances), so they come from an evenly spaced sample of at most
+  // kAxisSamples points, which bounds the covariance's cost (Init measured 59 ms at 81 dims,
+  // 2.4 s at 783, most of it the eigen-solve and rotating every point).
   constexpr std::size_t kAxisSamples = 4096;
   const std::size_t stride = (n + kAxisSamples - 1) / kAxisSamples;
   const Eigen::Index samples = static_cast<Eigen::Index>((n + stride - 1) / stride);
@@ -171,9 +171,10 @@ void Engine::Rotate(const float* in, float* out) const {
   // Eight partial sums in a fixed order: the compiler can vectorise them, and the result does
   // not depend on where the call comes from.
   constexpr int kLanes = 8;
-  alignas(32) float centred[kDimensionCount + kLanes] = {};
-  for (int j = 0; j < dims; ++j) centred[j] = in[j] - mean_[j];
+  alignas(32) float centred[kDimensionCount + kLanes];
   const int padded = (dims + kLanes - 1) / kLanes * kLanes;
+  for (int j = 0; j < dims; ++j) centred[j] = in[j] - mean_[j];
+  for (int j = dims; j < padded; ++j) centred[j] = 0;  // meets the basis rows' zero padding
   for (int i = 0; i < dims; ++i) {
     const float* axis = &basis_[static_cast<std::size_t>(i) * padded];
     float lane[kLanes] = {};
