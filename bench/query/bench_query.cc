@@ -8,6 +8,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -18,6 +19,14 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// This thread's CPU time: unlike the wall clock, it does not count time spent descheduled,
+// which is most of a p99 on a loaded machine.
+double ThreadCpuUs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
+}
 
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -68,7 +77,7 @@ int main(int argc, char** argv) {
   // each timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query does.
   std::vector<sketchmo::Candidate> tree_out(static_cast<std::size_t>(top_k)),
       brute_out(static_cast<std::size_t>(top_k));
-  std::vector<double> prepare_us, tree_us, brute_us;
+  std::vector<double> prepare_us, tree_us, brute_us, tree_cpu_us, brute_cpu_us;
   int disagree = 0;
   sketchmo::SketchQuery q;
   for (int i = 0; i < queries; ++i) {
@@ -76,11 +85,13 @@ int main(int argc, char** argv) {
       sketchmo::QueryOptions o;
       o.top_k = top_k;
       o.brute_force = brute;
+      const double cpu = ThreadCpuUs();
       const auto t = Clock::now();
       engine.PrepareQuery(postures[i], &q);
       const auto t_prepared = Clock::now();
       engine.QueryPosture(q, o, brute ? brute_out : tree_out);
       const auto t_done = Clock::now();
+      (brute ? brute_cpu_us : tree_cpu_us).push_back(ThreadCpuUs() - cpu);
       (brute ? brute_us : tree_us)
           .push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
       if (!brute)
@@ -91,9 +102,13 @@ int main(int argc, char** argv) {
   }
   const double tree_median = Percentile(tree_us, 0.5), brute_median = Percentile(brute_us, 0.5);
   std::printf("PrepareQuery median %8.1f us (included below)\n", Percentile(prepare_us, 0.5));
-  std::printf("k-d tree     median %8.1f us   p99 %8.1f us\n", tree_median, Percentile(tree_us, 0.99));
-  std::printf("brute force  median %8.1f us   p99 %8.1f us   (%.2fx the k-d tree median)\n",
-              brute_median, Percentile(brute_us, 0.99), brute_median / tree_median);
+  std::printf("k-d tree     median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+              tree_median, Percentile(tree_us, 0.99), Percentile(tree_cpu_us, 0.5),
+              Percentile(tree_cpu_us, 0.99));
+  std::printf("brute force  median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+              brute_median, Percentile(brute_us, 0.99), Percentile(brute_cpu_us, 0.5),
+              Percentile(brute_cpu_us, 0.99));
+  std::printf("brute force / k-d tree, medians: %.2fx\n", brute_median / tree_median);
   std::printf("candidates where tree and brute force distances differ: %d of %d\n", disagree,
               queries * top_k);
   return disagree == 0 ? 0 : 1;
