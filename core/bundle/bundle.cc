@@ -3,6 +3,7 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -217,7 +218,7 @@ BundleLoadResult LoadBundle(const std::string& path, Bundle* out) {
                     "' does not match this sketchmo's descriptor");
       b.selected_dims.push_back(dim);
       b.selected_names.push_back(st.Text(2));
-      b.selected_scores.push_back(st.Real(3));
+      b.selected_scores.push_back(st.Type(3) == SQLITE_NULL ? std::nan("") : st.Real(3));
     }
     if (static_cast<int>(b.selected_dims.size()) != b.dims)
       return fail("selected_dims has " + std::to_string(b.selected_dims.size()) +

@@ -147,6 +147,43 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   fs::remove_all(dir);
 }
 
+TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsThreshold) {
+  // With the filter off the selection is the first 81 of the Laplacian Score ranking, which a
+  // build keeping every dimension stores in full; with the default (0.75) it is not, and the
+  // bundle says which threshold it used.
+  const fs::path dir = TempDir();
+  builder::BuildReport report;
+  std::string error;
+  builder::BuildOptions all = SmallBuild((dir / "all.sketchmo").string());
+  all.dims = kDimensionCount;
+  builder::BuildOptions off = SmallBuild((dir / "off.sketchmo").string());
+  off.max_correlation = 1;
+  builder::BuildOptions on = SmallBuild((dir / "on.sketchmo").string());
+  for (const auto* o : {&all, &off, &on})
+    ASSERT_TRUE(builder::BuildBundle(*o, &report, &error)) << error;
+  Bundle b_all, b_off, b_on;
+  ASSERT_TRUE(LoadBundle(all.out, &b_all).ok);
+  ASSERT_TRUE(LoadBundle(off.out, &b_off).ok);
+  ASSERT_TRUE(LoadBundle(on.out, &b_on).ok);
+  // This small corpus has constant dimensions: their scores are stored as NULL, read as NaN.
+  EXPECT_TRUE(std::any_of(b_all.selected_scores.begin(), b_all.selected_scores.end(),
+                          [](double v) { return std::isnan(v); }));
+  std::vector<int> ranked;
+  for (int d = 0; d < kDimensionCount; ++d)
+    if (std::isfinite(b_all.selected_scores[d])) ranked.push_back(d);
+  std::stable_sort(ranked.begin(), ranked.end(), [&](int a, int b) {
+    return b_all.selected_scores[a] < b_all.selected_scores[b];
+  });
+  ranked.resize(81);
+  std::sort(ranked.begin(), ranked.end());
+  EXPECT_EQ(b_off.selected_dims, ranked);
+  EXPECT_EQ(*b_off.Meta("max_correlation"), "1");
+  EXPECT_EQ(b_on.dims, 81);
+  EXPECT_NE(b_on.selected_dims, ranked);
+  EXPECT_EQ(*b_on.Meta("max_correlation"), "0.75");
+  fs::remove_all(dir);
+}
+
 // Starts sketchmo-build on the whole shipped corpus, every frame (a write of ~87,000 points;
 // a small selection sample so that it gets there soon, even under sanitizers), kills it with
 // `sig` once its temporary file exists, and returns that temporary file's path.

@@ -356,3 +356,101 @@ TEST(LaplacianScore, RejectsBadInputWithAMessage) {
 
 }  // namespace
 }  // namespace sketchmo::selection
+
+namespace sketchmo::selection {
+namespace {
+
+// Reference for SelectUncorrelated, written plainly: Eigen's column correlations over every
+// row, then the greedy walk, then the skipped ones.
+std::vector<int> PlainUncorrelated(const Data& data, const std::vector<int>& ranked, int count,
+                                   double max_abs) {
+  const Eigen::MatrixXd x =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          data.x.data(), data.n, data.d)
+          .cast<double>();
+  const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
+  const Eigen::VectorXd norm = centred.colwise().norm();
+  std::vector<int> kept, skipped;
+  for (int dim : ranked) {
+    if (static_cast<int>(kept.size()) == count) break;
+    if (norm[dim] == 0) continue;
+    bool redundant = false;
+    for (int k : kept) {
+      const double c = centred.col(dim).dot(centred.col(k)) / (norm[dim] * norm[k]);
+      redundant |= std::abs(c) >= max_abs;
+    }
+    (redundant ? skipped : kept).push_back(dim);
+  }
+  for (int dim : skipped)
+    if (static_cast<int>(kept.size()) < count) kept.push_back(dim);
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+TEST(SelectUncorrelated, SkipsNearCopiesAndAddsThemBackWhenShort) {
+  Data data = RandomData(200, 6, 41);
+  for (int i = 0; i < data.n; ++i) {
+    data.at(i, 1) = 2 * data.at(i, 0) + 1;  // a copy of 0 (r = 1)
+    data.at(i, 3) = -data.at(i, 2);         // a mirror of 2 (r = -1)
+    data.at(i, 5) = 0.25f;                  // constant
+  }
+  const std::vector<int> ranked = {1, 0, 3, 2, 5, 4};
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, data.d, 3, 0.75),
+            (std::vector<int>{1, 3, 4}));
+  // Off: the ranking as it is, constant column included (RankDimensions removes those).
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, data.d, 3, 1.0),
+            (std::vector<int>{0, 1, 3}));
+  // More than the uncorrelated ones: the skipped follow in rank order; never the constant.
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, data.d, 4, 0.75),
+            (std::vector<int>{0, 1, 3, 4}));
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, data.d, 9, 0.75),
+            (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_TRUE(SelectUncorrelated(ranked, data.x.data(), data.n, data.d, 0, 0.75).empty());
+}
+
+TEST(SelectUncorrelated, MatchesThePlainReferenceOnMixedColumns) {
+  // Columns built as random mixtures of 6 sources, so that correlations span [0, 1).
+  const int n = 500, d = 40, sources = 6;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  Eigen::MatrixXd src(n, sources), mix(sources, d);
+  for (int i = 0; i < src.size(); ++i) src.data()[i] = g(rng);
+  for (int i = 0; i < mix.size(); ++i) mix.data()[i] = g(rng);
+  const Eigen::MatrixXd cols = src * mix;
+  Data data{n, d, std::vector<float>(static_cast<std::size_t>(n) * d)};
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < d; ++c) data.at(i, c) = static_cast<float>(cols(i, c));
+  std::vector<int> ranked(d);
+  std::iota(ranked.begin(), ranked.end(), 0);
+  std::shuffle(ranked.begin(), ranked.end(), rng);
+  for (double max_abs : {0.3, 0.6, 0.75, 0.9}) {
+    for (int count : {3, 10, 25}) {
+      EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), n, d, count, max_abs, n),
+                PlainUncorrelated(data, ranked, count, max_abs))
+          << max_abs << " " << count;
+    }
+  }
+  // With 6 sources at most 6 columns can be pairwise below a tight bound; the rest fill in.
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), n, d, 25, 0.3, n).size(), 25u);
+}
+
+TEST(SelectUncorrelated, UsesEveryStepthRowWhenThereAreMany) {
+  // Column 1 equals column 0 on even rows only; with max_rows = n / 2 the filter sees the even
+  // rows (step 2) and calls them copies, with every row it does not.
+  Data data = RandomData(1000, 2, 3);
+  for (int i = 0; i < data.n; i += 2) data.at(i, 1) = data.at(i, 0);
+  const std::vector<int> ranked = {0, 1};
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, 2, 2, 0.9, 500),
+            (std::vector<int>{0, 1}));  // 1 is skipped, then added back: 2 were asked for
+  EXPECT_EQ(SelectUncorrelated(ranked, data.x.data(), data.n, 2, 1, 0.9, 500),
+            (std::vector<int>{0}));
+  Data three = RandomData(1000, 3, 4);
+  for (int i = 0; i < three.n; i += 2) three.at(i, 1) = three.at(i, 0);
+  EXPECT_EQ(SelectUncorrelated({0, 1, 2}, three.x.data(), three.n, 3, 2, 0.9, 500),
+            (std::vector<int>{0, 2}));  // step 2: 1 is a copy of 0 there
+  EXPECT_EQ(SelectUncorrelated({0, 1, 2}, three.x.data(), three.n, 3, 2, 0.9, 1000),
+            (std::vector<int>{0, 1}));  // every row: r is about 0.5
+}
+
+}  // namespace
+}  // namespace sketchmo::selection

@@ -536,7 +536,9 @@ bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error)
   if (keep_all || rows.size() < 2) {
     for (int d = 0; d < kDimensionCount; ++d) selected.push_back(d);
   } else {
-    selected = selection::SelectDimensions(ls, o.dims, o.select_highest);
+    selected = selection::SelectUncorrelated(selection::RankDimensions(ls, o.select_highest),
+                                             X.data(), static_cast<int>(rows.size()),
+                                             kDimensionCount, o.dims, o.max_correlation);
   }
   if (selected.empty()) {
     *error = "feature selection kept no dimension (every feature is constant on this corpus)";
@@ -582,6 +584,7 @@ bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error)
       {"direction_sectors", std::to_string(o.params.direction_sectors)},
       {"dims", std::to_string(dims)},
       {"selection", keep_all ? "all" : (o.select_highest ? "highest" : "smallest")},
+      {"max_correlation", Num(keep_all ? 1.0 : o.max_correlation)},
       {"ls_k", std::to_string(o.ls_k)},
       {"ls_t", Num(ls_run ? ls.t_used : 0)},
       {"ls_samples", std::to_string(rows.size())},

@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -19,7 +20,7 @@ char g_temp_path[4096] = "";
 const char* kSchema = R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE selected_dims(rank INTEGER PRIMARY KEY, dim INTEGER NOT NULL, name TEXT NOT NULL,
-                           score REAL NOT NULL);
+                           score REAL);
 CREATE TABLE motions(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, subject INTEGER NOT NULL,
                      trial INTEGER NOT NULL, description TEXT NOT NULL, categories TEXT NOT NULL,
                      source_file TEXT NOT NULL, source_format TEXT NOT NULL,
@@ -100,7 +101,12 @@ bool FillDatabase(sqlite3* db, const BundleContents& c, std::string* hash, std::
     sqlite3_bind_int64(dims, 1, static_cast<sqlite3_int64>(i));
     sqlite3_bind_int(dims, 2, c.dims[i].dim);
     BindText(dims, 3, c.dims[i].name);
-    sqlite3_bind_double(dims, 4, c.dims[i].score);
+    // SQLite has no NaN (it would store NULL anyway): a dimension without a score is NULL.
+    if (std::isnan(c.dims[i].score)) {
+      sqlite3_bind_null(dims, 4);
+    } else {
+      sqlite3_bind_double(dims, 4, c.dims[i].score);
+    }
     if (!w.Done(dims)) return fail("selected_dims");
   }
   sqlite3_stmt* mo = w.Prepare(

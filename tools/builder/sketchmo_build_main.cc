@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 783));
   app.add_flag("--select-highest", o.select_highest,
                "keep the largest Laplacian Scores (the paper's literal wording)");
+  app.add_option("--max-correlation", o.max_correlation,
+                 "skip a dimension this correlated with one already selected (1 = off, the "
+                 "plain Laplacian Score ranking)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--keypose-error", o.keypose_error_m, "key-posture error bound, metres")
       ->check(CLI::PositiveNumber);
   app.add_flag("--every-frame", o.every_frame,

@@ -196,16 +196,20 @@ int main(int argc, char** argv) {
         return scored.selected_scores[static_cast<std::size_t>(a)] >
                scored.selected_scores[static_cast<std::size_t>(b)];
       });
-      notes << "- non-constant dimensions: " << ranked_small.size() << " of 783; the sweep's "
+      notes << "- non-constant dimensions: " << ranked_small.size() << " of 783; the "
             << bundle.dims << " smallest-LS dims "
-            << (Prefix(ranked_small, bundle.dims) == bundle.selected_dims ? "equal" : "DIFFER from")
-            << " the bundle's selection\n";
+            << (Prefix(ranked_small, bundle.dims) == bundle.selected_dims ? "equal" : "differ from")
+            << " the bundle's selection (the builder skips dims correlated with one already "
+               "kept, --max-correlation; `ls-smallest-81-plain` is the plain ranking)\n";
     }
     std::vector<std::unique_ptr<Method>> methods;
     if (baselines) {
       std::vector<int> every(kDimensionCount);
       std::iota(every.begin(), every.end(), 0);
       methods.push_back(Method::From2gpd("2gpd-all-783", bundle, full, every, &error));
+      if (!ranked_small.empty())
+        methods.push_back(Method::From2gpd("ls-smallest-81-plain", bundle, full,
+                                           Prefix(ranked_small, 81), &error));
       if (!ranked_high.empty())
         methods.push_back(
             Method::From2gpd("ls-highest-81", bundle, full, Prefix(ranked_high, 81), &error));
@@ -236,8 +240,13 @@ int main(int argc, char** argv) {
       for (std::string cell; std::getline(ss, cell, ',');) {
         const int k = std::atoi(cell.c_str());
         if (k < 1) continue;
+        // The builder's own selection at k dims (its decorrelation needs its sample rows).
+        builder::BuildOptions at_k;
+        at_k.dims = k;
+        Bundle selected;
+        if (!BuildAndLoad(cx, at_k, "sweep", &selected, nullptr, &error)) return fail(error);
         auto m = Method::From2gpd("ls-smallest-" + std::to_string(k), bundle, full,
-                                  Prefix(ranked_small, k), &error);
+                                  selected.selected_dims, &error);
         if (!m) return fail(error);
         // Single postures only: the sweep is the paper's accuracy-vs-dimension curve, and
         // sequences at hundreds of dims cost minutes (the sequence search uses the tree).
@@ -271,6 +280,9 @@ int main(int argc, char** argv) {
     add("bins n_d/n_a/n_s", "16/8/16", [](auto& o) { o.params.angle_bins = 8; });
     add("bins n_d/n_a/n_s", "16/32/16", [](auto& o) { o.params.angle_bins = 32; });
     add("LS direction", "highest", [](auto& o) { o.select_highest = true; });
+    add("max correlation", "1 (off)", [](auto& o) { o.max_correlation = 1; });
+    add("max correlation", "0.6", [](auto& o) { o.max_correlation = 0.6; });
+    add("max correlation", "0.9", [](auto& o) { o.max_correlation = 0.9; });
     add("pairs", "none",
         [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0, o.pair_consecutive = false; });
     add("pairs", "azimuth only",

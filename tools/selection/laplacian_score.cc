@@ -339,4 +339,58 @@ std::vector<int> SelectDimensions(const LaplacianScoreResult& result, int count,
   return dims;
 }
 
+std::vector<int> SelectUncorrelated(const std::vector<int>& ranked, const float* X, int n, int d,
+                                    int count, double max_abs_correlation, int max_rows) {
+  std::vector<int> kept;
+  if (count <= 0 || n < 1 || d < 1) return kept;
+  if (max_abs_correlation >= 1) {  // off: the plain ranking
+    kept.assign(ranked.begin(), ranked.begin() + std::min<std::size_t>(ranked.size(), count));
+    std::sort(kept.begin(), kept.end());
+    return kept;
+  }
+  const int step = (n + std::max(max_rows, 1) - 1) / std::max(max_rows, 1);
+  const int rows = (n + step - 1) / step;
+  // Kept columns, centred and scaled to unit length, one after another: a correlation is then
+  // one dot product.
+  std::vector<double> unit;
+  std::vector<double> column(static_cast<std::size_t>(rows));
+  std::vector<int> skipped;  // redundant ones, in rank order
+  for (const int dim : ranked) {
+    if (static_cast<int>(kept.size()) >= count) break;
+    if (dim < 0 || dim >= d) continue;
+    double mean = 0;
+    for (int r = 0; r < rows; ++r) {
+      column[r] = X[static_cast<std::size_t>(r) * step * d + dim];
+      mean += column[r];
+    }
+    mean /= rows;
+    double sum_sq = 0;
+    for (double& v : column) {
+      v -= mean;
+      sum_sq += v * v;
+    }
+    if (!(sum_sq > 0)) continue;  // constant over the rows used
+    const double inv_norm = 1 / std::sqrt(sum_sq);
+    for (double& v : column) v *= inv_norm;
+    bool redundant = false;
+    for (std::size_t k = 0; k < kept.size() && !redundant; ++k) {
+      const double* other = &unit[k * rows];
+      double c = 0;
+      for (int r = 0; r < rows; ++r) c += column[r] * other[r];
+      redundant = std::abs(c) >= max_abs_correlation;
+    }
+    if (redundant) {
+      skipped.push_back(dim);
+      continue;
+    }
+    unit.insert(unit.end(), column.begin(), column.end());
+    kept.push_back(dim);
+  }
+  // Too few left uncorrelated (a large count): the skipped ones follow, best first.
+  for (std::size_t i = 0; i < skipped.size() && static_cast<int>(kept.size()) < count; ++i)
+    kept.push_back(skipped[i]);
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
 }  // namespace sketchmo::selection

@@ -54,4 +54,15 @@ std::vector<int> RankDimensions(const LaplacianScoreResult& result, bool highest
 // count <= 0), returned sorted ascending by dimension index, the order the bundle stores them.
 std::vector<int> SelectDimensions(const LaplacianScoreResult& result, int count, bool highest);
 
+// Walks `ranked` (best first) and keeps a dimension unless the absolute Pearson correlation
+// between its column of X and that of a dimension already kept reaches max_abs_correlation,
+// until `count` are kept; if fewer than `count` pass, the skipped ones are added back in rank
+// order. Returns them sorted ascending by dimension index. The correlations
+// use every step-th row of X (step = ceil(n / max_rows)), so that the cost stays bounded;
+// columns constant over those rows are skipped. max_abs_correlation >= 1 keeps the first
+// `count` of `ranked` unchanged. Why: the Laplacian Score rates each dimension alone, and many
+// 2GPD dimensions nearly repeat each other (SELECTION.md, "Redundancy").
+std::vector<int> SelectUncorrelated(const std::vector<int>& ranked, const float* X, int n, int d,
+                                    int count, double max_abs_correlation, int max_rows = 4000);
+
 }  // namespace sketchmo::selection
