@@ -149,7 +149,7 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
 
 TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsThreshold) {
   // With the filter off the selection is the first 81 of the Laplacian Score ranking, which a
-  // build keeping every dimension stores in full; with the default (0.75) it is not, and the
+  // build keeping every dimension stores in full; with the default (0.9) it is not, and the
   // bundle says which threshold it used.
   const fs::path dir = TempDir();
   builder::BuildReport report;
@@ -180,7 +180,7 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   EXPECT_EQ(*b_off.Meta("max_correlation"), "1");
   EXPECT_EQ(b_on.dims, 81);
   EXPECT_NE(b_on.selected_dims, ranked);
-  EXPECT_EQ(*b_on.Meta("max_correlation"), "0.75");
+  EXPECT_EQ(*b_on.Meta("max_correlation"), "0.9");
   fs::remove_all(dir);
 }
 

@@ -26,8 +26,8 @@ constexpr int kQueries = 100, kSequences = 20, kLsSamples = 600;
 constexpr double kTop4Floor = 0.60;
 #else
 constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
-// Measured 0.922 (s.e. 1.3 points at 400 queries) after commit cc8d975 (the selection skips
-// near-copies; it was 0.900 before); 0.88 is about 3 s.e. below, so noise from a legitimate
+// Measured 0.922 (s.e. 1.3 points at 400 queries) once the selection skipped near-copies
+// (--max-correlation 0.9 and 0.75 both; 0.900 before); 0.88 is about 3 s.e. below, so noise from a legitimate
 // change does not trip it but a lost labelling rule or selection step does.
 constexpr double kTop4Floor = 0.88;
 #endif

@@ -240,6 +240,13 @@ std::string IsoTimeNow() {
   return buf;
 }
 
+// A setting as typed (0.9, not 0.90000000000000002).
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 std::string Num(double v) {
   std::ostringstream s;
   s.precision(17);
@@ -584,7 +591,7 @@ bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error)
       {"direction_sectors", std::to_string(o.params.direction_sectors)},
       {"dims", std::to_string(dims)},
       {"selection", keep_all ? "all" : (o.select_highest ? "highest" : "smallest")},
-      {"max_correlation", Num(keep_all ? 1.0 : o.max_correlation)},
+      {"max_correlation", Short(keep_all ? 1.0 : o.max_correlation)},
       {"ls_k", std::to_string(o.ls_k)},
       {"ls_t", Num(ls_run ? ls.t_used : 0)},
       {"ls_samples", std::to_string(rows.size())},

@@ -21,8 +21,9 @@ struct BuildOptions {
   int dims = 81;                    // selected dimensions; 783 or more keeps all
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
   // Skip a dimension whose |correlation| with one already selected reaches this; 1 = off.
-  // 0.75 chosen on evaluation seeds 2 and 3 (docs/eval/FINDINGS.md), not on the reported seed.
-  double max_correlation = 0.75;
+  // 0.9 chosen on evaluation seeds 2 and 3 and the query benchmark (docs/eval/FINDINGS.md):
+  // 0.75 is about 1 point more accurate but takes the default bundle's query p99 past 1 ms.
+  double max_correlation = 0.9;
   double keypose_error_m = 0.05;    // key-posture error bound
   bool every_frame = false;         // index every playback frame instead of key postures
   double playback_fps = 30;

@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
     add("LS direction", "highest", [](auto& o) { o.select_highest = true; });
     add("max correlation", "1 (off)", [](auto& o) { o.max_correlation = 1; });
     add("max correlation", "0.6", [](auto& o) { o.max_correlation = 0.6; });
-    add("max correlation", "0.9", [](auto& o) { o.max_correlation = 0.9; });
+    add("max correlation", "0.75", [](auto& o) { o.max_correlation = 0.75; });
     add("pairs", "none",
         [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0, o.pair_consecutive = false; });
     add("pairs", "azimuth only",
