@@ -27,8 +27,8 @@ constexpr double kTop4Floor = 0.60;
 #else
 constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
 // Measured 0.922 (s.e. 1.3 points at 400 queries) once the selection skipped near-copies
-// (--max-correlation 0.9 and 0.75 both; 0.900 before); 0.88 is about 3 s.e. below, so noise from a legitimate
-// change does not trip it but a lost labelling rule or selection step does.
+// (at --max-correlation 0.9 and at 0.75; 0.900 before); 0.88 is about 3 s.e. below, so noise
+// from a legitimate change does not trip it but a lost labelling rule or selection step does.
 constexpr double kTop4Floor = 0.88;
 #endif
 
