@@ -22,7 +22,7 @@ if(SKETCHMO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Every dependency comes from Debian's packages (see tools/lib/deps.sh).
+# Every dependency comes from Debian's packages (see tools/lib/common.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -44,11 +44,14 @@ set(SKETCHMO_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 enable_testing()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SketchmoModules)
 include(SketchmoTest)
 add_subdirectory(core)
+add_subdirectory(formats)
 add_subdirectory(tools)
 add_subdirectory(firmware_app)
 add_subdirectory(tests)
 if(SKETCHMO_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+sketchmo_check_floors()

@@ -7,6 +7,7 @@
 #include "firmware_app/app/headless.h"
 #include "firmware_app/app/options.h"
 #include "firmware_app/sdl/live.h"
+#include "firmware_app/sdl/ttf_text.h"
 
 int main(int argc, char** argv) {
   sketchmo::kiosk::KioskOptions o;
@@ -50,7 +51,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sketchmo-kiosk: --headless needs --replay FILE\n");
     return 2;
   }
-  const sketchmo::kiosk::HeadlessResult r = sketchmo::kiosk::RunHeadless(o);
+  sketchmo::kiosk::TtfText text;
+  std::string font_error;
+  if (!text.Open(o.font, &font_error) && !o.quiet) {
+    std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
+  }
+  const sketchmo::kiosk::HeadlessResult r = sketchmo::kiosk::RunHeadless(o, &text);
   if (r.exit_code != 0) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", r.error.c_str());
     return r.exit_code;

@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: MIT
 # Rebuilds assets/cmu from the read-only CMU subset: gzip -9n (deterministic bytes) each motion
 # listed in selection.csv, copies the ASF skeletons they need and index.csv, writes MANIFEST.csv
-# (sha256 of the uncompressed file). Usage: assets/cmu/make_corpus.sh [/work/shared/cmu]
+# (sha256 of the uncompressed file). Usage: assets/cmu/make_corpus.sh [CMU_DIR]
+# (CMU_DIR defaults to ../shared/cmu beside the repository)
 set -eu
-src=${1:-/work/shared/cmu}
 here=$(cd "$(dirname "$0")" && pwd)
+src=${1:-$here/../../../shared/cmu}
 cd "$here"
 rm -rf amc bvh asf
 mkdir -p amc bvh asf

@@ -20,6 +20,7 @@
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/headless.h"
 #include "firmware_app/app/kiosk_core.h"
+#include "firmware_app/sdl/ttf_text.h"
 
 namespace {
 

@@ -85,7 +85,8 @@ class StrokeStore {
   StrokePoint tail_{};  // the last sample of the open stroke, stored or not
 };
 
-// A store with its own memory, sized at compile time; the kiosk keeps one as a static.
+// A store with its own memory, sized at compile time. It is large: keep it off the stack (the
+// kiosk's pen pipeline holds one on the heap, made once at start-up).
 template <int kStrokes, int kPointsPerStroke>
 class StrokeStorage {
  public:
@@ -100,10 +101,5 @@ class StrokeStorage {
   StrokePoint points_[kStrokes * kPointsPerStroke];
   StrokeStore store_;
 };
-
-// The kiosk's limits: a sequence of a few 5-stroke sketches, 2048 samples (about 10 s at
-// 200 Hz) per stroke before decimation starts.
-inline constexpr int kKioskMaxStrokes = 32;
-inline constexpr int kKioskMaxPointsPerStroke = 2048;
 
 }  // namespace sketchmo

@@ -1,3 +1,2 @@
 # SPDX-License-Identifier: MIT
-add_library(sketchmo_projection STATIC projection.cc)
-target_link_libraries(sketchmo_projection PUBLIC sketchmo_skeleton PRIVATE sketchmo_warnings)
+sketchmo_add_library(sketchmo_projection SOURCES projection.cc PUBLIC sketchmo_skeleton)

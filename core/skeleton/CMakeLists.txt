@@ -1,3 +1,2 @@
 # SPDX-License-Identifier: MIT
-add_library(sketchmo_skeleton INTERFACE)
-target_include_directories(sketchmo_skeleton INTERFACE ${SKETCHMO_SOURCE_DIR})
+sketchmo_add_library(sketchmo_skeleton)

@@ -1,3 +1,2 @@
-#SPDX - License - Identifier : MIT
-add_library(sketchmo_sketch STATIC sketch.cc)
-    target_link_libraries(sketchmo_sketch PUBLIC sketchmo_skeleton PRIVATE sketchmo_warnings)
+# SPDX-License-Identifier: MIT
+sketchmo_add_library(sketchmo_sketch SOURCES sketch.cc PUBLIC sketchmo_skeleton)

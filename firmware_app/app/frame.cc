@@ -3,7 +3,7 @@
 
 namespace sketchmo::kiosk {
 
-raster::RasterResult RenderFrame(const Flow& flow, TtfText* text, TextList* scratch,
+raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
                                  FrameBuffer* frame) {
   const raster::RasterResult r = RenderScreen(flow, frame->canvas(), scratch);
   if (text && text->ready()) text->Draw(*scratch, frame->canvas());

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
-// One frame buffer and the render of a whole frame: screen pixels, then its text.
+// One frame buffer and the render of a whole frame: screen pixels, then its text. The text is
+// drawn by a TextPainter that the program supplies (sdl/ttf_text.h in the kiosk), so the app
+// layer and headless replay link no front end.
 #pragma once
 
 #include <cstdint>
@@ -7,9 +9,16 @@
 
 #include "core/raster/raster.h"
 #include "firmware_app/render/screens.h"
-#include "firmware_app/sdl/ttf_text.h"
 
 namespace sketchmo::kiosk {
+
+// Draws a screen's text items onto the canvas (glyphs come from a font library).
+class TextPainter {
+ public:
+  virtual ~TextPainter() = default;
+  virtual bool ready() const = 0;  // false: no font; frames are drawn without text
+  virtual void Draw(const TextList& text, const raster::Canvas& canvas) = 0;
+};
 
 class FrameBuffer {
  public:
@@ -25,7 +34,7 @@ class FrameBuffer {
 };
 
 // Renders the flow's screen into `frame`, then the text when `text` is ready (it may be null).
-raster::RasterResult RenderFrame(const Flow& flow, TtfText* text, TextList* scratch,
+raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
                                  FrameBuffer* frame);
 
 }  // namespace sketchmo::kiosk

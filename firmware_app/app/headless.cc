@@ -8,10 +8,10 @@
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
-#include "firmware_app/app/pen_input.h"
 #include "firmware_app/app/report.h"
-#include "tools/pen_session/evemu.h"
-#include "tools/pen_session/libinput_record.h"
+#include "firmware_app/pen/pen_input.h"
+#include "formats/pen_session/evemu.h"
+#include "formats/pen_session/libinput_record.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -88,7 +88,7 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
   return true;
 }
 
-HeadlessResult RunHeadless(const KioskOptions& options) {
+HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painter) {
   if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
   std::string error;
   KioskCore core;
@@ -99,12 +99,7 @@ HeadlessResult RunHeadless(const KioskOptions& options) {
 
   FrameBuffer frame(options.width, options.height);
   TextList text;
-  TtfText ttf;
-  std::string font_error;
-  if (!ttf.Open(options.font, &font_error) && !options.quiet) {
-    std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
-  }
-  const raster::RasterResult drawn = RenderFrame(flow, &ttf, &text, &frame);
+  const raster::RasterResult drawn = RenderFrame(flow, text_painter, &text, &frame);
   if (!drawn.ok()) {
     return Fail(std::string("rendering failed: ") + raster::RasterStatusMessage(drawn.status));
   }

@@ -11,10 +11,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "firmware_app/app/frame.h"
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/app/options.h"
-#include "firmware_app/app/pen_input.h"
-#include "tools/pen_session/session.h"
+#include "firmware_app/pen/pen_input.h"
+#include "formats/pen_session/session.h"
 
 namespace sketchmo::kiosk {
 
@@ -26,7 +27,8 @@ struct HeadlessResult {
   std::string recorded_path;  // with --record-dir: the evemu file written
 };
 
-HeadlessResult RunHeadless(const KioskOptions& options);
+// `text_painter` draws the final frame's text (null: a frame without text).
+HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painter);
 
 // The replay alone, into a loaded core (for RunHeadless and the benchmark): reads
 // options.replay, drives core->flow in virtual time. False with *error when the recording or

@@ -8,6 +8,7 @@
 
 #include "core/bundle/bundle.h"
 #include "core/retrieval/retrieval.h"
+#include "firmware_app/app/engine_retriever.h"
 #include "firmware_app/app/options.h"
 #include "firmware_app/flow/flow.h"
 

@@ -5,9 +5,10 @@
 
 #include <string>
 
-#include "firmware_app/sdl/ttf_text.h"
-
 namespace sketchmo::kiosk {
+
+// The default font (Debian's fonts-dejavu-core).
+inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 struct KioskOptions {
   std::string bundle;

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "firmware_app/app/pen_input.h"
 #include "firmware_app/flow/flow.h"
+#include "firmware_app/pen/pen_input.h"
 
 namespace sketchmo::kiosk {
 

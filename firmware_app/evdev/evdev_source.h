@@ -10,7 +10,7 @@
 #include <functional>
 #include <string>
 
-#include "tools/pen_session/session.h"
+#include "formats/pen_session/session.h"
 
 struct libevdev;
 

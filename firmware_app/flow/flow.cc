@@ -15,23 +15,6 @@ constexpr double kOrbitRadiansPerPixel = 0.01;
 
 }  // namespace
 
-QueryStatus EngineRetriever::Prepare(const Posture2D& sketch, SketchQuery* out) {
-  return engine_->PrepareQuery(sketch, out);
-}
-
-int EngineRetriever::Candidates(const SketchQuery& query, std::span<Candidate> out) {
-  QueryOptions options;
-  options.top_k = static_cast<int>(std::min<std::size_t>(out.size(), kMaxTopK));
-  return engine_->QueryPosture(query, options, out);
-}
-
-int EngineRetriever::Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-                              std::span<SequenceMatch> out, QueryStatus* status) {
-  SequenceOptions options;
-  options.top_k = static_cast<int>(std::min<std::size_t>(out.size(), kMaxTopK));
-  return engine_->QuerySequence(sketches, picks, options, out, status);
-}
-
 bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,
                 std::string* error) {
   ready_ = false;

@@ -26,7 +26,8 @@
 
 namespace sketchmo::kiosk {
 
-// The searches the flow needs (an Engine in the kiosk, a fake in tests).
+// The searches the flow needs (firmware_app/app's EngineRetriever in the kiosk, a fake in
+// tests).
 class Retriever {
  public:
   virtual ~Retriever() = default;
@@ -35,19 +36,6 @@ class Retriever {
   virtual int Candidates(const SketchQuery& query, std::span<Candidate> out) = 0;
   virtual int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                        std::span<SequenceMatch> out, QueryStatus* status) = 0;
-};
-
-// The kiosk's Retriever: an Engine over a loaded bundle.
-class EngineRetriever final : public Retriever {
- public:
-  explicit EngineRetriever(Engine* engine) : engine_(engine) {}
-  QueryStatus Prepare(const Posture2D& sketch, SketchQuery* out) override;
-  int Candidates(const SketchQuery& query, std::span<Candidate> out) override;
-  int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-               std::span<SequenceMatch> out, QueryStatus* status) override;
-
- private:
-  Engine* engine_;
 };
 
 struct FlowConfig {

@@ -15,10 +15,11 @@
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
-#include "firmware_app/app/pen_input.h"
 #include "firmware_app/evdev/evdev_source.h"
+#include "firmware_app/pen/pen_input.h"
 #include "firmware_app/sdl/presenter.h"
-#include "tools/pen_session/evemu.h"
+#include "firmware_app/sdl/ttf_text.h"
+#include "formats/pen_session/evemu.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -58,150 +59,217 @@ bool ExitChord(const SDL_KeyboardEvent& k) {
   return k.keysym.sym == SDLK_q && (m & KMOD_CTRL) && (m & KMOD_ALT) && (m & KMOD_SHIFT);
 }
 
-}  // namespace
+// SDL_Quit() once the run is over: declared first in LiveKiosk, so it is destroyed last.
+struct SdlSession {
+  bool started = false;
+  ~SdlSession() {
+    if (started) SDL_Quit();
+  }
+};
 
-int RunLive(const KioskOptions& options) {
-  const std::int64_t start_us = MonotonicUs();
+// One live run, split at its stages: video, engine, pen, the frame loop, shutdown. Members go
+// in reverse order of declaration, so the pen stops before the engine and SDL stops last.
+class LiveKiosk {
+ public:
+  explicit LiveKiosk(const KioskOptions& options) : o_(options), start_us_(MonotonicUs()) {}
+  LiveKiosk(const LiveKiosk&) = delete;
+  LiveKiosk& operator=(const LiveKiosk&) = delete;
+
+  // The stages; each returns false after printing why the kiosk cannot go on.
+  bool StartVideo();
+  bool LoadEngine();
+  void StartPen();
+  void Loop();
+  void Stop();
+
+ private:
+  void OnSdlEvent(const SDL_Event& e, std::int64_t now);
+  void OnMouse(const SDL_Event& e, std::int64_t now);
+  void OnFinger(const SDL_Event& e, std::int64_t now);
+  void SaveIfRecording();
+
+  SdlSession sdl_;
+  KioskOptions o_;  // width/height become the presenter's canvas
+  const std::int64_t start_us_;
+  std::unique_ptr<Presenter> presenter_;
+  std::unique_ptr<KioskCore> core_;
+  Flow* flow_ = nullptr;
+  TtfText ttf_;
+  std::unique_ptr<FrameBuffer> frame_;
+  TextList text_;
+  std::unique_ptr<PenPipeline> pen_;
+  bool pen_ready_ = false;
+  pen_session::EvdevDevice pen_device_;
+  int recordings_ = 0;
+  EvdevSource source_;
+  bool mouse_down_ = false;
+};
+
+bool LiveKiosk::StartVideo() {
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_EVENTS) != 0) {
     std::fprintf(stderr, "sketchmo-kiosk: cannot start video: %s\n", SDL_GetError());
-    return 1;
+    return false;
   }
-  KioskOptions o = options;
-  auto presenter = std::make_unique<Presenter>();
+  sdl_.started = true;
+  presenter_ = std::make_unique<Presenter>();
   std::string error;
-  if (!presenter->Open(o.windowed, &o.width, &o.height, &error)) {
+  if (!presenter_->Open(o_.windowed, &o_.width, &o_.height, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
-    SDL_Quit();
-    return 1;
+    return false;
   }
-  std::fprintf(stderr, "sketchmo-kiosk: video driver %s, canvas %dx%d\n", presenter->driver(),
-               o.width, o.height);
-  auto core = std::make_unique<KioskCore>();
-  if (!core->Load(o, &error)) {
+  std::fprintf(stderr, "sketchmo-kiosk: video driver %s, canvas %dx%d\n", presenter_->driver(),
+               o_.width, o_.height);
+  return true;
+}
+
+bool LiveKiosk::LoadEngine() {
+  core_ = std::make_unique<KioskCore>();
+  std::string error;
+  if (!core_->Load(o_, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
-    presenter.reset();
-    SDL_Quit();
-    return 1;
+    return false;
   }
-  Flow& flow = *core->flow;
-  TtfText ttf;
-  if (!ttf.Open(o.font, &error))
+  flow_ = core_->flow.get();
+  if (!ttf_.Open(o_.font, &error))
     std::fprintf(stderr, "sketchmo-kiosk: no text: %s\n", error.c_str());
-  FrameBuffer frame(o.width, o.height);
-  TextList text;
+  frame_ = std::make_unique<FrameBuffer>(o_.width, o_.height);
+  return true;
+}
 
-  auto pen = std::make_unique<PenPipeline>();
-  bool pen_ready = false;
-  pen_session::EvdevDevice pen_device;
-  int recordings = 0;
-  EvdevSource source;
+void LiveKiosk::StartPen() {
+  pen_ = std::make_unique<PenPipeline>();
   EvdevSource::Callbacks cb;
-  cb.opened = [&](const pen_session::EvdevDevice& d, const std::string& path) {
+  cb.opened = [this](const pen_session::EvdevDevice& d, const std::string& path) {
     PenConfig config;
-    config.x_axis = static_cast<std::uint16_t>(o.x_axis);
-    config.y_axis = static_cast<std::uint16_t>(o.y_axis);
-    pen_device = d;
-    pen_ready = pen->Init(d.Description(), config, o.rotate, &flow, !o.record_dir.empty(), &error);
-    if (!pen_ready) std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", path.c_str(), error.c_str());
-    flow.DeviceBack(MonotonicUs());
+    config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
+    config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
+    pen_device_ = d;
+    std::string error;
+    pen_ready_ =
+        pen_->Init(d.Description(), config, o_.rotate, flow_, !o_.record_dir.empty(), &error);
+    if (!pen_ready_) std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", path.c_str(), error.c_str());
+    flow_->DeviceBack(MonotonicUs());
   };
-  cb.event = [&](const InputEvent& e) {
-    if (pen_ready) pen->Feed(e);
+  cb.event = [this](const InputEvent& e) {
+    if (pen_ready_) pen_->Feed(e);
   };
-  cb.resync = [&](const DeviceSnapshot& s, std::int64_t t) {
-    if (pen_ready) pen->Resync(s, t);
+  cb.resync = [this](const DeviceSnapshot& s, std::int64_t t) {
+    if (pen_ready_) pen_->Resync(s, t);
   };
-  cb.lost = [&](std::int64_t t) {
-    flow.DeviceLost(t);
-    if (pen_ready) SaveRecording(o, pen_device, &pen->recorded(), &recordings);
-    pen_ready = false;
+  cb.lost = [this](std::int64_t t) {
+    flow_->DeviceLost(t);
+    SaveIfRecording();
+    pen_ready_ = false;
   };
-  source.Start(o.device, cb);
+  source_.Start(o_.device, cb);
+}
 
-  bool mouse_down = false, first_frame = true;
-  Screen last_screen = flow.screen();
+void LiveKiosk::SaveIfRecording() {
+  if (pen_ready_) SaveRecording(o_, pen_device_, &pen_->recorded(), &recordings_);
+}
+
+void LiveKiosk::OnMouse(const SDL_Event& e, std::int64_t now) {
+  if (e.button.which == SDL_TOUCH_MOUSEID) return;  // touch comes as finger events
+  const bool motion = e.type == SDL_MOUSEMOTION;
+  float x = 0, y = 0;
+  presenter_->ToCanvas(static_cast<float>(motion ? e.motion.x : e.button.x),
+                       static_cast<float>(motion ? e.motion.y : e.button.y), &x, &y);
+  const PointerSample p{x, y, 0.6f, now};
+  if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT) {
+    mouse_down_ = true;
+    flow_->PointerDown(p);
+  } else if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT && mouse_down_) {
+    mouse_down_ = false;
+    flow_->PointerUp(p);
+  } else if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_RIGHT) {
+    flow_->Undo(now);
+  } else if (motion) {
+    if (mouse_down_)
+      flow_->PointerMove(p);
+    else
+      flow_->Hover(x, y, now);
+  }
+}
+
+void LiveKiosk::OnFinger(const SDL_Event& e, std::int64_t now) {
+  const PointerSample p{e.tfinger.x * static_cast<float>(o_.width - 1),
+                        e.tfinger.y * static_cast<float>(o_.height - 1), 0.6f, now};
+  if (e.type == SDL_FINGERDOWN) flow_->PointerDown(p);
+  if (e.type == SDL_FINGERMOTION) flow_->PointerMove(p);
+  if (e.type == SDL_FINGERUP) flow_->PointerUp(p);
+}
+
+void LiveKiosk::OnSdlEvent(const SDL_Event& e, std::int64_t now) {
+  switch (e.type) {
+    case SDL_QUIT:
+      if (o_.allow_exit) g_stop = true;
+      break;
+    case SDL_KEYDOWN:
+      if (o_.allow_exit && ExitChord(e.key)) g_stop = true;
+      break;
+    case SDL_MOUSEBUTTONDOWN:
+    case SDL_MOUSEBUTTONUP:
+    case SDL_MOUSEMOTION:
+      OnMouse(e, now);
+      break;
+    case SDL_FINGERDOWN:
+    case SDL_FINGERMOTION:
+    case SDL_FINGERUP:
+      OnFinger(e, now);
+      break;
+    default:
+      break;
+  }
+}
+
+void LiveKiosk::Loop() {
+  bool first_frame = true;
+  Screen last_screen = flow_->screen();
   const std::int64_t stop_at =
-      o.run_for_s > 0 ? start_us + static_cast<std::int64_t>(o.run_for_s * 1e6) : INT64_MAX;
-  // (checked after each frame is presented)
+      o_.run_for_s > 0 ? start_us_ + static_cast<std::int64_t>(o_.run_for_s * 1e6) : INT64_MAX;
   while (!g_stop) {
     const std::int64_t now = MonotonicUs();
     SDL_Event e;
-    while (SDL_PollEvent(&e)) {
-      float x = 0, y = 0;
-      switch (e.type) {
-        case SDL_QUIT:
-          if (o.allow_exit) g_stop = true;
-          break;
-        case SDL_KEYDOWN:
-          if (o.allow_exit && ExitChord(e.key)) g_stop = true;
-          break;
-        case SDL_MOUSEBUTTONDOWN:
-        case SDL_MOUSEBUTTONUP:
-        case SDL_MOUSEMOTION: {
-          if (e.button.which == SDL_TOUCH_MOUSEID) break;  // touch comes as finger events
-          const bool motion = e.type == SDL_MOUSEMOTION;
-          presenter->ToCanvas(static_cast<float>(motion ? e.motion.x : e.button.x),
-                              static_cast<float>(motion ? e.motion.y : e.button.y), &x, &y);
-          const PointerSample p{x, y, 0.6f, now};
-          if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT) {
-            mouse_down = true;
-            flow.PointerDown(p);
-          } else if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT &&
-                     mouse_down) {
-            mouse_down = false;
-            flow.PointerUp(p);
-          } else if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_RIGHT) {
-            flow.Undo(now);
-          } else if (motion) {
-            if (mouse_down)
-              flow.PointerMove(p);
-            else
-              flow.Hover(x, y, now);
-          }
-          break;
-        }
-        case SDL_FINGERDOWN:
-        case SDL_FINGERMOTION:
-        case SDL_FINGERUP: {
-          const PointerSample p{e.tfinger.x * static_cast<float>(o.width - 1),
-                                e.tfinger.y * static_cast<float>(o.height - 1), 0.6f, now};
-          if (e.type == SDL_FINGERDOWN) flow.PointerDown(p);
-          if (e.type == SDL_FINGERMOTION) flow.PointerMove(p);
-          if (e.type == SDL_FINGERUP) flow.PointerUp(p);
-          break;
-        }
-        default:
-          break;
-      }
-    }
-    source.Poll(now);
-    flow.Tick(now);
-    if (flow.screen() == Screen::kAttract && last_screen != Screen::kAttract && pen_ready) {
-      SaveRecording(o, pen_device, &pen->recorded(), &recordings);
-    }
-    last_screen = flow.screen();
-    RenderFrame(flow, &ttf, &text, &frame);
-    presenter->Present(frame.data(), frame.canvas().stride_bytes);
-    // Pace to about 60 Hz when the driver has no vsync (dummy, some KMSDRM set-ups).
+    while (SDL_PollEvent(&e)) OnSdlEvent(e, now);
+    source_.Poll(now);
+    flow_->Tick(now);
+    // A visitor's session ends when the kiosk falls back to attract.
+    if (flow_->screen() == Screen::kAttract && last_screen != Screen::kAttract) SaveIfRecording();
+    last_screen = flow_->screen();
+    RenderFrame(*flow_, &ttf_, &text_, frame_.get());
+    presenter_->Present(frame_->data(), frame_->canvas().stride_bytes);
     if (MonotonicUs() >= stop_at) break;  // after the frame: a slow start still shows one
+    // Pace to about 60 Hz when the driver has no vsync (dummy, some KMSDRM set-ups).
     const std::int64_t spent = MonotonicUs() - now;
     if (spent < 16'000) SDL_Delay(static_cast<Uint32>((16'000 - spent) / 1000));
     if (first_frame) {
       first_frame = false;
       std::fprintf(stderr, "sketchmo-kiosk: first frame after %.0f ms\n",
-                   (MonotonicUs() - start_us) / 1000.0);
+                   (MonotonicUs() - start_us_) / 1000.0);
     }
   }
-  if (pen_ready) SaveRecording(o, pen_device, &pen->recorded(), &recordings);
-  if (!o.screenshot.empty() && !WritePng(frame.canvas(), o.screenshot, &error)) {
+}
+
+void LiveKiosk::Stop() {
+  SaveIfRecording();
+  std::string error;
+  if (!o_.screenshot.empty() && !WritePng(frame_->canvas(), o_.screenshot, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
   }
   std::fprintf(stderr, "sketchmo-kiosk: stopped\n");
-  presenter.reset();
-  SDL_Quit();
+}
+
+}  // namespace
+
+int RunLive(const KioskOptions& options) {
+  LiveKiosk kiosk(options);
+  if (!kiosk.StartVideo() || !kiosk.LoadEngine()) return 1;
+  kiosk.StartPen();
+  kiosk.Loop();
+  kiosk.Stop();
   return 0;
 }
 

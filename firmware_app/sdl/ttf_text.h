@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/raster/raster.h"
+#include "firmware_app/app/frame.h"
 #include "firmware_app/render/screens.h"
 
 typedef struct _TTF_Font TTF_Font;
@@ -16,10 +17,7 @@ struct SDL_Surface;
 
 namespace sketchmo::kiosk {
 
-// The default font (Debian's fonts-dejavu-core).
-inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
-class TtfText {
+class TtfText final : public TextPainter {
  public:
   TtfText() = default;
   TtfText(const TtfText&) = delete;
@@ -27,8 +25,8 @@ class TtfText {
   ~TtfText();
   // False with *error when SDL2_ttf cannot start or the font file cannot be opened.
   bool Open(const std::string& font_path, std::string* error);
-  bool ready() const { return ready_; }
-  void Draw(const TextList& text, const raster::Canvas& canvas);
+  bool ready() const override { return ready_; }
+  void Draw(const TextList& text, const raster::Canvas& canvas) override;
 
  private:
   TTF_Font* Font(int size);

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "tools/pen_session/evemu.h"
-#include "tools/pen_session/libinput_record.h"
-#include "tools/pen_session/yaml_subset.h"
+#include "formats/pen_session/evemu.h"
+#include "formats/pen_session/libinput_record.h"
+#include "formats/pen_session/yaml_subset.h"
 
 namespace sketchmo::pen_session {
 namespace {

@@ -597,7 +597,7 @@ TEST(PenMachine, FeedingAFrameAllocatesNothing) {
 }
 
 TEST(PenStore, StrokeStorageHasItsOwnMemory) {
-  auto storage = std::make_unique<StrokeStorage<kKioskMaxStrokes, kKioskMaxPointsPerStroke>>();
+  auto storage = std::make_unique<StrokeStorage<32, 2048>>();
   StrokeStore& s = storage->store();
   EXPECT_EQ(s.max_strokes(), 32);
   EXPECT_EQ(s.points_per_stroke(), 2048);

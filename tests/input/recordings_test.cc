@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/pen_session/evemu.h"
-#include "tools/pen_session/libinput_record.h"
+#include "formats/pen_session/evemu.h"
+#include "formats/pen_session/libinput_record.h"
 
 namespace sketchmo::pen_session {
 namespace {
@@ -21,7 +21,7 @@ const std::string kData = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/pen/";
 
 struct Recording {
   const char* file;    // under tests/data/pen
-  int readme_touches;  // BTN_TOUCH presses, as /work/shared/pen/README.md counts them
+  int readme_touches;  // BTN_TOUCH presses, as ../shared/pen/README.md counts them
   bool has_yaml;       // a libinput-yaml twin exists
   // The device's position axes when not ABS_X/ABS_Y (a tablet profile would say so).
   std::uint16_t x_axis = kAbsX;

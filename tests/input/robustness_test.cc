@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/pen_session/evemu.h"
-#include "tools/pen_session/libinput_record.h"
+#include "formats/pen_session/evemu.h"
+#include "formats/pen_session/libinput_record.h"
 
 namespace sketchmo::pen_session {
 namespace {

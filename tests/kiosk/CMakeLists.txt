@@ -2,9 +2,9 @@
 # The kiosk: screen flow unit tests (no bundle), and headless replays on a bundle built from
 # the shipped corpus by a ctest fixture.
 sketchmo_add_test(kiosk_flow_test SOURCES flow_test.cc
-                  LIBS sketchmo_kiosk_flow sketchmo_session_gen)
+                  LIBS sketchmo_kiosk_pen sketchmo_session_gen)
 sketchmo_add_test(kiosk_image_test SOURCES image_test.cc LIBS sketchmo_kiosk_app)
-sketchmo_add_test(kiosk_evdev_test SOURCES evdev_test.cc LIBS sketchmo_kiosk_live)
+sketchmo_add_test(kiosk_evdev_test SOURCES evdev_test.cc LIBS sketchmo_kiosk_evdev PkgConfig::LIBEVDEV)
 
 set(_kiosk_bundle ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.sketchmo)
 add_test(NAME kiosk_make_test_bundle
@@ -14,7 +14,7 @@ set_tests_properties(kiosk_make_test_bundle PROPERTIES FIXTURES_SETUP kiosk_bund
 # gtest_discover_tests registers the cases at build time; the fixture is attached to all
 # of them through the test name prefix below.
 add_executable(kiosk_sessions_test sessions_test.cc)
-target_link_libraries(kiosk_sessions_test PRIVATE sketchmo_kiosk_app GTest::gtest_main
+target_link_libraries(kiosk_sessions_test PRIVATE sketchmo_kiosk_sdl GTest::gtest_main
                       sketchmo_warnings)
 target_include_directories(kiosk_sessions_test PRIVATE ${SKETCHMO_SOURCE_DIR})
 target_compile_definitions(kiosk_sessions_test PRIVATE SKETCHMO_SOURCE_DIR="${SKETCHMO_SOURCE_DIR}"

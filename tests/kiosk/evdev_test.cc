@@ -7,7 +7,7 @@
 #include <string>
 
 #include "firmware_app/evdev/evdev_source.h"
-#include "tools/pen_session/evemu.h"
+#include "formats/pen_session/evemu.h"
 
 namespace sketchmo::kiosk {
 namespace {

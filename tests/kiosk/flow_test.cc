@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "firmware_app/flow/axis_map.h"
+#include "firmware_app/pen/axis_map.h"
 #include "firmware_app/flow/layout.h"
 #include "tools/session_gen/pen_script.h"
 

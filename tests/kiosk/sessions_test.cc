@@ -13,8 +13,9 @@
 
 #include "firmware_app/app/headless.h"
 #include "firmware_app/app/image.h"
-#include "tools/pen_session/evemu.h"
-#include "tools/pen_session/libinput_record.h"
+#include "firmware_app/sdl/ttf_text.h"
+#include "formats/pen_session/evemu.h"
+#include "formats/pen_session/libinput_record.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -27,6 +28,16 @@ const std::string kSessions = kRoot + "/tests/data/sessions/";
 const std::string kPen = kRoot + "/tests/data/pen/";
 
 constexpr double kDefaultTolerance = 3.0;
+
+// The kiosk's own text painter, so frames (and their thumbnails) are those the kiosk shows.
+TextPainter* Text() {
+  static TtfText text;
+  static const bool opened = [] {
+    std::string error;
+    return text.Open(kDefaultFont, &error);
+  }();
+  return opened ? &text : nullptr;
+}
 
 KioskOptions BaseOptions() {
   KioskOptions o;
@@ -66,7 +77,7 @@ TEST_P(KioskSession, MatchesItsExpectations) {
     ASSERT_EQ(args[i], "--rotate") << "only --rotate is supported in args";
     o.rotate = std::stoi(args[i + 1].get<std::string>());
   }
-  const HeadlessResult r = RunHeadless(o);
+  const HeadlessResult r = RunHeadless(o, Text());
   ASSERT_EQ(r.exit_code, 0) << r.error;
   const json& rep = r.report;
 
@@ -136,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(All, KioskSession, ::testing::ValuesIn(SessionNames()),
 TEST(KioskHeadless, Deterministic) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "clean_to_playback.evemu";
-  const HeadlessResult a = RunHeadless(o), b = RunHeadless(o);
+  const HeadlessResult a = RunHeadless(o, Text()), b = RunHeadless(o, Text());
   ASSERT_EQ(a.exit_code, 0) << a.error;
   EXPECT_EQ(a.report.dump(), b.report.dump());
 }
@@ -148,12 +159,12 @@ TEST(KioskHeadless, RecordedSessionReplaysTheSame) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "eraser_undo.evemu";
   o.record_dir = dir.string();
-  const HeadlessResult a = RunHeadless(o);
+  const HeadlessResult a = RunHeadless(o, Text());
   ASSERT_EQ(a.exit_code, 0) << a.error;
   ASSERT_TRUE(fs::exists(a.recorded_path));
   KioskOptions o2 = BaseOptions();
   o2.replay = a.recorded_path;
-  const HeadlessResult b = RunHeadless(o2);
+  const HeadlessResult b = RunHeadless(o2, Text());
   ASSERT_EQ(b.exit_code, 0) << b.error;
   json ra = a.report, rb = b.report;
   ra.erase("session");
@@ -170,7 +181,7 @@ TEST(KioskHeadless, WritesScreenshotAndReport) {
   o.report = (dir / "report.json").string();
   o.width = 640;
   o.height = 360;
-  const HeadlessResult r = RunHeadless(o);
+  const HeadlessResult r = RunHeadless(o, Text());
   ASSERT_EQ(r.exit_code, 0) << r.error;
   std::ifstream png(o.screenshot, std::ios::binary);
   char sig[8] = {};
@@ -188,12 +199,12 @@ TEST(KioskHeadless, WritesScreenshotAndReport) {
 TEST(KioskHeadless, UnprocessableInputFails) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "no_such_session.evemu";
-  HeadlessResult r = RunHeadless(o);
+  HeadlessResult r = RunHeadless(o, Text());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.error.find("no_such_session"), std::string::npos) << r.error;
   o.replay = kSessions + "clean_to_playback.evemu";
   o.bundle = kSessions + "README.md";  // not a bundle
-  r = RunHeadless(o);
+  r = RunHeadless(o, Text());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(r.error.empty());
   // A keyboard has no position axes: the pen machine refuses it.
@@ -202,7 +213,7 @@ TEST(KioskHeadless, UnprocessableInputFails) {
                        "B: 01 fe ff ff ff\n";
   o = BaseOptions();
   o.replay = kb.string();
-  r = RunHeadless(o);
+  r = RunHeadless(o, Text());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.error.find("keyboard"), std::string::npos) << r.error;
 }
@@ -280,7 +291,7 @@ TEST_P(KioskRealRecording, ReplaysWithTheStrokeCountItsEventsImply) {
   o.y_axis = rec.y_axis;
   o.width = 960;
   o.height = 540;
-  const HeadlessResult r = RunHeadless(o);
+  const HeadlessResult r = RunHeadless(o, Text());
   ASSERT_EQ(r.exit_code, 0) << r.error;
   EXPECT_EQ(r.report["strokes"].get<int>(), ScanDrawingContacts(s)) << rec.file;
   EXPECT_EQ(r.report["events"].get<std::size_t>(), s.events.size());

@@ -18,7 +18,7 @@
 
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
-#include "tools/pen_session/evemu.h"
+#include "formats/pen_session/evemu.h"
 #include "tools/session_gen/pen_script.h"
 
 namespace sketchmo::session_gen {

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "tools/pen_session/session.h"
+#include "formats/pen_session/session.h"
 
 namespace sketchmo::pen_session {
 

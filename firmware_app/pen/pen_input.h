@@ -11,10 +11,15 @@
 #include <vector>
 
 #include "core/input/pen_state_machine.h"
-#include "firmware_app/flow/axis_map.h"
 #include "firmware_app/flow/flow.h"
+#include "firmware_app/pen/axis_map.h"
 
 namespace sketchmo::kiosk {
+
+// The kiosk's stroke limits (a policy of this program, not of core/input): a sequence of a few
+// sketches, 2048 samples (about 10 s at 200 Hz) per stroke before decimation starts.
+inline constexpr int kKioskMaxStrokes = 32;
+inline constexpr int kKioskMaxPointsPerStroke = 2048;
 
 struct PenCounts {
   int strokes = 0;  // contacts of a drawing tool (pen or finger): kStrokeBegin
@@ -30,7 +35,7 @@ class PenPipeline {
   PenPipeline(const PenPipeline&) = delete;
   PenPipeline& operator=(const PenPipeline&) = delete;
   // Binds to a device. False with *error ("what") when the state machine or axis map refuses
-  // it. `keep_events`: remember raw events for RecordedEvents().
+  // it. `keep_events`: remember raw events for recorded() (--record-dir).
   bool Init(const DeviceDescription& device, const PenConfig& config, int rotate, Flow* flow,
             bool keep_events, std::string* error);
   // One raw event (time: microseconds on the flow's clock).

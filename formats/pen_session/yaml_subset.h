@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "tools/pen_session/session.h"
+#include "formats/pen_session/session.h"
 
 namespace sketchmo::pen_session {
 

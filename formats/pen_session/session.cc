@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tools/pen_session/session.h"
+#include "formats/pen_session/session.h"
 
 #include <algorithm>
 #include <fstream>

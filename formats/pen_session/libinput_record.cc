@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "tools/pen_session/libinput_record.h"
+#include "formats/pen_session/libinput_record.h"
 
 #include <charconv>
 #include <limits>
 
-#include "tools/pen_session/yaml_subset.h"
+#include "formats/pen_session/yaml_subset.h"
 
 namespace sketchmo::pen_session {
 namespace {

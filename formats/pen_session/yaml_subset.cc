@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tools/pen_session/yaml_subset.h"
+#include "formats/pen_session/yaml_subset.h"
 
 namespace sketchmo::pen_session {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "firmware_app/flow/axis_map.h"
+#include "firmware_app/pen/axis_map.h"
 
 #include <algorithm>
 

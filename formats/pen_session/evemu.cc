@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "tools/pen_session/evemu.h"
+#include "formats/pen_session/evemu.h"
 
 #include <charconv>
 #include <cinttypes>
@@ -241,7 +241,7 @@ std::string FormatEvemuHeader(const EvdevDevice& d) {
   std::string out;
   char buf[160];
   out += "# EVEMU 1.3\n";
-  out += "# Written by sketchmo tools/pen_session (see its EVEMU.md)\n";
+  out += "# Written by sketchmo formats/pen_session (see its EVEMU.md)\n";
   out += "# Input device name: \"" + name + "\"\n";
   std::snprintf(buf, sizeof buf, "# Input device ID: bus %#x vendor %#x product %#x version %#x\n",
                 d.bustype, d.vendor, d.product, d.version);

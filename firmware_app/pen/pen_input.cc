@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "firmware_app/app/pen_input.h"
+#include "firmware_app/pen/pen_input.h"
 
 namespace sketchmo::kiosk {
 

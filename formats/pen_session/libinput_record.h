@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tools/pen_session/session.h"
+#include "formats/pen_session/session.h"
 
 namespace sketchmo::pen_session {
 

@@ -1,0 +1,39 @@
+# SPDX-License-Identifier: MIT
+# Plants wrong-way includes in a scratch tree and expects check_includes.cmake to fail on each,
+# naming the file and line; then expects a clean scratch tree to pass.
+cmake_minimum_required(VERSION 3.25)
+file(REMOVE_RECURSE ${WORK})
+file(WRITE ${WORK}/firmware_app/app/planted.cc
+     "// planted\n#include \"core/bundle/bundle.h\"\n#include \"tools/builder/build_bundle.h\"\n")
+file(WRITE ${WORK}/core/sketch/planted.h "#pragma once\n#include <SDL2/SDL.h>\n")
+file(WRITE ${WORK}/formats/pen_session/planted.h "#include \"firmware_app/flow/flow.h\"\n")
+file(WRITE ${WORK}/tools/query/fine.cc "#include \"formats/pen_session/session.h\"\n")
+
+execute_process(COMMAND ${CMAKE_COMMAND} -DROOT=${WORK} -P ${CHECKER}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(all "${out}${err}")
+if(rc EQUAL 0)
+  message(FATAL_ERROR "the checker passed a tree with planted wrong-way includes:\n${all}")
+endif()
+foreach(expected
+        "firmware_app/app/planted.cc:3: includes tools/builder/build_bundle.h"
+        "core/sketch/planted.h:2: includes SDL2/SDL.h"
+        "formats/pen_session/planted.h:1: includes firmware_app/flow/flow.h"
+        "3 wrong-way include")
+  string(FIND "${all}" "${expected}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "expected \"${expected}\" in the checker's output:\n${all}")
+  endif()
+endforeach()
+string(FIND "${all}" "tools/query/fine.cc" at)
+if(NOT at EQUAL -1)
+  message(FATAL_ERROR "tools/ may include formats/, but the checker blamed it:\n${all}")
+endif()
+
+file(REMOVE ${WORK}/firmware_app/app/planted.cc ${WORK}/core/sketch/planted.h
+     ${WORK}/formats/pen_session/planted.h)
+execute_process(COMMAND ${CMAKE_COMMAND} -DROOT=${WORK} -P ${CHECKER}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the checker failed a clean tree:\n${out}${err}")
+endif()
