@@ -1,3 +1,4 @@
 # SPDX-License-Identifier: MIT
 sketchmo_add_library(sketchmo_bundle SOURCES bundle.cc
-                     PUBLIC sketchmo_descriptor sketchmo_skeleton PRIVATE SQLite::SQLite3)
+                     PUBLIC sketchmo_descriptor sketchmo_skeleton
+                     PRIVATE sketchmo_projection SQLite::SQLite3)

@@ -8,6 +8,9 @@
 #include <cstring>
 #include <map>
 
+#include "core/bundle/schema.h"
+#include "core/projection/projection.h"
+
 namespace sketchmo {
 namespace {
 
@@ -111,14 +114,7 @@ float ReadFloat32LE(const std::uint8_t* p) {
 
 std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
   Fnv1a64 h;
-  const char* queries[] = {
-      "SELECT key, value FROM meta WHERE key NOT IN ('build_time', 'content_hash') ORDER BY key",
-      "SELECT * FROM selected_dims ORDER BY rank",
-      "SELECT * FROM motions ORDER BY id",
-      "SELECT * FROM keyposes ORDER BY id",
-      "SELECT * FROM points ORDER BY id",
-  };
-  for (const char* q : queries) {
+  for (const char* q : schema::kContentHashQueries) {
     if (!HashQuery(db, q, &h)) {
       if (error) *error = std::string("cannot read bundle tables: ") + sqlite3_errmsg(db);
       return "";
@@ -129,7 +125,7 @@ std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
 
 Pose3D Bundle::PlaybackFrame(const BundleMotion& m, int f) const {
   Pose3D p;
-  const float* src = &playback[(m.first_playback_frame + static_cast<std::size_t>(f)) * 36];
+  const float* src = &playback[(m.first_playback_frame + static_cast<std::size_t>(f)) * kPoseFloats];
   for (int j = 0; j < kJointCount; ++j) p[j] = {src[3 * j], src[3 * j + 1], src[3 * j + 2]};
   return p;
 }
@@ -147,18 +143,178 @@ const std::string* Bundle::Meta(const std::string& key) const {
   return nullptr;
 }
 
+namespace {
+
+// The stages of LoadBundle, in order. Each reads one part of the file into `b` and returns ""
+// or what is wrong ("meta.dims missing"); LoadBundle prefixes the path.
+std::string CheckFormatVersion(sqlite3* db) {
+  Statement st(db, "PRAGMA user_version");
+  if (!st.ok() || !st.Step()) return std::string("not a bundle: ") + sqlite3_errmsg(db);
+  const std::int64_t version = st.Int(0);
+  if (version != kBundleFormatVersion)
+    return "format version " + std::to_string(version) + ", this sketchmo reads version " +
+           std::to_string(kBundleFormatVersion);
+  return "";
+}
+
+std::string ReadMeta(sqlite3* db, Bundle* b) {
+  std::map<std::string, std::string> meta;
+  {
+    Statement st(db, schema::meta::kSelect);
+    if (!st.ok()) return std::string("not a bundle (no meta table): ") + sqlite3_errmsg(db);
+    while (st.Step()) meta[st.Text(schema::meta::kKey)] = st.Text(schema::meta::kValue);
+  }
+  for (const auto& kv : meta) b->meta.push_back(kv);
+  auto meta_int = [&](const char* key, int* v) {
+    auto it = meta.find(key);
+    return it != meta.end() && ParseInt(it->second, v);
+  };
+  namespace key = schema::key;
+  if (meta[key::kFormat] != schema::kFormatName) return "meta.format is not sketchmo-bundle";
+  int descriptor_version = 0;
+  if (!meta_int(key::kDescriptorVersion, &descriptor_version))
+    return "meta.descriptor_version missing or not a number";
+  if (descriptor_version != kDescriptorVersion)
+    return "descriptor version " + std::to_string(descriptor_version) +
+           ", this sketchmo computes version " + std::to_string(kDescriptorVersion) +
+           ": rebuild the bundle";
+  if (!meta_int(key::kDistanceBins, &b->params.distance_bins) ||
+      !meta_int(key::kAngleBins, &b->params.angle_bins) ||
+      !meta_int(key::kDirectionSectors, &b->params.direction_sectors))
+    return "meta: descriptor parameters missing or not numbers";
+  if (!b->params.Validate()) return "meta: descriptor parameters out of range";
+  if (!meta_int(key::kDims, &b->dims) || b->dims < 1 || b->dims > kDimensionCount)
+    return "meta.dims missing or out of range 1..783";
+  b->selection = meta[key::kSelection];
+  b->playback_fps = std::strtod(meta[key::kPlaybackFps].c_str(), nullptr);
+  b->every_frame = meta[key::kEveryFrame] == "1";
+  if (!(b->playback_fps > 0)) return "meta.playback_fps missing or not positive";
+  return "";
+}
+
+std::string ReadSelectedDims(sqlite3* db, Bundle* b) {
+  namespace col = schema::dims;
+  Statement st(db, col::kSelect);
+  if (!st.ok()) return std::string("no selected_dims table: ") + sqlite3_errmsg(db);
+  while (st.Step()) {
+    const int rank = static_cast<int>(st.Int(col::kRank)), dim = static_cast<int>(st.Int(col::kDim));
+    const std::string name = st.Text(col::kName);
+    if (rank != static_cast<int>(b->selected_dims.size()))
+      return "selected_dims: ranks are not 0.." + std::to_string(b->dims - 1);
+    if (dim < 0 || dim >= kDimensionCount || DimensionName(dim) != name)
+      return "selected_dims rank " + std::to_string(rank) + ": dimension " + std::to_string(dim) +
+             " named '" + name + "' does not match this sketchmo's descriptor";
+    b->selected_dims.push_back(dim);
+    b->selected_names.push_back(name);
+    b->selected_scores.push_back(st.Type(col::kScore) == SQLITE_NULL ? std::nan("")
+                                                                      : st.Real(col::kScore));
+  }
+  if (static_cast<int>(b->selected_dims.size()) != b->dims)
+    return "selected_dims has " + std::to_string(b->selected_dims.size()) +
+           " rows, meta.dims says " + std::to_string(b->dims);
+  return "";
+}
+
+std::string ReadMotions(sqlite3* db, Bundle* b) {
+  namespace col = schema::motions;
+  Statement st(db, col::kSelect);
+  if (!st.ok()) return std::string("no motions table: ") + sqlite3_errmsg(db);
+  while (st.Step()) {
+    BundleMotion m;
+    if (st.Int(col::kId) != static_cast<std::int64_t>(b->motions.size()))
+      return "motions: ids are not consecutive from 0";
+    m.name = st.Text(col::kName);
+    m.subject = static_cast<int>(st.Int(col::kSubject));
+    m.trial = static_cast<int>(st.Int(col::kTrial));
+    m.description = st.Text(col::kDescription);
+    m.categories = st.Text(col::kCategories);
+    m.source_file = st.Text(col::kSourceFile);
+    m.source_format = st.Text(col::kSourceFormat);
+    m.source_fps = st.Real(col::kSourceFps);
+    m.source_frame_offset = static_cast<int>(st.Int(col::kSourceFrameOffset));
+    m.source_frames = static_cast<int>(st.Int(col::kSourceFrames));
+    m.playback_fps = st.Real(col::kPlaybackFps);
+    m.playback_frames = static_cast<int>(st.Int(col::kPlaybackFrames));
+    int size = 0;
+    const std::uint8_t* blob = st.Blob(col::kJoints, &size);
+    if (m.playback_frames < 0 || size != m.playback_frames * kJointCount * 3 * 4)
+      return "motion " + m.name + ": joints blob has " + std::to_string(size) +
+             " bytes, expected " + std::to_string(m.playback_frames * kJointCount * 12);
+    m.first_playback_frame = b->playback.size() / kPoseFloats;
+    for (int i = 0; i < size; i += 4) b->playback.push_back(ReadFloat32LE(blob + i));
+    b->motions.push_back(std::move(m));
+  }
+  return "";
+}
+
+std::string ReadKeyposes(sqlite3* db, Bundle* b) {
+  namespace col = schema::keyposes;
+  Statement st(db, col::kSelect);
+  if (!st.ok()) return std::string("no keyposes table: ") + sqlite3_errmsg(db);
+  while (st.Step()) {
+    BundleKeypose k;
+    const int id = static_cast<int>(st.Int(col::kId));
+    if (id != static_cast<int>(b->keyposes.size())) return "keyposes: ids are not consecutive from 0";
+    k.motion = static_cast<int>(st.Int(col::kMotion));
+    if (k.motion < 0 || k.motion >= static_cast<int>(b->motions.size()))
+      return "keypose " + std::to_string(id) + ": unknown motion " + std::to_string(k.motion);
+    BundleMotion& m = b->motions[static_cast<std::size_t>(k.motion)];
+    if (m.keypose_count == 0) {
+      m.first_keypose = id;
+    } else if (m.first_keypose + m.keypose_count != id) {
+      return "keyposes: motion " + m.name + "'s key postures are not contiguous";
+    }
+    ++m.keypose_count;
+    k.source_frame = static_cast<int>(st.Int(col::kSourceFrame));
+    k.time_s = st.Real(col::kTimeS);
+    int size = 0;
+    const std::uint8_t* blob = st.Blob(col::kPose, &size);
+    if (size != kPoseFloats * 4)
+      return "keypose " + std::to_string(id) + ": pose blob has " + std::to_string(size) +
+             " bytes, expected " + std::to_string(kPoseFloats * 4);
+    for (int i = 0; i < kPoseFloats; ++i) k.pose[i] = ReadFloat32LE(blob + 4 * i);
+    b->keyposes.push_back(k);
+  }
+  return "";
+}
+
+std::string ReadPoints(sqlite3* db, Bundle* b) {
+  namespace col = schema::points;
+  Statement st(db, col::kSelect);
+  if (!st.ok()) return std::string("no points table: ") + sqlite3_errmsg(db);
+  while (st.Step()) {
+    const std::int64_t id = st.Int(col::kId);
+    if (id != static_cast<std::int64_t>(b->point_keypose.size()))
+      return "points: ids are not consecutive from 0";
+    const std::int64_t kp = st.Int(col::kKeypose), view = st.Int(col::kView);
+    if (kp < 0 || kp >= static_cast<std::int64_t>(b->keyposes.size()))
+      return "point " + std::to_string(id) + ": unknown keypose " + std::to_string(kp);
+    if (view < 1 || view > kViewCount)
+      return "point " + std::to_string(id) + ": view " + std::to_string(view) + " outside 1.." +
+             std::to_string(kViewCount);
+    int size = 0;
+    const std::uint8_t* blob = st.Blob(col::kFeatures, &size);
+    if (size != b->dims * 4)
+      return "point " + std::to_string(id) + ": features blob has " + std::to_string(size) +
+             " bytes, expected " + std::to_string(b->dims * 4);
+    b->point_keypose.push_back(static_cast<std::int32_t>(kp));
+    b->point_view.push_back(static_cast<std::uint8_t>(view));
+    for (int i = 0; i < size; i += 4) b->features.push_back(ReadFloat32LE(blob + i));
+  }
+  if (b->point_keypose.empty()) return "the bundle has no index points";
+  return "";
+}
+
+}  // namespace
+
 BundleLoadResult LoadBundle(const std::string& path, Bundle* out) {
   BundleLoadResult result;
-  auto fail = [&](const std::string& what) {
-    result.ok = false;
-    result.error = path + ": " + what;
-    return result;
-  };
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    return fail("cannot open: " + msg);
+    result.error = path + ": cannot open: " + msg;
+    return result;
   }
   struct Closer {
     sqlite3* db;
@@ -166,150 +322,16 @@ BundleLoadResult LoadBundle(const std::string& path, Bundle* out) {
   } closer{db};
 
   Bundle b;
-  {
-    Statement st(db, "PRAGMA user_version");
-    if (!st.ok() || !st.Step()) return fail(std::string("not a bundle: ") + sqlite3_errmsg(db));
-    const std::int64_t version = st.Int(0);
-    if (version != kBundleFormatVersion)
-      return fail("format version " + std::to_string(version) + ", this sketchmo reads version " +
-                  std::to_string(kBundleFormatVersion));
+  std::string why = CheckFormatVersion(db);
+  using Stage = std::string (*)(sqlite3*, Bundle*);
+  for (Stage stage : {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints}) {
+    if (!why.empty()) break;
+    why = stage(db, &b);
   }
-  std::map<std::string, std::string> meta;
-  {
-    Statement st(db, "SELECT key, value FROM meta ORDER BY key");
-    if (!st.ok()) return fail(std::string("not a bundle (no meta table): ") + sqlite3_errmsg(db));
-    while (st.Step()) meta[st.Text(0)] = st.Text(1);
+  if (!why.empty()) {
+    result.error = path + ": " + why;
+    return result;
   }
-  for (const auto& kv : meta) b.meta.push_back(kv);
-  auto meta_int = [&](const char* key, int* v) {
-    auto it = meta.find(key);
-    return it != meta.end() && ParseInt(it->second, v);
-  };
-  if (meta["format"] != "sketchmo-bundle") return fail("meta.format is not sketchmo-bundle");
-  int descriptor_version = 0;
-  if (!meta_int("descriptor_version", &descriptor_version))
-    return fail("meta.descriptor_version missing or not a number");
-  if (descriptor_version != kDescriptorVersion)
-    return fail("descriptor version " + std::to_string(descriptor_version) +
-                ", this sketchmo computes version " + std::to_string(kDescriptorVersion) +
-                ": rebuild the bundle");
-  if (!meta_int("distance_bins", &b.params.distance_bins) ||
-      !meta_int("angle_bins", &b.params.angle_bins) ||
-      !meta_int("direction_sectors", &b.params.direction_sectors))
-    return fail("meta: descriptor parameters missing or not numbers");
-  if (!b.params.Validate()) return fail("meta: descriptor parameters out of range");
-  if (!meta_int("dims", &b.dims) || b.dims < 1 || b.dims > kDimensionCount)
-    return fail("meta.dims missing or out of range 1..783");
-  b.selection = meta["selection"];
-  b.playback_fps = std::strtod(meta["playback_fps"].c_str(), nullptr);
-  b.every_frame = meta["every_frame"] == "1";
-  if (!(b.playback_fps > 0)) return fail("meta.playback_fps missing or not positive");
-
-  {
-    Statement st(db, "SELECT rank, dim, name, score FROM selected_dims ORDER BY rank");
-    if (!st.ok()) return fail(std::string("no selected_dims table: ") + sqlite3_errmsg(db));
-    while (st.Step()) {
-      const int rank = static_cast<int>(st.Int(0)), dim = static_cast<int>(st.Int(1));
-      if (rank != static_cast<int>(b.selected_dims.size()))
-        return fail("selected_dims: ranks are not 0.." + std::to_string(b.dims - 1));
-      if (dim < 0 || dim >= kDimensionCount || DimensionName(dim) != st.Text(2))
-        return fail("selected_dims rank " + std::to_string(rank) + ": dimension " +
-                    std::to_string(dim) + " named '" + st.Text(2) +
-                    "' does not match this sketchmo's descriptor");
-      b.selected_dims.push_back(dim);
-      b.selected_names.push_back(st.Text(2));
-      b.selected_scores.push_back(st.Type(3) == SQLITE_NULL ? std::nan("") : st.Real(3));
-    }
-    if (static_cast<int>(b.selected_dims.size()) != b.dims)
-      return fail("selected_dims has " + std::to_string(b.selected_dims.size()) +
-                  " rows, meta.dims says " + std::to_string(b.dims));
-  }
-  {
-    Statement st(db,
-                 "SELECT id, name, subject, trial, description, categories, source_file, "
-                 "source_format, source_fps, source_frame_offset, source_frames, playback_fps, "
-                 "playback_frames, joints FROM motions ORDER BY id");
-    if (!st.ok()) return fail(std::string("no motions table: ") + sqlite3_errmsg(db));
-    while (st.Step()) {
-      BundleMotion m;
-      if (st.Int(0) != static_cast<std::int64_t>(b.motions.size()))
-        return fail("motions: ids are not consecutive from 0");
-      m.name = st.Text(1);
-      m.subject = static_cast<int>(st.Int(2));
-      m.trial = static_cast<int>(st.Int(3));
-      m.description = st.Text(4);
-      m.categories = st.Text(5);
-      m.source_file = st.Text(6);
-      m.source_format = st.Text(7);
-      m.source_fps = st.Real(8);
-      m.source_frame_offset = static_cast<int>(st.Int(9));
-      m.source_frames = static_cast<int>(st.Int(10));
-      m.playback_fps = st.Real(11);
-      m.playback_frames = static_cast<int>(st.Int(12));
-      int size = 0;
-      const std::uint8_t* blob = st.Blob(13, &size);
-      if (m.playback_frames < 0 || size != m.playback_frames * kJointCount * 3 * 4)
-        return fail("motion " + m.name + ": joints blob has " + std::to_string(size) +
-                    " bytes, expected " + std::to_string(m.playback_frames * kJointCount * 12));
-      m.first_playback_frame = b.playback.size() / 36;
-      for (int i = 0; i < size; i += 4) b.playback.push_back(ReadFloat32LE(blob + i));
-      b.motions.push_back(std::move(m));
-    }
-  }
-  {
-    Statement st(db, "SELECT id, motion, source_frame, time_s, pose FROM keyposes ORDER BY id");
-    if (!st.ok()) return fail(std::string("no keyposes table: ") + sqlite3_errmsg(db));
-    while (st.Step()) {
-      BundleKeypose k;
-      const int id = static_cast<int>(st.Int(0));
-      if (id != static_cast<int>(b.keyposes.size()))
-        return fail("keyposes: ids are not consecutive from 0");
-      k.motion = static_cast<int>(st.Int(1));
-      if (k.motion < 0 || k.motion >= static_cast<int>(b.motions.size()))
-        return fail("keypose " + std::to_string(id) + ": unknown motion " +
-                    std::to_string(k.motion));
-      BundleMotion& m = b.motions[static_cast<std::size_t>(k.motion)];
-      if (m.keypose_count == 0) {
-        m.first_keypose = id;
-      } else if (m.first_keypose + m.keypose_count != id) {
-        return fail("keyposes: motion " + m.name + "'s key postures are not contiguous");
-      }
-      ++m.keypose_count;
-      k.source_frame = static_cast<int>(st.Int(2));
-      k.time_s = st.Real(3);
-      int size = 0;
-      const std::uint8_t* blob = st.Blob(4, &size);
-      if (size != kJointCount * 3 * 4)
-        return fail("keypose " + std::to_string(id) + ": pose blob has " +
-                    std::to_string(size) + " bytes, expected 144");
-      for (int i = 0; i < kJointCount * 3; ++i) k.pose[i] = ReadFloat32LE(blob + 4 * i);
-      b.keyposes.push_back(k);
-    }
-  }
-  {
-    Statement st(db, "SELECT id, keypose, view, features FROM points ORDER BY id");
-    if (!st.ok()) return fail(std::string("no points table: ") + sqlite3_errmsg(db));
-    while (st.Step()) {
-      const std::int64_t id = st.Int(0);
-      if (id != static_cast<std::int64_t>(b.point_keypose.size()))
-        return fail("points: ids are not consecutive from 0");
-      const std::int64_t kp = st.Int(1), view = st.Int(2);
-      if (kp < 0 || kp >= static_cast<std::int64_t>(b.keyposes.size()))
-        return fail("point " + std::to_string(id) + ": unknown keypose " + std::to_string(kp));
-      if (view < 1 || view > 8)
-        return fail("point " + std::to_string(id) + ": view " + std::to_string(view) +
-                    " outside 1..8");
-      int size = 0;
-      const std::uint8_t* blob = st.Blob(3, &size);
-      if (size != b.dims * 4)
-        return fail("point " + std::to_string(id) + ": features blob has " +
-                    std::to_string(size) + " bytes, expected " + std::to_string(b.dims * 4));
-      b.point_keypose.push_back(static_cast<std::int32_t>(kp));
-      b.point_view.push_back(static_cast<std::uint8_t>(view));
-      for (int i = 0; i < size; i += 4) b.features.push_back(ReadFloat32LE(blob + i));
-    }
-  }
-  if (b.point_keypose.empty()) return fail("the bundle has no index points");
   *out = std::move(b);
   result.ok = true;
   return result;

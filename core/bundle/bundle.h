@@ -16,6 +16,8 @@ struct sqlite3;
 namespace sketchmo {
 
 inline constexpr int kBundleFormatVersion = 1;
+// Floats per stored pose (playback frames and key postures): 12 joints x (x, y, z).
+inline constexpr int kPoseFloats = kJointCount * 3;
 
 struct BundleMotion {
   std::string name;  // "49_02"
@@ -33,7 +35,7 @@ struct BundleKeypose {
   int motion = 0;
   int source_frame = 0;
   double time_s = 0;
-  std::array<float, kJointCount * 3> pose{};  // metres, Y up
+  std::array<float, kPoseFloats> pose{};  // metres, Y up
 };
 
 struct Bundle {

@@ -9,7 +9,7 @@ namespace {
 
 using namespace evcode;
 
-constexpr std::uint32_t Bit(int code) { return 1u << (code - 0x140); }
+constexpr std::uint32_t Bit(int code) { return 1u << (code - kPenKeyBase); }
 constexpr std::uint32_t kDrawToolBits =
     Bit(kBtnToolPen) | Bit(kBtnToolPencil) | Bit(kBtnToolBrush) | Bit(kBtnToolAirbrush);
 constexpr std::uint32_t kCursorToolBits =
@@ -146,8 +146,8 @@ PenEvent* PenStateMachine::Emit(PenEventKind kind, std::int64_t time_us, std::in
 }
 
 void PenStateMachine::SetKey(int code, bool value) {
-  if (code < kKeyBase || code >= kKeyBase + kKeyBits) return;
-  const std::uint32_t bit = 1u << (code - kKeyBase);
+  if (code < kPenKeyBase || code >= kPenKeyBase + kPenKeyBits) return;
+  const std::uint32_t bit = 1u << (code - kPenKeyBase);
   pending_key_mask_ |= bit;
   pending_keys_ = value ? (pending_keys_ | bit) : (pending_keys_ & ~bit);
 }
@@ -225,8 +225,8 @@ std::span<const PenEvent> PenStateMachine::Resync(const DeviceSnapshot& snapshot
   dropping_ = false;
   pending_key_mask_ = ~0u;
   pending_keys_ = 0;
-  for (int i = 0; i < kKeyBits; ++i) {
-    if (snapshot.keys[kKeyBase + i]) pending_keys_ |= 1u << i;
+  for (int i = 0; i < kPenKeyBits; ++i) {
+    if (snapshot.keys[kPenKeyBase + i]) pending_keys_ |= 1u << i;
   }
   pending_abs_mask_ = 0;
   for (int code = 0; code < kAbsMtSlot; ++code) {

@@ -106,6 +106,10 @@ struct PenCounters {
   std::int64_t lost_outputs = 0;      // pen events beyond kMaxEventsPerFrame in one frame
 };
 
+// Key codes 0x140..0x15f, the tool and stylus block (BTN_TOOL_PEN first), as bits.
+inline constexpr int kPenKeyBase = evcode::kBtnToolPen;
+inline constexpr int kPenKeyBits = 32;
+
 class PenStateMachine {
  public:
   static constexpr int kMaxEventsPerFrame = 16;
@@ -129,16 +133,12 @@ class PenStateMachine {
   bool dropping() const { return dropping_; }
 
  private:
-  // Key codes 0x140..0x15f, the tool and stylus block, as bits.
-  static constexpr int kKeyBase = 0x140;
-  static constexpr int kKeyBits = 32;
-
   void Reset();
   // Appends an event carrying the current state; nullptr when this frame's buffer is full.
   PenEvent* Emit(PenEventKind kind, std::int64_t time_us, std::int32_t stroke = -1);
   void SetKey(int code, bool value);
   void SetAbs(int code, std::int32_t value);
-  bool KeyDown(std::uint32_t keys, int code) const { return (keys >> (code - kKeyBase)) & 1u; }
+  bool KeyDown(std::uint32_t keys, int code) const { return (keys >> (code - kPenKeyBase)) & 1u; }
   PenTool ToolOf(std::uint32_t keys) const;
   float NormalisedPressure(std::int32_t raw) const;
   // `authoritative`: the keys describe the whole state (a snapshot), not just this frame.

@@ -3,7 +3,7 @@ sketchmo_add_library(sketchmo_builder
                      SOURCES build_bundle.cc bundle_writer.cc categories.cc keyposes.cc
                      PUBLIC sketchmo_descriptor sketchmo_skeleton
                      PRIVATE sketchmo_bundle sketchmo_projection sketchmo_mocap
-                             sketchmo_selection SQLite::SQLite3 Threads::Threads)
+                             sketchmo_selection sketchmo_parallel SQLite::SQLite3)
 sketchmo_add_program(sketchmo-build SOURCES sketchmo_build_main.cc
                      LIBS sketchmo_builder CLI11::CLI11)
 sketchmo_add_program(sketchmo-inspect SOURCES sketchmo_inspect_main.cc

@@ -18,14 +18,15 @@
 #include <random>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "core/bundle/bundle.h"
+#include "core/bundle/schema.h"
 #include "core/projection/projection.h"
 #include "tools/builder/bundle_writer.h"
 #include "tools/builder/categories.h"
 #include "tools/builder/keyposes.h"
 #include "tools/mocap/motion.h"
+#include "tools/parallel/parallel_for.h"
 #include "tools/selection/laplacian_score.h"
 
 namespace fs = std::filesystem;
@@ -45,19 +46,6 @@ bool IsMotionFile(const std::string& name) {
       return true;
   }
   return false;
-}
-
-// Runs fn(i) for i in [0, n) on `threads` workers.
-template <typename Fn>
-void ParallelFor(int n, int threads, Fn fn) {
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i = next++; i < n; i = next++) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
 }
 
 // Progress on stderr: a bar on a terminal, a line every tenth otherwise.
@@ -85,8 +73,8 @@ class Progress {
   std::atomic<int> done_{0};
 };
 
-std::array<float, kJointCount * 3> Flatten(const Pose3D& p) {
-  std::array<float, kJointCount * 3> out;
+std::array<float, kPoseFloats> Flatten(const Pose3D& p) {
+  std::array<float, kPoseFloats> out;
   for (int j = 0; j < kJointCount; ++j) {
     out[3 * j] = static_cast<float>(p[j].x);
     out[3 * j + 1] = static_cast<float>(p[j].y);
@@ -295,318 +283,369 @@ bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>
   return true;
 }
 
-bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error) {
-  const auto t_start = Clock::now();
-  *report = BuildReport{};
-  if (o.out.empty()) {
-    *error = "no output path (--out)";
-    return false;
-  }
-  DescriptorQuantiser quantiser;
-  if (PrepareQuantiser(o.params, &quantiser) != DescriptorStatus::kOk) {
-    *error = DescriptorStatusMessage(DescriptorStatus::kBadParams);
-    return false;
-  }
-  std::vector<InputFile> files;
-  if (!ExpandInputs(o.inputs, &files, error)) return false;
-  if (files.empty()) {
-    *error = "no motion files (.amc, .bvh, optionally .gz) in the inputs";
-    return false;
-  }
-  std::vector<CuratorPair> curator;
-  if (!o.labels_csv.empty() && !ReadLabels(o.labels_csv, &curator, error)) return false;
+namespace {
 
-  // 1. Index and corpus hash.
-  mocap::MotionIndex index;
-  const std::string index_path = FindIndex(o, files);
+// One build, split at its stages (BuildBundle runs them in order). Each stage that can fail
+// returns false with *error_ set; the members are what one stage hands the next.
+class Build {
+ public:
+  Build(const BuildOptions& o, BuildReport* report, std::string* error)
+      : o_(o), report_(report), error_(error) {}
+
+  bool CheckInputs();
+  bool ReadIndexAndHashCorpus();
+  bool Parse();
+  void PlaybackAndKeyposes();
+  bool ChooseSelectionRows();
+  bool SelectDimensions();
+  void IndexPoints();
+  bool Write();
+
+ private:
+  struct SampleRow {
+    Pose3D pose;
+    double azimuth;
+  };
+  bool Fail(std::string why) {
+    *error_ = std::move(why);
+    return false;
+  }
+  const Keypose* NearestKeypose(const std::string& motion, double time, int line);
+
+  const BuildOptions& o_;
+  BuildReport* report_;
+  std::string* error_;
+  DescriptorQuantiser quantiser_;
+  std::vector<InputFile> files_;
+  std::vector<CuratorPair> curator_;
+  mocap::MotionIndex index_;
+  Fnv1a64 corpus_;
+  std::vector<mocap::ImportResult> parsed_;
+  std::vector<int> order_;  // parsed motions kept, in file order, unique ids
+  Bundle bundle_;           // what is written; filled stage by stage
+  std::vector<Keypose> keyposes_;
+  std::vector<SampleRow> rows_;  // the selection's rows: a sample of (key posture, view), pairs
+  std::vector<selection::LabelledPair> pairs_;
+  std::vector<int> selected_;
+  std::vector<double> scores_ = std::vector<double>(kDimensionCount, std::nan(""));
+  double ls_t_ = 0;
+  bool keep_all_ = false;
+};
+
+bool Build::CheckInputs() {
+  if (o_.out.empty()) return Fail("no output path (--out)");
+  if (PrepareQuantiser(o_.params, &quantiser_) != DescriptorStatus::kOk)
+    return Fail(DescriptorStatusMessage(DescriptorStatus::kBadParams));
+  if (!ExpandInputs(o_.inputs, &files_, error_)) return false;
+  if (files_.empty()) return Fail("no motion files (.amc, .bvh, optionally .gz) in the inputs");
+  return o_.labels_csv.empty() || ReadLabels(o_.labels_csv, &curator_, error_);
+}
+
+bool Build::ReadIndexAndHashCorpus() {
+  const std::string index_path = FindIndex(o_, files_);
   if (!index_path.empty()) {
     mocap::ImportError ie;
-    if (!mocap::LoadMotionIndex(index_path, &index, &ie)) {
-      *error = ie.ToString();
-      return false;
-    }
+    if (!mocap::LoadMotionIndex(index_path, &index_, &ie)) return Fail(ie.ToString());
   }
-  Fnv1a64 corpus;
-  for (const InputFile& f : files) {
+  for (const InputFile& f : files_) {
     std::ifstream in(f.path, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    corpus.AddString(f.name);
-    corpus.AddString(bytes);
+    corpus_.AddString(f.name);
+    corpus_.AddString(bytes);
   }
+  return true;
+}
 
-  // 2. Parse, in parallel. The frame rate comes from CMU's index when it knows the trial.
-  auto t = Clock::now();
-  std::vector<mocap::ImportResult> parsed(files.size());
+// In parallel. The frame rate comes from CMU's index when it knows the trial.
+bool Build::Parse() {
+  const auto t = Clock::now();
+  parsed_.resize(files_.size());
   {
-    Progress progress(o.progress, "parsing", static_cast<int>(files.size()));
-    ParallelFor(static_cast<int>(files.size()), o.threads, [&](int i) {
+    Progress progress(o_.progress, "parsing", static_cast<int>(files_.size()));
+    ParallelFor(static_cast<int>(files_.size()), o_.threads, [&](int i) {
       int subject = 0, trial = 0;
       double fps_hint = 0;
-      const std::string stem = fs::path(files[i].path).filename().string();
+      const std::string stem = fs::path(files_[i].path).filename().string();
       if (std::sscanf(stem.c_str(), "%d_%d", &subject, &trial) == 2)
-        if (const mocap::IndexEntry* e = index.Find(subject, trial)) fps_hint = e->fps;
-      parsed[i] = mocap::ImportMotionFile(files[i].path, fps_hint);
+        if (const mocap::IndexEntry* e = index_.Find(subject, trial)) fps_hint = e->fps;
+      parsed_[i] = mocap::ImportMotionFile(files_[i].path, fps_hint);
       progress.Tick();
     });
   }
-  std::vector<int> order;  // parsed motions kept, in file order, unique ids
   std::set<std::string> ids;
-  for (std::size_t i = 0; i < parsed.size(); ++i) {
-    if (!parsed[i].ok) {
-      report->skipped.push_back(parsed[i].error.ToString());
-    } else if (parsed[i].motion.frames.empty()) {
-      report->skipped.push_back(files[i].path + ":0: no frames");
-    } else if (!ids.insert(parsed[i].motion.id).second) {
-      report->skipped.push_back(files[i].path + ":0: motion " + parsed[i].motion.id +
-                                " already read from another file");
+  for (std::size_t i = 0; i < parsed_.size(); ++i) {
+    if (!parsed_[i].ok) {
+      report_->skipped.push_back(parsed_[i].error.ToString());
+    } else if (parsed_[i].motion.frames.empty()) {
+      report_->skipped.push_back(files_[i].path + ":0: no frames");
+    } else if (!ids.insert(parsed_[i].motion.id).second) {
+      report_->skipped.push_back(files_[i].path + ":0: motion " + parsed_[i].motion.id +
+                                 " already read from another file");
     } else {
-      order.push_back(static_cast<int>(i));
+      order_.push_back(static_cast<int>(i));
       continue;
     }
-    if (o.strict) {
-      *error = report->skipped.back() + " (--strict)";
-      return false;
-    }
+    if (o_.strict) return Fail(report_->skipped.back() + " (--strict)");
   }
-  report->seconds_parse = Since(t);
-  if (order.empty()) {
-    *error = "no motion could be imported (" + std::to_string(report->skipped.size()) +
-             " files skipped)";
-    return false;
-  }
+  report_->seconds_parse = Since(t);
+  if (order_.empty())
+    return Fail("no motion could be imported (" + std::to_string(report_->skipped.size()) +
+                " files skipped)");
+  return true;
+}
 
-  // 3. Playback frames and key postures, per motion.
-  t = Clock::now();
-  BundleContents contents;
-  std::vector<std::vector<Keypose>> per_motion(order.size());
-  contents.motions.resize(order.size());
-  report->motions.resize(order.size());
-  ParallelFor(static_cast<int>(order.size()), o.threads, [&](int mi) {
-    const mocap::RawMotion& m = parsed[order[mi]].motion;
+// Per motion, in parallel: playback frames at the bundle's rate, and the key postures.
+void Build::PlaybackAndKeyposes() {
+  const auto t = Clock::now();
+  std::vector<std::vector<Keypose>> per_motion(order_.size());
+  std::vector<std::vector<float>> playback(order_.size());
+  bundle_.motions.resize(order_.size());
+  report_->motions.resize(order_.size());
+  ParallelFor(static_cast<int>(order_.size()), o_.threads, [&](int mi) {
+    const mocap::RawMotion& m = parsed_[order_[mi]].motion;
     const std::vector<Pose3D> repaired = RepairedFrames(m);
-    const std::vector<Pose3D> playback = Resample(repaired, m.fps, o.playback_fps);
-    WriterMotion& w = contents.motions[mi];
+    const std::vector<Pose3D> frames = Resample(repaired, m.fps, o_.playback_fps);
+    BundleMotion& w = bundle_.motions[mi];
     w.name = m.id;
     w.subject = m.subject;
     w.trial = m.trial;
-    if (const mocap::IndexEntry* e = index.Find(m.subject, m.trial)) w.description = e->description;
+    if (const mocap::IndexEntry* e = index_.Find(m.subject, m.trial)) w.description = e->description;
     w.categories = CategoriesOf(w.description);
-    w.source_file = files[order[mi]].name;
+    w.source_file = files_[order_[mi]].name;
     w.source_format = m.format;
     w.source_fps = m.fps;
     w.source_frame_offset = m.source_frame_offset;
     w.source_frames = static_cast<int>(m.frames.size());
-    w.playback_fps = o.playback_fps;
-    for (const Pose3D& p : playback) {
+    w.playback_fps = o_.playback_fps;
+    w.playback_frames = static_cast<int>(frames.size());
+    for (const Pose3D& p : frames) {
       const auto flat = Flatten(p);
-      w.playback.insert(w.playback.end(), flat.begin(), flat.end());
+      playback[mi].insert(playback[mi].end(), flat.begin(), flat.end());
     }
     std::vector<Keypose>& kps = per_motion[mi];
-    MotionReport& r = report->motions[mi];
+    MotionReport& r = report_->motions[mi];
     r.id = m.id;
     r.frames_in = static_cast<int>(m.frames.size());
-    if (o.every_frame) {
+    if (o_.every_frame) {
       // The source frame nearest each playback frame, so that time_s and source_frame keep
       // FORMAT.md's relation exactly.
-      for (int k = 0; k < static_cast<int>(playback.size()); ++k) {
-        const int frame = std::min(static_cast<int>(std::lround(k / o.playback_fps * m.fps)),
+      for (int k = 0; k < static_cast<int>(frames.size()); ++k) {
+        const int frame = std::min(static_cast<int>(std::lround(k / o_.playback_fps * m.fps)),
                                    static_cast<int>(m.frames.size()) - 1);
         kps.push_back({mi, frame + m.source_frame_offset, frame / m.fps, repaired[frame]});
       }
     } else {
-      const KeyposeResult kr = ExtractKeyposes(m.frames, m.bad_frame, o.keypose_error_m);
+      const KeyposeResult kr = ExtractKeyposes(m.frames, m.bad_frame, o_.keypose_error_m);
       r.max_error_m = kr.max_error_m;
       for (int f : kr.frames) kps.push_back({mi, f + m.source_frame_offset, f / m.fps, m.frames[f]});
     }
     r.keyposes = static_cast<int>(kps.size());
   });
-  std::vector<Keypose> keyposes;
-  for (std::size_t mi = 0; mi < order.size(); ++mi) {
-    keyposes.insert(keyposes.end(), per_motion[mi].begin(), per_motion[mi].end());
-    report->frames += report->motions[mi].frames_in;
-    report->max_error_m = std::max(report->max_error_m, report->motions[mi].max_error_m);
+  for (std::size_t mi = 0; mi < order_.size(); ++mi) {
+    bundle_.motions[mi].first_playback_frame = bundle_.playback.size() / kPoseFloats;
+    bundle_.playback.insert(bundle_.playback.end(), playback[mi].begin(), playback[mi].end());
+    keyposes_.insert(keyposes_.end(), per_motion[mi].begin(), per_motion[mi].end());
+    report_->frames += report_->motions[mi].frames_in;
+    report_->max_error_m = std::max(report_->max_error_m, report_->motions[mi].max_error_m);
   }
-  per_motion.clear();
-  report->keyposes = static_cast<long long>(keyposes.size());
-  report->seconds_keyposes = Since(t);
+  parsed_.clear();
+  report_->keyposes = static_cast<long long>(keyposes_.size());
+  report_->seconds_keyposes = Since(t);
+}
 
-  // 4. Selection: full descriptors of a deterministic sample of (key posture, view) rows, plus
-  // rows made for the labelled similar pairs.
-  t = Clock::now();
-  const long long all_rows = static_cast<long long>(keyposes.size()) * kViewCount;
-  std::vector<long long> sample;  // row = keypose * 8 + (view - 1)
+const Keypose* Build::NearestKeypose(const std::string& motion, double time, int line) {
+  int id = -1;
+  for (std::size_t mi = 0; mi < bundle_.motions.size(); ++mi)
+    if (bundle_.motions[mi].name == motion) id = static_cast<int>(mi);
+  if (id < 0) {
+    Fail(o_.labels_csv + ":" + std::to_string(line) + ": motion " + motion +
+         " is not in the inputs");
+    return nullptr;
+  }
+  const Keypose* best = nullptr;
+  for (const Keypose& k : keyposes_)
+    if (k.motion == id && (!best || std::abs(k.time_s - time) < std::abs(best->time_s - time)))
+      best = &k;
+  return best;
+}
+
+// The selection's rows: a deterministic sample of (key posture, view) rows, plus rows made for
+// the labelled similar pairs (METHOD.md §3).
+bool Build::ChooseSelectionRows() {
+  const long long all_rows = static_cast<long long>(keyposes_.size()) * kViewCount;
+  std::vector<long long> sample;  // row = keypose * kViewCount + (view - 1)
   {
-    std::mt19937_64 rng(o.seed);
+    std::mt19937_64 rng(o_.seed);
     std::vector<long long> rows(static_cast<std::size_t>(all_rows));
     for (long long i = 0; i < all_rows; ++i) rows[static_cast<std::size_t>(i)] = i;
-    if (all_rows > o.ls_samples) {
+    if (all_rows > o_.ls_samples) {
       // Partial Fisher-Yates: the first ls_samples rows of a seeded shuffle.
-      for (int i = 0; i < o.ls_samples; ++i) {
+      for (int i = 0; i < o_.ls_samples; ++i) {
         std::uniform_int_distribution<long long> pick(i, all_rows - 1);
         std::swap(rows[static_cast<std::size_t>(i)], rows[static_cast<std::size_t>(pick(rng))]);
       }
-      rows.resize(static_cast<std::size_t>(o.ls_samples));
+      rows.resize(static_cast<std::size_t>(o_.ls_samples));
     }
     std::sort(rows.begin(), rows.end());
     sample = std::move(rows);
   }
-  struct SampleRow {
-    Pose3D pose;
-    double azimuth;
-  };
-  std::vector<SampleRow> rows;
-  std::vector<selection::LabelledPair> pairs;
   for (long long r : sample)
-    rows.push_back({keyposes[static_cast<std::size_t>(r / 8)].pose, ViewAzimuth(int(r % 8) + 1)});
-  {
-    std::mt19937_64 rng(o.seed + 1);
-    const int base = static_cast<int>(rows.size());
-    for (int i = 0; i < base; ++i) {
-      // One in four base rows gets each automatic partner: enough pairs to steer the graph
-      // without letting made-up rows outnumber real ones.
-      if (i % 4 != 0) continue;
-      const SampleRow row = rows[i];
-      if (o.pair_azimuth_deg > 0) {
-        const double sign = (i / 4) % 2 ? 1.0 : -1.0;
-        rows.push_back({row.pose, row.azimuth + sign * o.pair_azimuth_deg * std::numbers::pi / 180});
-        pairs.push_back({i, static_cast<int>(rows.size()) - 1});
-      }
-      if (o.pair_proportion > 0) {
-        rows.push_back({PerturbProportions(row.pose, o.pair_proportion, rng), row.azimuth});
-        pairs.push_back({i, static_cast<int>(rows.size()) - 1});
-      }
+    rows_.push_back({keyposes_[static_cast<std::size_t>(r / kViewCount)].pose,
+                     ViewAzimuth(static_cast<int>(r % kViewCount) + 1)});
+  std::mt19937_64 rng(o_.seed + 1);
+  const int base = static_cast<int>(rows_.size());
+  auto pair_with_last = [&](int i) {
+    pairs_.push_back({i, static_cast<int>(rows_.size()) - 1});
+  };
+  for (int i = 0; i < base; ++i) {
+    // One in four base rows gets each automatic partner: enough pairs to steer the graph
+    // without letting made-up rows outnumber real ones.
+    if (i % 4 != 0) continue;
+    const SampleRow row = rows_[i];
+    if (o_.pair_azimuth_deg > 0) {
+      const double sign = (i / 4) % 2 ? 1.0 : -1.0;
+      rows_.push_back({row.pose, row.azimuth + sign * o_.pair_azimuth_deg * std::numbers::pi / 180});
+      pair_with_last(i);
     }
-    if (o.pair_consecutive && !o.every_frame) {
-      for (int i = 0; i < base; ++i) {
-        const long long r = sample[i];
-        const std::size_t k = static_cast<std::size_t>(r / 8);
-        if (k + 1 >= keyposes.size() || keyposes[k + 1].motion != keyposes[k].motion) continue;
-        if (RootRelativeDistance(keyposes[k].pose, keyposes[k + 1].pose) >= 2 * o.keypose_error_m)
-          continue;
-        rows.push_back({keyposes[k + 1].pose, rows[i].azimuth});
-        pairs.push_back({i, static_cast<int>(rows.size()) - 1});
-      }
-    }
-    // Curator pairs: the key postures nearest the given times, in all 8 views.
-    std::map<std::string, int> motion_by_name;
-    for (std::size_t mi = 0; mi < contents.motions.size(); ++mi)
-      motion_by_name[contents.motions[mi].name] = static_cast<int>(mi);
-    auto nearest = [&](const std::string& name, double time, int line) -> const Keypose* {
-      auto it = motion_by_name.find(name);
-      if (it == motion_by_name.end()) {
-        *error = o.labels_csv + ":" + std::to_string(line) + ": motion " + name +
-                 " is not in the inputs";
-        return nullptr;
-      }
-      const Keypose* best = nullptr;
-      for (const Keypose& k : keyposes)
-        if (k.motion == it->second && (!best || std::abs(k.time_s - time) < std::abs(best->time_s - time)))
-          best = &k;
-      return best;
-    };
-    for (const CuratorPair& c : curator) {
-      const Keypose* a = nearest(c.motion_a, c.time_a, c.line);
-      const Keypose* b = a ? nearest(c.motion_b, c.time_b, c.line) : nullptr;
-      if (!a || !b) return false;
-      for (int v = 1; v <= kViewCount; ++v) {
-        rows.push_back({a->pose, ViewAzimuth(v)});
-        rows.push_back({b->pose, ViewAzimuth(v)});
-        pairs.push_back({static_cast<int>(rows.size()) - 2, static_cast<int>(rows.size()) - 1});
-      }
+    if (o_.pair_proportion > 0) {
+      rows_.push_back({PerturbProportions(row.pose, o_.pair_proportion, rng), row.azimuth});
+      pair_with_last(i);
     }
   }
-  report->labelled_pairs = static_cast<int>(pairs.size());
-  std::vector<float> X(rows.size() * kDimensionCount);
-  ParallelFor(static_cast<int>(rows.size()), o.threads, [&](int i) {
+  if (o_.pair_consecutive && !o_.every_frame) {
+    for (int i = 0; i < base; ++i) {
+      const std::size_t k = static_cast<std::size_t>(sample[i] / kViewCount);
+      if (k + 1 >= keyposes_.size() || keyposes_[k + 1].motion != keyposes_[k].motion) continue;
+      if (RootRelativeDistance(keyposes_[k].pose, keyposes_[k + 1].pose) >= 2 * o_.keypose_error_m)
+        continue;
+      rows_.push_back({keyposes_[k + 1].pose, rows_[i].azimuth});
+      pair_with_last(i);
+    }
+  }
+  // Curator pairs: the key postures nearest the given times, in all views.
+  for (const CuratorPair& c : curator_) {
+    const Keypose* a = NearestKeypose(c.motion_a, c.time_a, c.line);
+    const Keypose* b = a ? NearestKeypose(c.motion_b, c.time_b, c.line) : nullptr;
+    if (!a || !b) return false;
+    for (int v = 1; v <= kViewCount; ++v) {
+      rows_.push_back({a->pose, ViewAzimuth(v)});
+      rows_.push_back({b->pose, ViewAzimuth(v)});
+      pairs_.push_back({static_cast<int>(rows_.size()) - 2, static_cast<int>(rows_.size()) - 1});
+    }
+  }
+  report_->labelled_pairs = static_cast<int>(pairs_.size());
+  return true;
+}
+
+// Semi-supervised Laplacian Score over the rows, then the ranking with decorrelation.
+bool Build::SelectDimensions() {
+  const auto t = Clock::now();
+  const int n = static_cast<int>(rows_.size());
+  std::vector<float> X(rows_.size() * kDimensionCount);
+  ParallelFor(n, o_.threads, [&](int i) {
     Descriptor d{};
-    FullDescriptor(rows[i].pose, rows[i].azimuth, quantiser, &d);
+    FullDescriptor(rows_[i].pose, rows_[i].azimuth, quantiser_, &d);
     std::copy(d.begin(), d.end(), X.begin() + static_cast<std::ptrdiff_t>(i) * kDimensionCount);
   });
-  std::vector<int> selected;
-  std::vector<double> scores(kDimensionCount, std::nan(""));
+  keep_all_ = o_.dims >= kDimensionCount;
   selection::LaplacianScoreResult ls;
-  const bool keep_all = o.dims >= kDimensionCount;
-  if (rows.size() >= 2) {
+  if (n >= 2) {
     selection::LaplacianScoreParams lp;
-    lp.k = o.ls_k;
-    lp.max_samples = static_cast<int>(rows.size());
-    lp.seed = o.seed;
-    lp.threads = o.threads;
-    ls = selection::ComputeLaplacianScore(X.data(), static_cast<int>(rows.size()), kDimensionCount,
-                                          pairs, lp);
-    if (!ls.ok()) {
-      *error = "feature selection: " + ls.error;
-      return false;
-    }
-    scores = ls.score;
+    lp.k = o_.ls_k;
+    lp.max_samples = n;
+    lp.seed = o_.seed;
+    lp.threads = o_.threads;
+    ls = selection::ComputeLaplacianScore(X.data(), n, kDimensionCount, pairs_, lp);
+    if (!ls.ok()) return Fail("feature selection: " + ls.error);
+    scores_ = ls.score;
+    ls_t_ = ls.t_used;
   }
-  if (keep_all || rows.size() < 2) {
-    for (int d = 0; d < kDimensionCount; ++d) selected.push_back(d);
+  if (keep_all_ || n < 2) {
+    for (int d = 0; d < kDimensionCount; ++d) selected_.push_back(d);
   } else {
-    selected = selection::SelectUncorrelated(selection::RankDimensions(ls, o.select_highest),
-                                             X.data(), static_cast<int>(rows.size()),
-                                             kDimensionCount, o.dims, o.max_correlation);
+    selected_ = selection::SelectUncorrelated(selection::RankDimensions(ls, o_.select_highest),
+                                              X.data(), n, kDimensionCount, o_.dims,
+                                              o_.max_correlation);
   }
-  if (selected.empty()) {
-    *error = "feature selection kept no dimension (every feature is constant on this corpus)";
-    return false;
-  }
-  report->dims = static_cast<int>(selected.size());
-  X.clear();
-  X.shrink_to_fit();
-  report->seconds_selection = Since(t);
+  if (selected_.empty())
+    return Fail("feature selection kept no dimension (every feature is constant on this corpus)");
+  report_->dims = static_cast<int>(selected_.size());
+  report_->seconds_selection = Since(t);
+  return true;
+}
 
-  // 5. Index points: every (key posture, view), selected dimensions only.
-  t = Clock::now();
-  const std::size_t dims = selected.size();
-  const std::size_t n_points = keyposes.size() * kViewCount;
-  contents.point_keypose.resize(n_points);
-  contents.point_view.resize(n_points);
-  contents.features.resize(n_points * dims);
-  ParallelFor(static_cast<int>(keyposes.size()), o.threads, [&](int k) {
+// Every (key posture, view), selected dimensions only, in FORMAT.md's point order.
+void Build::IndexPoints() {
+  const auto t = Clock::now();
+  const std::size_t dims = selected_.size();
+  const std::size_t n_points = keyposes_.size() * kViewCount;
+  bundle_.point_keypose.resize(n_points);
+  bundle_.point_view.resize(n_points);
+  bundle_.features.resize(n_points * dims);
+  ParallelFor(static_cast<int>(keyposes_.size()), o_.threads, [&](int k) {
     for (int v = 1; v <= kViewCount; ++v) {
       Descriptor d{};
-      FullDescriptor(keyposes[k].pose, ViewAzimuth(v), quantiser, &d);
+      FullDescriptor(keyposes_[k].pose, ViewAzimuth(v), quantiser_, &d);
       const std::size_t p = static_cast<std::size_t>(k) * kViewCount + (v - 1);
-      contents.point_keypose[p] = k;
-      contents.point_view[p] = static_cast<std::uint8_t>(v);
+      bundle_.point_keypose[p] = k;
+      bundle_.point_view[p] = static_cast<std::uint8_t>(v);
       for (std::size_t i = 0; i < dims; ++i)
-        contents.features[p * dims + i] = d[static_cast<std::size_t>(selected[i])];
+        bundle_.features[p * dims + i] = d[static_cast<std::size_t>(selected_[i])];
     }
   });
-  report->points = static_cast<long long>(n_points);
-  report->seconds_descriptors = Since(t);
+  report_->points = static_cast<long long>(n_points);
+  report_->seconds_descriptors = Since(t);
+}
 
-  // 6. Write.
-  t = Clock::now();
-  for (const Keypose& k : keyposes)
-    contents.keyposes.push_back({k.motion, k.source_frame, k.time_s, Flatten(k.pose)});
-  for (int d : selected) contents.dims.push_back({d, DimensionName(d), scores[d]});
-  const bool ls_run = rows.size() >= 2;
-  contents.meta = {
-      {"format", "sketchmo-bundle"},
-      {"descriptor_version", std::to_string(kDescriptorVersion)},
-      {"distance_bins", std::to_string(o.params.distance_bins)},
-      {"angle_bins", std::to_string(o.params.angle_bins)},
-      {"direction_sectors", std::to_string(o.params.direction_sectors)},
-      {"dims", std::to_string(dims)},
-      {"selection", keep_all ? "all" : (o.select_highest ? "highest" : "smallest")},
-      {"max_correlation", Short(keep_all ? 1.0 : o.max_correlation)},
-      {"ls_k", std::to_string(o.ls_k)},
-      {"ls_t", Num(ls_run ? ls.t_used : 0)},
-      {"ls_samples", std::to_string(rows.size())},
-      {"labelled_pairs", std::to_string(pairs.size())},
-      {"keypose_error_m", Num(o.every_frame ? 0 : o.keypose_error_m)},
-      {"every_frame", o.every_frame ? "1" : "0"},
-      {"playback_fps", Num(o.playback_fps)},
-      {"builder_version", kBuilderVersion},
-      {"importer_version", std::to_string(mocap::kImporterVersion)},
-      {"corpus_hash", corpus.Hex()},
-      {"build_time", IsoTimeNow()},
+bool Build::Write() {
+  const auto t = Clock::now();
+  for (const Keypose& k : keyposes_)
+    bundle_.keyposes.push_back({k.motion, k.source_frame, k.time_s, Flatten(k.pose)});
+  for (int d : selected_) {
+    bundle_.selected_dims.push_back(d);
+    bundle_.selected_names.push_back(DimensionName(d));
+    bundle_.selected_scores.push_back(scores_[static_cast<std::size_t>(d)]);
+  }
+  const bool ls_run = rows_.size() >= 2;
+  namespace key = schema::key;
+  bundle_.meta = {
+      {key::kFormat, schema::kFormatName},
+      {key::kDescriptorVersion, std::to_string(kDescriptorVersion)},
+      {key::kDistanceBins, std::to_string(o_.params.distance_bins)},
+      {key::kAngleBins, std::to_string(o_.params.angle_bins)},
+      {key::kDirectionSectors, std::to_string(o_.params.direction_sectors)},
+      {key::kDims, std::to_string(selected_.size())},
+      {key::kSelection, keep_all_ ? "all" : (o_.select_highest ? "highest" : "smallest")},
+      {key::kMaxCorrelation, Short(keep_all_ ? 1.0 : o_.max_correlation)},
+      {key::kLsK, std::to_string(o_.ls_k)},
+      {key::kLsT, Num(ls_run ? ls_t_ : 0)},
+      {key::kLsSamples, std::to_string(rows_.size())},
+      {key::kLabelledPairs, std::to_string(pairs_.size())},
+      {key::kKeyposeErrorM, Num(o_.every_frame ? 0 : o_.keypose_error_m)},
+      {key::kEveryFrame, o_.every_frame ? "1" : "0"},
+      {key::kPlaybackFps, Num(o_.playback_fps)},
+      {key::kBuilderVersion, kBuilderVersion},
+      {key::kImporterVersion, std::to_string(mocap::kImporterVersion)},
+      {key::kCorpusHash, corpus_.Hex()},
+      {key::kBuildTime, IsoTimeNow()},
   };
-  std::sort(contents.meta.begin(), contents.meta.end());
-  if (!WriteBundle(o.out, contents, &report->content_hash, error)) return false;
-  report->seconds_write = Since(t);
+  std::sort(bundle_.meta.begin(), bundle_.meta.end());
+  if (!WriteBundle(o_.out, bundle_, &report_->content_hash, error_)) return false;
+  report_->seconds_write = Since(t);
+  return true;
+}
+
+}  // namespace
+
+bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error) {
+  const auto t_start = Clock::now();
+  *report = BuildReport{};
+  Build build(o, report, error);
+  if (!build.CheckInputs() || !build.ReadIndexAndHashCorpus() || !build.Parse()) return false;
+  build.PlaybackAndKeyposes();
+  if (!build.ChooseSelectionRows() || !build.SelectDimensions()) return false;
+  build.IndexPoints();
+  if (!build.Write()) return false;
   report->seconds_total = Since(t_start);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);

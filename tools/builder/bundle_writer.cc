@@ -11,27 +11,10 @@
 #include <filesystem>
 
 #include "core/bundle/bundle.h"
+#include "core/bundle/schema.h"
 
 namespace sketchmo::builder {
 namespace {
-
-char g_temp_path[4096] = "";
-
-const char* kSchema = R"sql(
-CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE selected_dims(rank INTEGER PRIMARY KEY, dim INTEGER NOT NULL, name TEXT NOT NULL,
-                           score REAL);
-CREATE TABLE motions(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, subject INTEGER NOT NULL,
-                     trial INTEGER NOT NULL, description TEXT NOT NULL, categories TEXT NOT NULL,
-                     source_file TEXT NOT NULL, source_format TEXT NOT NULL,
-                     source_fps REAL NOT NULL, source_frame_offset INTEGER NOT NULL,
-                     source_frames INTEGER NOT NULL, playback_fps REAL NOT NULL,
-                     playback_frames INTEGER NOT NULL, joints BLOB NOT NULL);
-CREATE TABLE keyposes(id INTEGER PRIMARY KEY, motion INTEGER NOT NULL, source_frame INTEGER NOT NULL,
-                      time_s REAL NOT NULL, pose BLOB NOT NULL);
-CREATE TABLE points(id INTEGER PRIMARY KEY, keypose INTEGER NOT NULL, view INTEGER NOT NULL,
-                    features BLOB NOT NULL);
-)sql";
 
 std::vector<std::uint8_t> Blob(const float* v, std::size_t n) {
   std::vector<std::uint8_t> out;
@@ -75,7 +58,7 @@ void BindBlob(sqlite3_stmt* st, int i, const std::vector<std::uint8_t>& b) {
   sqlite3_bind_blob(st, i, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
 }
 
-bool FillDatabase(sqlite3* db, const BundleContents& c, std::string* hash, std::string* error) {
+bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* error) {
   Writer w(db);
   auto fail = [&](const std::string& what) {
     *error = what + ": " + w.error();
@@ -85,67 +68,77 @@ bool FillDatabase(sqlite3* db, const BundleContents& c, std::string* hash, std::
   // it is synced once at the end.
   if (!w.Exec("PRAGMA journal_mode=OFF; PRAGMA synchronous=OFF; PRAGMA page_size=8192;"))
     return fail("pragmas");
-  if (!w.Exec(kSchema)) return fail("schema");
+  if (!w.Exec(schema::kCreateTables)) return fail("schema");
   if (!w.Exec(("PRAGMA user_version=" + std::to_string(kBundleFormatVersion)).c_str()))
     return fail("user_version");
   if (!w.Exec("BEGIN")) return fail("begin");
 
-  sqlite3_stmt* meta = w.Prepare("INSERT INTO meta VALUES (?, ?)");
-  for (const auto& [k, v] : c.meta) {
-    BindText(meta, 1, k);
-    BindText(meta, 2, v);
+  sqlite3_stmt* meta = w.Prepare(schema::meta::kInsert);
+  for (const auto& [k, v] : b.meta) {
+    BindText(meta, schema::meta::kKey + 1, k);
+    BindText(meta, schema::meta::kValue + 1, v);
     if (!w.Done(meta)) return fail("meta " + k);
   }
-  sqlite3_stmt* dims = w.Prepare("INSERT INTO selected_dims VALUES (?, ?, ?, ?)");
-  for (std::size_t i = 0; i < c.dims.size(); ++i) {
-    sqlite3_bind_int64(dims, 1, static_cast<sqlite3_int64>(i));
-    sqlite3_bind_int(dims, 2, c.dims[i].dim);
-    BindText(dims, 3, c.dims[i].name);
+  namespace dc = schema::dims;
+  sqlite3_stmt* dims = w.Prepare(dc::kInsert);
+  for (std::size_t i = 0; i < b.selected_dims.size(); ++i) {
+    sqlite3_bind_int64(dims, dc::kRank + 1, static_cast<sqlite3_int64>(i));
+    sqlite3_bind_int(dims, dc::kDim + 1, b.selected_dims[i]);
+    BindText(dims, dc::kName + 1, b.selected_names[i]);
     // SQLite has no NaN (it would store NULL anyway): a dimension without a score is NULL.
-    if (std::isnan(c.dims[i].score)) {
-      sqlite3_bind_null(dims, 4);
+    if (std::isnan(b.selected_scores[i])) {
+      sqlite3_bind_null(dims, dc::kScore + 1);
     } else {
-      sqlite3_bind_double(dims, 4, c.dims[i].score);
+      sqlite3_bind_double(dims, dc::kScore + 1, b.selected_scores[i]);
     }
     if (!w.Done(dims)) return fail("selected_dims");
   }
-  sqlite3_stmt* mo = w.Prepare(
-      "INSERT INTO motions VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  for (std::size_t i = 0; i < c.motions.size(); ++i) {
-    const WriterMotion& m = c.motions[i];
-    sqlite3_bind_int64(mo, 1, static_cast<sqlite3_int64>(i));
-    BindText(mo, 2, m.name);
-    sqlite3_bind_int(mo, 3, m.subject);
-    sqlite3_bind_int(mo, 4, m.trial);
-    BindText(mo, 5, m.description);
-    BindText(mo, 6, m.categories);
-    BindText(mo, 7, m.source_file);
-    BindText(mo, 8, m.source_format);
-    sqlite3_bind_double(mo, 9, m.source_fps);
-    sqlite3_bind_int(mo, 10, m.source_frame_offset);
-    sqlite3_bind_int(mo, 11, m.source_frames);
-    sqlite3_bind_double(mo, 12, m.playback_fps);
-    sqlite3_bind_int64(mo, 13, static_cast<sqlite3_int64>(m.playback.size() / (kJointCount * 3)));
-    BindBlob(mo, 14, Blob(m.playback.data(), m.playback.size()));
+  namespace mc = schema::motions;
+  sqlite3_stmt* mo = w.Prepare(mc::kInsert);
+  std::size_t frame = 0;  // motions' playback frames are stored back to back
+  for (std::size_t i = 0; i < b.motions.size(); ++i) {
+    const BundleMotion& m = b.motions[i];
+    sqlite3_bind_int64(mo, mc::kId + 1, static_cast<sqlite3_int64>(i));
+    BindText(mo, mc::kName + 1, m.name);
+    sqlite3_bind_int(mo, mc::kSubject + 1, m.subject);
+    sqlite3_bind_int(mo, mc::kTrial + 1, m.trial);
+    BindText(mo, mc::kDescription + 1, m.description);
+    BindText(mo, mc::kCategories + 1, m.categories);
+    BindText(mo, mc::kSourceFile + 1, m.source_file);
+    BindText(mo, mc::kSourceFormat + 1, m.source_format);
+    sqlite3_bind_double(mo, mc::kSourceFps + 1, m.source_fps);
+    sqlite3_bind_int(mo, mc::kSourceFrameOffset + 1, m.source_frame_offset);
+    sqlite3_bind_int(mo, mc::kSourceFrames + 1, m.source_frames);
+    sqlite3_bind_double(mo, mc::kPlaybackFps + 1, m.playback_fps);
+    sqlite3_bind_int(mo, mc::kPlaybackFrames + 1, m.playback_frames);
+    const std::size_t floats = static_cast<std::size_t>(m.playback_frames) * kPoseFloats;
+    if ((frame * kPoseFloats) + floats > b.playback.size()) {
+      *error = "motion " + m.name + ": playback frames beyond Bundle::playback";
+      return false;
+    }
+    BindBlob(mo, mc::kJoints + 1, Blob(&b.playback[frame * kPoseFloats], floats));
+    frame += static_cast<std::size_t>(m.playback_frames);
     if (!w.Done(mo)) return fail("motion " + m.name);
   }
-  sqlite3_stmt* kp = w.Prepare("INSERT INTO keyposes VALUES (?, ?, ?, ?, ?)");
-  for (std::size_t i = 0; i < c.keyposes.size(); ++i) {
-    const WriterKeypose& k = c.keyposes[i];
-    sqlite3_bind_int64(kp, 1, static_cast<sqlite3_int64>(i));
-    sqlite3_bind_int(kp, 2, k.motion);
-    sqlite3_bind_int(kp, 3, k.source_frame);
-    sqlite3_bind_double(kp, 4, k.time_s);
-    BindBlob(kp, 5, Blob(k.pose.data(), k.pose.size()));
+  namespace kc = schema::keyposes;
+  sqlite3_stmt* kp = w.Prepare(kc::kInsert);
+  for (std::size_t i = 0; i < b.keyposes.size(); ++i) {
+    const BundleKeypose& k = b.keyposes[i];
+    sqlite3_bind_int64(kp, kc::kId + 1, static_cast<sqlite3_int64>(i));
+    sqlite3_bind_int(kp, kc::kMotion + 1, k.motion);
+    sqlite3_bind_int(kp, kc::kSourceFrame + 1, k.source_frame);
+    sqlite3_bind_double(kp, kc::kTimeS + 1, k.time_s);
+    BindBlob(kp, kc::kPose + 1, Blob(k.pose.data(), k.pose.size()));
     if (!w.Done(kp)) return fail("keypose");
   }
-  sqlite3_stmt* pt = w.Prepare("INSERT INTO points VALUES (?, ?, ?, ?)");
-  const std::size_t d = c.dims.size();
-  for (std::size_t i = 0; i < c.point_keypose.size(); ++i) {
-    sqlite3_bind_int64(pt, 1, static_cast<sqlite3_int64>(i));
-    sqlite3_bind_int(pt, 2, c.point_keypose[i]);
-    sqlite3_bind_int(pt, 3, c.point_view[i]);
-    BindBlob(pt, 4, Blob(&c.features[i * d], d));
+  namespace pc = schema::points;
+  sqlite3_stmt* pt = w.Prepare(pc::kInsert);
+  const std::size_t d = b.selected_dims.size();
+  for (std::size_t i = 0; i < b.point_keypose.size(); ++i) {
+    sqlite3_bind_int64(pt, pc::kId + 1, static_cast<sqlite3_int64>(i));
+    sqlite3_bind_int(pt, pc::kKeypose + 1, b.point_keypose[i]);
+    sqlite3_bind_int(pt, pc::kView + 1, b.point_view[i]);
+    BindBlob(pt, pc::kFeatures + 1, Blob(&b.features[i * d], d));
     if (!w.Done(pt)) return fail("point");
   }
   for (sqlite3_stmt* st : {meta, dims, mo, kp, pt}) sqlite3_finalize(st);
@@ -157,8 +150,12 @@ bool FillDatabase(sqlite3* db, const BundleContents& c, std::string* hash, std::
     *error = hash_error;
     return false;
   }
-  if (!w.Exec(("INSERT INTO meta VALUES ('content_hash', '" + *hash + "')").c_str()))
-    return fail("content_hash");
+  sqlite3_stmt* h = w.Prepare(schema::meta::kInsert);
+  BindText(h, schema::meta::kKey + 1, schema::key::kContentHash);
+  BindText(h, schema::meta::kValue + 1, *hash);
+  const bool stored = w.Done(h);
+  sqlite3_finalize(h);
+  if (!stored) return fail("content_hash");
   return true;
 }
 
@@ -172,17 +169,17 @@ bool SyncPath(const std::string& path) {
 
 }  // namespace
 
-const char* BundleTempPathInProgress() { return g_temp_path; }
+std::string BundleTempPath(const std::string& path) {
+  return path + ".tmp-" + std::to_string(::getpid());
+}
 
-bool WriteBundle(const std::string& path, const BundleContents& contents,
-                 std::string* content_hash, std::string* error) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  std::snprintf(g_temp_path, sizeof g_temp_path, "%s", tmp.c_str());
+bool WriteBundle(const std::string& path, const Bundle& bundle, std::string* content_hash,
+                 std::string* error) {
+  const std::string tmp = BundleTempPath(path);
   std::remove(tmp.c_str());
   auto fail = [&](const std::string& what) {
     *error = tmp + ": " + what;
     std::remove(tmp.c_str());
-    g_temp_path[0] = '\0';
     return false;
   };
   sqlite3* db = nullptr;
@@ -193,13 +190,12 @@ bool WriteBundle(const std::string& path, const BundleContents& contents,
     return fail("cannot create: " + msg);
   }
   std::string fill_error;
-  const bool filled = FillDatabase(db, contents, content_hash, &fill_error);
+  const bool filled = FillDatabase(db, bundle, content_hash, &fill_error);
   if (sqlite3_close(db) != SQLITE_OK && filled) return fail("cannot close");
   if (!filled) return fail(fill_error);
   if (!SyncPath(tmp)) return fail("cannot sync to disk");
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     return fail(std::string("cannot rename to ") + path + ": " + std::strerror(errno));
-  g_temp_path[0] = '\0';
   // Make the rename itself durable.
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   SyncPath(dir.string());

@@ -12,10 +12,12 @@
 namespace {
 
 // An interrupted build must not leave its temporary file behind (the bundle at --out is never
-// touched before the final rename, so it needs no care).
+// touched before the final rename, so it needs no care). The path is computed before the
+// handlers are installed; unlink() of a file not yet written fails harmlessly.
+char g_temp_path[4096] = "";
+
 void OnSignal(int sig) {
-  const char* tmp = sketchmo::builder::BundleTempPathInProgress();
-  if (tmp[0]) ::unlink(tmp);
+  if (g_temp_path[0]) ::unlink(g_temp_path);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -64,6 +66,8 @@ int main(int argc, char** argv) {
   o.pair_consecutive = !no_consecutive;
   o.progress = !quiet;
 
+  std::snprintf(g_temp_path, sizeof g_temp_path, "%s",
+                sketchmo::builder::BundleTempPath(o.out).c_str());
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   sketchmo::builder::BuildReport r;

@@ -15,7 +15,8 @@ namespace sketchmo::mocap::detail {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr double kCmuUnit = 0.0254 / 0.45;  // ASF length units, as CMU's FAQ defines them
+// CMU's ASF length unit (0.45 of an inch per unit, as CMU's FAQ defines it), in metres.
+constexpr double kCmuUnit = AsfMetresPerUnit(0.45);
 
 // Where one of the 12 joints is in a BVH hierarchy: a joint's origin, or the End Site that
 // closes that joint's chain.

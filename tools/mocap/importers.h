@@ -13,7 +13,7 @@ namespace sketchmo::mocap::detail {
 
 // Metres per ASF length unit when the ASF says `:units length L`: CMU's values are in
 // inches times 1/L (CMU FAQ: 0.45 gives (1/0.45) * 2.54 / 100 = 0.056444 m).
-inline double AsfMetresPerUnit(double length_unit) { return 0.0254 / length_unit; }
+constexpr double AsfMetresPerUnit(double length_unit) { return 0.0254 / length_unit; }
 
 bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std::string& asf_path,
                std::string_view asf_text, const ImportOptions& options, RawMotion* out,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/projection/projection.h"
 #include "core/sketch/sketch.h"
 
 namespace sketchmo::query {
@@ -159,7 +160,7 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
       const int s = p["sketch"].get<int>(), frame = p["frame"].get<int>(),
                 view = p["view"].get<int>();
       const std::string motion = p["motion"].get<std::string>();
-      if (s < 0 || s >= static_cast<int>(sketches.size()) || view < 1 || view > 8)
+      if (s < 0 || s >= static_cast<int>(sketches.size()) || view < 1 || view > kViewCount)
         return Refuse(id, "pick: sketch or view out of range").dump();
       int keypose = -1;
       for (const BundleMotion& m : bundle.motions) {
@@ -171,7 +172,7 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
         return Refuse(id, "pick: motion " + motion + " has no key posture at frame " +
                               std::to_string(frame))
             .dump();
-      picks.push_back({s, static_cast<std::uint32_t>(keypose * 8 + view - 1)});
+      picks.push_back({s, static_cast<std::uint32_t>(keypose * kViewCount + view - 1)});
     }
   }
 

@@ -3,16 +3,15 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <new>
 #include <numeric>
 #include <random>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <utility>
+
+#include "tools/parallel/parallel_for.h"
 
 namespace sketchmo::selection {
 namespace {
@@ -142,55 +141,35 @@ std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
 
   std::vector<std::vector<Neighbour>> knn(m);
   const int blocks = (m + kBlockRows - 1) / kBlockRows;
-  std::atomic<bool> failed{false};
-  auto work = [&](int first_block) {
-    try {
-      std::vector<double> g(m);
-      std::vector<int> order(m - 1);
-      std::vector<Neighbour> cand;
-      for (int b = first_block; b < blocks; b += threads) {
-        const int r0 = b * kBlockRows;
-        const int rn = std::min(kBlockRows, m - r0);
-        const RowMatrix gram = xc.middleRows(r0, rn) * xc.transpose();
-        for (int li = 0; li < rn; ++li) {
-          const int i = r0 + li;
-          for (int j = 0; j < m; ++j) g[j] = norms[i] + norms[j] - 2 * gram(li, j);
-          int o = 0;
-          for (int j = 0; j < m; ++j)
-            if (j != i) order[o++] = j;
-          std::nth_element(order.begin(), order.begin() + (kk - 1), order.end(),
-                           [&](int a, int c) { return g[a] < g[c]; });
-          const double limit = g[order[kk - 1]] + kCandidateSlack * (norms[i] + max_norm);
-          cand.clear();
-          const float* xi = X + static_cast<size_t>(rows[i]) * d;
-          for (int j = 0; j < m; ++j) {
-            if (j == i || g[j] > limit) continue;
-            cand.push_back({ExactSquaredDistance(xi, X + static_cast<size_t>(rows[j]) * d, d), j});
-          }
-          std::sort(cand.begin(), cand.end(), [](const Neighbour& a, const Neighbour& c) {
-            return a.d2 < c.d2 || (a.d2 == c.d2 && a.j < c.j);
-          });
-          knn[i].assign(cand.begin(), cand.begin() + kk);
-        }
+  // Each block of rows fills its own rows of knn, so the result does not depend on threads.
+  ParallelFor(blocks, threads, [&](int b) {
+    std::vector<double> g(m);
+    std::vector<int> order(m - 1);
+    std::vector<Neighbour> cand;
+    const int r0 = b * kBlockRows;
+    const int rn = std::min(kBlockRows, m - r0);
+    const RowMatrix gram = xc.middleRows(r0, rn) * xc.transpose();
+    for (int li = 0; li < rn; ++li) {
+      const int i = r0 + li;
+      for (int j = 0; j < m; ++j) g[j] = norms[i] + norms[j] - 2 * gram(li, j);
+      int o = 0;
+      for (int j = 0; j < m; ++j)
+        if (j != i) order[o++] = j;
+      std::nth_element(order.begin(), order.begin() + (kk - 1), order.end(),
+                       [&](int a, int c) { return g[a] < g[c]; });
+      const double limit = g[order[kk - 1]] + kCandidateSlack * (norms[i] + max_norm);
+      cand.clear();
+      const float* xi = X + static_cast<size_t>(rows[i]) * d;
+      for (int j = 0; j < m; ++j) {
+        if (j == i || g[j] > limit) continue;
+        cand.push_back({ExactSquaredDistance(xi, X + static_cast<size_t>(rows[j]) * d, d), j});
       }
-    } catch (const std::bad_alloc&) {
-      failed = true;
+      std::sort(cand.begin(), cand.end(), [](const Neighbour& a, const Neighbour& c) {
+        return a.d2 < c.d2 || (a.d2 == c.d2 && a.j < c.j);
+      });
+      knn[i].assign(cand.begin(), cand.begin() + kk);
     }
-  };
-  if (threads == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    int started = 0;
-    try {
-      for (; started < threads; ++started) pool.emplace_back(work, started);
-    } catch (const std::system_error&) {
-      // No more threads: this one does the missing shares (same blocks, same result).
-    }
-    for (int t = started; t < threads; ++t) work(t);
-    for (std::thread& t : pool) t.join();
-  }
-  if (failed) throw std::bad_alloc();
+  });
   return knn;
 }
 
