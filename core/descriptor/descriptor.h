@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The 2D Geometric Posture Descriptor (2GPD) of METHOD.md §2: 12 points in, 717 features /
+// The 2D Geometric Posture Descriptor (2GPD) of docs/METHOD.md §2: 12 points in, 717 features /
 // 783 dimensions out, every dimension in [0, 1]. Fixed-size types only; nothing here allocates
 // except DimensionName(), which is for tools and reports, never for the query path.
 //
@@ -48,7 +48,7 @@ enum class DescriptorStatus : std::uint8_t {
 // A descriptor ready for the index: every dimension in [0, 1].
 using Descriptor = std::array<float, kDimensionCount>;
 
-// Discretisation of METHOD.md §2. The defaults are provisional until the evaluation picks them.
+// Discretisation of docs/METHOD.md §2. The defaults are provisional until the evaluation picks them.
 struct DescriptorParams {
   int distance_bins = 16;      // n_d: equal bins over [0, 1] of a distance / H
   int angle_bins = 16;         // n_a: equal bins over [0, pi]

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Orthographic projection of a 3D pose onto a vertical plane (METHOD.md §4). The builder
+// Orthographic projection of a 3D pose onto a vertical plane (docs/METHOD.md §4). The builder
 // projects every key posture to the 8 database views; the evaluation uses any azimuth.
 #pragma once
 

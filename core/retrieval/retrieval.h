@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Query side of METHOD.md §5: a sketched posture (12 joints, y up) -> its descriptors under the
+// Query side of docs/METHOD.md §5: a sketched posture (12 joints, y up) -> its descriptors under the
 // four left/right labellings -> the nearest index points -> candidates, and ordered sequences
 // of sketches -> motions (the paper's Algorithm 1, as dynamic programming).
 //

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The 12-joint skeleton of METHOD.md §1 as compile-time tables: joints, the tree, the 11 bones,
+// The 12-joint skeleton of docs/METHOD.md §1 as compile-time tables: joints, the tree, the 11 bones,
 // the 26 directed lines, and the left/right mirror map. Everything else indexes these tables.
 #pragma once
 
@@ -45,7 +45,7 @@ struct JointPair {
   std::uint8_t to;
 };
 
-// Bones, parent -> child, in METHOD.md's order.
+// Bones, parent -> child, in docs/METHOD.md's order.
 inline constexpr std::array<JointPair, kBoneCount> kBones = {{{kPelvis, kSpine},
                                                               {kSpine, kNeck},
                                                               {kNeck, kHead},

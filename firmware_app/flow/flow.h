@@ -3,8 +3,9 @@
 // -> results -> playback, and back to attract after an idle timeout. Pure logic: pointer input
 // in canvas pixels and the time (microseconds, any origin, never decreasing) are passed in;
 // nothing here reads a clock, a device or a file, or draws. Searches go through a Retriever so
-// tests can run it without a bundle. Fixed-size: strokes, candidates and the sequence live in
-// the Flow object (make it once; it is large).
+// tests can run it without a bundle. Strokes, candidates and the sequence live in fixed arrays
+// inside the Flow object (make it once; it is large); only the message text and the log of
+// submitted sketches kept for the report (outcomes(), REPORT.md) allocate.
 //
 // Gestures: a contact that starts on a button of the current screen is a tap (the button fires
 // when the contact ends over it); on the drawing screen any other contact that starts in the

@@ -470,7 +470,7 @@ const Keypose* Build::NearestKeypose(const std::string& motion, double time, int
 }
 
 // The selection's rows: a deterministic sample of (key posture, view) rows, plus rows made for
-// the labelled similar pairs (METHOD.md §3).
+// the labelled similar pairs (docs/METHOD.md §3).
 bool Build::ChooseSelectionRows() {
   const long long all_rows = static_cast<long long>(keyposes_.size()) * kViewCount;
   std::vector<long long> sample;  // row = keypose * kViewCount + (view - 1)

@@ -32,7 +32,7 @@ struct BuildOptions {
   int ls_k = 5;
   int ls_samples = 2400;            // (key posture, view) rows sampled for the graph
   std::uint64_t seed = 1;
-  // Automatic labelled similar pairs (METHOD.md §3); each source switchable.
+  // Automatic labelled similar pairs (docs/METHOD.md §3); each source switchable.
   double pair_azimuth_deg = 5;      // same posture at an azimuth this far off; 0 = off
   double pair_proportion = 0.15;    // same posture with bone lengths scaled by up to this; 0 = off
   bool pair_consecutive = true;     // consecutive key postures closer than 2x the error bound

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Key-posture extraction (METHOD.md §4): error-bounded curve simplification of a motion's
+// Key-posture extraction (docs/METHOD.md §4): error-bounded curve simplification of a motion's
 // root-relative joint trajectories.
 #pragma once
 

@@ -294,7 +294,7 @@ class AsfParser {
   std::vector<bool> linked_;
 };
 
-// Where each of the 12 joints sits in a CMU ASF skeleton (METHOD.md §4): the end of a bone,
+// Where each of the 12 joints sits in a CMU ASF skeleton (docs/METHOD.md §4): the end of a bone,
 // except the pelvis, which is the root.
 struct AsfJointRef {
   Joint joint;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Semi-supervised Laplacian Score feature selection (METHOD.md §3; He, Cai & Niyogi 2005).
+// Semi-supervised Laplacian Score feature selection (docs/METHOD.md §3; He, Cai & Niyogi 2005).
 // Offline code for the bundle builder: it allocates freely and uses Eigen. The definition, the
 // graph, t, the sampling and the selection rules are specified in SELECTION.md beside this file.
 #pragma once
