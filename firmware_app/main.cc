@@ -56,13 +56,13 @@ int main(int argc, char** argv) {
   if (!text.Open(o.font, &font_error) && !o.quiet) {
     std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
   }
-  const sketchmo::kiosk::HeadlessResult r = sketchmo::kiosk::RunHeadless(o, &text);
-  if (r.exit_code != 0) {
+  const auto r = sketchmo::kiosk::RunHeadless(o, &text);
+  if (!r.ok()) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", r.error.c_str());
-    return r.exit_code;
+    return 1;
   }
   if (!o.quiet) {
-    std::fputs(r.summary.c_str(), stdout);
+    std::fputs(r.value->summary.c_str(), stdout);
     if (!o.screenshot.empty()) std::printf("screenshot: %s\n", o.screenshot.c_str());
     if (!o.report.empty()) std::printf("report: %s\n", o.report.c_str());
   }

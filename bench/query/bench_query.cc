@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
 
   sketchmo::Bundle bundle;
   auto t0 = Clock::now();
-  const sketchmo::BundleLoadResult load = sketchmo::LoadBundle(path, &bundle);
-  if (!load.ok) {
+  const sketchmo::Status load = sketchmo::LoadBundle(path, &bundle);
+  if (!load.ok()) {
     std::fprintf(stderr, "%s\n", load.error.c_str());
     return 1;
   }

@@ -26,7 +26,7 @@ void BM_LaplacianScore(benchmark::State& state) {
     const auto result =
         sketchmo::selection::ComputeLaplacianScore(x.data(), kRows, kDims, pairs, params);
     if (!result.ok()) state.SkipWithError(result.error.c_str());
-    benchmark::DoNotOptimize(result.score.data());
+    if (result.ok()) benchmark::DoNotOptimize(result.value->score.data());
   }
 }
 BENCHMARK(BM_LaplacianScore)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

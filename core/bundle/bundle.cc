@@ -307,14 +307,12 @@ std::string ReadPoints(sqlite3* db, Bundle* b) {
 
 }  // namespace
 
-BundleLoadResult LoadBundle(const std::string& path, Bundle* out) {
-  BundleLoadResult result;
+Status LoadBundle(const std::string& path, Bundle* out) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    result.error = path + ": cannot open: " + msg;
-    return result;
+    return Status::Fail(path + ": cannot open: " + msg);
   }
   struct Closer {
     sqlite3* db;
@@ -328,13 +326,9 @@ BundleLoadResult LoadBundle(const std::string& path, Bundle* out) {
     if (!why.empty()) break;
     why = stage(db, &b);
   }
-  if (!why.empty()) {
-    result.error = path + ": " + why;
-    return result;
-  }
+  if (!why.empty()) return Status::Fail(path + ": " + why);
   *out = std::move(b);
-  result.ok = true;
-  return result;
+  return Status::Ok();
 }
 
 }  // namespace sketchmo

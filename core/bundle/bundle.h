@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/descriptor/descriptor.h"
+#include "core/result/result.h"
 #include "core/skeleton/pose.h"
 
 struct sqlite3;
@@ -67,14 +68,9 @@ struct Bundle {
   const std::string* Meta(const std::string& key) const;
 };
 
-struct BundleLoadResult {
-  bool ok = false;
-  std::string error;  // "PATH: what"
-};
-
 // Opens PATH read-only, checks the format version, descriptor version and parameters, and
 // every blob's size; fills `out` only when all of it is sound.
-BundleLoadResult LoadBundle(const std::string& path, Bundle* out);
+Status LoadBundle(const std::string& path, Bundle* out);  // error: "PATH: what"
 
 // FNV-1a 64 over the bundle's content as FORMAT.md defines it, as 16 hex digits; "" with
 // `error` set when a table cannot be read. Shared by the writer and the readers.

@@ -16,12 +16,7 @@
 namespace sketchmo::kiosk {
 namespace {
 
-HeadlessResult Fail(std::string why) {
-  HeadlessResult r;
-  r.exit_code = 1;
-  r.error = std::move(why);
-  return r;
-}
+Result<HeadlessRun> Fail(std::string why) { return Result<HeadlessRun>::Fail(std::move(why)); }
 
 // The first device of a libinput recording, or the evemu session.
 bool ReadSession(const std::string& path, pen_session::Session* out, std::string* error) {
@@ -88,7 +83,7 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
   return true;
 }
 
-HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painter) {
+Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_painter) {
   if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
   std::string error;
   KioskCore core;
@@ -104,7 +99,7 @@ HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painte
     return Fail(std::string("rendering failed: ") + raster::RasterStatusMessage(drawn.status));
   }
 
-  HeadlessResult result;
+  HeadlessRun result;
   if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
     return Fail(error);
   }
@@ -129,11 +124,21 @@ HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painte
   result.report = BuildReport(flow, in);
   result.summary = SummaryText(result.report);
   if (!options.report.empty()) {
-    std::ofstream out(options.report);
-    out << result.report.dump(2) << '\n';
-    if (!out) return Fail(options.report + ": cannot write the report");
+    // Written beside the old report and renamed over it, so a failed run never empties it.
+    const std::string tmp = options.report + ".tmp";
+    {
+      std::ofstream out(tmp);
+      out << result.report.dump(2) << '\n';
+      if (!out) {
+        std::filesystem::remove(tmp);
+        return Fail(options.report + ": cannot write the report");
+      }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, options.report, ec);
+    if (ec) return Fail(options.report + ": cannot write the report: " + ec.message());
   }
-  return result;
+  return Result<HeadlessRun>::Ok(std::move(result));
 }
 
 }  // namespace sketchmo::kiosk

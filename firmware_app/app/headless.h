@@ -15,20 +15,21 @@
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/app/options.h"
 #include "firmware_app/pen/pen_input.h"
+#include "core/result/result.h"
 #include "formats/pen_session/session.h"
 
 namespace sketchmo::kiosk {
 
-struct HeadlessResult {
-  int exit_code = 0;  // 0: processed; 1: the session or bundle could not be processed
-  std::string error;  // why, when exit_code != 0
+// What a replay that could be processed gives; RunHeadless fails instead when the session or
+// the bundle cannot be used.
+struct HeadlessRun {
   nlohmann::ordered_json report;
   std::string summary;        // SummaryText(report)
   std::string recorded_path;  // with --record-dir: the evemu file written
 };
 
 // `text_painter` draws the final frame's text (null: a frame without text).
-HeadlessResult RunHeadless(const KioskOptions& options, TextPainter* text_painter);
+Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_painter);
 
 // The replay alone, into a loaded core (for RunHeadless and the benchmark): reads
 // options.replay, drives core->flow in virtual time. False with *error when the recording or

@@ -10,8 +10,8 @@ bool KioskCore::Load(const KioskOptions& options, std::string* error) {
     *error = "no bundle given (--bundle FILE)";
     return false;
   }
-  const BundleLoadResult load = LoadBundle(options.bundle, &bundle);
-  if (!load.ok) {
+  const Status load = LoadBundle(options.bundle, &bundle);
+  if (!load.ok()) {
     *error = load.error;
     return false;
   }

@@ -13,17 +13,11 @@
 
 #include "core/input/device.h"
 #include "core/input/pen_state_machine.h"
+#include "core/result/result.h"
 
 namespace sketchmo::pen_session {
 
-// A value, or an error message "file:line: what".
-template <class T>
-struct Result {
-  std::optional<T> value;
-  std::string error;
-  bool ok() const { return value.has_value(); }
-  static Result Fail(std::string message) { return Result{std::nullopt, std::move(message)}; }
-};
+using sketchmo::Result;  // a value, or an error message "file:line: what"
 
 // Everything evemu-device needs to recreate the device.
 struct EvdevDevice {

@@ -31,8 +31,8 @@ const std::string kAssets = std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu";
 const Bundle& TestBundle() {
   static Bundle* bundle = [] {
     auto* b = new Bundle;
-    const BundleLoadResult r = LoadBundle(SKETCHMO_TEST_BUNDLE, b);
-    EXPECT_TRUE(r.ok) << r.error;
+    const Status r = LoadBundle(SKETCHMO_TEST_BUNDLE, b);
+    EXPECT_TRUE(r.ok()) << r.error;
     return b;
   }();
   return *bundle;
@@ -72,9 +72,9 @@ TEST(BuiltBundle, KeyposesPlaybackAndFeaturesMatchTheSourceFiles) {
     SCOPED_TRACE(m.name);
     const std::string path = SourcePath(m);
     ASSERT_FALSE(path.empty()) << m.source_file;
-    const mocap::ImportResult r = mocap::ImportMotionFile(path, m.source_fps);
-    ASSERT_TRUE(r.ok) << r.error.ToString();
-    const mocap::RawMotion& raw = r.motion;
+    const auto r = mocap::ImportMotionFile(path, m.source_fps);
+    ASSERT_TRUE(r.ok()) << r.error;
+    const mocap::RawMotion& raw = *r.value;
     EXPECT_EQ(m.source_frames, static_cast<int>(raw.frames.size()));
     EXPECT_EQ(m.source_frame_offset, raw.source_frame_offset);
     EXPECT_EQ(m.playback_frames,
@@ -140,7 +140,7 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   ASSERT_TRUE(builder::BuildBundle(c, &rc, &error)) << error;
   EXPECT_NE(ra.content_hash, rc.content_hash);
   Bundle loaded;
-  ASSERT_TRUE(LoadBundle(a.out, &loaded).ok);
+  ASSERT_TRUE(LoadBundle(a.out, &loaded).ok());
   EXPECT_EQ(*loaded.Meta("content_hash"), ra.content_hash);
   EXPECT_EQ(loaded.dims, 81);
   EXPECT_EQ(static_cast<long long>(loaded.keyposes.size()), ra.keyposes);
@@ -162,9 +162,9 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   for (const auto* o : {&all, &off, &on})
     ASSERT_TRUE(builder::BuildBundle(*o, &report, &error)) << error;
   Bundle b_all, b_off, b_on;
-  ASSERT_TRUE(LoadBundle(all.out, &b_all).ok);
-  ASSERT_TRUE(LoadBundle(off.out, &b_off).ok);
-  ASSERT_TRUE(LoadBundle(on.out, &b_on).ok);
+  ASSERT_TRUE(LoadBundle(all.out, &b_all).ok());
+  ASSERT_TRUE(LoadBundle(off.out, &b_off).ok());
+  ASSERT_TRUE(LoadBundle(on.out, &b_on).ok());
   // This small corpus has constant dimensions: their scores are stored as NULL, read as NaN.
   EXPECT_TRUE(std::any_of(b_all.selected_scores.begin(), b_all.selected_scores.end(),
                           [](double v) { return std::isnan(v); }));
@@ -223,8 +223,8 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
   for (int sig : {SIGKILL, SIGTERM}) {
     const std::string tmp = KillBuildMidway(out, sig);
     Bundle b;
-    const BundleLoadResult r = LoadBundle(out, &b);
-    ASSERT_TRUE(r.ok) << r.error;
+    const Status r = LoadBundle(out, &b);
+    ASSERT_TRUE(r.ok()) << r.error;
     EXPECT_EQ(*b.Meta("content_hash"), report.content_hash);
     EXPECT_EQ(fs::file_size(out), bytes_before);
     // A catchable signal also removes the temporary file; SIGKILL cannot be caught.
@@ -245,9 +245,9 @@ std::string LoadError(const std::string& sql) {
   EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
   sqlite3_close(db);
   Bundle b;
-  const BundleLoadResult r = LoadBundle(copy.string(), &b);
+  const Status r = LoadBundle(copy.string(), &b);
   fs::remove_all(dir);
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.ok());
   return r.error;
 }
 

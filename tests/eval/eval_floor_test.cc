@@ -45,9 +45,9 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   std::string error;
   ASSERT_TRUE(builder::BuildBundle(bo, &report, &error)) << error;
   Bundle bundle;
-  const BundleLoadResult load = LoadBundle(out, &bundle);
+  const Status load = LoadBundle(out, &bundle);
   std::filesystem::remove(out);
-  ASSERT_TRUE(load.ok) << load.error;
+  ASSERT_TRUE(load.ok()) << load.error;
 
   EvalOptions eo;
   eo.seed = 1;

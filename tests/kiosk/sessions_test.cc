@@ -77,9 +77,9 @@ TEST_P(KioskSession, MatchesItsExpectations) {
     ASSERT_EQ(args[i], "--rotate") << "only --rotate is supported in args";
     o.rotate = std::stoi(args[i + 1].get<std::string>());
   }
-  const HeadlessResult r = RunHeadless(o, Text());
-  ASSERT_EQ(r.exit_code, 0) << r.error;
-  const json& rep = r.report;
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  const json& rep = r.value->report;
 
   // Facts true by construction.
   EXPECT_EQ(rep["strokes"], e["strokes"]);
@@ -147,9 +147,9 @@ INSTANTIATE_TEST_SUITE_P(All, KioskSession, ::testing::ValuesIn(SessionNames()),
 TEST(KioskHeadless, Deterministic) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "clean_to_playback.evemu";
-  const HeadlessResult a = RunHeadless(o, Text()), b = RunHeadless(o, Text());
-  ASSERT_EQ(a.exit_code, 0) << a.error;
-  EXPECT_EQ(a.report.dump(), b.report.dump());
+  const Result<HeadlessRun> a = RunHeadless(o, Text()), b = RunHeadless(o, Text());
+  ASSERT_TRUE(a.ok()) << a.error;
+  EXPECT_EQ(a.value->report.dump(), b.value->report.dump());
 }
 
 // --record-dir writes the session in evemu; replaying that file gives the same result.
@@ -159,14 +159,14 @@ TEST(KioskHeadless, RecordedSessionReplaysTheSame) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "eraser_undo.evemu";
   o.record_dir = dir.string();
-  const HeadlessResult a = RunHeadless(o, Text());
-  ASSERT_EQ(a.exit_code, 0) << a.error;
-  ASSERT_TRUE(fs::exists(a.recorded_path));
+  const Result<HeadlessRun> a = RunHeadless(o, Text());
+  ASSERT_TRUE(a.ok()) << a.error;
+  ASSERT_TRUE(fs::exists(a.value->recorded_path));
   KioskOptions o2 = BaseOptions();
-  o2.replay = a.recorded_path;
-  const HeadlessResult b = RunHeadless(o2, Text());
-  ASSERT_EQ(b.exit_code, 0) << b.error;
-  json ra = a.report, rb = b.report;
+  o2.replay = a.value->recorded_path;
+  const Result<HeadlessRun> b = RunHeadless(o2, Text());
+  ASSERT_TRUE(b.ok()) << b.error;
+  json ra = a.value->report, rb = b.value->report;
   ra.erase("session");
   rb.erase("session");
   EXPECT_EQ(ra.dump(), rb.dump());
@@ -181,8 +181,8 @@ TEST(KioskHeadless, WritesScreenshotAndReport) {
   o.report = (dir / "report.json").string();
   o.width = 640;
   o.height = 360;
-  const HeadlessResult r = RunHeadless(o, Text());
-  ASSERT_EQ(r.exit_code, 0) << r.error;
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
   std::ifstream png(o.screenshot, std::ios::binary);
   char sig[8] = {};
   png.read(sig, 8);
@@ -193,19 +193,19 @@ TEST(KioskHeadless, WritesScreenshotAndReport) {
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["frame"]["width"], 640);
   EXPECT_EQ(j["sketches"][0]["outcome"], "refused");
-  EXPECT_NE(r.summary.find("refused"), std::string::npos);
+  EXPECT_NE(r.value->summary.find("refused"), std::string::npos);
 }
 
 TEST(KioskHeadless, UnprocessableInputFails) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "no_such_session.evemu";
-  HeadlessResult r = RunHeadless(o, Text());
-  EXPECT_NE(r.exit_code, 0);
+  Result<HeadlessRun> r = RunHeadless(o, Text());
+  EXPECT_FALSE(r.ok());
   EXPECT_NE(r.error.find("no_such_session"), std::string::npos) << r.error;
   o.replay = kSessions + "clean_to_playback.evemu";
   o.bundle = kSessions + "README.md";  // not a bundle
   r = RunHeadless(o, Text());
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(r.ok());
   EXPECT_FALSE(r.error.empty());
   // A keyboard has no position axes: the pen machine refuses it.
   const fs::path kb = fs::path(testing::TempDir()) / "keyboard.evemu";
@@ -214,7 +214,7 @@ TEST(KioskHeadless, UnprocessableInputFails) {
   o = BaseOptions();
   o.replay = kb.string();
   r = RunHeadless(o, Text());
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(r.ok());
   EXPECT_NE(r.error.find("keyboard"), std::string::npos) << r.error;
 }
 
@@ -291,10 +291,10 @@ TEST_P(KioskRealRecording, ReplaysWithTheStrokeCountItsEventsImply) {
   o.y_axis = rec.y_axis;
   o.width = 960;
   o.height = 540;
-  const HeadlessResult r = RunHeadless(o, Text());
-  ASSERT_EQ(r.exit_code, 0) << r.error;
-  EXPECT_EQ(r.report["strokes"].get<int>(), ScanDrawingContacts(s)) << rec.file;
-  EXPECT_EQ(r.report["events"].get<std::size_t>(), s.events.size());
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->report["strokes"].get<int>(), ScanDrawingContacts(s)) << rec.file;
+  EXPECT_EQ(r.value->report["events"].get<std::size_t>(), s.events.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(All, KioskRealRecording, ::testing::ValuesIn(Recordings()),

@@ -103,15 +103,15 @@ void ExpectSameMotion(const RawMotion& a, const RawMotion& b) {
     }
 }
 
-ImportResult MustImport(const std::string& path, double fps = 120) {
-  ImportResult r = ImportMotionFile(path, fps);
-  EXPECT_TRUE(r.ok) << r.error.ToString();
-  return r;
+RawMotion MustImport(const std::string& path, double fps = 120) {
+  Result<RawMotion> r = ImportMotionFile(path, fps);
+  EXPECT_TRUE(r.ok()) << r.error;
+  return r.ok() ? *r.value : RawMotion{};
 }
 
 TEST(MocapAmc, ParsesRealFileWithUnitsAndRootTranslation) {
-  const ImportResult r = MustImport(kData + "02_01.amc.gz");
-  const RawMotion& m = r.motion;
+  const RawMotion r = MustImport(kData + "02_01.amc.gz");
+  const RawMotion& m = r;
   EXPECT_EQ(m.id, "02_01");
   EXPECT_EQ(m.subject, 2);
   EXPECT_EQ(m.trial, 1);
@@ -137,21 +137,20 @@ TEST(MocapAmc, ParsesRealFileWithUnitsAndRootTranslation) {
 
 TEST(MocapAmc, ReadsCrlfAndCommentedRealFile) {
   // 11_01's AMC and ASF have CRLF endings and an extra '#' line (CMU README).
-  const ImportResult r = MustImport(kData + "11_01.amc.gz");
-  EXPECT_EQ(r.motion.frames.size(), 597u);
-  EXPECT_EQ(r.motion.format, "amc");
+  const RawMotion r = MustImport(kData + "11_01.amc.gz");
+  EXPECT_EQ(r.frames.size(), 597u);
+  EXPECT_EQ(r.format, "amc");
 }
 
 TEST(MocapAmc, UsesIndexRateAndDefaultsTo120) {
-  EXPECT_EQ(MustImport(kAssets + "amc/87_03.amc.gz", 60).motion.fps, 60);
-  EXPECT_EQ(MustImport(kData + "02_01.amc.gz", 0).motion.fps, 120);
+  EXPECT_EQ(MustImport(kAssets + "amc/87_03.amc.gz", 60).fps, 60);
+  EXPECT_EQ(MustImport(kData + "02_01.amc.gz", 0).fps, 120);
 }
 
 TEST(MocapAmc, RefusesAmcWithoutSkeleton) {
-  const ImportResult r = ImportMotionFile(kData + "noskel/13_29.amc", 120);
-  ASSERT_FALSE(r.ok);
-  EXPECT_EQ(r.error.line, 0);
-  EXPECT_EQ(r.error.ToString(),
+  const Result<RawMotion> r = ImportMotionFile(kData + "noskel/13_29.amc", 120);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error,
             kData + "noskel/13_29.amc:0: no skeleton for subject 13: looked for " + kData +
                 "noskel/13.asf and " + kData + "noskel/../asf/13.asf (also .gz)");
 }
@@ -173,20 +172,20 @@ TEST(MocapBvh, ParsesEachNamingConvention) {
   };
   for (const BvhCase& c : cases) {
     SCOPED_TRACE(c.path);
-    const ImportResult r = MustImport(c.path, 120);
-    EXPECT_EQ(r.motion.format, c.format);
-    EXPECT_EQ(r.motion.frames.size(), c.frames);
-    EXPECT_EQ(r.motion.bad_frame.size(), c.frames);
-    EXPECT_EQ(r.motion.source_frame_offset, c.offset);
-    EXPECT_NEAR(r.motion.file_fps, c.file_fps, 0.01);
-    EXPECT_EQ(r.motion.fps, 120);  // the index wins over the header (16_01 says 30)
-    for (const Pose3D& p : r.motion.frames) {
+    const RawMotion r = MustImport(c.path, 120);
+    EXPECT_EQ(r.format, c.format);
+    EXPECT_EQ(r.frames.size(), c.frames);
+    EXPECT_EQ(r.bad_frame.size(), c.frames);
+    EXPECT_EQ(r.source_frame_offset, c.offset);
+    EXPECT_NEAR(r.file_fps, c.file_fps, 0.01);
+    EXPECT_EQ(r.fps, 120);  // the index wins over the header (16_01 says 30)
+    for (const Pose3D& p : r.frames) {
       EXPECT_GT(p[kHead].y, p[kPelvis].y);
       EXPECT_LT(p[kLFoot].y, p[kPelvis].y);
     }
   }
   // Without an index rate, the header's.
-  EXPECT_NEAR(MustImport(kAssets + "bvh/16_01.bvh.gz", 0).motion.fps, 30, 0.01);
+  EXPECT_NEAR(MustImport(kAssets + "bvh/16_01.bvh.gz", 0).fps, 30, 0.01);
 }
 
 // The 12-joint bones that are one rigid segment in every source: forearm and shin. (The others
@@ -199,7 +198,7 @@ TEST(MocapFormats, RigidBoneLengthsAreConstantOverFrames) {
       {kLElbow, kLHand}, {kRElbow, kRHand}, {kLKnee, kLFoot}, {kRKnee, kRFoot}};
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
-    const RawMotion m = MustImport(f).motion;
+    const RawMotion m = MustImport(f);
     for (const JointPair& b : rigid) {
       const double l0 = Dist(m.frames[0][b.from], m.frames[0][b.to]);
       EXPECT_GT(l0, 0.15);
@@ -212,7 +211,7 @@ TEST(MocapFormats, RigidBoneLengthsAreConstantOverFrames) {
   }
   // And they are the ASF's segment lengths: 02.asf lradius 3.35554, ltibia 7.28717 (its
   // direction vectors are printed to 6 digits, so not exactly unit length: 1e-6).
-  const RawMotion amc = MustImport(kData + "02_01.amc.gz").motion;
+  const RawMotion amc = MustImport(kData + "02_01.amc.gz");
   EXPECT_NEAR(Dist(amc.frames[7][kLElbow], amc.frames[7][kLHand]), 3.35554 * kCmuUnit, 1e-6);
   EXPECT_NEAR(Dist(amc.frames[7][kLKnee], amc.frames[7][kLFoot]), 7.28717 * kCmuUnit, 1e-6);
 }
@@ -226,8 +225,8 @@ double MaxJointError(const RawMotion& a, const RawMotion& b, int j) {
 }
 
 TEST(MocapCrosscheck, MotionBuilderBvhMatchesAmcAfterTposeDrop) {
-  const RawMotion amc = MustImport(kData + "02_01.amc.gz").motion;
-  const RawMotion bvh = MustImport(kData + "02_01.bvh.gz").motion;
+  const RawMotion amc = MustImport(kData + "02_01.amc.gz");
+  const RawMotion bvh = MustImport(kData + "02_01.bvh.gz");
   ASSERT_EQ(amc.frames.size(), bvh.frames.size());
   // Joints below the thorax agree to the BVH's printed precision (5 decimals of ASF units).
   for (int j : {kPelvis, kSpine, kLKnee, kLFoot, kRKnee, kRFoot})
@@ -241,15 +240,15 @@ TEST(MocapCrosscheck, MotionBuilderBvhMatchesAmcAfterTposeDrop) {
   ImportOptions no_thorax;
   no_thorax.fps_hint = 120;
   no_thorax.zero_length_bones = {"thorax"};
-  const ImportResult shortened = ImportMotionFile(kData + "02_01.amc.gz", no_thorax);
-  ASSERT_TRUE(shortened.ok) << shortened.error.ToString();
+  const Result<RawMotion> shortened = ImportMotionFile(kData + "02_01.amc.gz", no_thorax);
+  ASSERT_TRUE(shortened.ok()) << shortened.error;
   for (int j = 0; j < kJointCount; ++j)
-    EXPECT_LT(MaxJointError(shortened.motion, bvh, j), 1e-5) << kJointNames[j];  // measured 4.4e-6
+    EXPECT_LT(MaxJointError(*shortened.value, bvh, j), 1e-5) << kJointNames[j];  // measured 4.4e-6
   // Keeping the T-pose frame shifts everything by one: frame 0 is the added pose.
   ImportOptions keep;
   keep.fps_hint = 120;
   keep.keep_tpose_frame = true;
-  const RawMotion all = ImportMotionFile(kData + "02_01.bvh.gz", keep).motion;
+  const RawMotion all = ImportMotionFile(kData + "02_01.bvh.gz", keep).value.value();
   ASSERT_EQ(all.frames.size(), bvh.frames.size() + 1);
   EXPECT_EQ(all.source_frame_offset, 0);
   EXPECT_EQ(all.frames[1][kLHand].x, bvh.frames[0][kLHand].x);
@@ -267,8 +266,8 @@ double MeanJointError(const RawMotion& a, const RawMotion& b, int j, int s = 0) 
 }
 
 TEST(MocapCrosscheck, DazBvhIsCloseToAmcAfterReferenceFrameDrop) {
-  const RawMotion amc = MustImport(kData + "11_01.amc.gz").motion;
-  const RawMotion daz = MustImport(kData + "11_01.bvh.gz").motion;
+  const RawMotion amc = MustImport(kData + "11_01.amc.gz");
+  const RawMotion daz = MustImport(kData + "11_01.bvh.gz");
   ASSERT_EQ(amc.frames.size(), daz.frames.size());
   // Retargeted onto another figure: centimetres apart everywhere, hands the most (measured means
   // 0.023 to 0.096 m, see FORMATS.md).
@@ -280,7 +279,7 @@ TEST(MocapCrosscheck, DazBvhIsCloseToAmcAfterReferenceFrameDrop) {
   ImportOptions keep;
   keep.fps_hint = 120;
   keep.keep_tpose_frame = true;
-  const RawMotion all = ImportMotionFile(kData + "11_01.bvh.gz", keep).motion;
+  const RawMotion all = ImportMotionFile(kData + "11_01.bvh.gz", keep).value.value();
   ASSERT_EQ(all.frames.size(), amc.frames.size() + 1);
   double aligned = 0, unaligned = 0;
   for (int j = 1; j < kJointCount; ++j) {
@@ -296,40 +295,40 @@ TEST(MocapVariants, CrlfTabsAndCommentsReadTheSame) {
   const std::string amc = AmcPrefix(ReadAll(kData + "02_01.amc.gz"), 20);
   const std::string asf = ReadAll(kData + "02.asf");
   dir.Write("02.asf", asf);
-  const ImportResult plain = MustImport(dir.Write("02_01.amc", amc));
-  ASSERT_EQ(plain.motion.frames.size(), 20u);
+  const RawMotion plain = MustImport(dir.Write("02_01.amc", amc));
+  ASSERT_EQ(plain.frames.size(), 20u);
 
   TempDir variant;
   std::string commented =
       ReplaceAll(amc, ":FULLY-SPECIFIED\n", "# a comment line\n:FULLY-SPECIFIED\n");
   commented = ReplaceAll(commented, "\n7\n", "\n# between frames\n7\n");
   variant.Write("02.asf", ToCrlf(ReplaceAll(asf, ":bonedata\n", "# comment\n:bonedata\n")));
-  ExpectSameMotion(plain.motion, MustImport(variant.Write("02_01.amc", ToCrlf(commented))).motion);
+  ExpectSameMotion(plain, MustImport(variant.Write("02_01.amc", ToCrlf(commented))));
 
   const std::string bvh = BvhPrefix(ReadAll(kData + "02_01.bvh.gz"), 30);
-  const ImportResult bvh_plain = MustImport(dir.Write("02_01.bvh", bvh));
-  ASSERT_EQ(bvh_plain.motion.frames.size(), 29u);
+  const RawMotion bvh_plain = MustImport(dir.Write("02_01.bvh", bvh));
+  ASSERT_EQ(bvh_plain.frames.size(), 29u);
   // Mixed endings (CRLF in the hierarchy only), tabs for spaces in the motion block.
   const size_t motion = bvh.find("MOTION");
   const std::string mixed =
       ToCrlf(bvh.substr(0, motion)) + ReplaceAll(bvh.substr(motion), " ", "\t");
-  ExpectSameMotion(bvh_plain.motion, MustImport(variant.Write("02_01.bvh", mixed)).motion);
+  ExpectSameMotion(bvh_plain, MustImport(variant.Write("02_01.bvh", mixed)));
 }
 
 TEST(MocapVariants, GzipAndPlainGiveIdenticalResults) {
   TempDir dir;
   dir.Write("02.asf", ReadAll(kData + "02.asf"));
-  ExpectSameMotion(MustImport(kData + "02_01.amc.gz").motion,
-                   MustImport(dir.Write("02_01.amc", ReadAll(kData + "02_01.amc.gz"))).motion);
-  ExpectSameMotion(MustImport(kData + "11_01.bvh.gz").motion,
-                   MustImport(dir.Write("11_01.bvh", ReadAll(kData + "11_01.bvh.gz"))).motion);
+  ExpectSameMotion(MustImport(kData + "02_01.amc.gz"),
+                   MustImport(dir.Write("02_01.amc", ReadAll(kData + "02_01.amc.gz"))));
+  ExpectSameMotion(MustImport(kData + "11_01.bvh.gz"),
+                   MustImport(dir.Write("11_01.bvh", ReadAll(kData + "11_01.bvh.gz"))));
 }
 
 TEST(MocapBadFrames, RootAtOriginIsFlagged) {
-  const RawMotion m07 = MustImport(kAssets + "bvh/07_12.bvh.gz").motion;
+  const RawMotion m07 = MustImport(kAssets + "bvh/07_12.bvh.gz");
   EXPECT_EQ(m07.BadFrameCount(), 1);
   EXPECT_TRUE(m07.bad_frame[0]);
-  const RawMotion m09 = MustImport(kAssets + "bvh/09_10.bvh.gz").motion;
+  const RawMotion m09 = MustImport(kAssets + "bvh/09_10.bvh.gz");
   EXPECT_EQ(m09.BadFrameCount(), 4);
   for (int f = 0; f < 4; ++f) EXPECT_TRUE(m09.bad_frame[f]) << f;
   EXPECT_FALSE(m09.bad_frame[4]);
@@ -379,15 +378,15 @@ TEST(MocapErrors, MalformedInputsSayFileLineWhat) {
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string path = dir.Write(c.name, c.text);
-    const ImportResult r = ImportMotionFile(path, 120);
-    ASSERT_FALSE(r.ok);
-    const std::string got = r.error.ToString();
+    const Result<RawMotion> r = ImportMotionFile(path, 120);
+    ASSERT_FALSE(r.ok());
+    const std::string got = r.error;
     EXPECT_EQ(got.substr(0, path.size() + 1 + c.expected.size()), path + ":" + c.expected);
   }
   // Files that cannot be read or named.
-  EXPECT_EQ(ImportMotionFile(dir.path() + "/03_01.bvh", 0).error.ToString(),
+  EXPECT_EQ(ImportMotionFile(dir.path() + "/03_01.bvh", 0).error,
             dir.path() + "/03_01.bvh:0: cannot open file");
-  EXPECT_EQ(ImportMotionFile(dir.path() + "/walk.bvh", 0).error.ToString(),
+  EXPECT_EQ(ImportMotionFile(dir.path() + "/walk.bvh", 0).error,
             dir.path() + "/walk.bvh:0: file name is not SUBJECT_TRIAL (like 02_01.amc)");
   std::string raw;
   {
@@ -395,15 +394,15 @@ TEST(MocapErrors, MalformedInputsSayFileLineWhat) {
     raw.assign(std::istreambuf_iterator<char>(in), {});
   }
   EXPECT_EQ(ImportMotionFile(dir.Write("04_01.bvh.gz", raw.substr(0, raw.size() / 2)), 0)
-                .error.ToString(),
+                .error,
             dir.path() + "/04_01.bvh.gz:0: gzip stream is truncated or corrupt");
   // An ASF that lacks a bone the 12 joints need.
   TempDir other;
   other.Write("02.asf", ReplaceAll(ReadAll(kData + "02.asf"), "name lradius", "name lradiuz"));
-  const ImportResult no_bone = ImportMotionFile(other.Write("02_01.amc", amc), 120);
-  ASSERT_FALSE(no_bone.ok);
-  EXPECT_NE(no_bone.error.ToString().find("02.asf:"), std::string::npos);
-  EXPECT_NE(no_bone.error.what.find("lradius"), std::string::npos) << no_bone.error.ToString();
+  const Result<RawMotion> no_bone = ImportMotionFile(other.Write("02_01.amc", amc), 120);
+  ASSERT_FALSE(no_bone.ok());
+  EXPECT_NE(no_bone.error.find("02.asf:"), std::string::npos);
+  EXPECT_NE(no_bone.error.find("lradius"), std::string::npos) << no_bone.error;
 }
 
 // Cut anywhere, a file is refused or read, never a crash (run under the sanitizers too).
@@ -415,13 +414,13 @@ TEST(MocapErrors, TruncatedAnywhereNeverCrashes) {
   int refused = 0, cases = 0;
   for (size_t cut = 0; cut < asf.size(); cut += 97, ++cases) {
     dir.Write("02.asf", asf.substr(0, cut));
-    refused += ImportMotionFile(dir.Write("02_01.amc", amc), 120).ok ? 0 : 1;
+    refused += ImportMotionFile(dir.Write("02_01.amc", amc), 120).ok() ? 0 : 1;
   }
   dir.Write("02.asf", asf);
   for (size_t cut = 0; cut < amc.size(); cut += 31, ++cases)
-    refused += ImportMotionFile(dir.Write("02_01.amc", amc.substr(0, cut)), 120).ok ? 0 : 1;
+    refused += ImportMotionFile(dir.Write("02_01.amc", amc.substr(0, cut)), 120).ok() ? 0 : 1;
   for (size_t cut = 0; cut < bvh.size(); cut += 53, ++cases)
-    refused += ImportMotionFile(dir.Write("02_01.bvh", bvh.substr(0, cut)), 120).ok ? 0 : 1;
+    refused += ImportMotionFile(dir.Write("02_01.bvh", bvh.substr(0, cut)), 120).ok() ? 0 : 1;
   // Nearly every cut is refused; a cut that happens to end a frame or bone list may read.
   EXPECT_GT(refused, cases * 9 / 10);
 }
@@ -465,7 +464,7 @@ TEST(MocapCorpus, FrameCountsMatchCmuTrialList) {
     std::string path = kAssets + "amc/" + id + ".amc.gz";
     if (!fs::exists(path)) path = kAssets + "bvh/" + id + ".bvh.gz";
     SCOPED_TRACE(path);
-    EXPECT_EQ(static_cast<int>(MustImport(path).motion.frames.size()), frames);
+    EXPECT_EQ(static_cast<int>(MustImport(path).frames.size()), frames);
     ++checked;
   }
   EXPECT_EQ(checked, 40);
@@ -487,12 +486,12 @@ TEST(MocapCorpus, ShippedCorpusImportsFast) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
-    const ImportResult first = ImportMotionFile(f, 0);
-    ASSERT_TRUE(first.ok) << first.error.ToString();
-    const IndexEntry* e = index.Find(first.motion.subject, first.motion.trial);
+    const Result<RawMotion> first = ImportMotionFile(f, 0);
+    ASSERT_TRUE(first.ok()) << first.error;
+    const IndexEntry* e = index.Find(first.value->subject, first.value->trial);
     ASSERT_NE(e, nullptr);
-    formats.insert(first.motion.format);
-    frames += first.motion.frames.size();
+    formats.insert(first.value->format);
+    frames += first.value->frames.size();
     bytes += static_cast<double>(ReadAll(f).size());
   }
   const double seconds =

@@ -88,17 +88,17 @@ Reference DenseLaplacianScore(const Data& data, const std::vector<LabelledPair>&
   return ref;
 }
 
-void ExpectMatchesReference(const LaplacianScoreResult& r, const Reference& ref) {
+void ExpectMatchesReference(const Result<LaplacianScore>& r, const Reference& ref) {
   ASSERT_TRUE(r.ok()) << r.error;
-  ASSERT_EQ(r.score.size(), ref.score.size());
-  EXPECT_NEAR(r.t_used, ref.t, 1e-12 * ref.t);
-  EXPECT_EQ(r.edges, ref.edges);
+  ASSERT_EQ(r.value->score.size(), ref.score.size());
+  EXPECT_NEAR(r.value->t_used, ref.t, 1e-12 * ref.t);
+  EXPECT_EQ(r.value->edges, ref.edges);
   for (size_t c = 0; c < ref.score.size(); ++c) {
-    EXPECT_EQ(r.constant[c], ref.constant[c]) << "dimension " << c;
+    EXPECT_EQ(r.value->constant[c], ref.constant[c]) << "dimension " << c;
     if (ref.constant[c]) {
-      EXPECT_TRUE(std::isnan(r.score[c])) << "dimension " << c;
+      EXPECT_TRUE(std::isnan(r.value->score[c])) << "dimension " << c;
     } else {
-      EXPECT_NEAR(r.score[c], ref.score[c], 1e-9 * std::abs(ref.score[c])) << "dimension " << c;
+      EXPECT_NEAR(r.value->score[c], ref.score[c], 1e-9 * std::abs(ref.score[c])) << "dimension " << c;
     }
   }
 }
@@ -108,13 +108,13 @@ TEST(LaplacianScore, MatchesDenseDefinitionOnRandomData) {
   for (int i = 0; i < data.n; ++i) data.at(i, 7) = 0.25f;  // a constant column
   const std::vector<LabelledPair> pairs = {{0, 199}, {3, 50}, {10, 11}, {50, 3}, {120, 7}};
   LaplacianScoreParams params;
-  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 200, 30, pairs, params);
+  const Result<LaplacianScore> r = ComputeLaplacianScore(data.x.data(), 200, 30, pairs, params);
   const Reference ref = DenseLaplacianScore(data, pairs, params.k, 0);
   ExpectMatchesReference(r, ref);
-  EXPECT_TRUE(r.constant[7]);
-  EXPECT_EQ(std::count(r.constant.begin(), r.constant.end(), true), 1);
-  EXPECT_EQ(r.pairs_used, 4);  // {3,50} and {50,3} are one pair
-  EXPECT_EQ(r.sample_rows.size(), 200u);
+  EXPECT_TRUE(r.value->constant[7]);
+  EXPECT_EQ(std::count(r.value->constant.begin(), r.value->constant.end(), true), 1);
+  EXPECT_EQ(r.value->pairs_used, 4);  // {3,50} and {50,3} are one pair
+  EXPECT_EQ(r.value->sample_rows.size(), 200u);
 }
 
 TEST(LaplacianScore, MatchesDenseDefinitionWithGivenTAndLargerK) {
@@ -122,9 +122,9 @@ TEST(LaplacianScore, MatchesDenseDefinitionWithGivenTAndLargerK) {
   LaplacianScoreParams params;
   params.k = 9;
   params.t = 0.7;
-  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 150, 12, {{1, 2}}, params);
+  const Result<LaplacianScore> r = ComputeLaplacianScore(data.x.data(), 150, 12, {{1, 2}}, params);
   ExpectMatchesReference(r, DenseLaplacianScore(data, {{1, 2}}, 9, 0.7));
-  EXPECT_EQ(r.t_used, 0.7);
+  EXPECT_EQ(r.value->t_used, 0.7);
 }
 
 // Values on a 3-level grid: many duplicate rows and equal distances, so the kNN tie rule
@@ -132,7 +132,7 @@ TEST(LaplacianScore, MatchesDenseDefinitionWithGivenTAndLargerK) {
 TEST(LaplacianScore, MatchesDenseDefinitionWithTies) {
   Data data = RandomData(90, 5, 3);
   for (float& v : data.x) v = std::round(v * 2) / 2;
-  const LaplacianScoreResult r =
+  const Result<LaplacianScore> r =
       ComputeLaplacianScore(data.x.data(), 90, 5, {{4, 80}}, LaplacianScoreParams{});
   ExpectMatchesReference(r, DenseLaplacianScore(data, {{4, 80}}, 5, 0));
 }
@@ -152,21 +152,21 @@ TEST(LaplacianScore, HandComputedTinyCase) {
   const std::vector<float> x = {0, 7, 1, 7, 3, 7, 6, 7};
   LaplacianScoreParams params;
   params.k = 1;
-  const LaplacianScoreResult r = ComputeLaplacianScore(x.data(), 4, 2, {}, params);
+  const Result<LaplacianScore> r = ComputeLaplacianScore(x.data(), 4, 2, {}, params);
   ASSERT_TRUE(r.ok()) << r.error;
-  EXPECT_NEAR(r.t_used, 14.0 / 3.0, 1e-12);
-  EXPECT_EQ(r.edges, 3);
-  EXPECT_NEAR(r.score[0], 0.6040029344098882, 1e-12);
-  EXPECT_FALSE(r.constant[0]);
-  EXPECT_TRUE(r.constant[1]);
-  EXPECT_TRUE(std::isnan(r.score[1]));
+  EXPECT_NEAR(r.value->t_used, 14.0 / 3.0, 1e-12);
+  EXPECT_EQ(r.value->edges, 3);
+  EXPECT_NEAR(r.value->score[0], 0.6040029344098882, 1e-12);
+  EXPECT_FALSE(r.value->constant[0]);
+  EXPECT_TRUE(r.value->constant[1]);
+  EXPECT_TRUE(std::isnan(r.value->score[1]));
 
-  const LaplacianScoreResult p = ComputeLaplacianScore(x.data(), 4, 2, {{0, 1}}, params);
+  const Result<LaplacianScore> p = ComputeLaplacianScore(x.data(), 4, 2, {{0, 1}}, params);
   ASSERT_TRUE(p.ok()) << p.error;
-  EXPECT_NEAR(p.t_used, 14.0 / 3.0, 1e-12);
-  EXPECT_EQ(p.edges, 3);
-  EXPECT_EQ(p.pairs_used, 1);
-  EXPECT_NEAR(p.score[0], 0.6002120435936977, 1e-12);
+  EXPECT_NEAR(p.value->t_used, 14.0 / 3.0, 1e-12);
+  EXPECT_EQ(p.value->edges, 3);
+  EXPECT_EQ(p.value->pairs_used, 1);
+  EXPECT_NEAR(p.value->score[0], 0.6002120435936977, 1e-12);
 }
 
 TEST(LaplacianScore, ConstantColumnsAreFlaggedAndNeverSelected) {
@@ -176,19 +176,19 @@ TEST(LaplacianScore, ConstantColumnsAreFlaggedAndNeverSelected) {
     data.at(i, 3) = 0.3f;
     data.at(i, 6) = 1000.5f;
   }
-  const LaplacianScoreResult r =
+  const Result<LaplacianScore> r =
       ComputeLaplacianScore(data.x.data(), 80, 8, {{2, 70}}, LaplacianScoreParams{});
   ASSERT_TRUE(r.ok()) << r.error;
-  for (int c = 0; c < 8; ++c) EXPECT_EQ(r.constant[c], c == 0 || c == 3 || c == 6) << c;
+  for (int c = 0; c < 8; ++c) EXPECT_EQ(r.value->constant[c], c == 0 || c == 3 || c == 6) << c;
   for (bool highest : {false, true}) {
-    const std::vector<int> all = SelectDimensions(r, 8, highest);
+    const std::vector<int> all = SelectDimensions(*r.value, 8, highest);
     EXPECT_EQ(all, (std::vector<int>{1, 2, 4, 5, 7}));
-    EXPECT_EQ(RankDimensions(r, highest).size(), 5u);
+    EXPECT_EQ(RankDimensions(*r.value, highest).size(), 5u);
   }
 }
 
 TEST(SelectDimensions, SmallestAndHighestOnKnownScores) {
-  LaplacianScoreResult r;
+  LaplacianScore r;
   // Dimension 2 is constant (with a score that would otherwise win both ways).
   r.score = {0.5, 0.2, 0.0, 0.2, 0.9, 0.1};
   r.constant = {false, false, true, false, false, false};
@@ -237,34 +237,34 @@ TEST(LaplacianScore, SamplingIsDeterministicAndKeepsPairRows) {
   LaplacianScoreParams params;
   params.max_samples = 100;
   params.seed = 7;
-  const LaplacianScoreResult a = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
-  const LaplacianScoreResult b = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  const Result<LaplacianScore> a = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  const Result<LaplacianScore> b = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
   ASSERT_TRUE(a.ok()) << a.error;
-  EXPECT_EQ(a.sample_rows, b.sample_rows);
-  EXPECT_EQ(a.score, b.score);
-  EXPECT_EQ(a.sample_rows, DocumentedSample(500, pairs, 100, 7));
-  EXPECT_EQ(a.sample_rows.size(), 100u);
-  EXPECT_TRUE(std::is_sorted(a.sample_rows.begin(), a.sample_rows.end()));
-  EXPECT_EQ(std::set<int>(a.sample_rows.begin(), a.sample_rows.end()).size(), 100u);
+  EXPECT_EQ(a.value->sample_rows, b.value->sample_rows);
+  EXPECT_EQ(a.value->score, b.value->score);
+  EXPECT_EQ(a.value->sample_rows, DocumentedSample(500, pairs, 100, 7));
+  EXPECT_EQ(a.value->sample_rows.size(), 100u);
+  EXPECT_TRUE(std::is_sorted(a.value->sample_rows.begin(), a.value->sample_rows.end()));
+  EXPECT_EQ(std::set<int>(a.value->sample_rows.begin(), a.value->sample_rows.end()).size(), 100u);
   for (int row : {5, 400, 17, 499})
-    EXPECT_TRUE(std::binary_search(a.sample_rows.begin(), a.sample_rows.end(), row)) << row;
-  EXPECT_EQ(a.pairs_used, 2);
+    EXPECT_TRUE(std::binary_search(a.value->sample_rows.begin(), a.value->sample_rows.end(), row)) << row;
+  EXPECT_EQ(a.value->pairs_used, 2);
 
   // The scores are those of the graph on the sampled rows alone.
   Data sub{100, 6, {}};
   std::vector<int> position(500, -1);
   for (int i = 0; i < 100; ++i) {
-    position[a.sample_rows[i]] = i;
-    for (int c = 0; c < 6; ++c) sub.x.push_back(data.x[a.sample_rows[i] * 6 + c]);
+    position[a.value->sample_rows[i]] = i;
+    for (int c = 0; c < 6; ++c) sub.x.push_back(data.x[a.value->sample_rows[i] * 6 + c]);
   }
   ExpectMatchesReference(
       a, DenseLaplacianScore(sub, {{position[5], position[400]}, {position[17], position[499]}},
                              params.k, 0));
 
   params.seed = 8;
-  const LaplacianScoreResult c = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
-  EXPECT_NE(c.sample_rows, a.sample_rows);
-  EXPECT_EQ(c.sample_rows, DocumentedSample(500, pairs, 100, 8));
+  const Result<LaplacianScore> c = ComputeLaplacianScore(data.x.data(), 500, 6, pairs, params);
+  EXPECT_NE(c.value->sample_rows, a.value->sample_rows);
+  EXPECT_EQ(c.value->sample_rows, DocumentedSample(500, pairs, 100, 8));
 }
 
 TEST(LaplacianScore, PairsThatDoNotFitTheSampleAreDropped) {
@@ -272,27 +272,27 @@ TEST(LaplacianScore, PairsThatDoNotFitTheSampleAreDropped) {
   LaplacianScoreParams params;
   params.max_samples = 3;
   const std::vector<LabelledPair> pairs = {{0, 1}, {2, 3}, {4, 5}};
-  const LaplacianScoreResult r = ComputeLaplacianScore(data.x.data(), 50, 3, pairs, params);
+  const Result<LaplacianScore> r = ComputeLaplacianScore(data.x.data(), 50, 3, pairs, params);
   ASSERT_TRUE(r.ok()) << r.error;
-  ASSERT_EQ(r.sample_rows.size(), 3u);
-  EXPECT_EQ(r.sample_rows[0], 0);
-  EXPECT_EQ(r.sample_rows[1], 1);
-  EXPECT_EQ(r.pairs_used, 1);
+  ASSERT_EQ(r.value->sample_rows.size(), 3u);
+  EXPECT_EQ(r.value->sample_rows[0], 0);
+  EXPECT_EQ(r.value->sample_rows[1], 1);
+  EXPECT_EQ(r.value->pairs_used, 1);
 }
 
 TEST(LaplacianScore, ThreadCountDoesNotChangeTheResult) {
   const Data data = RandomData(300, 20, 4);  // 3 Gram blocks
   LaplacianScoreParams params;
-  const LaplacianScoreResult one = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  const Result<LaplacianScore> one = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
   params.threads = 2;
-  const LaplacianScoreResult two = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  const Result<LaplacianScore> two = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
   params.threads = 7;
-  const LaplacianScoreResult seven = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
+  const Result<LaplacianScore> seven = ComputeLaplacianScore(data.x.data(), 300, 20, {}, params);
   ASSERT_TRUE(one.ok() && two.ok() && seven.ok());
-  EXPECT_EQ(one.score, two.score);
-  EXPECT_EQ(one.score, seven.score);
-  EXPECT_EQ(one.edges, two.edges);
-  EXPECT_EQ(one.t_used, seven.t_used);
+  EXPECT_EQ(one.value->score, two.value->score);
+  EXPECT_EQ(one.value->score, seven.value->score);
+  EXPECT_EQ(one.value->edges, two.value->edges);
+  EXPECT_EQ(one.value->t_used, seven.value->t_used);
 }
 
 // Two clusters 10 apart on feature 0, noise elsewhere; k = 3 keeps the graph inside the
@@ -304,15 +304,15 @@ TEST(LaplacianScore, LabelledPairAcrossClustersRaisesTheSeparatingFeature) {
   for (int i = 0; i < 40; ++i) data.at(i, 0) = (i < 20 ? 0.0f : 10.0f) + 0.1f * data.at(i, 0);
   LaplacianScoreParams params;
   params.k = 3;
-  const LaplacianScoreResult before = ComputeLaplacianScore(data.x.data(), 40, 3, {}, params);
-  const LaplacianScoreResult after = ComputeLaplacianScore(data.x.data(), 40, 3, {{0, 39}}, params);
+  const Result<LaplacianScore> before = ComputeLaplacianScore(data.x.data(), 40, 3, {}, params);
+  const Result<LaplacianScore> after = ComputeLaplacianScore(data.x.data(), 40, 3, {{0, 39}}, params);
   ASSERT_TRUE(before.ok() && after.ok());
-  EXPECT_EQ(after.edges, before.edges + 1);
-  EXPECT_EQ(after.t_used, before.t_used);
-  EXPECT_GT(after.score[0], 10 * before.score[0]);
-  for (int c : {1, 2}) EXPECT_NEAR(after.score[c], before.score[c], 0.2 * before.score[c]) << c;
+  EXPECT_EQ(after.value->edges, before.value->edges + 1);
+  EXPECT_EQ(after.value->t_used, before.value->t_used);
+  EXPECT_GT(after.value->score[0], 10 * before.value->score[0]);
+  for (int c : {1, 2}) EXPECT_NEAR(after.value->score[c], before.value->score[c], 0.2 * before.value->score[c]) << c;
   // The selection follows: feature 0 is the most graph-respecting before the pair.
-  EXPECT_EQ(RankDimensions(before, false).front(), 0);
+  EXPECT_EQ(RankDimensions(*before.value, false).front(), 0);
   ExpectMatchesReference(after, DenseLaplacianScore(data, {{0, 39}}, 3, 0));
 }
 
@@ -322,8 +322,8 @@ TEST(LaplacianScore, RejectsBadInputWithAMessage) {
   LaplacianScoreParams ok;
   auto error = [&](const float* xs, int n, int d, std::vector<LabelledPair> pairs,
                    LaplacianScoreParams p) {
-    const LaplacianScoreResult r = ComputeLaplacianScore(xs, n, d, pairs, p);
-    EXPECT_TRUE(r.score.empty() && r.sample_rows.empty());
+    const Result<LaplacianScore> r = ComputeLaplacianScore(xs, n, d, pairs, p);
+    EXPECT_TRUE(r.value->score.empty() && r.value->sample_rows.empty());
     return r.error;
   };
   EXPECT_NE(error(x, 1, 3, {}, ok).find("at least 2 samples"), std::string::npos);
@@ -349,9 +349,9 @@ TEST(LaplacianScore, RejectsBadInputWithAMessage) {
   data.at(2, 1) = std::numeric_limits<float>::quiet_NaN();
   EXPECT_NE(error(x, 10, 3, {}, ok).find("row 2, column 1"), std::string::npos);
   // Fewer rows than k + 1: every other row is a neighbour.
-  const LaplacianScoreResult small = ComputeLaplacianScore(x, 2, 3, {}, ok);
+  const Result<LaplacianScore> small = ComputeLaplacianScore(x, 2, 3, {}, ok);
   ASSERT_TRUE(small.ok()) << small.error;
-  EXPECT_EQ(small.edges, 1);
+  EXPECT_EQ(small.value->edges, 1);
 }
 
 }  // namespace

@@ -320,7 +320,7 @@ class Build {
   std::vector<CuratorPair> curator_;
   mocap::MotionIndex index_;
   Fnv1a64 corpus_;
-  std::vector<mocap::ImportResult> parsed_;
+  std::vector<Result<mocap::RawMotion>> parsed_;
   std::vector<int> order_;  // parsed motions kept, in file order, unique ids
   Bundle bundle_;           // what is written; filled stage by stage
   std::vector<Keypose> keyposes_;
@@ -374,12 +374,12 @@ bool Build::Parse() {
   }
   std::set<std::string> ids;
   for (std::size_t i = 0; i < parsed_.size(); ++i) {
-    if (!parsed_[i].ok) {
-      report_->skipped.push_back(parsed_[i].error.ToString());
-    } else if (parsed_[i].motion.frames.empty()) {
+    if (!parsed_[i].ok()) {
+      report_->skipped.push_back(parsed_[i].error);
+    } else if (parsed_[i].value->frames.empty()) {
       report_->skipped.push_back(files_[i].path + ":0: no frames");
-    } else if (!ids.insert(parsed_[i].motion.id).second) {
-      report_->skipped.push_back(files_[i].path + ":0: motion " + parsed_[i].motion.id +
+    } else if (!ids.insert(parsed_[i].value->id).second) {
+      report_->skipped.push_back(files_[i].path + ":0: motion " + parsed_[i].value->id +
                                  " already read from another file");
     } else {
       order_.push_back(static_cast<int>(i));
@@ -402,7 +402,7 @@ void Build::PlaybackAndKeyposes() {
   bundle_.motions.resize(order_.size());
   report_->motions.resize(order_.size());
   ParallelFor(static_cast<int>(order_.size()), o_.threads, [&](int mi) {
-    const mocap::RawMotion& m = parsed_[order_[mi]].motion;
+    const mocap::RawMotion& m = *parsed_[order_[mi]].value;
     const std::vector<Pose3D> repaired = RepairedFrames(m);
     const std::vector<Pose3D> frames = Resample(repaired, m.fps, o_.playback_fps);
     BundleMotion& w = bundle_.motions[mi];
@@ -548,15 +548,17 @@ bool Build::SelectDimensions() {
     std::copy(d.begin(), d.end(), X.begin() + static_cast<std::ptrdiff_t>(i) * kDimensionCount);
   });
   keep_all_ = o_.dims >= kDimensionCount;
-  selection::LaplacianScoreResult ls;
+  selection::LaplacianScore ls;
   if (n >= 2) {
     selection::LaplacianScoreParams lp;
     lp.k = o_.ls_k;
     lp.max_samples = n;
     lp.seed = o_.seed;
     lp.threads = o_.threads;
-    ls = selection::ComputeLaplacianScore(X.data(), n, kDimensionCount, pairs_, lp);
-    if (!ls.ok()) return Fail("feature selection: " + ls.error);
+    Result<selection::LaplacianScore> scored =
+        selection::ComputeLaplacianScore(X.data(), n, kDimensionCount, pairs_, lp);
+    if (!scored.ok()) return Fail("feature selection: " + scored.error);
+    ls = std::move(*scored.value);
     scores_ = ls.score;
     ls_t_ = ls.t_used;
   }

@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle b;
-  const sketchmo::BundleLoadResult load = sketchmo::LoadBundle(path, &b);
-  if (!load.ok) {
+  const sketchmo::Status load = sketchmo::LoadBundle(path, &b);
+  if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-inspect: %s\n", load.error.c_str());
     return 1;
   }

@@ -41,10 +41,10 @@ bool BuildAndLoad(const Context& cx, builder::BuildOptions o, const std::string&
   builder::BuildReport report;
   if (!builder::BuildBundle(o, &report, error)) return false;
   if (seconds) *seconds = report.seconds_total;
-  const BundleLoadResult r = LoadBundle(o.out, out);
+  const Status r = LoadBundle(o.out, out);
   fs::remove(o.out);
-  if (!r.ok) *error = r.error;
-  return r.ok;
+  if (!r.ok()) *error = r.error;
+  return r.ok();
 }
 
 std::vector<int> Prefix(const std::vector<int>& ranked, int k) {
@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
   Bundle bundle;
   std::string note;
   if (!bundle_path.empty()) {
-    const BundleLoadResult r = LoadBundle(bundle_path, &bundle);
-    if (!r.ok) return fail(r.error);
+    const Status r = LoadBundle(bundle_path, &bundle);
+    if (!r.ok()) return fail(r.error);
     note = bundle_path;
   } else if (!BuildAndLoad(cx, builder::BuildOptions{}, "default", &bundle, nullptr, &error)) {
     return fail(error);

@@ -30,21 +30,21 @@ int main(int argc, char** argv) {
       return 1;
     }
     // The file name gives subject and trial; a first import finds them.
-    const mc::ImportResult probe = mc::ImportMotionFile(file, 0.0);
-    if (probe.ok) {
-      if (const mc::IndexEntry* e = index.Find(probe.motion.subject, probe.motion.trial))
+    const auto probe = mc::ImportMotionFile(file, 0.0);
+    if (probe.ok()) {
+      if (const mc::IndexEntry* e = index.Find(probe.value->subject, probe.value->trial))
         fps = e->fps;
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const mc::ImportResult r = mc::ImportMotionFile(file, fps);
+  const auto r = mc::ImportMotionFile(file, fps);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!r.ok) {
-    std::fprintf(stderr, "error: %s\n", r.error.ToString().c_str());
+  if (!r.ok()) {
+    std::fprintf(stderr, "error: %s\n", r.error.c_str());
     return 1;
   }
-  const mc::RawMotion& m = r.motion;
+  const mc::RawMotion& m = *r.value;
   std::printf(
       "id %s\nformat %s\nfps %g (file says %g)\nframes %zu\nsource_frame_offset %d\n"
       "bad_frames %d\nimport_ms %.1f\n",

@@ -66,29 +66,25 @@ int RawMotion::BadFrameCount() const {
   return static_cast<int>(std::count(bad_frame.begin(), bad_frame.end(), true));
 }
 
-ImportResult ImportMotionFile(const std::string& path, double fps_hint) {
-  ImportOptions options;
-  options.fps_hint = fps_hint;
-  return ImportMotionFile(path, options);
-}
+namespace {
 
-ImportResult ImportMotionFile(const std::string& path, const ImportOptions& options) {
-  ImportResult r;
-  RawMotion& m = r.motion;
+// ImportMotionFile's work: fills *m, or *e and returns false.
+bool Import(const std::string& path, const ImportOptions& options, RawMotion* out, ImportError* e) {
+  RawMotion& m = *out;
   const PathParts parts = SplitPath(path);
   std::string subject_text;
   if (!ParseStem(parts.stem, &m.subject, &m.trial, &subject_text)) {
-    r.error = {path, 0, "file name is not SUBJECT_TRIAL (like 02_01.amc)"};
-    return r;
+    *e = {path, 0, "file name is not SUBJECT_TRIAL (like 02_01.amc)"};
+    return false;
   }
   m.id = Pad2(m.subject) + "_" + Pad2(m.trial);
   m.source_file = path;
   if (parts.ext != ".amc" && parts.ext != ".bvh") {
-    r.error = {path, 0, "unknown extension '" + parts.ext + "' (want .amc, .bvh, optionally .gz)"};
-    return r;
+    *e = {path, 0, "unknown extension '" + parts.ext + "' (want .amc, .bvh, optionally .gz)"};
+    return false;
   }
   std::string text;
-  if (!detail::ReadWholeFile(path, &text, &r.error)) return r;
+  if (!detail::ReadWholeFile(path, &text, e)) return false;
   if (parts.ext == ".amc") {
     const std::string candidates[] = {parts.dir + "/" + subject_text + ".asf",
                                       parts.dir + "/" + subject_text + ".asf.gz",
@@ -102,21 +98,35 @@ ImportResult ImportMotionFile(const std::string& path, const ImportOptions& opti
       }
     }
     if (!asf_path) {
-      r.error = {path, 0,
-                 "no skeleton for subject " + subject_text + ": looked for " + candidates[0] +
-                     " and " + candidates[2] + " (also .gz)"};
-      return r;
+      *e = {path, 0,
+            "no skeleton for subject " + subject_text + ": looked for " + candidates[0] + " and " +
+                candidates[2] + " (also .gz)"};
+      return false;
     }
     std::string asf_text;
-    if (!detail::ReadWholeFile(*asf_path, &asf_text, &r.error)) return r;
-    if (!detail::ImportAmc(path, text, *asf_path, asf_text, options, &m, &r.error)) return r;
+    if (!detail::ReadWholeFile(*asf_path, &asf_text, e)) return false;
+    if (!detail::ImportAmc(path, text, *asf_path, asf_text, options, &m, e)) return false;
   } else {
-    if (!detail::ImportBvh(path, text, options, &m, &r.error)) return r;
+    if (!detail::ImportBvh(path, text, options, &m, e)) return false;
   }
   // The index wins: headers are wrong for some conversions (16_01 says 30 fps, is 120).
   m.fps = options.fps_hint > 0 ? options.fps_hint : (m.file_fps > 0 ? m.file_fps : kDefaultFps);
-  r.ok = true;
-  return r;
+  return true;
+}
+
+}  // namespace
+
+Result<RawMotion> ImportMotionFile(const std::string& path, double fps_hint) {
+  ImportOptions options;
+  options.fps_hint = fps_hint;
+  return ImportMotionFile(path, options);
+}
+
+Result<RawMotion> ImportMotionFile(const std::string& path, const ImportOptions& options) {
+  RawMotion m;
+  ImportError e;
+  if (!Import(path, options, &m, &e)) return Result<RawMotion>::Fail(e.ToString());
+  return Result<RawMotion>::Ok(std::move(m));
 }
 
 const IndexEntry* MotionIndex::Find(int subject, int trial) const {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/result/result.h"
 #include "core/skeleton/pose.h"
 
 namespace sketchmo::mocap {
@@ -41,11 +42,6 @@ struct RawMotion {
   int BadFrameCount() const;
 };
 
-struct ImportResult {
-  bool ok = false;
-  RawMotion motion;
-  ImportError error;
-};
 
 // Options beyond the frame rate. The defaults are what the product uses.
 struct ImportOptions {
@@ -60,8 +56,9 @@ struct ImportOptions {
 // Reads one file by extension: .amc (needs the subject's .asf, looked up as <dir>/SS.asf then
 // <dir>/../asf/SS.asf, each also as .asf.gz), .bvh; each also as .gz read through zlib.
 // fps_hint: the frame rate from the CMU index (0 = unknown: the file's own, else 120).
-ImportResult ImportMotionFile(const std::string& path, double fps_hint);
-ImportResult ImportMotionFile(const std::string& path, const ImportOptions& options);
+// Fails with ImportError::ToString() ("file:line: what").
+Result<RawMotion> ImportMotionFile(const std::string& path, double fps_hint);
+Result<RawMotion> ImportMotionFile(const std::string& path, const ImportOptions& options);
 
 // The CMU motion index (index.csv): description and frame rate per (subject, trial).
 struct IndexEntry {

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle bundle;
-  const sketchmo::BundleLoadResult load = sketchmo::LoadBundle(bundle_path, &bundle);
-  if (!load.ok) {
+  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle);
+  if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-query: %s\n", load.error.c_str());
     return 1;
   }

@@ -173,9 +173,9 @@ std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
   return knn;
 }
 
-LaplacianScoreResult Compute(const float* X, int n, int d, const std::vector<LabelledPair>& pairs,
-                             const LaplacianScoreParams& params) {
-  LaplacianScoreResult result;
+Result<LaplacianScore> Compute(const float* X, int n, int d, const std::vector<LabelledPair>& pairs,
+                               const LaplacianScoreParams& params) {
+  LaplacianScore result;
   result.sample_rows = ChooseSample(n, pairs, params);
   const std::vector<int>& rows = result.sample_rows;
   const int m = static_cast<int>(rows.size());
@@ -183,9 +183,9 @@ LaplacianScoreResult Compute(const float* X, int n, int d, const std::vector<Lab
     const float* x = X + static_cast<size_t>(rows[i]) * d;
     for (int c = 0; c < d; ++c) {
       if (!std::isfinite(x[c])) {
-        result.error = "laplacian score: non-finite value at row " + std::to_string(rows[i]) +
-                       ", column " + std::to_string(c);
-        return result;
+        return Result<LaplacianScore>::Fail("laplacian score: non-finite value at row " +
+                                            std::to_string(rows[i]) + ", column " +
+                                            std::to_string(c));
       }
     }
   }
@@ -273,33 +273,25 @@ LaplacianScoreResult Compute(const float* X, int n, int d, const std::vector<Lab
     result.score[c] =
         result.constant[c] ? std::numeric_limits<double>::quiet_NaN() : num[c] / den[c];
   }
-  return result;
+  return Result<LaplacianScore>::Ok(std::move(result));
 }
 
 }  // namespace
 
-LaplacianScoreResult ComputeLaplacianScore(const float* X, int n, int d,
-                                           const std::vector<LabelledPair>& pairs,
-                                           const LaplacianScoreParams& params) {
-  LaplacianScoreResult result;
-  result.error = Validate(X, n, d, pairs, params);
-  if (!result.ok()) return result;
+Result<LaplacianScore> ComputeLaplacianScore(const float* X, int n, int d,
+                                             const std::vector<LabelledPair>& pairs,
+                                             const LaplacianScoreParams& params) {
+  const std::string invalid = Validate(X, n, d, pairs, params);
+  if (!invalid.empty()) return Result<LaplacianScore>::Fail(invalid);
   try {
-    result = Compute(X, n, d, pairs, params);
+    return Compute(X, n, d, pairs, params);
   } catch (const std::bad_alloc&) {
-    result = LaplacianScoreResult{};
-    result.error = "laplacian score: out of memory for n = " + std::to_string(n) +
-                   ", d = " + std::to_string(d);
+    return Result<LaplacianScore>::Fail("laplacian score: out of memory for n = " +
+                                        std::to_string(n) + ", d = " + std::to_string(d));
   }
-  if (!result.ok()) {
-    const std::string error = std::move(result.error);
-    result = LaplacianScoreResult{};
-    result.error = error;
-  }
-  return result;
 }
 
-std::vector<int> RankDimensions(const LaplacianScoreResult& result, bool highest) {
+std::vector<int> RankDimensions(const LaplacianScore& result, bool highest) {
   std::vector<int> dims;
   for (size_t c = 0; c < result.score.size(); ++c) {
     const bool constant = c < result.constant.size() && result.constant[c];
@@ -311,7 +303,7 @@ std::vector<int> RankDimensions(const LaplacianScoreResult& result, bool highest
   return dims;
 }
 
-std::vector<int> SelectDimensions(const LaplacianScoreResult& result, int count, bool highest) {
+std::vector<int> SelectDimensions(const LaplacianScore& result, int count, bool highest) {
   std::vector<int> dims = RankDimensions(result, highest);
   dims.resize(std::min<size_t>(dims.size(), static_cast<size_t>(std::max(count, 0))));
   std::sort(dims.begin(), dims.end());

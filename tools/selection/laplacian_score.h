@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/result/result.h"
+
 namespace sketchmo::selection {
 
 struct LaplacianScoreParams {
@@ -23,7 +25,7 @@ struct LabelledPair {
   int a, b;
 };
 
-struct LaplacianScoreResult {
+struct LaplacianScore {
   // One entry per dimension. score[r] is LS_r; NaN where constant[r] is set.
   std::vector<double> score;
   std::vector<bool> constant;
@@ -32,27 +34,24 @@ struct LaplacianScoreResult {
   double t_used = 0;   // the kernel width actually used
   int edges = 0;       // undirected edges of the final graph (kNN union labelled pairs)
   int pairs_used = 0;  // labelled pairs that ended in the graph (distinct, both rows sampled)
-  // Empty on success; otherwise what went wrong and where, and every other field is empty.
-  std::string error;
-  bool ok() const { return error.empty(); }
 };
 
 // X: n rows (samples) x d columns (dimensions), row-major float, owned by the caller and only
-// read. Fails (result.error set) on n < 2, d < 1, a null X, k < 1, a negative or non-finite t,
+// read. Fails (with the reason) on n < 2, d < 1, a null X, k < 1, a negative or non-finite t,
 // max_samples < 2, threads < 1, a non-finite value in a sampled row, or a pair whose rows are
 // out of [0, n) or equal. Deterministic: the same input and params give the same result for
 // any thread count.
-LaplacianScoreResult ComputeLaplacianScore(const float* X, int n, int d,
+Result<LaplacianScore> ComputeLaplacianScore(const float* X, int n, int d,
                                            const std::vector<LabelledPair>& pairs,
                                            const LaplacianScoreParams& params);
 
 // Every non-constant dimension, best first: ascending score by default, descending when
 // highest == true; equal scores keep the lower dimension index first.
-std::vector<int> RankDimensions(const LaplacianScoreResult& result, bool highest);
+std::vector<int> RankDimensions(const LaplacianScore& result, bool highest);
 
 // The `count` best dimensions of RankDimensions (fewer when fewer are non-constant; none when
 // count <= 0), returned sorted ascending by dimension index, the order the bundle stores them.
-std::vector<int> SelectDimensions(const LaplacianScoreResult& result, int count, bool highest);
+std::vector<int> SelectDimensions(const LaplacianScore& result, int count, bool highest);
 
 // Walks `ranked` (best first) and keeps a dimension unless the absolute Pearson correlation
 // between its column of X and that of a dimension already kept reaches max_abs_correlation,

@@ -393,8 +393,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   Bundle bundle;
-  const BundleLoadResult load = LoadBundle(bundle_path, &bundle);
-  if (!load.ok) {
+  const Status load = LoadBundle(bundle_path, &bundle);
+  if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-session-gen: %s\n", load.error.c_str());
     return 1;
   }

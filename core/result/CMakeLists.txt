@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: MIT
+sketchmo_add_library(sketchmo_result)
