@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -146,6 +147,47 @@ TEST(EvalSimulatorTest, DeterministicFinitePointsAndBodyFirst) {
   EXPECT_LT(reversed, 40);
   EXPECT_GT(mirrored, 10);
   EXPECT_LT(mirrored, 40);
+}
+
+// FNV-1a over the stroke count, each stroke's size and the bits of every point: any change
+// to a paper-style draw (an extra random number, a reordered step) changes it.
+std::uint64_t StrokeHash(const std::vector<SimulatedSketch>& sketches) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 0x100000001b3ull;
+  };
+  for (const SimulatedSketch& s : sketches) {
+    mix(s.strokes.size());
+    for (const auto& st : s.strokes) {
+      mix(st.size());
+      for (const Point2& p : st) {
+        std::uint64_t x, y;
+        std::memcpy(&x, &p.x, 8);
+        std::memcpy(&y, &p.y, 8);
+        mix(x), mix(y);
+      }
+    }
+  }
+  return h;
+}
+
+std::vector<SimulatedSketch> PaperSketches(const SimulatorParams& sp) {
+  std::vector<SimulatedSketch> out;
+  for (int i = 0; i < 64; ++i) {
+    Rng rng(1000 + static_cast<std::uint64_t>(i));
+    out.push_back(SimulateSketch(TurnAboutY(Figure(), 0.1 * i), 0.37 * i, 0.03 * (i % 7), sp, rng));
+  }
+  return out;
+}
+
+// Recorded from the simulator of version 1 (commit fa97ba5) before the drawing habits were
+// added: the paper style must stay bit-identical so that the published figures reproduce.
+TEST(EvalSimulatorTest, PaperStyleIsBitIdenticalToVersion1) {
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams{})), 5072489266177193820ull);
+  SimulatorParams confused;
+  confused.lr_confusion = 0.5;
+  EXPECT_EQ(StrokeHash(PaperSketches(confused)), 2063036712853740400ull);
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams::Exact())), 3714000475843233533ull);
 }
 
 TEST(EvalSimulatorTest, ElevationAndAzimuthReachTheProjection) {
