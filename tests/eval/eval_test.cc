@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -188,6 +189,226 @@ TEST(EvalSimulatorTest, PaperStyleIsBitIdenticalToVersion1) {
   confused.lr_confusion = 0.5;
   EXPECT_EQ(StrokeHash(PaperSketches(confused)), 2063036712853740400ull);
   EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams::Exact())), 3714000475843233533ull);
+}
+
+// Strokes are y down, the drawn joints y up.
+double Dist(Point2 stroke_point, Point2 drawn) {
+  return std::hypot(stroke_point.x - drawn.x, -stroke_point.y - drawn.y);
+}
+double Nearest(const std::vector<Point2>& stroke, Point2 drawn) {
+  double best = 1e18;
+  for (const Point2& p : stroke) best = std::min(best, Dist(p, drawn));
+  return best;
+}
+
+// Habits with nothing that blurs the geometry: the shapes can then be checked exactly.
+SimulatorParams Clean(HabitRow row) {
+  SimulatorParams sp;
+  sp.habits = HabitsOf(row);
+  sp.tremor_px = 0;
+  sp.overshoot = 0;
+  sp.corner_rounding = 0;
+  return sp;
+}
+
+TEST(EvalHabitTest, HabitsOffDrawNoRandomNumbers) {
+  // Shapes changed, every chance 0: still the paper style, bit for bit.
+  SimulatorParams sp;
+  sp.habits.loop_radius_max = 0.5;
+  sp.habits.loop_gap_deg_max = 90;
+  EXPECT_FALSE(sp.habits.Any());
+  EXPECT_EQ(StrokeHash(PaperSketches(sp)), 5072489266177193820ull);
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams{})), StrokeHash(PaperSketches([] {
+              SimulatorParams p;
+              p.habits = HabitsOf(HabitRow::kPaper);
+              return p;
+            }())));
+}
+
+TEST(EvalHabitTest, StrokeCountsPerHabit) {
+  const std::pair<HabitRow, std::size_t> expected[] = {{HabitRow::kPaper, 5},
+                                                       {HabitRow::kHeadLoop, 6},
+                                                       {HabitRow::kHeadDot, 6},
+                                                       {HabitRow::kBodyNotFirst, 5},
+                                                       {HabitRow::kArmsOneStroke, 4},
+                                                       {HabitRow::kLegsOneStroke, 4},
+                                                       {HabitRow::kArmsAndLegsOneStroke, 3}};
+  for (const auto& [row, count] : expected) {
+    SimulatorParams sp;
+    sp.habits = HabitsOf(row);
+    for (int i = 0; i < 40; ++i) {
+      Rng rng(static_cast<std::uint64_t>(i));
+      const SimulatedSketch s = SimulateSketch(Figure(), 0.4 * i, -0.2 + 0.01 * i, sp, rng);
+      ASSERT_EQ(s.strokes.size(), count) << HabitName(row);
+      for (const auto& st : s.strokes) {
+        ASSERT_GE(st.size(), 2u);
+        for (const Point2& p : st) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+      }
+      if (row == HabitRow::kBodyNotFirst) {
+        ASSERT_GE(s.body_stroke, 1);  // after at least one limb
+      } else {
+        ASSERT_EQ(s.body_stroke, s.head_stroke + 1) << HabitName(row);  // the head just before
+      }
+    }
+  }
+}
+
+TEST(EvalHabitTest, HeadLoopClosesWithinItsGapAndTheBodyStartsAtItsEdge) {
+  const SimulatorParams sp = Clean(HabitRow::kHeadLoop);
+  int reversed = 0;
+  for (int i = 0; i < 60; ++i) {
+    Rng rng(100 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(TurnAboutY(Figure(), 0.3 * i), 0.2 * i, 0.1, sp, rng);
+    ASSERT_EQ(s.head, HeadStyle::kLoop);
+    ASSERT_GE(s.head_stroke, 0);
+    const std::vector<Point2>& loop = s.strokes[static_cast<std::size_t>(s.head_stroke)];
+    const Point2 c = s.drawn[kHead];
+    const double r = s.head_radius_px;
+    EXPECT_GT(r, 0);
+    EXPECT_LE(r, sp.habits.loop_radius_max * s.height_px + 1e-9);
+    EXPECT_LE(s.loop_gap_deg, sp.habits.loop_gap_deg_max);
+    // Every point on the oval round the Head joint: between r and r x (1 + ovalness), less
+    // the sag of a 5-degree chord between two vertices.
+    for (const Point2& p : loop) {
+      ASSERT_GE(Dist(p, c), r * std::cos(2.5 * kPi / 180) - 1e-6);
+      ASSERT_LE(Dist(p, c), r * (1 + sp.habits.loop_ovalness) + 1e-6);
+    }
+    // The opening: the ends are no farther apart than the chord of the gap on the long axis,
+    // and the loop turns through 360 - gap degrees (summed angle about the centre).
+    const double chord =
+        2 * r * (1 + sp.habits.loop_ovalness) * std::sin(s.loop_gap_deg * kPi / 360);
+    EXPECT_LE(Dist(loop.front(), {loop.back().x, -loop.back().y}), chord + 1e-6);
+    double turned = 0;
+    for (std::size_t k = 1; k < loop.size(); ++k) {
+      const double a0 = std::atan2(-loop[k - 1].y - c.y, loop[k - 1].x - c.x);
+      const double a1 = std::atan2(-loop[k].y - c.y, loop[k].x - c.x);
+      turned += std::remainder(a1 - a0, 2 * kPi);
+    }
+    // (The gap is in the oval's parameter; seen from the centre it is within its ovalness.)
+    EXPECT_NEAR(std::abs(turned) * 180 / kPi, 360 - s.loop_gap_deg,
+                sp.habits.loop_ovalness * s.loop_gap_deg + 0.5);
+    reversed += turned < 0;
+    // The body: one end at the pelvis, the other on the loop's edge towards the neck.
+    const std::vector<Point2>& body = s.strokes[static_cast<std::size_t>(s.body_stroke)];
+    const Point2 head_end =
+        Dist(body.front(), c) < Dist(body.back(), c) ? body.front() : body.back();
+    const Point2 pelvis_end =
+        Dist(body.front(), c) < Dist(body.back(), c) ? body.back() : body.front();
+    EXPECT_NEAR(Dist(pelvis_end, s.drawn[kPelvis]), 0, 1e-6);
+    EXPECT_GE(Dist(head_end, c), r - 1e-6);
+    EXPECT_LE(Dist(head_end, c), r * (1 + sp.habits.loop_ovalness) + 1e-6);
+    EXPECT_LT(Dist(head_end, s.drawn[kNeck]), Dist(s.drawn[kHead], s.drawn[kNeck]));
+  }
+  EXPECT_GT(reversed, 10);  // both directions round the head
+  EXPECT_LT(reversed, 50);
+}
+
+TEST(EvalHabitTest, HeadDotIsASmallFilledScribble) {
+  const SimulatorParams sp = Clean(HabitRow::kHeadDot);
+  for (int i = 0; i < 20; ++i) {
+    Rng rng(200 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.3 * i, 0.0, sp, rng);
+    ASSERT_EQ(s.head, HeadStyle::kDot);
+    const std::vector<Point2>& dot = s.strokes[static_cast<std::size_t>(s.head_stroke)];
+    const double r = s.head_radius_px;
+    EXPECT_LE(r, sp.habits.dot_radius_max * s.height_px + 1e-9);
+    double near = 1e9, far = 0;
+    for (const Point2& p : dot) {
+      near = std::min(near, Dist(p, s.drawn[kHead]));
+      far = std::max(far, Dist(p, s.drawn[kHead]));
+    }
+    EXPECT_LT(near, 0.1 * r + 1e-6);                  // filled: it reaches the centre ...
+    EXPECT_NEAR(far, r, 1e-6);                        // ... and the edge
+    EXPECT_GT(dot.size() * sp.step_px, 2 * kPi * r);  // more ink than an outline: filled
+  }
+}
+
+TEST(EvalHabitTest, ArmsAndLegsAsOneStrokeThroughNeckAndPelvis) {
+  SimulatorParams sp = Clean(HabitRow::kArmsAndLegsOneStroke);
+  int arms_from_left = 0;
+  for (int i = 0; i < 60; ++i) {
+    Rng rng(300 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(TurnAboutY(Figure(), 0.2 * i), 0.1 * i, 0.1, sp, rng);
+    ASSERT_GE(s.arms_stroke, 0);
+    ASSERT_GE(s.legs_stroke, 0);
+    const std::vector<Point2>& arms = s.strokes[static_cast<std::size_t>(s.arms_stroke)];
+    const std::vector<Point2>& legs = s.strokes[static_cast<std::size_t>(s.legs_stroke)];
+    const Posture2D& d = s.drawn;
+    // Ends at the hands (either direction); through the neck within the attachment gap (plus
+    // half a pen step, the samples' spacing).
+    const double gap = sp.attach_gap * s.height_px + sp.step_px / 2 + 1e-6;
+    const bool from_left = Dist(arms.front(), d[kLHand]) < 1e-6;
+    arms_from_left += from_left;
+    EXPECT_NEAR(Dist(arms.front(), d[from_left ? kLHand : kRHand]), 0, 1e-6);
+    EXPECT_NEAR(Dist(arms.back(), d[from_left ? kRHand : kLHand]), 0, 1e-6);
+    EXPECT_LE(Nearest(arms, d[kNeck]), gap);
+    EXPECT_LE(Nearest(arms, d[kLElbow]), sp.step_px);
+    EXPECT_LE(Nearest(arms, d[kRElbow]), sp.step_px);
+    const bool legs_from_left = Dist(legs.front(), d[kLFoot]) < 1e-6;
+    EXPECT_NEAR(Dist(legs.front(), d[legs_from_left ? kLFoot : kRFoot]), 0, 1e-6);
+    EXPECT_NEAR(Dist(legs.back(), d[legs_from_left ? kRFoot : kLFoot]), 0, 1e-6);
+    EXPECT_LE(Nearest(legs, d[kPelvis]), gap);
+    // An inverted V: the stroke's highest point is near the pelvis, above both feet.
+    const Point2 top =
+        *std::min_element(legs.begin(), legs.end(), [](Point2 a, Point2 b) { return a.y < b.y; });
+    EXPECT_LE(Dist(top, d[kPelvis]), gap + 1e-6);
+    EXPECT_GT(-top.y, std::max(d[kLFoot].y, d[kRFoot].y));
+  }
+  EXPECT_GT(arms_from_left, 15);  // both directions
+  EXPECT_LT(arms_from_left, 45);
+  // With the default distortions the neck corner is rounded and the hand trembles: the stroke
+  // still passes within the gap, an eighth of the shorter upper arm and 4 s.d. of tremor.
+  sp = SimulatorParams{};
+  sp.habits = HabitsOf(HabitRow::kArmsOneStroke);
+  for (int i = 0; i < 40; ++i) {
+    Rng rng(400 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.15 * i, 0.0, sp, rng);
+    const Posture2D& d = s.drawn;
+    const double upper = std::min(std::hypot(d[kLElbow].x - d[kNeck].x, d[kLElbow].y - d[kNeck].y),
+                                  std::hypot(d[kRElbow].x - d[kNeck].x, d[kRElbow].y - d[kNeck].y));
+    EXPECT_LE(Nearest(s.strokes[static_cast<std::size_t>(s.arms_stroke)], d[kNeck]),
+              sp.attach_gap * s.height_px + upper * sp.corner_rounding / 2 + 4 * sp.tremor_px +
+                  sp.step_px);
+  }
+}
+
+TEST(EvalHabitTest, BodyAtEveryPlaceAndNaturalMixFrequencies) {
+  SimulatorParams sp;
+  sp.habits = HabitsOf(HabitRow::kBodyNotFirst);
+  std::set<int> places;
+  for (int i = 0; i < 80; ++i) {
+    Rng rng(500 + static_cast<std::uint64_t>(i));
+    places.insert(SimulateSketch(Figure(), 0.1 * i, 0.0, sp, rng).body_stroke);
+  }
+  EXPECT_EQ(places, (std::set<int>{1, 2, 3, 4}));
+  // The natural mix: every stroke count from 3 to 6, each habit near its chance.
+  sp.habits = HabitsOf(HabitRow::kNatural);
+  constexpr int kN = 2000;
+  int loops = 0, dots = 0, later = 0, arms = 0, legs = 0;
+  std::set<std::size_t> counts;
+  for (int i = 0; i < kN; ++i) {
+    Rng rng(600 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.01 * i, 0.0, sp, rng);
+    counts.insert(s.strokes.size());
+    loops += s.head == HeadStyle::kLoop;
+    dots += s.head == HeadStyle::kDot;
+    later += (s.head_stroke >= 0 ? s.head_stroke : s.body_stroke) > 0;  // a limb came first
+    arms += s.arms_stroke >= 0;
+    legs += s.legs_stroke >= 0;
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{3, 4, 5, 6}));
+  const double tol = 3 * std::sqrt(0.25 / kN);  // 3 s.d. at worst
+  EXPECT_NEAR(static_cast<double>(loops) / kN, 0.55, tol);
+  EXPECT_NEAR(static_cast<double>(dots) / kN, 0.45 * 0.2, tol);
+  EXPECT_NEAR(static_cast<double>(arms) / kN, 0.3, tol);
+  EXPECT_NEAR(static_cast<double>(legs) / kN, 0.35, tol);
+  EXPECT_NEAR(static_cast<double>(later) / kN, 0.3, tol);
+  HabitRow row;
+  for (const HabitRow r : kHabitRows) {
+    ASSERT_TRUE(HabitFromName(HabitName(r), &row));
+    EXPECT_EQ(row, r);
+  }
+  EXPECT_FALSE(HabitFromName("stickman", &row));
 }
 
 TEST(EvalSimulatorTest, ElevationAndAzimuthReachTheProjection) {

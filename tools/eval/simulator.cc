@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "core/projection/projection.h"
 
@@ -112,6 +113,135 @@ std::vector<Point2> DrawPolyline(std::vector<Point2> v, const SimulatorParams& s
   return out;
 }
 
+// The kinds of stroke a habit sketch is made of, in drawing order.
+enum class Part : std::uint8_t { kBody, kHead, kLArm, kRArm, kLLeg, kRLeg, kArms, kLegs };
+
+// A closed path's pen samples: no overshoot and no corner rounding (the vertices are already
+// dense), the same tremor and reversal as any stroke.
+std::vector<Point2> DrawDense(const std::vector<Point2>& v, const SimulatorParams& sp, Rng& rng) {
+  SimulatorParams plain = sp;
+  plain.overshoot = 0;
+  plain.corner_rounding = 0;
+  return DrawPolyline(v, plain, rng);
+}
+
+template <typename Root>
+void DrawWithHabits(const std::array<Point2, kJointCount>& screen, double px,
+                    const SimulatorParams& sp, std::uint64_t habit_seed, Root& root, Rng& rng,
+                    SimulatedSketch* out) {
+  const DrawingHabits& h = sp.habits;
+  Rng hr(habit_seed);
+  // Each habit is taken only when its chance is above 0, so a habit off draws nothing.
+  auto take = [&](double p) { return p > 0 && hr.Chance(p); };
+  out->head = take(h.head_loop)  ? HeadStyle::kLoop
+              : take(h.head_dot) ? HeadStyle::kDot
+                                 : HeadStyle::kLine;
+  const bool arms = take(h.arms_one_stroke), legs = take(h.legs_one_stroke);
+  const bool body_later = take(h.body_not_first);
+
+  // The limb strokes, shuffled as the paper style's are.
+  std::vector<Part> order;
+  if (arms) {
+    order.push_back(Part::kArms);
+  } else {
+    order.insert(order.end(), {Part::kLArm, Part::kRArm});
+  }
+  if (legs) {
+    order.push_back(Part::kLegs);
+  } else {
+    order.insert(order.end(), {Part::kLLeg, Part::kRLeg});
+  }
+  if (sp.shuffle_limbs)
+    for (int i = static_cast<int>(order.size()) - 1; i > 0; --i)
+      std::swap(order[static_cast<std::size_t>(i)],
+                order[static_cast<std::size_t>(hr.Below(i + 1))]);
+  // The body first, or after 1..all of the limbs; a head loop or dot just before the body.
+  const int slot = body_later ? 1 + hr.Below(static_cast<int>(order.size())) : 0;
+  order.insert(order.begin() + slot, Part::kBody);
+  if (out->head != HeadStyle::kLine) order.insert(order.begin() + slot, Part::kHead);
+
+  // The head's shape: centred on the Head joint; the body then ends at its edge, on the side
+  // of the neck. The radius is capped below the head-neck distance so that the edge stays
+  // above the neck.
+  const Point2 head = screen[kHead];
+  const Point2 to_neck = Sub(screen[kNeck], head);
+  const double neck_dist = Len(to_neck);
+  const Point2 down = neck_dist > 0 ? Scale(to_neck, 1 / neck_dist) : Point2{0, 1};
+  const Point2 across{-down.y, down.x};
+  double r = 0, along = 1, gap = 0, start = 0;
+  if (out->head == HeadStyle::kLoop) {
+    r = hr.Uniform(h.loop_radius_min, h.loop_radius_max) * px;
+    along = 1 + hr.Uniform(0, h.loop_ovalness);
+    gap = hr.Uniform(0, h.loop_gap_deg_max);
+    start = hr.Uniform(0, 2 * kPi);
+  } else if (out->head == HeadStyle::kDot) {
+    r = hr.Uniform(h.dot_radius_min, h.dot_radius_max) * px;
+    along = 1;
+    start = hr.Uniform(0, 2 * kPi);
+  }
+  r = std::min(r, 0.8 * neck_dist / along);
+  out->head_radius_px = r;
+  out->loop_gap_deg = gap;
+  const Point2 body_end = out->head == HeadStyle::kLine ? head : Add(head, Scale(down, r * along));
+  auto on_head = [&](double angle, double radius) {
+    return Add(head, Add(Scale(across, radius * std::cos(angle)),
+                         Scale(down, radius * along * std::sin(angle))));
+  };
+
+  for (const Part part : order) {
+    std::vector<Point2> v;
+    switch (part) {
+      case Part::kBody:
+        out->body_stroke = static_cast<int>(out->strokes.size());
+        v = {screen[kPelvis], screen[kSpine], screen[kNeck], body_end};
+        break;
+      case Part::kHead: {
+        out->head_stroke = static_cast<int>(out->strokes.size());
+        if (out->head == HeadStyle::kLoop) {
+          // 360 - gap degrees, one vertex every 5 degrees and both ends.
+          const double sweep = (360 - gap) * kPi / 180;
+          const int n = std::max(2, static_cast<int>(std::ceil(sweep / (5 * kPi / 180))));
+          for (int k = 0; k <= n; ++k) v.push_back(on_head(start + sweep * k / n, r));
+        } else {
+          // A filled dot: a spiral of 2.5 turns from the centre out to the radius.
+          constexpr int kSteps = 60;
+          for (int k = 0; k <= kSteps; ++k) {
+            const double t = static_cast<double>(k) / kSteps;
+            v.push_back(on_head(start + 2.5 * 2 * kPi * t, r * t));
+          }
+        }
+        out->strokes.push_back(DrawDense(v, sp, rng));
+        continue;
+      }
+      case Part::kLArm:
+        v = {root(kNeck), screen[kLElbow], screen[kLHand]};
+        break;
+      case Part::kRArm:
+        v = {root(kNeck), screen[kRElbow], screen[kRHand]};
+        break;
+      case Part::kLLeg:
+        v = {root(kPelvis), screen[kLKnee], screen[kLFoot]};
+        break;
+      case Part::kRLeg:
+        v = {root(kPelvis), screen[kRKnee], screen[kRFoot]};
+        break;
+      case Part::kArms: {
+        out->arms_stroke = static_cast<int>(out->strokes.size());
+        const Point2 neck = root(kNeck);
+        v = {screen[kLHand], screen[kLElbow], neck, screen[kRElbow], screen[kRHand]};
+        break;
+      }
+      case Part::kLegs: {
+        out->legs_stroke = static_cast<int>(out->strokes.size());
+        const Point2 pelvis = root(kPelvis);
+        v = {screen[kLFoot], screen[kLKnee], pelvis, screen[kRKnee], screen[kRFoot]};
+        break;
+      }
+    }
+    out->strokes.push_back(DrawPolyline(std::move(v), sp, rng));
+  }
+}
+
 }  // namespace
 
 Rng::Rng(std::uint64_t seed) {
@@ -137,8 +267,76 @@ double Rng::Normal() {
   return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
 }
 
+const char* HabitName(HabitRow row) {
+  switch (row) {
+    case HabitRow::kPaper:
+      return "paper";
+    case HabitRow::kHeadLoop:
+      return "head-loop";
+    case HabitRow::kHeadDot:
+      return "head-dot";
+    case HabitRow::kBodyNotFirst:
+      return "body-not-first";
+    case HabitRow::kArmsOneStroke:
+      return "arms-one-stroke";
+    case HabitRow::kLegsOneStroke:
+      return "legs-one-stroke";
+    case HabitRow::kArmsAndLegsOneStroke:
+      return "arms-and-legs-one-stroke";
+    case HabitRow::kNatural:
+      return "natural";
+  }
+  return "?";
+}
+
+bool HabitFromName(const std::string& name, HabitRow* row) {
+  for (const HabitRow r : kHabitRows)
+    if (name == HabitName(r)) {
+      *row = r;
+      return true;
+    }
+  return false;
+}
+
+DrawingHabits HabitsOf(HabitRow row) {
+  DrawingHabits h;
+  switch (row) {
+    case HabitRow::kPaper:
+      break;
+    case HabitRow::kHeadLoop:
+      h.head_loop = 1;
+      break;
+    case HabitRow::kHeadDot:
+      h.head_dot = 1;
+      break;
+    case HabitRow::kBodyNotFirst:
+      h.body_not_first = 1;
+      break;
+    case HabitRow::kArmsOneStroke:
+      h.arms_one_stroke = 1;
+      break;
+    case HabitRow::kLegsOneStroke:
+      h.legs_one_stroke = 1;
+      break;
+    case HabitRow::kArmsAndLegsOneStroke:
+      h.arms_one_stroke = h.legs_one_stroke = 1;
+      break;
+    case HabitRow::kNatural:
+      // Plausible shares, not measured ones (SIMULATOR.md): the kiosk's attract figure has a
+      // round head, so most visitors draw one.
+      h.head_loop = 0.55;
+      h.head_dot = 0.2;  // of the rest: 9 % of all sketches
+      h.body_not_first = 0.3;
+      h.arms_one_stroke = 0.3;
+      h.legs_one_stroke = 0.35;
+      break;
+  }
+  return h;
+}
+
 SimulatorParams SimulatorParams::Exact() {
   SimulatorParams p;
+  p.elevation_min_deg = 0;
   p.elevation_max_deg = p.bone_scale = p.rotation_deg = p.joint_jitter = p.lr_confusion = 0;
   p.corner_rounding = p.overshoot = p.attach_gap = p.tremor_px = p.reverse_probability = 0;
   p.shuffle_limbs = false;
@@ -148,6 +346,14 @@ SimulatorParams SimulatorParams::Exact() {
 SimulatedSketch SimulateSketch(const Pose3D& pose, double azimuth, double elevation,
                                const SimulatorParams& sp, Rng& rng) {
   SimulatedSketch out;
+  // The habits' own generator, seeded from a copy of `rng` so that the paper style's draws
+  // (every one below) are the same with and without habits: the habit rows of the report then
+  // differ from the paper row in the strokes only, not in proportions, view or size.
+  std::uint64_t habit_seed = 0;
+  if (sp.habits.Any()) {
+    Rng copy = rng;
+    habit_seed = copy.Next() ^ 0x68616269747321ull;
+  }
   out.projected = ProjectPose(pose, azimuth, elevation);
   const double height = std::max(ChainHeight(pose), 1e-6);
   Posture2D q = out.projected;
@@ -197,6 +403,12 @@ SimulatedSketch SimulateSketch(const Pose3D& pose, double azimuth, double elevat
     const double r = rng.Uniform(0, sp.attach_gap) * px, a = rng.Uniform(0, 2 * kPi);
     return Add(screen[anchor], {r * std::cos(a), r * std::sin(a)});
   };
+  out.height_px = px;
+  if (sp.habits.Any()) {
+    DrawWithHabits(screen, px, sp, habit_seed, root, rng, &out);
+    return out;
+  }
+  // The paper style (simulator version 1, unchanged: its figures must reproduce).
   out.strokes.push_back(
       DrawPolyline({screen[kPelvis], screen[kSpine], screen[kNeck], screen[kHead]}, sp, rng));
   std::array<std::array<int, 3>, 4> limbs = {{{kNeck, kLElbow, kLHand},
