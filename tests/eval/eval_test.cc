@@ -542,13 +542,178 @@ TEST(EvalReportTest, WritesAndReadsBackResults) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/sweep.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/view_offset.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
-  // Another version is refused with the reason.
+  // Version 1 files (same columns, fewer rows) still read; an unknown version is refused.
+  int version = 0;
+  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error, &version)) << error;
+  EXPECT_EQ(version, 2);
   {
-    std::ofstream f(dir + "/v2.csv");
-    f << "# sketchmo-eval results 2\nsection,method,dims,group,n,metric,value\n";
+    std::ofstream f(dir + "/v1.csv");
+    f << "# sketchmo-eval results 1\nsection,method,dims,group,n,metric,value\n"
+         "summary,default,81,all,10,single_top4,0.9\n";
   }
-  EXPECT_FALSE(ReadResults(dir + "/v2.csv", &rows, &error));
-  EXPECT_NE(error.find("results version 2, this reader reads 1"), std::string::npos) << error;
+  std::vector<ResultRow> old;
+  ASSERT_TRUE(ReadResults(dir + "/v1.csv", &old, &error, &version)) << error;
+  EXPECT_EQ(version, 1);
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_DOUBLE_EQ(old[0].value, 0.9);
+  {
+    std::ofstream f(dir + "/v3.csv");
+    f << "# sketchmo-eval results 3\nsection,method,dims,group,n,metric,value\n";
+  }
+  EXPECT_FALSE(ReadResults(dir + "/v3.csv", &rows, &error));
+  EXPECT_NE(error.find("results version 3, this reader reads 1 to 2"), std::string::npos) << error;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
+
+namespace sketchmo::eval {
+namespace {
+
+// A pose that differs from Figure() by `lift` metres on every joint but the pelvis.
+Pose3D Lifted(double lift) {
+  Pose3D p = Figure();
+  for (int j = 1; j < kJointCount; ++j) p[j].y += lift;
+  return p;
+}
+
+// A bundle of two motions with hand-made key postures (no features: only the 3D tests use it).
+Bundle TinyBundle(const std::vector<std::vector<std::pair<double, Pose3D>>>& motions) {
+  Bundle b;
+  for (const auto& keys : motions) {
+    BundleMotion m;
+    m.first_keypose = static_cast<int>(b.keyposes.size());
+    m.keypose_count = static_cast<int>(keys.size());
+    for (const auto& [t, pose] : keys) {
+      BundleKeypose k;
+      k.motion = static_cast<int>(b.motions.size());
+      k.time_s = t;
+      for (int j = 0; j < kJointCount; ++j) {
+        k.pose[3 * j] = static_cast<float>(pose[j].x);
+        k.pose[3 * j + 1] = static_cast<float>(pose[j].y);
+        k.pose[3 * j + 2] = static_cast<float>(pose[j].z);
+      }
+      b.keyposes.push_back(k);
+    }
+    b.motions.push_back(m);
+  }
+  return b;
+}
+
+TEST(EvalSequenceTest, MotionHoldsEveryDrawnPostureInOrder) {
+  // 0.5 m lifts are far beyond 0.1 body heights; 0.01 m is well within.
+  const Pose3D a = Figure(), b = Lifted(0.5), c = Lifted(1.0);
+  ASSERT_GT(PoseError(a, b, true), 0.2);
+  ASSERT_LT(PoseError(a, Lifted(0.01), true), 0.02);
+  // Motion 0: a then b. Motion 1: b then a (the key postures stored out of time order, which
+  // the test must not trust). Motion 2: a only.
+  const Bundle bundle = TinyBundle({{{0.0, a}, {1.0, b}}, {{2.0, a}, {0.5, b}}, {{0.0, a}}});
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 0, {a, b}, 0.1));
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 0, {b, a}, 0.1));
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 1, {b, a}, 0.1));
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 1, {a, b}, 0.1));
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 2, {Lifted(0.01), a}, 0.1));  // one key for both
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 0, {a, c}, 0.1));            // c is nowhere
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 7, {a}, 0.1));               // no such motion
+}
+
+TEST(EvalSequenceTest, RandomMatchShareCountsAcceptableDraws) {
+  // 1 key posture like the query among 4: a quarter of uniform draws match.
+  const Bundle bundle =
+      TinyBundle({{{0.0, Figure()}, {1.0, Lifted(0.5)}, {2.0, Lifted(1.0)}, {3.0, Lifted(1.5)}}});
+  Rng rng(5), again(5);
+  const double share = RandomMatchShare(bundle, Figure(), 4000, 0.1, rng);
+  EXPECT_NEAR(share, 0.25, 3 * std::sqrt(0.25 * 0.75 / 4000));
+  EXPECT_EQ(share, RandomMatchShare(bundle, Figure(), 4000, 0.1, again));  // per seed
+  EXPECT_EQ(RandomMatchShare(bundle, Lifted(3.0), 100, 0.1, rng), 0.0);
+}
+
+// The new tallies on a hand-made case: 4 single queries (one refused, two rare) and 3
+// sequences of 2 and 3 sketches, written and read back.
+TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
+  ReportInput in;
+  in.command = "sketchmo-eval --test";
+  in.categories = {"walk"};
+  std::vector<SingleQuery> q(4);
+  for (SingleQuery& x : q) x.labelled = true, x.strokes = 5;
+  q[1].rare = q[2].rare = true;
+  q[3].labelled = false;
+  q[3].strokes = 3;
+  in.singles = q;
+  std::vector<SequenceQuery> s(3);
+  s[0].frames = {1, 2};
+  s[1].frames = {1, 2, 3};
+  s[2].frames = {4, 5, 6};
+  for (SequenceQuery& x : s) x.labelled = true;
+  in.sequences = s;
+  MethodResult m;
+  m.name = "default", m.dims = 81;
+  m.single.resize(4);
+  // Query 0: first candidate at 0.09 (top-1 at 0.10, not at 0.08), another at 0.07.
+  m.single[0].top1 = m.single[0].top4 = true, m.single[0].tight4 = true;
+  m.single[0].first_error = 0.09, m.single[0].best_error = 0.07;
+  // Query 1 (rare): top-4 only, at 0.10 only.
+  m.single[1].top4 = true, m.single[1].first_error = 0.3, m.single[1].best_error = 0.095;
+  // Query 2 (rare): first candidate at 0.05.
+  m.single[2].top1 = m.single[2].top4 = m.single[2].tight1 = m.single[2].tight4 = true;
+  m.single[2].first_error = m.single[2].best_error = 0.05;
+  m.seq_rank = {1, 0, 3};
+  m.seq_equiv_rank = {1, 2, 0};
+  in.methods = {m};
+  TuneRow habit{"default", "natural", TallyOf(in.singles, in.sequences, m), 0, "none"};
+  in.habits = {habit};
+  const Tally& t = habit.tally;
+  EXPECT_EQ(t.tight1, 1);
+  EXPECT_EQ(t.tight4, 2);
+  EXPECT_EQ(t.rare_n, 2);
+  EXPECT_EQ(t.rare1, 1);
+  EXPECT_EQ(t.rare4, 2);
+  EXPECT_EQ(t.strokes_min, 3);
+  EXPECT_EQ(t.strokes_max, 5);
+  EXPECT_EQ(t.seq4, 2);
+  EXPECT_EQ(t.seq_equiv1, 1);
+  EXPECT_EQ(t.seq_equiv4, 2);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("sketchmo-eval-tally-" + std::to_string(getpid())))
+          .string();
+  std::string error;
+  ASSERT_TRUE(WriteReport(dir, in, &error)) << error;
+  std::vector<ResultRow> rows;
+  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error)) << error;
+  auto value = [&](const std::string& section, const std::string& group, const std::string& metric,
+                   int* n = nullptr) {
+    for (const ResultRow& r : rows)
+      if (r.section == section && r.group == group && r.metric == metric) {
+        if (n) *n = r.n;
+        return r.value;
+      }
+    return -1.0;
+  };
+  int n = 0;
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top1_at_strict"), 0.25);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4_at_strict"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top1@0.08"), 0.25);  // from the errors
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4@0.08"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "rare_top1", &n), 0.5);
+  EXPECT_EQ(n, 2);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "rare_top4"), 1.0);
+  EXPECT_NEAR(value("summary", "all", "sequence_top4"), 2.0 / 3, 1e-5);
+  EXPECT_NEAR(value("summary", "all", "sequence_equiv_top1"), 1.0 / 3, 1e-5);
+  EXPECT_NEAR(value("summary", "all", "sequence_equiv_top4"), 2.0 / 3, 1e-5);
+  EXPECT_DOUBLE_EQ(value("sequence_length", "2", "sequence_top1", &n), 1.0);
+  EXPECT_EQ(n, 1);
+  EXPECT_DOUBLE_EQ(value("sequence_length", "3", "sequence_equiv_top4", &n), 0.5);
+  EXPECT_EQ(n, 2);
+  EXPECT_DOUBLE_EQ(value("habit", "natural", "refused"), 0.25);
+  EXPECT_DOUBLE_EQ(value("protocol", "all", "rare_queries"), 0.5);
+  std::ifstream md(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Drawing habits"), std::string::npos);
+  EXPECT_NE(text.find("| natural | 3-5 | 50.0 | 75.0 | 50.0 | 100.0 | 25.0 |"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| default | descriptor | 50.0 / 75.0 | 25.0 / 50.0 | 50.0 / 100.0 (2) |"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

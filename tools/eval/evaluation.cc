@@ -119,12 +119,19 @@ std::vector<SingleQuery> MakeSingleQueries(const Bundle& bundle, const EvalOptio
     q.frame = rng.Below(std::max(m.playback_frames, 1));
     q.time_s = q.frame / m.playback_fps;
     q.azimuth = rng.Uniform(0, 2 * kPi);
-    q.elevation = rng.Uniform(0, o.sim.elevation_max_deg) * kPi / 180;
+    q.elevation = rng.Uniform(o.sim.elevation_min_deg, o.sim.elevation_max_deg) * kPi / 180;
     q.view_offset_deg = ViewOffsetDeg(q.azimuth);
     q.pose = bundle.PlaybackFrame(m, q.frame);
     Rng sim = SketchRng(o.seed, 1, i);
-    q.labelled = Label(SimulateSketch(q.pose, q.azimuth, q.elevation, o.sim, sim), &q.joints,
-                       &q.sketch_status);
+    const SimulatedSketch sketch = SimulateSketch(q.pose, q.azimuth, q.elevation, o.sim, sim);
+    q.strokes = static_cast<int>(sketch.strokes.size());
+    q.labelled = Label(sketch, &q.joints, &q.sketch_status);
+    if (o.rarity_draws > 0) {
+      Rng draws = SketchRng(o.seed, 4, i);
+      q.random_match_share =
+          RandomMatchShare(bundle, q.pose, o.rarity_draws, o.accept_error, draws);
+      q.rare = q.random_match_share < o.rare_share;
+    }
     out.push_back(q);
   }
   return out;
@@ -152,13 +159,14 @@ std::vector<SequenceQuery> MakeSequenceQueries(const Bundle& bundle, const EvalO
     std::sort(q.frames.begin(), q.frames.end());
     for (int k = 0; k < n; ++k) q.frames[k] += k * gap;
     q.azimuth = rng.Uniform(0, 2 * kPi);
-    q.elevation = rng.Uniform(0, o.sim.elevation_max_deg) * kPi / 180;
+    q.elevation = rng.Uniform(o.sim.elevation_min_deg, o.sim.elevation_max_deg) * kPi / 180;
     q.labelled = true;
     Rng sim = SketchRng(o.seed, 2, i);
     for (int f : q.frames) {
       Posture2D joints{};
-      q.labelled &= Label(
-          SimulateSketch(bundle.PlaybackFrame(*m, f), q.azimuth, q.elevation, o.sim, sim), &joints);
+      q.poses.push_back(bundle.PlaybackFrame(*m, f));
+      q.labelled &=
+          Label(SimulateSketch(q.poses.back(), q.azimuth, q.elevation, o.sim, sim), &joints);
       q.joints.push_back(joints);
     }
     out.push_back(std::move(q));
@@ -166,10 +174,64 @@ std::vector<SequenceQuery> MakeSequenceQueries(const Bundle& bundle, const EvalO
   return out;
 }
 
+const char* RankingName(RowRanking ranking) {
+  switch (ranking) {
+    case RowRanking::kDescriptorDistance:
+      return "descriptor";
+  }
+  return "?";
+}
+
+namespace {
+// The row's ranking in the engine's options.
+void ApplyRanking(RowRanking ranking, QueryOptions* single, SequenceOptions* sequence) {
+  (void)single, (void)sequence;
+  switch (ranking) {
+    case RowRanking::kDescriptorDistance:
+      // RANK-METHOD: with QueryOptions::method, say it here so the row stays the paper's
+      // pipeline when the engine's default changes: single->method = RankMethod::kDescriptor;
+      // (and the same for SequenceOptions if it gains one).
+      break;
+  }
+}
+}  // namespace
+
+double RandomMatchShare(const Bundle& bundle, const Pose3D& pose, int draws, double accept_error,
+                        Rng& rng) {
+  const int n = static_cast<int>(bundle.keyposes.size());
+  if (draws <= 0 || n == 0) return 1;
+  int hits = 0;
+  for (int d = 0; d < draws; ++d)
+    hits += PoseError(pose, bundle.KeyposePose(rng.Below(n)), true) <= accept_error;
+  return static_cast<double>(hits) / draws;
+}
+
+bool MotionHoldsInOrder(const Bundle& bundle, int motion, const std::vector<Pose3D>& poses,
+                        double accept_error) {
+  if (motion < 0 || static_cast<std::size_t>(motion) >= bundle.motions.size()) return false;
+  const BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion)];
+  std::vector<int> keys(static_cast<std::size_t>(m.keypose_count));
+  for (int k = 0; k < m.keypose_count; ++k) keys[static_cast<std::size_t>(k)] = m.first_keypose + k;
+  std::stable_sort(keys.begin(), keys.end(), [&](int a, int b) {
+    return bundle.keyposes[static_cast<std::size_t>(a)].time_s <
+           bundle.keyposes[static_cast<std::size_t>(b)].time_s;
+  });
+  // Greedy: each drawn posture takes the earliest acceptable key posture at or after the
+  // previous one's; if any in-order choice exists, this one does.
+  std::size_t at = 0;
+  for (const Pose3D& p : poses) {
+    while (at < keys.size() && PoseError(p, bundle.KeyposePose(keys[at]), true) > accept_error)
+      ++at;
+    if (at == keys.size()) return false;
+  }
+  return true;
+}
+
 std::unique_ptr<Method> Method::FromBundle(std::string name, const Bundle* bundle,
-                                           std::string* error) {
+                                           std::string* error, RowRanking ranking) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
+  m->ranking_ = ranking;
   if (!m->engine_.Init(bundle, error)) return nullptr;
   return m;
 }
@@ -274,6 +336,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
   MethodResult r;
   r.name = method.name();
   r.dims = method.dims();
+  r.ranking = method.ranking();
   const Bundle& b = method.engine().bundle();
   std::vector<Candidate> cands(kMaxTopK);
   for (const SingleQuery& q : singles) {
@@ -285,6 +348,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
         qo.top_k = 4;
         qo.distinct_motions = !several;
         qo.brute_force = o.brute_force || method.dims() > 128;
+        ApplyRanking(method.ranking(), &qo, nullptr);
         const int found = method.engine().QueryPosture(sq, qo, cands);
         for (int c = 0; c < found; ++c) {
           const Pose3D cand = b.KeyposePose(cands[c].keypose);
@@ -298,6 +362,9 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
           if (c == 0) s.first_error = e;
           s.top4 |= ok;
           s.top1 |= ok && c == 0;
+          const bool tight = e <= o.strict_accept_error;
+          s.tight4 |= tight;
+          s.tight1 |= tight && c == 0;
           const bool view_ok =
               ViewError(q.pose, q.azimuth, q.elevation, cand, cands[c].view) <= o.accept_error;
           s.view4 |= view_ok;
@@ -315,7 +382,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
   }
   std::vector<SequenceMatch> matches(4);
   for (const SequenceQuery& q : sequences) {
-    std::uint8_t rank = 0;
+    std::uint8_t rank = 0, equiv = 0;
     std::vector<SketchQuery> sq(q.joints.size());
     bool ok = q.labelled;
     for (std::size_t i = 0; ok && i < q.joints.size(); ++i)
@@ -323,12 +390,19 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
     if (ok) {
       SequenceOptions so;
       so.top_k = 4;
+      ApplyRanking(method.ranking(), nullptr, &so);
       QueryStatus status;
       const int found = method.engine().QuerySequence(sq, {}, so, matches, &status);
       for (int i = 0; i < found && !rank; ++i)
         if (matches[i].motion == q.motion) rank = static_cast<std::uint8_t>(i + 1);
+      // The source motion counts as holding its own frames, whatever the key-posture sampling.
+      for (int i = 0; i < found && !equiv; ++i)
+        if (matches[i].motion == q.motion ||
+            MotionHoldsInOrder(b, matches[i].motion, q.poses, o.accept_error))
+          equiv = static_cast<std::uint8_t>(i + 1);
     }
     r.seq_rank.push_back(rank);
+    r.seq_equiv_rank.push_back(equiv);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -345,7 +419,7 @@ std::vector<int> SketchFisherRanking(const Bundle& bundle, const EvalOptions& o,
   for (int i = 0; i < samples; ++i) {
     const int k = pick.Below(static_cast<int>(bundle.keyposes.size()));
     const double az = pick.Uniform(0, 2 * kPi);
-    const double el = pick.Uniform(0, o.sim.elevation_max_deg) * kPi / 180;
+    const double el = pick.Uniform(o.sim.elevation_min_deg, o.sim.elevation_max_deg) * kPi / 180;
     const Pose3D pose = bundle.KeyposePose(k);
     Descriptor clean{};
     ComputeDescriptor(ProjectPose(pose, az, el), quantiser, &clean);

@@ -32,9 +32,15 @@ void JointCoordinateFeatures(const Posture2D& posture, float* out);
 
 struct EvalOptions {
   std::uint64_t seed = 1;
-  int queries = 1000;           // single-posture queries
-  int sequences = 300;          // sequence queries (2..4 sketches)
-  double accept_error = 0.10;   // acceptable: PoseError <= this (body heights)
+  int queries = 1000;                 // single-posture queries
+  int sequences = 300;                // sequence queries (2..4 sketches)
+  double accept_error = 0.10;         // acceptable: PoseError <= this (body heights)
+  double strict_accept_error = 0.08;  // the strict threshold (about 13 cm mean joint error)
+  // Rare postures: a query frame is rare when fewer than rare_share of `rarity_draws` key
+  // postures drawn uniformly from the bundle (stream 4 of the seed, per query) are acceptable
+  // for it at accept_error. 0 draws: no rarity estimate (no query is rare).
+  int rarity_draws = 400;
+  double rare_share = 0.05;
   double same_motion_s = 0.5;   // "same motion" window
   double sequence_gap_s = 0.5;  // least time between two postures of a sequence
   SimulatorParams sim;
@@ -46,15 +52,19 @@ struct EvalOptions {
 struct SingleQuery {
   int motion = 0, frame = 0;  // playback frame of the motion
   double time_s = 0, azimuth = 0, elevation = 0, view_offset_deg = 0;
-  Pose3D pose{};          // the frame's 3D pose
-  bool labelled = false;  // LabelSketch accepted the strokes
-  int sketch_status = 0;  // its SketchStatus
-  Posture2D joints{};     // its output (pixels, y up)
+  Pose3D pose{};                  // the frame's 3D pose
+  bool labelled = false;          // LabelSketch accepted the strokes
+  int sketch_status = 0;          // its SketchStatus
+  int strokes = 0;                // how many strokes the simulator drew
+  Posture2D joints{};             // its output (pixels, y up)
+  double random_match_share = 1;  // share of random key postures acceptable for the frame
+  bool rare = false;              // random_match_share < EvalOptions::rare_share
 };
 
 struct SequenceQuery {
   int motion = 0;
   std::vector<int> frames;
+  std::vector<Pose3D> poses;  // the frames' 3D poses, for the posture-equivalent success
   double azimuth = 0, elevation = 0;
   bool labelled = false;  // every sketch of it was accepted
   std::vector<Posture2D> joints;
@@ -64,10 +74,19 @@ struct SequenceQuery {
 // uniformly; azimuth uniform on the circle, elevation uniform in [0, max]. The choice of
 // frames and views and each sketch's distortions come from separate streams of the seed, so
 // changing a simulator strength changes nothing else.
+// The elevation range is options.sim's [elevation_min_deg, elevation_max_deg].
 std::vector<SingleQuery> MakeSingleQueries(const Bundle& bundle, const EvalOptions& options);
 std::vector<SequenceQuery> MakeSequenceQueries(const Bundle& bundle, const EvalOptions& options);
 
 enum class FeatureKind : std::uint8_t { k2gpd, kLimbDirections, kJointCoordinates };
+
+// How a row ranks its candidates. Today every row ranks by the descriptor distance (the
+// paper's pipeline). RANK-METHOD: the retrieval stage is adding QueryOptions::method
+// (RankMethod::kDescriptor / RankMethod::kReranked); when it lands, add kReranked here, map
+// both in ApplyRanking (evaluation.cc) and add a re-ranked default row in sketchmo-eval's
+// kDefaultRows.
+enum class RowRanking : std::uint8_t { kDescriptorDistance };
+const char* RankingName(RowRanking ranking);  // "descriptor"
 
 // A retrieval method: an engine over its own index (a bundle sharing the main bundle's motions
 // and key postures but with its own features), or over the main bundle itself.
@@ -75,7 +94,8 @@ class Method {
  public:
   // The loaded bundle as it is: the kiosk's method.
   static std::unique_ptr<Method> FromBundle(std::string name, const Bundle* bundle,
-                                            std::string* error);
+                                            std::string* error,
+                                            RowRanking ranking = RowRanking::kDescriptorDistance);
   // The 2GPD restricted to `dims` (indices into the 783), from a precomputed full matrix
   // (KeyposeDescriptors) of `base`'s index points.
   static std::unique_ptr<Method> From2gpd(std::string name, const Bundle& base,
@@ -87,6 +107,7 @@ class Method {
   const std::string& name() const { return name_; }
   int dims() const { return engine_.bundle().dims; }
   FeatureKind kind() const { return kind_; }
+  RowRanking ranking() const { return ranking_; }
   // The query for a labelled sketch in all four labellings; false when not finite.
   bool Prepare(const Posture2D& joints, SketchQuery* out) const;
   Engine& engine() { return engine_; }
@@ -94,6 +115,7 @@ class Method {
  private:
   std::string name_;
   FeatureKind kind_ = FeatureKind::k2gpd;
+  RowRanking ranking_ = RowRanking::kDescriptorDistance;
   std::unique_ptr<Bundle> owned_;
   Engine engine_;
 };
@@ -103,13 +125,14 @@ class Method {
 std::vector<float> KeyposeDescriptors(const Bundle& bundle);
 
 struct SingleOutcome {
-  bool top1 = false, top4 = false;    // an acceptable posture among the first 1 / 4
-  bool top4_strict = false;           // ... with the labels as drawn
-  bool same1 = false, same4 = false;  // same motion within +-same_motion_s
-  bool top4_several = false;          // top 4 without one-per-motion diversification
-  bool view1 = false, view4 = false;  // 2D: the candidate as seen from its view (ViewError)
-  double best_error = 9;              // least PoseError among the 4 (9 when refused or none)
-  double first_error = 9;             // PoseError of the first candidate
+  bool top1 = false, top4 = false;      // an acceptable posture among the first 1 / 4
+  bool top4_strict = false;             // ... with the labels as drawn
+  bool tight1 = false, tight4 = false;  // acceptable at the strict threshold (strict_accept_error)
+  bool same1 = false, same4 = false;    // same motion within +-same_motion_s
+  bool top4_several = false;            // top 4 without one-per-motion diversification
+  bool view1 = false, view4 = false;    // 2D: the candidate as seen from its view (ViewError)
+  double best_error = 9;                // least PoseError among the 4 (9 when refused or none)
+  double first_error = 9;               // PoseError of the first candidate
 };
 
 // Mean 2D joint error in body heights (ChainHeight of `query`) between `query` seen from
@@ -124,8 +147,23 @@ struct MethodResult {
   int dims = 0;
   std::vector<SingleOutcome> single;   // per SingleQuery
   std::vector<std::uint8_t> seq_rank;  // per SequenceQuery: 1-based rank of the motion, 0 = none
+  // Per SequenceQuery: 1-based rank of the first motion that holds every drawn posture in
+  // order (MotionHoldsInOrder) or is the source motion; 0 = none.
+  std::vector<std::uint8_t> seq_equiv_rank;
+  RowRanking ranking = RowRanking::kDescriptorDistance;
   double seconds = 0;
 };
+
+// True when `motion` of `bundle` has key postures k_1 <= k_2 <= ... (in time; one key posture
+// may serve consecutive sketches) with PoseError(poses[i], k_i) <= accept_error, any
+// labelling: the motion holds every drawn posture in order.
+bool MotionHoldsInOrder(const Bundle& bundle, int motion, const std::vector<Pose3D>& poses,
+                        double accept_error);
+
+// Share of `draws` key postures drawn uniformly from `bundle` with `rng` that are acceptable
+// for `pose` (the rarity estimate of EvalOptions::rarity_draws).
+double RandomMatchShare(const Bundle& bundle, const Pose3D& pose, int draws, double accept_error,
+                        Rng& rng);
 
 MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
                        const std::vector<SequenceQuery>& sequences, const EvalOptions& options);

@@ -23,7 +23,7 @@ std::string OffsetLabel(int b) {
 double Share(int hits, int n) { return n ? static_cast<double>(hits) / n : 0; }
 
 // Acceptance thresholds (body heights) of the sensitivity table.
-constexpr double kThresholds[] = {0.05, 0.075, 0.1, 0.15, 0.2};
+constexpr double kThresholds[] = {0.05, 0.075, 0.08, 0.1, 0.15, 0.2};
 int Below(const std::vector<double>& v, double thr) {
   return static_cast<int>(std::count_if(v.begin(), v.end(), [&](double e) { return e <= thr; }));
 }
@@ -34,6 +34,10 @@ std::vector<std::string> Words(const std::string& s) {
   for (std::string w; in >> w;) out.push_back(w);
   if (out.empty()) out.push_back("other");
   return out;
+}
+
+int EquivRank(const MethodResult& m, std::size_t i) {
+  return i < m.seq_equiv_rank.size() ? m.seq_equiv_rank[i] : 0;
 }
 
 Tally Total(const ReportInput& in, const MethodResult& m) {
@@ -49,7 +53,16 @@ std::map<std::string, Tally> ByCategory(const ReportInput& in, const MethodResul
   for (std::size_t i = 0; i < m.seq_rank.size(); ++i)
     for (const std::string& w :
          Words(in.categories[static_cast<std::size_t>(in.sequences[i].motion)]))
-      out[w].AddSequence(in.sequences[i], m.seq_rank[i]);
+      out[w].AddSequence(in.sequences[i], m.seq_rank[i], EquivRank(m, i));
+  return out;
+}
+
+// Sequences by their number of sketches.
+std::map<int, Tally> ByLength(const ReportInput& in, const MethodResult& m) {
+  std::map<int, Tally> out;
+  for (std::size_t i = 0; i < m.seq_rank.size() && i < in.sequences.size(); ++i)
+    out[static_cast<int>(in.sequences[i].frames.size())].AddSequence(in.sequences[i], m.seq_rank[i],
+                                                                     EquivRank(m, i));
   return out;
 }
 
@@ -78,6 +91,12 @@ void CsvTally(std::ostream& o, const std::string& section, const std::string& me
     row("refused", t.refused, t.n);
     row("view_top1", t.view1, t.n);
     row("view_top4", t.view4, t.n);
+    row("single_top1_at_strict", t.tight1, t.n);
+    row("single_top4_at_strict", t.tight4, t.n);
+    if (t.rare_n) {
+      row("rare_top1", t.rare1, t.rare_n);
+      row("rare_top4", t.rare4, t.rare_n);
+    }
     for (double thr : kThresholds) {
       char top1[40], top4[40];  // (snprintf: GCC 12 warns falsely on string +, -Wrestrict)
       std::snprintf(top1, sizeof top1, "single_top1@%g", thr);
@@ -90,6 +109,8 @@ void CsvTally(std::ostream& o, const std::string& section, const std::string& me
     row("sequence_refused", t.seq_refused, t.seq_n);
     row("sequence_top1", t.seq1, t.seq_n);
     row("sequence_top4", t.seq4, t.seq_n);
+    row("sequence_equiv_top1", t.seq_equiv1, t.seq_n);
+    row("sequence_equiv_top4", t.seq_equiv4, t.seq_n);
   }
 }
 
@@ -181,15 +202,28 @@ void Tally::AddSingle(const SingleQuery& q, const SingleOutcome& s) {
   several4 += s.top4_several;
   view1 += s.view1;
   view4 += s.view4;
+  tight1 += s.tight1;
+  tight4 += s.tight4;
+  if (q.rare) {
+    ++rare_n;
+    rare1 += s.top1;
+    rare4 += s.top4;
+  }
+  if (q.strokes > 0) {
+    strokes_min = n == 1 || !strokes_min ? q.strokes : std::min(strokes_min, q.strokes);
+    strokes_max = std::max(strokes_max, q.strokes);
+  }
   best_error.push_back(s.best_error);
   first_error.push_back(s.first_error);
 }
 
-void Tally::AddSequence(const SequenceQuery& q, int rank) {
+void Tally::AddSequence(const SequenceQuery& q, int rank, int equiv_rank) {
   ++seq_n;
   seq_refused += !q.labelled;
   seq1 += rank == 1;
   seq4 += rank >= 1 && rank <= 4;
+  seq_equiv1 += equiv_rank == 1;
+  seq_equiv4 += equiv_rank >= 1 && equiv_rank <= 4;
 }
 
 Tally TallyOf(const std::vector<SingleQuery>& singles, const std::vector<SequenceQuery>& sequences,
@@ -198,7 +232,7 @@ Tally TallyOf(const std::vector<SingleQuery>& singles, const std::vector<Sequenc
   for (std::size_t i = 0; i < singles.size() && i < m.single.size(); ++i)
     t.AddSingle(singles[i], m.single[i]);
   for (std::size_t i = 0; i < sequences.size() && i < m.seq_rank.size(); ++i)
-    t.AddSequence(sequences[i], m.seq_rank[i]);
+    t.AddSequence(sequences[i], m.seq_rank[i], EquivRank(m, i));
   return t;
 }
 
@@ -214,7 +248,8 @@ std::string Percent(int hits, int n, bool with_interval) {
   return buf;
 }
 
-bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error) {
+bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error,
+                 int* version) {
   std::ifstream f(path);
   if (!f) {
     *error = path + ":0: cannot open";
@@ -226,11 +261,17 @@ bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::str
     *error = path + ":1: not a sketchmo-eval results file";
     return false;
   }
-  if (line.substr(magic.size()) != std::to_string(kResultsVersion)) {
-    *error = path + ":1: results version " + line.substr(magic.size()) + ", this reader reads " +
-             std::to_string(kResultsVersion);
+  // Version 2 added sections and metrics, not columns: version 1 rows read the same.
+  const std::string v = line.substr(magic.size());
+  int found = 0;
+  for (int k = kOldestResultsVersion; k <= kResultsVersion; ++k)
+    if (v == std::to_string(k)) found = k;
+  if (!found) {
+    *error = path + ":1: results version " + v + ", this reader reads " +
+             std::to_string(kOldestResultsVersion) + " to " + std::to_string(kResultsVersion);
     return false;
   }
+  if (version) *version = found;
   std::getline(f, line);  // header
   rows->clear();
   for (int n = 3; std::getline(f, line); ++n) {
@@ -283,8 +324,19 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
   }
   for (const TuneRow& t : in.tune) CsvTally(csv, "tune", t.variant, 0, t.setting, t.tally);
   for (const TuneRow& t : in.ablation) CsvTally(csv, "ablation", t.variant, 0, t.setting, t.tally);
+  for (const TuneRow& t : in.habits)
+    CsvTally(csv, "habit", t.variant, main.dims, t.setting, t.tally);
+  for (const MethodResult& m : in.methods)
+    for (const auto& [len, t] : ByLength(in, m))
+      CsvTally(csv, "sequence_length", m.name, m.dims, std::to_string(len), t);
   csv << "protocol,oracle,0,all," << in.singles.size() << ",acceptable_keypose_exists," << in.oracle
       << '\n';
+  {
+    const int rare = static_cast<int>(std::count_if(in.singles.begin(), in.singles.end(),
+                                                    [](const SingleQuery& q) { return q.rare; }));
+    csv << "protocol,rarity,0,all," << in.singles.size() << ",rare_queries,"
+        << Share(rare, static_cast<int>(in.singles.size())) << '\n';
+  }
   if (!WriteFile(fs::path(dir) / "results.csv", csv.str(), error)) return false;
 
   // Dimension sweep plot: LS smallest at each size, baselines as dashed levels.
@@ -349,6 +401,18 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
      << " body heights after root and yaw alignment (any left/right labelling); same motion: "
         "within ±"
      << in.options.same_motion_s << " s\n";
+  {
+    const SimulatorParams& sp = in.options.sim;
+    const int rare = static_cast<int>(std::count_if(in.singles.begin(), in.singles.end(),
+                                                    [](const SingleQuery& q) { return q.rare; }));
+    md << "- views: azimuth uniform on the circle, elevation uniform in [" << sp.elevation_min_deg
+       << "°, " << sp.elevation_max_deg << "°]; drawing habit of the main queries: " << in.habit
+       << "\n";
+    md << "- strict threshold: " << in.options.strict_accept_error
+       << " body heights; rare postures: fewer than " << 100 * in.options.rare_share << "% of "
+       << in.options.rarity_draws << " random key postures acceptable (" << rare << " of "
+       << in.singles.size() << " queries)\n";
+  }
   md << "- ceiling: for "
      << Percent(static_cast<int>(std::lround(in.oracle * in.singles.size())),
                 static_cast<int>(in.singles.size()))
@@ -371,6 +435,21 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
        << Percent(t.several4, t.n) << " | " << Percent(t.seq1, t.seq_n) << " | "
        << Percent(t.seq4, t.seq_n, true) << " | " << Percent(t.refused, t.n) << " / "
        << Percent(t.seq_refused, t.seq_n) << " | " << secs << " |\n";
+  }
+  md << "\n### Stricter measures (top-1 / top-4 %)\n\nStrict: the threshold "
+     << in.options.strict_accept_error
+     << ". Rare: only the rare postures. Sequences: the source motion, or a posture-equivalent "
+        "motion (one that holds every drawn posture in order, 3D test per posture; the source "
+        "motion counts).\n\n| method | ranking | single | single @strict | rare (n) | sequence, "
+        "source motion | sequence, posture-equivalent |\n|---|---|---|---|---|---|---|\n";
+  for (const MethodResult& m : in.methods) {
+    const Tally t = Total(in, m);
+    md << "| " << m.name << " | " << RankingName(m.ranking) << " | " << Percent(t.top1, t.n)
+       << " / " << Percent(t.top4, t.n) << " | " << Percent(t.tight1, t.n) << " / "
+       << Percent(t.tight4, t.n) << " | " << Percent(t.rare1, t.rare_n) << " / "
+       << Percent(t.rare4, t.rare_n) << " (" << t.rare_n << ") | " << Percent(t.seq1, t.seq_n)
+       << " / " << Percent(t.seq4, t.seq_n) << " | " << Percent(t.seq_equiv1, t.seq_n) << " / "
+       << Percent(t.seq_equiv4, t.seq_n) << " |\n";
   }
   md << "\n### Acceptance threshold sensitivity (single top-1 / top-4 %)\n\n| method |";
   for (double thr : kThresholds) md << " <= " << thr << " |";
@@ -396,7 +475,8 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
     }
     md << "\n";
   }
-  md << "## By view offset (single top-4 %)\n\n![accuracy by view offset](view_offset.svg)\n\n"
+  md << "## By view offset (single top-1 / top-4 %)\n\n![accuracy by view "
+        "offset](view_offset.svg)\n\n"
         "| method |";
   for (int b = 0; b < kOffsetBins; ++b) md << ' ' << OffsetLabel(b) << "° |";
   md << "\n|---|";
@@ -405,7 +485,7 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
   for (const MethodResult& m : in.methods) {
     md << "| " << m.name << " |";
     for (const Tally& t : ByOffset(in, m))
-      md << ' ' << Percent(t.top4, t.n) << " (" << t.n << ") |";
+      md << ' ' << Percent(t.top1, t.n) << " / " << Percent(t.top4, t.n) << " (" << t.n << ") |";
     md << "\n";
   }
   md << "\n## By category (" << main.name
@@ -415,6 +495,41 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
   for (const auto& [cat, t] : ByCategory(in, main))
     md << "| " << cat << " | " << t.n << " | " << Percent(t.top1, t.n) << " | "
        << Percent(t.top4, t.n) << " | " << t.seq_n << " | " << Percent(t.seq4, t.seq_n) << " |\n";
+  {
+    const std::map<int, Tally> lengths = ByLength(in, main);
+    if (!lengths.empty()) {
+      md << "\n## Sequences by length (" << main.name
+         << ")\n\n| sketches | sequences | source motion top-1 % | source motion top-4 % | "
+            "posture-equivalent top-1 % | posture-equivalent top-4 % | refused % |\n"
+            "|---|---|---|---|---|---|---|\n";
+      for (const auto& [len, t] : lengths)
+        md << "| " << len << " | " << t.seq_n << " | " << Percent(t.seq1, t.seq_n) << " | "
+           << Percent(t.seq4, t.seq_n) << " | " << Percent(t.seq_equiv1, t.seq_n) << " | "
+           << Percent(t.seq_equiv4, t.seq_n) << " | " << Percent(t.seq_refused, t.seq_n) << " |\n";
+    }
+  }
+  if (!in.habits.empty()) {
+    md << "\n## Drawing habits (" << main.name
+       << "; same frames and views, each habit alone, then the natural mix)\n\nEach row draws "
+          "every query in one habit (SIMULATOR.md §Habits); the paper row is the paper's five "
+          "strokes, body first. Refused sketches count as failures.\n\n| habit | strokes | "
+          "single top-1 % | single top-4 % | top-4 @strict % | rare top-4 % | refused % | "
+          "sequence top-4 % (source / posture-equivalent) | sequences refused % |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
+    for (const TuneRow& r : in.habits) {
+      const Tally& t = r.tally;
+      char strokes[32];  // (snprintf: GCC 12 warns falsely on string +, -Wrestrict)
+      std::snprintf(strokes, sizeof strokes, t.strokes_max != t.strokes_min ? "%d-%d" : "%d",
+                    t.strokes_min, t.strokes_max);
+      md << "| " << r.setting << " | " << strokes << " | "
+         << Percent(t.top1, t.n) << " | " << Percent(t.top4, t.n) << " | " << Percent(t.tight4, t.n)
+         << " | " << Percent(t.rare4, t.rare_n) << " | " << Percent(t.refused, t.n) << " | "
+         << Percent(t.seq4, t.seq_n) << " / " << Percent(t.seq_equiv4, t.seq_n) << " | "
+         << Percent(t.seq_refused, t.seq_n) << " |\n";
+    }
+    md << "\nRefusals by reason (single queries):\n\n";
+    for (const TuneRow& r : in.habits) md << "- " << r.setting << ": " << r.note << "\n";
+  }
   if (!in.tune.empty()) {
     md << "\n## Build options (the default method rebuilt with one option changed)\n\n| option "
           "| setting | single top-1 % | single top-4 % | same motion top-4 % | top-4 several "

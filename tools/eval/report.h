@@ -10,16 +10,23 @@
 
 namespace sketchmo::eval {
 
-inline constexpr int kResultsVersion = 1;
+// Version 2: the strict threshold, rare-posture, posture-equivalent sequence, habit and
+// sequence-length rows (RESULTS.md). ReadResults reads versions 1 and 2.
+inline constexpr int kResultsVersion = 2;
+inline constexpr int kOldestResultsVersion = 1;
 
 // Counts over a subset of the queries.
 struct Tally {
   int n = 0, refused = 0, top1 = 0, top4 = 0, strict4 = 0, same1 = 0, same4 = 0, several4 = 0;
   int view1 = 0, view4 = 0;
+  int tight1 = 0, tight4 = 0;            // at the strict threshold (strict4: labels as drawn)
+  int rare_n = 0, rare1 = 0, rare4 = 0;  // rare postures only
+  int strokes_min = 0, strokes_max = 0;  // strokes drawn per sketch (0 when unknown)
   int seq_n = 0, seq_refused = 0, seq1 = 0, seq4 = 0;
+  int seq_equiv1 = 0, seq_equiv4 = 0;           // a posture-equivalent motion among the first 1 / 4
   std::vector<double> best_error, first_error;  // per single query, for other thresholds
   void AddSingle(const SingleQuery& q, const SingleOutcome& s);
-  void AddSequence(const SequenceQuery& q, int rank);
+  void AddSequence(const SequenceQuery& q, int rank, int equiv_rank);
 };
 
 // The tally of a method's result over all its queries (sequences only when it ran them).
@@ -34,6 +41,7 @@ struct TuneRow {
   std::string variant, setting;
   Tally tally;
   double build_seconds = 0;
+  std::string note;  // e.g. the refusals by reason (habit rows)
 };
 
 struct ReportInput {
@@ -47,6 +55,8 @@ struct ReportInput {
   std::vector<MethodResult> sweep;      // LS smallest at growing dims
   std::vector<TuneRow> tune;
   std::vector<TuneRow> ablation;  // the default method with one distortion off
+  std::vector<TuneRow> habits;    // the default method on each drawing habit (HabitRow)
+  std::string habit = "paper";    // the habit of the main queries
   double oracle = 0;
   std::string notes;  // extra lines for the report (checks, mismatches)
 };
@@ -61,8 +71,11 @@ struct ResultRow {
   double value = 0;
 };
 
-// Reads a results.csv; false with *error ("PATH:LINE: what") on another version or a bad row.
-bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error);
+// Reads a results.csv of version kOldestResultsVersion..kResultsVersion (its version in
+// *version when not null); false with *error ("PATH:LINE: what") on another version or a bad
+// row.
+bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error,
+                 int* version = nullptr);
 
 // Writes results.csv, sweep.svg, view_offset.svg and report.md into `dir` (created). False
 // with *error set when a file cannot be written.

@@ -61,36 +61,85 @@ void Log(const MethodResult& r, const std::vector<SingleQuery>& singles,
                Percent(t.seq4, t.seq_n).c_str(), r.seconds);
 }
 
-}  // namespace
+// The refused sketches by LabelSketch's reason: ` 3 "message" (status 6)`, or "none".
+std::string RefusalNote(const std::vector<SingleQuery>& singles) {
+  std::map<int, int> refusals;
+  for (const SingleQuery& q : singles)
+    if (!q.labelled) ++refusals[q.sketch_status];
+  std::ostringstream s;
+  if (refusals.empty()) s << "none";
+  for (const auto& [status, n] : refusals)
+    s << (s.tellp() > 0 ? " " : "") << n << " \""
+      << SketchStatusMessage(static_cast<SketchStatus>(status)) << "\" (status " << status << ")";
+  return s.str();
+}
 
-int main(int argc, char** argv) {
-  Context cx;
+// The command line, parsed.
+struct Cli {
   std::string bundle_path, out_dir;
-  EvalOptions eo;
   std::string sweep_list = "10,20,30,40,60,81,120,200,300,500,783";
-  bool baselines = true, tune = false;
-  int random_draws = 3;
+  std::string habit = "paper";
+  bool baselines = true, tune = false, ablation = false, habits = true, elevation_v1 = false;
+  int random_draws = 3, fisher_samples = 2000;
+};
+
+// A row of the default bundle: its name suffix and how it ranks (RowRanking). RANK-METHOD:
+// the re-ranked default row is one more line here once RowRanking::kReranked exists.
+struct RowSetup {
+  const char* suffix;
+  RowRanking ranking;
+};
+constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kDescriptorDistance}};
+
+// Everything one run carries from stage to stage.
+struct Run {
+  Context cx;
+  Cli cli;
+  EvalOptions eo;
+  Bundle bundle;
+  ReportInput in;
+  std::ostringstream notes;
+  std::vector<float> full;                     // the 783-dim 2GPD of every index point
+  std::vector<int> ranked_small, ranked_high;  // dims by Laplacian Score (needs the corpus)
+  std::string error;
+};
+
+// Stage 0: the command line. Returns -1 to go on, else the exit code.
+int ParseCommandLine(int argc, char** argv, Run* run) {
+  Cli& c = run->cli;
+  EvalOptions& eo = run->eo;
   CLI::App app{"sketchmo-eval: simulated-sketch evaluation of sketchmo (tools/eval/EVAL.md)"};
-  app.add_option("--bundle", bundle_path, "evaluate this bundle (no build)");
-  app.add_option("--corpus", cx.corpus, "build the default bundle from this motion folder");
-  app.add_option("--out", out_dir, "folder for results.csv, *.svg and report.md")->required();
+  app.add_option("--bundle", c.bundle_path, "evaluate this bundle (no build)");
+  app.add_option("--corpus", run->cx.corpus, "build the default bundle from this motion folder");
+  app.add_option("--out", c.out_dir, "folder for results.csv, *.svg and report.md")->required();
   app.add_option("--seed", eo.seed, "seed of the queries and the simulator");
   app.add_option("--queries", eo.queries, "single-posture queries")->check(CLI::Range(1, 1000000));
   app.add_option("--sequences", eo.sequences, "sequence queries")->check(CLI::Range(0, 1000000));
   app.add_option("--accept", eo.accept_error, "acceptable mean joint error, body heights");
-  app.add_option("--sweep", sweep_list, "comma-separated dims of the LS sweep (needs --corpus)");
-  app.add_option("--random-draws", random_draws, "random 81-dim subsets")->check(CLI::Range(0, 20));
-  app.add_flag("!--no-baselines", baselines, "only the default method");
-  app.add_flag("--tune", tune, "rebuild with each build option changed (needs --corpus)");
+  app.add_option("--strict-accept", eo.strict_accept_error,
+                 "the strict threshold, body heights (default 0.08)");
+  app.add_option("--rarity-draws", eo.rarity_draws,
+                 "random key postures per query for the rare-posture bucket (0: off)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--sweep", c.sweep_list, "comma-separated dims of the LS sweep (needs --corpus)");
+  app.add_option("--random-draws", c.random_draws, "random 81-dim subsets")
+      ->check(CLI::Range(0, 20));
+  app.add_flag("!--no-baselines", c.baselines, "only the default method");
+  app.add_flag("--tune", c.tune, "rebuild with each build option changed (needs --corpus)");
   app.add_flag("--brute-force", eo.brute_force, "scan every point instead of the k-d tree");
-  app.add_option("-j,--threads", cx.threads, "builder threads")->check(CLI::Range(1, 64));
-  bool ablation = false;
-  int fisher_samples = 2000;
-  app.add_option("--fisher-samples", fisher_samples,
+  app.add_option("-j,--threads", run->cx.threads, "builder threads")->check(CLI::Range(1, 64));
+  app.add_option("--fisher-samples", c.fisher_samples,
                  "key postures sketched for the experimental sketch-fisher-81 (0: off)");
-  app.add_flag("--ablation", ablation, "rerun the default method with each distortion off");
+  app.add_flag("--ablation", c.ablation, "rerun the default method with each distortion off");
+  app.add_option("--habit", c.habit,
+                 "drawing habit of the main queries: paper, head-loop, head-dot, body-not-first, "
+                 "arms-one-stroke, legs-one-stroke, arms-and-legs-one-stroke, natural");
+  app.add_flag("!--no-habits", c.habits, "no per-habit rows");
   SimulatorParams& sp = eo.sim;
+  app.add_option("--sim-elevation-min", sp.elevation_min_deg, "smallest elevation, degrees");
   app.add_option("--sim-elevation", sp.elevation_max_deg, "largest elevation, degrees");
+  app.add_flag("--elevation-v1", c.elevation_v1,
+               "elevation in [0, 15] degrees, the range of protocol version 1");
   app.add_option("--sim-bone-scale", sp.bone_scale, "bone length factor spread");
   app.add_option("--sim-rotation", sp.rotation_deg, "figure rotation s.d., degrees");
   app.add_option("--sim-jitter", sp.joint_jitter, "joint jitter s.d., body heights");
@@ -100,266 +149,346 @@ int main(int argc, char** argv) {
   app.add_option("--sim-gap", sp.attach_gap, "limb root offset, body heights");
   app.add_option("--sim-tremor", sp.tremor_px, "hand tremor s.d., pixels");
   CLI11_PARSE(app, argc, argv);
-  if (bundle_path.empty() == cx.corpus.empty()) {
+  if (c.bundle_path.empty() == run->cx.corpus.empty()) {
     std::fprintf(stderr, "sketchmo-eval: give exactly one of --bundle and --corpus\n");
     return 2;
   }
-  if (!cx.corpus.empty() && !fs::is_directory(cx.corpus)) {
-    std::fprintf(stderr, "sketchmo-eval: %s: not a folder\n", cx.corpus.c_str());
+  if (!run->cx.corpus.empty() && !fs::is_directory(run->cx.corpus)) {
+    std::fprintf(stderr, "sketchmo-eval: %s: not a folder\n", run->cx.corpus.c_str());
     return 2;
   }
-  cx.scratch = (fs::temp_directory_path() / ("sketchmo-eval-" + std::to_string(getpid()))).string();
-  fs::create_directories(cx.scratch);
-  std::string error;
-  auto fail = [&](const std::string& what) {
-    std::fprintf(stderr, "sketchmo-eval: %s\n", what.c_str());
-    fs::remove_all(cx.scratch);
-    return 1;
-  };
+  HabitRow row;
+  if (!HabitFromName(c.habit, &row)) {
+    std::fprintf(stderr, "sketchmo-eval: --habit %s: not a habit (see --help)\n", c.habit.c_str());
+    return 2;
+  }
+  sp.habits = HabitsOf(row);
+  if (c.elevation_v1) sp.elevation_min_deg = 0, sp.elevation_max_deg = 15;
+  if (sp.elevation_min_deg > sp.elevation_max_deg) {
+    std::fprintf(stderr, "sketchmo-eval: --sim-elevation-min is above --sim-elevation\n");
+    return 2;
+  }
+  std::ostringstream cmd;
+  cmd << "build/release/tools/eval/sketchmo-eval";
+  for (int i = 1; i < argc; ++i) cmd << ' ' << argv[i];
+  run->in.command = cmd.str();
+  run->in.habit = c.habit;
+  return -1;
+}
 
-  Bundle bundle;
+// Stage 1: the bundle, loaded or built with sketchmo-build's defaults, and what it is.
+bool LoadOrBuildBundle(Run* run) {
   std::string note;
-  if (!bundle_path.empty()) {
-    const BundleLoadResult r = LoadBundle(bundle_path, &bundle);
-    if (!r.ok) return fail(r.error);
-    note = bundle_path;
-  } else if (!BuildAndLoad(cx, builder::BuildOptions{}, "default", &bundle, nullptr, &error)) {
-    return fail(error);
+  if (!run->cli.bundle_path.empty()) {
+    const BundleLoadResult r = LoadBundle(run->cli.bundle_path, &run->bundle);
+    if (!r.ok) {
+      run->error = r.error;
+      return false;
+    }
+    note = run->cli.bundle_path;
+  } else if (!BuildAndLoad(run->cx, builder::BuildOptions{}, "default", &run->bundle, nullptr,
+                           &run->error)) {
+    return false;
   } else {
-    note = cx.corpus + " built with sketchmo-build's defaults";
+    note = run->cx.corpus + " built with sketchmo-build's defaults";
   }
-  {
-    std::ostringstream s;
-    const std::string* hash = bundle.Meta("content_hash");
-    s << note << " (" << bundle.motions.size() << " motions, " << bundle.keyposes.size()
-      << " key postures, " << bundle.point_count() << " index points, " << bundle.dims
-      << " dims, selection " << bundle.selection << ", n_d/n_a/n_s " << bundle.params.distance_bins
-      << '/' << bundle.params.angle_bins << '/' << bundle.params.direction_sectors
-      << ", content hash " << (hash ? *hash : "?") << ")";
-    note = s.str();
-  }
+  const Bundle& bundle = run->bundle;
+  std::ostringstream s;
+  const std::string* hash = bundle.Meta("content_hash");
+  s << note << " (" << bundle.motions.size() << " motions, " << bundle.keyposes.size()
+    << " key postures, " << bundle.point_count() << " index points, " << bundle.dims
+    << " dims, selection " << bundle.selection << ", n_d/n_a/n_s " << bundle.params.distance_bins
+    << '/' << bundle.params.angle_bins << '/' << bundle.params.direction_sectors
+    << ", content hash " << (hash ? *hash : "?") << ")";
+  run->in.bundle_note = s.str();
+  run->in.options = run->eo;
+  for (const BundleMotion& m : bundle.motions) run->in.categories.push_back(m.categories);
+  return true;
+}
 
-  ReportInput in;
-  in.options = eo;
-  in.bundle_note = note;
-  for (const BundleMotion& m : bundle.motions) in.categories.push_back(m.categories);
-  {
-    std::ostringstream cmd;
-    cmd << "build/release/tools/eval/sketchmo-eval";
-    for (int i = 1; i < argc; ++i) cmd << ' ' << argv[i];
-    in.command = cmd.str();
-  }
-  in.singles = MakeSingleQueries(bundle, eo);
-  in.sequences = MakeSequenceQueries(bundle, eo);
-  in.oracle = OracleShare(bundle, in.singles, eo.accept_error);
+// Stage 2: the queries every method shares, and the ceiling.
+void MakeQueries(Run* run) {
+  ReportInput& in = run->in;
+  in.singles = MakeSingleQueries(run->bundle, run->eo);
+  in.sequences = MakeSequenceQueries(run->bundle, run->eo);
+  in.oracle = OracleShare(run->bundle, in.singles, run->eo.accept_error);
   std::fprintf(stderr, "%zu queries, %zu sequences, acceptable key posture exists for %.1f%%\n",
                in.singles.size(), in.sequences.size(), 100 * in.oracle);
+}
 
-  auto run = [&](Method* m) {
-    MethodResult r = RunMethod(*m, in.singles, in.sequences, eo);
-    Log(r, in.singles, in.sequences);
-    return r;
+MethodResult RunLogged(Method* m, const Run& run) {
+  MethodResult r = RunMethod(*m, run.in.singles, run.in.sequences, run.eo);
+  Log(r, run.in.singles, run.in.sequences);
+  return r;
+}
+
+// Stage 3: the default bundle's rows (methods[0] is the kiosk's).
+bool RunDefaultRows(Run* run) {
+  for (const RowSetup& row : kDefaultRows) {
+    std::unique_ptr<Method> m = Method::FromBundle(
+        "default-" + std::to_string(run->bundle.dims) + "-" + run->bundle.selection + row.suffix,
+        &run->bundle, &run->error, row.ranking);
+    if (!m) return false;
+    run->in.methods.push_back(RunLogged(m.get(), *run));
+  }
+  return true;
+}
+
+// Stage 4: the recomputed 2GPD of the index points, checked against the stored features.
+void RecomputeDescriptors(Run* run) {
+  const Bundle& bundle = run->bundle;
+  run->full = KeyposeDescriptors(bundle);
+  // The recomputed descriptors must be the builder's (they come from float32 poses).
+  std::size_t differ = 0;
+  for (std::size_t p = 0; p < bundle.point_count(); ++p)
+    for (int i = 0; i < bundle.dims; ++i)
+      differ +=
+          run->full[p * kDimensionCount + static_cast<std::size_t>(bundle.selected_dims[i])] !=
+          bundle.features[p * static_cast<std::size_t>(bundle.dims) + i];
+  run->notes << "- recomputed descriptors differ from the bundle's stored features in " << differ
+             << " of " << bundle.point_count() * static_cast<std::size_t>(bundle.dims)
+             << " values\n";
+}
+
+// Stage 5: Laplacian Scores of every dimension: the same build with all dims kept.
+bool RankByLaplacianScore(Run* run) {
+  if (run->cx.corpus.empty()) return true;
+  builder::BuildOptions all;
+  all.dims = kDimensionCount;
+  Bundle scored;
+  if (!BuildAndLoad(run->cx, all, "scores", &scored, nullptr, &run->error)) return false;
+  std::vector<int>& small = run->ranked_small;
+  for (int d = 0; d < kDimensionCount; ++d)
+    if (std::isfinite(scored.selected_scores[static_cast<std::size_t>(d)])) small.push_back(d);
+  std::stable_sort(small.begin(), small.end(), [&](int a, int b) {
+    return scored.selected_scores[static_cast<std::size_t>(a)] <
+           scored.selected_scores[static_cast<std::size_t>(b)];
+  });
+  run->ranked_high = small;
+  std::stable_sort(run->ranked_high.begin(), run->ranked_high.end(), [&](int a, int b) {
+    return scored.selected_scores[static_cast<std::size_t>(a)] >
+           scored.selected_scores[static_cast<std::size_t>(b)];
+  });
+  run->notes << "- non-constant dimensions: " << small.size() << " of 783; the " << run->bundle.dims
+             << " smallest-LS dims "
+             << (Prefix(small, run->bundle.dims) == run->bundle.selected_dims ? "equal"
+                                                                              : "differ from")
+             << " the bundle's selection (the builder skips dims correlated with one already "
+                "kept, --max-correlation; `ls-smallest-81-plain` is the plain ranking)\n";
+  return true;
+}
+
+// Stage 6: the baseline rows, on the same queries.
+bool RunBaselines(Run* run) {
+  const Bundle& bundle = run->bundle;
+  const std::vector<float>& full = run->full;
+  std::string* error = &run->error;
+  std::vector<std::unique_ptr<Method>> methods;
+  std::vector<int> every(kDimensionCount);
+  std::iota(every.begin(), every.end(), 0);
+  methods.push_back(Method::From2gpd("2gpd-all-783", bundle, full, every, error));
+  if (!run->ranked_small.empty())
+    methods.push_back(Method::From2gpd("ls-smallest-81-plain", bundle, full,
+                                       Prefix(run->ranked_small, 81), error));
+  if (!run->ranked_high.empty())
+    methods.push_back(
+        Method::From2gpd("ls-highest-81", bundle, full, Prefix(run->ranked_high, 81), error));
+  Rng rng(run->eo.seed * 2 + 3);
+  for (int r = 0; r < run->cli.random_draws; ++r) {
+    std::vector<int> dims = every;
+    for (int i = 0; i < 81; ++i) std::swap(dims[i], dims[i + rng.Below(kDimensionCount - i)]);
+    methods.push_back(Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full,
+                                       Prefix(dims, 81), error));
+  }
+  if (run->cli.fisher_samples > 0) {
+    const std::vector<int> ranked = SketchFisherRanking(bundle, run->eo, run->cli.fisher_samples);
+    methods.push_back(
+        Method::From2gpd("sketch-fisher-81", bundle, full, Prefix(ranked, 81), error));
+  }
+  methods.push_back(
+      Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections, error));
+  methods.push_back(
+      Method::FromFeatures("joint-coordinates", bundle, FeatureKind::kJointCoordinates, error));
+  for (auto& m : methods) {
+    if (!m) return false;
+    run->in.methods.push_back(RunLogged(m.get(), *run));
+    m.reset();
+  }
+  return true;
+}
+
+// Stage 7: the builder's own selection at k dims (its decorrelation needs its sample rows).
+bool RunSweep(Run* run) {
+  if (run->ranked_small.empty()) return true;
+  std::stringstream ss(run->cli.sweep_list);
+  for (std::string cell; std::getline(ss, cell, ',');) {
+    const int k = std::atoi(cell.c_str());
+    if (k < 1) continue;
+    builder::BuildOptions at_k;
+    at_k.dims = k;
+    Bundle selected;
+    if (!BuildAndLoad(run->cx, at_k, "sweep", &selected, nullptr, &run->error)) return false;
+    auto m = Method::From2gpd("ls-smallest-" + std::to_string(k), run->bundle, run->full,
+                              selected.selected_dims, &run->error);
+    if (!m) return false;
+    // Single postures only: the sweep is the paper's accuracy-vs-dimension curve, and
+    // sequences at hundreds of dims cost minutes (the sequence search uses the tree).
+    MethodResult r = RunMethod(*m, run->in.singles, {}, run->eo);
+    r.seq_rank.clear();
+    r.seq_equiv_rank.clear();
+    Log(r, run->in.singles, {});
+    run->in.sweep.push_back(std::move(r));
+  }
+  return true;
+}
+
+// Stage 8 (--tune): the default rebuilt with one build option changed at a time.
+bool RunTuning(Run* run) {
+  struct Variant {
+    std::string option, setting;
+    builder::BuildOptions o;
   };
-  std::unique_ptr<Method> main_method = Method::FromBundle(
-      "default-" + std::to_string(bundle.dims) + "-" + bundle.selection, &bundle, &error);
-  if (!main_method) return fail(error);
-  in.methods.push_back(run(main_method.get()));
-  main_method.reset();
-
-  std::ostringstream notes;
-  if (baselines || !cx.corpus.empty()) {
-    const std::vector<float> full = KeyposeDescriptors(bundle);
-    // The recomputed descriptors must be the builder's (they come from float32 poses).
-    std::size_t differ = 0;
-    for (std::size_t p = 0; p < bundle.point_count(); ++p)
-      for (int i = 0; i < bundle.dims; ++i)
-        differ += full[p * kDimensionCount + static_cast<std::size_t>(bundle.selected_dims[i])] !=
-                  bundle.features[p * static_cast<std::size_t>(bundle.dims) + i];
-    notes << "- recomputed descriptors differ from the bundle's stored features in " << differ
-          << " of " << bundle.point_count() * static_cast<std::size_t>(bundle.dims) << " values\n";
-    // Laplacian Scores of every dimension: the same build with all dims kept.
-    std::vector<int> ranked_small, ranked_high;
-    if (!cx.corpus.empty()) {
-      builder::BuildOptions all;
-      all.dims = kDimensionCount;
-      Bundle scored;
-      if (!BuildAndLoad(cx, all, "scores", &scored, nullptr, &error)) return fail(error);
-      for (int d = 0; d < kDimensionCount; ++d)
-        if (std::isfinite(scored.selected_scores[static_cast<std::size_t>(d)]))
-          ranked_small.push_back(d);
-      std::stable_sort(ranked_small.begin(), ranked_small.end(), [&](int a, int b) {
-        return scored.selected_scores[static_cast<std::size_t>(a)] <
-               scored.selected_scores[static_cast<std::size_t>(b)];
-      });
-      ranked_high = ranked_small;
-      std::stable_sort(ranked_high.begin(), ranked_high.end(), [&](int a, int b) {
-        return scored.selected_scores[static_cast<std::size_t>(a)] >
-               scored.selected_scores[static_cast<std::size_t>(b)];
-      });
-      notes << "- non-constant dimensions: " << ranked_small.size() << " of 783; the "
-            << bundle.dims << " smallest-LS dims "
-            << (Prefix(ranked_small, bundle.dims) == bundle.selected_dims ? "equal" : "differ from")
-            << " the bundle's selection (the builder skips dims correlated with one already "
-               "kept, --max-correlation; `ls-smallest-81-plain` is the plain ranking)\n";
-    }
-    std::vector<std::unique_ptr<Method>> methods;
-    if (baselines) {
-      std::vector<int> every(kDimensionCount);
-      std::iota(every.begin(), every.end(), 0);
-      methods.push_back(Method::From2gpd("2gpd-all-783", bundle, full, every, &error));
-      if (!ranked_small.empty())
-        methods.push_back(Method::From2gpd("ls-smallest-81-plain", bundle, full,
-                                           Prefix(ranked_small, 81), &error));
-      if (!ranked_high.empty())
-        methods.push_back(
-            Method::From2gpd("ls-highest-81", bundle, full, Prefix(ranked_high, 81), &error));
-      Rng rng(eo.seed * 2 + 3);
-      for (int r = 0; r < random_draws; ++r) {
-        std::vector<int> dims = every;
-        for (int i = 0; i < 81; ++i) std::swap(dims[i], dims[i + rng.Below(kDimensionCount - i)]);
-        methods.push_back(Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full,
-                                           Prefix(dims, 81), &error));
-      }
-      if (fisher_samples > 0) {
-        const std::vector<int> ranked = SketchFisherRanking(bundle, eo, fisher_samples);
-        methods.push_back(
-            Method::From2gpd("sketch-fisher-81", bundle, full, Prefix(ranked, 81), &error));
-      }
-      methods.push_back(
-          Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections, &error));
-      methods.push_back(Method::FromFeatures("joint-coordinates", bundle,
-                                             FeatureKind::kJointCoordinates, &error));
-    }
-    for (auto& m : methods) {
-      if (!m) return fail(error);
-      in.methods.push_back(run(m.get()));
-      m.reset();
-    }
-    if (!ranked_small.empty()) {
-      std::stringstream ss(sweep_list);
-      for (std::string cell; std::getline(ss, cell, ',');) {
-        const int k = std::atoi(cell.c_str());
-        if (k < 1) continue;
-        // The builder's own selection at k dims (its decorrelation needs its sample rows).
-        builder::BuildOptions at_k;
-        at_k.dims = k;
-        Bundle selected;
-        if (!BuildAndLoad(cx, at_k, "sweep", &selected, nullptr, &error)) return fail(error);
-        auto m = Method::From2gpd("ls-smallest-" + std::to_string(k), bundle, full,
-                                  selected.selected_dims, &error);
-        if (!m) return fail(error);
-        // Single postures only: the sweep is the paper's accuracy-vs-dimension curve, and
-        // sequences at hundreds of dims cost minutes (the sequence search uses the tree).
-        MethodResult r = RunMethod(*m, in.singles, {}, eo);
-        r.seq_rank.clear();
-        Log(r, in.singles, {});
-        in.sweep.push_back(std::move(r));
-      }
-    }
-  }
-
-  if (tune && !cx.corpus.empty()) {
-    struct Variant {
-      std::string option, setting;
-      builder::BuildOptions o;
-    };
-    std::vector<Variant> variants;
-    auto add = [&](std::string option, std::string setting, auto change) {
-      builder::BuildOptions o;
-      change(o);
-      variants.push_back({std::move(option), std::move(setting), o});
-    };
-    for (int b : {8, 12, 24, 32})
-      add("bins n_d=n_a=n_s", std::to_string(b), [b](builder::BuildOptions& o) {
-        o.params.distance_bins = o.params.angle_bins = o.params.direction_sectors = b;
-      });
-    add("bins n_d/n_a/n_s", "16/16/8", [](auto& o) { o.params.direction_sectors = 8; });
-    add("bins n_d/n_a/n_s", "16/16/32", [](auto& o) { o.params.direction_sectors = 32; });
-    add("bins n_d/n_a/n_s", "8/16/16", [](auto& o) { o.params.distance_bins = 8; });
-    add("bins n_d/n_a/n_s", "32/16/16", [](auto& o) { o.params.distance_bins = 32; });
-    add("bins n_d/n_a/n_s", "16/8/16", [](auto& o) { o.params.angle_bins = 8; });
-    add("bins n_d/n_a/n_s", "16/32/16", [](auto& o) { o.params.angle_bins = 32; });
-    add("LS direction", "highest", [](auto& o) { o.select_highest = true; });
-    add("max correlation", "1 (off)", [](auto& o) { o.max_correlation = 1; });
-    add("max correlation", "0.6", [](auto& o) { o.max_correlation = 0.6; });
-    add("max correlation", "0.75", [](auto& o) { o.max_correlation = 0.75; });
-    add("pairs", "none",
-        [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0, o.pair_consecutive = false; });
-    add("pairs", "azimuth only",
-        [](auto& o) { o.pair_proportion = 0, o.pair_consecutive = false; });
-    add("pairs", "proportion only",
-        [](auto& o) { o.pair_azimuth_deg = 0, o.pair_consecutive = false; });
-    add("pairs", "consecutive only",
-        [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0; });
-    add("pairs", "proportion 0.3", [](auto& o) { o.pair_proportion = 0.3; });
-    for (double e : {0.02, 0.03, 0.08})
-      add("key-posture error m", std::to_string(e).substr(0, 4),
-          [e](builder::BuildOptions& o) { o.keypose_error_m = e; });
-    add("LS k", "10", [](auto& o) { o.ls_k = 10; });
-    for (const Variant& v : variants) {
-      Bundle b;
-      double secs = 0;
-      if (!BuildAndLoad(cx, v.o, "tune", &b, &secs, &error)) return fail(error);
-      auto m = Method::FromBundle(v.option + " " + v.setting, &b, &error);
-      if (!m) return fail(error);
-      const MethodResult r = run(m.get());
-      TuneRow row{v.option, v.setting, {}, secs};
-      row.tally = TallyOf(in.singles, in.sequences, r);
-      in.tune.push_back(row);
-    }
-  }
-  if (ablation) {
-    std::vector<std::pair<std::string, SimulatorParams>> sims;
-    auto add = [&](const std::string& what, auto change) {
-      SimulatorParams p = eo.sim;
-      change(p);
-      sims.push_back({what, p});
-    };
-    add("all distortions (the protocol)", [](SimulatorParams&) {});
-    add("no elevation", [](SimulatorParams& p) { p.elevation_max_deg = 0; });
-    add("no bone scaling", [](SimulatorParams& p) { p.bone_scale = 0; });
-    add("no rotation", [](SimulatorParams& p) { p.rotation_deg = 0; });
-    add("no joint jitter", [](SimulatorParams& p) { p.joint_jitter = 0; });
-    add("no left/right confusion", [](SimulatorParams& p) { p.lr_confusion = 0; });
-    add("no corner rounding", [](SimulatorParams& p) { p.corner_rounding = 0; });
-    add("no overshoot", [](SimulatorParams& p) { p.overshoot = 0; });
-    add("no attachment gap", [](SimulatorParams& p) { p.attach_gap = 0; });
-    add("no tremor", [](SimulatorParams& p) { p.tremor_px = 0; });
-    add("none: exact strokes (random azimuth and elevation)", [](SimulatorParams& p) {
-      const double e = p.elevation_max_deg;
-      p = SimulatorParams::Exact();
-      p.elevation_max_deg = e;
+  std::vector<Variant> variants;
+  auto add = [&](std::string option, std::string setting, auto change) {
+    builder::BuildOptions o;
+    change(o);
+    variants.push_back({std::move(option), std::move(setting), o});
+  };
+  for (int b : {8, 12, 24, 32})
+    add("bins n_d=n_a=n_s", std::to_string(b), [b](builder::BuildOptions& o) {
+      o.params.distance_bins = o.params.angle_bins = o.params.direction_sectors = b;
     });
-    add("none, no elevation", [](SimulatorParams& p) { p = SimulatorParams::Exact(); });
-    auto m = Method::FromBundle("default", &bundle, &error);
-    if (!m) return fail(error);
-    for (const auto& [what, p] : sims) {
-      EvalOptions o = eo;
-      o.sim = p;
-      const std::vector<SingleQuery> singles = MakeSingleQueries(bundle, o);
-      const std::vector<SequenceQuery> seqs = MakeSequenceQueries(bundle, o);
-      MethodResult r = RunMethod(*m, singles, seqs, o);
-      r.name = what;
-      Log(r, singles, seqs);
-      TuneRow row{"simulator", what, {}, 0};
-      row.tally = TallyOf(singles, seqs, r);
-      in.ablation.push_back(row);
-    }
+  add("bins n_d/n_a/n_s", "16/16/8", [](auto& o) { o.params.direction_sectors = 8; });
+  add("bins n_d/n_a/n_s", "16/16/32", [](auto& o) { o.params.direction_sectors = 32; });
+  add("bins n_d/n_a/n_s", "8/16/16", [](auto& o) { o.params.distance_bins = 8; });
+  add("bins n_d/n_a/n_s", "32/16/16", [](auto& o) { o.params.distance_bins = 32; });
+  add("bins n_d/n_a/n_s", "16/8/16", [](auto& o) { o.params.angle_bins = 8; });
+  add("bins n_d/n_a/n_s", "16/32/16", [](auto& o) { o.params.angle_bins = 32; });
+  add("LS direction", "highest", [](auto& o) { o.select_highest = true; });
+  add("max correlation", "1 (off)", [](auto& o) { o.max_correlation = 1; });
+  add("max correlation", "0.6", [](auto& o) { o.max_correlation = 0.6; });
+  add("max correlation", "0.75", [](auto& o) { o.max_correlation = 0.75; });
+  add("pairs", "none",
+      [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0, o.pair_consecutive = false; });
+  add("pairs", "azimuth only", [](auto& o) { o.pair_proportion = 0, o.pair_consecutive = false; });
+  add("pairs", "proportion only",
+      [](auto& o) { o.pair_azimuth_deg = 0, o.pair_consecutive = false; });
+  add("pairs", "consecutive only", [](auto& o) { o.pair_azimuth_deg = 0, o.pair_proportion = 0; });
+  add("pairs", "proportion 0.3", [](auto& o) { o.pair_proportion = 0.3; });
+  for (double e : {0.02, 0.03, 0.08})
+    add("key-posture error m", std::to_string(e).substr(0, 4),
+        [e](builder::BuildOptions& o) { o.keypose_error_m = e; });
+  add("LS k", "10", [](auto& o) { o.ls_k = 10; });
+  for (const Variant& v : variants) {
+    Bundle b;
+    double secs = 0;
+    if (!BuildAndLoad(run->cx, v.o, "tune", &b, &secs, &run->error)) return false;
+    auto m = Method::FromBundle(v.option + " " + v.setting, &b, &run->error);
+    if (!m) return false;
+    const MethodResult r = RunLogged(m.get(), *run);
+    TuneRow row{v.option, v.setting, {}, secs, {}};
+    row.tally = TallyOf(run->in.singles, run->in.sequences, r);
+    run->in.tune.push_back(row);
   }
-  {
-    std::map<int, int> refusals;
-    for (const SingleQuery& q : in.singles)
-      if (!q.labelled) ++refusals[q.sketch_status];
-    notes << "- sketches refused by LabelSketch:";
-    if (refusals.empty()) notes << " none";
-    for (const auto& [status, n] : refusals)
-      notes << ' ' << n << " \"" << SketchStatusMessage(static_cast<SketchStatus>(status))
-            << "\" (status " << status << ")";
-    notes << "\n";
+  return true;
+}
+
+// The default method on queries drawn with another simulator setting (same frames and views).
+bool RunWithSimulator(Run* run, const SimulatorParams& p, const std::string& what, TuneRow* row) {
+  auto m = Method::FromBundle("default", &run->bundle, &run->error);
+  if (!m) return false;
+  EvalOptions o = run->eo;
+  o.sim = p;
+  const std::vector<SingleQuery> singles = MakeSingleQueries(run->bundle, o);
+  const std::vector<SequenceQuery> seqs = MakeSequenceQueries(run->bundle, o);
+  MethodResult r = RunMethod(*m, singles, seqs, o);
+  r.name = what;
+  Log(r, singles, seqs);
+  row->tally = TallyOf(singles, seqs, r);
+  row->note = RefusalNote(singles);
+  return true;
+}
+
+// Stage 9 (--ablation): the default method with one simulator distortion off at a time.
+bool RunAblation(Run* run) {
+  std::vector<std::pair<std::string, SimulatorParams>> sims;
+  auto add = [&](const std::string& what, auto change) {
+    SimulatorParams p = run->eo.sim;
+    change(p);
+    sims.push_back({what, p});
+  };
+  add("all distortions (the protocol)", [](SimulatorParams&) {});
+  add("no elevation", [](SimulatorParams& p) { p.elevation_min_deg = p.elevation_max_deg = 0; });
+  add("no bone scaling", [](SimulatorParams& p) { p.bone_scale = 0; });
+  add("no rotation", [](SimulatorParams& p) { p.rotation_deg = 0; });
+  add("no joint jitter", [](SimulatorParams& p) { p.joint_jitter = 0; });
+  add("no left/right confusion", [](SimulatorParams& p) { p.lr_confusion = 0; });
+  add("no corner rounding", [](SimulatorParams& p) { p.corner_rounding = 0; });
+  add("no overshoot", [](SimulatorParams& p) { p.overshoot = 0; });
+  add("no attachment gap", [](SimulatorParams& p) { p.attach_gap = 0; });
+  add("no tremor", [](SimulatorParams& p) { p.tremor_px = 0; });
+  add("none: exact strokes (random azimuth and elevation)", [](SimulatorParams& p) {
+    const double lo = p.elevation_min_deg, hi = p.elevation_max_deg;
+    const DrawingHabits habits = p.habits;
+    p = SimulatorParams::Exact();
+    p.elevation_min_deg = lo, p.elevation_max_deg = hi;
+    p.habits = habits;
+  });
+  add("none, no elevation", [](SimulatorParams& p) {
+    const DrawingHabits habits = p.habits;
+    p = SimulatorParams::Exact();
+    p.habits = habits;
+  });
+  for (const auto& [what, p] : sims) {
+    TuneRow row{"simulator", what, {}, 0, {}};
+    if (!RunWithSimulator(run, p, what, &row)) return false;
+    run->in.ablation.push_back(row);
   }
-  in.notes = notes.str();
-  fs::remove_all(cx.scratch);
-  if (!WriteReport(out_dir, in, &error)) return fail(error);
-  std::fprintf(stderr, "wrote %s/report.md\n", out_dir.c_str());
+  return true;
+}
+
+// Stage 10: the default method on each drawing habit (issue 11): the paper style, each habit
+// alone, the natural mix.
+bool RunHabits(Run* run) {
+  for (const HabitRow h : kHabitRows) {
+    SimulatorParams p = run->eo.sim;
+    p.habits = HabitsOf(h);
+    TuneRow row{run->in.methods.front().name, HabitName(h), {}, 0, {}};
+    if (!RunWithSimulator(run, p, std::string("habit ") + HabitName(h), &row)) return false;
+    run->in.habits.push_back(row);
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Run run;
+  if (const int code = ParseCommandLine(argc, argv, &run); code >= 0) return code;
+  run.cx.scratch =
+      (fs::temp_directory_path() / ("sketchmo-eval-" + std::to_string(getpid()))).string();
+  fs::create_directories(run.cx.scratch);
+  auto fail = [&](const std::string& what) {
+    std::fprintf(stderr, "sketchmo-eval: %s\n", what.c_str());
+    fs::remove_all(run.cx.scratch);
+    return 1;
+  };
+  if (!LoadOrBuildBundle(&run)) return fail(run.error);
+  MakeQueries(&run);
+  if (!RunDefaultRows(&run)) return fail(run.error);
+  if (run.cli.baselines || !run.cx.corpus.empty()) {
+    RecomputeDescriptors(&run);
+    if (!RankByLaplacianScore(&run)) return fail(run.error);
+    if (run.cli.baselines && !RunBaselines(&run)) return fail(run.error);
+    if (!RunSweep(&run)) return fail(run.error);
+  }
+  if (run.cli.tune && !run.cx.corpus.empty() && !RunTuning(&run)) return fail(run.error);
+  if (run.cli.ablation && !RunAblation(&run)) return fail(run.error);
+  if (run.cli.habits && !RunHabits(&run)) return fail(run.error);
+  run.notes << "- sketches refused by LabelSketch: " << RefusalNote(run.in.singles) << "\n";
+  run.in.notes = run.notes.str();
+  fs::remove_all(run.cx.scratch);
+  if (!WriteReport(run.cli.out_dir, run.in, &run.error)) return fail(run.error);
+  std::fprintf(stderr, "wrote %s/report.md\n", run.cli.out_dir.c_str());
   return 0;
 }
