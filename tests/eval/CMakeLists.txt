@@ -53,3 +53,8 @@ add_test(NAME eval_report_hash_check_passes_on_fresh_report
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/report_hash.cmake)
 set_tests_properties(eval_report_hash_check_passes_on_fresh_report PROPERTIES
                      FIXTURES_REQUIRED "eval_default_bundle;eval_fresh_report")
+add_test(NAME eval_cli_unknown_habit
+         COMMAND sketchmo-eval --corpus ${SKETCHMO_SOURCE_DIR}/assets/cmu --habit stickman
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/none)
+set_tests_properties(eval_cli_unknown_habit PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--habit stickman: not a habit")
