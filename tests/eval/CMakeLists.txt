@@ -23,19 +23,21 @@ set(_eval_bundle ${CMAKE_CURRENT_BINARY_DIR}/eval_default.sketchmo)
 add_test(NAME eval_make_default_bundle
          COMMAND sketchmo-build ${SKETCHMO_SOURCE_DIR}/assets/cmu --out ${_eval_bundle} -q)
 set_tests_properties(eval_make_default_bundle PROPERTIES FIXTURES_SETUP eval_default_bundle)
-add_test(NAME eval_report_bundle_hash_is_current
-         COMMAND ${CMAKE_COMMAND} -DREPORT=${SKETCHMO_SOURCE_DIR}/docs/eval/report.md
-                 -DBUNDLE=${_eval_bundle} -DINSPECT=$<TARGET_FILE:sketchmo-inspect>
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/report_hash.cmake)
+# add_report_hash_test(NAME REPORT): the check of report_hash.cmake on REPORT.
+function(add_report_hash_test name report)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DREPORT=${report} -DBUNDLE=${_eval_bundle}
+                   -DINSPECT=$<TARGET_FILE:sketchmo-inspect>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/report_hash.cmake)
+endfunction()
+add_report_hash_test(eval_report_bundle_hash_is_current ${SKETCHMO_SOURCE_DIR}/docs/eval/report.md)
 set_tests_properties(eval_report_bundle_hash_is_current PROPERTIES
                      FIXTURES_REQUIRED eval_default_bundle)
 # The check itself: it names both hashes on a planted wrong one ...
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/planted_report.md
      "Regenerate:\n\n    sketchmo-eval --planted\n\n- bundle: x (content hash 0123456789abcdef)\n")
-add_test(NAME eval_report_hash_check_fails_on_planted_hash
-         COMMAND ${CMAKE_COMMAND} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/planted_report.md
-                 -DBUNDLE=${_eval_bundle} -DINSPECT=$<TARGET_FILE:sketchmo-inspect>
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/report_hash.cmake)
+add_report_hash_test(eval_report_hash_check_fails_on_planted_hash
+                     ${CMAKE_CURRENT_BINARY_DIR}/planted_report.md)
 set_tests_properties(eval_report_hash_check_fails_on_planted_hash PROPERTIES
   FIXTURES_REQUIRED eval_default_bundle
   PASS_REGULAR_EXPRESSION "names bundle content hash 0123456789abcdef; the current builder makes [0-9a-f]+.*sketchmo-eval --planted")
@@ -47,10 +49,7 @@ add_test(NAME eval_make_fresh_report
                  --queries 5 --sequences 0 --no-baselines --no-habits --sweep 0
                  --rarity-draws 0 --fisher-samples 0)
 set_tests_properties(eval_make_fresh_report PROPERTIES FIXTURES_SETUP eval_fresh_report)
-add_test(NAME eval_report_hash_check_passes_on_fresh_report
-         COMMAND ${CMAKE_COMMAND} -DREPORT=${_fresh}/report.md -DBUNDLE=${_eval_bundle}
-                 -DINSPECT=$<TARGET_FILE:sketchmo-inspect>
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/report_hash.cmake)
+add_report_hash_test(eval_report_hash_check_passes_on_fresh_report ${_fresh}/report.md)
 set_tests_properties(eval_report_hash_check_passes_on_fresh_report PROPERTIES
                      FIXTURES_REQUIRED "eval_default_bundle;eval_fresh_report")
 add_test(NAME eval_cli_unknown_habit
