@@ -317,13 +317,20 @@ bool RunBaselines(Run* run) {
   return true;
 }
 
+// Dims of the --sweep list (entries below 1 are skipped).
+std::vector<int> SweepDims(const std::string& list) {
+  std::vector<int> out;
+  std::stringstream ss(list);
+  for (std::string cell; std::getline(ss, cell, ',');)
+    if (const int k = std::atoi(cell.c_str()); k >= 1) out.push_back(k);
+  return out;
+}
+bool HasSweep(const std::string& list) { return !SweepDims(list).empty(); }
+
 // Stage 7: the builder's own selection at k dims (its decorrelation needs its sample rows).
 bool RunSweep(Run* run) {
   if (run->ranked_small.empty()) return true;
-  std::stringstream ss(run->cli.sweep_list);
-  for (std::string cell; std::getline(ss, cell, ',');) {
-    const int k = std::atoi(cell.c_str());
-    if (k < 1) continue;
+  for (const int k : SweepDims(run->cli.sweep_list)) {
     builder::BuildOptions at_k;
     at_k.dims = k;
     Bundle selected;
@@ -478,7 +485,10 @@ int main(int argc, char** argv) {
   if (!RunDefaultRows(&run)) return fail(run.error);
   if (run.cli.baselines || !run.cx.corpus.empty()) {
     RecomputeDescriptors(&run);
-    if (!RankByLaplacianScore(&run)) return fail(run.error);
+    // The Laplacian Scores cost a build of all 783 dims: only when a baseline or the sweep
+    // needs them (the hash-check test runs without either, also under sanitizers).
+    if ((run.cli.baselines || HasSweep(run.cli.sweep_list)) && !RankByLaplacianScore(&run))
+      return fail(run.error);
     if (run.cli.baselines && !RunBaselines(&run)) return fail(run.error);
     if (!RunSweep(&run)) return fail(run.error);
   }
