@@ -710,7 +710,10 @@ TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
   std::ifstream md(dir + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("## Drawing habits"), std::string::npos);
-  EXPECT_NE(text.find("| natural | 3-5 | 50.0 | 75.0 | 50.0 | 100.0 | 25.0 |"), std::string::npos)
+  EXPECT_NE(
+      text.find("| natural | 3-5 | 50.0 | 75.0 | 25.0 / 50.0 | 50.0 / 100.0 | 25.0 | 33.3 / 66.7 | "
+                "33.3 / 66.7 |"),
+      std::string::npos)
       << text;
   EXPECT_NE(text.find("| default | descriptor | 50.0 / 75.0 | 25.0 / 50.0 | 50.0 / 100.0 (2) |"),
             std::string::npos);

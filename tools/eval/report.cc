@@ -490,11 +490,12 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
   }
   md << "\n## By category (" << main.name
      << ")\n\nA motion counts in every category its description matches.\n\n| category | "
-        "queries | single top-1 % | single top-4 % | sequences | sequence top-4 % |\n"
+        "queries | single top-1 % | single top-4 % | sequences | sequence top-1 / top-4 % |\n"
         "|---|---|---|---|---|---|\n";
   for (const auto& [cat, t] : ByCategory(in, main))
     md << "| " << cat << " | " << t.n << " | " << Percent(t.top1, t.n) << " | "
-       << Percent(t.top4, t.n) << " | " << t.seq_n << " | " << Percent(t.seq4, t.seq_n) << " |\n";
+       << Percent(t.top4, t.n) << " | " << t.seq_n << " | " << Percent(t.seq1, t.seq_n) << " / "
+       << Percent(t.seq4, t.seq_n) << " |\n";
   {
     const std::map<int, Tally> lengths = ByLength(in, main);
     if (!lengths.empty()) {
@@ -513,18 +514,22 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
        << "; same frames and views, each habit alone, then the natural mix)\n\nEach row draws "
           "every query in one habit (SIMULATOR.md §Habits); the paper row is the paper's five "
           "strokes, body first. Refused sketches count as failures.\n\n| habit | strokes | "
-          "single top-1 % | single top-4 % | top-4 @strict % | rare top-4 % | refused % | "
-          "sequence top-4 % (source / posture-equivalent) | sequences refused % |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
+          "single top-1 % | single top-4 % | @strict top-1 / top-4 % | rare top-1 / top-4 % | "
+          "refused % | "
+          "sequence top-1 / top-4 % (source) | sequence top-1 / top-4 % (posture-equivalent) | "
+          "sequences refused % |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const TuneRow& r : in.habits) {
       const Tally& t = r.tally;
       char strokes[32];  // (snprintf: GCC 12 warns falsely on string +, -Wrestrict)
       std::snprintf(strokes, sizeof strokes, t.strokes_max != t.strokes_min ? "%d-%d" : "%d",
                     t.strokes_min, t.strokes_max);
-      md << "| " << r.setting << " | " << strokes << " | "
-         << Percent(t.top1, t.n) << " | " << Percent(t.top4, t.n) << " | " << Percent(t.tight4, t.n)
-         << " | " << Percent(t.rare4, t.rare_n) << " | " << Percent(t.refused, t.n) << " | "
-         << Percent(t.seq4, t.seq_n) << " / " << Percent(t.seq_equiv4, t.seq_n) << " | "
+      md << "| " << r.setting << " | " << strokes << " | " << Percent(t.top1, t.n) << " | "
+         << Percent(t.top4, t.n) << " | " << Percent(t.tight1, t.n) << " / "
+         << Percent(t.tight4, t.n) << " | " << Percent(t.rare1, t.rare_n) << " / "
+         << Percent(t.rare4, t.rare_n) << " | " << Percent(t.refused, t.n) << " | "
+         << Percent(t.seq1, t.seq_n) << " / " << Percent(t.seq4, t.seq_n) << " | "
+         << Percent(t.seq_equiv1, t.seq_n) << " / " << Percent(t.seq_equiv4, t.seq_n) << " | "
          << Percent(t.seq_refused, t.seq_n) << " |\n";
     }
     md << "\nRefusals by reason (single queries):\n\n";
@@ -533,25 +538,27 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
   if (!in.tune.empty()) {
     md << "\n## Build options (the default method rebuilt with one option changed)\n\n| option "
           "| setting | single top-1 % | single top-4 % | same motion top-4 % | top-4 several "
-          "per motion % | sequence top-4 % | build s |\n|---|---|---|---|---|---|---|---|\n";
+          "per motion % | sequence top-1 / top-4 % | build s "
+          "|\n|---|---|---|---|---|---|---|---|\n";
     for (const TuneRow& r : in.tune) {
       char secs[16];
       std::snprintf(secs, sizeof secs, "%.1f", r.build_seconds);
       const Tally& t = r.tally;
       md << "| " << r.variant << " | " << r.setting << " | " << Percent(t.top1, t.n) << " | "
          << Percent(t.top4, t.n) << " | " << Percent(t.same4, t.n) << " | "
-         << Percent(t.several4, t.n) << " | " << Percent(t.seq4, t.seq_n) << " | " << secs
-         << " |\n";
+         << Percent(t.several4, t.n) << " | " << Percent(t.seq1, t.seq_n) << " / "
+         << Percent(t.seq4, t.seq_n) << " | " << secs << " |\n";
     }
   }
   if (!in.ablation.empty()) {
     md << "\n## Simulator ablation (the default method; one distortion off, same frames, "
           "views and other draws)\n\n| simulator | single top-1 % | single top-4 % | refused % "
-          "| sequence top-4 % |\n|---|---|---|---|---|\n";
+          "| sequence top-1 / top-4 % |\n|---|---|---|---|---|\n";
     for (const TuneRow& r : in.ablation) {
       const Tally& t = r.tally;
       md << "| " << r.setting << " | " << Percent(t.top1, t.n) << " | " << Percent(t.top4, t.n)
-         << " | " << Percent(t.refused, t.n) << " | " << Percent(t.seq4, t.seq_n) << " |\n";
+         << " | " << Percent(t.refused, t.n) << " | " << Percent(t.seq1, t.seq_n) << " / "
+         << Percent(t.seq4, t.seq_n) << " |\n";
     }
   }
   return WriteFile(fs::path(dir) / "report.md", md.str(), error);
