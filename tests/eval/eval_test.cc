@@ -722,3 +722,75 @@ TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
 
 }  // namespace
 }  // namespace sketchmo::eval
+
+namespace sketchmo::eval {
+namespace {
+
+// One motion of 60 playback frames (the figure turning and lifting its arm), key postures
+// every 10 frames: enough for MakeSingleQueries.
+Bundle PlaybackBundle() {
+  std::vector<std::pair<double, Pose3D>> keys;
+  Bundle b;
+  BundleMotion m;
+  m.playback_fps = 30;
+  m.playback_frames = 60;
+  for (int f = 0; f < 60; ++f) {
+    Pose3D p = TurnAboutY(Figure(), 0.05 * f);
+    p[kLHand].y += 0.01 * f;
+    for (const Point3& j : p)
+      b.playback.insert(b.playback.end(), {static_cast<float>(j.x), static_cast<float>(j.y),
+                                           static_cast<float>(j.z)});
+    if (f % 10 == 0) keys.push_back({f / 30.0, p});
+  }
+  Bundle k = TinyBundle({keys});
+  b.keyposes = k.keyposes;
+  m.first_keypose = 0;
+  m.keypose_count = static_cast<int>(keys.size());
+  b.motions = {m};
+  return b;
+}
+
+TEST(EvalQueriesTest, ElevationRangeAndHabitsChangeNothingElse) {
+  const Bundle bundle = PlaybackBundle();
+  EvalOptions o;
+  o.queries = 300;
+  const std::vector<SingleQuery> v2 = MakeSingleQueries(bundle, o);
+  ASSERT_EQ(v2.size(), 300u);
+  int below = 0;
+  for (const SingleQuery& q : v2) {
+    ASSERT_GE(q.elevation * 180 / kPi, -15 - 1e-9);
+    ASSERT_LT(q.elevation * 180 / kPi, 25);
+    below += q.elevation < 0;
+    EXPECT_EQ(q.strokes, 5);
+    EXPECT_EQ(q.rare, q.random_match_share < o.rare_share);
+  }
+  EXPECT_NEAR(below / 300.0, 15.0 / 40, 0.1);  // the default range reaches below the figure
+  // Version 1's range: the same frames and azimuths, elevations in [0, 15).
+  EvalOptions v1 = o;
+  v1.sim.elevation_min_deg = 0, v1.sim.elevation_max_deg = 15;
+  EvalOptions natural = o;
+  natural.sim.habits = HabitsOf(HabitRow::kNatural);
+  const std::vector<SingleQuery> a = MakeSingleQueries(bundle, v1);
+  const std::vector<SingleQuery> n = MakeSingleQueries(bundle, natural);
+  std::set<int> counts;
+  for (std::size_t i = 0; i < v2.size(); ++i) {
+    EXPECT_EQ(a[i].frame, v2[i].frame);
+    EXPECT_EQ(a[i].azimuth, v2[i].azimuth);
+    EXPECT_GE(a[i].elevation, 0);
+    EXPECT_LT(a[i].elevation * 180 / kPi, 15);
+    EXPECT_EQ(n[i].frame, v2[i].frame);  // a habit changes the strokes only
+    EXPECT_EQ(n[i].elevation, v2[i].elevation);
+    EXPECT_EQ(n[i].random_match_share, v2[i].random_match_share);  // rarity: its own stream
+    counts.insert(n[i].strokes);
+  }
+  EXPECT_EQ(counts, (std::set<int>{3, 4, 5, 6}));
+  // Sequences keep their frames' poses for the posture-equivalent test.
+  o.sequences = 20;
+  for (const SequenceQuery& s : MakeSequenceQueries(bundle, o)) {
+    ASSERT_EQ(s.poses.size(), s.frames.size());
+    EXPECT_TRUE(MotionHoldsInOrder(bundle, 0, s.poses, 0.1));  // key postures every 1/3 s
+  }
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
