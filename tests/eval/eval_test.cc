@@ -710,6 +710,9 @@ TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
   std::ifstream md(dir + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("## Drawing habits"), std::string::npos);
+  EXPECT_NE(text.find("Largest drop from the natural row in single top-4: 0.0 points (-); "
+                      "refused over all habit rows: 25.0 %."),
+            std::string::npos);
   EXPECT_NE(
       text.find("| natural | 3-5 | 50.0 | 75.0 | 25.0 / 50.0 | 50.0 / 100.0 | 25.0 | 33.3 / 66.7 | "
                 "33.3 / 66.7 |"),

@@ -532,6 +532,22 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
          << Percent(t.seq_equiv1, t.seq_n) << " / " << Percent(t.seq_equiv4, t.seq_n) << " | "
          << Percent(t.seq_refused, t.seq_n) << " |\n";
     }
+    // Issue 11's bar: every habit within 1 point of the paper row, refusals <= 1 % overall.
+    const Tally& paper = in.habits.front().tally;
+    double gap = 0;
+    std::string worst = "-";
+    int refused = 0, n = 0;
+    for (const TuneRow& r : in.habits) {
+      const double d = 100 * (Share(paper.top4, paper.n) - Share(r.tally.top4, r.tally.n));
+      if (d > gap) gap = d, worst = r.setting;
+      refused += r.tally.refused, n += r.tally.n;
+    }
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "\nLargest drop from the %s row in single top-4: %.1f points (%s); refused over "
+                  "all habit rows: %.1f %%.\n",
+                  in.habits.front().setting.c_str(), gap, worst.c_str(), 100 * Share(refused, n));
+    md << line;
     md << "\nRefusals by reason (single queries):\n\n";
     for (const TuneRow& r : in.habits) md << "- " << r.setting << ": " << r.note << "\n";
   }
