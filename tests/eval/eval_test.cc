@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -148,6 +150,267 @@ TEST(EvalSimulatorTest, DeterministicFinitePointsAndBodyFirst) {
   EXPECT_LT(mirrored, 40);
 }
 
+// FNV-1a over the stroke count, each stroke's size and the bits of every point: any change
+// to a paper-style draw (an extra random number, a reordered step) changes it.
+std::uint64_t StrokeHash(const std::vector<SimulatedSketch>& sketches) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 0x100000001b3ull;
+  };
+  for (const SimulatedSketch& s : sketches) {
+    mix(s.strokes.size());
+    for (const auto& st : s.strokes) {
+      mix(st.size());
+      for (const Point2& p : st) {
+        std::uint64_t x, y;
+        std::memcpy(&x, &p.x, 8);
+        std::memcpy(&y, &p.y, 8);
+        mix(x), mix(y);
+      }
+    }
+  }
+  return h;
+}
+
+std::vector<SimulatedSketch> PaperSketches(const SimulatorParams& sp) {
+  std::vector<SimulatedSketch> out;
+  for (int i = 0; i < 64; ++i) {
+    Rng rng(1000 + static_cast<std::uint64_t>(i));
+    out.push_back(SimulateSketch(TurnAboutY(Figure(), 0.1 * i), 0.37 * i, 0.03 * (i % 7), sp, rng));
+  }
+  return out;
+}
+
+// Recorded from the simulator of version 1 (commit fa97ba5) before the drawing habits were
+// added: the paper style must stay bit-identical so that the published figures reproduce.
+TEST(EvalSimulatorTest, PaperStyleIsBitIdenticalToVersion1) {
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams{})), 5072489266177193820ull);
+  SimulatorParams confused;
+  confused.lr_confusion = 0.5;
+  EXPECT_EQ(StrokeHash(PaperSketches(confused)), 2063036712853740400ull);
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams::Exact())), 3714000475843233533ull);
+}
+
+// Strokes are y down, the drawn joints y up.
+double Dist(Point2 stroke_point, Point2 drawn) {
+  return std::hypot(stroke_point.x - drawn.x, -stroke_point.y - drawn.y);
+}
+double Nearest(const std::vector<Point2>& stroke, Point2 drawn) {
+  double best = 1e18;
+  for (const Point2& p : stroke) best = std::min(best, Dist(p, drawn));
+  return best;
+}
+
+// Habits with nothing that blurs the geometry: the shapes can then be checked exactly.
+SimulatorParams Clean(HabitRow row) {
+  SimulatorParams sp;
+  sp.habits = HabitsOf(row);
+  sp.tremor_px = 0;
+  sp.overshoot = 0;
+  sp.corner_rounding = 0;
+  return sp;
+}
+
+TEST(EvalHabitTest, HabitsOffDrawNoRandomNumbers) {
+  // Shapes changed, every chance 0: still the paper style, bit for bit.
+  SimulatorParams sp;
+  sp.habits.loop_radius_max = 0.5;
+  sp.habits.loop_gap_deg_max = 90;
+  EXPECT_FALSE(sp.habits.Any());
+  EXPECT_EQ(StrokeHash(PaperSketches(sp)), 5072489266177193820ull);
+  EXPECT_EQ(StrokeHash(PaperSketches(SimulatorParams{})), StrokeHash(PaperSketches([] {
+              SimulatorParams p;
+              p.habits = HabitsOf(HabitRow::kPaper);
+              return p;
+            }())));
+}
+
+TEST(EvalHabitTest, StrokeCountsPerHabit) {
+  const std::pair<HabitRow, std::size_t> expected[] = {{HabitRow::kPaper, 5},
+                                                       {HabitRow::kHeadLoop, 6},
+                                                       {HabitRow::kHeadDot, 6},
+                                                       {HabitRow::kBodyNotFirst, 5},
+                                                       {HabitRow::kArmsOneStroke, 4},
+                                                       {HabitRow::kLegsOneStroke, 4},
+                                                       {HabitRow::kArmsAndLegsOneStroke, 3}};
+  for (const auto& [row, count] : expected) {
+    SimulatorParams sp;
+    sp.habits = HabitsOf(row);
+    for (int i = 0; i < 40; ++i) {
+      Rng rng(static_cast<std::uint64_t>(i));
+      const SimulatedSketch s = SimulateSketch(Figure(), 0.4 * i, -0.2 + 0.01 * i, sp, rng);
+      ASSERT_EQ(s.strokes.size(), count) << HabitName(row);
+      for (const auto& st : s.strokes) {
+        ASSERT_GE(st.size(), 2u);
+        for (const Point2& p : st) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+      }
+      if (row == HabitRow::kBodyNotFirst) {
+        ASSERT_GE(s.body_stroke, 1);  // after at least one limb
+      } else {
+        ASSERT_EQ(s.body_stroke, s.head_stroke + 1) << HabitName(row);  // the head just before
+      }
+    }
+  }
+}
+
+TEST(EvalHabitTest, HeadLoopClosesWithinItsGapAndTheBodyStartsAtItsEdge) {
+  const SimulatorParams sp = Clean(HabitRow::kHeadLoop);
+  int reversed = 0;
+  for (int i = 0; i < 60; ++i) {
+    Rng rng(100 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(TurnAboutY(Figure(), 0.3 * i), 0.2 * i, 0.1, sp, rng);
+    ASSERT_EQ(s.head, HeadStyle::kLoop);
+    ASSERT_GE(s.head_stroke, 0);
+    const std::vector<Point2>& loop = s.strokes[static_cast<std::size_t>(s.head_stroke)];
+    const Point2 c = s.drawn[kHead];
+    const double r = s.head_radius_px;
+    EXPECT_GT(r, 0);
+    EXPECT_LE(r, sp.habits.loop_radius_max * s.height_px + 1e-9);
+    EXPECT_LE(s.loop_gap_deg, sp.habits.loop_gap_deg_max);
+    // Every point on the oval round the Head joint: between r and r x (1 + ovalness), less
+    // the sag of a 5-degree chord between two vertices.
+    for (const Point2& p : loop) {
+      ASSERT_GE(Dist(p, c), r * std::cos(2.5 * kPi / 180) - 1e-6);
+      ASSERT_LE(Dist(p, c), r * (1 + sp.habits.loop_ovalness) + 1e-6);
+    }
+    // The opening: the ends are no farther apart than the chord of the gap on the long axis,
+    // and the loop turns through 360 - gap degrees (summed angle about the centre).
+    const double chord =
+        2 * r * (1 + sp.habits.loop_ovalness) * std::sin(s.loop_gap_deg * kPi / 360);
+    EXPECT_LE(Dist(loop.front(), {loop.back().x, -loop.back().y}), chord + 1e-6);
+    double turned = 0;
+    for (std::size_t k = 1; k < loop.size(); ++k) {
+      const double a0 = std::atan2(-loop[k - 1].y - c.y, loop[k - 1].x - c.x);
+      const double a1 = std::atan2(-loop[k].y - c.y, loop[k].x - c.x);
+      turned += std::remainder(a1 - a0, 2 * kPi);
+    }
+    // (The gap is in the oval's parameter; seen from the centre it is within its ovalness.)
+    EXPECT_NEAR(std::abs(turned) * 180 / kPi, 360 - s.loop_gap_deg,
+                sp.habits.loop_ovalness * s.loop_gap_deg + 0.5);
+    reversed += turned < 0;
+    // The body: one end at the pelvis, the other on the loop's edge towards the neck.
+    const std::vector<Point2>& body = s.strokes[static_cast<std::size_t>(s.body_stroke)];
+    const Point2 head_end =
+        Dist(body.front(), c) < Dist(body.back(), c) ? body.front() : body.back();
+    const Point2 pelvis_end =
+        Dist(body.front(), c) < Dist(body.back(), c) ? body.back() : body.front();
+    EXPECT_NEAR(Dist(pelvis_end, s.drawn[kPelvis]), 0, 1e-6);
+    EXPECT_GE(Dist(head_end, c), r - 1e-6);
+    EXPECT_LE(Dist(head_end, c), r * (1 + sp.habits.loop_ovalness) + 1e-6);
+    EXPECT_LT(Dist(head_end, s.drawn[kNeck]), Dist(s.drawn[kHead], s.drawn[kNeck]));
+  }
+  EXPECT_GT(reversed, 10);  // both directions round the head
+  EXPECT_LT(reversed, 50);
+}
+
+TEST(EvalHabitTest, HeadDotIsASmallFilledScribble) {
+  const SimulatorParams sp = Clean(HabitRow::kHeadDot);
+  for (int i = 0; i < 20; ++i) {
+    Rng rng(200 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.3 * i, 0.0, sp, rng);
+    ASSERT_EQ(s.head, HeadStyle::kDot);
+    const std::vector<Point2>& dot = s.strokes[static_cast<std::size_t>(s.head_stroke)];
+    const double r = s.head_radius_px;
+    EXPECT_LE(r, sp.habits.dot_radius_max * s.height_px + 1e-9);
+    double near = 1e9, far = 0;
+    for (const Point2& p : dot) {
+      near = std::min(near, Dist(p, s.drawn[kHead]));
+      far = std::max(far, Dist(p, s.drawn[kHead]));
+    }
+    EXPECT_LT(near, 0.1 * r + 1e-6);                  // filled: it reaches the centre ...
+    EXPECT_NEAR(far, r, 1e-6);                        // ... and the edge
+    EXPECT_GT(dot.size() * sp.step_px, 2 * kPi * r);  // more ink than an outline: filled
+  }
+}
+
+TEST(EvalHabitTest, ArmsAndLegsAsOneStrokeThroughNeckAndPelvis) {
+  SimulatorParams sp = Clean(HabitRow::kArmsAndLegsOneStroke);
+  int arms_from_left = 0;
+  for (int i = 0; i < 60; ++i) {
+    Rng rng(300 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(TurnAboutY(Figure(), 0.2 * i), 0.1 * i, 0.1, sp, rng);
+    ASSERT_GE(s.arms_stroke, 0);
+    ASSERT_GE(s.legs_stroke, 0);
+    const std::vector<Point2>& arms = s.strokes[static_cast<std::size_t>(s.arms_stroke)];
+    const std::vector<Point2>& legs = s.strokes[static_cast<std::size_t>(s.legs_stroke)];
+    const Posture2D& d = s.drawn;
+    // Ends at the hands (either direction); through the neck within the attachment gap (plus
+    // half a pen step, the samples' spacing).
+    const double gap = sp.attach_gap * s.height_px + sp.step_px / 2 + 1e-6;
+    const bool from_left = Dist(arms.front(), d[kLHand]) < 1e-6;
+    arms_from_left += from_left;
+    EXPECT_NEAR(Dist(arms.front(), d[from_left ? kLHand : kRHand]), 0, 1e-6);
+    EXPECT_NEAR(Dist(arms.back(), d[from_left ? kRHand : kLHand]), 0, 1e-6);
+    EXPECT_LE(Nearest(arms, d[kNeck]), gap);
+    EXPECT_LE(Nearest(arms, d[kLElbow]), sp.step_px);
+    EXPECT_LE(Nearest(arms, d[kRElbow]), sp.step_px);
+    const bool legs_from_left = Dist(legs.front(), d[kLFoot]) < 1e-6;
+    EXPECT_NEAR(Dist(legs.front(), d[legs_from_left ? kLFoot : kRFoot]), 0, 1e-6);
+    EXPECT_NEAR(Dist(legs.back(), d[legs_from_left ? kRFoot : kLFoot]), 0, 1e-6);
+    EXPECT_LE(Nearest(legs, d[kPelvis]), gap);
+    // An inverted V: the stroke's highest point is near the pelvis, above both feet.
+    const Point2 top =
+        *std::min_element(legs.begin(), legs.end(), [](Point2 a, Point2 b) { return a.y < b.y; });
+    EXPECT_LE(Dist(top, d[kPelvis]), gap + 1e-6);
+    EXPECT_GT(-top.y, std::max(d[kLFoot].y, d[kRFoot].y));
+  }
+  EXPECT_GT(arms_from_left, 15);  // both directions
+  EXPECT_LT(arms_from_left, 45);
+  // With the default distortions the neck corner is rounded and the hand trembles: the stroke
+  // still passes within the gap, an eighth of the shorter upper arm and 4 s.d. of tremor.
+  sp = SimulatorParams{};
+  sp.habits = HabitsOf(HabitRow::kArmsOneStroke);
+  for (int i = 0; i < 40; ++i) {
+    Rng rng(400 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.15 * i, 0.0, sp, rng);
+    const Posture2D& d = s.drawn;
+    const double upper = std::min(std::hypot(d[kLElbow].x - d[kNeck].x, d[kLElbow].y - d[kNeck].y),
+                                  std::hypot(d[kRElbow].x - d[kNeck].x, d[kRElbow].y - d[kNeck].y));
+    EXPECT_LE(Nearest(s.strokes[static_cast<std::size_t>(s.arms_stroke)], d[kNeck]),
+              sp.attach_gap * s.height_px + upper * sp.corner_rounding / 2 + 4 * sp.tremor_px +
+                  sp.step_px);
+  }
+}
+
+TEST(EvalHabitTest, BodyAtEveryPlaceAndNaturalMixFrequencies) {
+  SimulatorParams sp;
+  sp.habits = HabitsOf(HabitRow::kBodyNotFirst);
+  std::set<int> places;
+  for (int i = 0; i < 80; ++i) {
+    Rng rng(500 + static_cast<std::uint64_t>(i));
+    places.insert(SimulateSketch(Figure(), 0.1 * i, 0.0, sp, rng).body_stroke);
+  }
+  EXPECT_EQ(places, (std::set<int>{1, 2, 3, 4}));
+  // The natural mix: every stroke count from 3 to 6, each habit near its chance.
+  sp.habits = HabitsOf(HabitRow::kNatural);
+  constexpr int kN = 2000;
+  int loops = 0, dots = 0, later = 0, arms = 0, legs = 0;
+  std::set<std::size_t> counts;
+  for (int i = 0; i < kN; ++i) {
+    Rng rng(600 + static_cast<std::uint64_t>(i));
+    const SimulatedSketch s = SimulateSketch(Figure(), 0.01 * i, 0.0, sp, rng);
+    counts.insert(s.strokes.size());
+    loops += s.head == HeadStyle::kLoop;
+    dots += s.head == HeadStyle::kDot;
+    later += (s.head_stroke >= 0 ? s.head_stroke : s.body_stroke) > 0;  // a limb came first
+    arms += s.arms_stroke >= 0;
+    legs += s.legs_stroke >= 0;
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{3, 4, 5, 6}));
+  const double tol = 3 * std::sqrt(0.25 / kN);  // 3 s.d. at worst
+  EXPECT_NEAR(static_cast<double>(loops) / kN, 0.55, tol);
+  EXPECT_NEAR(static_cast<double>(dots) / kN, 0.45 * 0.2, tol);
+  EXPECT_NEAR(static_cast<double>(arms) / kN, 0.3, tol);
+  EXPECT_NEAR(static_cast<double>(legs) / kN, 0.35, tol);
+  EXPECT_NEAR(static_cast<double>(later) / kN, 0.3, tol);
+  HabitRow row;
+  for (const HabitRow r : kHabitRows) {
+    ASSERT_TRUE(HabitFromName(HabitName(r), &row));
+    EXPECT_EQ(row, r);
+  }
+  EXPECT_FALSE(HabitFromName("stickman", &row));
+}
+
 TEST(EvalSimulatorTest, ElevationAndAzimuthReachTheProjection) {
   Rng rng(3);
   const SimulatedSketch s = SimulateSketch(Figure(), 1.0, 0.2, SimulatorParams::Exact(), rng);
@@ -279,14 +542,257 @@ TEST(EvalReportTest, WritesAndReadsBackResults) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/sweep.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/view_offset.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
-  // Another version is refused with the reason.
+  // Version 1 files (same columns, fewer rows) still read; an unknown version is refused.
+  int version = 0;
+  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error, &version)) << error;
+  EXPECT_EQ(version, 2);
   {
-    std::ofstream f(dir + "/v2.csv");
-    f << "# sketchmo-eval results 2\nsection,method,dims,group,n,metric,value\n";
+    std::ofstream f(dir + "/v1.csv");
+    f << "# sketchmo-eval results 1\nsection,method,dims,group,n,metric,value\n"
+         "summary,default,81,all,10,single_top4,0.9\n";
   }
-  EXPECT_FALSE(ReadResults(dir + "/v2.csv", &rows, &error));
-  EXPECT_NE(error.find("results version 2, this reader reads 1"), std::string::npos) << error;
+  std::vector<ResultRow> old;
+  ASSERT_TRUE(ReadResults(dir + "/v1.csv", &old, &error, &version)) << error;
+  EXPECT_EQ(version, 1);
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_DOUBLE_EQ(old[0].value, 0.9);
+  {
+    std::ofstream f(dir + "/v3.csv");
+    f << "# sketchmo-eval results 3\nsection,method,dims,group,n,metric,value\n";
+  }
+  EXPECT_FALSE(ReadResults(dir + "/v3.csv", &rows, &error));
+  EXPECT_NE(error.find("results version 3, this reader reads 1 to 2"), std::string::npos) << error;
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
+
+namespace sketchmo::eval {
+namespace {
+
+// A pose that differs from Figure() by `lift` metres on every joint but the pelvis.
+Pose3D Lifted(double lift) {
+  Pose3D p = Figure();
+  for (int j = 1; j < kJointCount; ++j) p[j].y += lift;
+  return p;
+}
+
+// A bundle of two motions with hand-made key postures (no features: only the 3D tests use it).
+Bundle TinyBundle(const std::vector<std::vector<std::pair<double, Pose3D>>>& motions) {
+  Bundle b;
+  for (const auto& keys : motions) {
+    BundleMotion m;
+    m.first_keypose = static_cast<int>(b.keyposes.size());
+    m.keypose_count = static_cast<int>(keys.size());
+    for (const auto& [t, pose] : keys) {
+      BundleKeypose k;
+      k.motion = static_cast<int>(b.motions.size());
+      k.time_s = t;
+      for (int j = 0; j < kJointCount; ++j) {
+        k.pose[3 * j] = static_cast<float>(pose[j].x);
+        k.pose[3 * j + 1] = static_cast<float>(pose[j].y);
+        k.pose[3 * j + 2] = static_cast<float>(pose[j].z);
+      }
+      b.keyposes.push_back(k);
+    }
+    b.motions.push_back(m);
+  }
+  return b;
+}
+
+TEST(EvalSequenceTest, MotionHoldsEveryDrawnPostureInOrder) {
+  // 0.5 m lifts are far beyond 0.1 body heights; 0.01 m is well within.
+  const Pose3D a = Figure(), b = Lifted(0.5), c = Lifted(1.0);
+  ASSERT_GT(PoseError(a, b, true), 0.2);
+  ASSERT_LT(PoseError(a, Lifted(0.01), true), 0.02);
+  // Motion 0: a then b. Motion 1: b then a (the key postures stored out of time order, which
+  // the test must not trust). Motion 2: a only.
+  const Bundle bundle = TinyBundle({{{0.0, a}, {1.0, b}}, {{2.0, a}, {0.5, b}}, {{0.0, a}}});
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 0, {a, b}, 0.1));
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 0, {b, a}, 0.1));
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 1, {b, a}, 0.1));
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 1, {a, b}, 0.1));
+  EXPECT_TRUE(MotionHoldsInOrder(bundle, 2, {Lifted(0.01), a}, 0.1));  // one key for both
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 0, {a, c}, 0.1));            // c is nowhere
+  EXPECT_FALSE(MotionHoldsInOrder(bundle, 7, {a}, 0.1));               // no such motion
+}
+
+TEST(EvalSequenceTest, RandomMatchShareCountsAcceptableDraws) {
+  // 1 key posture like the query among 4: a quarter of uniform draws match.
+  const Bundle bundle =
+      TinyBundle({{{0.0, Figure()}, {1.0, Lifted(0.5)}, {2.0, Lifted(1.0)}, {3.0, Lifted(1.5)}}});
+  Rng rng(5), again(5);
+  const double share = RandomMatchShare(bundle, Figure(), 4000, 0.1, rng);
+  EXPECT_NEAR(share, 0.25, 3 * std::sqrt(0.25 * 0.75 / 4000));
+  EXPECT_EQ(share, RandomMatchShare(bundle, Figure(), 4000, 0.1, again));  // per seed
+  EXPECT_EQ(RandomMatchShare(bundle, Lifted(3.0), 100, 0.1, rng), 0.0);
+}
+
+// The new tallies on a hand-made case: 4 single queries (one refused, two rare) and 3
+// sequences of 2 and 3 sketches, written and read back.
+TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
+  ReportInput in;
+  in.command = "sketchmo-eval --test";
+  in.categories = {"walk"};
+  std::vector<SingleQuery> q(4);
+  for (SingleQuery& x : q) x.labelled = true, x.strokes = 5;
+  q[1].rare = q[2].rare = true;
+  q[3].labelled = false;
+  q[3].strokes = 3;
+  in.singles = q;
+  std::vector<SequenceQuery> s(3);
+  s[0].frames = {1, 2};
+  s[1].frames = {1, 2, 3};
+  s[2].frames = {4, 5, 6};
+  for (SequenceQuery& x : s) x.labelled = true;
+  in.sequences = s;
+  MethodResult m;
+  m.name = "default", m.dims = 81;
+  m.single.resize(4);
+  // Query 0: first candidate at 0.09 (top-1 at 0.10, not at 0.08), another at 0.07.
+  m.single[0].top1 = m.single[0].top4 = true, m.single[0].tight4 = true;
+  m.single[0].first_error = 0.09, m.single[0].best_error = 0.07;
+  // Query 1 (rare): top-4 only, at 0.10 only.
+  m.single[1].top4 = true, m.single[1].first_error = 0.3, m.single[1].best_error = 0.095;
+  // Query 2 (rare): first candidate at 0.05.
+  m.single[2].top1 = m.single[2].top4 = m.single[2].tight1 = m.single[2].tight4 = true;
+  m.single[2].first_error = m.single[2].best_error = 0.05;
+  m.seq_rank = {1, 0, 3};
+  m.seq_equiv_rank = {1, 2, 0};
+  in.methods = {m};
+  TuneRow habit{"default", "natural", TallyOf(in.singles, in.sequences, m), 0, "none"};
+  in.habits = {habit};
+  const Tally& t = habit.tally;
+  EXPECT_EQ(t.tight1, 1);
+  EXPECT_EQ(t.tight4, 2);
+  EXPECT_EQ(t.rare_n, 2);
+  EXPECT_EQ(t.rare1, 1);
+  EXPECT_EQ(t.rare4, 2);
+  EXPECT_EQ(t.strokes_min, 3);
+  EXPECT_EQ(t.strokes_max, 5);
+  EXPECT_EQ(t.seq4, 2);
+  EXPECT_EQ(t.seq_equiv1, 1);
+  EXPECT_EQ(t.seq_equiv4, 2);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("sketchmo-eval-tally-" + std::to_string(getpid())))
+          .string();
+  std::string error;
+  ASSERT_TRUE(WriteReport(dir, in, &error)) << error;
+  std::vector<ResultRow> rows;
+  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error)) << error;
+  auto value = [&](const std::string& section, const std::string& group, const std::string& metric,
+                   int* n = nullptr) {
+    for (const ResultRow& r : rows)
+      if (r.section == section && r.group == group && r.metric == metric) {
+        if (n) *n = r.n;
+        return r.value;
+      }
+    return -1.0;
+  };
+  int n = 0;
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top1_at_strict"), 0.25);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4_at_strict"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top1@0.08"), 0.25);  // from the errors
+  EXPECT_DOUBLE_EQ(value("summary", "all", "single_top4@0.08"), 0.5);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "rare_top1", &n), 0.5);
+  EXPECT_EQ(n, 2);
+  EXPECT_DOUBLE_EQ(value("summary", "all", "rare_top4"), 1.0);
+  EXPECT_NEAR(value("summary", "all", "sequence_top4"), 2.0 / 3, 1e-5);
+  EXPECT_NEAR(value("summary", "all", "sequence_equiv_top1"), 1.0 / 3, 1e-5);
+  EXPECT_NEAR(value("summary", "all", "sequence_equiv_top4"), 2.0 / 3, 1e-5);
+  EXPECT_DOUBLE_EQ(value("sequence_length", "2", "sequence_top1", &n), 1.0);
+  EXPECT_EQ(n, 1);
+  EXPECT_DOUBLE_EQ(value("sequence_length", "3", "sequence_equiv_top4", &n), 0.5);
+  EXPECT_EQ(n, 2);
+  EXPECT_DOUBLE_EQ(value("habit", "natural", "refused"), 0.25);
+  EXPECT_DOUBLE_EQ(value("protocol", "all", "rare_queries"), 0.5);
+  std::ifstream md(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("## Drawing habits"), std::string::npos);
+  EXPECT_NE(text.find("Largest drop from the natural row in single top-4: 0.0 points (-); "
+                      "refused over all habit rows: 25.0 %."),
+            std::string::npos);
+  EXPECT_NE(
+      text.find("| natural | 3-5 | 50.0 | 75.0 | 25.0 / 50.0 | 50.0 / 100.0 | 25.0 | 33.3 / 66.7 | "
+                "33.3 / 66.7 |"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| default | descriptor | 50.0 / 75.0 | 25.0 / 50.0 | 50.0 / 100.0 (2) |"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sketchmo::eval
+
+namespace sketchmo::eval {
+namespace {
+
+// One motion of 60 playback frames (the figure turning and lifting its arm), key postures
+// every 10 frames: enough for MakeSingleQueries.
+Bundle PlaybackBundle() {
+  std::vector<std::pair<double, Pose3D>> keys;
+  Bundle b;
+  BundleMotion m;
+  m.playback_fps = 30;
+  m.playback_frames = 60;
+  for (int f = 0; f < 60; ++f) {
+    Pose3D p = TurnAboutY(Figure(), 0.05 * f);
+    p[kLHand].y += 0.01 * f;
+    for (const Point3& j : p)
+      b.playback.insert(b.playback.end(), {static_cast<float>(j.x), static_cast<float>(j.y),
+                                           static_cast<float>(j.z)});
+    if (f % 10 == 0) keys.push_back({f / 30.0, p});
+  }
+  Bundle k = TinyBundle({keys});
+  b.keyposes = k.keyposes;
+  m.first_keypose = 0;
+  m.keypose_count = static_cast<int>(keys.size());
+  b.motions = {m};
+  return b;
+}
+
+TEST(EvalQueriesTest, ElevationRangeAndHabitsChangeNothingElse) {
+  const Bundle bundle = PlaybackBundle();
+  EvalOptions o;
+  o.queries = 300;
+  const std::vector<SingleQuery> v2 = MakeSingleQueries(bundle, o);
+  ASSERT_EQ(v2.size(), 300u);
+  int below = 0;
+  for (const SingleQuery& q : v2) {
+    ASSERT_GE(q.elevation * 180 / kPi, -15 - 1e-9);
+    ASSERT_LT(q.elevation * 180 / kPi, 25);
+    below += q.elevation < 0;
+    EXPECT_EQ(q.strokes, 5);
+    EXPECT_EQ(q.rare, q.random_match_share < o.rare_share);
+  }
+  EXPECT_NEAR(below / 300.0, 15.0 / 40, 0.1);  // the default range reaches below the figure
+  // Version 1's range: the same frames and azimuths, elevations in [0, 15).
+  EvalOptions v1 = o;
+  v1.sim.elevation_min_deg = 0, v1.sim.elevation_max_deg = 15;
+  EvalOptions natural = o;
+  natural.sim.habits = HabitsOf(HabitRow::kNatural);
+  const std::vector<SingleQuery> a = MakeSingleQueries(bundle, v1);
+  const std::vector<SingleQuery> n = MakeSingleQueries(bundle, natural);
+  std::set<int> counts;
+  for (std::size_t i = 0; i < v2.size(); ++i) {
+    EXPECT_EQ(a[i].frame, v2[i].frame);
+    EXPECT_EQ(a[i].azimuth, v2[i].azimuth);
+    EXPECT_GE(a[i].elevation, 0);
+    EXPECT_LT(a[i].elevation * 180 / kPi, 15);
+    EXPECT_EQ(n[i].frame, v2[i].frame);  // a habit changes the strokes only
+    EXPECT_EQ(n[i].elevation, v2[i].elevation);
+    EXPECT_EQ(n[i].random_match_share, v2[i].random_match_share);  // rarity: its own stream
+    counts.insert(n[i].strokes);
+  }
+  EXPECT_EQ(counts, (std::set<int>{3, 4, 5, 6}));
+  // Sequences keep their frames' poses for the posture-equivalent test.
+  o.sequences = 20;
+  for (const SequenceQuery& s : MakeSequenceQueries(bundle, o)) {
+    ASSERT_EQ(s.poses.size(), s.frames.size());
+    EXPECT_TRUE(MotionHoldsInOrder(bundle, 0, s.poses, 0.1));  // key postures every 1/3 s
+  }
 }
 
 }  // namespace
