@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 namespace sketchmo {
 namespace {
@@ -116,74 +118,605 @@ LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fractio
   return s;
 }
 
-// One reading of the body: where the arms and the legs attach.
-struct Reading {
-  bool valid = false;
-  int first_ambiguous = -1;  // first limb (0..3) that fits both anchors and a close split moves
-  double cost = 0.0;         // summed root-to-anchor distances of the best 2 + 2 split
-  std::array<bool, kLimbCount> is_arm{};
-  std::array<bool, kLimbCount> root_first{};
-  std::array<double, kLimbCount> root_dist{};
-};
-
-// Of the 6 ways to make 2 of the 4 limbs arms, the one with the least summed root-to-anchor
-// distance wins: the nearest-anchor rule alone gives 3 + 1 whenever an arm hangs to the hips or
-// a limb starts a little away from the body. A limb is taken against its nearer anchor only when
-// its root then stays within far_px; otherwise the drawing really has 3 + 1 and the reading is
-// invalid. Also invalid: a runner-up split within ambiguity_px of the best that relabels a limb
-// fitting both anchors equally (then nothing tells that limb's role).
-Reading Evaluate(Point2 neck, Point2 pelvis, const std::array<LimbShape, kLimbCount>& limbs,
-                 double ambiguity_px, double far_px) {
-  std::array<double, kLimbCount> d_arm{}, d_leg{};
-  std::array<bool, kLimbCount> arm_root_first{}, leg_root_first{};
-  Reading r;
-  for (int i = 0; i < kLimbCount; ++i) {
-    const LimbShape& l = limbs[i];
-    const double a0 = Dist(l.first, neck), a1 = Dist(l.last, neck);
-    const double p0 = Dist(l.first, pelvis), p1 = Dist(l.last, pelvis);
-    d_arm[i] = std::min(a0, a1);
-    d_leg[i] = std::min(p0, p1);
-    arm_root_first[i] = a0 <= a1;
-    leg_root_first[i] = p0 <= p1;
-  }
-  // The 6 arm pairs as bit masks over the limbs.
-  constexpr std::array<unsigned, 6> kArmPairs = {0x3, 0x5, 0x9, 0x6, 0xA, 0xC};
-  double best = 0.0, second = 0.0;
-  unsigned best_mask = 0, second_mask = 0;
-  for (const unsigned mask : kArmPairs) {
-    double cost = 0.0;
-    for (int i = 0; i < kLimbCount; ++i) cost += (mask >> i & 1u) ? d_arm[i] : d_leg[i];
-    if (best_mask == 0 || cost < best) {
-      second = best, second_mask = best_mask;
-      best = cost, best_mask = mask;
-    } else if (second_mask == 0 || cost < second) {
-      second = cost, second_mask = mask;
-    }
-  }
-  bool forced_far = false;
-  for (int i = 0; i < kLimbCount; ++i) {
-    r.is_arm[i] = (best_mask >> i & 1u) != 0;
-    r.root_first[i] = r.is_arm[i] ? arm_root_first[i] : leg_root_first[i];
-    r.root_dist[i] = r.is_arm[i] ? d_arm[i] : d_leg[i];
-    const bool on_nearer = r.root_dist[i] <= std::min(d_arm[i], d_leg[i]);
-    if (!on_nearer && r.root_dist[i] > far_px) forced_far = true;
-  }
-  r.cost = best;
-  // A close runner-up matters only when a limb it relabels cannot tell the anchors apart.
-  if (second - best < ambiguity_px) {
-    const unsigned differ = best_mask ^ second_mask;
-    for (int i = 0; i < kLimbCount && r.first_ambiguous < 0; ++i)
-      if ((differ >> i & 1u) && std::abs(d_arm[i] - d_leg[i]) < ambiguity_px) r.first_ambiguous = i;
-  }
-  r.valid = !forced_far && r.first_ambiguous < 0;
-  return r;
-}
-
 // Side of v relative to the body axis `up` (both y up): positive to the right of the axis,
 // which is screen-right when the head is up.
 double Side(Point2 up, Point2 v) { return up.y * v.x - up.x * v.y; }
 
 Point2 YUp(Point2 screen) { return {screen.x, -screen.y}; }
+
+// ---- strokes sorted by shape ----------------------------------------------------------------
+
+enum class Kind : std::uint8_t { kEmpty, kDot, kHeadShape, kLine };
+
+struct StrokeShape {
+  Kind kind = Kind::kEmpty;
+  HeadShape head_shape = HeadShape::kBodyEnd;
+  double length = 0.0;
+  Point2 centre{};      // bounding-box centre, screen pixels
+  double radius = 0.0;  // half the mean side of the bounding box
+  LimbShape whole{};    // the stroke read as one limb (lines only)
+};
+
+struct Box {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  bool empty = true;
+  void Add(Point2 p) {
+    if (empty) {
+      x0 = x1 = p.x, y0 = y1 = p.y, empty = false;
+      return;
+    }
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  double Diagonal() const { return empty ? 0.0 : std::hypot(x1 - x0, y1 - y0); }
+};
+
+// Every stroke resampled, smoothed and sorted by shape: about 30 KB, on the caller's stack.
+struct Drawing {
+  int count = 0;
+  int n = 0;            // points per stroke
+  double extent = 0.0;  // bounding-box diagonal of the whole drawing
+  std::array<Buffer, kMaxSketchStrokes> points;
+  std::array<StrokeShape, kMaxSketchStrokes> shape;
+};
+
+// 4 pi area / perimeter^2 of the stroke closed by its chord: 1 for a circle, near 0 for a line
+// or a stroke that doubles back on itself.
+double Roundness(const Point2* p, int n, double length) {
+  double twice_area = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Point2 a = p[i], b = p[(i + 1) % n];
+    twice_area += a.x * b.y - b.x * a.y;
+  }
+  const double perimeter = length + Dist(p[0], p[n - 1]);
+  if (!(perimeter > 0.0)) return 0.0;
+  return 2.0 * std::numbers::pi * std::abs(twice_area) / (perimeter * perimeter);
+}
+
+void Classify(const Point2* p, int n, double extent, const SketchParams& params, StrokeShape* s) {
+  Box box;
+  for (int i = 0; i < n; ++i) box.Add(p[i]);
+  const double diagonal = box.Diagonal();
+  s->centre = {(box.x0 + box.x1) * 0.5, (box.y0 + box.y1) * 0.5};
+  s->radius = ((box.x1 - box.x0) + (box.y1 - box.y0)) * 0.25;
+  if (diagonal <= params.dot_fraction * extent) {
+    s->kind = Kind::kDot;
+    s->head_shape = HeadShape::kDot;
+    return;
+  }
+  const bool head_sized = diagonal <= params.head_size_fraction * extent;
+  const bool closed = Dist(p[0], p[n - 1]) <= params.loop_gap_fraction * s->length;
+  if (head_sized && closed && Roundness(p, n, s->length) >= params.loop_roundness) {
+    s->kind = Kind::kHeadShape;
+    s->head_shape = HeadShape::kLoop;
+  } else if (head_sized && s->length >= params.scribble_density * diagonal) {
+    s->kind = Kind::kHeadShape;
+    s->head_shape = HeadShape::kScribble;
+  } else {
+    s->kind = Kind::kLine;
+    s->whole = ShapeOf(p, n, s->length, params.straight_fraction);
+  }
+}
+
+// Resamples and sorts the strokes; the caller has checked their count and points.
+void PrepareDrawing(std::span<const StrokeView> strokes, const SketchParams& params, Drawing* d) {
+  d->count = static_cast<int>(strokes.size());
+  d->n = params.resample_points;
+  Box all;
+  for (int s = 0; s < d->count; ++s) {
+    StrokeShape& shape = d->shape[s];
+    shape = StrokeShape{};
+    if (strokes[s].points == nullptr || strokes[s].count <= 0) continue;  // stays kEmpty
+    shape.length = Prepare(strokes[s], params, d->points[s].data());
+    shape.kind = Kind::kDot;
+    for (int i = 0; i < d->n; ++i) all.Add(d->points[s][i]);
+  }
+  d->extent = all.Diagonal();
+  for (int s = 0; s < d->count; ++s)
+    if (d->shape[s].kind != Kind::kEmpty)
+      Classify(d->points[s].data(), d->n, d->extent, params, &d->shape[s]);
+}
+
+// ---- the body and its head --------------------------------------------------------------------
+
+// One reading of a body line: where its joints are, screen pixels.
+struct Frame {
+  Point2 pelvis{}, spine{}, neck{}, head{};
+  Point2 head_end{};    // the body line's end at the head
+  double length = 0.0;  // from the pelvis to the head, along the body (and on to a head shape)
+  bool head_first = false;
+  int head_stroke = -1;
+  HeadShape head_shape = HeadShape::kBodyEnd;
+  double head_gap = 0.0;  // from the body line to the edge of the head shape
+};
+
+// The paper's reading: Pelvis and Head are the line's ends (labelling version 1, unchanged).
+Frame BodyFrame(const Point2* p, int n, double length, bool head_first) {
+  Frame f;
+  f.head_first = head_first;
+  f.length = length;
+  f.pelvis = head_first ? p[n - 1] : p[0];
+  f.head = f.head_end = head_first ? p[0] : p[n - 1];
+  const auto from_pelvis = [&](double t) {
+    return PointAtArc(p, n, (head_first ? 1.0 - t : t) * length);
+  };
+  f.spine = from_pelvis(kSpineFraction);
+  f.neck = from_pelvis(kNeckFraction);
+  return f;
+}
+
+// Where the body line meets a head shape centred at `centre`: its head end, or, when the line
+// runs on into the shape, its point there nearest the centre. `gap` is the distance from that
+// point to the shape's edge (0 inside). A dot lying on the body line is not entered: the walk
+// inwards only goes on inside the shape.
+int HeadEntry(const Point2* p, int n, bool head_first, Point2 centre, double radius,
+              double* gap) {
+  const int step = head_first ? 1 : -1, stop = n / 2;
+  int k = head_first ? 0 : n - 1;
+  while (k != stop) {
+    const double next = Dist(p[k + step], centre);
+    if (!(next < Dist(p[k], centre) && next < radius)) break;
+    k += step;
+  }
+  *gap = std::max(0.0, Dist(p[k], centre) - radius);
+  return k;
+}
+
+// Moves the Head to a head shape's centre: the body runs from the pelvis to its point nearest
+// that centre, then straight on to it, and Spine and Neck keep their fractions of that length.
+void AttachHead(const Point2* p, int n, const StrokeShape& head, int head_stroke, Frame* f) {
+  std::array<Point2, kMaxResampledPoints + 1> chain;
+  const int k = HeadEntry(p, n, f->head_first, head.centre, head.radius, &f->head_gap);
+  int m = 0;
+  if (f->head_first) {
+    for (int i = n - 1; i >= k; --i) chain[m++] = p[i];
+  } else {
+    for (int i = 0; i <= k; ++i) chain[m++] = p[i];
+  }
+  chain[m++] = head.centre;
+  f->length = PolylineLength(chain.data(), m);
+  f->spine = PointAtArc(chain.data(), m, kSpineFraction * f->length);
+  f->neck = PointAtArc(chain.data(), m, kNeckFraction * f->length);
+  f->head = head.centre;
+  f->head_stroke = head_stroke;
+  f->head_shape = head.head_shape;
+}
+
+// ---- limbs ------------------------------------------------------------------------------------
+
+// What a limb line may be: one arm, one leg, both arms, both legs.
+enum Role : std::uint8_t { kArmRole = 0, kLegRole, kArmsRole, kLegsRole };
+constexpr int kRoleCount = 4;
+constexpr std::array<int, kRoleCount> kArmsOf = {1, 0, 2, 0};
+constexpr std::array<int, kRoleCount> kLegsOf = {0, 1, 0, 2};
+bool IsPair(Role r) { return r >= kArmsRole; }
+
+// How well one line fits each role against the anchors of a reading. A single limb's cost is
+// the distance of its nearer end (its root) from the anchor; a pair's, the distance of its
+// interior point nearest the anchor, where it is split, when both halves are long enough.
+struct RoleFit {
+  std::array<double, kRoleCount> cost{};
+  std::array<bool, kRoleCount> possible{};
+  bool arm_root_first = false, leg_root_first = false;
+  std::array<int, 2> split{};  // for kArmsRole, kLegsRole
+};
+
+RoleFit FitRoles(const Point2* p, int n, const LimbShape& whole, Point2 neck, Point2 pelvis,
+                 double min_limb) {
+  RoleFit fit;
+  const double a0 = Dist(whole.first, neck), a1 = Dist(whole.last, neck);
+  const double p0 = Dist(whole.first, pelvis), p1 = Dist(whole.last, pelvis);
+  fit.cost[kArmRole] = std::min(a0, a1);
+  fit.cost[kLegRole] = std::min(p0, p1);
+  fit.arm_root_first = a0 <= a1;
+  fit.leg_root_first = p0 <= p1;
+  fit.possible[kArmRole] = fit.possible[kLegRole] = true;
+  const std::array<Point2, 2> anchors = {neck, pelvis};
+  for (int a = 0; a < 2; ++a) {
+    int k = 1;
+    for (int i = 2; i < n - 1; ++i)
+      if (Dist(p[i], anchors[a]) < Dist(p[k], anchors[a])) k = i;
+    const Role role = a == 0 ? kArmsRole : kLegsRole;
+    fit.split[a] = k;
+    fit.cost[role] = Dist(p[k], anchors[a]);
+    fit.possible[role] =
+        PolylineLength(p, k + 1) >= min_limb && PolylineLength(p + k, n - k) >= min_limb;
+  }
+  return fit;
+}
+
+// A role for each limb line, and what that adds up to.
+struct Split {
+  bool found = false;
+  double cost = 0.0;
+  std::array<Role, kLimbCount> role{};
+  int arms = 0, legs = 0, pairs = 0;
+};
+
+// The cheapest and the runner-up role assignment of `m` lines with exactly two arms and two
+// legs (`complete`), or at most two of each. Assignments are visited with line 0 as the slowest
+// digit and roles in Role order: for four single limbs that is the 6 arm pairs in the order of
+// labelling version 1 (0+1, 0+2, 0+3, 1+2, 1+3, 2+3), so exact ties fall as they did.
+void BestSplits(const std::array<RoleFit, kLimbCount>& fits, int m, bool complete, Split* best,
+                Split* second) {
+  *best = Split{}, *second = Split{};
+  int combinations = 1;
+  for (int i = 0; i < m; ++i) combinations *= kRoleCount;
+  for (int code = 0; code < combinations; ++code) {
+    Split s;
+    s.found = true;
+    for (int i = m - 1, rest = code; i >= 0; --i, rest /= kRoleCount) {
+      const Role r = static_cast<Role>(rest % kRoleCount);
+      if (!fits[i].possible[r]) s.found = false;
+      s.role[i] = r;
+      s.arms += kArmsOf[r], s.legs += kLegsOf[r], s.pairs += IsPair(r) ? 1 : 0;
+      s.cost += fits[i].cost[r];
+    }
+    if (!s.found || s.arms > 2 || s.legs > 2) continue;
+    if (complete && (s.arms != 2 || s.legs != 2)) continue;
+    if (!complete) {
+      // A partial drawing: the most limbs placed, then the cheapest.
+      const int units = s.arms + s.legs, best_units = best->arms + best->legs;
+      if (!best->found || units > best_units || (units == best_units && s.cost < best->cost))
+        *best = s;
+      continue;
+    }
+    if (!best->found || s.cost < best->cost) {
+      *second = *best;
+      *best = s;
+    } else if (!second->found || s.cost < second->cost) {
+      *second = s;
+    }
+  }
+}
+
+// One reading of one body line with roles for the other lines.
+struct Reading {
+  SketchStatus status = SketchStatus::kOk;
+  int bad = -1;
+  Frame frame;
+  double cost = 0.0;  // limb roots plus the head gap, pixels
+  Split split;
+  std::array<RoleFit, kLimbCount> fits{};
+};
+
+// The roles of the limb lines `limbs[0..m)` for one frame. Invalid (kLimbsAmbiguous) when a
+// line must take a role on its farther anchor beyond far_px (3 arms or 3 legs), or when a
+// runner-up within ambiguity_px relabels a line that fits both of its roles equally; missing
+// limbs are kArmMissing / kLegMissing when `complete` (a partial drawing just counts them).
+Reading Evaluate(const Drawing& d, const std::array<int, kLimbCount>& limbs, int m, const Frame& f,
+                 double min_limb, double ambiguity_px, double far_px, bool complete) {
+  Reading r;
+  r.frame = f;
+  for (int i = 0; i < m; ++i) {
+    const int s = limbs[i];
+    r.fits[i] = FitRoles(d.points[s].data(), d.n, d.shape[s].whole, f.neck, f.pelvis, min_limb);
+  }
+  Split best, second;
+  BestSplits(r.fits, m, complete, &best, &second);
+  if (!best.found && complete) {
+    Split partial, unused;
+    BestSplits(r.fits, m, false, &partial, &unused);
+    r.status = partial.arms < 2 ? SketchStatus::kArmMissing : SketchStatus::kLegMissing;
+    r.cost = partial.cost + f.head_gap;
+    return r;
+  }
+  r.split = best;
+  r.cost = best.cost + f.head_gap;
+  for (int i = 0; i < m; ++i) {
+    const RoleFit& fit = r.fits[i];
+    const Role role = best.role[i];
+    // Its nearer anchor, among the roles of its kind (single or pair) that it can take.
+    double nearer = std::min(fit.cost[kArmRole], fit.cost[kLegRole]);
+    if (IsPair(role)) {
+      nearer = fit.cost[role];
+      for (const Role other : {kArmsRole, kLegsRole})
+        if (fit.possible[other]) nearer = std::min(nearer, fit.cost[other]);
+    }
+    if (fit.cost[role] > nearer && fit.cost[role] > far_px) r.status = SketchStatus::kLimbsAmbiguous;
+  }
+  // A close runner-up matters only when a line it relabels cannot tell its two roles apart.
+  if (complete && second.found && second.cost - best.cost < ambiguity_px) {
+    for (int i = 0; i < m && r.bad < 0; ++i) {
+      const Role a = best.role[i], b = second.role[i];
+      if (a != b && std::abs(r.fits[i].cost[a] - r.fits[i].cost[b]) < ambiguity_px) {
+        r.status = SketchStatus::kLimbsAmbiguous;
+        r.bad = limbs[i];
+      }
+    }
+  }
+  return r;
+}
+
+// ---- whole hypotheses: one line as the body ------------------------------------------------
+
+struct Hypothesis {
+  SketchStatus status = SketchStatus::kOk;
+  int bad = -1;
+  int body = -1;
+  int attached = 0;    // lines and head shapes within reach of this body: how plausible it is
+  double score = 0.0;  // cost over the body length, with the pair penalty (kOk only)
+  // For a body refused as ambiguous (kLimbsAmbiguous, kHeadAmbiguous): the score it would have
+  // had. Another body that only fits worse must not win over it.
+  double ambiguous_score = std::numeric_limits<double>::infinity();
+  Reading reading;
+  std::array<int, kLimbCount> limbs{-1, -1, -1, -1};
+  int limb_count = 0;
+};
+
+// Puts a head shape (or, failing that, a dot) on the frame; a second head shape away from the
+// head is kExtraHead, a head shape beyond far_px of the body kHeadFarFromBody.
+SketchStatus PlaceHead(const Drawing& d, int body, double far_px, double dot_reach_px, Frame* f,
+                       int* bad) {
+  const Point2* p = d.points[body].data();
+  int head = -1, dot = -1;
+  double head_gap = 0.0, dot_gap = 0.0;
+  for (int s = 0; s < d.count; ++s) {
+    const StrokeShape& shape = d.shape[s];
+    if (s == body || (shape.kind != Kind::kHeadShape && shape.kind != Kind::kDot)) continue;
+    double gap = 0.0;
+    HeadEntry(p, d.n, f->head_first, shape.centre, shape.radius, &gap);
+    if (shape.kind == Kind::kHeadShape && (head < 0 || gap < head_gap)) head = s, head_gap = gap;
+    if (shape.kind == Kind::kDot && (dot < 0 || gap < dot_gap)) dot = s, dot_gap = gap;
+  }
+  if (head >= 0) {
+    const StrokeShape& h = d.shape[head];
+    for (int s = 0; s < d.count; ++s) {
+      // A second head shape is fine inside the head (a filled or a redrawn head).
+      const StrokeShape& other = d.shape[s];
+      if (s != head && s != body && other.kind == Kind::kHeadShape &&
+          Dist(other.centre, h.centre) > h.radius + other.radius) {
+        *bad = s;
+        return SketchStatus::kExtraHead;
+      }
+    }
+    if (head_gap > far_px) {
+      *bad = head;
+      return SketchStatus::kHeadFarFromBody;
+    }
+    AttachHead(p, d.n, h, head, f);
+  } else if (dot >= 0 && dot_gap <= dot_reach_px) {
+    AttachHead(p, d.n, d.shape[dot], dot, f);
+  }
+  return SketchStatus::kOk;
+}
+
+Hypothesis TryBody(const Drawing& d, int body, const SketchParams& params, bool complete) {
+  Hypothesis h;
+  h.body = body;
+  for (int s = 0; s < d.count; ++s) {
+    if (s == body || d.shape[s].kind != Kind::kLine) continue;
+    if (h.limb_count == kLimbCount) {
+      h.status = SketchStatus::kTooManyLines;
+      return h;
+    }
+    h.limbs[h.limb_count++] = s;
+  }
+  const int n = d.n;
+  const Point2* p = d.points[body].data();
+  const double body_len = d.shape[body].length;
+  const double min_limb = std::max(params.min_limb_length_px, params.min_limb_fraction * body_len);
+  const double far_px = params.attach_far_fraction * body_len;
+  const double ambiguity_px = params.ambiguity_fraction * body_len;
+
+  // Reading 0: the head is where the body line starts; reading 1: where it ends.
+  std::array<Frame, 2> frames = {BodyFrame(p, n, body_len, true), BodyFrame(p, n, body_len, false)};
+  std::array<SketchStatus, 2> head_status{};
+  std::array<int, 2> head_bad = {-1, -1};
+  for (int r = 0; r < 2; ++r)
+    head_status[r] = PlaceHead(d, body, far_px, params.head_dot_reach_fraction * body_len,
+                               &frames[r], &head_bad[r]);
+  if (frames[0].head_stroke >= 0 || frames[1].head_stroke >= 0) ++h.attached;
+
+  // Lines near no anchor of either reading fit nowhere.
+  int far_line = -1;
+  for (int i = 0; i < h.limb_count; ++i) {
+    const int s = h.limbs[i];
+    double nearest = far_px * 2.0 + 1.0;
+    for (const Frame& f : frames) {
+      const RoleFit fit =
+          FitRoles(d.points[s].data(), n, d.shape[s].whole, f.neck, f.pelvis, min_limb);
+      for (int role = 0; role < kRoleCount; ++role)
+        if (fit.possible[role]) nearest = std::min(nearest, fit.cost[role]);
+    }
+    if (nearest <= far_px) {
+      ++h.attached;
+    } else if (far_line < 0) {
+      far_line = s;
+    }
+  }
+  const auto fail = [&](SketchStatus status, int bad) {
+    h.status = status;
+    h.bad = bad;
+    return h;
+  };
+  if (head_status[0] != SketchStatus::kOk && head_status[1] != SketchStatus::kOk)
+    return fail(head_status[0], head_bad[0]);
+  for (int i = 0; i < h.limb_count; ++i)
+    if (!(d.shape[h.limbs[i]].length >= min_limb))
+      return fail(SketchStatus::kStrokeTooShort, h.limbs[i]);
+  if (far_line >= 0) return fail(SketchStatus::kStrokeFarFromBody, far_line);
+
+  std::array<Reading, 2> readings;
+  for (int r = 0; r < 2; ++r) {
+    if (head_status[r] != SketchStatus::kOk) {
+      readings[r].status = head_status[r];
+      readings[r].bad = head_bad[r];
+      readings[r].cost = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    readings[r] = Evaluate(d, h.limbs, h.limb_count, frames[r], min_limb, ambiguity_px, far_px,
+                           complete);
+  }
+  const bool valid0 = readings[0].status == SketchStatus::kOk;
+  const bool valid1 = readings[1].status == SketchStatus::kOk;
+  int chosen = -1;
+  if (valid0 && valid1) {
+    const double margin_px = params.head_margin_fraction * body_len;
+    const double gap = readings[1].cost - readings[0].cost;
+    const Point2 start = p[0], end = p[n - 1];
+    if (std::abs(gap) >= margin_px) {
+      chosen = gap > 0.0 ? 0 : 1;
+    } else if (std::abs(start.y - end.y) >= margin_px) {
+      chosen = start.y < end.y ? 0 : 1;  // screen y grows downwards: the upper end is the head
+    } else if (complete) {
+      h.ambiguous_score = std::min(readings[0].cost, readings[1].cost) / body_len;
+      return fail(SketchStatus::kHeadAmbiguous, -1);
+    } else {
+      chosen = 0;  // a provisional answer; the limbs still to come will decide
+    }
+  } else if (valid0 || valid1) {
+    chosen = valid0 ? 0 : 1;
+  } else {
+    const Reading& better = readings[0].cost <= readings[1].cost ? readings[0] : readings[1];
+    if (better.status == SketchStatus::kLimbsAmbiguous) h.ambiguous_score = better.cost / body_len;
+    return fail(better.status, better.bad);
+  }
+  h.reading = readings[chosen];
+  const Split& split = h.reading.split;
+  for (int i = 0; i < h.limb_count; ++i)
+    if (h.reading.fits[i].cost[split.role[i]] > far_px)
+      return fail(SketchStatus::kStrokeFarFromBody, h.limbs[i]);
+  h.score = (h.reading.cost + split.pairs * params.pair_penalty_fraction * body_len) /
+            std::max(h.reading.frame.length, 1e-9);
+  return h;
+}
+
+// The best body: the accepted hypothesis with the least score or, when none is accepted, the
+// most plausible refusal (the most strokes within reach, then the line drawn first). A body
+// refused as ambiguous that fits better than every accepted one is the answer: the figure is
+// ambiguous, and a worse reading of it would be a wrong posture.
+Hypothesis Understand(const Drawing& d, const SketchParams& params, bool complete) {
+  Hypothesis best, refused, ambiguous;
+  bool have_best = false, have_refused = false;
+  int longest_line = -1;
+  for (int s = 0; s < d.count; ++s) {
+    if (d.shape[s].kind != Kind::kLine) continue;
+    if (longest_line < 0 || d.shape[s].length > d.shape[longest_line].length) longest_line = s;
+    if (!(d.shape[s].length >= params.min_body_length_px)) continue;
+    const Hypothesis h = TryBody(d, s, params, complete);
+    if (h.status == SketchStatus::kOk) {
+      if (!have_best || h.score < best.score) best = h, have_best = true;
+      continue;
+    }
+    if (!have_refused || h.attached > refused.attached) refused = h, have_refused = true;
+    if (h.ambiguous_score < ambiguous.ambiguous_score) ambiguous = h;
+  }
+  if (have_best && ambiguous.ambiguous_score + params.ambiguity_fraction < best.score)
+    return ambiguous;
+  if (have_best) return best;
+  if (have_refused) return refused;
+  Hypothesis none;
+  none.status = longest_line >= 0 ? SketchStatus::kStrokeTooShort : SketchStatus::kNoBody;
+  none.bad = longest_line;
+  return none;
+}
+
+// One limb as drawn: a whole line or half of a line holding two.
+struct LimbUnit {
+  int stroke = -1;
+  LimbShape shape{};
+  bool root_first = false;
+};
+
+// Joints of an accepted hypothesis into `out` (y up); `known` gets a bit per placed joint.
+void Fill(const Drawing& d, const Hypothesis& h, double straight_fraction, LabelledSketch* out,
+          std::uint16_t* known) {
+  const Frame& f = h.reading.frame;
+  const Split& split = h.reading.split;
+  Posture2D screen{};
+  screen[kPelvis] = f.pelvis;
+  screen[kSpine] = f.spine;
+  screen[kNeck] = f.neck;
+  screen[kHead] = f.head;
+  std::uint16_t placed = 1u << kPelvis | 1u << kSpine | 1u << kNeck | 1u << kHead;
+
+  // Arms and legs in drawing order (the two halves of a pair in stroke order).
+  std::array<LimbUnit, 2> arms{}, legs{};
+  int arm_count = 0, leg_count = 0;
+  for (int i = 0; i < h.limb_count; ++i) {
+    const int s = h.limbs[i];
+    const Role role = split.role[i];
+    const RoleFit& fit = h.reading.fits[i];
+    if (!IsPair(role)) {
+      const LimbUnit u{s, d.shape[s].whole, role == kArmRole ? fit.arm_root_first : fit.leg_root_first};
+      (role == kArmRole ? arms[arm_count++] : legs[leg_count++]) = u;
+      continue;
+    }
+    const Point2* p = d.points[s].data();
+    const int k = fit.split[role == kArmsRole ? 0 : 1];
+    const double first_len = PolylineLength(p, k + 1), second_len = PolylineLength(p + k, d.n - k);
+    std::array<LimbUnit, 2>& pair = role == kArmsRole ? arms : legs;
+    pair[0] = {s, ShapeOf(p, k + 1, first_len, straight_fraction), false};
+    pair[1] = {s, ShapeOf(p + k, d.n - k, second_len, straight_fraction), true};
+    (role == kArmsRole ? arm_count : leg_count) = 2;
+    (role == kArmsRole ? out->arms_stroke : out->legs_stroke) = s;
+  }
+  const Point2 up = Sub(YUp(f.neck), YUp(f.pelvis));
+  const auto far_end = [](const LimbUnit& u) { return u.root_first ? u.shape.last : u.shape.first; };
+  // True when unit a, drawn before unit b, belongs on the left (screen-right for a head-up
+  // figure) of b; full ties go to a.
+  const auto left_of = [&](const LimbUnit& a, const LimbUnit& b) {
+    const double ea = Side(up, YUp(far_end(a))), eb = Side(up, YUp(far_end(b)));
+    if (ea != eb) return ea > eb;
+    const double ka = Side(up, YUp(a.shape.bend)), kb = Side(up, YUp(b.shape.bend));
+    if (ka != kb) return ka > kb;
+    return true;
+  };
+  constexpr std::array<Joint, kLimbCount> kBend = {kLElbow, kRElbow, kLKnee, kRKnee};
+  constexpr std::array<Joint, kLimbCount> kTip = {kLHand, kRHand, kLFoot, kRFoot};
+  const auto place = [&](int slot, const LimbUnit& u) {
+    screen[kBend[slot]] = u.shape.bend;
+    screen[kTip[slot]] = far_end(u);
+    placed |= static_cast<std::uint16_t>(1u << kBend[slot] | 1u << kTip[slot]);
+    out->stroke_for_limb[slot] = u.stroke;
+    out->root_first[slot] = u.root_first;
+    out->straight[slot] = u.shape.straight;
+  };
+  const auto place_pair = [&](std::array<LimbUnit, 2>& units, int count, int left_slot) {
+    if (count == 2) {
+      const bool swap = !left_of(units[0], units[1]);
+      place(left_slot, units[swap ? 1 : 0]);
+      place(left_slot + 1, units[swap ? 0 : 1]);
+    } else if (count == 1) {
+      place(Side(up, YUp(far_end(units[0]))) >= 0.0 ? left_slot : left_slot + 1, units[0]);
+    }
+  };
+  place_pair(arms, arm_count, kLArm);
+  place_pair(legs, leg_count, kLLeg);
+
+  for (int j = 0; j < kJointCount; ++j)
+    out->joints[j] = (placed >> j & 1u) ? YUp(screen[j]) : Point2{};
+  out->body_stroke = h.body;
+  out->head_first = f.head_first;
+  out->body_length_px = d.shape[h.body].length;
+  out->head_stroke = f.head_stroke;
+  out->head_shape = f.head_shape;
+  std::uint32_t used = 1u << h.body;
+  if (f.head_stroke >= 0) used |= 1u << f.head_stroke;
+  for (int i = 0; i < h.limb_count; ++i) used |= 1u << h.limbs[i];
+  out->ignored_strokes = ((1u << d.count) - 1u) & ~used;
+  *known = placed;
+}
+
+// The checks on the points themselves, before any shape is looked at.
+SketchStatus CheckPoints(std::span<const StrokeView> strokes, int* bad) {
+  for (std::size_t s = 0; s < strokes.size(); ++s) {
+    if (strokes[s].count > kMaxStrokeInputPoints) {
+      *bad = static_cast<int>(s);
+      return SketchStatus::kTooManyPoints;
+    }
+  }
+  for (std::size_t s = 0; s < strokes.size(); ++s) {
+    if (strokes[s].points == nullptr) continue;  // an empty stroke, ignored
+    for (int i = 0; i < strokes[s].count; ++i) {
+      if (!PointIsUsable(strokes[s].points[i])) {
+        *bad = static_cast<int>(s);
+        return SketchStatus::kNonFinite;
+      }
+    }
+  }
+  return SketchStatus::kOk;
+}
 
 }  // namespace
 
@@ -194,7 +727,11 @@ bool SketchParams::Validate() const {
          smoothing_passes <= 16 && length(min_body_length_px) && length(min_limb_length_px) &&
          fraction(min_limb_fraction) && fraction(straight_fraction) &&
          fraction(attach_far_fraction) && fraction(ambiguity_fraction) &&
-         fraction(head_margin_fraction);
+         fraction(head_margin_fraction) && fraction(dot_fraction) &&
+         fraction(loop_gap_fraction) && fraction(loop_roundness) &&
+         std::isfinite(scribble_density) && scribble_density >= 1.0 &&
+         fraction(head_size_fraction) && fraction(head_dot_reach_fraction) &&
+         length(pair_penalty_fraction) && pair_penalty_fraction <= 1.0;
 }
 
 const char* SketchStatusMessage(SketchStatus status) {
@@ -202,7 +739,8 @@ const char* SketchStatusMessage(SketchStatus status) {
     case SketchStatus::kOk:
       return "Your drawing was understood.";
     case SketchStatus::kWrongStrokeCount:
-      return "Please draw exactly five lines: the body first, then two arms and two legs.";
+      return "Please draw the figure in 3 to 7 lines: a body from head to hips, two arms and two "
+             "legs, and a round head if you like.";
     case SketchStatus::kTooManyPoints:
       return "One of the lines took too long to draw. Please draw the figure again.";
     case SketchStatus::kNonFinite:
@@ -216,10 +754,22 @@ const char* SketchStatusMessage(SketchStatus status) {
       return "We could not tell the arms from the legs. Start both arms at the shoulders and "
              "both legs at the hips.";
     case SketchStatus::kHeadAmbiguous:
-      return "We could not tell which end of the body is the head. Start the arms a little below "
-             "the head.";
+      return "We could not tell which end of the body is the head. Draw a round head, or start "
+             "the arms a little below the head.";
     case SketchStatus::kBadParams:
       return "The drawing settings of this kiosk are wrong. Please ask a member of staff.";
+    case SketchStatus::kNoBody:
+      return "We could not find the body. Draw it as one line from the head down to the hips.";
+    case SketchStatus::kHeadFarFromBody:
+      return "The head does not touch the body. Start the body line at the head.";
+    case SketchStatus::kArmMissing:
+      return "An arm is missing. Draw two arms from the shoulders, or one line through both.";
+    case SketchStatus::kLegMissing:
+      return "A leg is missing. Draw two legs from the hips, or one upside-down V for both.";
+    case SketchStatus::kTooManyLines:
+      return "There are more lines than a body, two arms and two legs. Undo the extra line.";
+    case SketchStatus::kExtraHead:
+      return "There is a second head away from the body. Undo it, or draw it on the body.";
   }
   return "Something went wrong with the drawing. Please try again.";
 }
@@ -229,129 +779,78 @@ SketchStatus LabelSketch(std::span<const StrokeView> strokes, const SketchParams
   if (out == nullptr) return SketchStatus::kBadParams;
   *out = LabelledSketch{};
   if (!params.Validate()) return SketchStatus::kBadParams;
-  if (strokes.size() != kSketchStrokeCount) return SketchStatus::kWrongStrokeCount;
-  for (int s = 0; s < kSketchStrokeCount; ++s) {
-    if (strokes[s].count > kMaxStrokeInputPoints) {
-      out->bad_stroke = s;
-      return SketchStatus::kTooManyPoints;
-    }
+  if (strokes.size() < static_cast<std::size_t>(kMinSketchStrokes) ||
+      strokes.size() > static_cast<std::size_t>(kMaxSketchStrokes))
+    return SketchStatus::kWrongStrokeCount;
+  const SketchStatus input = CheckPoints(strokes, &out->bad_stroke);
+  if (input != SketchStatus::kOk) return input;
+  Drawing d;
+  PrepareDrawing(strokes, params, &d);
+  const Hypothesis h = Understand(d, params, true);
+  if (h.status != SketchStatus::kOk) {
+    out->bad_stroke = h.bad;
+    return h.status;
   }
-  for (int s = 0; s < kSketchStrokeCount; ++s) {
-    if (strokes[s].points == nullptr) continue;  // refused as empty below
-    for (int i = 0; i < strokes[s].count; ++i) {
-      if (!PointIsUsable(strokes[s].points[i])) {
-        out->bad_stroke = s;
-        return SketchStatus::kNonFinite;
-      }
-    }
-  }
-
-  const int n = params.resample_points;
-  Buffer body;
-  const double body_len = Prepare(strokes[0], params, body.data());
-  if (!(body_len >= params.min_body_length_px) || body_len <= 0.0) {
-    out->bad_stroke = 0;
-    return SketchStatus::kStrokeTooShort;
-  }
-  const double min_limb = std::max(params.min_limb_length_px, params.min_limb_fraction * body_len);
-  std::array<LimbShape, kLimbCount> limbs;
-  Buffer scratch;
-  for (int i = 0; i < kLimbCount; ++i) {
-    const double len = Prepare(strokes[i + 1], params, scratch.data());
-    if (!(len >= min_limb) || len <= 0.0) {
-      out->bad_stroke = i + 1;
-      return SketchStatus::kStrokeTooShort;
-    }
-    limbs[i] = ShapeOf(scratch.data(), n, len, params.straight_fraction);
-  }
-
-  // Reading 0: the head is where the body stroke starts; reading 1: where it ends.
-  const Point2 start = body[0], end = body[n - 1];
-  const Point2 neck0 = PointAtArc(body.data(), n, (1.0 - kNeckFraction) * body_len);
-  const Point2 neck1 = PointAtArc(body.data(), n, kNeckFraction * body_len);
-  const double far_px = params.attach_far_fraction * body_len;
-  for (int i = 0; i < kLimbCount; ++i) {
-    const LimbShape& l = limbs[i];
-    double nearest = far_px * 2.0 + 1.0;
-    for (const Point2 anchor : {neck0, neck1, start, end})
-      nearest = std::min({nearest, Dist(l.first, anchor), Dist(l.last, anchor)});
-    if (nearest > far_px) {
-      out->bad_stroke = i + 1;
-      return SketchStatus::kStrokeFarFromBody;
-    }
-  }
-  const double ambiguity_px = params.ambiguity_fraction * body_len;
-  const std::array<Reading, 2> readings = {Evaluate(neck0, end, limbs, ambiguity_px, far_px),
-                                           Evaluate(neck1, start, limbs, ambiguity_px, far_px)};
-  int chosen = -1;
-  if (readings[0].valid && readings[1].valid) {
-    const double margin_px = params.head_margin_fraction * body_len;
-    const double gap = readings[1].cost - readings[0].cost;
-    if (std::abs(gap) >= margin_px) {
-      chosen = gap > 0.0 ? 0 : 1;
-    } else if (std::abs(start.y - end.y) >= margin_px) {
-      chosen = start.y < end.y ? 0 : 1;  // screen y grows downwards: the upper end is the head
-    } else {
-      return SketchStatus::kHeadAmbiguous;
-    }
-  } else if (readings[0].valid || readings[1].valid) {
-    chosen = readings[0].valid ? 0 : 1;
-  } else {
-    // Blame a limb only when the better reading has one that fits both anchors.
-    const Reading& better = readings[0].cost <= readings[1].cost ? readings[0] : readings[1];
-    out->bad_stroke = better.first_ambiguous < 0 ? -1 : better.first_ambiguous + 1;
-    return SketchStatus::kLimbsAmbiguous;
-  }
-  const Reading& r = readings[chosen];
-  for (int i = 0; i < kLimbCount; ++i) {
-    if (r.root_dist[i] > far_px) {
-      out->bad_stroke = i + 1;
-      return SketchStatus::kStrokeFarFromBody;
-    }
-  }
-
-  // Body joints (screen coordinates until the end).
-  const bool head_first = chosen == 0;
-  const auto from_pelvis = [&](double f) {
-    return PointAtArc(body.data(), n, (head_first ? 1.0 - f : f) * body_len);
-  };
-  Posture2D screen{};
-  screen[kPelvis] = head_first ? end : start;
-  screen[kHead] = head_first ? start : end;
-  screen[kSpine] = from_pelvis(kSpineFraction);
-  screen[kNeck] = from_pelvis(kNeckFraction);
-
-  // Limbs: collect arms and legs in drawing order, then order each pair left, right.
-  std::array<int, 2> arm_of{-1, -1}, leg_of{-1, -1};
-  for (int i = 0, a = 0, g = 0; i < kLimbCount; ++i) (r.is_arm[i] ? arm_of[a++] : leg_of[g++]) = i;
-  const Point2 up = Sub(YUp(screen[kNeck]), YUp(screen[kPelvis]));
-  const auto far_end = [&](int i) { return r.root_first[i] ? limbs[i].last : limbs[i].first; };
-  // True when limb a belongs on the left (screen-right for a head-up figure) of limb b.
-  const auto left_of = [&](int a, int b) {
-    const double ea = Side(up, YUp(far_end(a))), eb = Side(up, YUp(far_end(b)));
-    if (ea != eb) return ea > eb;
-    const double ka = Side(up, YUp(limbs[a].bend)), kb = Side(up, YUp(limbs[b].bend));
-    if (ka != kb) return ka > kb;
-    return a < b;
-  };
-  if (!left_of(arm_of[0], arm_of[1])) std::swap(arm_of[0], arm_of[1]);
-  if (!left_of(leg_of[0], leg_of[1])) std::swap(leg_of[0], leg_of[1]);
-  const std::array<int, kLimbCount> limb_stroke = {arm_of[0], arm_of[1], leg_of[0], leg_of[1]};
-  constexpr std::array<Joint, kLimbCount> kBend = {kLElbow, kRElbow, kLKnee, kRKnee};
-  constexpr std::array<Joint, kLimbCount> kTip = {kLHand, kRHand, kLFoot, kRFoot};
-  for (int k = 0; k < kLimbCount; ++k) {
-    const int i = limb_stroke[k];
-    screen[kBend[k]] = limbs[i].bend;
-    screen[kTip[k]] = far_end(i);
-    out->stroke_for_limb[k] = i + 1;
-    out->root_first[k] = r.root_first[i];
-    out->straight[k] = limbs[i].straight;
-  }
-  for (int j = 0; j < kJointCount; ++j) out->joints[j] = YUp(screen[j]);
-  out->body_stroke = 0;
-  out->head_first = head_first;
-  out->body_length_px = body_len;
+  std::uint16_t known = 0;
+  Fill(d, h, params.straight_fraction, out, &known);
   return SketchStatus::kOk;
+}
+
+SketchStatus ReadSketchProgress(std::span<const StrokeView> strokes, const SketchParams& params,
+                                SketchProgress* out) {
+  if (out == nullptr) return SketchStatus::kBadParams;
+  *out = SketchProgress{};
+  const auto done = [&](SketchStatus status) { return out->status = status; };
+  if (!params.Validate()) return done(SketchStatus::kBadParams);
+  if (strokes.size() > static_cast<std::size_t>(kMaxSketchStrokes))
+    return done(SketchStatus::kWrongStrokeCount);
+  const SketchStatus input = CheckPoints(strokes, &out->labelling.bad_stroke);
+  if (input != SketchStatus::kOk) return done(input);
+  Drawing d;
+  PrepareDrawing(strokes, params, &d);
+  const Hypothesis partial = Understand(d, params, false);
+  if (partial.status != SketchStatus::kOk) {
+    for (int s = 0; s < d.count; ++s) out->has_head |= d.shape[s].kind == Kind::kHeadShape;
+    // Without a line long enough for a body nothing is wrong yet: the body is still to come.
+    if (partial.body < 0) return done(SketchStatus::kOk);
+    out->labelling.bad_stroke = partial.bad;
+    return done(partial.status);
+  }
+  out->has_body = true;
+  out->has_head = partial.reading.frame.head_stroke >= 0;
+  out->arms = partial.reading.split.arms;
+  out->legs = partial.reading.split.legs;
+  if (out->arms < 2 || out->legs < 2) {
+    Fill(d, partial, params.straight_fraction, &out->labelling, &out->known_joints);
+    return done(SketchStatus::kOk);
+  }
+  // All four limbs are there: the verdict is LabelSketch's, on the same prepared strokes.
+  const Hypothesis whole = Understand(d, params, true);
+  if (whole.status != SketchStatus::kOk) {
+    Fill(d, partial, params.straight_fraction, &out->labelling, &out->known_joints);
+    out->labelling.bad_stroke = whole.bad;
+    return done(whole.status);
+  }
+  Fill(d, whole, params.straight_fraction, &out->labelling, &out->known_joints);
+  out->complete = strokes.size() >= static_cast<std::size_t>(kMinSketchStrokes);
+  return done(SketchStatus::kOk);
+}
+
+const char* SketchProgressPrompt(const SketchProgress& progress) {
+  if (progress.status != SketchStatus::kOk) return SketchStatusMessage(progress.status);
+  if (progress.complete) return "Your figure is complete.";
+  if (!progress.has_body) {
+    return progress.has_head ? "Now draw the body: one line from the head down to the hips."
+                             : "Draw the body: one line from the head down to the hips.";
+  }
+  if (progress.arms == 0 && progress.legs == 0) return "Now draw the arms and the legs.";
+  if (progress.arms < 2 && progress.legs < 2)
+    return progress.arms == 0 ? "Now draw the arms and the other leg."
+           : progress.legs == 0 ? "Now draw the other arm and the legs."
+                                : "Now draw the other arm and the other leg.";
+  if (progress.arms < 2)
+    return progress.arms == 0 ? "Now draw the arms from the shoulders." : "Now draw the other arm.";
+  return progress.legs == 0 ? "Now draw the legs from the hips." : "Now draw the other leg.";
 }
 
 std::array<Posture2D, 4> LeftRightLabellings(const Posture2D& posture) {

@@ -117,6 +117,36 @@ bool AllFinite(const LabelledSketch& s) {
   return std::isfinite(s.body_length_px);
 }
 
+// What any accepted labelling must say about its strokes: the body, the head and the limbs are
+// different strokes; a stroke holds two limbs only as the arms' or the legs' stroke; every
+// stroke is used or ignored, not both.
+void ExpectConsistent(const LabelledSketch& s, int stroke_count) {
+  ASSERT_GE(s.body_stroke, 0);
+  ASSERT_LT(s.body_stroke, stroke_count);
+  EXPECT_NE(s.head_stroke, s.body_stroke);
+  EXPECT_EQ(s.head_stroke < 0, s.head_shape == HeadShape::kBodyEnd);
+  std::uint32_t used = 1u << s.body_stroke;
+  if (s.head_stroke >= 0) used |= 1u << s.head_stroke;
+  for (int limb = 0; limb < kLimbCount; ++limb) {
+    const int st = s.stroke_for_limb[limb];
+    ASSERT_GE(st, 0);
+    ASSERT_LT(st, stroke_count);
+    EXPECT_NE(st, s.body_stroke);
+    EXPECT_NE(st, s.head_stroke);
+    used |= 1u << st;
+  }
+  EXPECT_EQ(s.stroke_for_limb[kLArm] == s.stroke_for_limb[kRArm], s.arms_stroke >= 0);
+  EXPECT_EQ(s.stroke_for_limb[kLLeg] == s.stroke_for_limb[kRLeg], s.legs_stroke >= 0);
+  if (s.arms_stroke >= 0) {
+    EXPECT_EQ(s.stroke_for_limb[kLArm], s.arms_stroke);
+  }
+  if (s.legs_stroke >= 0) {
+    EXPECT_EQ(s.stroke_for_limb[kLLeg], s.legs_stroke);
+  }
+  EXPECT_EQ(used & s.ignored_strokes, 0u);
+  EXPECT_EQ(used | s.ignored_strokes, (1u << stroke_count) - 1u);
+}
+
 SketchStatus Label(const std::vector<Stroke>& strokes, LabelledSketch* out,
                    const SketchParams& params = {}) {
   const std::vector<StrokeView> views = Views(strokes);
@@ -323,13 +353,16 @@ void ExpectRefused(const std::vector<Stroke>& strokes, SketchStatus want, int ba
 }
 
 TEST(SketchRefuse, WrongStrokeCount) {
+  // Fewer than 3 or more than 7 strokes; 3 to 7 are labelled or refused for what they hold.
   std::vector<Stroke> strokes = ReferenceSketch();
-  strokes.pop_back();
+  strokes.resize(2);
   ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
-  strokes.push_back(strokes[1]);
-  strokes.push_back(strokes[1]);
+  strokes = ReferenceSketch();
+  for (int extra = 0; extra < 3; ++extra) strokes.push_back(strokes[1]);
+  ASSERT_EQ(strokes.size(), 8u);
   ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
   ExpectRefused({}, SketchStatus::kWrongStrokeCount, -1);
+  ExpectRefused({ReferenceSketch()[0]}, SketchStatus::kWrongStrokeCount, -1);
 }
 
 TEST(SketchRefuse, TooManyPoints) {
@@ -363,29 +396,32 @@ TEST(SketchRefuse, NonFinitePoints) {
 
 TEST(SketchRefuse, StrokeTooShort) {
   std::vector<Stroke> strokes = ReferenceSketch();
-  // Body under the 40 px minimum.
+  // The whole figure shrunk to a 36 px body, under the 40 px minimum: no line can be the body,
+  // and the longest one (the body) is blamed.
   std::vector<Stroke> tiny = strokes;
-  tiny[0] = Dense({{200, 100}, {200, 130}});
+  for (Stroke& st : tiny)
+    for (Point2& p : st) p = {200 + 0.18 * (p.x - 200), 300 + 0.18 * (p.y - 300)};
   ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 0);
   // A limb under 10% of the 200 px body (19 px), though above the 8 px minimum.
   tiny = strokes;
   tiny[3] = Dense({kNeckPt, {kNeckPt.x + 19, kNeckPt.y}});
   ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 3);
-  // Zero length, a single point, no points, a null pointer.
+  // Zero length, a single point, no points, a null pointer in place of a leg: a dot or an
+  // empty stroke is ignored, so what is wrong is the missing leg.
   tiny = strokes;
   tiny[2] = Stroke(20, kNeckPt);
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   tiny[2] = Stroke(1, kNeckPt);
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   tiny[2].clear();
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   std::vector<StrokeView> views = Views(strokes);
   views[4] = {nullptr, 10};
   LabelledSketch s;
-  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
-  EXPECT_EQ(s.bad_stroke, 4);
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kLegMissing);
+  EXPECT_EQ(s.bad_stroke, -1);
   views[4] = {strokes[4].data(), -3};
-  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kLegMissing);
 }
 
 TEST(SketchRefuse, LimbFarFromTheBody) {
@@ -499,17 +535,22 @@ TEST(SketchRefuse, BadParams) {
 
 TEST(SketchRefuse, EveryStatusHasItsOwnSentence) {
   std::set<std::string> seen;
-  for (int k = 0; k <= static_cast<int>(SketchStatus::kBadParams); ++k) {
+  for (int k = 0; k < kSketchStatusCount; ++k) {
     const std::string m = SketchStatusMessage(static_cast<SketchStatus>(k));
     EXPECT_GT(m.size(), 10u) << k;
     EXPECT_TRUE(std::isupper(static_cast<unsigned char>(m.front()))) << m;
     EXPECT_EQ(m.back(), '.') << m;
     seen.insert(m);
   }
-  EXPECT_EQ(seen.size(), static_cast<std::size_t>(SketchStatus::kBadParams) + 1);
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(kSketchStatusCount));
   EXPECT_NE(std::string(SketchStatusMessage(static_cast<SketchStatus>(200))), "");
-  EXPECT_EQ(std::string(SketchStatusMessage(SketchStatus::kWrongStrokeCount)),
-            "Please draw exactly five lines: the body first, then two arms and two legs.");
+  // The paper's rule is gone from what a visitor reads.
+  const std::string count = SketchStatusMessage(SketchStatus::kWrongStrokeCount);
+  EXPECT_EQ(count.find("five"), std::string::npos) << count;
+  EXPECT_NE(count.find("3 to 7"), std::string::npos) << count;
+  // Numbers are kept for reports: the version 1 statuses have their old values.
+  EXPECT_EQ(static_cast<int>(SketchStatus::kStrokeFarFromBody), 5);
+  EXPECT_EQ(static_cast<int>(SketchStatus::kBadParams), 8);
 }
 
 // ---- garbage --------------------------------------------------------------------------------
@@ -520,7 +561,7 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
   std::uniform_int_distribution<int> count(0, 40), kind(0, 9), strokes_n(3, 7);
   int ok = 0, total = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    std::vector<Stroke> strokes(strokes_n(rng) == 3 ? 4 : 5);
+    std::vector<Stroke> strokes(static_cast<std::size_t>(strokes_n(rng)));
     for (Stroke& s : strokes) {
       const int k = kind(rng);
       s.resize(count(rng));
@@ -531,13 +572,11 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
     }
     LabelledSketch out;
     const SketchStatus st = Label(strokes, &out);
-    EXPECT_LE(static_cast<int>(st), static_cast<int>(SketchStatus::kBadParams));
+    EXPECT_LT(static_cast<int>(st), kSketchStatusCount);
     ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
     if (st == SketchStatus::kOk) {
       ++ok;
-      std::array<int, 4> sorted = out.stroke_for_limb;
-      std::sort(sorted.begin(), sorted.end());
-      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
+      ExpectConsistent(out, static_cast<int>(strokes.size()));
     }
     ++total;
   }
@@ -549,7 +588,7 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
 TEST(SketchGarbage, DistortedFiguresNeverYieldNaN) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> shift(-90.0, 90.0);
-  std::array<int, static_cast<int>(SketchStatus::kBadParams) + 1> by_status{};
+  std::array<int, kSketchStatusCount> by_status{};
   for (int trial = 0; trial < 3000; ++trial) {
     std::vector<Stroke> strokes = ReferenceSketch();
     for (std::size_t i = 1; i < strokes.size(); ++i) {
@@ -562,11 +601,7 @@ TEST(SketchGarbage, DistortedFiguresNeverYieldNaN) {
     const SketchStatus st = Label(strokes, &out);
     ++by_status[static_cast<int>(st)];
     ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
-    if (st == SketchStatus::kOk) {
-      std::array<int, 4> sorted = out.stroke_for_limb;
-      std::sort(sorted.begin(), sorted.end());
-      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
-    }
+    if (st == SketchStatus::kOk) ExpectConsistent(out, static_cast<int>(strokes.size()));
   }
   EXPECT_GT(by_status[static_cast<int>(SketchStatus::kOk)], 0);
   for (std::size_t k = 0; k < by_status.size(); ++k)
