@@ -133,8 +133,9 @@ struct StrokeShape {
   HeadShape head_shape = HeadShape::kBodyEnd;
   double length = 0.0;
   Point2 centre{};      // bounding-box centre, screen pixels
-  double radius = 0.0;  // half the mean side of the bounding box
-  LimbShape whole{};    // the stroke read as one limb (lines only)
+  double radius = 0.0;    // half the mean side of the bounding box
+  double diagonal = 0.0;  // of the bounding box
+  LimbShape whole{};      // the stroke read as one limb (lines, loops and scribbles)
 };
 
 struct Box {
@@ -159,41 +160,42 @@ struct Drawing {
   std::array<StrokeShape, kMaxSketchStrokes> shape;
 };
 
-// 4 pi area / perimeter^2 of the stroke closed by its chord: 1 for a circle, near 0 for a line
-// or a stroke that doubles back on itself.
-double Roundness(const Point2* p, int n, double length) {
+// How much of the ellipse inscribed in its bounding box the stroke, closed by its chord,
+// covers: about 1 for a circle or an oval however shaky the hand (unlike the perimeter, the
+// area does not grow with tremor), 0.64 for a triangle, near 0 for a stroke that doubles back.
+double EllipseFill(const Point2* p, int n, const Box& box) {
   double twice_area = 0.0;
   for (int i = 0; i < n; ++i) {
     const Point2 a = p[i], b = p[(i + 1) % n];
     twice_area += a.x * b.y - b.x * a.y;
   }
-  const double perimeter = length + Dist(p[0], p[n - 1]);
-  if (!(perimeter > 0.0)) return 0.0;
-  return 2.0 * std::numbers::pi * std::abs(twice_area) / (perimeter * perimeter);
+  const double ellipse = std::numbers::pi * 0.25 * (box.x1 - box.x0) * (box.y1 - box.y0);
+  return ellipse > 0.0 ? 0.5 * std::abs(twice_area) / ellipse : 0.0;
 }
 
 void Classify(const Point2* p, int n, double extent, const SketchParams& params, StrokeShape* s) {
   Box box;
   for (int i = 0; i < n; ++i) box.Add(p[i]);
-  const double diagonal = box.Diagonal();
+  s->diagonal = box.Diagonal();
   s->centre = {(box.x0 + box.x1) * 0.5, (box.y0 + box.y1) * 0.5};
   s->radius = ((box.x1 - box.x0) + (box.y1 - box.y0)) * 0.25;
-  if (diagonal <= params.dot_fraction * extent) {
+  if (s->diagonal <= params.dot_fraction * extent) {
     s->kind = Kind::kDot;
     s->head_shape = HeadShape::kDot;
     return;
   }
-  const bool head_sized = diagonal <= params.head_size_fraction * extent;
+  // Loops and scribbles may still be limbs (two arms drawn as one stroke with the hands
+  // together are a closed loop too): TryBody() decides by their size against the body.
+  s->whole = ShapeOf(p, n, s->length, params.straight_fraction);
   const bool closed = Dist(p[0], p[n - 1]) <= params.loop_gap_fraction * s->length;
-  if (head_sized && closed && Roundness(p, n, s->length) >= params.loop_roundness) {
+  if (closed && EllipseFill(p, n, box) >= params.loop_fill) {
     s->kind = Kind::kHeadShape;
     s->head_shape = HeadShape::kLoop;
-  } else if (head_sized && s->length >= params.scribble_density * diagonal) {
+  } else if (s->length >= params.scribble_density * s->diagonal) {
     s->kind = Kind::kHeadShape;
     s->head_shape = HeadShape::kScribble;
   } else {
     s->kind = Kind::kLine;
-    s->whole = ShapeOf(p, n, s->length, params.straight_fraction);
   }
 }
 
@@ -433,6 +435,7 @@ struct Hypothesis {
   SketchStatus status = SketchStatus::kOk;
   int bad = -1;
   int body = -1;
+  int head = -1;  // the loop or scribble taken as the head, or -1
   int attached = 0;    // lines and head shapes within reach of this body: how plausible it is
   double score = 0.0;  // cost over the body length, with the pair penalty (kOk only)
   // For a body refused as ambiguous (kLimbsAmbiguous, kHeadAmbiguous): the score it would have
@@ -443,48 +446,48 @@ struct Hypothesis {
   int limb_count = 0;
 };
 
-// Puts a head shape (or, failing that, a dot) on the frame; a second head shape away from the
-// head is kExtraHead, a head shape beyond far_px of the body kHeadFarFromBody.
-SketchStatus PlaceHead(const Drawing& d, int body, double far_px, double dot_reach_px, Frame* f,
-                       int* bad) {
+// A loop or scribble small enough to be the head of a body line of this size.
+bool IsHeadCandidate(const StrokeShape& shape, double head_size_px) {
+  return shape.kind == Kind::kHeadShape && shape.diagonal <= head_size_px;
+}
+
+// Puts the head on the frame: stroke `head` (a loop or scribble) when it is not -1, refused as
+// kHeadFarFromBody beyond far_px of the body; otherwise the dot nearest the head end, if one is
+// within dot_reach_px; otherwise the head stays the body line's end.
+SketchStatus PlaceHead(const Drawing& d, int body, int head, double far_px, double dot_reach_px,
+                       Frame* f) {
   const Point2* p = d.points[body].data();
-  int head = -1, dot = -1;
-  double head_gap = 0.0, dot_gap = 0.0;
-  for (int s = 0; s < d.count; ++s) {
-    const StrokeShape& shape = d.shape[s];
-    if (s == body || (shape.kind != Kind::kHeadShape && shape.kind != Kind::kDot)) continue;
-    double gap = 0.0;
-    HeadEntry(p, d.n, f->head_first, shape.centre, shape.radius, &gap);
-    if (shape.kind == Kind::kHeadShape && (head < 0 || gap < head_gap)) head = s, head_gap = gap;
-    if (shape.kind == Kind::kDot && (dot < 0 || gap < dot_gap)) dot = s, dot_gap = gap;
-  }
   if (head >= 0) {
     const StrokeShape& h = d.shape[head];
-    for (int s = 0; s < d.count; ++s) {
-      // A second head shape is fine inside the head (a filled or a redrawn head).
-      const StrokeShape& other = d.shape[s];
-      if (s != head && s != body && other.kind == Kind::kHeadShape &&
-          Dist(other.centre, h.centre) > h.radius + other.radius) {
-        *bad = s;
-        return SketchStatus::kExtraHead;
-      }
-    }
-    if (head_gap > far_px) {
-      *bad = head;
-      return SketchStatus::kHeadFarFromBody;
-    }
+    double gap = 0.0;
+    HeadEntry(p, d.n, f->head_first, h.centre, h.radius, &gap);
+    if (gap > far_px) return SketchStatus::kHeadFarFromBody;
     AttachHead(p, d.n, h, head, f);
-  } else if (dot >= 0 && dot_gap <= dot_reach_px) {
-    AttachHead(p, d.n, d.shape[dot], dot, f);
+    return SketchStatus::kOk;
   }
+  int dot = -1;
+  double dot_gap = 0.0;
+  for (int s = 0; s < d.count; ++s) {
+    if (s == body || d.shape[s].kind != Kind::kDot) continue;
+    double gap = 0.0;
+    HeadEntry(p, d.n, f->head_first, d.shape[s].centre, d.shape[s].radius, &gap);
+    if (dot < 0 || gap < dot_gap) dot = s, dot_gap = gap;
+  }
+  if (dot >= 0 && dot_gap <= dot_reach_px) AttachHead(p, d.n, d.shape[dot], dot, f);
   return SketchStatus::kOk;
 }
 
-Hypothesis TryBody(const Drawing& d, int body, const SketchParams& params, bool complete) {
+// Line `body` as the body and loop or scribble `head` (or -1) as the head; every other line,
+// loop and scribble is a limb (two arms drawn as one stroke with the hands together make a loop
+// too), dots are ignored or a head.
+Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& params,
+                   bool complete) {
   Hypothesis h;
   h.body = body;
+  h.head = head;
   for (int s = 0; s < d.count; ++s) {
-    if (s == body || d.shape[s].kind != Kind::kLine) continue;
+    const Kind kind = d.shape[s].kind;
+    if (s == body || s == head || (kind != Kind::kLine && kind != Kind::kHeadShape)) continue;
     if (h.limb_count == kLimbCount) {
       h.status = SketchStatus::kTooManyLines;
       return h;
@@ -501,11 +504,12 @@ Hypothesis TryBody(const Drawing& d, int body, const SketchParams& params, bool 
   // Reading 0: the head is where the body line starts; reading 1: where it ends.
   std::array<Frame, 2> frames = {BodyFrame(p, n, body_len, true), BodyFrame(p, n, body_len, false)};
   std::array<SketchStatus, 2> head_status{};
-  std::array<int, 2> head_bad = {-1, -1};
+  std::array<int, 2> head_bad = {head, head};
   for (int r = 0; r < 2; ++r)
-    head_status[r] = PlaceHead(d, body, far_px, params.head_dot_reach_fraction * body_len,
-                               &frames[r], &head_bad[r]);
-  if (frames[0].head_stroke >= 0 || frames[1].head_stroke >= 0) ++h.attached;
+    head_status[r] = PlaceHead(d, body, head, far_px, params.head_dot_reach_fraction * body_len,
+                               &frames[r]);
+  if (head >= 0 && (head_status[0] == SketchStatus::kOk || head_status[1] == SketchStatus::kOk))
+    ++h.attached;
 
   // Lines near no anchor of either reading fit nowhere.
   int far_line = -1;
@@ -530,7 +534,7 @@ Hypothesis TryBody(const Drawing& d, int body, const SketchParams& params, bool 
     return h;
   };
   if (head_status[0] != SketchStatus::kOk && head_status[1] != SketchStatus::kOk)
-    return fail(head_status[0], head_bad[0]);
+    return fail(SketchStatus::kHeadFarFromBody, head);
   for (int i = 0; i < h.limb_count; ++i)
     if (!(d.shape[h.limbs[i]].length >= min_limb))
       return fail(SketchStatus::kStrokeTooShort, h.limbs[i]);
@@ -576,8 +580,16 @@ Hypothesis TryBody(const Drawing& d, int body, const SketchParams& params, bool 
   for (int i = 0; i < h.limb_count; ++i)
     if (h.reading.fits[i].cost[split.role[i]] > far_px)
       return fail(SketchStatus::kStrokeFarFromBody, h.limbs[i]);
+  // Costs in pixels over the size of the whole drawing, the same for every body. Priors: a
+  // body line is nearly straight (two arms hanging to the hips, drawn as one stroke, are not),
+  // and a figure is more often upright than upside down.
+  const double bend = 1.0 - Dist(p[0], p[n - 1]) / body_len;
+  const Point2 axis = Sub(h.reading.frame.head, h.reading.frame.pelvis);
+  const double axis_len = std::hypot(axis.x, axis.y);
+  const double downward = axis_len > 0.0 ? 0.5 * (1.0 + axis.y / axis_len) : 0.5;  // y down
   h.score = (h.reading.cost + split.pairs * params.pair_penalty_fraction * body_len) /
-            std::max(h.reading.frame.length, 1e-9);
+                std::max(d.extent, 1e-9) +
+            params.body_bend_penalty * bend + params.upside_down_penalty * downward;
   return h;
 }
 
@@ -593,13 +605,27 @@ Hypothesis Understand(const Drawing& d, const SketchParams& params, bool complet
     if (d.shape[s].kind != Kind::kLine) continue;
     if (longest_line < 0 || d.shape[s].length > d.shape[longest_line].length) longest_line = s;
     if (!(d.shape[s].length >= params.min_body_length_px)) continue;
-    const Hypothesis h = TryBody(d, s, params, complete);
-    if (h.status == SketchStatus::kOk) {
-      if (!have_best || h.score < best.score) best = h, have_best = true;
-      continue;
+    const double head_size_px = params.head_size_fraction * d.shape[s].length;
+    for (int head = -1; head < d.count; ++head) {
+      if (head >= 0 && !IsHeadCandidate(d.shape[head], head_size_px)) continue;
+      Hypothesis h = TryBody(d, s, head, params, complete);
+      if (h.status == SketchStatus::kOk) {
+        if (!have_best || h.score < best.score) best = h, have_best = true;
+        continue;
+      }
+      // A head-sized loop or scribble that fits no limb role is a head in the wrong place.
+      if (h.bad >= 0 && h.bad != h.body && IsHeadCandidate(d.shape[h.bad], head_size_px) &&
+          (h.status == SketchStatus::kStrokeFarFromBody ||
+           h.status == SketchStatus::kTooManyLines)) {
+        h.status = SketchStatus::kExtraHead;
+      }
+      // Refusals rank by strokes within reach, then a head before none (a round head is
+      // blamed as a head, never as an arm), then the line drawn first.
+      const bool better = !have_refused || h.attached > refused.attached ||
+                          (h.attached == refused.attached && refused.head < 0 && h.head >= 0);
+      if (better) refused = h, have_refused = true;
+      if (h.ambiguous_score < ambiguous.ambiguous_score) ambiguous = h;
     }
-    if (!have_refused || h.attached > refused.attached) refused = h, have_refused = true;
-    if (h.ambiguous_score < ambiguous.ambiguous_score) ambiguous = h;
   }
   if (have_best && ambiguous.ambiguous_score + params.ambiguity_fraction < best.score)
     return ambiguous;
@@ -728,10 +754,12 @@ bool SketchParams::Validate() const {
          fraction(min_limb_fraction) && fraction(straight_fraction) &&
          fraction(attach_far_fraction) && fraction(ambiguity_fraction) &&
          fraction(head_margin_fraction) && fraction(dot_fraction) &&
-         fraction(loop_gap_fraction) && fraction(loop_roundness) &&
+         fraction(loop_gap_fraction) && fraction(loop_fill) &&
          std::isfinite(scribble_density) && scribble_density >= 1.0 &&
          fraction(head_size_fraction) && fraction(head_dot_reach_fraction) &&
-         length(pair_penalty_fraction) && pair_penalty_fraction <= 1.0;
+         length(pair_penalty_fraction) && pair_penalty_fraction <= 1.0 &&
+         length(body_bend_penalty) && body_bend_penalty <= 10.0 &&
+         length(upside_down_penalty) && upside_down_penalty <= 10.0;
 }
 
 const char* SketchStatusMessage(SketchStatus status) {

@@ -142,20 +142,27 @@ struct SketchParams {
   double head_margin_fraction = 0.1;  // cost gap (and level body test) deciding the head
   // Shapes (issue 11). A stroke whose bounding-box diagonal is below dot_fraction of the whole
   // drawing's is a dot. A loop is closed (its ends closer than loop_gap_fraction of its length)
-  // and round (4 pi area / perimeter^2, closed by its chord, at least loop_roundness: a circle
-  // is 1, a 3:1 oval 0.66, an arm folded to 30 degrees 0.48). A scribble is dense: its length at
-  // least scribble_density times its bounding-box diagonal. Neither is a head shape when its
-  // diagonal exceeds head_size_fraction of the drawing's.
+  // and round: closed by its chord, it covers at least loop_fill of the ellipse inscribed in its
+  // bounding box (a circle or an oval about 1, a triangle 0.64). A scribble is dense: its length
+  // at least scribble_density times its bounding-box diagonal. A loop or scribble is a head
+  // candidate when its diagonal is at most head_size_fraction of the body's length, otherwise
+  // it is read as a limb (two arms with the hands together make a loop too).
   double dot_fraction = 0.04;
   double loop_gap_fraction = 0.35;
-  double loop_roundness = 0.55;
+  double loop_fill = 0.7;
   double scribble_density = 3.0;  // >= 1
-  double head_size_fraction = 0.45;
+  double head_size_fraction = 1.0;
   // A dot is the head only when it lies within this fraction of the body from the head end.
   double head_dot_reach_fraction = 0.15;
   // Added per stroke holding two limbs when comparing bodies, so that a limb with the body
   // through its end is not read as a body with its legs as one stroke.
   double pair_penalty_fraction = 0.05;
+  // Priors when comparing bodies, whose costs are in units of the drawing's size (bounding-box
+  // diagonal). Added times 1 - chord / length of the body line: a body is nearly straight, two
+  // arms drawn as one stroke and hanging to the hips are not. Added times (1 - cos) / 2 of the
+  // body's angle from screen-up: figures are more often upright. Each in [0, 10].
+  double body_bend_penalty = 0.2;
+  double upside_down_penalty = 0.08;
   // True when every field is in its range (fractions in (0, 1], lengths >= 0, all finite).
   bool Validate() const;
 };
