@@ -101,10 +101,12 @@ struct LimbShape {
   bool straight = false;
 };
 
-LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fraction) {
+// The bend is searched among points [lo, hi) (interior points only).
+LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fraction, int lo,
+                  int hi) {
   LimbShape s{p[0], p[n - 1], p[0], length, false};
   double farthest = -1.0;
-  for (int i = 1; i < n - 1; ++i) {
+  for (int i = std::max(lo, 1); i < std::min(hi, n - 1); ++i) {
     const double d = DistToSegment(p[i], s.first, s.last);
     if (d > farthest) {
       farthest = d;
@@ -116,6 +118,20 @@ LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fractio
     s.bend = PointAtArc(p, n, 0.5 * length);
   }
   return s;
+}
+
+LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fraction) {
+  return ShapeOf(p, n, length, straight_fraction, 1, n - 1);
+}
+
+// Half of a stroke holding two limbs, split at `root_at_start` or at its end: the last sixth
+// towards the split is not searched for the bend, because the turn into the other limb leaves
+// a short hook there, farther from the chord than the real elbow of a nearly straight limb.
+LimbShape HalfShape(const Point2* p, int n, double length, double straight_fraction,
+                    bool root_at_start) {
+  const int skip = n / 6;
+  return root_at_start ? ShapeOf(p, n, length, straight_fraction, 1 + skip, n - 1)
+                       : ShapeOf(p, n, length, straight_fraction, 1, n - 1 - skip);
 }
 
 // Side of v relative to the body axis `up` (both y up): positive to the right of the axis,
@@ -302,6 +318,16 @@ struct RoleFit {
   std::array<int, 2> split{};  // for kArmsRole, kLegsRole
 };
 
+// How sharply a path a -> b -> c turns at b, radians in [0, pi].
+double TurnAt(Point2 a, Point2 b, Point2 c) {
+  const Point2 u = Sub(b, a), v = Sub(c, b);
+  const double cross = u.x * v.y - u.y * v.x, dot = u.x * v.x + u.y * v.y;
+  return std::abs(std::atan2(cross, dot));
+}
+
+// A turn sharper than this near a pair's anchor is its apex (about 30 degrees).
+constexpr double kApexTurnRadians = 0.5;
+
 RoleFit FitRoles(const Point2* p, int n, const LimbShape& whole, Point2 neck, Point2 pelvis,
                  double min_limb) {
   RoleFit fit;
@@ -318,8 +344,18 @@ RoleFit FitRoles(const Point2* p, int n, const LimbShape& whole, Point2 neck, Po
     for (int i = 2; i < n - 1; ++i)
       if (Dist(p[i], anchors[a]) < Dist(p[k], anchors[a])) k = i;
     const Role role = a == 0 ? kArmsRole : kLegsRole;
-    fit.split[a] = k;
     fit.cost[role] = Dist(p[k], anchors[a]);
+    // Split at the stroke's apex near that point, when it has one: the pen turns there, a few
+    // pixels from the anchor, and a split past the turn leaves a hook that reads as an elbow.
+    const int window = std::max(1, n / 10), reach = std::max(1, n / 32);
+    double sharpest = kApexTurnRadians;
+    const int nearest = k;
+    for (int i = std::max(reach, nearest - window); i <= std::min(n - 1 - reach, nearest + window);
+         ++i) {
+      const double turn = TurnAt(p[i - reach], p[i], p[i + reach]);
+      if (turn > sharpest) sharpest = turn, k = i;
+    }
+    fit.split[a] = k;
     fit.possible[role] =
         PolylineLength(p, k + 1) >= min_limb && PolylineLength(p + k, n - k) >= min_limb;
   }
@@ -540,6 +576,18 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
       return fail(SketchStatus::kStrokeTooShort, h.limbs[i]);
   if (far_line >= 0) return fail(SketchStatus::kStrokeFarFromBody, far_line);
 
+  // Costs in pixels over the size of the whole drawing, the same for every body. Priors: a
+  // body line is nearly straight (two arms hanging to the hips, drawn as one stroke, are not),
+  // and a figure is more often upright than upside down.
+  const double bend = 1.0 - Dist(p[0], p[n - 1]) / body_len;
+  const auto score_of = [&](const Reading& r) {
+    const Point2 axis = Sub(r.frame.head, r.frame.pelvis);
+    const double axis_len = std::hypot(axis.x, axis.y);
+    const double downward = axis_len > 0.0 ? 0.5 * (1.0 + axis.y / axis_len) : 0.5;  // y down
+    return (r.cost + r.split.pairs * params.pair_penalty_fraction * body_len) /
+               std::max(d.extent, 1e-9) +
+           params.body_bend_penalty * bend + params.upside_down_penalty * downward;
+  };
   std::array<Reading, 2> readings;
   for (int r = 0; r < 2; ++r) {
     if (head_status[r] != SketchStatus::kOk) {
@@ -563,7 +611,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     } else if (std::abs(start.y - end.y) >= margin_px) {
       chosen = start.y < end.y ? 0 : 1;  // screen y grows downwards: the upper end is the head
     } else if (complete) {
-      h.ambiguous_score = std::min(readings[0].cost, readings[1].cost) / body_len;
+      h.ambiguous_score = std::min(score_of(readings[0]), score_of(readings[1]));
       return fail(SketchStatus::kHeadAmbiguous, -1);
     } else {
       chosen = 0;  // a provisional answer; the limbs still to come will decide
@@ -572,7 +620,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     chosen = valid0 ? 0 : 1;
   } else {
     const Reading& better = readings[0].cost <= readings[1].cost ? readings[0] : readings[1];
-    if (better.status == SketchStatus::kLimbsAmbiguous) h.ambiguous_score = better.cost / body_len;
+    if (better.status == SketchStatus::kLimbsAmbiguous) h.ambiguous_score = score_of(better);
     return fail(better.status, better.bad);
   }
   h.reading = readings[chosen];
@@ -580,16 +628,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   for (int i = 0; i < h.limb_count; ++i)
     if (h.reading.fits[i].cost[split.role[i]] > far_px)
       return fail(SketchStatus::kStrokeFarFromBody, h.limbs[i]);
-  // Costs in pixels over the size of the whole drawing, the same for every body. Priors: a
-  // body line is nearly straight (two arms hanging to the hips, drawn as one stroke, are not),
-  // and a figure is more often upright than upside down.
-  const double bend = 1.0 - Dist(p[0], p[n - 1]) / body_len;
-  const Point2 axis = Sub(h.reading.frame.head, h.reading.frame.pelvis);
-  const double axis_len = std::hypot(axis.x, axis.y);
-  const double downward = axis_len > 0.0 ? 0.5 * (1.0 + axis.y / axis_len) : 0.5;  // y down
-  h.score = (h.reading.cost + split.pairs * params.pair_penalty_fraction * body_len) /
-                std::max(d.extent, 1e-9) +
-            params.body_bend_penalty * bend + params.upside_down_penalty * downward;
+  h.score = score_of(h.reading);
   return h;
 }
 
@@ -672,8 +711,8 @@ void Fill(const Drawing& d, const Hypothesis& h, double straight_fraction, Label
     const int k = fit.split[role == kArmsRole ? 0 : 1];
     const double first_len = PolylineLength(p, k + 1), second_len = PolylineLength(p + k, d.n - k);
     std::array<LimbUnit, 2>& pair = role == kArmsRole ? arms : legs;
-    pair[0] = {s, ShapeOf(p, k + 1, first_len, straight_fraction), false};
-    pair[1] = {s, ShapeOf(p + k, d.n - k, second_len, straight_fraction), true};
+    pair[0] = {s, HalfShape(p, k + 1, first_len, straight_fraction, false), false};
+    pair[1] = {s, HalfShape(p + k, d.n - k, second_len, straight_fraction, true), true};
     (role == kArmsRole ? arm_count : leg_count) = 2;
     (role == kArmsRole ? out->arms_stroke : out->legs_stroke) = s;
   }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -84,14 +85,22 @@ struct Row {
 };
 constexpr unsigned kMixed = 1u << 31;
 
-// The strokes of one figure (joints in screen pixels, y down), drawn with `habits`.
-std::vector<Stroke> DrawFigure(const Posture2D& j, double height, unsigned habits, Rng& rng) {
+// The strokes of one figure (joints in screen pixels, y down), drawn with `habits`. Each part
+// draws from its own generator seeded from `seed`, so that two rows drawn from the same seed
+// differ only by their habits (paired rows: less noise between them).
+std::vector<Stroke> DrawFigure(const Posture2D& j, double height, unsigned habits,
+                               std::uint64_t seed) {
+  Rng head_rng(seed * 8 + 1), body_rng(seed * 8 + 2), arms_rng(seed * 8 + 3),
+      legs_rng(seed * 8 + 4), order_rng(seed * 8 + 5);
+  Rng* part = &head_rng;
   std::vector<Stroke> limbs, extra;
   const auto gap = [&] {  // limbs start near, not on, the body
+    Rng& rng = *part;
     const double a = rng.Uniform(0, 2 * kPi), r = rng.Uniform(0, 0.03) * height;
     return Point2{r * std::cos(a), r * std::sin(a)};
   };
   // Head: the body line stops at the head shape's edge, towards the neck.
+  Rng& rng = head_rng;
   Point2 body_top = j[kHead];
   const Point2 down = Unit(Sub(j[kNeck], j[kHead]));
   const double neck_len = Dist(j[kNeck], j[kHead]);
@@ -123,27 +132,32 @@ std::vector<Stroke> DrawFigure(const Posture2D& j, double height, unsigned habit
     extra.push_back(Pen(zig, rng));
     body_top = Add(j[kHead], Scale(down, r));
   }
-  Stroke body = Pen({body_top, j[kNeck], j[kSpine], j[kPelvis]}, rng);
-  if (rng.Chance(0.5)) body = Reversed(body);
+  Stroke body = Pen({body_top, j[kNeck], j[kSpine], j[kPelvis]}, body_rng);
+  if (body_rng.Chance(0.5)) body = Reversed(body);
+  part = &arms_rng;
   if (habits & kArmsOneStroke) {
-    limbs.push_back(Pen({j[kLHand], j[kLElbow], Add(j[kNeck], gap()), j[kRElbow], j[kRHand]}, rng));
+    const Point2 neck = Add(j[kNeck], gap());
+    limbs.push_back(Pen({j[kLHand], j[kLElbow], neck, j[kRElbow], j[kRHand]}, arms_rng));
   } else {
-    limbs.push_back(Pen({Add(j[kNeck], gap()), j[kLElbow], j[kLHand]}, rng));
-    limbs.push_back(Pen({Add(j[kNeck], gap()), j[kRElbow], j[kRHand]}, rng));
+    limbs.push_back(Pen({Add(j[kNeck], gap()), j[kLElbow], j[kLHand]}, arms_rng));
+    limbs.push_back(Pen({Add(j[kNeck], gap()), j[kRElbow], j[kRHand]}, arms_rng));
   }
+  part = &legs_rng;
   if (habits & kLegsOneStroke) {
-    limbs.push_back(Pen({j[kLFoot], j[kLKnee], Add(j[kPelvis], gap()), j[kRKnee], j[kRFoot]}, rng));
+    const Point2 pelvis = Add(j[kPelvis], gap());
+    limbs.push_back(Pen({j[kLFoot], j[kLKnee], pelvis, j[kRKnee], j[kRFoot]}, legs_rng));
   } else {
-    limbs.push_back(Pen({Add(j[kPelvis], gap()), j[kLKnee], j[kLFoot]}, rng));
-    limbs.push_back(Pen({Add(j[kPelvis], gap()), j[kRKnee], j[kRFoot]}, rng));
+    limbs.push_back(Pen({Add(j[kPelvis], gap()), j[kLKnee], j[kLFoot]}, legs_rng));
+    limbs.push_back(Pen({Add(j[kPelvis], gap()), j[kRKnee], j[kRFoot]}, legs_rng));
   }
   for (Stroke& l : limbs)
-    if (rng.Chance(0.5)) l = Reversed(l);
+    if (order_rng.Chance(0.5)) l = Reversed(l);
   // Limbs and head in a random order; the body first, unless it may go anywhere.
   std::vector<Stroke> rest = limbs;
   rest.insert(rest.end(), extra.begin(), extra.end());
-  for (std::size_t i = rest.size(); i > 1; --i) std::swap(rest[i - 1], rest[rng.Below(int(i))]);
-  const std::size_t at = (habits & kBodyAnywhere) ? rng.Below(int(rest.size()) + 1) : 0;
+  for (std::size_t i = rest.size(); i > 1; --i)
+    std::swap(rest[i - 1], rest[order_rng.Below(int(i))]);
+  const std::size_t at = (habits & kBodyAnywhere) ? order_rng.Below(int(rest.size()) + 1) : 0;
   rest.insert(rest.begin() + static_cast<std::ptrdiff_t>(at), body);
   return rest;
 }
@@ -173,7 +187,7 @@ struct Tally {
   double RightPct() const { return 100.0 * right / std::max(drawn, 1); }
 };
 
-// Key frames of the shipped corpus: every 40th frame of each AMC trial.
+// Key frames of the shipped corpus: every 20th frame of each AMC trial.
 std::vector<Pose3D> CorpusPoses() {
   std::vector<Pose3D> poses;
   for (const char* id : {"01_01", "02_01", "05_11", "07_05", "09_06", "104_41", "11_01",
@@ -181,7 +195,7 @@ std::vector<Pose3D> CorpusPoses() {
     const mocap::ImportResult r = mocap::ImportMotionFile(
         std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu/amc/" + id + ".amc.gz", 120.0);
     if (!r.ok) continue;
-    for (std::size_t f = 0; f < r.motion.frames.size(); f += 40)
+    for (std::size_t f = 0; f < r.motion.frames.size(); f += 20)
       if (!r.motion.bad_frame[f]) poses.push_back(r.motion.frames[f]);
   }
   return poses;
@@ -207,6 +221,7 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
   for (const Pose3D& pose : poses) {
     const double azimuth = rng.Uniform(0, 2 * kPi), elevation = rng.Uniform(0, 15) * kPi / 180;
     const eval::SimulatedSketch s = eval::SimulateSketch(pose, azimuth, elevation, sim, rng);
+    const std::uint64_t pose_seed = rng.Next();
     Posture2D screen;
     for (int k = 0; k < kJointCount; ++k) screen[k] = {s.drawn[k].x, -s.drawn[k].y};
     const double height = Dist(s.drawn[kHead], s.drawn[kPelvis]) +
@@ -223,7 +238,8 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
         const int head = rng.Below(4);
         if (head > 0) habits |= head == 1 ? kHeadLoop : head == 2 ? kHeadDot : kHeadScribble;
       }
-      const std::vector<Stroke> strokes = r == 0 ? s.strokes : DrawFigure(screen, height, habits, rng);
+      const std::vector<Stroke> strokes =
+          r == 0 ? s.strokes : DrawFigure(screen, height, habits, pose_seed);
       const std::vector<StrokeView> views = Views(strokes);
       LabelledSketch out;
       const testing::AllocationScope scope;
