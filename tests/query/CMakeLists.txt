@@ -1,12 +1,13 @@
 # SPDX-License-Identifier: MIT
-# sketchmo-query end to end: one answer line per query, in order, on the builder's test bundle.
+# sketchmo-query end to end: one answer line per query, in order, on the builder's test bundle
+# (the last is a natural 4-stroke figure: head loop, body, arms as one stroke, legs as one V).
 add_test(NAME query_command_answers_each_line_in_order
          COMMAND sketchmo-query --bundle ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo --json
                  --in ${SKETCHMO_SOURCE_DIR}/tests/data/query/queries.jsonl)
 set_tests_properties(query_command_answers_each_line_in_order PROPERTIES
   FIXTURES_REQUIRED test_bundle
   PASS_REGULAR_EXPRESSION
-  "^{\"id\":1,\"ok\":true,\"candidates\":\\[\\[{\"motion\":\"[0-9]+_[0-9]+\",\"time_s\":[0-9.]+,\"frame\":[0-9]+,\"view\":[1-8],\"distance\":[0-9.]+},{[^]]*},{[^]]*},{[^]]*}\\]\\]}\n{\"id\":\"two\",\"ok\":false,\"error\":\"sketch 1: Please draw exactly five lines[^\n]*\"}\n{\"id\":null,\"ok\":false,\"error\":\"line 4: invalid JSON[^\n]*\n{\"id\":\\[3\\],\"ok\":true,\"candidates\":\\[\\[[^\n]*\\]\\],\"motions\":\\[{\"motion\":\"[0-9]+_[0-9]+\",\"cost\":[0-9.]+,\"times_s\":\\[[^\n]*\"complete\":(true|false)}[^\n]*\\]}\n$")
+  "^{\"id\":1,\"ok\":true,\"candidates\":\\[\\[{\"motion\":\"[0-9]+_[0-9]+\",\"time_s\":[0-9.]+,\"frame\":[0-9]+,\"view\":[1-8],\"distance\":[0-9.]+},{[^]]*},{[^]]*},{[^]]*}\\]\\]}\n{\"id\":\"two\",\"ok\":false,\"error\":\"sketch 1: Please draw the figure in 3 to 7 lines[^\n]*\"}\n{\"id\":null,\"ok\":false,\"error\":\"line 4: invalid JSON[^\n]*\n{\"id\":\\[3\\],\"ok\":true,\"candidates\":\\[\\[[^\n]*\\]\\],\"motions\":\\[{\"motion\":\"[0-9]+_[0-9]+\",\"cost\":[0-9.]+,\"times_s\":\\[[^\n]*\"complete\":(true|false)}[^\n]*\\]}\n{\"id\":\"natural\",\"ok\":true,\"candidates\":\\[\\[{\"motion\"[^\n]*\\]\\]}\n$")
 add_test(NAME query_command_refuses_a_missing_bundle
          COMMAND sketchmo-query --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo)
 set_tests_properties(query_command_refuses_a_missing_bundle PROPERTIES
