@@ -204,12 +204,12 @@ void Classify(const Point2* p, int n, double extent, const SketchParams& params,
   // together are a closed loop too): TryBody() decides by their size against the body.
   s->whole = ShapeOf(p, n, s->length, params.straight_fraction);
   const bool closed = Dist(p[0], p[n - 1]) <= params.loop_gap_fraction * s->length;
-  if (closed && EllipseFill(p, n, box) >= params.loop_fill) {
-    s->kind = Kind::kHeadShape;
-    s->head_shape = HeadShape::kLoop;
-  } else if (s->length >= params.scribble_density * s->diagonal) {
+  if (s->length >= params.scribble_density * s->diagonal) {
     s->kind = Kind::kHeadShape;
     s->head_shape = HeadShape::kScribble;
+  } else if (closed && EllipseFill(p, n, box) >= params.loop_fill) {
+    s->kind = Kind::kHeadShape;
+    s->head_shape = HeadShape::kLoop;
   } else {
     s->kind = Kind::kLine;
   }
@@ -525,7 +525,15 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     const Kind kind = d.shape[s].kind;
     if (s == body || s == head || (kind != Kind::kLine && kind != Kind::kHeadShape)) continue;
     if (h.limb_count == kLimbCount) {
+      // One too many: when a head-sized loop or scribble is among them, it is a second head.
       h.status = SketchStatus::kTooManyLines;
+      const double head_size_px = params.head_size_fraction * d.shape[body].length;
+      for (int t = 0; t < d.count; ++t) {
+        if (t != body && t != head && IsHeadCandidate(d.shape[t], head_size_px)) {
+          h.status = SketchStatus::kExtraHead;
+          h.bad = t;
+        }
+      }
       return h;
     }
     h.limbs[h.limb_count++] = s;
@@ -743,7 +751,9 @@ void Fill(const Drawing& d, const Hypothesis& h, double straight_fraction, Label
       place(left_slot, units[swap ? 1 : 0]);
       place(left_slot + 1, units[swap ? 0 : 1]);
     } else if (count == 1) {
-      place(Side(up, YUp(far_end(units[0]))) >= 0.0 ? left_slot : left_slot + 1, units[0]);
+      const Point2 anchor = left_slot == kLArm ? f.neck : f.pelvis;
+      const double side = Side(up, Sub(YUp(far_end(units[0])), YUp(anchor)));
+      place(side >= 0.0 ? left_slot : left_slot + 1, units[0]);
     }
   };
   place_pair(arms, arm_count, kLArm);

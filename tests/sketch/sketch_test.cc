@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -621,6 +622,437 @@ TEST(SketchGarbage, DegenerateButValidShapes) {
   strokes[0] = Dense({kHeadPt, {260, 200}, {200, 300}, {140, 200}, kHeadPt});
   Label(strokes, &s);
   EXPECT_TRUE(AllFinite(s));
+}
+
+// ---- natural habits (labelling version 2) -----------------------------------------------------
+
+// A closed loop of `points` corners around `centre`, starting at angle `start` (radians), in
+// either sense, `turns` times round.
+Stroke Loop(Point2 centre, double radius, double start, bool clockwise, double turns = 1.0,
+            int points = 32) {
+  Stroke out;
+  const int total = static_cast<int>(points * turns);
+  for (int i = 0; i <= total; ++i) {
+    const double a = start + (clockwise ? -1 : 1) * 2 * std::numbers::pi * i / points;
+    out.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
+  }
+  return out;
+}
+
+// A dense zigzag filling a square of half-side `r` around `centre`.
+Stroke Scribble(Point2 centre, double r) {
+  std::vector<Point2> corners;
+  for (int i = 0; i < 9; ++i) corners.push_back({centre.x + (i % 2 ? r : -r), centre.y - r + r * i / 4.0});
+  Stroke out;
+  for (std::size_t i = 1; i < corners.size(); ++i) {
+    const Stroke part = Dense({corners[i - 1], corners[i]});
+    out.insert(out.end(), part.begin(), part.end() - 1);
+  }
+  out.push_back(corners.back());
+  return out;
+}
+
+// Both arms as one stroke through the neck, from the left hand; both legs as one inverted V.
+Stroke ArmsStroke() { return Dense({kLHandPt, kLElbowPt, kNeckPt, kRHandPt}); }
+Stroke LegsStroke() { return Dense({kLFootPt, kLKneePt, kPelvisPt, kRFootPt}); }
+
+// Every permutation of `strokes`, each stroke either way round (2^n directions; every
+// `mask_step`-th of them), labelled and checked by `check` with the permutation (order[k] =
+// which original stroke is drawn k-th) and the directions (bit k: the k-th drawn is reversed).
+template <typename Check>
+int EveryOrderAndDirection(const std::vector<Stroke>& strokes, Check check,
+                           unsigned mask_step = 1) {
+  std::vector<int> order(strokes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  int checked = 0;
+  do {
+    for (unsigned mask = 0; mask < (1u << strokes.size()); mask += mask_step) {
+      std::vector<Stroke> drawn;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        const Stroke& s = strokes[static_cast<std::size_t>(order[k])];
+        drawn.push_back((mask >> k) & 1 ? Reversed(s) : s);
+      }
+      LabelledSketch out;
+      const SketchStatus st = Label(drawn, &out);
+      check(st, out, order, mask);
+      ++checked;
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  return checked;
+}
+
+int PositionOf(const std::vector<int>& order, int stroke) {
+  return static_cast<int>(std::find(order.begin(), order.end(), stroke) - order.begin());
+}
+
+// Reference joints with the head drawn as a shape: its centre is the Head, found to a pixel or
+// two after smoothing; the body's joints keep their fractions of the way pelvis -> head centre.
+Expected ShapeHeadJoints() {
+  Expected want = ReferenceJoints();
+  want.tol[kHead] = 1.5;
+  want.tol[kSpine] = want.tol[kNeck] = 1.0;
+  return want;
+}
+
+TEST(SketchNatural, HeadLoopInEveryOrderAndManyDirections) {
+  // Loop of radius 20 around the head point; the body starts at its lower edge.
+  const std::vector<Stroke> strokes = {Loop(kHeadPt, 20, 0.3, false), Dense({{200, 120}, kPelvisPt}),
+                                       ReferenceLimbs()[0], ReferenceLimbs()[1],
+                                       ReferenceLimbs()[2], ReferenceLimbs()[3]};
+  const Expected want = ShapeHeadJoints();
+  int ok = 0;
+  const int checked = EveryOrderAndDirection(
+      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
+                   unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.head_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.head_shape, HeadShape::kLoop);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.head_first, ((mask >> PositionOf(order, 1)) & 1) == 0);
+        EXPECT_EQ(s.stroke_for_limb[kLArm], PositionOf(order, 2));
+        EXPECT_EQ(s.stroke_for_limb[kRLeg], PositionOf(order, 5));
+        EXPECT_EQ(s.arms_stroke, -1);
+        EXPECT_EQ(s.ignored_strokes, 0u);
+        ExpectConsistent(s, 6);
+        ++ok;
+      },
+      /*mask_step=*/5);
+  EXPECT_EQ(checked, 720 * 13);  // masks 0, 5, .., 60: each stroke reversed in some
+  EXPECT_EQ(ok, checked);
+}
+
+TEST(SketchNatural, HeadLoopShapes) {
+  const Expected want = ShapeHeadJoints();
+  // Nearly closed (a gap of a tenth), drawn past closing (1.15 turns), an oval, clockwise.
+  const std::array<Stroke, 4> loops = {Loop(kHeadPt, 20, 1.0, false, 0.9),
+                                       Loop(kHeadPt, 20, 2.0, true, 1.15),
+                                       Loop(kHeadPt, 20, 4.0, true), Loop(kHeadPt, 20, 5.0, false)};
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    std::vector<Stroke> strokes = ReferenceSketch();
+    Stroke loop = loops[k];
+    if (k == 2)
+      for (Point2& p : loop) p.x = kHeadPt.x + 1.4 * (p.x - kHeadPt.x);  // an oval, 1.4 : 1
+    strokes.push_back(loop);
+    strokes[0] = Dense({{200, 120}, kPelvisPt});
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << k;
+    EXPECT_EQ(s.head_stroke, 5) << k;
+    EXPECT_EQ(s.head_shape, HeadShape::kLoop) << k;
+    ExpectJoints(s, want);
+  }
+  // The body drawn on into the loop, to its centre: the Head is still the loop's centre.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes.push_back(Loop(kHeadPt, 20, 0.0, false));
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  ExpectJoints(s, want);
+}
+
+TEST(SketchNatural, HeadDotAndScribble) {
+  const Expected want = ShapeHeadJoints();
+  // A filled dot of radius 3 (a tight spiral) touching the body's top end.
+  Stroke dot;
+  for (int i = 0; i <= 30; ++i) {
+    const double a = 6 * std::numbers::pi * i / 30, r = 3.0 * i / 30;
+    dot.push_back({kHeadPt.x + r * std::cos(a), kHeadPt.y + r * std::sin(a)});
+  }
+  for (const bool before : {true, false}) {
+    std::vector<Stroke> strokes = ReferenceSketch();
+    strokes[0] = Dense({{200, 103}, kPelvisPt});
+    strokes.insert(before ? strokes.begin() : strokes.end(), dot);
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+    EXPECT_EQ(s.head_shape, HeadShape::kDot);
+    EXPECT_EQ(s.head_stroke, before ? 0 : 5);
+    ExpectJoints(s, want);
+  }
+  // A scribble of half-side 12 above the body.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[0] = Dense({{200, 112}, kPelvisPt});
+  strokes.insert(strokes.begin() + 2, Scribble(kHeadPt, 12));
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.head_shape, HeadShape::kScribble);
+  EXPECT_EQ(s.head_stroke, 2);
+  ExpectJoints(s, want);
+  // A tap far from the head end (a blip at the foot) is ignored, not taken as the head.
+  strokes = ReferenceSketch();
+  strokes.push_back(Stroke(3, {400, 500}));
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.head_shape, HeadShape::kBodyEnd);
+  EXPECT_EQ(s.ignored_strokes, 1u << 5);
+  ExpectJoints(s, ReferenceJoints());
+}
+
+// Arms as one stroke through the neck: each half is an arm, the elbow of each half found as for
+// a separate arm.
+Expected PairJoints() {
+  Expected want = ReferenceJoints();
+  want.tol[kLElbow] = want.tol[kLKnee] = 4.0;
+  want.tol[kRElbow] = want.tol[kRKnee] = 4.0;
+  return want;
+}
+
+TEST(SketchNatural, ArmsAsOneStrokeInEveryOrderAndDirection) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), ArmsStroke(), l[2], l[3]};
+  const Expected want = PairJoints();
+  const int checked = EveryOrderAndDirection(
+      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
+                   unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.stroke_for_limb[kLArm], s.arms_stroke);
+        EXPECT_EQ(s.stroke_for_limb[kRArm], s.arms_stroke);
+        EXPECT_EQ(s.legs_stroke, -1);
+        // The half drawn away from the neck is drawn from its root.
+        const bool from_left_hand = ((mask >> PositionOf(order, 1)) & 1) == 0;
+        EXPECT_EQ(s.root_first[kLArm], !from_left_hand);
+        EXPECT_EQ(s.root_first[kRArm], from_left_hand);
+        ExpectConsistent(s, 4);
+      });
+  EXPECT_EQ(checked, 24 * 16);
+}
+
+TEST(SketchNatural, LegsAsOneStrokeInEveryOrderAndDirection) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), l[0], l[1], LegsStroke()};
+  const Expected want = PairJoints();
+  const int checked = EveryOrderAndDirection(
+      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
+                   unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.legs_stroke, PositionOf(order, 3));
+        EXPECT_EQ(s.stroke_for_limb[kLLeg], s.legs_stroke);
+        EXPECT_EQ(s.arms_stroke, -1);
+        ExpectConsistent(s, 4);
+      });
+  EXPECT_EQ(checked, 24 * 16);
+}
+
+TEST(SketchNatural, ThreeStrokesAndMixesInEveryOrderAndDirection) {
+  const Expected pair = PairJoints();
+  // Body, arms, legs: the fewest strokes.
+  int checked = EveryOrderAndDirection(
+      {Dense({kHeadPt, kPelvisPt}), ArmsStroke(), LegsStroke()},
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, pair);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.legs_stroke, PositionOf(order, 2));
+        ExpectConsistent(s, 3);
+      });
+  EXPECT_EQ(checked, 6 * 8);
+  // Head loop, body from its edge, arms as one stroke, legs separately.
+  Expected want = pair;
+  want.tol[kHead] = 1.5;
+  want.tol[kSpine] = want.tol[kNeck] = 1.0;
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  checked = EveryOrderAndDirection(
+      {Loop(kHeadPt, 20, 2.0, true), Dense({{200, 120}, kPelvisPt}), ArmsStroke(), l[2], l[3]},
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.head_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 2));
+        ExpectConsistent(s, 5);
+      });
+  EXPECT_EQ(checked, 120 * 32);
+  // Seven strokes: head loop, a blip, body, four limbs.
+  std::vector<Stroke> seven = ReferenceSketch();
+  seven[0] = Dense({{200, 120}, kPelvisPt});
+  seven.insert(seven.begin() + 1, Loop(kHeadPt, 20, 1.0, false));
+  seven.push_back(Stroke(2, {330, 120}));
+  LabelledSketch s;
+  ASSERT_EQ(Label(seven, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.ignored_strokes, 1u << 6);
+  ExpectJoints(s, want);
+}
+
+// Two arms drawn as one stroke with both hands together make a closed loop; it is still the
+// arms (it is far too large to be the head of this body, and it crosses the neck).
+TEST(SketchNatural, ArmsStrokeClosedLikeALoop) {
+  const Point2 hands{200, 300};
+  std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}),
+                                 Dense({hands, {250, 230}, kNeckPt, {150, 230}, {195, 300}}),
+                                 ReferenceLimbs()[2], ReferenceLimbs()[3]};
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.arms_stroke, 1);
+  EXPECT_EQ(s.head_stroke, -1);
+  EXPECT_LE(Dist(s.joints[kHead], Up(kHeadPt)), 1e-6);
+}
+
+// ---- natural refusals -----------------------------------------------------------------------
+
+TEST(SketchNaturalRefuse, TheHeadIsBlamedAsAHeadNeverAsALimb) {
+  // A head loop floating 150 px above the body's top.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes.push_back(Loop({200, -50}, 20, 0.0, false));
+  ExpectRefused(strokes, SketchStatus::kHeadFarFromBody, 5);
+  // A second head away from the first.
+  strokes = ReferenceSketch();
+  strokes[0] = Dense({{200, 120}, kPelvisPt});
+  strokes.insert(strokes.begin(), Loop(kHeadPt, 20, 0.0, false));
+  strokes.push_back(Loop({420, 120}, 20, 0.0, true));
+  ExpectRefused(strokes, SketchStatus::kExtraHead, 6);
+  // Wherever a loop is put, it is never "an arm that does not touch the body".
+  for (int x = -200; x <= 600; x += 50) {
+    for (int y = -100; y <= 600; y += 50) {
+      strokes = ReferenceSketch();
+      strokes.push_back(Loop({double(x), double(y)}, 20, 0.0, false));
+      LabelledSketch s;
+      const SketchStatus st = Label(strokes, &s);
+      if (s.bad_stroke == 5) {
+        EXPECT_NE(st, SketchStatus::kStrokeFarFromBody) << x << "," << y;
+        EXPECT_NE(st, SketchStatus::kLimbsAmbiguous) << x << "," << y;
+      }
+      EXPECT_TRUE(AllFinite(s));
+    }
+  }
+}
+
+TEST(SketchNaturalRefuse, MissingAndExtraParts) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const Stroke body = Dense({kHeadPt, kPelvisPt});
+  ExpectRefused({body, l[0], l[1], l[2]}, SketchStatus::kLegMissing, -1);
+  ExpectRefused({body, l[2], LegsStroke()}, SketchStatus::kArmMissing, -1);
+  ExpectRefused({l[3], body, ArmsStroke()}, SketchStatus::kLegMissing, -1);
+  ExpectRefused({body, Loop(kHeadPt, 20, 0, false), l[3]}, SketchStatus::kArmMissing, -1);
+  // Six lines: one more than a body and four limbs.
+  std::vector<Stroke> six = ReferenceSketch();
+  six.push_back(Dense({kPelvisPt, {300, 420}}));
+  ExpectRefused(six, SketchStatus::kTooManyLines, -1);
+  // No line at all: loops and dots only, or every stroke on one point.
+  ExpectRefused({Loop(kHeadPt, 20, 0, false), Loop({300, 300}, 30, 0, true), Stroke(4, kNeckPt)},
+                SketchStatus::kNoBody, -1);
+  ExpectRefused(std::vector<Stroke>(5, Stroke(10, kNeckPt)), SketchStatus::kNoBody, -1);
+  // A NaN in the head loop is the pen's fault, said before anything else.
+  std::vector<Stroke> nan = ReferenceSketch();
+  nan.push_back(Loop(kHeadPt, 20, 0, false));
+  nan[5][4].x = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefused(nan, SketchStatus::kNonFinite, 5);
+}
+
+// ---- progress while drawing -----------------------------------------------------------------
+
+TEST(SketchProgressTest, StrokeByStrokeNaturalFigure) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> all = {Loop(kHeadPt, 20, 0.5, false), Dense({{200, 120}, kPelvisPt}),
+                                   ArmsStroke(), l[3], l[2]};
+  struct Step {
+    bool head, body;
+    int arms, legs;
+    bool complete;
+    const char* prompt;
+  };
+  const std::array<Step, 6> steps = {{
+      {false, false, 0, 0, false, "Draw the body: one line from the head down to the hips."},
+      {true, false, 0, 0, false, "Now draw the body: one line from the head down to the hips."},
+      {true, true, 0, 0, false, "Now draw the arms and the legs."},
+      {true, true, 2, 0, false, "Now draw the legs from the hips."},
+      {true, true, 2, 1, false, "Now draw the other leg."},
+      {true, true, 2, 2, true, "Your figure is complete."},
+  }};
+  for (std::size_t k = 0; k <= all.size(); ++k) {
+    const std::vector<Stroke> so_far(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k));
+    const std::vector<StrokeView> views = Views(so_far);
+    SketchProgress p;
+    ASSERT_EQ(ReadSketchProgress(views, {}, &p), SketchStatus::kOk) << k;
+    const Step& want = steps[k];
+    EXPECT_EQ(p.has_head, want.head) << k;
+    EXPECT_EQ(p.has_body, want.body) << k;
+    EXPECT_EQ(p.arms, want.arms) << k;
+    EXPECT_EQ(p.legs, want.legs) << k;
+    EXPECT_EQ(p.complete, want.complete) << k;
+    EXPECT_EQ(std::string(SketchProgressPrompt(p)), want.prompt) << k;
+    EXPECT_TRUE(AllFinite(p.labelling));
+    // The provisional joints that are known are where the full figure puts them.
+    const Expected full = PairJoints();
+    for (int j = 0; j < kJointCount; ++j) {
+      if (!((p.known_joints >> j) & 1)) {
+        EXPECT_EQ(p.labelling.joints[j].x, 0.0) << k << " " << kJointNames[j];
+        continue;
+      }
+      EXPECT_LE(Dist(p.labelling.joints[j], full.joints[j]), full.tol[j] + 1.5)
+          << k << " " << kJointNames[j];
+    }
+    const int limbs_known = std::popcount(static_cast<unsigned>(p.known_joints)) - (want.body ? 4 : 0);
+    EXPECT_EQ(limbs_known, 2 * (want.arms + want.legs)) << k;
+  }
+  // Complete: the labelling is LabelSketch's, joint for joint.
+  SketchProgress p;
+  ReadSketchProgress(Views(all), {}, &p);
+  LabelledSketch s;
+  ASSERT_EQ(Label(all, &s), SketchStatus::kOk);
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(p.labelling.joints[j].x, s.joints[j].x);
+    EXPECT_EQ(p.labelling.joints[j].y, s.joints[j].y);
+  }
+  EXPECT_EQ(p.known_joints, (1u << kJointCount) - 1u);
+}
+
+TEST(SketchProgressTest, PaperStyleAndProblems) {
+  const std::vector<Stroke> paper = ReferenceSketch();  // body, R arm, L leg, L arm, R leg
+  const std::array<std::array<int, 2>, 6> counts = {{{0, 0}, {0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}};
+  for (std::size_t k = 0; k <= paper.size(); ++k) {
+    const std::vector<Stroke> so_far(paper.begin(), paper.begin() + static_cast<std::ptrdiff_t>(k));
+    SketchProgress p;
+    ASSERT_EQ(ReadSketchProgress(Views(so_far), {}, &p), SketchStatus::kOk) << k;
+    EXPECT_EQ(p.has_body, k >= 1) << k;
+    EXPECT_EQ(p.arms, counts[k][0]) << k;
+    EXPECT_EQ(p.legs, counts[k][1]) << k;
+    EXPECT_EQ(p.complete, k == 5) << k;
+  }
+  // A single right arm (its hand to screen-left) is placed as the right arm.
+  SketchProgress p;
+  ReadSketchProgress(Views({paper[0], paper[1]}), {}, &p);
+  EXPECT_EQ(p.labelling.stroke_for_limb[kRArm], 1);
+  EXPECT_EQ(p.labelling.stroke_for_limb[kLArm], -1);
+  EXPECT_LE(Dist(p.labelling.joints[kRHand], Up(kRHandPt)), 1e-6);
+  EXPECT_EQ(std::string(SketchProgressPrompt(p)), "Now draw the other arm and the legs.");
+  // Something already wrong: a line far from the body.
+  EXPECT_EQ(ReadSketchProgress(Views({paper[0], Dense({{500, 500}, {560, 560}})}), {}, &p),
+            SketchStatus::kStrokeFarFromBody);
+  EXPECT_EQ(p.labelling.bad_stroke, 1);
+  EXPECT_EQ(std::string(SketchProgressPrompt(p)),
+            SketchStatusMessage(SketchStatus::kStrokeFarFromBody));
+  // Complete but refused: the verdict is LabelSketch's.
+  std::vector<Stroke> ambiguous = {Dense({{100, 300}, {300, 300}}), Dense({{100, 300}, {40, 250}}),
+                                   Dense({{100, 300}, {40, 350}}), Dense({{300, 300}, {360, 250}}),
+                                   Dense({{300, 300}, {360, 350}})};
+  EXPECT_EQ(ReadSketchProgress(Views(ambiguous), {}, &p), SketchStatus::kHeadAmbiguous);
+  EXPECT_FALSE(p.complete);
+  // Too many strokes, bad parameters, no output.
+  std::vector<Stroke> eight(8, paper[1]);
+  EXPECT_EQ(ReadSketchProgress(Views(eight), {}, &p), SketchStatus::kWrongStrokeCount);
+  SketchParams bad;
+  bad.loop_fill = 0;
+  EXPECT_EQ(ReadSketchProgress(Views(paper), bad, &p), SketchStatus::kBadParams);
+  EXPECT_EQ(ReadSketchProgress(Views(paper), {}, nullptr), SketchStatus::kBadParams);
+}
+
+TEST(SketchAlloc, NaturalFiguresAndProgressDoNotAllocate) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> natural = {Loop(kHeadPt, 20, 0.5, false), Dense({{200, 120}, kPelvisPt}),
+                                       ArmsStroke(), LegsStroke()};
+  const std::vector<Stroke> partial = {natural[1], l[0]};
+  const std::vector<StrokeView> a = Views(natural), b = Views(partial);
+  LabelledSketch s;
+  SketchProgress p, q;
+  testing::AllocationScope scope;
+  const SketchStatus st = LabelSketch(a, {}, &s);
+  ReadSketchProgress(a, {}, &p);
+  ReadSketchProgress(b, {}, &q);
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_EQ(st, SketchStatus::kOk);
+  EXPECT_TRUE(p.complete);
+  EXPECT_EQ(q.arms, 1);
 }
 
 // ---- the four labellings and allocation -----------------------------------------------------
