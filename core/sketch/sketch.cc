@@ -14,6 +14,12 @@ using Buffer = std::array<Point2, kMaxResampledPoints>;
 Point2 Sub(Point2 a, Point2 b) { return {a.x - b.x, a.y - b.y}; }
 Point2 Lerp(Point2 a, Point2 b, double t) { return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}; }
 double Dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+// Squared distance, for finding the nearest point: std::hypot is exact but slow, and the
+// searches over every point of every stroke for every reading dominate the running time.
+double Dist2(Point2 a, Point2 b) {
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return dx * dx + dy * dy;
+}
 
 // Distance of p from the segment [a, b]; from the point a when the segment has no length.
 double DistToSegment(Point2 p, Point2 a, Point2 b) {
@@ -167,12 +173,13 @@ struct Box {
   double Diagonal() const { return empty ? 0.0 : std::hypot(x1 - x0, y1 - y0); }
 };
 
-// Every stroke resampled, smoothed and sorted by shape: about 30 KB, on the caller's stack.
+// Every stroke resampled, smoothed and sorted by shape: about 45 KB, on the caller's stack.
 struct Drawing {
   int count = 0;
   int n = 0;            // points per stroke
   double extent = 0.0;  // bounding-box diagonal of the whole drawing
   std::array<Buffer, kMaxSketchStrokes> points;
+  std::array<std::array<double, kMaxResampledPoints>, kMaxSketchStrokes> arc;  // from point 0
   std::array<StrokeShape, kMaxSketchStrokes> shape;
 };
 
@@ -226,6 +233,9 @@ void PrepareDrawing(std::span<const StrokeView> strokes, const SketchParams& par
     if (strokes[s].points == nullptr || strokes[s].count <= 0) continue;  // stays kEmpty
     shape.length = Prepare(strokes[s], params, d->points[s].data());
     shape.kind = Kind::kDot;
+    d->arc[s][0] = 0.0;
+    for (int i = 1; i < d->n; ++i)
+      d->arc[s][i] = d->arc[s][i - 1] + Dist(d->points[s][i - 1], d->points[s][i]);
     for (int i = 0; i < d->n; ++i) all.Add(d->points[s][i]);
   }
   d->extent = all.Diagonal();
@@ -271,8 +281,8 @@ int HeadEntry(const Point2* p, int n, bool head_first, Point2 centre, double rad
   const int step = head_first ? 1 : -1, stop = n / 2;
   int k = head_first ? 0 : n - 1;
   while (k != stop) {
-    const double next = Dist(p[k + step], centre);
-    if (!(next < Dist(p[k], centre) && next < radius)) break;
+    const double next2 = Dist2(p[k + step], centre);
+    if (!(next2 < Dist2(p[k], centre) && next2 < radius * radius)) break;
     k += step;
   }
   *gap = std::max(0.0, Dist(p[k], centre) - radius);
@@ -318,18 +328,19 @@ struct RoleFit {
   std::array<int, 2> split{};  // for kArmsRole, kLegsRole
 };
 
-// How sharply a path a -> b -> c turns at b, radians in [0, pi].
-double TurnAt(Point2 a, Point2 b, Point2 c) {
+// The cosine of the turn of a path a -> b -> c at b: 1 straight on, -1 straight back.
+double TurnCosine(Point2 a, Point2 b, Point2 c) {
   const Point2 u = Sub(b, a), v = Sub(c, b);
-  const double cross = u.x * v.y - u.y * v.x, dot = u.x * v.x + u.y * v.y;
-  return std::abs(std::atan2(cross, dot));
+  const double norms = std::hypot(u.x, u.y) * std::hypot(v.x, v.y);
+  return norms > 0.0 ? (u.x * v.x + u.y * v.y) / norms : 1.0;
 }
 
-// A turn sharper than this near a pair's anchor is its apex (about 30 degrees).
-constexpr double kApexTurnRadians = 0.5;
+// A turn sharper than about 30 degrees (cosine below this) near a pair's anchor is its apex.
+constexpr double kApexTurnCosine = 0.8776;
 
-RoleFit FitRoles(const Point2* p, int n, const LimbShape& whole, Point2 neck, Point2 pelvis,
-                 double min_limb) {
+// `arc[i]`: arc length from p[0] to p[i]. A pair is only looked at within far_px.
+RoleFit FitRoles(const Point2* p, const double* arc, int n, const LimbShape& whole, Point2 neck,
+                 Point2 pelvis, double min_limb, double far_px) {
   RoleFit fit;
   const double a0 = Dist(whole.first, neck), a1 = Dist(whole.last, neck);
   const double p0 = Dist(whole.first, pelvis), p1 = Dist(whole.last, pelvis);
@@ -341,23 +352,27 @@ RoleFit FitRoles(const Point2* p, int n, const LimbShape& whole, Point2 neck, Po
   const std::array<Point2, 2> anchors = {neck, pelvis};
   for (int a = 0; a < 2; ++a) {
     int k = 1;
-    for (int i = 2; i < n - 1; ++i)
-      if (Dist(p[i], anchors[a]) < Dist(p[k], anchors[a])) k = i;
+    double nearest2 = Dist2(p[1], anchors[a]);
+    for (int i = 2; i < n - 1; ++i) {
+      const double d2 = Dist2(p[i], anchors[a]);
+      if (d2 < nearest2) nearest2 = d2, k = i;
+    }
     const Role role = a == 0 ? kArmsRole : kLegsRole;
     fit.cost[role] = Dist(p[k], anchors[a]);
     // Split at the stroke's apex near that point, when it has one: the pen turns there, a few
     // pixels from the anchor, and a split past the turn leaves a hook that reads as an elbow.
-    const int window = std::max(1, n / 10), reach = std::max(1, n / 32);
-    double sharpest = kApexTurnRadians;
-    const int nearest = k;
-    for (int i = std::max(reach, nearest - window); i <= std::min(n - 1 - reach, nearest + window);
-         ++i) {
-      const double turn = TurnAt(p[i - reach], p[i], p[i + reach]);
-      if (turn > sharpest) sharpest = turn, k = i;
+    if (fit.cost[role] <= far_px) {
+      const int window = std::max(1, n / 10), reach = std::max(1, n / 32);
+      double sharpest = kApexTurnCosine;
+      const int nearest = k;
+      for (int i = std::max(reach, nearest - window);
+           i <= std::min(n - 1 - reach, nearest + window); ++i) {
+        const double turn = TurnCosine(p[i - reach], p[i], p[i + reach]);
+        if (turn < sharpest) sharpest = turn, k = i;
+      }
     }
     fit.split[a] = k;
-    fit.possible[role] =
-        PolylineLength(p, k + 1) >= min_limb && PolylineLength(p + k, n - k) >= min_limb;
+    fit.possible[role] = arc[k] >= min_limb && arc[n - 1] - arc[k] >= min_limb;
   }
   return fit;
 }
@@ -421,14 +436,12 @@ struct Reading {
 // line must take a role on its farther anchor beyond far_px (3 arms or 3 legs), or when a
 // runner-up within ambiguity_px relabels a line that fits both of its roles equally; missing
 // limbs are kArmMissing / kLegMissing when `complete` (a partial drawing just counts them).
-Reading Evaluate(const Drawing& d, const std::array<int, kLimbCount>& limbs, int m, const Frame& f,
-                 double min_limb, double ambiguity_px, double far_px, bool complete) {
+Reading Evaluate(const std::array<int, kLimbCount>& limbs, int m, const Frame& f,
+                 const std::array<RoleFit, kLimbCount>& fits, double ambiguity_px, double far_px,
+                 bool complete) {
   Reading r;
   r.frame = f;
-  for (int i = 0; i < m; ++i) {
-    const int s = limbs[i];
-    r.fits[i] = FitRoles(d.points[s].data(), d.n, d.shape[s].whole, f.neck, f.pelvis, min_limb);
-  }
+  r.fits = fits;
   Split best, second;
   BestSplits(r.fits, m, complete, &best, &second);
   if (!best.found && complete) {
@@ -556,13 +569,15 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     ++h.attached;
 
   // Lines near no anchor of either reading fit nowhere.
+  std::array<std::array<RoleFit, kLimbCount>, 2> fits{};
   int far_line = -1;
   for (int i = 0; i < h.limb_count; ++i) {
     const int s = h.limbs[i];
     double nearest = far_px * 2.0 + 1.0;
-    for (const Frame& f : frames) {
-      const RoleFit fit =
-          FitRoles(d.points[s].data(), n, d.shape[s].whole, f.neck, f.pelvis, min_limb);
+    for (int r = 0; r < 2; ++r) {
+      const RoleFit& fit = fits[r][i] =
+          FitRoles(d.points[s].data(), d.arc[s].data(), n, d.shape[s].whole, frames[r].neck,
+                   frames[r].pelvis, min_limb, far_px);
       for (int role = 0; role < kRoleCount; ++role)
         if (fit.possible[role]) nearest = std::min(nearest, fit.cost[role]);
     }
@@ -604,8 +619,8 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
       readings[r].cost = std::numeric_limits<double>::infinity();
       continue;
     }
-    readings[r] = Evaluate(d, h.limbs, h.limb_count, frames[r], min_limb, ambiguity_px, far_px,
-                           complete);
+    readings[r] =
+        Evaluate(h.limbs, h.limb_count, frames[r], fits[r], ambiguity_px, far_px, complete);
   }
   const bool valid0 = readings[0].status == SketchStatus::kOk;
   const bool valid1 = readings[1].status == SketchStatus::kOk;
@@ -885,6 +900,18 @@ SketchStatus ReadSketchProgress(std::span<const StrokeView> strokes, const Sketc
   if (input != SketchStatus::kOk) return done(input);
   Drawing d;
   PrepareDrawing(strokes, params, &d);
+  // Complete exactly when LabelSketch() would accept these strokes: the same search first.
+  if (strokes.size() >= static_cast<std::size_t>(kMinSketchStrokes)) {
+    const Hypothesis whole = Understand(d, params, true);
+    if (whole.status == SketchStatus::kOk) {
+      Fill(d, whole, params.straight_fraction, &out->labelling, &out->known_joints);
+      out->has_body = true;
+      out->has_head = whole.reading.frame.head_stroke >= 0;
+      out->arms = out->legs = 2;
+      out->complete = true;
+      return done(SketchStatus::kOk);
+    }
+  }
   const Hypothesis partial = Understand(d, params, false);
   if (partial.status != SketchStatus::kOk) {
     for (int s = 0; s < d.count; ++s) out->has_head |= d.shape[s].kind == Kind::kHeadShape;
@@ -893,24 +920,16 @@ SketchStatus ReadSketchProgress(std::span<const StrokeView> strokes, const Sketc
     out->labelling.bad_stroke = partial.bad;
     return done(partial.status);
   }
+  Fill(d, partial, params.straight_fraction, &out->labelling, &out->known_joints);
   out->has_body = true;
   out->has_head = partial.reading.frame.head_stroke >= 0;
   out->arms = partial.reading.split.arms;
   out->legs = partial.reading.split.legs;
-  if (out->arms < 2 || out->legs < 2) {
-    Fill(d, partial, params.straight_fraction, &out->labelling, &out->known_joints);
-    return done(SketchStatus::kOk);
-  }
-  // All four limbs are there: the verdict is LabelSketch's, on the same prepared strokes.
+  if (out->arms < 2 || out->legs < 2) return done(SketchStatus::kOk);
+  // All four limbs are there, but LabelSketch() refuses the figure: say why.
   const Hypothesis whole = Understand(d, params, true);
-  if (whole.status != SketchStatus::kOk) {
-    Fill(d, partial, params.straight_fraction, &out->labelling, &out->known_joints);
-    out->labelling.bad_stroke = whole.bad;
-    return done(whole.status);
-  }
-  Fill(d, whole, params.straight_fraction, &out->labelling, &out->known_joints);
-  out->complete = strokes.size() >= static_cast<std::size_t>(kMinSketchStrokes);
-  return done(SketchStatus::kOk);
+  out->labelling.bad_stroke = whole.bad;
+  return done(whole.status);
 }
 
 const char* SketchProgressPrompt(const SketchProgress& progress) {

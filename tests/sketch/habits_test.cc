@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -218,6 +219,8 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
   Rng rng(20150104);
   const eval::SimulatorParams sim;
   std::size_t allocations = 0;
+  double label_us_sum = 0, label_us_max = 0, progress_us_sum = 0, progress_us_max = 0;
+  int progress_calls = 0;
   for (const Pose3D& pose : poses) {
     const double azimuth = rng.Uniform(0, 2 * kPi), elevation = rng.Uniform(0, 15) * kPi / 180;
     const eval::SimulatedSketch s = eval::SimulateSketch(pose, azimuth, elevation, sim, rng);
@@ -243,8 +246,25 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
       const std::vector<StrokeView> views = Views(strokes);
       LabelledSketch out;
       const testing::AllocationScope scope;
+      const auto t0 = std::chrono::steady_clock::now();
       const SketchStatus st = LabelSketch(views, {}, &out);
+      const auto t1 = std::chrono::steady_clock::now();
+      // As the kiosk would: progress after every stroke; the last one agrees with LabelSketch.
+      SketchProgress progress;
+      for (std::size_t k = 1; k <= views.size(); ++k) {
+        const auto p0 = std::chrono::steady_clock::now();
+        ReadSketchProgress({views.data(), k}, {}, &progress);
+        const double us = std::chrono::duration<double, std::micro>(
+                              std::chrono::steady_clock::now() - p0).count();
+        progress_us_max = std::max(progress_us_max, us);
+        progress_us_sum += us;
+        ++progress_calls;
+      }
       allocations += scope.Count();
+      const double label_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      label_us_max = std::max(label_us_max, label_us);
+      label_us_sum += label_us;
+      EXPECT_EQ(progress.complete, st == SketchStatus::kOk) << rows[r].name;
       Tally& t = tally[r];
       ++t.drawn;
       ++t.by_status[static_cast<int>(st)];
@@ -258,6 +278,11 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
     }
   }
   EXPECT_EQ(allocations, 0u);
+  const int labelled = static_cast<int>(poses.size() * rows.size());
+  std::printf("LabelSketch: mean %.1f us, max %.1f us; ReadSketchProgress: mean %.1f us, max %.1f "
+              "us (%d calls)\n",
+              label_us_sum / labelled, label_us_max, progress_us_sum / progress_calls,
+              progress_us_max, progress_calls);
   std::printf("%-28s %6s %8s %8s %10s\n", "habit", "drawn", "refused", "right", "mean err");
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Tally& t = tally[r];
