@@ -338,7 +338,8 @@ double TurnCosine(Point2 a, Point2 b, Point2 c) {
 // A turn sharper than about 30 degrees (cosine below this) near a pair's anchor is its apex.
 constexpr double kApexTurnCosine = 0.8776;
 
-// `arc[i]`: arc length from p[0] to p[i]. A pair is only looked at within far_px.
+// `arc[i]`: arc length from p[0] to p[i]. A stroke holds two limbs only when it passes within
+// far_px of their anchor (a single limb beyond far_px is refused later, and says which).
 RoleFit FitRoles(const Point2* p, const double* arc, int n, const LimbShape& whole, Point2 neck,
                  Point2 pelvis, double min_limb, double far_px) {
   RoleFit fit;
@@ -372,7 +373,8 @@ RoleFit FitRoles(const Point2* p, const double* arc, int n, const LimbShape& who
       }
     }
     fit.split[a] = k;
-    fit.possible[role] = arc[k] >= min_limb && arc[n - 1] - arc[k] >= min_limb;
+    fit.possible[role] =
+        fit.cost[role] <= far_px && arc[k] >= min_limb && arc[n - 1] - arc[k] >= min_limb;
   }
   return fit;
 }
