@@ -14,25 +14,26 @@
 //   Neck; two legs from the Pelvis end, as two strokes or as one inverted V with its apex there;
 // - tiny dots elsewhere, and scribbles inside the head, which are ignored.
 //
-// How the strokes are told apart:
+// How the strokes are told apart (SKETCH.md "How strokes are read"):
 // - every stroke is resampled to SketchParams::resample_points points at uniform arc-length
 //   spacing and smoothed (a [1 2 1]/4 filter, smoothing_passes times, both ends kept), then
-//   sorted by shape: empty, dot (tiny against the whole drawing), head shape (a round closed
-//   loop, or a dense scribble, not too large), or line. Only lines are bodies or limbs;
-// - every line long enough may be the body, read with its head at either end. For each such
-//   reading the remaining lines take roles (arm, leg, both arms, both legs) so that there are
-//   two arms and two legs, at the least summed distance of their roots from their anchors (the
-//   Neck for arms, the Pelvis for legs; for a stroke holding both, its point nearest the
-//   anchor). The head shape nearest the head end is the head;
-// - of the possible bodies the one with the least summed distance, over its length, wins.
+//   sorted by shape: empty, dot (tiny against the whole drawing), loop (closed and round),
+//   scribble (dense), or line;
+// - every line long enough may be the body, read with its head at either end, with any loop or
+//   scribble small enough for that body as its head, or none. The other lines, loops and
+//   scribbles take limb roles (arm, leg, both arms, both legs) so that there are two arms and
+//   two legs, at the least summed distance of their roots from their anchors (the Neck for
+//   arms, the Pelvis for legs; for a stroke holding two, its point nearest the anchor);
+// - of the accepted hypotheses the one with the least score wins: that distance over the
+//   drawing's size, plus priors for a straight body and an upright figure.
 //
 // How the joints are placed:
 // - Pelvis is the body line's pelvis end; Head is the head shape's centre (the centre of its
 //   bounding box) or, without one, the body line's head end. Spine and Neck sit at
 //   kSpineFraction and kNeckFraction of the arc length from the Pelvis to the Head, measured
-//   along the body line up to its point nearest the head centre, then straight to it;
-// - a stroke holding both arms (legs) is split at its point nearest the Neck (Pelvis); each
-//   half is one limb;
+//   along the body line up to where it meets the head shape, then straight to its centre;
+// - a stroke holding both arms (legs) is split at its apex near the Neck (Pelvis); each half
+//   is one limb;
 // - Elbow / knee: the limb's point farthest from the chord between its ends, unless that
 //   distance is below straight_fraction of the limb's arc length ("nearly straight"): then
 //   the arc-length middle. Hand / foot: the limb's far end. The limb's root point itself is
