@@ -108,8 +108,7 @@ struct LimbShape {
 };
 
 // The bend is searched among points [lo, hi) (interior points only).
-LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fraction, int lo,
-                  int hi) {
+LimbShape ShapeOf(const Point2* p, int n, double length, double straight_fraction, int lo, int hi) {
   LimbShape s{p[0], p[n - 1], p[0], length, false};
   double farthest = -1.0;
   for (int i = std::max(lo, 1); i < std::min(hi, n - 1); ++i) {
@@ -154,7 +153,7 @@ struct StrokeShape {
   Kind kind = Kind::kEmpty;
   HeadShape head_shape = HeadShape::kBodyEnd;
   double length = 0.0;
-  Point2 centre{};      // bounding-box centre, screen pixels
+  Point2 centre{};        // bounding-box centre, screen pixels
   double radius = 0.0;    // half the mean side of the bounding box
   double diagonal = 0.0;  // of the bounding box
   LimbShape whole{};      // the stroke read as one limb (lines, loops and scribbles)
@@ -276,8 +275,7 @@ Frame BodyFrame(const Point2* p, int n, double length, bool head_first) {
 // runs on into the shape, its point there nearest the centre. `gap` is the distance from that
 // point to the shape's edge (0 inside). A dot lying on the body line is not entered: the walk
 // inwards only goes on inside the shape.
-int HeadEntry(const Point2* p, int n, bool head_first, Point2 centre, double radius,
-              double* gap) {
+int HeadEntry(const Point2* p, int n, bool head_first, Point2 centre, double radius, double* gap) {
   const int step = head_first ? 1 : -1, stop = n / 2;
   int k = head_first ? 0 : n - 1;
   while (k != stop) {
@@ -465,7 +463,8 @@ Reading Evaluate(const std::array<int, kLimbCount>& limbs, int m, const Frame& f
       for (const Role other : {kArmsRole, kLegsRole})
         if (fit.possible[other]) nearer = std::min(nearer, fit.cost[other]);
     }
-    if (fit.cost[role] > nearer && fit.cost[role] > far_px) r.status = SketchStatus::kLimbsAmbiguous;
+    if (fit.cost[role] > nearer && fit.cost[role] > far_px)
+      r.status = SketchStatus::kLimbsAmbiguous;
   }
   // A close runner-up matters only when a line it relabels cannot tell its two roles apart.
   if (complete && second.found && second.cost - best.cost < ambiguity_px) {
@@ -486,7 +485,7 @@ struct Hypothesis {
   SketchStatus status = SketchStatus::kOk;
   int bad = -1;
   int body = -1;
-  int head = -1;  // the loop or scribble taken as the head, or -1
+  int head = -1;       // the loop or scribble taken as the head, or -1
   int attached = 0;    // lines and head shapes within reach of this body: how plausible it is
   double score = 0.0;  // cost over the body length, with the pair penalty (kOk only)
   // For a body refused as ambiguous (kLimbsAmbiguous, kHeadAmbiguous): the score it would have
@@ -565,8 +564,8 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   std::array<SketchStatus, 2> head_status{};
   std::array<int, 2> head_bad = {head, head};
   for (int r = 0; r < 2; ++r)
-    head_status[r] = PlaceHead(d, body, head, far_px, params.head_dot_reach_fraction * body_len,
-                               &frames[r]);
+    head_status[r] =
+        PlaceHead(d, body, head, far_px, params.head_dot_reach_fraction * body_len, &frames[r]);
   if (head >= 0 && (head_status[0] == SketchStatus::kOk || head_status[1] == SketchStatus::kOk))
     ++h.attached;
 
@@ -728,7 +727,8 @@ void Fill(const Drawing& d, const Hypothesis& h, double straight_fraction, Label
     const Role role = split.role[i];
     const RoleFit& fit = h.reading.fits[i];
     if (!IsPair(role)) {
-      const LimbUnit u{s, d.shape[s].whole, role == kArmRole ? fit.arm_root_first : fit.leg_root_first};
+      const LimbUnit u{s, d.shape[s].whole,
+                       role == kArmRole ? fit.arm_root_first : fit.leg_root_first};
       (role == kArmRole ? arms[arm_count++] : legs[leg_count++]) = u;
       continue;
     }
@@ -742,7 +742,9 @@ void Fill(const Drawing& d, const Hypothesis& h, double straight_fraction, Label
     (role == kArmsRole ? out->arms_stroke : out->legs_stroke) = s;
   }
   const Point2 up = Sub(YUp(f.neck), YUp(f.pelvis));
-  const auto far_end = [](const LimbUnit& u) { return u.root_first ? u.shape.last : u.shape.first; };
+  const auto far_end = [](const LimbUnit& u) {
+    return u.root_first ? u.shape.last : u.shape.first;
+  };
   // True when unit a, drawn before unit b, belongs on the left (screen-right for a head-up
   // figure) of b; full ties go to a.
   const auto left_of = [&](const LimbUnit& a, const LimbUnit& b) {
@@ -819,13 +821,12 @@ bool SketchParams::Validate() const {
          smoothing_passes <= 16 && length(min_body_length_px) && length(min_limb_length_px) &&
          fraction(min_limb_fraction) && fraction(straight_fraction) &&
          fraction(attach_far_fraction) && fraction(ambiguity_fraction) &&
-         fraction(head_margin_fraction) && fraction(dot_fraction) &&
-         fraction(loop_gap_fraction) && fraction(loop_fill) &&
-         std::isfinite(scribble_density) && scribble_density >= 1.0 &&
+         fraction(head_margin_fraction) && fraction(dot_fraction) && fraction(loop_gap_fraction) &&
+         fraction(loop_fill) && std::isfinite(scribble_density) && scribble_density >= 1.0 &&
          fraction(head_size_fraction) && fraction(head_dot_reach_fraction) &&
          length(pair_penalty_fraction) && pair_penalty_fraction <= 1.0 &&
-         length(body_bend_penalty) && body_bend_penalty <= 10.0 &&
-         length(upside_down_penalty) && upside_down_penalty <= 10.0;
+         length(body_bend_penalty) && body_bend_penalty <= 10.0 && length(upside_down_penalty) &&
+         upside_down_penalty <= 10.0;
 }
 
 const char* SketchStatusMessage(SketchStatus status) {
@@ -943,7 +944,7 @@ const char* SketchProgressPrompt(const SketchProgress& progress) {
   }
   if (progress.arms == 0 && progress.legs == 0) return "Now draw the arms and the legs.";
   if (progress.arms < 2 && progress.legs < 2)
-    return progress.arms == 0 ? "Now draw the arms and the other leg."
+    return progress.arms == 0   ? "Now draw the arms and the other leg."
            : progress.legs == 0 ? "Now draw the other arm and the legs."
                                 : "Now draw the other arm and the other leg.";
   if (progress.arms < 2)

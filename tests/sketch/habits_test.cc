@@ -191,8 +191,8 @@ struct Tally {
 // Key frames of the shipped corpus: every 20th frame of each AMC trial.
 std::vector<Pose3D> CorpusPoses() {
   std::vector<Pose3D> poses;
-  for (const char* id : {"01_01", "02_01", "05_11", "07_05", "09_06", "104_41", "11_01",
-                         "131_04", "135_06", "55_02", "87_03", "93_04"}) {
+  for (const char* id : {"01_01", "02_01", "05_11", "07_05", "09_06", "104_41", "11_01", "131_04",
+                         "135_06", "55_02", "87_03", "93_04"}) {
     const mocap::ImportResult r = mocap::ImportMotionFile(
         std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu/amc/" + id + ".amc.gz", 120.0);
     if (!r.ok) continue;
@@ -227,11 +227,10 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
     const std::uint64_t pose_seed = rng.Next();
     Posture2D screen;
     for (int k = 0; k < kJointCount; ++k) screen[k] = {s.drawn[k].x, -s.drawn[k].y};
-    const double height = Dist(s.drawn[kHead], s.drawn[kPelvis]) +
-                          0.5 * (Dist(s.drawn[kPelvis], s.drawn[kLKnee]) +
-                                 Dist(s.drawn[kLKnee], s.drawn[kLFoot]) +
-                                 Dist(s.drawn[kPelvis], s.drawn[kRKnee]) +
-                                 Dist(s.drawn[kRKnee], s.drawn[kRFoot]));
+    const double height =
+        Dist(s.drawn[kHead], s.drawn[kPelvis]) +
+        0.5 * (Dist(s.drawn[kPelvis], s.drawn[kLKnee]) + Dist(s.drawn[kLKnee], s.drawn[kLFoot]) +
+               Dist(s.drawn[kPelvis], s.drawn[kRKnee]) + Dist(s.drawn[kRKnee], s.drawn[kRFoot]));
     for (std::size_t r = 0; r < rows.size(); ++r) {
       unsigned habits = rows[r].habits;
       if (habits == kMixed) {
@@ -254,8 +253,9 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
       for (std::size_t k = 1; k <= views.size(); ++k) {
         const auto p0 = std::chrono::steady_clock::now();
         ReadSketchProgress({views.data(), k}, {}, &progress);
-        const double us = std::chrono::duration<double, std::micro>(
-                              std::chrono::steady_clock::now() - p0).count();
+        const double us =
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - p0)
+                .count();
         progress_us_max = std::max(progress_us_max, us);
         progress_us_sum += us;
         ++progress_calls;
@@ -279,10 +279,11 @@ TEST(SketchHabits, NaturalDrawingsAreUnderstoodAsWellAsThePaperStyle) {
   }
   EXPECT_EQ(allocations, 0u);
   const int labelled = static_cast<int>(poses.size() * rows.size());
-  std::printf("LabelSketch: mean %.1f us, max %.1f us; ReadSketchProgress: mean %.1f us, max %.1f "
-              "us (%d calls)\n",
-              label_us_sum / labelled, label_us_max, progress_us_sum / progress_calls,
-              progress_us_max, progress_calls);
+  std::printf(
+      "LabelSketch: mean %.1f us, max %.1f us; ReadSketchProgress: mean %.1f us, max %.1f "
+      "us (%d calls)\n",
+      label_us_sum / labelled, label_us_max, progress_us_sum / progress_calls, progress_us_max,
+      progress_calls);
   std::printf("%-28s %6s %8s %8s %10s\n", "habit", "drawn", "refused", "right", "mean err");
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Tally& t = tally[r];

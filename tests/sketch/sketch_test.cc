@@ -642,7 +642,8 @@ Stroke Loop(Point2 centre, double radius, double start, bool clockwise, double t
 // A dense zigzag filling a square of half-side `r` around `centre`.
 Stroke Scribble(Point2 centre, double r) {
   std::vector<Point2> corners;
-  for (int i = 0; i < 9; ++i) corners.push_back({centre.x + (i % 2 ? r : -r), centre.y - r + r * i / 4.0});
+  for (int i = 0; i < 9; ++i)
+    corners.push_back({centre.x + (i % 2 ? r : -r), centre.y - r + r * i / 4.0});
   Stroke out;
   for (std::size_t i = 1; i < corners.size(); ++i) {
     const Stroke part = Dense({corners[i - 1], corners[i]});
@@ -696,14 +697,15 @@ Expected ShapeHeadJoints() {
 
 TEST(SketchNatural, HeadLoopInEveryOrderAndManyDirections) {
   // Loop of radius 20 around the head point; the body starts at its lower edge.
-  const std::vector<Stroke> strokes = {Loop(kHeadPt, 20, 0.3, false), Dense({{200, 120}, kPelvisPt}),
-                                       ReferenceLimbs()[0], ReferenceLimbs()[1],
-                                       ReferenceLimbs()[2], ReferenceLimbs()[3]};
+  const std::vector<Stroke> strokes = {
+      Loop(kHeadPt, 20, 0.3, false), Dense({{200, 120}, kPelvisPt}),
+      ReferenceLimbs()[0],           ReferenceLimbs()[1],
+      ReferenceLimbs()[2],           ReferenceLimbs()[3]};
   const Expected want = ShapeHeadJoints();
   int ok = 0;
   const int checked = EveryOrderAndDirection(
-      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
-                   unsigned mask) {
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
         ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
         ExpectJoints(s, want);
         EXPECT_EQ(s.head_stroke, PositionOf(order, 0));
@@ -799,8 +801,8 @@ TEST(SketchNatural, ArmsAsOneStrokeInEveryOrderAndDirection) {
   const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), ArmsStroke(), l[2], l[3]};
   const Expected want = PairJoints();
   const int checked = EveryOrderAndDirection(
-      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
-                   unsigned mask) {
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
         ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
         ExpectJoints(s, want);
         EXPECT_EQ(s.body_stroke, PositionOf(order, 0));
@@ -822,8 +824,8 @@ TEST(SketchNatural, LegsAsOneStrokeInEveryOrderAndDirection) {
   const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), l[0], l[1], LegsStroke()};
   const Expected want = PairJoints();
   const int checked = EveryOrderAndDirection(
-      strokes, [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order,
-                   unsigned mask) {
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
         ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
         ExpectJoints(s, want);
         EXPECT_EQ(s.legs_stroke, PositionOf(order, 3));
@@ -982,7 +984,8 @@ TEST(SketchProgressTest, StrokeByStrokeNaturalFigure) {
       EXPECT_LE(Dist(p.labelling.joints[j], full.joints[j]), full.tol[j] + 1.5)
           << k << " " << kJointNames[j];
     }
-    const int limbs_known = std::popcount(static_cast<unsigned>(p.known_joints)) - (want.body ? 4 : 0);
+    const int limbs_known =
+        std::popcount(static_cast<unsigned>(p.known_joints)) - (want.body ? 4 : 0);
     EXPECT_EQ(limbs_known, 2 * (want.arms + want.legs)) << k;
   }
   // Complete: the labelling is LabelSketch's, joint for joint.
@@ -999,7 +1002,8 @@ TEST(SketchProgressTest, StrokeByStrokeNaturalFigure) {
 
 TEST(SketchProgressTest, PaperStyleAndProblems) {
   const std::vector<Stroke> paper = ReferenceSketch();  // body, R arm, L leg, L arm, R leg
-  const std::array<std::array<int, 2>, 6> counts = {{{0, 0}, {0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}};
+  const std::array<std::array<int, 2>, 6> counts = {
+      {{0, 0}, {0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}};
   for (std::size_t k = 0; k <= paper.size(); ++k) {
     const std::vector<Stroke> so_far(paper.begin(), paper.begin() + static_cast<std::ptrdiff_t>(k));
     SketchProgress p;
@@ -1039,8 +1043,8 @@ TEST(SketchProgressTest, PaperStyleAndProblems) {
 
 TEST(SketchAlloc, NaturalFiguresAndProgressDoNotAllocate) {
   const std::array<Stroke, 4> l = ReferenceLimbs();
-  const std::vector<Stroke> natural = {Loop(kHeadPt, 20, 0.5, false), Dense({{200, 120}, kPelvisPt}),
-                                       ArmsStroke(), LegsStroke()};
+  const std::vector<Stroke> natural = {Loop(kHeadPt, 20, 0.5, false),
+                                       Dense({{200, 120}, kPelvisPt}), ArmsStroke(), LegsStroke()};
   const std::vector<Stroke> partial = {natural[1], l[0]};
   const std::vector<StrokeView> a = Views(natural), b = Views(partial);
   LabelledSketch s;
