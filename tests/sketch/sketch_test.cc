@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -115,6 +116,36 @@ bool AllFinite(const LabelledSketch& s) {
   for (const Point2& p : s.joints)
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
   return std::isfinite(s.body_length_px);
+}
+
+// What any accepted labelling must say about its strokes: the body, the head and the limbs are
+// different strokes; a stroke holds two limbs only as the arms' or the legs' stroke; every
+// stroke is used or ignored, not both.
+void ExpectConsistent(const LabelledSketch& s, int stroke_count) {
+  ASSERT_GE(s.body_stroke, 0);
+  ASSERT_LT(s.body_stroke, stroke_count);
+  EXPECT_NE(s.head_stroke, s.body_stroke);
+  EXPECT_EQ(s.head_stroke < 0, s.head_shape == HeadShape::kBodyEnd);
+  std::uint32_t used = 1u << s.body_stroke;
+  if (s.head_stroke >= 0) used |= 1u << s.head_stroke;
+  for (int limb = 0; limb < kLimbCount; ++limb) {
+    const int st = s.stroke_for_limb[limb];
+    ASSERT_GE(st, 0);
+    ASSERT_LT(st, stroke_count);
+    EXPECT_NE(st, s.body_stroke);
+    EXPECT_NE(st, s.head_stroke);
+    used |= 1u << st;
+  }
+  EXPECT_EQ(s.stroke_for_limb[kLArm] == s.stroke_for_limb[kRArm], s.arms_stroke >= 0);
+  EXPECT_EQ(s.stroke_for_limb[kLLeg] == s.stroke_for_limb[kRLeg], s.legs_stroke >= 0);
+  if (s.arms_stroke >= 0) {
+    EXPECT_EQ(s.stroke_for_limb[kLArm], s.arms_stroke);
+  }
+  if (s.legs_stroke >= 0) {
+    EXPECT_EQ(s.stroke_for_limb[kLLeg], s.legs_stroke);
+  }
+  EXPECT_EQ(used & s.ignored_strokes, 0u);
+  EXPECT_EQ(used | s.ignored_strokes, (1u << stroke_count) - 1u);
 }
 
 SketchStatus Label(const std::vector<Stroke>& strokes, LabelledSketch* out,
@@ -323,13 +354,16 @@ void ExpectRefused(const std::vector<Stroke>& strokes, SketchStatus want, int ba
 }
 
 TEST(SketchRefuse, WrongStrokeCount) {
+  // Fewer than 3 or more than 7 strokes; 3 to 7 are labelled or refused for what they hold.
   std::vector<Stroke> strokes = ReferenceSketch();
-  strokes.pop_back();
+  strokes.resize(2);
   ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
-  strokes.push_back(strokes[1]);
-  strokes.push_back(strokes[1]);
+  strokes = ReferenceSketch();
+  for (int extra = 0; extra < 3; ++extra) strokes.push_back(strokes[1]);
+  ASSERT_EQ(strokes.size(), 8u);
   ExpectRefused(strokes, SketchStatus::kWrongStrokeCount, -1);
   ExpectRefused({}, SketchStatus::kWrongStrokeCount, -1);
+  ExpectRefused({ReferenceSketch()[0]}, SketchStatus::kWrongStrokeCount, -1);
 }
 
 TEST(SketchRefuse, TooManyPoints) {
@@ -363,29 +397,32 @@ TEST(SketchRefuse, NonFinitePoints) {
 
 TEST(SketchRefuse, StrokeTooShort) {
   std::vector<Stroke> strokes = ReferenceSketch();
-  // Body under the 40 px minimum.
+  // The whole figure shrunk to a 36 px body, under the 40 px minimum: no line can be the body,
+  // and the longest one (the body) is blamed.
   std::vector<Stroke> tiny = strokes;
-  tiny[0] = Dense({{200, 100}, {200, 130}});
+  for (Stroke& st : tiny)
+    for (Point2& p : st) p = {200 + 0.18 * (p.x - 200), 300 + 0.18 * (p.y - 300)};
   ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 0);
   // A limb under 10% of the 200 px body (19 px), though above the 8 px minimum.
   tiny = strokes;
   tiny[3] = Dense({kNeckPt, {kNeckPt.x + 19, kNeckPt.y}});
   ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 3);
-  // Zero length, a single point, no points, a null pointer.
+  // Zero length, a single point, no points, a null pointer in place of a leg: a dot or an
+  // empty stroke is ignored, so what is wrong is the missing leg.
   tiny = strokes;
   tiny[2] = Stroke(20, kNeckPt);
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   tiny[2] = Stroke(1, kNeckPt);
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   tiny[2].clear();
-  ExpectRefused(tiny, SketchStatus::kStrokeTooShort, 2);
+  ExpectRefused(tiny, SketchStatus::kLegMissing, -1);
   std::vector<StrokeView> views = Views(strokes);
   views[4] = {nullptr, 10};
   LabelledSketch s;
-  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
-  EXPECT_EQ(s.bad_stroke, 4);
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kLegMissing);
+  EXPECT_EQ(s.bad_stroke, -1);
   views[4] = {strokes[4].data(), -3};
-  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kStrokeTooShort);
+  EXPECT_EQ(LabelSketch(views, {}, &s), SketchStatus::kLegMissing);
 }
 
 TEST(SketchRefuse, LimbFarFromTheBody) {
@@ -499,17 +536,22 @@ TEST(SketchRefuse, BadParams) {
 
 TEST(SketchRefuse, EveryStatusHasItsOwnSentence) {
   std::set<std::string> seen;
-  for (int k = 0; k <= static_cast<int>(SketchStatus::kBadParams); ++k) {
+  for (int k = 0; k < kSketchStatusCount; ++k) {
     const std::string m = SketchStatusMessage(static_cast<SketchStatus>(k));
     EXPECT_GT(m.size(), 10u) << k;
     EXPECT_TRUE(std::isupper(static_cast<unsigned char>(m.front()))) << m;
     EXPECT_EQ(m.back(), '.') << m;
     seen.insert(m);
   }
-  EXPECT_EQ(seen.size(), static_cast<std::size_t>(SketchStatus::kBadParams) + 1);
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(kSketchStatusCount));
   EXPECT_NE(std::string(SketchStatusMessage(static_cast<SketchStatus>(200))), "");
-  EXPECT_EQ(std::string(SketchStatusMessage(SketchStatus::kWrongStrokeCount)),
-            "Please draw exactly five lines: the body first, then two arms and two legs.");
+  // The paper's rule is gone from what a visitor reads.
+  const std::string count = SketchStatusMessage(SketchStatus::kWrongStrokeCount);
+  EXPECT_EQ(count.find("five"), std::string::npos) << count;
+  EXPECT_NE(count.find("3 to 7"), std::string::npos) << count;
+  // Numbers are kept for reports: the version 1 statuses have their old values.
+  EXPECT_EQ(static_cast<int>(SketchStatus::kStrokeFarFromBody), 5);
+  EXPECT_EQ(static_cast<int>(SketchStatus::kBadParams), 8);
 }
 
 // ---- garbage --------------------------------------------------------------------------------
@@ -520,7 +562,7 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
   std::uniform_int_distribution<int> count(0, 40), kind(0, 9), strokes_n(3, 7);
   int ok = 0, total = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    std::vector<Stroke> strokes(strokes_n(rng) == 3 ? 4 : 5);
+    std::vector<Stroke> strokes(static_cast<std::size_t>(strokes_n(rng)));
     for (Stroke& s : strokes) {
       const int k = kind(rng);
       s.resize(count(rng));
@@ -531,13 +573,11 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
     }
     LabelledSketch out;
     const SketchStatus st = Label(strokes, &out);
-    EXPECT_LE(static_cast<int>(st), static_cast<int>(SketchStatus::kBadParams));
+    EXPECT_LT(static_cast<int>(st), kSketchStatusCount);
     ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
     if (st == SketchStatus::kOk) {
       ++ok;
-      std::array<int, 4> sorted = out.stroke_for_limb;
-      std::sort(sorted.begin(), sorted.end());
-      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
+      ExpectConsistent(out, static_cast<int>(strokes.size()));
     }
     ++total;
   }
@@ -549,7 +589,7 @@ TEST(SketchGarbage, RandomStrokesNeverCrashNorYieldNaN) {
 TEST(SketchGarbage, DistortedFiguresNeverYieldNaN) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> shift(-90.0, 90.0);
-  std::array<int, static_cast<int>(SketchStatus::kBadParams) + 1> by_status{};
+  std::array<int, kSketchStatusCount> by_status{};
   for (int trial = 0; trial < 3000; ++trial) {
     std::vector<Stroke> strokes = ReferenceSketch();
     for (std::size_t i = 1; i < strokes.size(); ++i) {
@@ -562,11 +602,7 @@ TEST(SketchGarbage, DistortedFiguresNeverYieldNaN) {
     const SketchStatus st = Label(strokes, &out);
     ++by_status[static_cast<int>(st)];
     ASSERT_TRUE(AllFinite(out)) << "trial " << trial;
-    if (st == SketchStatus::kOk) {
-      std::array<int, 4> sorted = out.stroke_for_limb;
-      std::sort(sorted.begin(), sorted.end());
-      EXPECT_EQ(sorted, (std::array<int, 4>{1, 2, 3, 4}));
-    }
+    if (st == SketchStatus::kOk) ExpectConsistent(out, static_cast<int>(strokes.size()));
   }
   EXPECT_GT(by_status[static_cast<int>(SketchStatus::kOk)], 0);
   for (std::size_t k = 0; k < by_status.size(); ++k)
@@ -586,6 +622,441 @@ TEST(SketchGarbage, DegenerateButValidShapes) {
   strokes[0] = Dense({kHeadPt, {260, 200}, {200, 300}, {140, 200}, kHeadPt});
   Label(strokes, &s);
   EXPECT_TRUE(AllFinite(s));
+}
+
+// ---- natural habits (labelling version 2) -----------------------------------------------------
+
+// A closed loop of `points` corners around `centre`, starting at angle `start` (radians), in
+// either sense, `turns` times round.
+Stroke Loop(Point2 centre, double radius, double start, bool clockwise, double turns = 1.0,
+            int points = 32) {
+  Stroke out;
+  const int total = static_cast<int>(points * turns);
+  for (int i = 0; i <= total; ++i) {
+    const double a = start + (clockwise ? -1 : 1) * 2 * std::numbers::pi * i / points;
+    out.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
+  }
+  return out;
+}
+
+// A dense zigzag filling a square of half-side `r` around `centre`.
+Stroke Scribble(Point2 centre, double r) {
+  std::vector<Point2> corners;
+  for (int i = 0; i < 9; ++i)
+    corners.push_back({centre.x + (i % 2 ? r : -r), centre.y - r + r * i / 4.0});
+  Stroke out;
+  for (std::size_t i = 1; i < corners.size(); ++i) {
+    const Stroke part = Dense({corners[i - 1], corners[i]});
+    out.insert(out.end(), part.begin(), part.end() - 1);
+  }
+  out.push_back(corners.back());
+  return out;
+}
+
+// Both arms as one stroke through the neck, from the left hand; both legs as one inverted V.
+Stroke ArmsStroke() { return Dense({kLHandPt, kLElbowPt, kNeckPt, kRHandPt}); }
+Stroke LegsStroke() { return Dense({kLFootPt, kLKneePt, kPelvisPt, kRFootPt}); }
+
+// Every permutation of `strokes`, each stroke either way round (2^n directions; every
+// `mask_step`-th of them), labelled and checked by `check` with the permutation (order[k] =
+// which original stroke is drawn k-th) and the directions (bit k: the k-th drawn is reversed).
+template <typename Check>
+int EveryOrderAndDirection(const std::vector<Stroke>& strokes, Check check,
+                           unsigned mask_step = 1) {
+  std::vector<int> order(strokes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  int checked = 0;
+  do {
+    for (unsigned mask = 0; mask < (1u << strokes.size()); mask += mask_step) {
+      std::vector<Stroke> drawn;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        const Stroke& s = strokes[static_cast<std::size_t>(order[k])];
+        drawn.push_back((mask >> k) & 1 ? Reversed(s) : s);
+      }
+      LabelledSketch out;
+      const SketchStatus st = Label(drawn, &out);
+      check(st, out, order, mask);
+      ++checked;
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  return checked;
+}
+
+int PositionOf(const std::vector<int>& order, int stroke) {
+  return static_cast<int>(std::find(order.begin(), order.end(), stroke) - order.begin());
+}
+
+// Reference joints with the head drawn as a shape: its centre is the Head, found to a pixel or
+// two after smoothing; the body's joints keep their fractions of the way pelvis -> head centre.
+Expected ShapeHeadJoints() {
+  Expected want = ReferenceJoints();
+  want.tol[kHead] = 1.5;
+  want.tol[kSpine] = want.tol[kNeck] = 1.0;
+  return want;
+}
+
+TEST(SketchNatural, HeadLoopInEveryOrderAndManyDirections) {
+  // Loop of radius 20 around the head point; the body starts at its lower edge.
+  const std::vector<Stroke> strokes = {
+      Loop(kHeadPt, 20, 0.3, false), Dense({{200, 120}, kPelvisPt}),
+      ReferenceLimbs()[0],           ReferenceLimbs()[1],
+      ReferenceLimbs()[2],           ReferenceLimbs()[3]};
+  const Expected want = ShapeHeadJoints();
+  int ok = 0;
+  const int checked = EveryOrderAndDirection(
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.head_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.head_shape, HeadShape::kLoop);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.head_first, ((mask >> PositionOf(order, 1)) & 1) == 0);
+        EXPECT_EQ(s.stroke_for_limb[kLArm], PositionOf(order, 2));
+        EXPECT_EQ(s.stroke_for_limb[kRLeg], PositionOf(order, 5));
+        EXPECT_EQ(s.arms_stroke, -1);
+        EXPECT_EQ(s.ignored_strokes, 0u);
+        ExpectConsistent(s, 6);
+        ++ok;
+      },
+      /*mask_step=*/5);
+  EXPECT_EQ(checked, 720 * 13);  // masks 0, 5, .., 60: each stroke reversed in some
+  EXPECT_EQ(ok, checked);
+}
+
+TEST(SketchNatural, HeadLoopShapes) {
+  const Expected want = ShapeHeadJoints();
+  // Nearly closed (a gap of a tenth), drawn past closing (1.15 turns), an oval, clockwise.
+  const std::array<Stroke, 4> loops = {Loop(kHeadPt, 20, 1.0, false, 0.9),
+                                       Loop(kHeadPt, 20, 2.0, true, 1.15),
+                                       Loop(kHeadPt, 20, 4.0, true), Loop(kHeadPt, 20, 5.0, false)};
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    std::vector<Stroke> strokes = ReferenceSketch();
+    Stroke loop = loops[k];
+    if (k == 2)
+      for (Point2& p : loop) p.x = kHeadPt.x + 1.4 * (p.x - kHeadPt.x);  // an oval, 1.4 : 1
+    strokes.push_back(loop);
+    strokes[0] = Dense({{200, 120}, kPelvisPt});
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << k;
+    EXPECT_EQ(s.head_stroke, 5) << k;
+    EXPECT_EQ(s.head_shape, HeadShape::kLoop) << k;
+    ExpectJoints(s, want);
+  }
+  // The body drawn on into the loop, to its centre: the Head is still the loop's centre.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes.push_back(Loop(kHeadPt, 20, 0.0, false));
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  ExpectJoints(s, want);
+}
+
+TEST(SketchNatural, HeadDotAndScribble) {
+  const Expected want = ShapeHeadJoints();
+  // A filled dot of radius 3 (a tight spiral) touching the body's top end.
+  Stroke dot;
+  for (int i = 0; i <= 30; ++i) {
+    const double a = 6 * std::numbers::pi * i / 30, r = 3.0 * i / 30;
+    dot.push_back({kHeadPt.x + r * std::cos(a), kHeadPt.y + r * std::sin(a)});
+  }
+  for (const bool before : {true, false}) {
+    std::vector<Stroke> strokes = ReferenceSketch();
+    strokes[0] = Dense({{200, 103}, kPelvisPt});
+    strokes.insert(before ? strokes.begin() : strokes.end(), dot);
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+    EXPECT_EQ(s.head_shape, HeadShape::kDot);
+    EXPECT_EQ(s.head_stroke, before ? 0 : 5);
+    ExpectJoints(s, want);
+  }
+  // A scribble of half-side 12 above the body.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes[0] = Dense({{200, 112}, kPelvisPt});
+  strokes.insert(strokes.begin() + 2, Scribble(kHeadPt, 12));
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.head_shape, HeadShape::kScribble);
+  EXPECT_EQ(s.head_stroke, 2);
+  ExpectJoints(s, want);
+  // A tap far from the head end (a blip at the foot) is ignored, not taken as the head.
+  strokes = ReferenceSketch();
+  strokes.push_back(Stroke(3, {400, 500}));
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.head_shape, HeadShape::kBodyEnd);
+  EXPECT_EQ(s.ignored_strokes, 1u << 5);
+  ExpectJoints(s, ReferenceJoints());
+}
+
+// Arms as one stroke through the neck: each half is an arm, the elbow of each half found as for
+// a separate arm.
+Expected PairJoints() {
+  Expected want = ReferenceJoints();
+  want.tol[kLElbow] = want.tol[kLKnee] = 4.0;
+  want.tol[kRElbow] = want.tol[kRKnee] = 4.0;
+  return want;
+}
+
+TEST(SketchNatural, ArmsAsOneStrokeInEveryOrderAndDirection) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), ArmsStroke(), l[2], l[3]};
+  const Expected want = PairJoints();
+  const int checked = EveryOrderAndDirection(
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.stroke_for_limb[kLArm], s.arms_stroke);
+        EXPECT_EQ(s.stroke_for_limb[kRArm], s.arms_stroke);
+        EXPECT_EQ(s.legs_stroke, -1);
+        // The half drawn away from the neck is drawn from its root.
+        const bool from_left_hand = ((mask >> PositionOf(order, 1)) & 1) == 0;
+        EXPECT_EQ(s.root_first[kLArm], !from_left_hand);
+        EXPECT_EQ(s.root_first[kRArm], from_left_hand);
+        ExpectConsistent(s, 4);
+      });
+  EXPECT_EQ(checked, 24 * 16);
+}
+
+TEST(SketchNatural, LegsAsOneStrokeInEveryOrderAndDirection) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}), l[0], l[1], LegsStroke()};
+  const Expected want = PairJoints();
+  const int checked = EveryOrderAndDirection(
+      strokes,
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.legs_stroke, PositionOf(order, 3));
+        EXPECT_EQ(s.stroke_for_limb[kLLeg], s.legs_stroke);
+        EXPECT_EQ(s.arms_stroke, -1);
+        ExpectConsistent(s, 4);
+      });
+  EXPECT_EQ(checked, 24 * 16);
+}
+
+TEST(SketchNatural, ThreeStrokesAndMixesInEveryOrderAndDirection) {
+  const Expected pair = PairJoints();
+  // Body, arms, legs: the fewest strokes.
+  int checked = EveryOrderAndDirection(
+      {Dense({kHeadPt, kPelvisPt}), ArmsStroke(), LegsStroke()},
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, pair);
+        EXPECT_EQ(s.body_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 1));
+        EXPECT_EQ(s.legs_stroke, PositionOf(order, 2));
+        ExpectConsistent(s, 3);
+      });
+  EXPECT_EQ(checked, 6 * 8);
+  // Head loop, body from its edge, arms as one stroke, legs separately.
+  Expected want = pair;
+  want.tol[kHead] = 1.5;
+  want.tol[kSpine] = want.tol[kNeck] = 1.0;
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  checked = EveryOrderAndDirection(
+      {Loop(kHeadPt, 20, 2.0, true), Dense({{200, 120}, kPelvisPt}), ArmsStroke(), l[2], l[3]},
+      [&](SketchStatus st, const LabelledSketch& s, const std::vector<int>& order, unsigned mask) {
+        ASSERT_EQ(st, SketchStatus::kOk) << "mask " << mask;
+        ExpectJoints(s, want);
+        EXPECT_EQ(s.head_stroke, PositionOf(order, 0));
+        EXPECT_EQ(s.arms_stroke, PositionOf(order, 2));
+        ExpectConsistent(s, 5);
+      });
+  EXPECT_EQ(checked, 120 * 32);
+  // Seven strokes: head loop, a blip, body, four limbs.
+  std::vector<Stroke> seven = ReferenceSketch();
+  seven[0] = Dense({{200, 120}, kPelvisPt});
+  seven.insert(seven.begin() + 1, Loop(kHeadPt, 20, 1.0, false));
+  seven.push_back(Stroke(2, {330, 120}));
+  LabelledSketch s;
+  ASSERT_EQ(Label(seven, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.ignored_strokes, 1u << 6);
+  ExpectJoints(s, want);
+}
+
+// Two arms drawn as one stroke with both hands together make a closed loop; it is still the
+// arms (it is far too large to be the head of this body, and it crosses the neck).
+TEST(SketchNatural, ArmsStrokeClosedLikeALoop) {
+  const Point2 hands{200, 300};
+  std::vector<Stroke> strokes = {Dense({kHeadPt, kPelvisPt}),
+                                 Dense({hands, {250, 230}, kNeckPt, {150, 230}, {195, 300}}),
+                                 ReferenceLimbs()[2], ReferenceLimbs()[3]};
+  LabelledSketch s;
+  ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk);
+  EXPECT_EQ(s.arms_stroke, 1);
+  EXPECT_EQ(s.head_stroke, -1);
+  EXPECT_LE(Dist(s.joints[kHead], Up(kHeadPt)), 1e-6);
+}
+
+// ---- natural refusals -----------------------------------------------------------------------
+
+TEST(SketchNaturalRefuse, TheHeadIsBlamedAsAHeadNeverAsALimb) {
+  // A head loop floating 150 px above the body's top.
+  std::vector<Stroke> strokes = ReferenceSketch();
+  strokes.push_back(Loop({200, -50}, 20, 0.0, false));
+  ExpectRefused(strokes, SketchStatus::kHeadFarFromBody, 5);
+  // A second head away from the first.
+  strokes = ReferenceSketch();
+  strokes[0] = Dense({{200, 120}, kPelvisPt});
+  strokes.insert(strokes.begin(), Loop(kHeadPt, 20, 0.0, false));
+  strokes.push_back(Loop({420, 120}, 20, 0.0, true));
+  ExpectRefused(strokes, SketchStatus::kExtraHead, 6);
+  // Wherever a loop is put, it is never "an arm that does not touch the body".
+  for (int x = -200; x <= 600; x += 50) {
+    for (int y = -100; y <= 600; y += 50) {
+      strokes = ReferenceSketch();
+      strokes.push_back(Loop({double(x), double(y)}, 20, 0.0, false));
+      LabelledSketch s;
+      const SketchStatus st = Label(strokes, &s);
+      if (s.bad_stroke == 5) {
+        EXPECT_NE(st, SketchStatus::kStrokeFarFromBody) << x << "," << y;
+        EXPECT_NE(st, SketchStatus::kLimbsAmbiguous) << x << "," << y;
+      }
+      EXPECT_TRUE(AllFinite(s));
+    }
+  }
+}
+
+TEST(SketchNaturalRefuse, MissingAndExtraParts) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const Stroke body = Dense({kHeadPt, kPelvisPt});
+  ExpectRefused({body, l[0], l[1], l[2]}, SketchStatus::kLegMissing, -1);
+  ExpectRefused({body, l[2], LegsStroke()}, SketchStatus::kArmMissing, -1);
+  ExpectRefused({l[3], body, ArmsStroke()}, SketchStatus::kLegMissing, -1);
+  ExpectRefused({body, Loop(kHeadPt, 20, 0, false), l[3]}, SketchStatus::kArmMissing, -1);
+  // Six lines: one more than a body and four limbs.
+  std::vector<Stroke> six = ReferenceSketch();
+  six.push_back(Dense({kPelvisPt, {300, 420}}));
+  ExpectRefused(six, SketchStatus::kTooManyLines, -1);
+  // No line at all: loops and dots only, or every stroke on one point.
+  ExpectRefused({Loop(kHeadPt, 20, 0, false), Loop({300, 300}, 30, 0, true), Stroke(4, kNeckPt)},
+                SketchStatus::kNoBody, -1);
+  ExpectRefused(std::vector<Stroke>(5, Stroke(10, kNeckPt)), SketchStatus::kNoBody, -1);
+  // A NaN in the head loop is the pen's fault, said before anything else.
+  std::vector<Stroke> nan = ReferenceSketch();
+  nan.push_back(Loop(kHeadPt, 20, 0, false));
+  nan[5][4].x = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefused(nan, SketchStatus::kNonFinite, 5);
+}
+
+// ---- progress while drawing -----------------------------------------------------------------
+
+TEST(SketchProgressTest, StrokeByStrokeNaturalFigure) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> all = {Loop(kHeadPt, 20, 0.5, false), Dense({{200, 120}, kPelvisPt}),
+                                   ArmsStroke(), l[3], l[2]};
+  struct Step {
+    bool head, body;
+    int arms, legs;
+    bool complete;
+    const char* prompt;
+  };
+  const std::array<Step, 6> steps = {{
+      {false, false, 0, 0, false, "Draw the body: one line from the head down to the hips."},
+      {true, false, 0, 0, false, "Now draw the body: one line from the head down to the hips."},
+      {true, true, 0, 0, false, "Now draw the arms and the legs."},
+      {true, true, 2, 0, false, "Now draw the legs from the hips."},
+      {true, true, 2, 1, false, "Now draw the other leg."},
+      {true, true, 2, 2, true, "Your figure is complete."},
+  }};
+  for (std::size_t k = 0; k <= all.size(); ++k) {
+    const std::vector<Stroke> so_far(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k));
+    const std::vector<StrokeView> views = Views(so_far);
+    SketchProgress p;
+    ASSERT_EQ(ReadSketchProgress(views, {}, &p), SketchStatus::kOk) << k;
+    const Step& want = steps[k];
+    EXPECT_EQ(p.has_head, want.head) << k;
+    EXPECT_EQ(p.has_body, want.body) << k;
+    EXPECT_EQ(p.arms, want.arms) << k;
+    EXPECT_EQ(p.legs, want.legs) << k;
+    EXPECT_EQ(p.complete, want.complete) << k;
+    EXPECT_EQ(std::string(SketchProgressPrompt(p)), want.prompt) << k;
+    EXPECT_TRUE(AllFinite(p.labelling));
+    // The provisional joints that are known are where the full figure puts them.
+    const Expected full = PairJoints();
+    for (int j = 0; j < kJointCount; ++j) {
+      if (!((p.known_joints >> j) & 1)) {
+        EXPECT_EQ(p.labelling.joints[j].x, 0.0) << k << " " << kJointNames[j];
+        continue;
+      }
+      EXPECT_LE(Dist(p.labelling.joints[j], full.joints[j]), full.tol[j] + 1.5)
+          << k << " " << kJointNames[j];
+    }
+    const int limbs_known =
+        std::popcount(static_cast<unsigned>(p.known_joints)) - (want.body ? 4 : 0);
+    EXPECT_EQ(limbs_known, 2 * (want.arms + want.legs)) << k;
+  }
+  // Complete: the labelling is LabelSketch's, joint for joint.
+  SketchProgress p;
+  ReadSketchProgress(Views(all), {}, &p);
+  LabelledSketch s;
+  ASSERT_EQ(Label(all, &s), SketchStatus::kOk);
+  for (int j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(p.labelling.joints[j].x, s.joints[j].x);
+    EXPECT_EQ(p.labelling.joints[j].y, s.joints[j].y);
+  }
+  EXPECT_EQ(p.known_joints, (1u << kJointCount) - 1u);
+}
+
+TEST(SketchProgressTest, PaperStyleAndProblems) {
+  const std::vector<Stroke> paper = ReferenceSketch();  // body, R arm, L leg, L arm, R leg
+  const std::array<std::array<int, 2>, 6> counts = {
+      {{0, 0}, {0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}};
+  for (std::size_t k = 0; k <= paper.size(); ++k) {
+    const std::vector<Stroke> so_far(paper.begin(), paper.begin() + static_cast<std::ptrdiff_t>(k));
+    SketchProgress p;
+    ASSERT_EQ(ReadSketchProgress(Views(so_far), {}, &p), SketchStatus::kOk) << k;
+    EXPECT_EQ(p.has_body, k >= 1) << k;
+    EXPECT_EQ(p.arms, counts[k][0]) << k;
+    EXPECT_EQ(p.legs, counts[k][1]) << k;
+    EXPECT_EQ(p.complete, k == 5) << k;
+  }
+  // A single right arm (its hand to screen-left) is placed as the right arm.
+  SketchProgress p;
+  ReadSketchProgress(Views({paper[0], paper[1]}), {}, &p);
+  EXPECT_EQ(p.labelling.stroke_for_limb[kRArm], 1);
+  EXPECT_EQ(p.labelling.stroke_for_limb[kLArm], -1);
+  EXPECT_LE(Dist(p.labelling.joints[kRHand], Up(kRHandPt)), 1e-6);
+  EXPECT_EQ(std::string(SketchProgressPrompt(p)), "Now draw the other arm and the legs.");
+  // Something already wrong: a line far from the body.
+  EXPECT_EQ(ReadSketchProgress(Views({paper[0], Dense({{500, 500}, {560, 560}})}), {}, &p),
+            SketchStatus::kStrokeFarFromBody);
+  EXPECT_EQ(p.labelling.bad_stroke, 1);
+  EXPECT_EQ(std::string(SketchProgressPrompt(p)),
+            SketchStatusMessage(SketchStatus::kStrokeFarFromBody));
+  // Complete but refused: the verdict is LabelSketch's.
+  std::vector<Stroke> ambiguous = {Dense({{100, 300}, {300, 300}}), Dense({{100, 300}, {40, 250}}),
+                                   Dense({{100, 300}, {40, 350}}), Dense({{300, 300}, {360, 250}}),
+                                   Dense({{300, 300}, {360, 350}})};
+  EXPECT_EQ(ReadSketchProgress(Views(ambiguous), {}, &p), SketchStatus::kHeadAmbiguous);
+  EXPECT_FALSE(p.complete);
+  // Too many strokes, bad parameters, no output.
+  std::vector<Stroke> eight(8, paper[1]);
+  EXPECT_EQ(ReadSketchProgress(Views(eight), {}, &p), SketchStatus::kWrongStrokeCount);
+  SketchParams bad;
+  bad.loop_fill = 0;
+  EXPECT_EQ(ReadSketchProgress(Views(paper), bad, &p), SketchStatus::kBadParams);
+  EXPECT_EQ(ReadSketchProgress(Views(paper), {}, nullptr), SketchStatus::kBadParams);
+}
+
+TEST(SketchAlloc, NaturalFiguresAndProgressDoNotAllocate) {
+  const std::array<Stroke, 4> l = ReferenceLimbs();
+  const std::vector<Stroke> natural = {Loop(kHeadPt, 20, 0.5, false),
+                                       Dense({{200, 120}, kPelvisPt}), ArmsStroke(), LegsStroke()};
+  const std::vector<Stroke> partial = {natural[1], l[0]};
+  const std::vector<StrokeView> a = Views(natural), b = Views(partial);
+  LabelledSketch s;
+  SketchProgress p, q;
+  testing::AllocationScope scope;
+  const SketchStatus st = LabelSketch(a, {}, &s);
+  ReadSketchProgress(a, {}, &p);
+  ReadSketchProgress(b, {}, &q);
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_EQ(st, SketchStatus::kOk);
+  EXPECT_TRUE(p.complete);
+  EXPECT_EQ(q.arms, 1);
 }
 
 // ---- the four labellings and allocation -----------------------------------------------------
