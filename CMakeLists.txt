@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SKETCHMO_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SKETCHMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKETCHMO_TSAN "Build with ThreadSanitizer (tools/check --tsan: the thread tests only)" OFF)
 option(SKETCHMO_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Warnings for our own targets only (Debian's headers are included as SYSTEM).
@@ -20,6 +21,10 @@ if(SKETCHMO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SKETCHMO_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Every dependency comes from Debian's packages (see tools/lib/deps.sh).

@@ -4,6 +4,7 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <variant>
 
@@ -13,15 +14,13 @@ namespace {
 // The dataset as nanoflann sees it: n points of `padded` dims, reading zeros past `dims`.
 // Point i's row is data + row[i] * dims: the caller's order while the tree is built, then the
 // index's own copy in leaf order, so that a leaf's points are read from consecutive memory.
-// `worst` is the search in progress's current worst, so that distances can stop early (see
-// EarlyExitL2); kept here so that the metric does not call the sink for every point.
+// Read-only once built: any number of searches may read it at once.
 struct Dataset {
   const float* data = nullptr;
   const std::uint32_t* row = nullptr;  // null: the identity
   std::size_t n = 0;
   int dims = 0;
   const float* head = nullptr;  // after the build: kHead values per row, see PartialDistSq
-  float worst = 0;
   std::size_t Row(std::size_t i) const { return row ? row[i] : i; }
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const {
@@ -33,16 +32,24 @@ struct Dataset {
   }
 };
 
+// One search's state, on the searching thread's stack: the query padded with zeros to the
+// tree's dimension, followed by the current worst squared distance. nanoflann hands the metric
+// only the query pointer, so the worst travels in the same array, at kWorstSlot past every
+// supported dimension; the metric reads it there to stop distances early (see EarlyExitL2)
+// without calling the sink for every point, and nothing shared is written.
+constexpr int kWorstSlot = PostureIndex::kMaxDims;
+using SearchState = std::array<float, kWorstSlot + 1>;
+
 // nanoflann's result-set protocol, forwarded to our sink.
 struct SinkAdaptor {
   ResultSink* sink;
-  Dataset* dataset;
+  SearchState* state;
   bool addPoint(float dist, std::uint32_t index) {
     sink->Add(dist, index);
-    dataset->worst = sink->WorstDistSq();
+    (*state)[kWorstSlot] = sink->WorstDistSq();
     return true;
   }
-  float worstDist() const { return dataset->worst; }
+  float worstDist() const { return (*state)[kWorstSlot]; }
   bool full() const { return true; }
 };
 
@@ -83,10 +90,11 @@ struct EarlyExitL2 {
   using DistanceType = float;
   const Dataset& dataset;
   explicit EarlyExitL2(const Dataset& d) : dataset(d) {}
+  // `a` is always a SearchState's data (PostureIndex::Search passes nothing else).
   float evalMetric(const float* a, std::uint32_t index, std::size_t) const {
     const std::size_t row = dataset.Row(index);
     return PartialDistSq(a, dataset.head + row * kHead, dataset.data + row * dataset.dims,
-                         dataset.dims, dataset.worst);
+                         dataset.dims, a[kWorstSlot]);
   }
   template <typename U, typename V>
   float accum_dist(const U a, const V b, std::size_t) const {
@@ -160,14 +168,15 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
 
 void PostureIndex::Search(const float* query, ResultSink& sink) const {
   if (!tree_) return;
-  // The tree reads tree_->padded dims: pad the query with zeros on the stack (thread-safe, no
-  // allocation).
-  float padded[kMaxDims] = {};
-  for (int d = 0; d < dims_; ++d) padded[d] = query[d];
-  tree_->dataset.worst = sink.WorstDistSq();
-  SinkAdaptor adaptor{&sink, &tree_->dataset};
-  std::visit([&](const auto& t) { t->findNeighbors(adaptor, padded, nanoflann::SearchParams()); },
-             tree_->tree);
+  // The tree reads tree_->padded dims: pad the query with zeros on the stack (no allocation,
+  // nothing shared written, so concurrent searches are safe).
+  SearchState state{};
+  std::copy_n(query, dims_, state.begin());
+  state[kWorstSlot] = sink.WorstDistSq();
+  SinkAdaptor adaptor{&sink, &state};
+  std::visit(
+      [&](const auto& t) { t->findNeighbors(adaptor, state.data(), nanoflann::SearchParams()); },
+      tree_->tree);
 }
 
 void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const {

@@ -39,7 +39,8 @@ class PostureIndex {
   bool Build(const float* data, std::size_t n, int dims, std::string* error);
 
   // Exact search with the k-d tree: every point closer than the sink's worst is offered.
-  // One search at a time per index (the tree's distance reads the sink in progress).
+  // The search's state lives on the caller's stack and in its sink, so any number of threads
+  // may search one index at once, each with its own sink.
   void Search(const float* query, ResultSink& sink) const;
   // The same result by scanning every point.
   void SearchBruteForce(const float* query, ResultSink& sink) const;

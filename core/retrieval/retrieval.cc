@@ -84,6 +84,10 @@ const char* QueryStatusMessage(QueryStatus status) {
       return "query options out of range";
     case QueryStatus::kTooManySketches:
       return "a sequence has 1 to 8 sketches";
+    case QueryStatus::kTooManyPicks:
+      return "a sequence has at most 8 picks";
+    case QueryStatus::kBadScratch:
+      return "query scratch too small for this engine (make it with Engine::MakeScratch)";
   }
   return "unknown query status";
 }
@@ -141,11 +145,17 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
   for (std::size_t p = 0; p < n; ++p) Rotate(&bundle->features[p * dims], &rotated[p * dims]);
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
-  const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount;
-  cost_.assign(cells * kMaxSequence, kInf);
-  best_.assign(cells * kMaxSequence, kInf);
-  back_.assign(cells * kMaxSequence, -1);
   return index_.Build(rotated.data(), n, dims, error);
+}
+
+QueryScratch Engine::MakeScratch() const {
+  QueryScratch s;
+  s.max_keyposes_ = max_keyposes_;
+  const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount * kMaxSequence;
+  s.cost_.assign(cells, kInf);
+  s.best_.assign(cells, kInf);
+  s.back_.assign(cells, -1);
+  return s;
 }
 
 QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) const {
@@ -231,37 +241,37 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
   return sink.count();
 }
 
-int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-                          const SequenceOptions& options, std::span<SequenceMatch> out,
-                          QueryStatus* status) {
-  *status = QueryStatus::kOk;
+QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
+                                     std::span<const Pick> picks, const SequenceOptions& options,
+                                     const QueryScratch& scratch) const {
   const int n = static_cast<int>(sketches.size());
-  if (n < 1 || n > kMaxSequence) {
-    *status = QueryStatus::kTooManySketches;
-    return 0;
-  }
+  if (n < 1 || n > kMaxSequence) return QueryStatus::kTooManySketches;
+  // CandidateMotions keeps one motion per pick in a fixed-size array.
+  if (picks.size() > static_cast<std::size_t>(kMaxSequence)) return QueryStatus::kTooManyPicks;
   if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
-      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0)) {
-    *status = QueryStatus::kBadOptions;
-    return 0;
-  }
+      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0))
+    return QueryStatus::kBadOptions;
   for (const Pick& p : picks) {
-    if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count()) {
-      *status = QueryStatus::kBadOptions;
-      return 0;
-    }
+    if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count())
+      return QueryStatus::kBadOptions;
   }
-  // 1. Each sketch's nearest points (several per motion) give its "found" radius and the
+  if (scratch.max_keyposes_ < max_keyposes_) return QueryStatus::kBadScratch;
+  return QueryStatus::kOk;
+}
+
+int Engine::CandidateMotions(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                             const SequenceOptions& options,
+                             std::span<float, kMaxSequence> radius_sq,
+                             std::span<int> motions) const {
+  // Each sketch's nearest points (several per motion) give its "found" radius and the
   // candidate motions: a sketch is found in a motion where it comes about as near as its
   // candidates_per_sketch-th nearest point anywhere.
-  std::array<float, kMaxSequence> radius_sq{};
-  std::array<int, kMaxSequence * kMaxTopK> motions{};
   int motion_count = 0;
   QueryOptions q;
   q.top_k = options.candidates_per_sketch;
   q.distinct_motions = false;
   std::array<Candidate, kMaxTopK> cands;
-  for (int i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
     const int found = QueryPosture(sketches[i], q, cands);
     const float r = found ? cands[found - 1].distance * static_cast<float>(options.found_slack) : 0;
     radius_sq[i] = r * r;
@@ -273,118 +283,157 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
     for (const Pick& p : picks) motions[motion_count++] = point_motion_[p.point];
   }
   std::sort(motions.begin(), motions.begin() + motion_count);
-  motion_count = static_cast<int>(std::unique(motions.begin(), motions.begin() + motion_count) -
-                                  motions.begin());
+  return static_cast<int>(std::unique(motions.begin(), motions.begin() + motion_count) -
+                          motions.begin());
+}
 
-  // 2. Per candidate motion: DP over its key postures in time order. best[i][cell] is the
-  // least cost of an ordered match of a subsequence of sketches 0..i that ends with sketch i
-  // at `cell` (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match
-  // always beats a partial one and partial matches rank by how many sketches they found.
-  // Larger than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of
-  // them), small enough that float keeps the costs exact to ~1e-4.
+void Engine::SketchCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                         std::span<const Pick> picks,
+                         std::span<const float, kMaxSequence> radius_sq,
+                         QueryScratch& scratch) const {
+  const int cells = m.keypose_count * kViewCount;
+  const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    const Pick* pick = nullptr;
+    for (const Pick& p : picks)
+      if (p.sketch == static_cast<int>(i)) pick = &p;
+    for (int c = 0; c < cells; ++c) {
+      int l = 0;
+      const std::uint32_t point = first + static_cast<std::uint32_t>(c);
+      float d2 = pick ? (pick->point == point ? BestDistSq(sketches[i], point, &l) : kInf)
+                      : BestDistSq(sketches[i], point, &l);
+      if (!pick && d2 > radius_sq[i]) d2 = kInf;  // not found here
+      scratch.cost_[i * cells + c] = d2 == kInf ? kInf : std::sqrt(d2);
+    }
+  }
+}
+
+bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
+                              QueryScratch& scratch, SequenceMatch* match) const {
+  // DP over the motion's key postures in time order. best[i][cell] is the least cost of an
+  // ordered match of a subsequence of sketches 0..i that ends with sketch i at `cell`
+  // (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match always
+  // beats a partial one and partial matches rank by how many sketches they found. Larger
+  // than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of them), small
+  // enough that float keeps the costs exact to ~1e-4.
   constexpr float kSkip = 1000.0f;
+  const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
+  const int cells = m.keypose_count * kViewCount;
+  const float* cost = scratch.cost_.data();
+  float* best = scratch.best_.data();
+  std::int32_t* back = scratch.back_.data();
+  float best_total = kInf;
+  int best_i = -1, best_cell = -1;
+  // run_min[j][v]: least best of sketch j over the key postures before the current one in
+  // view v, with the cell it came from; updated after each key posture, so the DP costs
+  // O(key postures x views x sketches^2) per motion.
+  std::array<std::array<float, kViewCount>, kMaxSequence> run_min;
+  std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
+  for (auto& r : run_min) r.fill(kInf);
+  for (auto& r : run_arg) r.fill(-1);
+  for (int kp = 0; kp < m.keypose_count; ++kp) {
+    for (int i = 0; i < n; ++i) {
+      for (int v = 0; v < kViewCount; ++v) {
+        const int c = kp * kViewCount + v;
+        const std::size_t at = static_cast<std::size_t>(i) * cells + c;
+        best[at] = kInf;
+        back[at] = -1;
+        const float own = cost[at];
+        if (own == kInf) continue;
+        float prev = kSkip * i;  // nothing matched before sketch i
+        int prev_at = -1;
+        for (int j = 0; j < i; ++j) {
+          for (int v2 = 0; v2 < kViewCount; ++v2) {
+            if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
+            const float value = run_min[j][v2] + kSkip * (i - j - 1);
+            if (value < prev) {
+              prev = value;
+              prev_at = j * cells + run_arg[j][v2];
+            }
+          }
+        }
+        best[at] = own + prev;
+        back[at] = prev_at;
+        const float total = best[at] + kSkip * (n - 1 - i);
+        if (total < best_total) {
+          best_total = total;
+          best_i = i;
+          best_cell = c;
+        }
+      }
+    }
+    // Only now may this key posture's matches precede later ones (strictly earlier).
+    for (int i = 0; i < n; ++i) {
+      for (int v = 0; v < kViewCount; ++v) {
+        const int c = kp * kViewCount + v;
+        const float b = best[static_cast<std::size_t>(i) * cells + c];
+        if (b < run_min[i][v]) {
+          run_min[i][v] = b;
+          run_arg[i][v] = c;
+        }
+      }
+    }
+  }
+  if (best_i < 0) return false;
+  match->motion = motion;
+  match->keypose.fill(-1);
+  match->view.fill(0);
+  match->distance.fill(0);
+  match->matched = 0;
+  match->cost = 0;
+  for (int at = best_i * cells + best_cell; at >= 0; at = back[static_cast<std::size_t>(at)]) {
+    const int i = at / cells, c = at % cells;
+    match->keypose[i] = m.first_keypose + c / kViewCount;
+    match->view[i] = c % kViewCount + 1;
+    match->distance[i] = cost[static_cast<std::size_t>(at)];
+    match->cost += match->distance[i];
+    ++match->matched;
+  }
+  return true;
+}
+
+namespace {
+
+// Inserts into the ranked output (more sketches found first, then lower cost), keeping at
+// most `limit`; returns the new count.
+int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int written, int limit) {
+  auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
+    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+  };
+  if (limit < 1) return 0;
+  if (written < limit) {
+    out[written++] = match;
+  } else if (better(match, out[written - 1])) {
+    out[written - 1] = match;
+  } else {
+    return written;
+  }
+  for (int i = written - 1; i > 0 && better(out[i], out[i - 1]); --i) std::swap(out[i], out[i - 1]);
+  return written;
+}
+
+}  // namespace
+
+int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                          const SequenceOptions& options, QueryScratch& scratch,
+                          std::span<SequenceMatch> out, QueryStatus* status) const {
+  *status = ValidateSequence(sketches, picks, options, scratch);
+  if (*status != QueryStatus::kOk) return 0;
+  std::array<float, kMaxSequence> radius_sq{};
+  std::array<int, kMaxSequence * kMaxTopK> motions{};
+  const int motion_count = CandidateMotions(sketches, picks, options, radius_sq, motions);
+  const int n = static_cast<int>(sketches.size());
   const int limit = std::min<int>(options.top_k, static_cast<int>(out.size()));
   int written = 0;
   for (int mc = 0; mc < motion_count; ++mc) {
-    const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motions[mc])];
-    const int cells = m.keypose_count * kViewCount;
-    const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
     bool pinned_elsewhere = false;
     for (const Pick& p : picks) pinned_elsewhere |= point_motion_[p.point] != motions[mc];
     if (pinned_elsewhere) continue;
-    for (int i = 0; i < n; ++i) {
-      const Pick* pick = nullptr;
-      for (const Pick& p : picks)
-        if (p.sketch == i) pick = &p;
-      for (int c = 0; c < cells; ++c) {
-        int l = 0;
-        const std::uint32_t point = first + static_cast<std::uint32_t>(c);
-        float d2 = pick ? (pick->point == point ? BestDistSq(sketches[i], point, &l) : kInf)
-                        : BestDistSq(sketches[i], point, &l);
-        if (!pick && d2 > radius_sq[i]) d2 = kInf;  // not found here
-        cost_[static_cast<std::size_t>(i) * cells + c] = d2 == kInf ? kInf : std::sqrt(d2);
-      }
-    }
-    float best_total = kInf;
-    int best_i = -1, best_cell = -1;
-    // run_min[j][v]: least best_ of sketch j over the key postures before the current one in
-    // view v, with the cell it came from; updated after each key posture, so the DP costs
-    // O(key postures x views x sketches^2) per motion.
-    std::array<std::array<float, kViewCount>, kMaxSequence> run_min;
-    std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
-    for (auto& r : run_min) r.fill(kInf);
-    for (auto& r : run_arg) r.fill(-1);
-    for (int kp = 0; kp < m.keypose_count; ++kp) {
-      for (int i = 0; i < n; ++i) {
-        for (int v = 0; v < kViewCount; ++v) {
-          const int c = kp * kViewCount + v;
-          const std::size_t at = static_cast<std::size_t>(i) * cells + c;
-          best_[at] = kInf;
-          back_[at] = -1;
-          const float own = cost_[at];
-          if (own == kInf) continue;
-          float prev = kSkip * i;  // nothing matched before sketch i
-          int prev_at = -1;
-          for (int j = 0; j < i; ++j) {
-            for (int v2 = 0; v2 < kViewCount; ++v2) {
-              if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
-              const float value = run_min[j][v2] + kSkip * (i - j - 1);
-              if (value < prev) {
-                prev = value;
-                prev_at = j * cells + run_arg[j][v2];
-              }
-            }
-          }
-          best_[at] = own + prev;
-          back_[at] = prev_at;
-          const float total = best_[at] + kSkip * (n - 1 - i);
-          if (total < best_total) {
-            best_total = total;
-            best_i = i;
-            best_cell = c;
-          }
-        }
-      }
-      // Only now may this key posture's matches precede later ones (strictly earlier).
-      for (int i = 0; i < n; ++i) {
-        for (int v = 0; v < kViewCount; ++v) {
-          const int c = kp * kViewCount + v;
-          const float b = best_[static_cast<std::size_t>(i) * cells + c];
-          if (b < run_min[i][v]) {
-            run_min[i][v] = b;
-            run_arg[i][v] = c;
-          }
-        }
-      }
-    }
-    if (best_i < 0) continue;
+    SketchCosts(bundle_->motions[static_cast<std::size_t>(motions[mc])], sketches, picks,
+                radius_sq, scratch);
     SequenceMatch match;
-    match.motion = motions[mc];
-    match.keypose.fill(-1);
-    match.view.fill(0);
-    match.distance.fill(0);
-    match.matched = 0;
-    match.cost = 0;
-    for (int at = best_i * cells + best_cell; at >= 0; at = back_[static_cast<std::size_t>(at)]) {
-      const int i = at / cells, c = at % cells;
-      match.keypose[i] = m.first_keypose + c / kViewCount;
-      match.view[i] = c % kViewCount + 1;
-      match.distance[i] = cost_[static_cast<std::size_t>(at)];
-      match.cost += match.distance[i];
-      ++match.matched;
-    }
-    // Insert into the ranked output: more sketches found first, then lower cost.
-    auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
-      return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
-    };
-    if (written < limit) {
-      out[written++] = match;
-    } else if (better(match, out[written - 1])) {
-      out[written - 1] = match;
-    } else {
-      continue;
-    }
-    for (int i = written - 1; i > 0 && better(out[i], out[i - 1]); --i) std::swap(out[i], out[i - 1]);
+    if (BestOrderedMatch(motions[mc], n, options, scratch, &match))
+      written = InsertRanked(match, out, written, limit);
   }
   return written;
 }

@@ -3,9 +3,10 @@
 // four left/right labellings -> the nearest index points -> candidates, and ordered sequences
 // of sketches -> motions (the paper's Algorithm 1, as dynamic programming).
 //
-// Init() allocates (index build, scratch sized to the largest motion). After it, PrepareQuery()
-// and QueryPosture() never allocate; QuerySequence() reuses the engine's scratch, so one
-// Engine serves one thread at a time.
+// Init() allocates (index build). After it the engine is immutable: PrepareQuery(),
+// QueryPosture() and QuerySequence() are const and never allocate, so threads may share one
+// const Engine. A sequence query's working memory is the caller's QueryScratch (ozz-animation's
+// SamplingCache shape): made once per thread by Engine::MakeScratch(), then reused.
 #pragma once
 
 #include <array>
@@ -70,8 +71,31 @@ struct SequenceMatch {
   std::array<float, kMaxSequence> distance;
 };
 
-enum class QueryStatus : std::uint8_t { kOk = 0, kNonFinite, kBadOptions, kTooManySketches };
+enum class QueryStatus : std::uint8_t {
+  kOk = 0,
+  kNonFinite,
+  kBadOptions,
+  kTooManySketches,
+  kTooManyPicks,  // more than kMaxSequence picks
+  kBadScratch,    // the scratch is smaller than this engine's MakeScratch() makes
+};
 const char* QueryStatusMessage(QueryStatus status);
+
+class Engine;
+
+// Working memory of one sequence query at a time: per sketch, per (key posture, view) of the
+// motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle's largest
+// motion); owned by the caller, who keeps one per thread and passes it to every query.
+class QueryScratch {
+ public:
+  QueryScratch() = default;  // empty: fits no engine until assigned from MakeScratch()
+
+ private:
+  friend class Engine;
+  int max_keyposes_ = 0;  // the longest motion it fits
+  std::vector<float> cost_, best_;
+  std::vector<std::int32_t> back_;
+};
 
 class Engine {
  public:
@@ -89,18 +113,40 @@ class Engine {
   int QueryPosture(const SketchQuery& query, const QueryOptions& options,
                    std::span<Candidate> out) const;
 
+  // Scratch for QuerySequence on this engine (allocates; call once per thread after Init).
+  QueryScratch MakeScratch() const;
+
   // Motions containing the sketches in order, full matches first, then by cost; partial
   // matches (matched < sketches.size()) only fill the list when fewer full ones exist.
+  // At most kMaxSequence picks. `scratch` must come from this engine's MakeScratch() (or
+  // one at least as large); it is overwritten, so one scratch serves one query at a time.
   // Returns how many were written; *status explains a 0 caused by bad input.
   int QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-                    const SequenceOptions& options, std::span<SequenceMatch> out,
-                    QueryStatus* status);
+                    const SequenceOptions& options, QueryScratch& scratch,
+                    std::span<SequenceMatch> out, QueryStatus* status) const;
 
   const Bundle& bundle() const { return *bundle_; }
   const PostureIndex& index() const { return index_; }
   int MotionOfPoint(std::uint32_t point) const { return point_motion_[point]; }
 
  private:
+  // QuerySequence's stages, in order.
+  QueryStatus ValidateSequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                               const SequenceOptions& options, const QueryScratch& scratch) const;
+  // The motions to score (sorted, unique) and each sketch's squared "found" radius.
+  int CandidateMotions(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                       const SequenceOptions& options, std::span<float, kMaxSequence> radius_sq,
+                       std::span<int> motions) const;
+  // scratch.cost_[sketch][cell]: the sketch's distance at each (key posture, view) of motion
+  // m, infinite where it is not found (or a pick pins it elsewhere).
+  void SketchCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                   std::span<const Pick> picks, std::span<const float, kMaxSequence> radius_sq,
+                   QueryScratch& scratch) const;
+  // The least-cost ordered match of the sketches in motion `motion` (DP over its key
+  // postures); false when no sketch is found there.
+  bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,
+                        QueryScratch& scratch, SequenceMatch* match) const;
+
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;
   // Selected features (bundle order) -> the index's basis: centred on the points' mean and
@@ -118,9 +164,6 @@ class Engine {
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
   int max_keyposes_ = 0;
-  // Sequence scratch: per sketch, per (keypose, view) of one motion.
-  std::vector<float> cost_, best_;
-  std::vector<std::int32_t> back_;
 };
 
 }  // namespace sketchmo

@@ -29,7 +29,7 @@ int EngineRetriever::Sequence(std::span<const SketchQuery> sketches, std::span<c
                               std::span<SequenceMatch> out, QueryStatus* status) {
   SequenceOptions options;
   options.top_k = static_cast<int>(std::min<std::size_t>(out.size(), kMaxTopK));
-  return engine_->QuerySequence(sketches, picks, options, out, status);
+  return engine_->QuerySequence(sketches, picks, options, scratch_, out, status);
 }
 
 bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,

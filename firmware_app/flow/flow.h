@@ -40,14 +40,17 @@ class Retriever {
 // The kiosk's Retriever: an Engine over a loaded bundle.
 class EngineRetriever final : public Retriever {
  public:
-  explicit EngineRetriever(Engine* engine) : engine_(engine) {}
+  // `engine` must be initialised: its scratch is made here, once.
+  explicit EngineRetriever(const Engine* engine)
+      : engine_(engine), scratch_(engine->MakeScratch()) {}
   QueryStatus Prepare(const Posture2D& sketch, SketchQuery* out) override;
   int Candidates(const SketchQuery& query, std::span<Candidate> out) override;
   int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                std::span<SequenceMatch> out, QueryStatus* status) override;
 
  private:
-  Engine* engine_;
+  const Engine* engine_;
+  QueryScratch scratch_;
 };
 
 struct FlowConfig {

@@ -337,12 +337,13 @@ TEST_F(RealEngine, ThreePosturesInOrderFindTheirMotionAndReversedDoNot) {
   }
   std::array<SequenceMatch, 4> out;
   QueryStatus status;
-  ASSERT_GE(engine_.QuerySequence(seq, {}, SequenceOptions{}, out, &status), 1);
+  QueryScratch scratch = engine_.MakeScratch();
+  ASSERT_GE(engine_.QuerySequence(seq, {}, SequenceOptions{}, scratch, out, &status), 1);
   EXPECT_EQ(out[0].motion, m);
   EXPECT_EQ(out[0].matched, 3);
   EXPECT_LT(b.keyposes[out[0].keypose[0]].time_s, b.keyposes[out[0].keypose[2]].time_s);
   std::reverse(seq.begin(), seq.end());
-  const int n = engine_.QuerySequence(seq, {}, SequenceOptions{}, out, &status);
+  const int n = engine_.QuerySequence(seq, {}, SequenceOptions{}, scratch, out, &status);
   ASSERT_EQ(status, QueryStatus::kOk);
   EXPECT_FALSE(n > 0 && out[0].motion == m && out[0].matched == 3);
 }

@@ -1,4 +1,13 @@
 # SPDX-License-Identifier: MIT
+add_library(sketchmo_synthetic_bundle STATIC synthetic_bundle.cc)
+target_include_directories(sketchmo_synthetic_bundle PUBLIC ${SKETCHMO_SOURCE_DIR})
+target_link_libraries(sketchmo_synthetic_bundle PUBLIC sketchmo_bundle
+                      PRIVATE sketchmo_descriptor sketchmo_projection sketchmo_warnings)
 sketchmo_add_test(retrieval_test SOURCES retrieval_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_sketch
-                       sketchmo_alloc_counter)
+                       sketchmo_synthetic_bundle sketchmo_alloc_counter)
+# The thread-safety test; tools/check --tsan builds and runs only this target.
+sketchmo_add_test(retrieval_thread_test SOURCES thread_test.cc
+                  LIBS sketchmo_retrieval sketchmo_projection sketchmo_synthetic_bundle
+                       Threads::Threads
+                  PROPERTIES LABELS tsan)

@@ -13,6 +13,7 @@
 
 #include "core/projection/projection.h"
 #include "core/sketch/sketch.h"
+#include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
 
 namespace sketchmo {
@@ -20,55 +21,9 @@ namespace {
 
 constexpr int kMotions = 30, kKeyposes = 20;
 
-Pose3D RandomPose(std::mt19937& rng) {
-  // A standing figure with every joint moved at random by up to 0.35 m.
-  const Pose3D base = {{{0, 1, 0}, {0, 1.3, 0}, {0, 1.55, 0}, {0, 1.75, 0}, {0.3, 1.3, 0},
-                        {0.45, 1.0, 0}, {-0.3, 1.3, 0}, {-0.45, 1.0, 0}, {0.12, 0.55, 0},
-                        {0.12, 0.08, 0}, {-0.12, 0.55, 0}, {-0.12, 0.08, 0}}};
-  std::uniform_real_distribution<double> u(-0.35, 0.35);
-  Pose3D p = base;
-  for (int j = 1; j < kJointCount; ++j) p[j] = {p[j].x + u(rng), p[j].y + u(rng), p[j].z + u(rng)};
-  return p;
-}
+using testing::RandomPose;
 
-Bundle MakeBundle() {
-  Bundle b;
-  b.dims = 81;
-  for (int i = 0; i < b.dims; ++i) b.selected_dims.push_back(i * 9 + 4);
-  b.playback_fps = 30;
-  DescriptorQuantiser q;
-  EXPECT_EQ(PrepareQuantiser(b.params, &q), DescriptorStatus::kOk);
-  std::mt19937 rng(17);
-  for (int m = 0; m < kMotions; ++m) {
-    BundleMotion motion;
-    motion.name = std::to_string(m);  // (not "m" + ...: GCC 12 -O3 warns falsely, -Wrestrict)
-    motion.first_keypose = m * kKeyposes;
-    motion.keypose_count = kKeyposes;
-    b.motions.push_back(motion);
-    for (int k = 0; k < kKeyposes; ++k) {
-      BundleKeypose kp;
-      kp.motion = m;
-      kp.source_frame = k * 10;
-      kp.time_s = k * 0.5;
-      const Pose3D pose = RandomPose(rng);
-      for (int j = 0; j < kJointCount; ++j) {
-        kp.pose[3 * j] = static_cast<float>(pose[j].x);
-        kp.pose[3 * j + 1] = static_cast<float>(pose[j].y);
-        kp.pose[3 * j + 2] = static_cast<float>(pose[j].z);
-      }
-      b.keyposes.push_back(kp);
-      for (int v = 1; v <= kViewCount; ++v) {
-        Descriptor d;
-        EXPECT_EQ(ComputeDescriptor(ProjectPose(pose, ViewAzimuth(v)), q, &d),
-                  DescriptorStatus::kOk);
-        b.point_keypose.push_back(m * kKeyposes + k);
-        b.point_view.push_back(static_cast<std::uint8_t>(v));
-        for (int i = 0; i < b.dims; ++i) b.features.push_back(d[b.selected_dims[i]]);
-      }
-    }
-  }
-  return b;
-}
+Bundle MakeBundle() { return testing::MakeSyntheticBundle(kMotions, kKeyposes); }
 
 class RetrievalTest : public ::testing::Test {
  protected:
@@ -77,8 +32,10 @@ class RetrievalTest : public ::testing::Test {
     engine_ = new Engine;
     std::string error;
     ASSERT_TRUE(engine_->Init(bundle_, &error)) << error;
+    scratch_ = new QueryScratch(engine_->MakeScratch());
   }
   static void TearDownTestSuite() {
+    delete scratch_;
     delete engine_;
     delete bundle_;
   }
@@ -119,9 +76,11 @@ class RetrievalTest : public ::testing::Test {
   }
   static Bundle* bundle_;
   static Engine* engine_;
+  static QueryScratch* scratch_;
 };
 Bundle* RetrievalTest::bundle_ = nullptr;
 Engine* RetrievalTest::engine_ = nullptr;
+QueryScratch* RetrievalTest::scratch_ = nullptr;
 
 TEST_F(RetrievalTest, APostureFromTheBundleFindsItsMotionFirstInItsView) {
   for (int kp : {0, 47, 333, 599}) {
@@ -259,7 +218,7 @@ TEST_F(RetrievalTest, SequenceInOrderFindsItsMotionFirstAndReversedDoesNot) {
       ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(kps[i], 2), &seq[i]), QueryStatus::kOk);
     std::array<SequenceMatch, 4> out;
     QueryStatus status;
-    ASSERT_GE(engine_->QuerySequence(seq, {}, SequenceOptions{}, out, &status), 1);
+    ASSERT_GE(engine_->QuerySequence(seq, {}, SequenceOptions{}, *scratch_, out, &status), 1);
     ASSERT_EQ(status, QueryStatus::kOk);
     EXPECT_EQ(out[0].motion, m);
     EXPECT_EQ(out[0].matched, 3);
@@ -274,7 +233,7 @@ TEST_F(RetrievalTest, SequenceInOrderFindsItsMotionFirstAndReversedDoesNot) {
     SequenceOptions strict;
     strict.candidates_per_sketch = 8;
     strict.found_slack = 1.0;
-    const int n = engine_->QuerySequence(seq, {}, strict, out, &status);
+    const int n = engine_->QuerySequence(seq, {}, strict, *scratch_, out, &status);
     for (int i = 0; i < n; ++i) {
       if (out[i].motion == m) {
         EXPECT_LT(out[i].matched, 3) << "reversed order matched fully: " << out[i].keypose[0]
@@ -301,7 +260,7 @@ TEST_F(RetrievalTest, ASketchFoundNowhereGivesAFlaggedPartialMatch) {
   strict.top_k = 64;
   std::array<SequenceMatch, 64> out;
   QueryStatus status;
-  const int n = engine_->QuerySequence(seq, {}, strict, out, &status);
+  const int n = engine_->QuerySequence(seq, {}, strict, *scratch_, out, &status);
   ASSERT_EQ(status, QueryStatus::kOk);
   const SequenceMatch* mine = nullptr;
   for (int i = 0; i < n; ++i) {
@@ -327,7 +286,9 @@ TEST_F(RetrievalTest, APickPinsTheSequenceToItsMotionAndKeypose) {
   const Pick pick{0, static_cast<std::uint32_t>((first + 4) * 8 + 6)};
   std::array<SequenceMatch, 4> out;
   QueryStatus status;
-  ASSERT_EQ(engine_->QuerySequence(seq, std::span(&pick, 1), SequenceOptions{}, out, &status), 1);
+  ASSERT_EQ(
+      engine_->QuerySequence(seq, std::span(&pick, 1), SequenceOptions{}, *scratch_, out, &status),
+      1);
   EXPECT_EQ(out[0].motion, m);
   EXPECT_EQ(out[0].keypose[0], first + 4);
   EXPECT_EQ(out[0].view[0], 7);
@@ -338,12 +299,56 @@ TEST_F(RetrievalTest, SequenceRejectsBadInput) {
   std::vector<SketchQuery> none;
   std::array<SequenceMatch, 4> out;
   QueryStatus status;
-  EXPECT_EQ(engine_->QuerySequence(none, {}, SequenceOptions{}, out, &status), 0);
+  EXPECT_EQ(engine_->QuerySequence(none, {}, SequenceOptions{}, *scratch_, out, &status), 0);
   EXPECT_EQ(status, QueryStatus::kTooManySketches);
   std::vector<SketchQuery> two(2);
   const Pick bad{5, 0};
-  EXPECT_EQ(engine_->QuerySequence(two, std::span(&bad, 1), SequenceOptions{}, out, &status), 0);
+  EXPECT_EQ(
+      engine_->QuerySequence(two, std::span(&bad, 1), SequenceOptions{}, *scratch_, out, &status),
+      0);
   EXPECT_EQ(status, QueryStatus::kBadOptions);
+}
+
+TEST_F(RetrievalTest, MorePicksThanSketchSlotsAreRefusedNotOverflowed) {
+  // 513 picks once overflowed CandidateMotions' fixed array (ASan: stack-buffer-overflow).
+  std::vector<SketchQuery> seq(2);
+  ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(40, 1), &seq[0]), QueryStatus::kOk);
+  ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(45, 1), &seq[1]), QueryStatus::kOk);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  for (std::size_t count : {9u, 513u, 2000u}) {
+    const std::vector<Pick> picks(count, Pick{0, 40 * 8});
+    EXPECT_EQ(engine_->QuerySequence(seq, picks, SequenceOptions{}, *scratch_, out, &status), 0);
+    EXPECT_EQ(status, QueryStatus::kTooManyPicks) << count;
+  }
+  // kMaxSequence picks (repeats of one) are fine and pin the motion.
+  const std::vector<Pick> eight(kMaxSequence, Pick{0, 40 * 8});
+  ASSERT_EQ(engine_->QuerySequence(seq, eight, SequenceOptions{}, *scratch_, out, &status), 1);
+  EXPECT_EQ(status, QueryStatus::kOk);
+  EXPECT_EQ(out[0].motion, 2);
+  EXPECT_EQ(out[0].keypose[0], 40);
+}
+
+TEST_F(RetrievalTest, AnEmptyScratchIsRefused) {
+  std::vector<SketchQuery> seq(2);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  QueryScratch empty;
+  EXPECT_EQ(engine_->QuerySequence(seq, {}, SequenceOptions{}, empty, out, &status), 0);
+  EXPECT_EQ(status, QueryStatus::kBadScratch);
+}
+
+TEST_F(RetrievalTest, SequenceQueryAllocatesNothing) {
+  std::vector<SketchQuery> seq(3);
+  for (int i = 0; i < 3; ++i)
+    ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(100 + 5 * i, 3), &seq[i]), QueryStatus::kOk);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  testing::AllocationScope scope;
+  for (int i = 0; i < 5; ++i)
+    ASSERT_GE(engine_->QuerySequence(seq, {}, SequenceOptions{}, *scratch_, out, &status), 1);
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_EQ(out[0].motion, 5);
 }
 
 }  // namespace

@@ -314,6 +314,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
     r.single.push_back(s);
   }
   std::vector<SequenceMatch> matches(4);
+  QueryScratch scratch = method.engine().MakeScratch();
   for (const SequenceQuery& q : sequences) {
     std::uint8_t rank = 0;
     std::vector<SketchQuery> sq(q.joints.size());
@@ -324,7 +325,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
       SequenceOptions so;
       so.top_k = 4;
       QueryStatus status;
-      const int found = method.engine().QuerySequence(sq, {}, so, matches, &status);
+      const int found = method.engine().QuerySequence(sq, {}, so, scratch, matches, &status);
       for (int i = 0; i < found && !rank; ++i)
         if (matches[i].motion == q.motion) rank = static_cast<std::uint8_t>(i + 1);
     }

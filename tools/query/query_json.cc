@@ -194,7 +194,8 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
     so.top_k = options.top_k;
     std::vector<SequenceMatch> matches(static_cast<std::size_t>(kMaxTopK));
     QueryStatus status;
-    const int found = engine.QuerySequence(prepared, picks, so, matches, &status);
+    QueryScratch scratch = engine.MakeScratch();
+    const int found = engine.QuerySequence(prepared, picks, so, scratch, matches, &status);
     if (status != QueryStatus::kOk) return Refuse(id, QueryStatusMessage(status)).dump();
     json motions = json::array();
     for (int i = 0; i < found; ++i) {
