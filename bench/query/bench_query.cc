@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Single-posture query latency on a bundle: PrepareQuery (4 labellings) + QueryPosture (k-d
-// tree, distinct motions), against brute force, plus the k-d tree build time at load.
+// tree, distinct motions) ranked by descriptor (the paper) and re-ranked by the fine measure,
+// against brute force, plus the k-d tree build time at load.
 // Prints median and p99 over the queries of one run. Query postures are key postures of the
 // bundle seen from a random azimuth with joint jitter, so they are near, not on, index points.
 #include <CLI/CLI.hpp>
@@ -37,11 +38,12 @@ double Percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   std::string path;
-  int queries = 2000, top_k = 4;
+  int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool;
   CLI::App app{"bench_query: single-posture query latency"};
   app.add_option("bundle", path, "bundle file")->required();
   app.add_option("--queries", queries, "number of queries");
   app.add_option("--top", top_k, "candidates per query");
+  app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle bundle;
@@ -73,42 +75,48 @@ int main(int argc, char** argv) {
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
   std::printf("load %.1f ms, k-d tree build (Engine::Init) %.1f ms\n", load_ms, init_ms);
-  // Tree and brute force take turns on each query, so that both see the same machine noise;
-  // each timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query does.
-  std::vector<sketchmo::Candidate> tree_out(static_cast<std::size_t>(top_k)),
-      brute_out(static_cast<std::size_t>(top_k));
-  std::vector<double> prepare_us, tree_us, brute_us, tree_cpu_us, brute_cpu_us;
+  // The three pipelines take turns on each query, so that all see the same machine noise;
+  // each timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query
+  // does. "descriptor" is the paper's ranking (the old default), "re-ranked" the pool + fine
+  // measure (the new default), "brute force" the paper's ranking by scanning every point.
+  enum Variant { kTree, kReranked, kBrute, kVariants };
+  const char* names[kVariants] = {"descriptor (k-d tree)", "re-ranked (pool + fine)",
+                                  "brute force (descriptor)"};
+  std::vector<std::vector<sketchmo::Candidate>> outs(
+      kVariants, std::vector<sketchmo::Candidate>(static_cast<std::size_t>(top_k)));
+  std::vector<double> prepare_us, us[kVariants], cpu_us[kVariants];
   int disagree = 0;
   sketchmo::SketchQuery q;
   for (int i = 0; i < queries; ++i) {
-    for (bool brute : {false, true}) {
+    for (int v = 0; v < kVariants; ++v) {
       sketchmo::QueryOptions o;
       o.top_k = top_k;
-      o.brute_force = brute;
+      o.pool = pool;
+      o.brute_force = v == kBrute;
+      o.method = v == kReranked ? sketchmo::QueryOptions::RankMethod::kReranked
+                                : sketchmo::QueryOptions::RankMethod::kDescriptor;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();
       engine.PrepareQuery(postures[i], &q);
       const auto t_prepared = Clock::now();
-      engine.QueryPosture(q, o, brute ? brute_out : tree_out);
+      engine.QueryPosture(q, o, outs[v]);
       const auto t_done = Clock::now();
-      (brute ? brute_cpu_us : tree_cpu_us).push_back(ThreadCpuUs() - cpu);
-      (brute ? brute_us : tree_us)
-          .push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
-      if (!brute)
+      cpu_us[v].push_back(ThreadCpuUs() - cpu);
+      us[v].push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
+      if (v == kTree)
         prepare_us.push_back(std::chrono::duration<double, std::micro>(t_prepared - t).count());
     }
     for (int c = 0; c < top_k; ++c)
-      disagree += std::abs(tree_out[c].distance - brute_out[c].distance) > 1e-4f;
+      disagree += std::abs(outs[kTree][c].distance - outs[kBrute][c].distance) > 1e-4f;
   }
-  const double tree_median = Percentile(tree_us, 0.5), brute_median = Percentile(brute_us, 0.5);
   std::printf("PrepareQuery median %8.1f us (included below)\n", Percentile(prepare_us, 0.5));
-  std::printf("k-d tree     median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
-              tree_median, Percentile(tree_us, 0.99), Percentile(tree_cpu_us, 0.5),
-              Percentile(tree_cpu_us, 0.99));
-  std::printf("brute force  median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
-              brute_median, Percentile(brute_us, 0.99), Percentile(brute_cpu_us, 0.5),
-              Percentile(brute_cpu_us, 0.99));
-  std::printf("brute force / k-d tree, medians: %.2fx\n", brute_median / tree_median);
+  for (int v = 0; v < kVariants; ++v)
+    std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+                names[v], Percentile(us[v], 0.5), Percentile(us[v], 0.99),
+                Percentile(cpu_us[v], 0.5), Percentile(cpu_us[v], 0.99));
+  std::printf("brute force / k-d tree, medians: %.2fx; re-ranked / descriptor: %.2fx (pool %d)\n",
+              Percentile(us[kBrute], 0.5) / Percentile(us[kTree], 0.5),
+              Percentile(us[kReranked], 0.5) / Percentile(us[kTree], 0.5), pool);
   std::printf("candidates where tree and brute force distances differ: %d of %d\n", disagree,
               queries * top_k);
   return disagree == 0 ? 0 : 1;

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/projection/projection.h"
+#include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
 
 namespace sketchmo {
@@ -15,56 +16,81 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Keeps the k nearest points offered, sorted; with `distinct`, at most one per motion.
+// What a sink keeps one entry of: each point, each key posture, or each motion.
+enum class SinkKey : std::uint8_t { kPoint, kKeypose, kMotion };
+
+// Keeps the k nearest entries offered, sorted, one per key (at its best distance), and with a
+// cap, at most `cap` per motion (so that k entries hold at least k / cap motions). Fixed
+// capacity N, on the stack. Every entry it could take is nearer than WorstDistSq(), so a search
+// that skips the rest stays exact.
+template <int N>
 class BestSink final : public ResultSink {
  public:
-  BestSink(int k, bool distinct, const std::int32_t* point_motion)
-      : k_(k), distinct_(distinct), point_motion_(point_motion) {}
+  struct Entry {
+    float d2;  // the ranking distance, squared
+    std::uint32_t point;
+    int motion;
+    int labelling;
+    std::int64_t key;
+    float descriptor_d2;  // the descriptor distance, squared (== d2 unless re-ranked)
+    ViewFit fit;
+  };
+
+  BestSink(int k, SinkKey key, const std::int32_t* point_motion, int cap = 0)
+      : k_(std::min(k, N)), key_(key), cap_(cap), point_motion_(point_motion) {}
   void set_labelling(int l) { labelling_ = l; }
 
   void Add(float d2, std::uint32_t point) override {
-    // The four labellings offer the same point up to four times; keep each key (a motion, or
-    // a point when not diversifying) once, at its best distance.
-    const int motion = point_motion_[point];
-    const std::int64_t key = distinct_ ? motion : static_cast<std::int64_t>(point);
+    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}});
+  }
+  // The four labellings offer the same point up to four times, and a key posture or motion
+  // comes in several points: each key is kept once, at its best.
+  void Offer(Entry e) {
+    e.key = key_ == SinkKey::kMotion    ? e.motion
+            : key_ == SinkKey::kKeypose ? static_cast<std::int64_t>(e.point / kViewCount)
+                                        : static_cast<std::int64_t>(e.point);
     int slot = count_;  // where the new entry would start before sifting up
+    int same_motion = 0, motion_worst = -1;
     for (int i = 0; i < count_; ++i) {
-      if (entry_[i].key != key) continue;
-      if (d2 >= entry_[i].d2) return;  // already there, at least as near
-      slot = i;                        // replace it, then move it up
+      if (entry_[i].motion == e.motion) {
+        ++same_motion;
+        motion_worst = i;  // entries are sorted: the last one seen is the motion's worst
+      }
+      if (entry_[i].key != e.key) continue;
+      if (e.d2 >= entry_[i].d2) return;  // already there, at least as near
+      slot = i;                          // replace it, then move it up
+      same_motion = -1;                  // (the motion's count does not change)
       break;
+    }
+    if (slot == count_ && cap_ > 0 && same_motion >= cap_) {
+      if (e.d2 >= entry_[motion_worst].d2) return;  // the motion has cap nearer entries
+      slot = motion_worst;
     }
     if (slot == count_) {
       if (count_ == k_) {
-        if (d2 >= entry_[k_ - 1].d2) return;
+        if (e.d2 >= entry_[k_ - 1].d2) return;
         slot = k_ - 1;  // evict the worst
       } else {
         ++count_;
       }
     }
-    entry_[slot] = {d2, point, motion, labelling_, key};
+    entry_[slot] = e;
     for (int i = slot; i > 0 && entry_[i].d2 < entry_[i - 1].d2; --i)
       std::swap(entry_[i], entry_[i - 1]);
   }
   float WorstDistSq() const override { return count_ < k_ ? kInf : entry_[k_ - 1].d2; }
 
-  struct Entry {
-    float d2;
-    std::uint32_t point;
-    int motion;
-    int labelling;
-    std::int64_t key;
-  };
   int count() const { return count_; }
   const Entry& entry(int i) const { return entry_[i]; }
 
  private:
   int k_;
-  bool distinct_;
+  SinkKey key_;
+  int cap_;
   const std::int32_t* point_motion_;
   int labelling_ = 0;
   int count_ = 0;
-  std::array<Entry, kMaxTopK> entry_{};
+  std::array<Entry, N> entry_;
 };
 
 bool NeighbourViews(int a, int b) {  // views 1..8 on a circle
@@ -145,6 +171,9 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
   for (std::size_t p = 0; p < n; ++p) Rotate(&bundle->features[p * dims], &rotated[p * dims]);
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
+  shapes_.resize(bundle->keyposes.size());
+  for (std::size_t k = 0; k < shapes_.size(); ++k)
+    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
   return index_.Build(rotated.data(), n, dims, error);
 }
 
@@ -169,11 +198,21 @@ QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) cons
       selected[i] = d[bundle_->selected_dims[i]];
     Rotate(selected.data(), out->features[l].data());
   }
+  // A sketch whose joints all coincide has no shape to fit: descriptor ranking only.
+  out->has_joints = PrepareSketchJoints(labellings, &out->joints);
   return QueryStatus::kOk;
 }
 
 void Engine::SetQueryFeatures(int labelling, const float* features, SketchQuery* out) const {
   Rotate(features, out->features[labelling].data());
+  out->has_joints = false;
+}
+
+ViewFit Engine::FineFit(const SketchQuery& query, std::uint32_t point) const {
+  ViewFit fit;
+  FitView(query.joints, shapes_[point / kViewCount], ViewAzimuth(point % kViewCount + 1), kInf,
+          &fit);
+  return fit;
 }
 
 void Engine::Rotate(const float* in, float* out) const {
@@ -214,12 +253,32 @@ float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelli
   return best;
 }
 
+namespace {
+
+void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
+                    Candidate* c) {
+  c->point = e.point;
+  c->keypose = bundle.point_keypose[e.point];
+  c->motion = e.motion;
+  c->view = bundle.point_view[e.point];
+  c->distance = std::sqrt(e.descriptor_d2);
+  c->labelling = reranked ? e.fit.labelling : e.labelling;
+  c->fine = reranked ? e.fit.error : -1;
+  c->azimuth = reranked ? e.fit.azimuth : 0;
+  c->elevation = reranked ? e.fit.elevation : 0;
+}
+
+}  // namespace
+
 int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
                          std::span<Candidate> out) const {
   const int k = std::min<int>({options.top_k, kMaxTopK, static_cast<int>(out.size())});
   if (k < 1) return 0;
+  if (options.method == QueryOptions::RankMethod::kReranked && query.has_joints)
+    return QueryReranked(query, options, k, out);
   // One sink across the four labellings: it keeps each point's (or motion's) best.
-  BestSink sink(k, options.distinct_motions, point_motion_.data());
+  BestSink<kMaxTopK> sink(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
+                          point_motion_.data());
   for (int l = 0; l < kLabellingCount; ++l) {
     sink.set_labelling(l);
     if (options.brute_force) {
@@ -228,17 +287,42 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
       index_.Search(query.features[l].data(), sink);
     }
   }
-  for (int i = 0; i < sink.count(); ++i) {
-    const auto& e = sink.entry(i);
-    Candidate& c = out[i];
-    c.point = e.point;
-    c.keypose = bundle_->point_keypose[e.point];
-    c.motion = e.motion;
-    c.view = bundle_->point_view[e.point];
-    c.distance = std::sqrt(e.d2);
-    c.labelling = e.labelling;
-  }
+  for (int i = 0; i < sink.count(); ++i) WriteCandidate(*bundle_, sink.entry(i), false, &out[i]);
   return sink.count();
+}
+
+int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                          std::span<Candidate> out) const {
+  // 1. The pool: the nearest entries by descriptor distance, exactly as the paper ranks them.
+  const int pool_size = std::clamp(options.pool, k, kMaxPool);
+  // With distinct motions, at most pool / k entries per motion, so that the pool always
+  // holds k motions to choose from.
+  BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
+                          point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
+  for (int l = 0; l < kLabellingCount; ++l) {
+    pool.set_labelling(l);
+    if (options.brute_force) {
+      index_.SearchBruteForce(query.features[l].data(), pool);
+    } else {
+      index_.Search(query.features[l].data(), pool);
+    }
+  }
+  // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
+  // small and FitView's bound skips most of the rest.
+  BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
+                            point_motion_.data());
+  for (int i = 0; i < pool.count(); ++i) {
+    BestSink<kMaxPool>::Entry e = pool.entry(i);
+    const float worst = ranked.WorstDistSq();
+    const float beat = worst == kInf ? kInf : std::sqrt(worst);
+    if (!FitView(query.joints, shapes_[e.point / kViewCount],
+                 ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
+      continue;
+    e.d2 = e.fit.error * e.fit.error;
+    ranked.Offer({e.d2, e.point, e.motion, e.labelling, 0, e.descriptor_d2, e.fit});
+  }
+  for (int i = 0; i < ranked.count(); ++i) WriteCandidate(*bundle_, ranked.entry(i), true, &out[i]);
+  return ranked.count();
 }
 
 QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
@@ -270,6 +354,7 @@ int Engine::CandidateMotions(std::span<const SketchQuery> sketches, std::span<co
   QueryOptions q;
   q.top_k = options.candidates_per_sketch;
   q.distinct_motions = false;
+  q.method = QueryOptions::RankMethod::kDescriptor;
   std::array<Candidate, kMaxTopK> cands;
   for (std::size_t i = 0; i < sketches.size(); ++i) {
     const int found = QueryPosture(sketches[i], q, cands);

@@ -18,17 +18,24 @@
 #include "core/bundle/bundle.h"
 #include "core/descriptor/descriptor.h"
 #include "core/index/posture_index.h"
+#include "core/retrieval/view_fit.h"
 
 namespace sketchmo {
 
 inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped or not
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
+inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-score
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
 struct SketchQuery {
   std::array<std::array<float, kDimensionCount>, kLabellingCount> features;
+  // The labelled 2D joints, for the re-ranking stage. PrepareQuery fills them;
+  // SetQueryFeatures (features made elsewhere) clears has_joints, and such queries are ranked
+  // by descriptor distance whatever the options say.
+  SketchJoints joints;
+  bool has_joints = false;
 };
 
 struct Candidate {
@@ -38,12 +45,24 @@ struct Candidate {
   int view = 0;       // 1..8
   float distance = 0;  // Euclidean, over the selected dimensions
   int labelling = 0;   // which of the four labellings matched (0 = as drawn)
+  // The fine measure (RETRIEVAL.md), when the candidate was re-ranked: RMS joint distance
+  // over the sketch's unfolded body height at the fitted view, else -1. With re-ranking,
+  // `labelling` is the one that fitted best.
+  float fine = -1;
+  float azimuth = 0, elevation = 0;  // the fitted view, radians (re-ranked only)
 };
 
 struct QueryOptions {
+  enum class RankMethod : std::uint8_t {
+    kDescriptor,  // the paper: nearest by descriptor distance
+    kReranked,    // the `pool` nearest points, re-ranked by the fine measure
+  };
   int top_k = 4;                 // 1..kMaxTopK
   bool distinct_motions = true;  // at most one candidate per motion (the best)
   bool brute_force = false;      // scan every point instead of the k-d tree (the reference)
+  RankMethod method = RankMethod::kReranked;
+  int pool = 32;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
+  bool pool_per_keypose = true;  // one pool entry per key posture (its nearest view); else points
 };
 
 // A user's choice among a sketch's candidates, pinning that sketch to that index point.
@@ -128,6 +147,9 @@ class Engine {
   const Bundle& bundle() const { return *bundle_; }
   const PostureIndex& index() const { return index_; }
   int MotionOfPoint(std::uint32_t point) const { return point_motion_[point]; }
+  // The fine measure of `query` (which must have joints) at index point `point`: the best fit
+  // of its key posture near its view. For tests and tools; QueryPosture uses the same code.
+  ViewFit FineFit(const SketchQuery& query, std::uint32_t point) const;
 
  private:
   // QuerySequence's stages, in order.
@@ -147,6 +169,10 @@ class Engine {
   bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,
                         QueryScratch& scratch, SequenceMatch* match) const;
 
+  // The re-ranking stage of QueryPosture.
+  int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                    std::span<Candidate> out) const;
+
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;
   // Selected features (bundle order) -> the index's basis: centred on the points' mean and
@@ -163,6 +189,7 @@ class Engine {
   std::vector<float> mean_, basis_;
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
+  std::vector<PoseShape> shapes_;  // per key posture, for the fine measure
   int max_keyposes_ = 0;
 };
 

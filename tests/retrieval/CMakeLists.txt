@@ -11,3 +11,6 @@ sketchmo_add_test(retrieval_thread_test SOURCES thread_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_synthetic_bundle
                        Threads::Threads
                   PROPERTIES LABELS tsan)
+sketchmo_add_test(rerank_test SOURCES rerank_test.cc
+                  LIBS sketchmo_retrieval sketchmo_projection sketchmo_sketch
+                       sketchmo_synthetic_bundle sketchmo_alloc_counter)

@@ -114,6 +114,7 @@ TEST_F(RetrievalTest, DiversifiedCandidatesMatchTheReferenceAndAreDistinctMotion
       QueryOptions o;
       o.top_k = 10;
       o.brute_force = brute;
+      o.method = QueryOptions::RankMethod::kDescriptor;
       ASSERT_EQ(engine_->QueryPosture(q, o, c), 10);
       std::set<int> motions;
       for (int i = 0; i < 10; ++i) {
@@ -149,6 +150,7 @@ TEST_F(RetrievalTest, SeveralPerMotionGivesTheNearestPointsWhateverTheirMotion) 
   QueryOptions o;
   o.top_k = 16;
   o.distinct_motions = false;
+  o.method = QueryOptions::RankMethod::kDescriptor;
   ASSERT_EQ(engine_->QueryPosture(q, o, c), 16);
   for (int i = 0; i < 16; ++i) EXPECT_NEAR(c[i].distance, all[i], 1e-4);
 }

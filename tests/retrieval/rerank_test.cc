@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+// The re-ranking stage: its answers against brute force with the same fine measure over every
+// point, the view refinement against known views, and no allocation on the query path.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "core/projection/projection.h"
+#include "core/retrieval/retrieval.h"
+#include "core/retrieval/view_fit.h"
+#include "core/sketch/sketch.h"
+#include "tests/retrieval/synthetic_bundle.h"
+#include "tests/support/alloc_counter.h"
+
+namespace sketchmo {
+namespace {
+
+// 4 motions x 8 key postures x 8 views = 256 points = kMaxPool: a pool of every point.
+class RerankTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    bundle_ = new Bundle(testing::MakeSyntheticBundle(4, 8, 23));
+    engine_ = new Engine;
+    std::string error;
+    ASSERT_TRUE(engine_->Init(bundle_, &error)) << error;
+    ASSERT_EQ(bundle_->point_count(), static_cast<std::size_t>(kMaxPool));
+  }
+  static void TearDownTestSuite() {
+    delete engine_;
+    delete bundle_;
+  }
+  static Bundle* bundle_;
+  static Engine* engine_;
+};
+Bundle* RerankTest::bundle_ = nullptr;
+Engine* RerankTest::engine_ = nullptr;
+
+// A sketch-like query: a random key posture from a random view, every joint moved a little.
+Posture2D NoisyView(const Bundle& b, std::mt19937& rng) {
+  std::uniform_int_distribution<int> kp(0, static_cast<int>(b.keyposes.size()) - 1);
+  std::uniform_real_distribution<double> az(0, 6.283), el(-0.25, 0.4), jitter(-0.04, 0.04);
+  Posture2D p = ProjectPose(b.KeyposePose(kp(rng)), az(rng), el(rng));
+  for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
+  return p;
+}
+
+TEST_F(RerankTest, PoolOfEveryPointEqualsBruteForceByTheFineMeasure) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 30; ++trial) {
+    SketchQuery q;
+    ASSERT_EQ(engine_->PrepareQuery(NoisyView(*bundle_, rng), &q), QueryStatus::kOk);
+    ASSERT_TRUE(q.has_joints);
+    // Reference: the fine measure at every point, best per point and per motion.
+    std::vector<float> all;
+    std::map<int, float> per_motion;
+    for (std::uint32_t p = 0; p < bundle_->point_count(); ++p) {
+      const float e = engine_->FineFit(q, p).error;
+      all.push_back(e);
+      const int m = engine_->MotionOfPoint(p);
+      if (!per_motion.count(m) || e < per_motion[m]) per_motion[m] = e;
+    }
+    std::sort(all.begin(), all.end());
+    std::vector<float> motions;
+    for (const auto& [m, e] : per_motion) motions.push_back(e);
+    std::sort(motions.begin(), motions.end());
+    for (bool brute : {false, true}) {
+      QueryOptions o;
+      o.pool = kMaxPool;
+      o.pool_per_keypose = false;
+      o.brute_force = brute;
+      o.top_k = 16;
+      o.distinct_motions = false;
+      std::array<Candidate, 16> c;
+      ASSERT_EQ(engine_->QueryPosture(q, o, c), 16);
+      for (int i = 0; i < 16; ++i) {
+        EXPECT_EQ(c[i].fine, all[i]) << "rank " << i;
+        EXPECT_EQ(c[i].fine, engine_->FineFit(q, c[i].point).error);
+      }
+      o.distinct_motions = true;
+      o.top_k = 4;
+      ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
+      for (int i = 0; i < 4; ++i) EXPECT_EQ(c[i].fine, motions[i]) << "motion rank " << i;
+    }
+  }
+}
+
+TEST_F(RerankTest, NoCandidateOfThePoolIsDroppedForAWorseOne) {
+  // Default options (a pool of 32 key postures): every pooled entry the answer leaves out is
+  // no better by the fine measure than the last one it keeps.
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 30; ++trial) {
+    SketchQuery q;
+    ASSERT_EQ(engine_->PrepareQuery(NoisyView(*bundle_, rng), &q), QueryStatus::kOk);
+    QueryOptions o;
+    o.distinct_motions = false;
+    o.top_k = 8;
+    std::array<Candidate, 8> c;
+    ASSERT_EQ(engine_->QueryPosture(q, o, c), 8);
+    for (int i = 1; i < 8; ++i) EXPECT_LE(c[i - 1].fine, c[i].fine);
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(c[i].fine, engine_->FineFit(q, c[i].point).error);
+    // The bundle's 32 key postures fit in the pool: it holds each at its nearest view, so no such
+    // view left out of the answer beats its 8th entry.
+    QueryOptions pool = o;
+    pool.method = QueryOptions::RankMethod::kDescriptor;
+    pool.top_k = kMaxTopK;
+    std::array<Candidate, kMaxTopK> d;
+    const int n = engine_->QueryPosture(q, pool, d);
+    std::map<int, std::uint32_t> nearest_view;  // key posture -> its nearest point
+    for (int i = n - 1; i >= 0; --i) nearest_view[d[i].keypose] = d[i].point;
+    int left_out = 0;
+    for (const auto& [kp, point] : nearest_view) {
+      if (std::any_of(c.begin(), c.end(), [&](const Candidate& x) { return x.point == point; }))
+        continue;
+      ++left_out;
+      EXPECT_GE(engine_->FineFit(q, point).error, c[7].fine) << "key posture " << kp;
+    }
+    EXPECT_GT(left_out, 0);
+  }
+}
+
+TEST_F(RerankTest, ViewRefinementRecoversAKnownAzimuthAndElevation) {
+  const double lattice_az = kFitAzimuthHalfRange / 32, lattice_el = 0.6 * 3.14159265 / 180;
+  for (const auto& [kp, view, d_az, el] : std::vector<std::tuple<int, int, double, double>>{
+           {3, 2, 0.2, 0.25}, {10, 5, -0.3, -0.2}, {21, 8, 0.05, 0.4}, {30, 1, -0.12, 0.0}}) {
+    SketchQuery q;
+    const double az = ViewAzimuth(view) + d_az;
+    ASSERT_EQ(engine_->PrepareQuery(ProjectPose(bundle_->KeyposePose(kp), az, el), &q),
+              QueryStatus::kOk);
+    const ViewFit fit = engine_->FineFit(q, static_cast<std::uint32_t>(kp * 8 + view - 1));
+    EXPECT_NEAR(fit.azimuth, az, lattice_az) << kp;
+    EXPECT_NEAR(fit.elevation, el, lattice_el) << kp;
+    EXPECT_LT(fit.error, 0.005) << kp;
+    EXPECT_EQ(fit.labelling, 0) << kp;
+  }
+}
+
+TEST_F(RerankTest, ScaleRotationAndTranslationOfTheSketchDoNotMatter) {
+  const Posture2D base = ProjectPose(bundle_->KeyposePose(12), ViewAzimuth(4) + 0.1, 0.1);
+  Posture2D moved;
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  for (int j = 0; j < kJointCount; ++j)
+    moved[j] = {300 * (c * base[j].x - s * base[j].y) + 50,
+                300 * (s * base[j].x + c * base[j].y) - 20};
+  SketchQuery a, b;
+  ASSERT_EQ(engine_->PrepareQuery(base, &a), QueryStatus::kOk);
+  ASSERT_EQ(engine_->PrepareQuery(moved, &b), QueryStatus::kOk);
+  for (std::uint32_t p : {12u * 8 + 3, 5u * 8, 20u * 8 + 6})
+    EXPECT_NEAR(engine_->FineFit(a, p).error, engine_->FineFit(b, p).error, 1e-5) << p;
+}
+
+TEST_F(RerankTest, FeaturesMadeElsewhereAreRankedByDescriptor) {
+  SketchQuery q;
+  for (int l = 0; l < kLabellingCount; ++l)
+    engine_->SetQueryFeatures(l, &bundle_->features[77 * bundle_->dims], &q);
+  EXPECT_FALSE(q.has_joints);
+  std::array<Candidate, 1> c;
+  QueryOptions o;
+  o.top_k = 1;
+  o.distinct_motions = false;
+  ASSERT_EQ(engine_->QueryPosture(q, o, c), 1);
+  EXPECT_EQ(c[0].point, 77u);
+  EXPECT_EQ(c[0].fine, -1.0f);
+}
+
+TEST_F(RerankTest, RerankedQueryAllocatesNothing) {
+  std::mt19937 rng(5);
+  const Posture2D sketch = NoisyView(*bundle_, rng);
+  SketchQuery q;
+  std::array<Candidate, 4> c;
+  QueryOptions o;
+  o.pool = kMaxPool;
+  testing::AllocationScope scope;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
+    ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
+  }
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_GE(c[0].fine, 0.0f);
+}
+
+}  // namespace
+}  // namespace sketchmo
