@@ -6,6 +6,7 @@
 // bundle seen from a random azimuth with joint jitter, so they are near, not on, index points.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
@@ -38,12 +39,14 @@ double Percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   std::string path;
-  int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool;
+  int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool,
+      sequences = 300;
   CLI::App app{"bench_query: single-posture query latency"};
   app.add_option("bundle", path, "bundle file")->required();
   app.add_option("--queries", queries, "number of queries");
   app.add_option("--top", top_k, "candidates per query");
   app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
+  app.add_option("--sequences", sequences, "4-sketch sequence queries");
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle bundle;
@@ -119,5 +122,51 @@ int main(int argc, char** argv) {
               Percentile(us[kReranked], 0.5) / Percentile(us[kTree], 0.5), pool);
   std::printf("candidates where tree and brute force distances differ: %d of %d\n", disagree,
               queries * top_k);
+
+  // Sequences of 4 sketches: 4 key postures of one motion in time order (at least a key
+  // posture apart), one random azimuth with joint jitter; PrepareQuery x 4 + QuerySequence,
+  // the paper's method (kDescriptor) and the exact, re-ranked one taking turns.
+  std::vector<std::array<sketchmo::Posture2D, 4>> seqs;
+  std::uniform_int_distribution<int> motion(0, static_cast<int>(bundle.motions.size()) - 1);
+  while (static_cast<int>(seqs.size()) < sequences) {
+    const sketchmo::BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion(rng))];
+    if (m.keypose_count < 8) continue;
+    std::uniform_int_distribution<int> at(0, m.keypose_count - 1);
+    std::array<int, 4> k;
+    for (int& x : k) x = at(rng);
+    std::sort(k.begin(), k.end());
+    if (k[1] == k[0] || k[2] == k[1] || k[3] == k[2]) continue;
+    const double az = azimuth(rng);
+    std::array<sketchmo::Posture2D, 4> s4;
+    for (int i = 0; i < 4; ++i) {
+      s4[i] = sketchmo::ProjectPose(bundle.KeyposePose(m.first_keypose + k[i]), az);
+      for (auto& q : s4[i]) q = {q.x + jitter(rng), q.y + jitter(rng)};
+    }
+    seqs.push_back(s4);
+  }
+  sketchmo::QueryScratch scratch = engine.MakeScratch();
+  std::vector<double> seq_us[2], seq_cpu_us[2];
+  std::array<sketchmo::SketchQuery, 4> sq;
+  std::array<sketchmo::SequenceMatch, 4> matches;
+  for (const auto& s4 : seqs) {
+    for (int v = 0; v < 2; ++v) {
+      sketchmo::SequenceOptions so;
+      so.method = v == 0 ? sketchmo::QueryOptions::RankMethod::kDescriptor
+                         : sketchmo::QueryOptions::RankMethod::kReranked;
+      sketchmo::QueryStatus status;
+      const double cpu = ThreadCpuUs();
+      const auto t = Clock::now();
+      for (int i = 0; i < 4; ++i) engine.PrepareQuery(s4[i], &sq[i]);
+      engine.QuerySequence(sq, {}, so, scratch, matches, &status);
+      seq_cpu_us[v].push_back(ThreadCpuUs() - cpu);
+      seq_us[v].push_back(
+          std::chrono::duration<double, std::micro>(Clock::now() - t).count());
+    }
+  }
+  const char* seq_names[2] = {"sequence x4 descriptor", "sequence x4 exact+fine"};
+  for (int v = 0; v < 2 && sequences > 0; ++v)
+    std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+                seq_names[v], Percentile(seq_us[v], 0.5), Percentile(seq_us[v], 0.99),
+                Percentile(seq_cpu_us[v], 0.5), Percentile(seq_cpu_us[v], 0.99));
   return disagree == 0 ? 0 : 1;
 }

@@ -180,6 +180,11 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
 QueryScratch Engine::MakeScratch() const {
   QueryScratch s;
   s.max_keyposes_ = max_keyposes_;
+  s.points_ = bundle_->point_count();
+  s.motions_ = bundle_->motions.size();
+  s.found_.assign(s.points_ * kMaxSequence, 0);
+  s.found_d2_.assign(s.points_ * kMaxSequence, kInf);
+  s.motion_mask_.assign(s.motions_, 0);
   const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount * kMaxSequence;
   s.cost_.assign(cells, kInf);
   s.best_.assign(cells, kInf);
@@ -339,7 +344,9 @@ QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
     if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count())
       return QueryStatus::kBadOptions;
   }
-  if (scratch.max_keyposes_ < max_keyposes_) return QueryStatus::kBadScratch;
+  if (scratch.max_keyposes_ < max_keyposes_ || scratch.points_ != bundle_->point_count() ||
+      scratch.motions_ != bundle_->motions.size())
+    return QueryStatus::kBadScratch;
   return QueryStatus::kOk;
 }
 
@@ -479,6 +486,53 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
 
 namespace {
 
+// In one search, a sketch's found radius and every point within it: keeps the k nearest
+// points (their k-th distance times the slack is the radius), and records every point offered
+// within slack x the current k-th distance, each once at its best squared distance (the four
+// labellings offer a point up to four times; `d2` is indexed by point and infinite where not
+// found yet). The k-th distance only shrinks, so the record holds every point of the final
+// radius, and some beyond it that Radius() then drops.
+class RadiusSink final : public ResultSink {
+ public:
+  RadiusSink(int k, float slack_sq, const std::int32_t* point_motion, float* d2,
+             std::uint32_t* found, int* count)
+      : nearest_(k, SinkKey::kPoint, point_motion),
+        slack_sq_(slack_sq),
+        d2_(d2),
+        found_(found),
+        count_(count) {}
+  void Add(float d2, std::uint32_t point) override {
+    nearest_.Add(d2, point);
+    if (d2 > Limit()) return;
+    if (d2_[point] == kInf) found_[(*count_)++] = point;
+    d2_[point] = std::min(d2_[point], d2);
+  }
+  // The search keeps d2 < worst, the record d2 <= Limit().
+  float WorstDistSq() const override { return std::nextafter(Limit(), kInf); }
+  // Ends the search: the squared radius, with the points beyond it dropped from the record.
+  float Radius() {
+    const float r = nearest_.count() ? Limit() : 0;
+    int kept = 0;
+    for (int c = 0; c < *count_; ++c) {
+      if (d2_[found_[c]] <= r) {
+        found_[kept++] = found_[c];
+      } else {
+        d2_[found_[c]] = kInf;
+      }
+    }
+    *count_ = kept;
+    return r;
+  }
+
+ private:
+  float Limit() const { return nearest_.WorstDistSq() * slack_sq_; }
+  BestSink<kMaxTopK> nearest_;
+  float slack_sq_;
+  float* d2_;
+  std::uint32_t* found_;
+  int* count_;
+};
+
 // Inserts into the ranked output (more sketches found first, then lower cost), keeping at
 // most `limit`; returns the new count.
 int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int written, int limit) {
@@ -499,17 +553,100 @@ int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int w
 
 }  // namespace
 
+void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                     const SequenceOptions& options, QueryScratch& scratch) const {
+  const std::size_t points = bundle_->point_count();
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    float* d2 = &scratch.found_d2_[i * points];
+    std::uint32_t* found = &scratch.found_[i * points];
+    int& count = scratch.found_count_[i];
+    count = 0;
+    const Pick* pick = nullptr;
+    for (const Pick& p : picks)
+      if (p.sketch == static_cast<int>(i)) pick = &p;
+    if (pick) {  // a pinned sketch is found at its pick only, however far
+      int l = 0;
+      d2[pick->point] = BestDistSq(sketches[i], pick->point, &l);
+      found[count++] = pick->point;
+    } else {
+      // The radius is the one CandidateMotions computes: the same k-th distance, same slack.
+      const float slack = static_cast<float>(options.found_slack);
+      RadiusSink sink(options.candidates_per_sketch, slack * slack, point_motion_.data(), d2,
+                      found, &count);
+      for (int l = 0; l < kLabellingCount; ++l) index_.Search(sketches[i].features[l].data(), sink);
+      sink.Radius();
+    }
+    std::sort(found, found + count);  // in point order = motion by motion, key postures in time
+    for (int c = 0; c < count; ++c)
+      scratch.motion_mask_[static_cast<std::size_t>(point_motion_[found[c]])] |=
+          static_cast<std::uint8_t>(1u << i);
+  }
+}
+
+void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                        std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const {
+  const int cells = m.keypose_count * kViewCount;
+  const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
+  const std::uint32_t end = first + static_cast<std::uint32_t>(cells);
+  const std::size_t points = bundle_->point_count();
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    float* cost = &scratch.cost_[i * cells];
+    std::fill(cost, cost + cells, kInf);
+    const std::uint32_t* found = &scratch.found_[i * points];
+    const float* d2 = &scratch.found_d2_[i * points];
+    int& c = cursor[i];
+    while (c < scratch.found_count_[i] && found[c] < first) ++c;
+    for (; c < scratch.found_count_[i] && found[c] < end; ++c) {
+      const std::uint32_t p = found[c];
+      if (sketches[i].has_joints) {
+        ViewFit fit;
+        FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1), kInf,
+                &fit);
+        cost[p - first] = fit.error;
+      } else {
+        cost[p - first] = std::sqrt(d2[p]);
+      }
+    }
+  }
+}
+
 int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                           const SequenceOptions& options, QueryScratch& scratch,
                           std::span<SequenceMatch> out, QueryStatus* status) const {
   *status = ValidateSequence(sketches, picks, options, scratch);
   if (*status != QueryStatus::kOk) return 0;
-  std::array<float, kMaxSequence> radius_sq{};
-  std::array<int, kMaxSequence * kMaxTopK> motions{};
-  const int motion_count = CandidateMotions(sketches, picks, options, radius_sq, motions);
   const int n = static_cast<int>(sketches.size());
   const int limit = std::min<int>(options.top_k, static_cast<int>(out.size()));
   int written = 0;
+  if (options.method == QueryOptions::RankMethod::kReranked) {
+    FindAll(sketches, picks, options, scratch);
+    // Picks pin the search to their motion (all picks must agree).
+    int pinned = -1;
+    for (const Pick& p : picks) {
+      const int m = point_motion_[p.point];
+      pinned = pinned == -1 || pinned == m ? m : -2;
+    }
+    std::array<int, kMaxSequence> cursor{};
+    for (std::size_t mi = 0; mi < scratch.motions_; ++mi) {
+      if (!scratch.motion_mask_[mi]) continue;
+      scratch.motion_mask_[mi] = 0;  // reset for the next query as we go
+      const int motion = static_cast<int>(mi);
+      if (pinned != -1 && pinned != motion) continue;
+      FoundCosts(bundle_->motions[mi], sketches, cursor, scratch);
+      SequenceMatch match;
+      if (BestOrderedMatch(motion, n, options, scratch, &match))
+        written = InsertRanked(match, out, written, limit);
+    }
+    const std::size_t points = bundle_->point_count();
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < scratch.found_count_[i]; ++c)
+        scratch.found_d2_[i * points + scratch.found_[i * points + c]] = kInf;
+    }
+    return written;
+  }
+  std::array<float, kMaxSequence> radius_sq{};
+  std::array<int, kMaxSequence * kMaxTopK> motions{};
+  const int motion_count = CandidateMotions(sketches, picks, options, radius_sq, motions);
   for (int mc = 0; mc < motion_count; ++mc) {
     bool pinned_elsewhere = false;
     for (const Pick& p : picks) pinned_elsewhere |= point_motion_[p.point] != motions[mc];

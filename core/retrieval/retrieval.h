@@ -79,12 +79,17 @@ struct SequenceOptions {
   // points are the ones searched.
   double found_slack = 1.1;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
+  // kDescriptor (the paper, as first built): the motions of each sketch's
+  // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
+  // motion where some sketch is found (an exact range search), each found sketch scored by
+  // the fine measure (sketches without joints keep their descriptor distance).
+  QueryOptions::RankMethod method = QueryOptions::RankMethod::kReranked;
 };
 
 struct SequenceMatch {
   int motion = 0;
   int matched = 0;         // sketches found in order; == the sketch count for a full match
-  float cost = 0;          // summed distance of the matched sketches
+  float cost = 0;          // summed distance (or fine measure) of the matched sketches
   std::array<int, kMaxSequence> keypose;  // per sketch; -1 when that sketch was not found
   std::array<int, kMaxSequence> view;
   std::array<float, kMaxSequence> distance;
@@ -112,8 +117,15 @@ class QueryScratch {
  private:
   friend class Engine;
   int max_keyposes_ = 0;  // the longest motion it fits
+  std::size_t points_ = 0, motions_ = 0;  // the bundle it fits
   std::vector<float> cost_, best_;
   std::vector<std::int32_t> back_;
+  // The exact search (kReranked): per sketch, the points found (sorted after the search) and
+  // their squared descriptor distances (infinite elsewhere; reset after each query).
+  std::vector<std::uint32_t> found_;
+  std::array<int, kMaxSequence> found_count_{};
+  std::vector<float> found_d2_;
+  std::vector<std::uint8_t> motion_mask_;  // per motion: which sketches are found there
 };
 
 class Engine {
@@ -164,6 +176,12 @@ class Engine {
   void SketchCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
                    std::span<const Pick> picks, std::span<const float, kMaxSequence> radius_sq,
                    QueryScratch& scratch) const;
+  // kReranked's stages: every point within each sketch's radius (scratch.found_), and the
+  // costs of motion m from them.
+  void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+               const SequenceOptions& options, QueryScratch& scratch) const;
+  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                  std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const;
   // The least-cost ordered match of the sketches in motion `motion` (DP over its key
   // postures); false when no sketch is found there.
   bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,

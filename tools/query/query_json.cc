@@ -212,6 +212,7 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
                          {"cost", Round4(m.cost)},
                          {"times_s", times},
                          {"matched", m.matched},
+                         {"partial", m.matched < static_cast<int>(prepared.size())},
                          {"complete", m.matched == static_cast<int>(prepared.size())}});
     }
     answer["motions"] = motions;

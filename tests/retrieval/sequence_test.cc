@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+// The exact sequence search (SequenceOptions::method = kReranked) against an exhaustive
+// reference on small bundles: every point's found test and fine cost computed here, every
+// ordered choice of found points enumerated per motion.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "core/projection/projection.h"
+#include "core/retrieval/retrieval.h"
+#include "tests/retrieval/synthetic_bundle.h"
+#include "tests/support/alloc_counter.h"
+
+namespace sketchmo {
+namespace {
+
+constexpr float kSkip = 1000.0f;  // the engine's price of a sketch left out (retrieval.cc)
+
+bool NeighbourViews(int a, int b) {
+  const int d = std::abs(a - b);
+  return d <= 1 || d == 7;
+}
+
+struct Reference {
+  int motion;
+  int matched;
+  float cost;
+};
+
+// Per motion: the best ordered match by exhaustive search over the found points, with the
+// engine's rules (strictly later key postures, each later view next to the previous matched
+// one, every sketch left out costs kSkip).
+std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const SketchQuery> seq,
+                                           const SequenceOptions& o) {
+  const Bundle& b = engine.bundle();
+  const int n = static_cast<int>(seq.size());
+  // The found radius: the candidates_per_sketch-th nearest point by descriptor, times slack.
+  std::vector<std::vector<float>> d(n, std::vector<float>(b.point_count()));
+  std::vector<float> radius(n);
+  for (int i = 0; i < n; ++i) {
+    for (std::uint32_t p = 0; p < b.point_count(); ++p) {
+      float best = 1e30f;
+      for (int l = 0; l < kLabellingCount; ++l) {
+        double s = 0;
+        const float* f = engine.index().Point(p);
+        for (int k = 0; k < b.dims; ++k)
+          s += (f[k] - seq[i].features[l][k]) * (f[k] - seq[i].features[l][k]);
+        best = std::min(best, static_cast<float>(std::sqrt(s)));
+      }
+      d[i][p] = best;
+    }
+    std::vector<float> sorted = d[i];
+    std::sort(sorted.begin(), sorted.end());
+    radius[i] = sorted[o.candidates_per_sketch - 1] * static_cast<float>(o.found_slack);
+  }
+  std::vector<Reference> out;
+  for (std::size_t mi = 0; mi < b.motions.size(); ++mi) {
+    const BundleMotion& m = b.motions[mi];
+    const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * 8;
+    const std::uint32_t end = first + static_cast<std::uint32_t>(m.keypose_count) * 8;
+    // found[i]: (point, cost) of sketch i in this motion.
+    std::vector<std::vector<std::pair<std::uint32_t, float>>> found(n);
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+      for (std::uint32_t p = first; p < end; ++p) {
+        // 1e-6 relative: the engine's distances are float sums in another order.
+        if (d[i][p] <= radius[i] * (1 + 1e-6f)) {
+          found[i].push_back({p, engine.FineFit(seq[i], p).error});
+          any = true;
+        }
+      }
+    }
+    if (!any) continue;
+    float best = 1e30f;
+    int best_matched = 0;
+    std::function<void(int, int, int, float, int)> walk = [&](int i, int last_kp, int last_view,
+                                                              float cost, int matched) {
+      if (i == n) {
+        const float total = cost + kSkip * (n - matched);
+        if (matched > 0 && total < best) {
+          best = total;
+          best_matched = matched;
+        }
+        return;
+      }
+      walk(i + 1, last_kp, last_view, cost, matched);  // sketch i left out
+      for (const auto& [p, c] : found[i]) {
+        const int kp = static_cast<int>(p / 8), view = static_cast<int>(p % 8) + 1;
+        if (kp <= last_kp) continue;
+        if (last_view > 0 && !NeighbourViews(view, last_view)) continue;
+        walk(i + 1, kp, view, cost + c, matched + 1);
+      }
+    };
+    walk(0, -1, 0, 0.0f, 0);
+    out.push_back({static_cast<int>(mi), best_matched, best - kSkip * (n - best_matched)});
+  }
+  std::sort(out.begin(), out.end(), [](const Reference& a, const Reference& b) {
+    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+  });
+  return out;
+}
+
+TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
+  for (const auto& [motions, keyposes, seed] :
+       std::vector<std::tuple<int, int, unsigned>>{{12, 10, 31}, {20, 6, 32}}) {
+    const Bundle bundle = testing::MakeSyntheticBundle(motions, keyposes, seed);
+    Engine engine;
+    std::string error;
+    ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+    QueryScratch scratch = engine.MakeScratch();
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> pick_motion(0, motions - 1);
+    std::uniform_real_distribution<double> az(0, 6.283), jitter(-0.03, 0.03);
+    for (int trial = 0; trial < 12; ++trial) {
+      const int n = 2 + trial % 3;
+      const BundleMotion& m = bundle.motions[static_cast<std::size_t>(pick_motion(rng))];
+      const double a = az(rng);
+      std::vector<SketchQuery> seq(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        // Mostly in order; trial % 4 == 3 draws a random key posture of another motion.
+        const int kp = trial % 4 == 3 && i == 1
+                           ? pick_motion(rng) * keyposes + i
+                           : m.first_keypose + i * (m.keypose_count - 1) / (n - 1);
+        Posture2D p = ProjectPose(bundle.KeyposePose(kp), a, 0.1);
+        for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
+        ASSERT_EQ(engine.PrepareQuery(p, &seq[static_cast<std::size_t>(i)]), QueryStatus::kOk);
+      }
+      SequenceOptions o;
+      o.top_k = kMaxTopK;
+      o.candidates_per_sketch = 8;  // a small radius: few motions hold every sketch
+      const std::vector<Reference> ref = ExhaustiveReference(engine, seq, o);
+      std::array<SequenceMatch, kMaxTopK> out;
+      QueryStatus status;
+      const int found = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+      ASSERT_EQ(status, QueryStatus::kOk);
+      ASSERT_EQ(found, static_cast<int>(std::min<std::size_t>(ref.size(), kMaxTopK)))
+          << "trial " << trial;
+      for (int r = 0; r < found; ++r) {
+        EXPECT_EQ(out[r].matched, ref[r].matched) << "trial " << trial << " rank " << r;
+        EXPECT_NEAR(out[r].cost, ref[r].cost, 2e-3) << "trial " << trial << " rank " << r;
+        float sum = 0;
+        for (int i = 0; i < n; ++i)
+          if (out[r].keypose[i] >= 0) sum += out[r].distance[i];
+        EXPECT_NEAR(out[r].cost, sum, 1e-4);
+      }
+      // The motion drawn is found fully when every sketch came from it.
+      if (trial % 4 != 3) {
+        ASSERT_GE(found, 1);
+        EXPECT_EQ(out[0].matched, n);
+      }
+    }
+  }
+}
+
+TEST(ExactSequences, ScoreMotionsBeyondTheNearestPointsMotions) {
+  // Slack admits points past the candidates_per_sketch-th; the paper's method only scores the
+  // motions of those nearest points, the exact one every motion within the radius.
+  const Bundle bundle = testing::MakeSyntheticBundle(30, 8, 41);
+  Engine engine;
+  std::string error;
+  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  QueryScratch scratch = engine.MakeScratch();
+  std::vector<SketchQuery> seq(2);
+  ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(17), 0.3), &seq[0]),
+            QueryStatus::kOk);
+  ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(21), 0.3), &seq[1]),
+            QueryStatus::kOk);
+  SequenceOptions o;
+  o.top_k = kMaxTopK;
+  o.candidates_per_sketch = 4;
+  o.found_slack = 1.5;
+  std::array<SequenceMatch, kMaxTopK> out;
+  QueryStatus status;
+  const int exact = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+  o.method = QueryOptions::RankMethod::kDescriptor;
+  const int paper = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+  EXPECT_EQ(static_cast<std::size_t>(exact), ExhaustiveReference(engine, seq, o).size());
+  EXPECT_GT(exact, paper);
+  EXPECT_LE(paper, 8);  // at most the motions of 2 x 4 points
+}
+
+TEST(ExactSequences, AllocateNothing) {
+  const Bundle bundle = testing::MakeSyntheticBundle(10, 8, 5);
+  Engine engine;
+  std::string error;
+  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  QueryScratch scratch = engine.MakeScratch();
+  std::array<SketchQuery, 4> seq;
+  for (int i = 0; i < 4; ++i)
+    ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(16 + 2 * i), 1.0), &seq[i]),
+              QueryStatus::kOk);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  testing::AllocationScope scope;
+  for (int r = 0; r < 5; ++r)
+    ASSERT_GE(engine.QuerySequence(seq, {}, SequenceOptions{}, scratch, out, &status), 1);
+  EXPECT_EQ(scope.Count(), 0u);
+  EXPECT_EQ(out[0].motion, 2);
+  EXPECT_EQ(out[0].matched, 4);
+}
+
+}  // namespace
+}  // namespace sketchmo
