@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/projection/projection.h"
+#include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
 
 namespace sketchmo {
@@ -15,56 +16,81 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Keeps the k nearest points offered, sorted; with `distinct`, at most one per motion.
+// What a sink keeps one entry of: each point, each key posture, or each motion.
+enum class SinkKey : std::uint8_t { kPoint, kKeypose, kMotion };
+
+// Keeps the k nearest entries offered, sorted, one per key (at its best distance), and with a
+// cap, at most `cap` per motion (so that k entries hold at least k / cap motions). Fixed
+// capacity N, on the stack. Every entry it could take is nearer than WorstDistSq(), so a search
+// that skips the rest stays exact.
+template <int N>
 class BestSink final : public ResultSink {
  public:
-  BestSink(int k, bool distinct, const std::int32_t* point_motion)
-      : k_(k), distinct_(distinct), point_motion_(point_motion) {}
+  struct Entry {
+    float d2;  // the ranking distance, squared
+    std::uint32_t point;
+    int motion;
+    int labelling;
+    std::int64_t key;
+    float descriptor_d2;  // the descriptor distance, squared (== d2 unless re-ranked)
+    ViewFit fit;
+  };
+
+  BestSink(int k, SinkKey key, const std::int32_t* point_motion, int cap = 0)
+      : k_(std::min(k, N)), key_(key), cap_(cap), point_motion_(point_motion) {}
   void set_labelling(int l) { labelling_ = l; }
 
   void Add(float d2, std::uint32_t point) override {
-    // The four labellings offer the same point up to four times; keep each key (a motion, or
-    // a point when not diversifying) once, at its best distance.
-    const int motion = point_motion_[point];
-    const std::int64_t key = distinct_ ? motion : static_cast<std::int64_t>(point);
+    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}});
+  }
+  // The four labellings offer the same point up to four times, and a key posture or motion
+  // comes in several points: each key is kept once, at its best.
+  void Offer(Entry e) {
+    e.key = key_ == SinkKey::kMotion    ? e.motion
+            : key_ == SinkKey::kKeypose ? static_cast<std::int64_t>(e.point / kViewCount)
+                                        : static_cast<std::int64_t>(e.point);
     int slot = count_;  // where the new entry would start before sifting up
+    int same_motion = 0, motion_worst = -1;
     for (int i = 0; i < count_; ++i) {
-      if (entry_[i].key != key) continue;
-      if (d2 >= entry_[i].d2) return;  // already there, at least as near
-      slot = i;                        // replace it, then move it up
+      if (entry_[i].motion == e.motion) {
+        ++same_motion;
+        motion_worst = i;  // entries are sorted: the last one seen is the motion's worst
+      }
+      if (entry_[i].key != e.key) continue;
+      if (e.d2 >= entry_[i].d2) return;  // already there, at least as near
+      slot = i;                          // replace it, then move it up
+      same_motion = -1;                  // (the motion's count does not change)
       break;
+    }
+    if (slot == count_ && cap_ > 0 && same_motion >= cap_) {
+      if (e.d2 >= entry_[motion_worst].d2) return;  // the motion has cap nearer entries
+      slot = motion_worst;
     }
     if (slot == count_) {
       if (count_ == k_) {
-        if (d2 >= entry_[k_ - 1].d2) return;
+        if (e.d2 >= entry_[k_ - 1].d2) return;
         slot = k_ - 1;  // evict the worst
       } else {
         ++count_;
       }
     }
-    entry_[slot] = {d2, point, motion, labelling_, key};
+    entry_[slot] = e;
     for (int i = slot; i > 0 && entry_[i].d2 < entry_[i - 1].d2; --i)
       std::swap(entry_[i], entry_[i - 1]);
   }
   float WorstDistSq() const override { return count_ < k_ ? kInf : entry_[k_ - 1].d2; }
 
-  struct Entry {
-    float d2;
-    std::uint32_t point;
-    int motion;
-    int labelling;
-    std::int64_t key;
-  };
   int count() const { return count_; }
   const Entry& entry(int i) const { return entry_[i]; }
 
  private:
   int k_;
-  bool distinct_;
+  SinkKey key_;
+  int cap_;
   const std::int32_t* point_motion_;
   int labelling_ = 0;
   int count_ = 0;
-  std::array<Entry, kMaxTopK> entry_{};
+  std::array<Entry, N> entry_;
 };
 
 bool NeighbourViews(int a, int b) {  // views 1..8 on a circle
@@ -84,6 +110,10 @@ const char* QueryStatusMessage(QueryStatus status) {
       return "query options out of range";
     case QueryStatus::kTooManySketches:
       return "a sequence has 1 to 8 sketches";
+    case QueryStatus::kTooManyPicks:
+      return "a sequence has at most 8 picks";
+    case QueryStatus::kBadScratch:
+      return "query scratch too small for this engine (make it with Engine::MakeScratch)";
   }
   return "unknown query status";
 }
@@ -141,11 +171,25 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
   for (std::size_t p = 0; p < n; ++p) Rotate(&bundle->features[p * dims], &rotated[p * dims]);
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
-  const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount;
-  cost_.assign(cells * kMaxSequence, kInf);
-  best_.assign(cells * kMaxSequence, kInf);
-  back_.assign(cells * kMaxSequence, -1);
+  shapes_.resize(bundle->keyposes.size());
+  for (std::size_t k = 0; k < shapes_.size(); ++k)
+    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
   return index_.Build(rotated.data(), n, dims, error);
+}
+
+QueryScratch Engine::MakeScratch() const {
+  QueryScratch s;
+  s.max_keyposes_ = max_keyposes_;
+  s.points_ = bundle_->point_count();
+  s.motions_ = bundle_->motions.size();
+  s.found_.assign(s.points_ * kMaxSequence, 0);
+  s.found_d2_.assign(s.points_ * kMaxSequence, kInf);
+  s.motion_mask_.assign(s.motions_, 0);
+  const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount * kMaxSequence;
+  s.cost_.assign(cells, kInf);
+  s.best_.assign(cells, kInf);
+  s.back_.assign(cells, -1);
+  return s;
 }
 
 QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) const {
@@ -159,11 +203,21 @@ QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) cons
       selected[i] = d[bundle_->selected_dims[i]];
     Rotate(selected.data(), out->features[l].data());
   }
+  // A sketch whose joints all coincide has no shape to fit: descriptor ranking only.
+  out->has_joints = PrepareSketchJoints(labellings, &out->joints);
   return QueryStatus::kOk;
 }
 
 void Engine::SetQueryFeatures(int labelling, const float* features, SketchQuery* out) const {
   Rotate(features, out->features[labelling].data());
+  out->has_joints = false;
+}
+
+ViewFit Engine::FineFit(const SketchQuery& query, std::uint32_t point) const {
+  ViewFit fit;
+  FitView(query.joints, shapes_[point / kViewCount], ViewAzimuth(point % kViewCount + 1), kInf,
+          &fit);
+  return fit;
 }
 
 void Engine::Rotate(const float* in, float* out) const {
@@ -204,12 +258,32 @@ float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelli
   return best;
 }
 
+namespace {
+
+void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
+                    Candidate* c) {
+  c->point = e.point;
+  c->keypose = bundle.point_keypose[e.point];
+  c->motion = e.motion;
+  c->view = bundle.point_view[e.point];
+  c->distance = std::sqrt(e.descriptor_d2);
+  c->labelling = reranked ? e.fit.labelling : e.labelling;
+  c->fine = reranked ? e.fit.error : -1;
+  c->azimuth = reranked ? e.fit.azimuth : 0;
+  c->elevation = reranked ? e.fit.elevation : 0;
+}
+
+}  // namespace
+
 int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
                          std::span<Candidate> out) const {
   const int k = std::min<int>({options.top_k, kMaxTopK, static_cast<int>(out.size())});
   if (k < 1) return 0;
+  if (options.method == QueryOptions::RankMethod::kReranked && query.has_joints)
+    return QueryReranked(query, options, k, out);
   // One sink across the four labellings: it keeps each point's (or motion's) best.
-  BestSink sink(k, options.distinct_motions, point_motion_.data());
+  BestSink<kMaxTopK> sink(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
+                          point_motion_.data());
   for (int l = 0; l < kLabellingCount; ++l) {
     sink.set_labelling(l);
     if (options.brute_force) {
@@ -218,50 +292,78 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
       index_.Search(query.features[l].data(), sink);
     }
   }
-  for (int i = 0; i < sink.count(); ++i) {
-    const auto& e = sink.entry(i);
-    Candidate& c = out[i];
-    c.point = e.point;
-    c.keypose = bundle_->point_keypose[e.point];
-    c.motion = e.motion;
-    c.view = bundle_->point_view[e.point];
-    c.distance = std::sqrt(e.d2);
-    c.labelling = e.labelling;
-  }
+  for (int i = 0; i < sink.count(); ++i) WriteCandidate(*bundle_, sink.entry(i), false, &out[i]);
   return sink.count();
 }
 
-int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-                          const SequenceOptions& options, std::span<SequenceMatch> out,
-                          QueryStatus* status) {
-  *status = QueryStatus::kOk;
-  const int n = static_cast<int>(sketches.size());
-  if (n < 1 || n > kMaxSequence) {
-    *status = QueryStatus::kTooManySketches;
-    return 0;
-  }
-  if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
-      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0)) {
-    *status = QueryStatus::kBadOptions;
-    return 0;
-  }
-  for (const Pick& p : picks) {
-    if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count()) {
-      *status = QueryStatus::kBadOptions;
-      return 0;
+int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                          std::span<Candidate> out) const {
+  // 1. The pool: the nearest entries by descriptor distance, exactly as the paper ranks them.
+  const int pool_size = std::clamp(options.pool, k, kMaxPool);
+  // With distinct motions, at most pool / k entries per motion, so that the pool always
+  // holds k motions to choose from.
+  BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
+                          point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
+  for (int l = 0; l < kLabellingCount; ++l) {
+    pool.set_labelling(l);
+    if (options.brute_force) {
+      index_.SearchBruteForce(query.features[l].data(), pool);
+    } else {
+      index_.Search(query.features[l].data(), pool);
     }
   }
-  // 1. Each sketch's nearest points (several per motion) give its "found" radius and the
+  // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
+  // small and FitView's bound skips most of the rest.
+  BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
+                            point_motion_.data());
+  for (int i = 0; i < pool.count(); ++i) {
+    BestSink<kMaxPool>::Entry e = pool.entry(i);
+    const float worst = ranked.WorstDistSq();
+    const float beat = worst == kInf ? kInf : std::sqrt(worst);
+    if (!FitView(query.joints, shapes_[e.point / kViewCount],
+                 ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
+      continue;
+    e.d2 = e.fit.error * e.fit.error;
+    ranked.Offer({e.d2, e.point, e.motion, e.labelling, 0, e.descriptor_d2, e.fit});
+  }
+  for (int i = 0; i < ranked.count(); ++i) WriteCandidate(*bundle_, ranked.entry(i), true, &out[i]);
+  return ranked.count();
+}
+
+QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
+                                     std::span<const Pick> picks, const SequenceOptions& options,
+                                     const QueryScratch& scratch) const {
+  const int n = static_cast<int>(sketches.size());
+  if (n < 1 || n > kMaxSequence) return QueryStatus::kTooManySketches;
+  // CandidateMotions keeps one motion per pick in a fixed-size array.
+  if (picks.size() > static_cast<std::size_t>(kMaxSequence)) return QueryStatus::kTooManyPicks;
+  if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
+      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0))
+    return QueryStatus::kBadOptions;
+  for (const Pick& p : picks) {
+    if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count())
+      return QueryStatus::kBadOptions;
+  }
+  if (scratch.max_keyposes_ < max_keyposes_ || scratch.points_ != bundle_->point_count() ||
+      scratch.motions_ != bundle_->motions.size())
+    return QueryStatus::kBadScratch;
+  return QueryStatus::kOk;
+}
+
+int Engine::CandidateMotions(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                             const SequenceOptions& options,
+                             std::span<float, kMaxSequence> radius_sq,
+                             std::span<int> motions) const {
+  // Each sketch's nearest points (several per motion) give its "found" radius and the
   // candidate motions: a sketch is found in a motion where it comes about as near as its
   // candidates_per_sketch-th nearest point anywhere.
-  std::array<float, kMaxSequence> radius_sq{};
-  std::array<int, kMaxSequence * kMaxTopK> motions{};
   int motion_count = 0;
   QueryOptions q;
   q.top_k = options.candidates_per_sketch;
   q.distinct_motions = false;
+  q.method = QueryOptions::RankMethod::kDescriptor;
   std::array<Candidate, kMaxTopK> cands;
-  for (int i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
     const int found = QueryPosture(sketches[i], q, cands);
     const float r = found ? cands[found - 1].distance * static_cast<float>(options.found_slack) : 0;
     radius_sq[i] = r * r;
@@ -273,118 +375,287 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
     for (const Pick& p : picks) motions[motion_count++] = point_motion_[p.point];
   }
   std::sort(motions.begin(), motions.begin() + motion_count);
-  motion_count = static_cast<int>(std::unique(motions.begin(), motions.begin() + motion_count) -
-                                  motions.begin());
+  return static_cast<int>(std::unique(motions.begin(), motions.begin() + motion_count) -
+                          motions.begin());
+}
 
-  // 2. Per candidate motion: DP over its key postures in time order. best[i][cell] is the
-  // least cost of an ordered match of a subsequence of sketches 0..i that ends with sketch i
-  // at `cell` (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match
-  // always beats a partial one and partial matches rank by how many sketches they found.
-  // Larger than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of
-  // them), small enough that float keeps the costs exact to ~1e-4.
+void Engine::SketchCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                         std::span<const Pick> picks,
+                         std::span<const float, kMaxSequence> radius_sq,
+                         QueryScratch& scratch) const {
+  const int cells = m.keypose_count * kViewCount;
+  const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    const Pick* pick = nullptr;
+    for (const Pick& p : picks)
+      if (p.sketch == static_cast<int>(i)) pick = &p;
+    for (int c = 0; c < cells; ++c) {
+      int l = 0;
+      const std::uint32_t point = first + static_cast<std::uint32_t>(c);
+      float d2 = pick ? (pick->point == point ? BestDistSq(sketches[i], point, &l) : kInf)
+                      : BestDistSq(sketches[i], point, &l);
+      if (!pick && d2 > radius_sq[i]) d2 = kInf;  // not found here
+      scratch.cost_[i * cells + c] = d2 == kInf ? kInf : std::sqrt(d2);
+    }
+  }
+}
+
+bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
+                              QueryScratch& scratch, SequenceMatch* match) const {
+  // DP over the motion's key postures in time order. best[i][cell] is the least cost of an
+  // ordered match of a subsequence of sketches 0..i that ends with sketch i at `cell`
+  // (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match always
+  // beats a partial one and partial matches rank by how many sketches they found. Larger
+  // than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of them), small
+  // enough that float keeps the costs exact to ~1e-4.
   constexpr float kSkip = 1000.0f;
+  const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
+  const int cells = m.keypose_count * kViewCount;
+  const float* cost = scratch.cost_.data();
+  float* best = scratch.best_.data();
+  std::int32_t* back = scratch.back_.data();
+  float best_total = kInf;
+  int best_i = -1, best_cell = -1;
+  // run_min[j][v]: least best of sketch j over the key postures before the current one in
+  // view v, with the cell it came from; updated after each key posture, so the DP costs
+  // O(key postures x views x sketches^2) per motion.
+  std::array<std::array<float, kViewCount>, kMaxSequence> run_min;
+  std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
+  for (auto& r : run_min) r.fill(kInf);
+  for (auto& r : run_arg) r.fill(-1);
+  for (int kp = 0; kp < m.keypose_count; ++kp) {
+    for (int i = 0; i < n; ++i) {
+      for (int v = 0; v < kViewCount; ++v) {
+        const int c = kp * kViewCount + v;
+        const std::size_t at = static_cast<std::size_t>(i) * cells + c;
+        best[at] = kInf;
+        back[at] = -1;
+        const float own = cost[at];
+        if (own == kInf) continue;
+        float prev = kSkip * i;  // nothing matched before sketch i
+        int prev_at = -1;
+        for (int j = 0; j < i; ++j) {
+          for (int v2 = 0; v2 < kViewCount; ++v2) {
+            if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
+            const float value = run_min[j][v2] + kSkip * (i - j - 1);
+            if (value < prev) {
+              prev = value;
+              prev_at = j * cells + run_arg[j][v2];
+            }
+          }
+        }
+        best[at] = own + prev;
+        back[at] = prev_at;
+        const float total = best[at] + kSkip * (n - 1 - i);
+        if (total < best_total) {
+          best_total = total;
+          best_i = i;
+          best_cell = c;
+        }
+      }
+    }
+    // Only now may this key posture's matches precede later ones (strictly earlier).
+    for (int i = 0; i < n; ++i) {
+      for (int v = 0; v < kViewCount; ++v) {
+        const int c = kp * kViewCount + v;
+        const float b = best[static_cast<std::size_t>(i) * cells + c];
+        if (b < run_min[i][v]) {
+          run_min[i][v] = b;
+          run_arg[i][v] = c;
+        }
+      }
+    }
+  }
+  if (best_i < 0) return false;
+  match->motion = motion;
+  match->keypose.fill(-1);
+  match->view.fill(0);
+  match->distance.fill(0);
+  match->matched = 0;
+  match->cost = 0;
+  for (int at = best_i * cells + best_cell; at >= 0; at = back[static_cast<std::size_t>(at)]) {
+    const int i = at / cells, c = at % cells;
+    match->keypose[i] = m.first_keypose + c / kViewCount;
+    match->view[i] = c % kViewCount + 1;
+    match->distance[i] = cost[static_cast<std::size_t>(at)];
+    match->cost += match->distance[i];
+    ++match->matched;
+  }
+  return true;
+}
+
+namespace {
+
+// In one search, a sketch's found radius and every point within it: keeps the k nearest
+// points (their k-th distance times the slack is the radius), and records every point offered
+// within slack x the current k-th distance, each once at its best squared distance (the four
+// labellings offer a point up to four times; `d2` is indexed by point and infinite where not
+// found yet). The k-th distance only shrinks, so the record holds every point of the final
+// radius, and some beyond it that Radius() then drops.
+class RadiusSink final : public ResultSink {
+ public:
+  RadiusSink(int k, float slack_sq, const std::int32_t* point_motion, float* d2,
+             std::uint32_t* found, int* count)
+      : nearest_(k, SinkKey::kPoint, point_motion),
+        slack_sq_(slack_sq),
+        d2_(d2),
+        found_(found),
+        count_(count) {}
+  void Add(float d2, std::uint32_t point) override {
+    nearest_.Add(d2, point);
+    if (d2 > Limit()) return;
+    if (d2_[point] == kInf) found_[(*count_)++] = point;
+    d2_[point] = std::min(d2_[point], d2);
+  }
+  // The search keeps d2 < worst, the record d2 <= Limit().
+  float WorstDistSq() const override { return std::nextafter(Limit(), kInf); }
+  // Ends the search: the squared radius, with the points beyond it dropped from the record.
+  float Radius() {
+    const float r = nearest_.count() ? Limit() : 0;
+    int kept = 0;
+    for (int c = 0; c < *count_; ++c) {
+      if (d2_[found_[c]] <= r) {
+        found_[kept++] = found_[c];
+      } else {
+        d2_[found_[c]] = kInf;
+      }
+    }
+    *count_ = kept;
+    return r;
+  }
+
+ private:
+  float Limit() const { return nearest_.WorstDistSq() * slack_sq_; }
+  BestSink<kMaxTopK> nearest_;
+  float slack_sq_;
+  float* d2_;
+  std::uint32_t* found_;
+  int* count_;
+};
+
+// Inserts into the ranked output (more sketches found first, then lower cost), keeping at
+// most `limit`; returns the new count.
+int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int written, int limit) {
+  auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
+    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+  };
+  if (limit < 1) return 0;
+  if (written < limit) {
+    out[written++] = match;
+  } else if (better(match, out[written - 1])) {
+    out[written - 1] = match;
+  } else {
+    return written;
+  }
+  for (int i = written - 1; i > 0 && better(out[i], out[i - 1]); --i) std::swap(out[i], out[i - 1]);
+  return written;
+}
+
+}  // namespace
+
+void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                     const SequenceOptions& options, QueryScratch& scratch) const {
+  const std::size_t points = bundle_->point_count();
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    float* d2 = &scratch.found_d2_[i * points];
+    std::uint32_t* found = &scratch.found_[i * points];
+    int& count = scratch.found_count_[i];
+    count = 0;
+    const Pick* pick = nullptr;
+    for (const Pick& p : picks)
+      if (p.sketch == static_cast<int>(i)) pick = &p;
+    if (pick) {  // a pinned sketch is found at its pick only, however far
+      int l = 0;
+      d2[pick->point] = BestDistSq(sketches[i], pick->point, &l);
+      found[count++] = pick->point;
+    } else {
+      // The radius is the one CandidateMotions computes: the same k-th distance, same slack.
+      const float slack = static_cast<float>(options.found_slack);
+      RadiusSink sink(options.candidates_per_sketch, slack * slack, point_motion_.data(), d2,
+                      found, &count);
+      for (int l = 0; l < kLabellingCount; ++l) index_.Search(sketches[i].features[l].data(), sink);
+      sink.Radius();
+    }
+    std::sort(found, found + count);  // in point order = motion by motion, key postures in time
+    for (int c = 0; c < count; ++c)
+      scratch.motion_mask_[static_cast<std::size_t>(point_motion_[found[c]])] |=
+          static_cast<std::uint8_t>(1u << i);
+  }
+}
+
+void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                        std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const {
+  const int cells = m.keypose_count * kViewCount;
+  const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
+  const std::uint32_t end = first + static_cast<std::uint32_t>(cells);
+  const std::size_t points = bundle_->point_count();
+  for (std::size_t i = 0; i < sketches.size(); ++i) {
+    float* cost = &scratch.cost_[i * cells];
+    std::fill(cost, cost + cells, kInf);
+    const std::uint32_t* found = &scratch.found_[i * points];
+    const float* d2 = &scratch.found_d2_[i * points];
+    int& c = cursor[i];
+    while (c < scratch.found_count_[i] && found[c] < first) ++c;
+    for (; c < scratch.found_count_[i] && found[c] < end; ++c) {
+      const std::uint32_t p = found[c];
+      if (sketches[i].has_joints) {
+        ViewFit fit;
+        FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1), kInf,
+                &fit);
+        cost[p - first] = fit.error;
+      } else {
+        cost[p - first] = std::sqrt(d2[p]);
+      }
+    }
+  }
+}
+
+int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                          const SequenceOptions& options, QueryScratch& scratch,
+                          std::span<SequenceMatch> out, QueryStatus* status) const {
+  *status = ValidateSequence(sketches, picks, options, scratch);
+  if (*status != QueryStatus::kOk) return 0;
+  const int n = static_cast<int>(sketches.size());
   const int limit = std::min<int>(options.top_k, static_cast<int>(out.size()));
   int written = 0;
+  if (options.method == QueryOptions::RankMethod::kReranked) {
+    FindAll(sketches, picks, options, scratch);
+    // Picks pin the search to their motion (all picks must agree).
+    int pinned = -1;
+    for (const Pick& p : picks) {
+      const int m = point_motion_[p.point];
+      pinned = pinned == -1 || pinned == m ? m : -2;
+    }
+    std::array<int, kMaxSequence> cursor{};
+    for (std::size_t mi = 0; mi < scratch.motions_; ++mi) {
+      if (!scratch.motion_mask_[mi]) continue;
+      scratch.motion_mask_[mi] = 0;  // reset for the next query as we go
+      const int motion = static_cast<int>(mi);
+      if (pinned != -1 && pinned != motion) continue;
+      FoundCosts(bundle_->motions[mi], sketches, cursor, scratch);
+      SequenceMatch match;
+      if (BestOrderedMatch(motion, n, options, scratch, &match))
+        written = InsertRanked(match, out, written, limit);
+    }
+    const std::size_t points = bundle_->point_count();
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < scratch.found_count_[i]; ++c)
+        scratch.found_d2_[i * points + scratch.found_[i * points + c]] = kInf;
+    }
+    return written;
+  }
+  std::array<float, kMaxSequence> radius_sq{};
+  std::array<int, kMaxSequence * kMaxTopK> motions{};
+  const int motion_count = CandidateMotions(sketches, picks, options, radius_sq, motions);
   for (int mc = 0; mc < motion_count; ++mc) {
-    const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motions[mc])];
-    const int cells = m.keypose_count * kViewCount;
-    const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
     bool pinned_elsewhere = false;
     for (const Pick& p : picks) pinned_elsewhere |= point_motion_[p.point] != motions[mc];
     if (pinned_elsewhere) continue;
-    for (int i = 0; i < n; ++i) {
-      const Pick* pick = nullptr;
-      for (const Pick& p : picks)
-        if (p.sketch == i) pick = &p;
-      for (int c = 0; c < cells; ++c) {
-        int l = 0;
-        const std::uint32_t point = first + static_cast<std::uint32_t>(c);
-        float d2 = pick ? (pick->point == point ? BestDistSq(sketches[i], point, &l) : kInf)
-                        : BestDistSq(sketches[i], point, &l);
-        if (!pick && d2 > radius_sq[i]) d2 = kInf;  // not found here
-        cost_[static_cast<std::size_t>(i) * cells + c] = d2 == kInf ? kInf : std::sqrt(d2);
-      }
-    }
-    float best_total = kInf;
-    int best_i = -1, best_cell = -1;
-    // run_min[j][v]: least best_ of sketch j over the key postures before the current one in
-    // view v, with the cell it came from; updated after each key posture, so the DP costs
-    // O(key postures x views x sketches^2) per motion.
-    std::array<std::array<float, kViewCount>, kMaxSequence> run_min;
-    std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
-    for (auto& r : run_min) r.fill(kInf);
-    for (auto& r : run_arg) r.fill(-1);
-    for (int kp = 0; kp < m.keypose_count; ++kp) {
-      for (int i = 0; i < n; ++i) {
-        for (int v = 0; v < kViewCount; ++v) {
-          const int c = kp * kViewCount + v;
-          const std::size_t at = static_cast<std::size_t>(i) * cells + c;
-          best_[at] = kInf;
-          back_[at] = -1;
-          const float own = cost_[at];
-          if (own == kInf) continue;
-          float prev = kSkip * i;  // nothing matched before sketch i
-          int prev_at = -1;
-          for (int j = 0; j < i; ++j) {
-            for (int v2 = 0; v2 < kViewCount; ++v2) {
-              if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
-              const float value = run_min[j][v2] + kSkip * (i - j - 1);
-              if (value < prev) {
-                prev = value;
-                prev_at = j * cells + run_arg[j][v2];
-              }
-            }
-          }
-          best_[at] = own + prev;
-          back_[at] = prev_at;
-          const float total = best_[at] + kSkip * (n - 1 - i);
-          if (total < best_total) {
-            best_total = total;
-            best_i = i;
-            best_cell = c;
-          }
-        }
-      }
-      // Only now may this key posture's matches precede later ones (strictly earlier).
-      for (int i = 0; i < n; ++i) {
-        for (int v = 0; v < kViewCount; ++v) {
-          const int c = kp * kViewCount + v;
-          const float b = best_[static_cast<std::size_t>(i) * cells + c];
-          if (b < run_min[i][v]) {
-            run_min[i][v] = b;
-            run_arg[i][v] = c;
-          }
-        }
-      }
-    }
-    if (best_i < 0) continue;
+    SketchCosts(bundle_->motions[static_cast<std::size_t>(motions[mc])], sketches, picks,
+                radius_sq, scratch);
     SequenceMatch match;
-    match.motion = motions[mc];
-    match.keypose.fill(-1);
-    match.view.fill(0);
-    match.distance.fill(0);
-    match.matched = 0;
-    match.cost = 0;
-    for (int at = best_i * cells + best_cell; at >= 0; at = back_[static_cast<std::size_t>(at)]) {
-      const int i = at / cells, c = at % cells;
-      match.keypose[i] = m.first_keypose + c / kViewCount;
-      match.view[i] = c % kViewCount + 1;
-      match.distance[i] = cost_[static_cast<std::size_t>(at)];
-      match.cost += match.distance[i];
-      ++match.matched;
-    }
-    // Insert into the ranked output: more sketches found first, then lower cost.
-    auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
-      return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
-    };
-    if (written < limit) {
-      out[written++] = match;
-    } else if (better(match, out[written - 1])) {
-      out[written - 1] = match;
-    } else {
-      continue;
-    }
-    for (int i = written - 1; i > 0 && better(out[i], out[i - 1]); --i) std::swap(out[i], out[i - 1]);
+    if (BestOrderedMatch(motions[mc], n, options, scratch, &match))
+      written = InsertRanked(match, out, written, limit);
   }
   return written;
 }

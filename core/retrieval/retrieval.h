@@ -3,9 +3,10 @@
 // four left/right labellings -> the nearest index points -> candidates, and ordered sequences
 // of sketches -> motions (the paper's Algorithm 1, as dynamic programming).
 //
-// Init() allocates (index build, scratch sized to the largest motion). After it, PrepareQuery()
-// and QueryPosture() never allocate; QuerySequence() reuses the engine's scratch, so one
-// Engine serves one thread at a time.
+// Init() allocates (index build). After it the engine is immutable: PrepareQuery(),
+// QueryPosture() and QuerySequence() are const and never allocate, so threads may share one
+// const Engine. A sequence query's working memory is the caller's QueryScratch (ozz-animation's
+// SamplingCache shape): made once per thread by Engine::MakeScratch(), then reused.
 #pragma once
 
 #include <array>
@@ -17,17 +18,24 @@
 #include "core/bundle/bundle.h"
 #include "core/descriptor/descriptor.h"
 #include "core/index/posture_index.h"
+#include "core/retrieval/view_fit.h"
 
 namespace sketchmo {
 
 inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped or not
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
+inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-score
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
 struct SketchQuery {
   std::array<std::array<float, kDimensionCount>, kLabellingCount> features;
+  // The labelled 2D joints, for the re-ranking stage. PrepareQuery fills them;
+  // SetQueryFeatures (features made elsewhere) clears has_joints, and such queries are ranked
+  // by descriptor distance whatever the options say.
+  SketchJoints joints;
+  bool has_joints = false;
 };
 
 struct Candidate {
@@ -37,12 +45,24 @@ struct Candidate {
   int view = 0;       // 1..8
   float distance = 0;  // Euclidean, over the selected dimensions
   int labelling = 0;   // which of the four labellings matched (0 = as drawn)
+  // The fine measure (RETRIEVAL.md), when the candidate was re-ranked: RMS joint distance
+  // over the sketch's unfolded body height at the fitted view, else -1. With re-ranking,
+  // `labelling` is the one that fitted best.
+  float fine = -1;
+  float azimuth = 0, elevation = 0;  // the fitted view, radians (re-ranked only)
 };
 
 struct QueryOptions {
+  enum class RankMethod : std::uint8_t {
+    kDescriptor,  // the paper: nearest by descriptor distance
+    kReranked,    // the `pool` nearest points, re-ranked by the fine measure
+  };
   int top_k = 4;                 // 1..kMaxTopK
   bool distinct_motions = true;  // at most one candidate per motion (the best)
   bool brute_force = false;      // scan every point instead of the k-d tree (the reference)
+  RankMethod method = RankMethod::kReranked;
+  int pool = 32;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
+  bool pool_per_keypose = true;  // one pool entry per key posture (its nearest view); else points
 };
 
 // A user's choice among a sketch's candidates, pinning that sketch to that index point.
@@ -59,19 +79,54 @@ struct SequenceOptions {
   // points are the ones searched.
   double found_slack = 1.1;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
+  // kDescriptor (the paper, as first built): the motions of each sketch's
+  // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
+  // motion where some sketch is found (an exact range search), each found sketch scored by
+  // the fine measure (sketches without joints keep their descriptor distance).
+  QueryOptions::RankMethod method = QueryOptions::RankMethod::kReranked;
 };
 
 struct SequenceMatch {
   int motion = 0;
   int matched = 0;         // sketches found in order; == the sketch count for a full match
-  float cost = 0;          // summed distance of the matched sketches
+  float cost = 0;          // summed distance (or fine measure) of the matched sketches
   std::array<int, kMaxSequence> keypose;  // per sketch; -1 when that sketch was not found
   std::array<int, kMaxSequence> view;
   std::array<float, kMaxSequence> distance;
 };
 
-enum class QueryStatus : std::uint8_t { kOk = 0, kNonFinite, kBadOptions, kTooManySketches };
+enum class QueryStatus : std::uint8_t {
+  kOk = 0,
+  kNonFinite,
+  kBadOptions,
+  kTooManySketches,
+  kTooManyPicks,  // more than kMaxSequence picks
+  kBadScratch,    // the scratch is smaller than this engine's MakeScratch() makes
+};
 const char* QueryStatusMessage(QueryStatus status);
+
+class Engine;
+
+// Working memory of one sequence query at a time: per sketch, per (key posture, view) of the
+// motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle's largest
+// motion); owned by the caller, who keeps one per thread and passes it to every query.
+class QueryScratch {
+ public:
+  QueryScratch() = default;  // empty: fits no engine until assigned from MakeScratch()
+
+ private:
+  friend class Engine;
+  int max_keyposes_ = 0;  // the longest motion it fits
+  std::size_t points_ = 0, motions_ = 0;  // the bundle it fits
+  std::vector<float> cost_, best_;
+  std::vector<std::int32_t> back_;
+  // The exact search (kReranked): per sketch, the points found (sorted after the search) and
+  // their squared descriptor distances (infinite elsewhere; reset after each query).
+  std::vector<std::uint32_t> found_;
+  std::array<int, kMaxSequence> found_count_{};
+  std::vector<float> found_d2_;
+  std::vector<std::uint8_t> motion_mask_;  // per motion: which sketches are found there
+};
 
 class Engine {
  public:
@@ -89,18 +144,53 @@ class Engine {
   int QueryPosture(const SketchQuery& query, const QueryOptions& options,
                    std::span<Candidate> out) const;
 
+  // Scratch for QuerySequence on this engine (allocates; call once per thread after Init).
+  QueryScratch MakeScratch() const;
+
   // Motions containing the sketches in order, full matches first, then by cost; partial
   // matches (matched < sketches.size()) only fill the list when fewer full ones exist.
+  // At most kMaxSequence picks. `scratch` must come from this engine's MakeScratch() (or
+  // one at least as large); it is overwritten, so one scratch serves one query at a time.
   // Returns how many were written; *status explains a 0 caused by bad input.
   int QuerySequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
-                    const SequenceOptions& options, std::span<SequenceMatch> out,
-                    QueryStatus* status);
+                    const SequenceOptions& options, QueryScratch& scratch,
+                    std::span<SequenceMatch> out, QueryStatus* status) const;
 
   const Bundle& bundle() const { return *bundle_; }
   const PostureIndex& index() const { return index_; }
   int MotionOfPoint(std::uint32_t point) const { return point_motion_[point]; }
+  // The fine measure of `query` (which must have joints) at index point `point`: the best fit
+  // of its key posture near its view. For tests and tools; QueryPosture uses the same code.
+  ViewFit FineFit(const SketchQuery& query, std::uint32_t point) const;
 
  private:
+  // QuerySequence's stages, in order.
+  QueryStatus ValidateSequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                               const SequenceOptions& options, const QueryScratch& scratch) const;
+  // The motions to score (sorted, unique) and each sketch's squared "found" radius.
+  int CandidateMotions(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+                       const SequenceOptions& options, std::span<float, kMaxSequence> radius_sq,
+                       std::span<int> motions) const;
+  // scratch.cost_[sketch][cell]: the sketch's distance at each (key posture, view) of motion
+  // m, infinite where it is not found (or a pick pins it elsewhere).
+  void SketchCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                   std::span<const Pick> picks, std::span<const float, kMaxSequence> radius_sq,
+                   QueryScratch& scratch) const;
+  // kReranked's stages: every point within each sketch's radius (scratch.found_), and the
+  // costs of motion m from them.
+  void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
+               const SequenceOptions& options, QueryScratch& scratch) const;
+  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+                  std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const;
+  // The least-cost ordered match of the sketches in motion `motion` (DP over its key
+  // postures); false when no sketch is found there.
+  bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,
+                        QueryScratch& scratch, SequenceMatch* match) const;
+
+  // The re-ranking stage of QueryPosture.
+  int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                    std::span<Candidate> out) const;
+
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;
   // Selected features (bundle order) -> the index's basis: centred on the points' mean and
@@ -117,10 +207,8 @@ class Engine {
   std::vector<float> mean_, basis_;
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
+  std::vector<PoseShape> shapes_;  // per key posture, for the fine measure
   int max_keyposes_ = 0;
-  // Sequence scratch: per sketch, per (keypose, view) of one motion.
-  std::vector<float> cost_, best_;
-  std::vector<std::int32_t> back_;
 };
 
 }  // namespace sketchmo

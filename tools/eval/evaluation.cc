@@ -381,6 +381,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
     r.single.push_back(s);
   }
   std::vector<SequenceMatch> matches(4);
+  QueryScratch scratch = method.engine().MakeScratch();
   for (const SequenceQuery& q : sequences) {
     std::uint8_t rank = 0, equiv = 0;
     std::vector<SketchQuery> sq(q.joints.size());
@@ -392,7 +393,7 @@ MethodResult RunMethod(Method& method, const std::vector<SingleQuery>& singles,
       so.top_k = 4;
       ApplyRanking(method.ranking(), nullptr, &so);
       QueryStatus status;
-      const int found = method.engine().QuerySequence(sq, {}, so, matches, &status);
+      const int found = method.engine().QuerySequence(sq, {}, so, scratch, matches, &status);
       for (int i = 0; i < found && !rank; ++i)
         if (matches[i].motion == q.motion) rank = static_cast<std::uint8_t>(i + 1);
       // The source motion counts as holding its own frames, whatever the key-posture sampling.
