@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--el-max", el_max, "largest elevation, degrees");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
-  const BundleLoadResult load = LoadBundle(path, &bundle);
-  if (!load.ok) {
+  const Status load = LoadBundle(path, &bundle);
+  if (!load.ok()) {
     std::fprintf(stderr, "%s\n", load.error.c_str());
     return 1;
   }

@@ -17,3 +17,6 @@ sketchmo_add_test(rerank_test SOURCES rerank_test.cc
 sketchmo_add_test(sequence_test SOURCES sequence_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_synthetic_bundle
                        sketchmo_alloc_counter)
+sketchmo_add_test(partial_test SOURCES partial_test.cc
+                  LIBS sketchmo_retrieval sketchmo_projection sketchmo_sketch
+                       sketchmo_synthetic_bundle sketchmo_alloc_counter)

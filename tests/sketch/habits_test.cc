@@ -193,11 +193,12 @@ std::vector<Pose3D> CorpusPoses() {
   std::vector<Pose3D> poses;
   for (const char* id : {"01_01", "02_01", "05_11", "07_05", "09_06", "104_41", "11_01", "131_04",
                          "135_06", "55_02", "87_03", "93_04"}) {
-    const mocap::ImportResult r = mocap::ImportMotionFile(
+    const auto r = mocap::ImportMotionFile(
         std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu/amc/" + id + ".amc.gz", 120.0);
-    if (!r.ok) continue;
-    for (std::size_t f = 0; f < r.motion.frames.size(); f += 20)
-      if (!r.motion.bad_frame[f]) poses.push_back(r.motion.frames[f]);
+    if (!r.ok()) continue;
+    const mocap::RawMotion& m = *r.value;
+    for (std::size_t f = 0; f < m.frames.size(); f += 20)
+      if (!m.bad_frame[f]) poses.push_back(m.frames[f]);
   }
   return poses;
 }

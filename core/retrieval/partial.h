@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// Provisional candidates while a visitor is still drawing (RETRIEVAL.md, "Provisional
+// candidates"): a partial figure (the body and some limbs, from core/sketch's progress) is
+// compared with every index point's key posture, projected in that point's database view,
+// over the joints drawn so far only. The measure is the fine measure's, without the view
+// refinement: the RMS distance of the drawn joints after a 2D similarity alignment (translation,
+// rotation, scale), over the sketch's size, best of the four left/right labellings.
+//
+// Init() allocates (the projected joints of every point, 96 bytes each). Query() is const,
+// never allocates and keeps no state, so threads may share one matcher.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/bundle/bundle.h"
+#include "core/retrieval/retrieval.h"
+
+namespace sketchmo {
+
+// At least this many joints must be drawn (the body's four and two limbs' two each).
+inline constexpr int kMinPartialJoints = 8;
+
+class PartialMatcher {
+ public:
+  // False with *error when the bundle's points are not in FORMAT.md's order.
+  bool Init(const Bundle* bundle, std::string* error);
+
+  // The best `out.size()` (at most kMaxTopK) candidates, one per motion, nearest first, for
+  // the joints of `sketch` (any unit, y up) whose bit is set in `known_joints`. Candidate::fine
+  // is the measure; distance is 0 (no descriptor is computed). Returns how many were written:
+  // 0 when fewer than kMinPartialJoints are known, a joint is not finite or the known joints
+  // all lie on one point.
+  int Query(const Posture2D& sketch, std::uint16_t known_joints,
+            std::span<Candidate> out) const;
+
+  std::size_t point_count() const { return projected_.size() / (2 * kJointCount); }
+
+ private:
+  const Bundle* bundle_ = nullptr;
+  std::vector<float> projected_;  // per point: x0, y0, x1, y1, ... in its view, pelvis at 0
+  std::vector<std::int32_t> point_motion_;
+};
+
+}  // namespace sketchmo
