@@ -16,6 +16,7 @@
 
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
+#include "core/retrieval/partial.h"
 #include "core/retrieval/retrieval.h"
 
 namespace {
@@ -168,5 +169,37 @@ int main(int argc, char** argv) {
     std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
                 seq_names[v], Percentile(seq_us[v], 0.5), Percentile(seq_us[v], 0.99),
                 Percentile(seq_cpu_us[v], 0.5), Percentile(seq_cpu_us[v], 0.99));
+
+  // Provisional candidates while drawing (PartialMatcher, issue 11): the body and two limbs,
+  // then the body and three, as the kiosk queries after each stroke. Target p99 <= 5 ms.
+  sketchmo::PartialMatcher partial;
+  t0 = Clock::now();
+  if (!partial.Init(&bundle, &error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  const double partial_init_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  using sketchmo::kHead, sketchmo::kNeck, sketchmo::kSpine, sketchmo::kPelvis;
+  const std::uint16_t body = 1u << kPelvis | 1u << kSpine | 1u << kNeck | 1u << kHead;
+  const std::uint16_t masks[2] = {
+      static_cast<std::uint16_t>(body | 1u << sketchmo::kLElbow | 1u << sketchmo::kLHand |
+                                 1u << sketchmo::kRElbow | 1u << sketchmo::kRHand),
+      static_cast<std::uint16_t>(body | 1u << sketchmo::kLElbow | 1u << sketchmo::kLHand |
+                                 1u << sketchmo::kRElbow | 1u << sketchmo::kRHand |
+                                 1u << sketchmo::kLKnee | 1u << sketchmo::kLFoot)};
+  std::vector<double> partial_us, partial_cpu_us;
+  std::array<sketchmo::Candidate, 4> provisional{};
+  for (int i = 0; i < queries; ++i) {
+    const double cpu = ThreadCpuUs();
+    const auto t = Clock::now();
+    partial.Query(postures[i], masks[i % 2], provisional);
+    partial_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t).count());
+    partial_cpu_us.push_back(ThreadCpuUs() - cpu);
+  }
+  std::printf("provisional (partial figure) init %.1f ms\n", partial_init_ms);
+  std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+              "provisional (partial)", Percentile(partial_us, 0.5), Percentile(partial_us, 0.99),
+              Percentile(partial_cpu_us, 0.5), Percentile(partial_cpu_us, 0.99));
   return disagree == 0 ? 0 : 1;
 }

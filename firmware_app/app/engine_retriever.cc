@@ -22,4 +22,9 @@ int EngineRetriever::Sequence(std::span<const SketchQuery> sketches, std::span<c
   return engine_->QuerySequence(sketches, picks, options, scratch_, out, status);
 }
 
+int EngineRetriever::Provisional(const Posture2D& sketch, std::uint16_t known_joints,
+                                 std::span<Candidate> out) {
+  return partial_ ? partial_->Query(sketch, known_joints, out) : 0;
+}
+
 }  // namespace sketchmo::kiosk

@@ -20,7 +20,11 @@ bool KioskCore::Load(const KioskOptions& options, std::string* error) {
     *error = options.bundle + ": " + why;
     return false;
   }
-  retriever = std::make_unique<EngineRetriever>(&engine);
+  if (!partial.Init(&bundle, &why)) {
+    *error = options.bundle + ": " + why;
+    return false;
+  }
+  retriever = std::make_unique<EngineRetriever>(&engine, &partial);
   flow = std::make_unique<Flow>();
   FlowConfig config;
   config.width = options.width;

@@ -17,6 +17,7 @@ namespace sketchmo::kiosk {
 struct KioskCore {
   Bundle bundle;
   Engine engine;
+  PartialMatcher partial;  // provisional candidates while drawing
   std::unique_ptr<EngineRetriever> retriever;
   std::unique_ptr<Flow> flow;
   // Loads options.bundle and starts the flow at options.width x options.height. False with

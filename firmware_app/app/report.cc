@@ -79,6 +79,7 @@ json BuildReport(const Flow& flow, const ReportInputs& in) {
   r["final_screen"] = ScreenName(flow.screen());
   r["message"] = flow.message();
   r["timeouts"] = flow.timeouts();
+  r["ignored_taps"] = flow.ignored_taps();
   r["frame"] = json{{"width", in.frame_width},
                     {"height", in.frame_height},
                     {"pixel_hash", in.pixel_hash},

@@ -27,6 +27,7 @@ bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retri
   retriever_ = retriever;
   outcomes_.clear();
   timeouts_ = 0;
+  ignored_taps_ = 0;
   started_ = false;
   connected_ = true;
   ResetToAttract(0);
@@ -35,6 +36,8 @@ bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retri
 }
 
 void Flow::Enter(Screen s, std::int64_t time_us) {
+  // The attract screen has no buttons, so leaving it by a stroke needs no grace.
+  tap_grace_until_us_ = screen_ == Screen::kAttract ? time_us : time_us + config_.tap_grace_us;
   screen_ = s;
   screen_since_us_ = time_us;
   gesture_ = Gesture::kNone;
@@ -49,7 +52,9 @@ void Flow::Activity(std::int64_t time_us) {
 void Flow::ClearStrokes() {
   stroke_count_ = 0;
   in_stroke_ = false;
-  overlay_count_ = 0;
+  progress_ = SketchProgress{};
+  overlay_known_ = 0;
+  provisional_count_ = 0;
   message_.clear();
 }
 
@@ -110,61 +115,26 @@ void Flow::Tick(std::int64_t time_us) {
   }
 }
 
-void Flow::UpdateBodyOverlay() {
-  overlay_count_ = 0;
-  limb_guess_count_ = 0;
-  if (stroke_count_ < 1) return;
-  const FlowStroke& s = strokes_[0];
-  if (s.count < 2) return;
-  // Head = the higher end on screen (smaller y), as a first guess; Neck at kNeckFraction of
-  // the arc length from the pelvis end.
-  const bool head_first = s.points[0].y <= s.points[static_cast<std::size_t>(s.count - 1)].y;
-  double total = 0;
-  for (int i = 1; i < s.count; ++i) {
-    total += std::hypot(s.points[i].x - s.points[i - 1].x, s.points[i].y - s.points[i - 1].y);
+// Reads the strokes so far (the same reading LabelSketch makes when they are complete), and
+// refreshes the overlay, the prompt and the provisional candidates from it.
+void Flow::UpdateProgress() {
+  std::array<StrokeView, kMaxFlowStrokes> views{};
+  for (int i = 0; i < stroke_count_; ++i) {
+    views[static_cast<std::size_t>(i)] = {strokes_[static_cast<std::size_t>(i)].points.data(),
+                                          strokes_[static_cast<std::size_t>(i)].count};
   }
-  const double neck_from_start = head_first ? (1 - kNeckFraction) * total : kNeckFraction * total;
-  Point2 neck = s.points[0];
-  double run = 0;
-  for (int i = 1; i < s.count; ++i) {
-    const double seg =
-        std::hypot(s.points[i].x - s.points[i - 1].x, s.points[i].y - s.points[i - 1].y);
-    if (run + seg >= neck_from_start && seg > 0) {
-      const double f = (neck_from_start - run) / seg;
-      neck = {s.points[i - 1].x + f * (s.points[i].x - s.points[i - 1].x),
-              s.points[i - 1].y + f * (s.points[i].y - s.points[i - 1].y)};
-      break;
-    }
-    run += seg;
+  ReadSketchProgress({views.data(), static_cast<std::size_t>(stroke_count_)}, config_.sketch,
+                     &progress_);
+  overlay_known_ = progress_.known_joints;
+  for (int j = 0; j < kJointCount; ++j) {
+    const Point2 p = progress_.labelling.joints[j];
+    overlay_[static_cast<std::size_t>(j)] = {p.x, -p.y};
   }
-  overlay_[kHead] = head_first ? s.points[0] : s.points[static_cast<std::size_t>(s.count - 1)];
-  overlay_[kPelvis] = head_first ? s.points[static_cast<std::size_t>(s.count - 1)] : s.points[0];
-  overlay_[kNeck] = neck;
-  overlay_count_ = 3;
-  for (int i = 1; i < stroke_count_; ++i) {
-    const FlowStroke& l = strokes_[static_cast<std::size_t>(i)];
-    if (l.count < 2) continue;
-    const Point2 a = l.points[0], b = l.points[static_cast<std::size_t>(l.count - 1)];
-    auto d2 = [](Point2 p, Point2 q) {
-      return (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y);
-    };
-    const double near_neck = std::min(d2(a, neck), d2(b, neck));
-    const double near_pelvis = std::min(d2(a, overlay_[kPelvis]), d2(b, overlay_[kPelvis]));
-    const Point2 anchor = near_neck <= near_pelvis ? neck : overlay_[kPelvis];
-    const bool a_is_root = d2(a, anchor) <= d2(b, anchor);
-    // Elbow/knee guess: the point farthest from the chord.
-    const double cx = b.x - a.x, cy = b.y - a.y, len = std::hypot(cx, cy);
-    Point2 mid = l.points[static_cast<std::size_t>(l.count / 2)];
-    double best = -1;
-    for (int k = 0; k < l.count && len > 0; ++k) {
-      const Point2 p = l.points[static_cast<std::size_t>(k)];
-      const double dist = std::abs(cx * (p.y - a.y) - cy * (p.x - a.x)) / len;
-      if (dist > best) {
-        best = dist;
-        mid = p;
-      }
-    }
-    limb_guesses_[static_cast<std::size_t>(limb_guess_count_++)] = {anchor, mid, a_is_root ? b : a};
+  provisional_count_ = 0;
+  if (progress_.status == SketchStatus::kOk && progress_.has_body &&
+      progress_.arms + progress_.legs >= 2) {
+    provisional_count_ =
+        retriever_->Provisional(progress_.labelling.joints, progress_.known_joints, provisional_);
   }
 }
 
@@ -204,7 +174,12 @@ void Flow::PointerDown(const PointerSample& p) {
     return;
   }
   const Button b = HitButton(screen_, fx, fy);
-  if (b != Button::kNone) {
+  if (b != Button::kNone || (screen_ != Screen::kDrawing && InTapGrace())) {
+    // A tap this soon after the screen changed was aimed at the screen before: ignored.
+    if (InTapGrace()) {
+      ++ignored_taps_;
+      return;
+    }
     gesture_ = Gesture::kButton;
     pressed_ = b;
     return;
@@ -285,8 +260,7 @@ void Flow::PointerUp(const PointerSample& p) {
       }
       if (length < config_.min_stroke_px) break;  // a tap on the canvas draws nothing
       ++stroke_count_;
-      UpdateBodyOverlay();
-      if (stroke_count_ == kSketchStrokeCount) Submit(p.time_us);
+      UpdateProgress();  // no search by itself: the visitor presses Search
       break;
     }
     case Gesture::kButton: {
@@ -330,7 +304,7 @@ void Flow::Undo(std::int64_t time_us) {
   if (screen_ != Screen::kDrawing || in_stroke_ || stroke_count_ == 0) return;
   --stroke_count_;
   message_.clear();
-  UpdateBodyOverlay();
+  UpdateProgress();
 }
 
 void Flow::DeviceLost(std::int64_t time_us) {
@@ -370,7 +344,8 @@ void Flow::Submit(std::int64_t time_us) {
     for (int j = 0; j < kJointCount; ++j) {
       overlay_[static_cast<std::size_t>(j)] = {labelled.joints[j].x, -labelled.joints[j].y};
     }
-    overlay_count_ = kJointCount;
+    overlay_known_ = static_cast<std::uint16_t>((1u << kJointCount) - 1);
+    provisional_count_ = 0;
     const QueryStatus qs = retriever_->Prepare(labelled.joints, &query_);
     if (qs == QueryStatus::kOk) {
       candidate_count_ = retriever_->Candidates(query_, candidates_);

@@ -10,8 +10,12 @@
 // Gestures: a contact that starts on a button of the current screen is a tap (the button fires
 // when the contact ends over it); on the drawing screen any other contact that starts in the
 // drawing area is a stroke; in attract, any contact starts drawing and becomes the first
-// stroke. The fifth stroke submits the sketch by itself; Search submits whatever is drawn
-// (a refusal says why). Undo (eraser, side button, Undo button) removes the last stroke.
+// stroke. Nothing is searched by surprise: only Search submits what is drawn (a refusal says
+// why), and for FlowConfig::tap_grace_us after any screen change a contact on a button or a
+// tile is ignored, so a tap aimed at the last screen never lands on the new one. While the
+// visitor draws, the strokes so far are read after every stroke (core/sketch's progress): the
+// prompt says what to draw next, and once the body and two limbs are there, provisional
+// candidates are shown. Undo (eraser, side button, Undo button) removes the last stroke.
 #pragma once
 
 #include <array>
@@ -37,6 +41,13 @@ class Retriever {
   virtual int Candidates(const SketchQuery& query, std::span<Candidate> out) = 0;
   virtual int Sequence(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                        std::span<SequenceMatch> out, QueryStatus* status) = 0;
+  // Provisional candidates of a figure still being drawn: the joints of `sketch` (y up) whose
+  // bit is set in `known_joints`. None by default (a retriever without the matcher).
+  virtual int Provisional(const Posture2D& sketch, std::uint16_t known_joints,
+                          std::span<Candidate> out) {
+    (void)sketch, (void)known_joints, (void)out;
+    return 0;
+  }
 };
 
 struct FlowConfig {
@@ -44,6 +55,8 @@ struct FlowConfig {
   int height = 1080;
   std::int64_t idle_timeout_us = 90'000'000;
   double min_stroke_px = 4.0;  // shorter contacts in the drawing area are ignored (a tap)
+  // After a screen change, contacts on buttons and tiles are ignored this long.
+  std::int64_t tap_grace_us = 500'000;
   SketchParams sketch{};
   bool Validate() const {
     return width >= 64 && height >= 64 && idle_timeout_us > 0 && sketch.Validate();
@@ -124,18 +137,20 @@ class Flow {
   int stroke_count() const { return stroke_count_; }
   const FlowStroke& stroke(int i) const { return strokes_[static_cast<std::size_t>(i)]; }
   bool drawing_stroke() const { return in_stroke_; }
-  // Joints recognised so far: the body's Head, Neck and Pelvis after stroke 1, all 12 once a
-  // 5-stroke sketch was labelled. Screen pixels, y down.
-  int overlay_joint_count() const { return overlay_count_; }
+  // What the strokes so far hold, read after every stroke and undo (core/sketch).
+  const SketchProgress& progress() const { return progress_; }
+  // What to draw next, or why the strokes so far cannot become a figure (never null).
+  const char* prompt() const { return SketchProgressPrompt(progress_); }
+  // Joints recognised so far: bit j of overlay_known() set means overlay()[j] is placed (the
+  // provisional labelling while drawing, all 12 once a sketch was labelled). Screen pixels,
+  // y down.
+  std::uint16_t overlay_known() const { return overlay_known_; }
   const std::array<Point2, kJointCount>& overlay() const { return overlay_; }
-  // Limbs drawn so far, as the overlay shows them before the sketch is labelled: the body
-  // point they hang from (neck or pelvis, whichever their nearer end is closer to), their
-  // elbow/knee guess (the point farthest from the chord) and their far end.
-  struct LimbGuess {
-    Point2 anchor, mid, end;
-  };
-  int limb_guess_count() const { return limb_guess_count_; }
-  const LimbGuess& limb_guess(int i) const { return limb_guesses_[static_cast<std::size_t>(i)]; }
+  // Provisional candidates while drawing: once the body and two limbs are drawn, refreshed
+  // after every stroke and undo; none otherwise.
+  std::span<const Candidate> provisional() const {
+    return {provisional_.data(), static_cast<std::size_t>(provisional_count_)};
+  }
   const std::string& message() const { return message_; }  // refusal or notice, "" = none
   bool hovering() const { return hovering_; }
   Point2 hover_point() const { return hover_; }
@@ -163,6 +178,8 @@ class Flow {
   static constexpr int kMaxOutcomes = 256;
   const std::vector<SketchOutcome>& outcomes() const { return outcomes_; }
   int timeouts() const { return timeouts_; }
+  // Contacts on buttons or tiles ignored because they came within tap_grace_us of a change.
+  int ignored_taps() const { return ignored_taps_; }
 
   // Actions (the buttons call these; tests may too).
   void Press(Button button, std::int64_t time_us);
@@ -179,7 +196,8 @@ class Flow {
   void Submit(std::int64_t time_us);
   void AddToSequence(const Candidate* pick, std::int64_t time_us);
   void FindMotions(std::int64_t time_us);
-  void UpdateBodyOverlay();
+  void UpdateProgress();
+  bool InTapGrace() const { return now_us_ < tap_grace_until_us_; }
   void BeginStroke(const PointerSample& p);
   void AppendToStroke(const PointerSample& p);
   double MotionDuration(int motion) const;
@@ -198,11 +216,14 @@ class Flow {
   std::array<FlowStroke, kMaxFlowStrokes> strokes_{};
   int stroke_count_ = 0;
   bool in_stroke_ = false;
+  SketchProgress progress_{};
   std::array<Point2, kJointCount> overlay_{};
-  int overlay_count_ = 0;
-  std::array<LimbGuess, kMaxFlowStrokes> limb_guesses_{};
-  int limb_guess_count_ = 0;
+  std::uint16_t overlay_known_ = 0;
+  std::array<Candidate, kTileCount> provisional_{};
+  int provisional_count_ = 0;
   std::string message_;
+  int ignored_taps_ = 0;
+  std::int64_t tap_grace_until_us_ = 0;
   bool hovering_ = false;
   Point2 hover_{};
   bool connected_ = true;

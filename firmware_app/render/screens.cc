@@ -149,23 +149,6 @@ void Attract(Ctx& c) {
   }
 }
 
-const char* Guidance(int strokes) {
-  switch (strokes) {
-    case 0:
-      return "Stroke 1 of 5: the body, from the head down to the hips";
-    case 1:
-      return "Stroke 2 of 5: an arm (from the neck) or a leg (from the hips)";
-    case 2:
-      return "Stroke 3 of 5: another arm or leg";
-    case 3:
-      return "Stroke 4 of 5: another arm or leg";
-    case 4:
-      return "Stroke 5 of 5: the last arm or leg";
-    default:
-      return "Five strokes drawn: press Search, or Undo";
-  }
-}
-
 void DrawStrokes(Ctx& c, float scale) {
   std::array<raster::StrokePoint, kMaxFlowStrokePoints> pts;
   const int n = c.flow.stroke_count() + (c.flow.drawing_stroke() ? 1 : 0);
@@ -181,46 +164,67 @@ void DrawStrokes(Ctx& c, float scale) {
   }
 }
 
+// The joints recognised so far and the bones between them (the provisional labelling while
+// drawing, the whole figure once labelled).
 void DrawOverlay(Ctx& c) {
-  const int n = c.flow.overlay_joint_count();
+  const std::uint16_t known = c.flow.overlay_known();
   const auto& j = c.flow.overlay();
   const float r = 0.008f * c.h;
   auto v = [&](int k) {
     return Vec2{static_cast<float>(j[static_cast<std::size_t>(k)].x),
                 static_cast<float>(j[static_cast<std::size_t>(k)].y)};
   };
-  if (n == kJointCount) {
-    for (const JointPair& b : kBones)
+  auto has = [&](int k) { return (known >> k & 1u) != 0; };
+  for (const JointPair& b : kBones)
+    if (has(b.from) && has(b.to))
       c.Note(raster::DrawLine(c.canvas, v(b.from), v(b.to), 0.004f * c.h, kOverlay));
-    for (int k = 0; k < kJointCount; ++k) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
-  } else if (n == 3) {
-    c.Note(raster::DrawLine(c.canvas, v(kHead), v(kPelvis), 0.004f * c.h, kOverlay));
-    for (int k : {kHead, kNeck, kPelvis}) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
-    for (int i = 0; i < c.flow.limb_guess_count(); ++i) {
-      const Flow::LimbGuess& g = c.flow.limb_guess(i);
-      const Vec2 a{float(g.anchor.x), float(g.anchor.y)}, m{float(g.mid.x), float(g.mid.y)},
-          e{float(g.end.x), float(g.end.y)};
-      c.Note(raster::DrawLine(c.canvas, a, m, 0.004f * c.h, kOverlay));
-      c.Note(raster::DrawLine(c.canvas, m, e, 0.004f * c.h, kOverlay));
-      c.Note(raster::FillDisc(c.canvas, m, r, kOverlay));
-      c.Note(raster::FillDisc(c.canvas, e, r, kOverlay));
-    }
+  for (int k = 0; k < kJointCount; ++k)
+    if (has(k)) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
+}
+
+// What is drawn so far, as five marks: the body, two arms, two legs.
+void DrawPartsDrawn(Ctx& c) {
+  const SketchProgress& p = c.flow.progress();
+  const bool filled[5] = {p.has_body, p.arms >= 1, p.arms >= 2, p.legs >= 1, p.legs >= 2};
+  for (int i = 0; i < 5; ++i) {
+    const Vec2 at{(0.80f + 0.035f * static_cast<float>(i)) * c.w, 0.05f * c.h};
+    if (filled[i])
+      c.Note(raster::FillDisc(c.canvas, at, 0.012f * c.h, kAccent));
+    else
+      c.Note(raster::DrawRing(c.canvas, at, 0.012f * c.h, 0.003f * c.h, kDim));
+  }
+}
+
+// Provisional candidates while drawing, small, in the bottom bar between Clear and Search:
+// a preview of what Search would bring, not something to tap.
+void DrawProvisional(Ctx& c) {
+  const Bundle* b = c.flow.bundle();
+  const auto prov = c.flow.provisional();
+  if (!b || prov.empty()) return;
+  c.Text("Looks like:", 0.345f, 0.935f, 0.022f, kDim);
+  for (int i = 0; i < static_cast<int>(prov.size()); ++i) {
+    const Candidate& k = prov[static_cast<std::size_t>(i)];
+    if (k.keypose < 0 || k.keypose >= static_cast<int>(b->keyposes.size())) continue;
+    const float x0 = 0.43f + 0.095f * static_cast<float>(i);
+    const FracRect t{x0, 0.875f, x0 + 0.085f, 0.99f};
+    c.Panel(t, kPanel);
+    DrawPose(c, b->KeyposePose(k.keypose), ViewAzimuth(k.view), 0.0, c.PxI(t), nullptr,
+             0.004f * c.h);
   }
 }
 
 void Drawing(Ctx& c) {
   c.Panel({0, 0, 1, kDrawArea.y0}, kPanel);
-  c.Text(Guidance(c.flow.stroke_count()), 0.02f, 0.05f, 0.035f, kText);
-  // Progress dots: one per stroke of the sketch.
-  for (int i = 0; i < kSketchStrokeCount; ++i) {
-    const Vec2 at{(0.80f + 0.035f * static_cast<float>(i)) * c.w, 0.05f * c.h};
-    if (i < c.flow.stroke_count())
-      c.Note(raster::FillDisc(c.canvas, at, 0.012f * c.h, kAccent));
-    else
-      c.Note(raster::DrawRing(c.canvas, at, 0.012f * c.h, 0.003f * c.h, kDim));
-  }
+  c.Text(c.flow.stroke_count() == 0
+             ? "Draw a stick figure: a body from the head to the hips, two arms, two legs"
+             : c.flow.prompt(),
+         0.02f, 0.05f, 0.035f, kText);
+  if (c.flow.progress().complete)
+    c.Text("Press Search when it is ready", 0.78f, 0.05f, 0.028f, kAccent, TextAlign::kRight);
+  DrawPartsDrawn(c);
   DrawStrokes(c, c.h / 1080.0f);
   DrawOverlay(c);
+  DrawProvisional(c);
   if (c.flow.sequence_size() > 0) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "Posture %d of your sequence", c.flow.sequence_size() + 1);
@@ -295,7 +299,12 @@ void Results(Ctx& c) {
                      c.PxI({t.x0, t.y0, t.x1, t.y1 - 0.08f}), 0.008f * c.h);
     const BundleMotion& bm = b->motions[static_cast<std::size_t>(m.motion)];
     char label[96];
-    std::snprintf(label, sizeof label, "%d. %s", i + 1, bm.name.c_str());
+    // A motion that holds only some of the postures says so (issue 12: partial matches).
+    if (m.matched < c.flow.sequence_size())
+      std::snprintf(label, sizeof label, "%d. %s (%d of %d postures)", i + 1, bm.name.c_str(),
+                    m.matched, c.flow.sequence_size());
+    else
+      std::snprintf(label, sizeof label, "%d. %s", i + 1, bm.name.c_str());
     c.Text(label, (t.x0 + t.x1) / 2, t.y1 - 0.055f, 0.028f, kText, TextAlign::kCentre);
     c.Text(bm.description.c_str(), (t.x0 + t.x1) / 2, t.y1 - 0.022f, 0.02f, kDim,
            TextAlign::kCentre);

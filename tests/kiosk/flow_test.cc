@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -116,9 +118,11 @@ class KioskFlow : public ::testing::Test {
     flow_.PointerUp({float(pts.back().x), float(pts.back().y), 0.5f, t_});
     flow_.Tick(t_);
   }
+  // A tap as a person makes one: more than the tap grace time after whatever came before.
   void TapAt(float fx, float fy) {
     const float x = fx * kW, y = fy * kH;
-    t_ += 100'000;
+    t_ += 700'000;
+    flow_.Tick(t_);  // the frames in between
     flow_.PointerDown({x, y, 0.5f, t_});
     flow_.PointerUp({x, y, 0.5f, t_ + 20'000});
     t_ += 20'000;
@@ -129,8 +133,10 @@ class KioskFlow : public ::testing::Test {
     ASSERT_TRUE(FindButton(flow_.screen(), b, &r)) << ButtonLabel(b);
     TapAt((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2);
   }
+  // The five strokes, then Search (nothing is searched before the visitor asks).
   void DrawFigure() {
     for (const auto& s : Figure()) Stroke(s);
+    Tap(Button::kSearch);
   }
   Bundle bundle_;
   FakeRetriever fake_;
@@ -143,31 +149,37 @@ TEST_F(KioskFlow, StartsInAttractAndTheFirstContactStartsDrawing) {
   Stroke(Figure()[0]);
   EXPECT_EQ(flow_.screen(), Screen::kDrawing);
   EXPECT_EQ(flow_.stroke_count(), 1);
-  // After the body: Head, Neck, Pelvis are shown; the neck at kNeckFraction from the pelvis.
-  ASSERT_EQ(flow_.overlay_joint_count(), 3);
+  // After the body: Pelvis, Spine, Neck and Head are shown; the neck at kNeckFraction from
+  // the pelvis. The prompt asks for the limbs.
+  const std::uint16_t body = 1u << kPelvis | 1u << kSpine | 1u << kNeck | 1u << kHead;
+  ASSERT_EQ(flow_.overlay_known(), body);
+  EXPECT_TRUE(flow_.progress().has_body);
+  EXPECT_EQ(std::string(flow_.prompt()), "Now draw the arms and the legs.");
   EXPECT_NEAR(flow_.overlay()[kHead].y, 300, 1e-9);
   EXPECT_NEAR(flow_.overlay()[kPelvis].y, 600, 1e-9);
   EXPECT_NEAR(flow_.overlay()[kNeck].y, 600 - kNeckFraction * 300, 1e-6);
 }
 
-TEST_F(KioskFlow, LimbsShowTheirGuessedJointsBeforeLabelling) {
+TEST_F(KioskFlow, LimbsShowTheirJointsBeforeTheFigureIsComplete) {
   const auto f = Figure();
   Stroke(f[0]);
-  EXPECT_EQ(flow_.limb_guess_count(), 0);
-  Stroke(f[3]);  // a leg, drawn from the hips
+  Stroke(f[3]);  // a leg, drawn from the hips, its foot to screen-left: the right leg
   std::vector<Point2> arm = f[1];
-  std::reverse(arm.begin(), arm.end());  // an arm drawn from the hand
+  std::reverse(arm.begin(), arm.end());  // an arm drawn from the hand, to screen-left
   Stroke(arm);
-  ASSERT_EQ(flow_.limb_guess_count(), 2);
-  const Flow::LimbGuess& leg = flow_.limb_guess(0);
-  EXPECT_NEAR(leg.anchor.y, 600, 1e-9);  // the pelvis
-  EXPECT_NEAR(leg.mid.x, 900, 1e-9);     // the knee: farthest from the chord
-  EXPECT_NEAR(leg.end.y, 840, 1e-9);
-  const Flow::LimbGuess& a = flow_.limb_guess(1);
-  EXPECT_NEAR(a.anchor.y, 600 - kNeckFraction * 300, 1e-6);  // the neck
-  EXPECT_NEAR(a.end.x, 820, 1e-9);                           // the hand, though drawn first
+  const std::uint16_t known = flow_.overlay_known();
+  EXPECT_TRUE(known >> kRKnee & 1u);
+  EXPECT_TRUE(known >> kRHand & 1u);
+  EXPECT_FALSE(known >> kLKnee & 1u);
+  EXPECT_NEAR(flow_.overlay()[kRKnee].x, 900, 2.0);  // the knee: farthest from the chord (smoothed)
+  EXPECT_NEAR(flow_.overlay()[kRFoot].y, 840, 2.0);
+  EXPECT_NEAR(flow_.overlay()[kRHand].x, 820, 2.0);  // the hand, though drawn first
+  EXPECT_EQ(flow_.progress().arms, 1);
+  EXPECT_EQ(flow_.progress().legs, 1);
+  EXPECT_FALSE(flow_.progress().complete);
   flow_.Undo(t_ += 1000);
-  EXPECT_EQ(flow_.limb_guess_count(), 1);
+  EXPECT_FALSE(flow_.overlay_known() >> kRHand & 1u);
+  EXPECT_EQ(flow_.progress().arms, 0);
 }
 
 TEST_F(KioskFlow, AttractPlaysMotionsInTurn) {
@@ -178,12 +190,17 @@ TEST_F(KioskFlow, AttractPlaysMotionsInTurn) {
   EXPECT_EQ(flow_.attract_motion(), 1);
 }
 
-TEST_F(KioskFlow, FifthStrokeSubmitsAndShowsCandidates) {
-  DrawFigure();
+TEST_F(KioskFlow, ACompleteFigureWaitsForSearch) {
+  for (const auto& s : Figure()) Stroke(s);
+  // Complete, but nothing was searched: the visitor may still add a head or change a limb.
+  EXPECT_EQ(flow_.screen(), Screen::kDrawing);
+  EXPECT_TRUE(flow_.progress().complete);
+  EXPECT_EQ(fake_.prepared, 0);
+  Tap(Button::kSearch);
   EXPECT_EQ(flow_.screen(), Screen::kCandidates);
   EXPECT_EQ(fake_.prepared, 1);
   EXPECT_EQ(flow_.candidates().size(), 4u);
-  EXPECT_EQ(flow_.overlay_joint_count(), kJointCount);
+  EXPECT_EQ(flow_.overlay_known(), (1u << kJointCount) - 1);
   ASSERT_EQ(flow_.outcomes().size(), 1u);
   EXPECT_TRUE(flow_.outcomes()[0].answered);
   EXPECT_EQ(flow_.outcomes()[0].strokes, 5);
@@ -197,10 +214,12 @@ TEST_F(KioskFlow, FourStrokesAndSearchIsRefusedWithAReason) {
   EXPECT_EQ(fake_.prepared, 0);
   ASSERT_EQ(flow_.outcomes().size(), 1u);
   EXPECT_FALSE(flow_.outcomes()[0].answered);
-  EXPECT_NE(flow_.message().find("you drew 4"), std::string::npos) << flow_.message();
+  // The reason names the missing part.
+  EXPECT_EQ(flow_.message(), SketchStatusMessage(SketchStatus::kLegMissing)) << flow_.message();
   // The strokes stay so the visitor can go on.
   EXPECT_EQ(flow_.stroke_count(), 4);
   Stroke(f[4]);
+  Tap(Button::kSearch);
   EXPECT_EQ(flow_.screen(), Screen::kCandidates);
 }
 
@@ -208,6 +227,7 @@ TEST_F(KioskFlow, ALimbFarFromTheBodyIsRefused) {
   auto f = Figure();
   for (Point2& p : f[1]) p.x -= 500;  // an arm floating in the air
   for (const auto& s : f) Stroke(s);
+  Tap(Button::kSearch);
   EXPECT_EQ(flow_.screen(), Screen::kDrawing);
   ASSERT_EQ(flow_.outcomes().size(), 1u);
   EXPECT_FALSE(flow_.outcomes()[0].answered);
@@ -222,7 +242,7 @@ TEST_F(KioskFlow, UndoClearAndTapsOnTheCanvas) {
   EXPECT_EQ(flow_.stroke_count(), 1);
   Tap(Button::kUndo);
   EXPECT_EQ(flow_.stroke_count(), 0);
-  EXPECT_EQ(flow_.overlay_joint_count(), 0);
+  EXPECT_EQ(flow_.overlay_known(), 0);
   flow_.Undo(t_ += 1000);  // nothing left: no effect
   EXPECT_EQ(flow_.stroke_count(), 0);
   Stroke(f[0]);
@@ -374,6 +394,79 @@ TEST_F(KioskFlow, StrokeLimitAndLongStrokes) {
   for (int i = 0; i < kMaxFlowStrokes + 3; ++i) Stroke(dash);
   EXPECT_EQ(flow_.stroke_count(), kMaxFlowStrokes);
   EXPECT_FALSE(flow_.message().empty());
+}
+
+// The surprise-tap case: a tap that comes right after a screen change was aimed at the screen
+// before, and must not press what the new screen has in that place.
+TEST_F(KioskFlow, TapsRightAfterAScreenChangeAreIgnored) {
+  DrawFigure();
+  ASSERT_EQ(flow_.screen(), Screen::kCandidates);
+  // "Use my sketch" sits where Search was; a second tap 0.2 s after Search does nothing.
+  FracRect r;
+  ASSERT_TRUE(FindButton(Screen::kCandidates, Button::kUseSketch, &r));
+  const float x = (r.x0 + r.x1) / 2 * kW, y = (r.y0 + r.y1) / 2 * kH;
+  const std::int64_t changed = t_;
+  flow_.PointerDown({x, y, 0.5f, changed + 200'000});
+  flow_.PointerUp({x, y, 0.5f, changed + 220'000});
+  EXPECT_EQ(flow_.screen(), Screen::kCandidates);
+  EXPECT_EQ(flow_.sequence_size(), 0);
+  EXPECT_EQ(flow_.ignored_taps(), 1);
+  // Tiles too.
+  flow_.PointerDown({(TileRect(1).x0 + TileRect(1).x1) / 2 * kW, 0.5f * kH, 0.5f, changed + 300'000});
+  flow_.PointerUp({(TileRect(1).x0 + TileRect(1).x1) / 2 * kW, 0.5f * kH, 0.5f, changed + 320'000});
+  EXPECT_EQ(flow_.screen(), Screen::kCandidates);
+  EXPECT_EQ(flow_.ignored_taps(), 2);
+  // After the grace time the same tap works.
+  t_ = changed + 600'000;
+  flow_.PointerDown({x, y, 0.5f, t_});
+  flow_.PointerUp({x, y, 0.5f, t_ + 20'000});
+  EXPECT_EQ(flow_.screen(), Screen::kStrip);
+  EXPECT_EQ(flow_.sequence_size(), 1);
+}
+
+// A retriever that answers provisional queries and remembers what it was asked.
+class ProvisionalRetriever : public FakeRetriever {
+ public:
+  int asked = 0;
+  std::uint16_t last_known = 0;
+  int Provisional(const Posture2D&, std::uint16_t known, std::span<Candidate> out) override {
+    ++asked;
+    last_known = known;
+    out[0] = Candidate{8, 1, 1, 1, 0, 0};
+    return 1;
+  }
+};
+
+TEST(KioskFlowProvisional, CandidatesAppearOnceTheBodyAndTwoLimbsAreDrawn) {
+  Bundle bundle = TinyBundle();
+  ProvisionalRetriever r;
+  Flow flow;
+  std::string error;
+  ASSERT_TRUE(flow.Init(FlowConfig{}, &bundle, &r, &error)) << error;
+  std::int64_t t = 0;
+  auto stroke = [&](const std::vector<Point2>& pts) {
+    flow.PointerDown({float(pts[0].x), float(pts[0].y), 0.5f, t += 100'000});
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      flow.PointerMove({float(pts[i].x), float(pts[i].y), 0.5f, t += 10'000});
+    flow.PointerUp({float(pts.back().x), float(pts.back().y), 0.5f, t += 10'000});
+  };
+  const auto f = Figure();
+  stroke(f[0]);
+  stroke(f[1]);
+  EXPECT_EQ(r.asked, 0);  // the body and one limb: too little to go on
+  EXPECT_TRUE(flow.provisional().empty());
+  stroke(f[3]);
+  EXPECT_EQ(r.asked, 1);
+  ASSERT_EQ(flow.provisional().size(), 1u);
+  EXPECT_EQ(flow.provisional()[0].motion, 1);
+  EXPECT_EQ(std::popcount(r.last_known), 8);  // the body's 4 joints and 2 per limb
+  stroke(f[2]);
+  EXPECT_EQ(r.asked, 2);  // refreshed after every stroke
+  EXPECT_EQ(std::popcount(r.last_known), 10);
+  flow.Undo(t += 1000);
+  flow.Undo(t += 1000);
+  EXPECT_TRUE(flow.provisional().empty());  // back to the body and one limb
+  EXPECT_EQ(flow.screen(), Screen::kDrawing);
 }
 
 TEST(KioskFlowInit, RefusesABadConfig) {

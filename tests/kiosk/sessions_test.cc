@@ -94,6 +94,9 @@ TEST_P(KioskSession, MatchesItsExpectations) {
   if (e.contains("timeouts")) {
     EXPECT_EQ(rep["timeouts"], e["timeouts"]);
   }
+  if (e.contains("ignored_taps")) {
+    EXPECT_EQ(rep["ignored_taps"], e["ignored_taps"]);
+  }
   if (e.contains("sequence_size")) {
     EXPECT_EQ(rep["sequence"].size(), e["sequence_size"].get<std::size_t>());
   }

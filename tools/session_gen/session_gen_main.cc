@@ -103,6 +103,26 @@ void DrawAll(PenScript& pen, const Strokes& strokes) {
   }
 }
 
+void TapNamed(PenScript& pen, const std::string& name);
+
+// The strokes of a figure, then Search: the kiosk searches only when asked.
+void DrawAndSearch(PenScript& pen, const Strokes& strokes) {
+  DrawAll(pen, strokes);
+  TapNamed(pen, "drawing.search");
+}
+
+// A head drawn as a nearly closed loop centred on the Head joint (radius `r` px, a gap of
+// about 25 degrees where it ends), starting at its lowest point, as people draw a head.
+std::vector<CanvasPoint> HeadLoop(const Posture& p, double r) {
+  std::vector<CanvasPoint> line;
+  const CanvasPoint c{p.joints[kHead].x, p.joints[kHead].y, 0.5};
+  for (int i = 0; i <= 48; ++i) {
+    const double a = 1.5707963 + (6.2831853 - 0.44) * i / 48;  // from the bottom, clockwise
+    line.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a), 0.5});
+  }
+  return Sample(line, kStepPx);
+}
+
 void TapNamed(PenScript& pen, const std::string& name) {
   for (const TapTarget& t : kTapTargets) {
     if (name == t.name) {
@@ -149,16 +169,16 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
   auto add = [&](Scenario s) { out.push_back(std::move(s)); };
 
   add({"clean_to_playback",
-       "a clean 5-stroke posture, pick the first candidate, find motions, play the first one",
+       "a clean 5-stroke posture, Search, pick the first candidate, find motions, play the first one",
        {},
        "49_18",
-       json{{"strokes", 8},
+       json{{"strokes", 9},
             {"final_screen", "playback"},
             {"device_lost", false},
             {"outcomes", {"answer"}}},
        [=](PenScript& pen) {
          pen.EnterProximity({900, 300, 0});
-         DrawAll(pen, FigureStrokes(balance));
+         DrawAndSearch(pen, FigureStrokes(balance));
          TapTile(pen, 0);
          TapNamed(pen, "strip.find_motions");
          TapTile(pen, 0);
@@ -168,33 +188,33 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        "legs first, every stroke drawn the other way round",
        {},
        "135_06",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"final_screen", "candidates"},
             {"device_lost", false},
             {"outcomes", {"answer"}}},
        [=](PenScript& pen) {
          Strokes s = FigureStrokes(karate);
          for (auto& st : s) std::reverse(st.begin(), st.end());
-         DrawAll(pen, {s[0], s[4], s[3], s[1], s[2]});
+         DrawAndSearch(pen, {s[0], s[4], s[3], s[1], s[2]});
        }});
   add({"wobbly_hand",
        "the same figure drawn by a shaky hand",
        {},
        "02_08",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"final_screen", "candidates"},
             {"device_lost", false},
             {"outcomes", {"answer"}}},
        [=](PenScript& pen) {
          Strokes s = FigureStrokes(sword);
          Wobble(&s, 7);
-         DrawAll(pen, s);
+         DrawAndSearch(pen, s);
        }});
   add({"eraser_undo",
        "a stray stroke in the middle, removed with the eraser end",
        {},
        "49_18",
-       json{{"strokes", 6},
+       json{{"strokes", 7},
             {"undos", 1},
             {"final_screen", "candidates"},
             {"device_lost", false},
@@ -206,13 +226,13 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          pen.Stroke(Scribble(rng, 300, 300, 60, 6));
          pen.EraserTap({300, 300, 0});
          pen.EnterProximity({900, 300, 0});
-         DrawAll(pen, {s[2], s[3], s[4]});
+         DrawAndSearch(pen, {s[2], s[3], s[4]});
        }});
   add({"side_button_undo",
        "a stray stroke removed with the pen's side button",
        {},
        "135_06",
-       json{{"strokes", 6},
+       json{{"strokes", 7},
             {"undos", 1},
             {"final_screen", "candidates"},
             {"device_lost", false},
@@ -224,27 +244,27 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          pen.Stroke(Scribble(rng, 1600, 300, 80, 5));
          pen.HoverTo({1500, 350, 0}, 0.2);
          pen.SideButton();
-         DrawAll(pen, {s[3], s[4]});
+         DrawAndSearch(pen, {s[3], s[4]});
        }});
   add({"refused_four_strokes",
-       "four strokes, then Search: refused",
+       "the body and three limbs, then Search: refused (a leg is missing)",
        {},
        "",
        json{{"strokes", 5},
             {"final_screen", "drawing"},
             {"device_lost", false},
             {"outcomes", {"refused"}},
-            {"refusal_contains", "you drew 4"}},
+            {"refusal_contains", "A leg is missing"}},
        [=](PenScript& pen) {
          const Strokes s = FigureStrokes(balance);
          DrawAll(pen, {s[0], s[1], s[2], s[3]});
          TapNamed(pen, "drawing.search");
        }});
   add({"refused_scribble",
-       "five scribbles: refused",
+       "five scribbles, then Search: refused",
        {},
        "",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"final_screen", "drawing"},
             {"device_lost", false},
             {"outcomes", {"refused"}}},
@@ -254,19 +274,20 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
            pen.Stroke(Scribble(rng, 300 + 320 * i, 300 + 90 * (i % 3), 100, 8));
            pen.HoverTo({300.0 + 320 * i + 150, 600, 0}, 0.2);
          }
+         TapNamed(pen, "drawing.search");
        }});
   add({"sequence_of_three",
        "three postures of one motion in order, then find motions",
        {},
        "49_07",
-       json{{"strokes", 21},
+       json{{"strokes", 24},
             {"final_screen", "results"},
             {"device_lost", false},
             {"outcomes", {"answer", "answer", "answer"}}},
        [=](PenScript& pen) {
          const Posture* seq[] = {&cart1, &cart2, &cart3};
          for (int i = 0; i < 3; ++i) {
-           DrawAll(pen, FigureStrokes(*seq[i]));
+           DrawAndSearch(pen, FigureStrokes(*seq[i]));
            TapNamed(pen, "candidates.use_sketch");
            TapNamed(pen, i < 2 ? "strip.add_posture" : "strip.find_motions");
          }
@@ -275,16 +296,16 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        "two postures into the strip (one as drawn, one picked), then remove the first",
        {},
        "49_07",
-       json{{"strokes", 14},
+       json{{"strokes", 16},
             {"final_screen", "strip"},
             {"device_lost", false},
             {"outcomes", {"answer", "answer"}},
             {"sequence_size", 1}},
        [=](PenScript& pen) {
-         DrawAll(pen, FigureStrokes(cart2));
+         DrawAndSearch(pen, FigureStrokes(cart2));
          TapNamed(pen, "candidates.use_sketch");
          TapNamed(pen, "strip.add_posture");
-         DrawAll(pen, FigureStrokes(cart3));
+         DrawAndSearch(pen, FigureStrokes(cart3));
          TapTile(pen, 0);
          pen.HoverTo({RemoveCentreX(0) * (kWidth - 1), kRemoveCentreY * (kHeight - 1), 0}, 0.4);
          pen.Tap(RemoveCentreX(0), kRemoveCentreY);
@@ -307,7 +328,7 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        "the kernel drops events in the middle of the third stroke",
        {},
        "49_18",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"drops", 1},
             {"final_screen", "candidates"},
             {"device_lost", false},
@@ -322,7 +343,7 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          pen.DropNextFrame();
          pen.Stroke(rest, true, false);
          pen.HoverTo({1200, 300, 0}, 0.2);
-         DrawAll(pen, {s[3], s[4]});
+         DrawAndSearch(pen, {s[3], s[4]});
        }});
   add({"device_vanishes",
        "the tablet is unplugged in the middle of the third stroke",
@@ -341,13 +362,13 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        "a posture, then nobody for 95 s: back to attract",
        {},
        "02_08",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"final_screen", "attract"},
             {"device_lost", false},
             {"outcomes", {"answer"}},
             {"timeouts", 1}},
        [=](PenScript& pen) {
-         DrawAll(pen, FigureStrokes(sword));
+         DrawAndSearch(pen, FigureStrokes(sword));
          pen.LeaveProximity();
          pen.Wait(95);
          pen.EmptyFrame();
@@ -356,23 +377,105 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        "a clean posture with noisy pressure (line width only)",
        {},
        "49_18",
-       json{{"strokes", 5},
+       json{{"strokes", 6},
             {"final_screen", "candidates"},
             {"device_lost", false},
             {"outcomes", {"answer"}}},
        [=](PenScript& pen) {
          pen.pressure_noise = 0.25;
+         DrawAndSearch(pen, FigureStrokes(balance));
+       }});
+  // Natural drawing habits (issue 11; core/sketch/SKETCH.md), each a figure the paper's rules
+  // refused: its source motion must still come first.
+  add({"habit_head_loop",
+       "a round head first, the body from its edge, then the limbs; Search",
+       {},
+       "49_18",
+       json{{"strokes", 7},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         const double r = 0.09 * kFigureHeightPx;
+         // The body starts at the loop's edge, not at its centre (the Head joint).
+         std::vector<CanvasPoint> body = s[0];
+         body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2,
+                                                                        static_cast<std::size_t>(r / kStepPx)));
+         DrawAndSearch(pen, {HeadLoop(balance, r), body, s[1], s[2], s[3], s[4]});
+       }});
+  add({"habit_arms_one_stroke",
+       "both arms as one stroke through the shoulders, hand to hand; Search",
+       {},
+       "135_06",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(karate);
+         DrawAndSearch(pen, {s[0], Chain(karate, {kLHand, kLElbow, kNeck, kRElbow, kRHand}), s[3],
+                             s[4]});
+       }});
+  add({"habit_legs_inverted_v",
+       "the limbs first, both legs as one inverted V, the body last; Search",
+       {},
+       "02_08",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(sword);
+         std::vector<CanvasPoint> body = s[0];
+         std::reverse(body.begin(), body.end());  // drawn from the hips up
+         DrawAndSearch(pen, {s[1], s[2], Chain(sword, {kRFoot, kRKnee, kPelvis, kLKnee, kLFoot}),
+                             body});
+       }});
+  add({"habit_three_strokes",
+       "a head loop, then arms and legs each as one stroke, the body between them; Search",
+       {},
+       "49_18",
+       json{{"strokes", 5},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         const double r = 0.09 * kFigureHeightPx;
+         DrawAndSearch(pen, {HeadLoop(balance, r),
+                             Chain(balance, {kRHand, kRElbow, kNeck, kLElbow, kLHand}), s[0],
+                             Chain(balance, {kLFoot, kLKnee, kPelvis, kRKnee, kRFoot})});
+       }});
+  // The surprise tap: Search, and the visitor taps the same place again at once. The
+  // candidates screen has "Use my sketch" there; within the tap grace time it is ignored.
+  add({"surprise_tap",
+       "Search, then a second tap on the same spot 0.15 s later: ignored, candidates stay",
+       {},
+       "49_18",
+       json{{"strokes", 7},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}},
+            {"ignored_taps", 1},
+            {"sequence_size", 0}},
+       [=](PenScript& pen) {
          DrawAll(pen, FigureStrokes(balance));
+         pen.HoverTo({0.90 * (kWidth - 1), 0.93 * (kHeight - 1), 0}, 0.4);
+         pen.Tap(0.90, 0.93);  // Search
+         pen.Wait(0.15);
+         pen.Tap(0.90, 0.93);  // where Search was: now "Use my sketch"
+         pen.HoverTo({1500, 400, 0}, 1.0);
        }});
   Scenario rotated{"rotated_tablet",
                    "the tablet mounted turned by 90 degrees (--rotate 90)",
                    {"--rotate", "90"},
                    "135_06",
-                   json{{"strokes", 5},
+                   json{{"strokes", 6},
                         {"final_screen", "candidates"},
                         {"device_lost", false},
                         {"outcomes", {"answer"}}},
-                   [=](PenScript& pen) { DrawAll(pen, FigureStrokes(karate)); }};
+                   [=](PenScript& pen) { DrawAndSearch(pen, FigureStrokes(karate)); }};
   rotated.rotate = 90;
   add(rotated);
   return out;
