@@ -53,18 +53,15 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   eo.seed = 1;
   eo.queries = kQueries;
   eo.sequences = kSequences;
-  // The floor's metric stays the one it was measured on: protocol version 1's views
-  // (elevation 0 to 15 degrees, since --elevation-v1), paper-style sketches, threshold 0.10.
-  // The new default range (-15 to 25) is reported by sketchmo-eval; the floor is not moved.
-  eo.sim.elevation_min_deg = 0;
-  eo.sim.elevation_max_deg = 15;
-  eo.sim.habits = HabitsOf(HabitRow::kPaper);
+  // The kiosk's own method on the protocol's default views (elevation -15 to 25 degrees) and
+  // natural drawings (the habit mix of SIMULATOR.md), threshold 0.10.
+  eo.sim.habits = HabitsOf(HabitRow::kNatural);
   eo.accept_error = 0.10;
   eo.rarity_draws = 0;  // not used here
   const std::vector<SingleQuery> singles = MakeSingleQueries(bundle, eo);
   const std::vector<SequenceQuery> sequences = MakeSequenceQueries(bundle, eo);
   ASSERT_EQ(singles.size(), static_cast<std::size_t>(kQueries));
-  auto method = Method::FromBundle("default", &bundle, &error);
+  auto method = Method::FromBundle("default", &bundle, &error, RowRanking::kReranked);
   ASSERT_TRUE(method) << error;
   const MethodResult r = RunMethod(*method, singles, sequences, eo);
   const Tally t = TallyOf(singles, sequences, r);

@@ -178,6 +178,8 @@ const char* RankingName(RowRanking ranking) {
   switch (ranking) {
     case RowRanking::kDescriptorDistance:
       return "descriptor";
+    case RowRanking::kReranked:
+      return "reranked";
   }
   return "?";
 }
@@ -185,14 +187,11 @@ const char* RankingName(RowRanking ranking) {
 namespace {
 // The row's ranking in the engine's options.
 void ApplyRanking(RowRanking ranking, QueryOptions* single, SequenceOptions* sequence) {
-  (void)single, (void)sequence;
-  switch (ranking) {
-    case RowRanking::kDescriptorDistance:
-      // RANK-METHOD: with QueryOptions::method, say it here so the row stays the paper's
-      // pipeline when the engine's default changes: single->method = RankMethod::kDescriptor;
-      // (and the same for SequenceOptions if it gains one).
-      break;
-  }
+  const QueryOptions::RankMethod method = ranking == RowRanking::kReranked
+                                              ? QueryOptions::RankMethod::kReranked
+                                              : QueryOptions::RankMethod::kDescriptor;
+  if (single) single->method = method;
+  if (sequence) sequence->method = method;
 }
 }  // namespace
 

@@ -80,13 +80,12 @@ std::vector<SequenceQuery> MakeSequenceQueries(const Bundle& bundle, const EvalO
 
 enum class FeatureKind : std::uint8_t { k2gpd, kLimbDirections, kJointCoordinates };
 
-// How a row ranks its candidates. Today every row ranks by the descriptor distance (the
-// paper's pipeline). RANK-METHOD: the retrieval stage is adding QueryOptions::method
-// (RankMethod::kDescriptor / RankMethod::kReranked); when it lands, add kReranked here, map
-// both in ApplyRanking (evaluation.cc) and add a re-ranked default row in sketchmo-eval's
-// kDefaultRows.
-enum class RowRanking : std::uint8_t { kDescriptorDistance };
-const char* RankingName(RowRanking ranking);  // "descriptor"
+// How a row ranks its candidates (QueryOptions::method and SequenceOptions::method):
+// kDescriptorDistance is the paper's pipeline, kReranked the engine's default (a pool by
+// descriptor, re-ranked by the fine measure, core/retrieval/RETRIEVAL.md). Rows whose queries
+// carry no joints (features made elsewhere) are ranked by descriptor either way.
+enum class RowRanking : std::uint8_t { kDescriptorDistance, kReranked };
+const char* RankingName(RowRanking ranking);  // "descriptor", "reranked"
 
 // A retrieval method: an engine over its own index (a bundle sharing the main bundle's motions
 // and key postures but with its own features), or over the main bundle itself.

@@ -83,13 +83,14 @@ struct Cli {
   int random_draws = 3, fisher_samples = 2000;
 };
 
-// A row of the default bundle: its name suffix and how it ranks (RowRanking). RANK-METHOD:
-// the re-ranked default row is one more line here once RowRanking::kReranked exists.
+// A row of the default bundle: its name suffix and how it ranks (RowRanking). The first is
+// the kiosk's method (re-ranked); the second the paper's pipeline on the same bundle.
 struct RowSetup {
   const char* suffix;
   RowRanking ranking;
 };
-constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kDescriptorDistance}};
+constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kReranked},
+                                     {"-paper", RowRanking::kDescriptorDistance}};
 
 // Everything one run carries from stage to stage.
 struct Run {
