@@ -137,7 +137,55 @@ void BM_StartupToFirstFrame(benchmark::State& state) {
   state.counters["peak_rss_mb"] = StatusMb("VmHWM:");
 }
 
+// Frames in which a stroke ends while drawing: the flow reads the partial figure again and
+// asks for provisional candidates (core/retrieval/partial.h) inside the frame, then renders.
+// The drawing_in_progress session leaves the body and both arms drawn; each frame here undoes
+// the last arm and draws it again (a leg-less figure: provisional candidates every time).
+void BM_DrawingStrokeEndFrame(benchmark::State& state) {
+  KioskOptions o = Options("drawing_in_progress.evemu");
+  KioskCore core;
+  std::string error;
+  ReplayOutcome replay;
+  if (!core.Load(o, &error) || !ReplaySession(o, &core, &replay, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  Flow& flow = *core.flow;
+  TtfText ttf;
+  ttf.Open(o.font, &error);
+  FrameBuffer frame(o.width, o.height);
+  TextList list;
+  const int last = flow.stroke_count() - 1;
+  std::vector<PointerSample> stroke;
+  for (int k = 0; k < flow.stroke(last).count; ++k)
+    stroke.push_back({static_cast<float>(flow.stroke(last).points[k].x),
+                      static_cast<float>(flow.stroke(last).points[k].y), 0.5f, 0});
+  std::vector<double> ms;
+  std::int64_t t = replay.end_us;
+  int provisional = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 200; ++i) {
+      t += 16'667;
+      flow.Undo(t);
+      for (PointerSample& p : stroke) p.time_us = t;
+      const auto a = Clock::now();
+      flow.PointerDown(stroke.front());
+      for (std::size_t k = 1; k + 1 < stroke.size(); ++k) flow.PointerMove(stroke[k]);
+      flow.PointerUp(stroke.back());  // the stroke ends: progress + provisional query
+      flow.Tick(t);
+      RenderFrame(flow, &ttf, &list, &frame);
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+      provisional += flow.provisional().empty() ? 0 : 1;
+    }
+  }
+  state.counters["median_ms"] = Percentile(ms, 0.5);
+  state.counters["p99_ms"] = Percentile(ms, 0.99);
+  state.counters["max_ms"] = Percentile(ms, 1.0);
+  state.counters["frames_with_provisional"] = provisional;
+}
+
 BENCHMARK(BM_StartupToFirstFrame)->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DrawingStrokeEndFrame)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Drawing)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DrawingScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Candidates)->Iterations(1)->Unit(benchmark::kMillisecond);
