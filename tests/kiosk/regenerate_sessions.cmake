@@ -12,6 +12,12 @@ if(n LESS 10)
   message(FATAL_ERROR "only ${n} sessions committed")
 endif()
 foreach(f IN LISTS committed)
+  # Sessions made by hand (README.md) are not the generator's.
+  file(STRINGS ${SRC}/tests/data/sessions/${f} head LIMIT_COUNT 2)
+  if(head MATCHES "Hand-made session")
+    math(EXPR n "${n} - 1")
+    continue()
+  endif()
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/${f} ${SRC}/tests/data/sessions/${f}
                   RESULT_VARIABLE diff)
   if(NOT diff EQUAL 0)
