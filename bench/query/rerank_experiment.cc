@@ -5,12 +5,16 @@
 // query, scored with sketchmo-eval's PoseError (body heights). Prints top-1 / top-4 at 0.10 and
 // 0.08, and the mean CPU time per query.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <string>
 #include <vector>
 
 #include "core/bundle/bundle.h"
+#include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
 #include "core/sketch/sketch.h"
 #include "tools/eval/evaluation.h"
@@ -31,6 +35,67 @@ struct Variant {
   QueryOptions options;
 };
 
+// Fine-measure variants, computed here on the 32 nearest points by descriptor (any motion):
+// 2D similarity Procrustes of the projection onto the sketch at a given view, best labelling.
+struct Fit {
+  double rms = 1e9, mean = 1e9;
+};
+
+Fit ProcrustesAt(const std::array<Posture2D, 4>& sketch, const Pose3D& pose, double az, double el) {
+  const Posture2D q = ProjectPose(pose, az, el);
+  Fit best;
+  for (const Posture2D& s : sketch) {
+    double sx = 0, sy = 0, qx = 0, qy = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+      sx += s[j].x, sy += s[j].y, qx += q[j].x, qy += q[j].y;
+    }
+    sx /= kJointCount, sy /= kJointCount, qx /= kJointCount, qy /= kJointCount;
+    double re = 0, im = 0, qq = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+      const double ax = s[j].x - sx, ay = s[j].y - sy, bx = q[j].x - qx, by = q[j].y - qy;
+      re += ax * bx + ay * by;
+      im += ax * by - ay * bx;
+      qq += bx * bx + by * by;
+    }
+    // Similarity of q onto s: scale * rotation = conj(C) / |q|^2 as a complex number.
+    const double cr = re / qq, ci = -im / qq;
+    double sum2 = 0, sum = 0, height = 0;
+    auto len = [&](int a, int b) { return std::hypot(s[a].x - s[b].x, s[a].y - s[b].y); };
+    height = len(kHead, kNeck) + len(kNeck, kSpine) + len(kSpine, kPelvis) +
+             0.5 * (len(kPelvis, kLKnee) + len(kLKnee, kLFoot) + len(kPelvis, kRKnee) +
+                    len(kRKnee, kRFoot));
+    for (int j = 0; j < kJointCount; ++j) {
+      const double bx = q[j].x - qx, by = q[j].y - qy;
+      const double px = cr * bx - ci * by, py = cr * by + ci * bx;
+      const double dx = px - (s[j].x - sx), dy = py - (s[j].y - sy);
+      sum2 += dx * dx + dy * dy;
+      sum += std::sqrt(dx * dx + dy * dy);
+    }
+    const double rms = std::sqrt(sum2 / kJointCount) / height, mean = sum / kJointCount / height;
+    if (rms < best.rms) best.rms = rms;
+    if (mean < best.mean) best.mean = mean;
+  }
+  return best;
+}
+
+// Best over a grid of views around the database view: az_steps x el_steps points.
+Fit GridFit(const std::array<Posture2D, 4>& sketch, const Pose3D& pose, double centre, int az_steps,
+            double el_lo, double el_hi, int el_steps) {
+  Fit best;
+  for (int a = 0; a < az_steps; ++a) {
+    const double az = az_steps == 1 ? centre
+                                    : centre - kFitAzimuthHalfRange +
+                                          2 * kFitAzimuthHalfRange * a / (az_steps - 1);
+    for (int e = 0; e < el_steps; ++e) {
+      const double el = el_steps == 1 ? el_lo : el_lo + (el_hi - el_lo) * e / (el_steps - 1);
+      const Fit f = ProcrustesAt(sketch, pose, az, el);
+      best.rms = std::min(best.rms, f.rms);
+      best.mean = std::min(best.mean, f.mean);
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,6 +107,10 @@ int main(int argc, char** argv) {
   app.add_option("--queries", queries, "simulated single-posture queries");
   app.add_option("--el-min", el_min, "least elevation, degrees");
   app.add_option("--el-max", el_max, "largest elevation, degrees");
+  bool measures = false;
+  int sequences = 0;
+  app.add_option("--sequences", sequences, "simulated sequence queries");
+  app.add_flag("--measures", measures, "also compare fine-measure variants (slow)");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const BundleLoadResult load = LoadBundle(path, &bundle);
@@ -77,6 +146,13 @@ int main(int argc, char** argv) {
   std::vector<double> cpu(variants.size());
   int labelled = 0;
   std::vector<Candidate> c(4);
+  // Measure variants over the same 32-point pool, distinct motions, top-1 / top-4 at 0.10.
+  const char* measure_names[] = {"database view, RMS", "azimuth only (65 steps), RMS",
+                                 "az + el dense 65x65 grid, RMS", "az + el dense 65x65, mean",
+                                 "FitView (coarse-to-fine), RMS"};
+  constexpr int kMeasures = 5;
+  std::array<int, kMeasures> m_top1{}, m_top4{};
+  std::vector<Candidate> pool(32);
   for (int i = 0; i < queries; ++i) {
     const BundleMotion& m =
         bundle
@@ -107,6 +183,44 @@ int main(int argc, char** argv) {
       top1s[v] += ok1s;
       top4s[v] += ok4s;
     }
+    if (!measures) continue;
+    QueryOptions po;
+    po.method = QueryOptions::RankMethod::kDescriptor;
+    po.distinct_motions = false;
+    po.top_k = 32;
+    const int pooled = engine.QueryPosture(q, po, pool);
+    const auto labellings = LeftRightLabellings(ls.joints);
+    std::array<std::vector<std::pair<double, int>>, kMeasures> scored;
+    for (int k = 0; k < pooled; ++k) {
+      const Pose3D cand = bundle.KeyposePose(pool[k].keypose);
+      const double centre = ViewAzimuth(pool[k].view);
+      const double lo = kFitElevationMin, hi = kFitElevationMax;
+      const Fit f0 = ProcrustesAt(labellings, cand, centre, 0);
+      const Fit f1 = GridFit(labellings, cand, centre, 65, 0, 0, 1);
+      const Fit f2 = GridFit(labellings, cand, centre, 65, lo, hi, 65);
+      scored[0].push_back({f0.rms, k});
+      scored[1].push_back({f1.rms, k});
+      scored[2].push_back({f2.rms, k});
+      scored[3].push_back({f2.mean, k});
+      scored[4].push_back({engine.FineFit(q, pool[k].point).error, k});
+    }
+    for (int mv = 0; mv < kMeasures; ++mv) {
+      std::sort(scored[mv].begin(), scored[mv].end());
+      std::vector<int> motions_seen;
+      bool ok1 = false, ok4 = false;
+      for (const auto& [score, k] : scored[mv]) {
+        if (std::find(motions_seen.begin(), motions_seen.end(), pool[k].motion) !=
+            motions_seen.end())
+          continue;
+        const bool ok = eval::PoseError(pose, bundle.KeyposePose(pool[k].keypose), true) <= 0.10;
+        ok1 |= motions_seen.empty() && ok;
+        ok4 |= ok;
+        motions_seen.push_back(pool[k].motion);
+        if (motions_seen.size() == 4) break;
+      }
+      m_top1[mv] += ok1;
+      m_top4[mv] += ok4;
+    }
   }
   std::printf("%d queries (%d labelled), elevation [%g, %g] deg; rates over all queries\n", queries,
               labelled, el_min, el_max);
@@ -116,5 +230,59 @@ int main(int argc, char** argv) {
     std::printf("%-28s %6.1f%% %6.1f%% %6.1f%% %6.1f%% %9.1f\n", variants[v].name.c_str(),
                 100.0 * top1[v] / queries, 100.0 * top4[v] / queries, 100.0 * top1s[v] / queries,
                 100.0 * top4s[v] / queries, cpu[v] / queries);
+  // Sequences: 2..4 frames of one motion, >= 0.5 s apart, one view; the source motion among
+  // the first 1 / 4 motions, for the paper's search and the exact, re-ranked one.
+  QueryScratch scratch = engine.MakeScratch();
+  std::array<int, 2> s_top1{}, s_top4{};
+  for (int i = 0; i < sequences; ++i) {
+    const int n = 2 + rng.Below(3);
+    const int mi = rng.Below(static_cast<int>(bundle.motions.size()));
+    const BundleMotion& m = bundle.motions[static_cast<std::size_t>(mi)];
+    const int gap = static_cast<int>(std::lround(0.5 * m.playback_fps));
+    if (m.playback_frames <= (n - 1) * gap) continue;
+    std::vector<int> frames;
+    for (int k = 0; k < n; ++k) frames.push_back(rng.Below(m.playback_frames - (n - 1) * gap));
+    std::sort(frames.begin(), frames.end());
+    const double az = rng.Uniform(0, 2 * pi), el = rng.Uniform(el_min, el_max) * pi / 180;
+    std::vector<SketchQuery> sq(static_cast<std::size_t>(n));
+    bool ok = true;
+    for (int k = 0; k < n && ok; ++k) {
+      const eval::SimulatedSketch s =
+          eval::SimulateSketch(bundle.PlaybackFrame(m, frames[k] + k * gap), az, el, sim, rng);
+      std::vector<StrokeView> views;
+      for (const auto& st : s.strokes) views.push_back({st.data(), static_cast<int>(st.size())});
+      LabelledSketch ls;
+      ok = LabelSketch(views, SketchParams{}, &ls) == SketchStatus::kOk &&
+           engine.PrepareQuery(ls.joints, &sq[static_cast<std::size_t>(k)]) == QueryStatus::kOk;
+    }
+    if (!ok) continue;
+    for (int v = 0; v < 2; ++v) {
+      SequenceOptions so;
+      so.method =
+          v == 0 ? QueryOptions::RankMethod::kDescriptor : QueryOptions::RankMethod::kReranked;
+      std::array<SequenceMatch, 4> out;
+      QueryStatus status;
+      const int found = engine.QuerySequence(sq, {}, so, scratch, out, &status);
+      for (int r = 0; r < found; ++r) {
+        if (out[r].motion != mi) continue;
+        s_top1[v] += r == 0;
+        s_top4[v] += 1;
+        break;
+      }
+    }
+  }
+  if (sequences > 0) {
+    std::printf("\n%d sequences (2..4 sketches), source motion in the top 1 / top 4:\n", sequences);
+    std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "descriptor (paper)",
+                100.0 * s_top1[0] / sequences, 100.0 * s_top4[0] / sequences);
+    std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "exact + fine (new default)",
+                100.0 * s_top1[1] / sequences, 100.0 * s_top4[1] / sequences);
+  }
+  if (measures) {
+    std::printf("\nfine-measure variants on the same 32 nearest points (distinct motions):\n");
+    for (int mv = 0; mv < kMeasures; ++mv)
+      std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", measure_names[mv],
+                  100.0 * m_top1[mv] / queries, 100.0 * m_top4[mv] / queries);
+  }
   return 0;
 }

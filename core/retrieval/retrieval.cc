@@ -40,18 +40,20 @@ class BestSink final : public ResultSink {
       : k_(std::min(k, N)), key_(key), cap_(cap), point_motion_(point_motion) {}
   void set_labelling(int l) { labelling_ = l; }
 
-  void Add(float d2, std::uint32_t point) override {
-    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}});
+  void Add(float d2, std::uint32_t point) override { Add(d2, point, false); }
+  void Add(float d2, std::uint32_t point, bool is_new) {
+    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}}, is_new);
   }
   // The four labellings offer the same point up to four times, and a key posture or motion
-  // comes in several points: each key is kept once, at its best.
-  void Offer(Entry e) {
+  // comes in several points: each key is kept once, at its best. `is_new`: the caller knows
+  // that the key is not held (no cap), which skips the scan for it.
+  void Offer(Entry e, bool is_new = false) {
     e.key = key_ == SinkKey::kMotion    ? e.motion
             : key_ == SinkKey::kKeypose ? static_cast<std::int64_t>(e.point / kViewCount)
                                         : static_cast<std::int64_t>(e.point);
     int slot = count_;  // where the new entry would start before sifting up
     int same_motion = 0, motion_worst = -1;
-    for (int i = 0; i < count_; ++i) {
+    for (int i = 0; i < count_ && !is_new; ++i) {
       if (entry_[i].motion == e.motion) {
         ++same_motion;
         motion_worst = i;  // entries are sorted: the last one seen is the motion's worst
@@ -502,10 +504,14 @@ class RadiusSink final : public ResultSink {
         found_(found),
         count_(count) {}
   void Add(float d2, std::uint32_t point) override {
-    nearest_.Add(d2, point);
+    // Every point the nearest k could hold is in the record (d2 < their k-th <= Limit), so the
+    // record says whether the point is new to them, or already there at least as near.
+    const float seen = d2_[point];
+    if (d2 >= seen) return;
+    nearest_.Add(d2, point, seen == kInf);
     if (d2 > Limit()) return;
-    if (d2_[point] == kInf) found_[(*count_)++] = point;
-    d2_[point] = std::min(d2_[point], d2);
+    if (seen == kInf) found_[(*count_)++] = point;
+    d2_[point] = d2;
   }
   // The search keeps d2 < worst, the record d2 <= Limit().
   float WorstDistSq() const override { return std::nextafter(Limit(), kInf); }

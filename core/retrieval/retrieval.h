@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Query side of METHOD.md §5: a sketched posture (12 joints, y up) -> its descriptors under the
-// four left/right labellings -> the nearest index points -> candidates, and ordered sequences
-// of sketches -> motions (the paper's Algorithm 1, as dynamic programming).
+// four left/right labellings -> the nearest index points -> (by default) a pool of them
+// re-ranked by the fine measure -> candidates, and ordered sequences of sketches -> motions
+// (the paper's Algorithm 1, as dynamic programming over every motion that could hold them).
+// The two stages and their measured choices: RETRIEVAL.md beside this file.
 //
 // Init() allocates (index build). After it the engine is immutable: PrepareQuery(),
 // QueryPosture() and QuerySequence() are const and never allocate, so threads may share one
