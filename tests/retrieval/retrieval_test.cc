@@ -318,17 +318,22 @@ TEST_F(RetrievalTest, MorePicksThanSketchSlotsAreRefusedNotOverflowed) {
   ASSERT_EQ(engine_->PrepareQuery(KeyposeSeenFrom(45, 1), &seq[1]), QueryStatus::kOk);
   std::array<SequenceMatch, 4> out;
   QueryStatus status;
-  for (std::size_t count : {9u, 513u, 2000u}) {
-    const std::vector<Pick> picks(count, Pick{0, 40 * 8});
-    EXPECT_EQ(engine_->QuerySequence(seq, picks, SequenceOptions{}, *scratch_, out, &status), 0);
-    EXPECT_EQ(status, QueryStatus::kTooManyPicks) << count;
+  for (const auto method :
+       {QueryOptions::RankMethod::kDescriptor, QueryOptions::RankMethod::kReranked}) {
+    SequenceOptions o;
+    o.method = method;
+    for (std::size_t count : {9u, 513u, 2000u}) {
+      const std::vector<Pick> picks(count, Pick{0, 40 * 8});
+      EXPECT_EQ(engine_->QuerySequence(seq, picks, o, *scratch_, out, &status), 0);
+      EXPECT_EQ(status, QueryStatus::kTooManyPicks) << count;
+    }
+    // kMaxSequence picks (repeats of one) are fine and pin the motion.
+    const std::vector<Pick> eight(kMaxSequence, Pick{0, 40 * 8});
+    ASSERT_EQ(engine_->QuerySequence(seq, eight, o, *scratch_, out, &status), 1);
+    EXPECT_EQ(status, QueryStatus::kOk);
+    EXPECT_EQ(out[0].motion, 2);
+    EXPECT_EQ(out[0].keypose[0], 40);
   }
-  // kMaxSequence picks (repeats of one) are fine and pin the motion.
-  const std::vector<Pick> eight(kMaxSequence, Pick{0, 40 * 8});
-  ASSERT_EQ(engine_->QuerySequence(seq, eight, SequenceOptions{}, *scratch_, out, &status), 1);
-  EXPECT_EQ(status, QueryStatus::kOk);
-  EXPECT_EQ(out[0].motion, 2);
-  EXPECT_EQ(out[0].keypose[0], 40);
 }
 
 TEST_F(RetrievalTest, AnEmptyScratchIsRefused) {
