@@ -115,7 +115,7 @@ const char* QueryStatusMessage(QueryStatus status) {
     case QueryStatus::kTooManyPicks:
       return "a sequence has at most 8 picks";
     case QueryStatus::kBadScratch:
-      return "query scratch too small for this engine (make it with Engine::MakeScratch)";
+      return "query scratch does not fit this engine (make it with Engine::MakeScratch)";
   }
   return "unknown query status";
 }

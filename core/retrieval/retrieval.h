@@ -103,15 +103,16 @@ enum class QueryStatus : std::uint8_t {
   kBadOptions,
   kTooManySketches,
   kTooManyPicks,  // more than kMaxSequence picks
-  kBadScratch,    // the scratch is smaller than this engine's MakeScratch() makes
+  kBadScratch,    // the scratch was not made for this engine's bundle (MakeScratch())
 };
 const char* QueryStatusMessage(QueryStatus status);
 
 class Engine;
 
-// Working memory of one sequence query at a time: per sketch, per (key posture, view) of the
-// motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle's largest
-// motion); owned by the caller, who keeps one per thread and passes it to every query.
+// Working memory of one sequence query at a time: per sketch, the points found and the costs
+// of the motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle:
+// about 64 bytes per index point, 1.2 MB for the default bundle); owned by the caller, who
+// keeps one per thread and passes it to every query.
 class QueryScratch {
  public:
   QueryScratch() = default;  // empty: fits no engine until assigned from MakeScratch()
