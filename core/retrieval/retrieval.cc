@@ -262,6 +262,20 @@ float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelli
 
 namespace {
 
+// The four labellings of `query` into one sink, which keeps each key's best.
+template <int N>
+void SearchLabellings(const PostureIndex& index, const SketchQuery& query, bool brute_force,
+                      BestSink<N>& sink) {
+  for (int l = 0; l < kLabellingCount; ++l) {
+    sink.set_labelling(l);
+    if (brute_force) {
+      index.SearchBruteForce(query.features[l].data(), sink);
+    } else {
+      index.Search(query.features[l].data(), sink);
+    }
+  }
+}
+
 void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
                     Candidate* c) {
   c->point = e.point;
@@ -286,14 +300,7 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
   // One sink across the four labellings: it keeps each point's (or motion's) best.
   BestSink<kMaxTopK> sink(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
                           point_motion_.data());
-  for (int l = 0; l < kLabellingCount; ++l) {
-    sink.set_labelling(l);
-    if (options.brute_force) {
-      index_.SearchBruteForce(query.features[l].data(), sink);
-    } else {
-      index_.Search(query.features[l].data(), sink);
-    }
-  }
+  SearchLabellings(index_, query, options.brute_force, sink);
   for (int i = 0; i < sink.count(); ++i) WriteCandidate(*bundle_, sink.entry(i), false, &out[i]);
   return sink.count();
 }
@@ -306,14 +313,7 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   // holds k motions to choose from.
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
-  for (int l = 0; l < kLabellingCount; ++l) {
-    pool.set_labelling(l);
-    if (options.brute_force) {
-      index_.SearchBruteForce(query.features[l].data(), pool);
-    } else {
-      index_.Search(query.features[l].data(), pool);
-    }
-  }
+  SearchLabellings(index_, query, options.brute_force, pool);
   // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
   // small and FitView's bound skips most of the rest.
   BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
