@@ -40,18 +40,20 @@ class BestSink final : public ResultSink {
       : k_(std::min(k, N)), key_(key), cap_(cap), point_motion_(point_motion) {}
   void set_labelling(int l) { labelling_ = l; }
 
-  void Add(float d2, std::uint32_t point) override {
-    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}});
+  void Add(float d2, std::uint32_t point) override { Add(d2, point, false); }
+  void Add(float d2, std::uint32_t point, bool is_new) {
+    Offer({d2, point, point_motion_[point], labelling_, 0, d2, ViewFit{}}, is_new);
   }
   // The four labellings offer the same point up to four times, and a key posture or motion
-  // comes in several points: each key is kept once, at its best.
-  void Offer(Entry e) {
+  // comes in several points: each key is kept once, at its best. `is_new`: the caller knows
+  // that the key is not held (no cap), which skips the scan for it.
+  void Offer(Entry e, bool is_new = false) {
     e.key = key_ == SinkKey::kMotion    ? e.motion
             : key_ == SinkKey::kKeypose ? static_cast<std::int64_t>(e.point / kViewCount)
                                         : static_cast<std::int64_t>(e.point);
     int slot = count_;  // where the new entry would start before sifting up
     int same_motion = 0, motion_worst = -1;
-    for (int i = 0; i < count_; ++i) {
+    for (int i = 0; i < count_ && !is_new; ++i) {
       if (entry_[i].motion == e.motion) {
         ++same_motion;
         motion_worst = i;  // entries are sorted: the last one seen is the motion's worst
@@ -113,7 +115,7 @@ const char* QueryStatusMessage(QueryStatus status) {
     case QueryStatus::kTooManyPicks:
       return "a sequence has at most 8 picks";
     case QueryStatus::kBadScratch:
-      return "query scratch too small for this engine (make it with Engine::MakeScratch)";
+      return "query scratch does not fit this engine (make it with Engine::MakeScratch)";
   }
   return "unknown query status";
 }
@@ -260,6 +262,20 @@ float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelli
 
 namespace {
 
+// The four labellings of `query` into one sink, which keeps each key's best.
+template <int N>
+void SearchLabellings(const PostureIndex& index, const SketchQuery& query, bool brute_force,
+                      BestSink<N>& sink) {
+  for (int l = 0; l < kLabellingCount; ++l) {
+    sink.set_labelling(l);
+    if (brute_force) {
+      index.SearchBruteForce(query.features[l].data(), sink);
+    } else {
+      index.Search(query.features[l].data(), sink);
+    }
+  }
+}
+
 void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
                     Candidate* c) {
   c->point = e.point;
@@ -284,14 +300,7 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
   // One sink across the four labellings: it keeps each point's (or motion's) best.
   BestSink<kMaxTopK> sink(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
                           point_motion_.data());
-  for (int l = 0; l < kLabellingCount; ++l) {
-    sink.set_labelling(l);
-    if (options.brute_force) {
-      index_.SearchBruteForce(query.features[l].data(), sink);
-    } else {
-      index_.Search(query.features[l].data(), sink);
-    }
-  }
+  SearchLabellings(index_, query, options.brute_force, sink);
   for (int i = 0; i < sink.count(); ++i) WriteCandidate(*bundle_, sink.entry(i), false, &out[i]);
   return sink.count();
 }
@@ -304,14 +313,7 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   // holds k motions to choose from.
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
-  for (int l = 0; l < kLabellingCount; ++l) {
-    pool.set_labelling(l);
-    if (options.brute_force) {
-      index_.SearchBruteForce(query.features[l].data(), pool);
-    } else {
-      index_.Search(query.features[l].data(), pool);
-    }
-  }
+  SearchLabellings(index_, query, options.brute_force, pool);
   // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
   // small and FitView's bound skips most of the rest.
   BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
@@ -502,10 +504,14 @@ class RadiusSink final : public ResultSink {
         found_(found),
         count_(count) {}
   void Add(float d2, std::uint32_t point) override {
-    nearest_.Add(d2, point);
+    // Every point the nearest k could hold is in the record (d2 < their k-th <= Limit), so the
+    // record says whether the point is new to them, or already there at least as near.
+    const float seen = d2_[point];
+    if (d2 >= seen) return;
+    nearest_.Add(d2, point, seen == kInf);
     if (d2 > Limit()) return;
-    if (d2_[point] == kInf) found_[(*count_)++] = point;
-    d2_[point] = std::min(d2_[point], d2);
+    if (seen == kInf) found_[(*count_)++] = point;
+    d2_[point] = d2;
   }
   // The search keeps d2 < worst, the record d2 <= Limit().
   float WorstDistSq() const override { return std::nextafter(Limit(), kInf); }

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Query side of docs/METHOD.md §5: a sketched posture (12 joints, y up) -> its descriptors under the
-// four left/right labellings -> the nearest index points -> candidates, and ordered sequences
-// of sketches -> motions (the paper's Algorithm 1, as dynamic programming).
+// four left/right labellings -> the nearest index points -> (by default) a pool of them
+// re-ranked by the fine measure -> candidates, and ordered sequences of sketches -> motions
+// (the paper's Algorithm 1, as dynamic programming over every motion that could hold them).
+// The two stages and their measured choices: RETRIEVAL.md beside this file.
 //
 // Init() allocates (index build). After it the engine is immutable: PrepareQuery(),
 // QueryPosture() and QuerySequence() are const and never allocate, so threads may share one
@@ -101,15 +103,16 @@ enum class QueryStatus : std::uint8_t {
   kBadOptions,
   kTooManySketches,
   kTooManyPicks,  // more than kMaxSequence picks
-  kBadScratch,    // the scratch is smaller than this engine's MakeScratch() makes
+  kBadScratch,    // the scratch was not made for this engine's bundle (MakeScratch())
 };
 const char* QueryStatusMessage(QueryStatus status);
 
 class Engine;
 
-// Working memory of one sequence query at a time: per sketch, per (key posture, view) of the
-// motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle's largest
-// motion); owned by the caller, who keeps one per thread and passes it to every query.
+// Working memory of one sequence query at a time: per sketch, the points found and the costs
+// of the motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle:
+// about 64 bytes per index point, 1.2 MB for the default bundle); owned by the caller, who
+// keeps one per thread and passes it to every query.
 class QueryScratch {
  public:
   QueryScratch() = default;  // empty: fits no engine until assigned from MakeScratch()

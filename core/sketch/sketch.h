@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Strokes -> joints (METHOD.md §5, widened by issue 11): turns a visitor's stick figure of 3 to 7
+// Strokes -> joints (docs/METHOD.md §5 and §7): turns a visitor's stick figure of 3 to 7
 // strokes into a labelled 2D posture of the 12-joint skeleton. Fixed-size: nothing here
 // allocates, reads a clock or a file. The accepted drawing habits, with pictures, and the
 // refusals are specified in SKETCH.md beside this file (labelling version
