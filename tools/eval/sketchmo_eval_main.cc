@@ -391,7 +391,8 @@ bool RunTuning(Run* run) {
     Bundle b;
     double secs = 0;
     if (!BuildAndLoad(run->cx, v.o, "tune", &b, &secs, &run->error)) return false;
-    auto m = Method::FromBundle(v.option + " " + v.setting, &b, &run->error);
+    auto m = Method::FromBundle(v.option + " " + v.setting, &b, &run->error,
+                                    kDefaultRows[0].ranking);
     if (!m) return false;
     const MethodResult r = RunLogged(m.get(), *run);
     TuneRow row{v.option, v.setting, {}, secs, {}};
@@ -403,7 +404,7 @@ bool RunTuning(Run* run) {
 
 // The default method on queries drawn with another simulator setting (same frames and views).
 bool RunWithSimulator(Run* run, const SimulatorParams& p, const std::string& what, TuneRow* row) {
-  auto m = Method::FromBundle("default", &run->bundle, &run->error);
+  auto m = Method::FromBundle("default", &run->bundle, &run->error, kDefaultRows[0].ranking);
   if (!m) return false;
   EvalOptions o = run->eo;
   o.sim = p;
