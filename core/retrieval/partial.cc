@@ -50,21 +50,11 @@ class TopK {
 
 bool PartialMatcher::Init(const Bundle* bundle, std::string* error) {
   bundle_ = bundle;
+  if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
   const std::size_t n = bundle->point_count();
-  if (n != bundle->keyposes.size() * kViewCount) {
-    *error = "bundle points are not " + std::to_string(kViewCount) + " views per key posture";
-    return false;
-  }
   projected_.assign(n * 2 * kJointCount, 0.0f);
-  point_motion_.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
     const std::size_t kp = p / kViewCount;
-    if (bundle->point_keypose[p] != static_cast<std::int32_t>(kp) ||
-        bundle->point_view[p] != p % kViewCount + 1) {
-      *error = "bundle point " + std::to_string(p) + " is out of key posture/view order";
-      return false;
-    }
-    point_motion_[p] = bundle->keyposes[kp].motion;
     const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(kp)),
                                     ViewAzimuth(bundle->point_view[p]));
     for (int j = 0; j < kJointCount; ++j) {

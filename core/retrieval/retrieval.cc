@@ -120,29 +120,35 @@ const char* QueryStatusMessage(QueryStatus status) {
   return "unknown query status";
 }
 
+bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
+                        std::string* error) {
+  const std::size_t n = bundle.point_count();
+  if (n != bundle.keyposes.size() * kViewCount) {
+    *error = "bundle points are not " + std::to_string(kViewCount) + " views per key posture";
+    return false;
+  }
+  point_motion->resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::size_t kp = p / kViewCount;
+    if (bundle.point_keypose[p] != static_cast<std::int32_t>(kp) ||
+        bundle.point_view[p] != p % kViewCount + 1) {
+      *error = "bundle point " + std::to_string(p) + " is out of key posture/view order";
+      return false;
+    }
+    (*point_motion)[p] = bundle.keyposes[kp].motion;
+  }
+  return true;
+}
+
 bool Engine::Init(const Bundle* bundle, std::string* error) {
   bundle_ = bundle;
   if (PrepareQuantiser(bundle->params, &quantiser_) != DescriptorStatus::kOk) {
     *error = "bundle descriptor parameters are out of range";
     return false;
   }
-  // FORMAT.md stores points key posture by key posture, views 1..8 in order; the sequence
-  // search relies on it to find a (key posture, view) without a lookup table.
+  // The sequence search finds a (key posture, view) from its point id without a lookup table.
+  if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
   const std::size_t n = bundle->point_count();
-  if (n != bundle->keyposes.size() * kViewCount) {
-    *error = "bundle points are not 8 views per key posture";
-    return false;
-  }
-  point_motion_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::size_t kp = p / kViewCount;
-    if (bundle->point_keypose[p] != static_cast<std::int32_t>(kp) ||
-        bundle->point_view[p] != p % kViewCount + 1) {
-      *error = "bundle point " + std::to_string(p) + " is out of key posture/view order";
-      return false;
-    }
-    point_motion_[p] = bundle->keyposes[kp].motion;
-  }
   const int dims = bundle->dims;
   // Principal axes of the index points (see Rotate); on the default bundle this alone took the
   // query's p99 from 3.7 ms to 0.84 ms. The axes only steer the search (any orthonormal basis

@@ -109,6 +109,11 @@ const char* QueryStatusMessage(QueryStatus status);
 
 class Engine;
 
+// Checks that `bundle` stores its points as FORMAT.md orders them (point id = key posture * 8
+// + view - 1) and gives each point's motion. False with *error otherwise (allocates).
+bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
+                        std::string* error);
+
 // Working memory of one sequence query at a time: per sketch, the points found and the costs
 // of the motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle:
 // about 64 bytes per index point, 1.2 MB for the default bundle); owned by the caller, who
@@ -119,6 +124,11 @@ class QueryScratch {
 
  private:
   friend class Engine;
+
+// Checks that `bundle` stores its points as FORMAT.md orders them (point id = key posture * 8
+// + view - 1) and gives each point's motion. False with *error otherwise (allocates).
+bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
+                        std::string* error);
   int max_keyposes_ = 0;  // the longest motion it fits
   std::size_t points_ = 0, motions_ = 0;  // the bundle it fits
   std::vector<float> cost_, best_;
