@@ -496,9 +496,14 @@ struct Hypothesis {
   int limb_count = 0;
 };
 
-// A loop or scribble small enough to be the head of a body line of this size.
-bool IsHeadCandidate(const StrokeShape& shape, double head_size_px) {
-  return shape.kind == Kind::kHeadShape && shape.diagonal <= head_size_px;
+// A loop or scribble small enough to be the head of this body line. The body is measured on to
+// the head's centre, as AttachHead() does: a body line that starts at the loop's edge is
+// shorter than the body by about the loop's radius, and a short torso (a figure bent towards
+// the viewer) would otherwise lose its own head.
+bool IsHeadCandidate(const StrokeShape& shape, const StrokeShape& body,
+                     const SketchParams& params) {
+  return shape.kind == Kind::kHeadShape &&
+         shape.diagonal <= params.head_size_fraction * (body.length + shape.radius);
 }
 
 // Puts the head on the frame: stroke `head` (a loop or scribble) when it is not -1, refused as
@@ -541,9 +546,8 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     if (h.limb_count == kLimbCount) {
       // One too many: when a head-sized loop or scribble is among them, it is a second head.
       h.status = SketchStatus::kTooManyLines;
-      const double head_size_px = params.head_size_fraction * d.shape[body].length;
       for (int t = 0; t < d.count; ++t) {
-        if (t != body && t != head && IsHeadCandidate(d.shape[t], head_size_px)) {
+        if (t != body && t != head && IsHeadCandidate(d.shape[t], d.shape[body], params)) {
           h.status = SketchStatus::kExtraHead;
           h.bad = t;
         }
@@ -555,34 +559,44 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   const int n = d.n;
   const Point2* p = d.points[body].data();
   const double body_len = d.shape[body].length;
-  const double min_limb = std::max(params.min_limb_length_px, params.min_limb_fraction * body_len);
-  const double far_px = params.attach_far_fraction * body_len;
-  const double ambiguity_px = params.ambiguity_fraction * body_len;
+  const double head_far_px = params.attach_far_fraction * body_len;
 
   // Reading 0: the head is where the body line starts; reading 1: where it ends.
   std::array<Frame, 2> frames = {BodyFrame(p, n, body_len, true), BodyFrame(p, n, body_len, false)};
   std::array<SketchStatus, 2> head_status{};
   std::array<int, 2> head_bad = {head, head};
   for (int r = 0; r < 2; ++r)
-    head_status[r] =
-        PlaceHead(d, body, head, far_px, params.head_dot_reach_fraction * body_len, &frames[r]);
+    head_status[r] = PlaceHead(d, body, head, head_far_px,
+                               params.head_dot_reach_fraction * body_len, &frames[r]);
   if (head >= 0 && (head_status[0] == SketchStatus::kOk || head_status[1] == SketchStatus::kOk))
     ++h.attached;
+
+  // The lengths that scale with the body, per reading, of the body as read: from the pelvis on
+  // to the head's centre (Frame::length). Without a head shape that is the body line's length
+  // (labelling version 1); a body line that starts at a head loop's edge is shorter than the
+  // figure's body by about the loop's radius, and its arms would be held to a tighter reach.
+  std::array<double, 2> min_limb{}, far_px{}, ambiguity_px{};
+  for (int r = 0; r < 2; ++r) {
+    const double len = frames[r].length;
+    min_limb[r] = std::max(params.min_limb_length_px, params.min_limb_fraction * len);
+    far_px[r] = params.attach_far_fraction * len;
+    ambiguity_px[r] = params.ambiguity_fraction * len;
+  }
 
   // Lines near no anchor of either reading fit nowhere.
   std::array<std::array<RoleFit, kLimbCount>, 2> fits{};
   int far_line = -1;
   for (int i = 0; i < h.limb_count; ++i) {
     const int s = h.limbs[i];
-    double nearest = far_px * 2.0 + 1.0;
+    bool near = false;
     for (int r = 0; r < 2; ++r) {
       const RoleFit& fit = fits[r][i] =
           FitRoles(d.points[s].data(), d.arc[s].data(), n, d.shape[s].whole, frames[r].neck,
-                   frames[r].pelvis, min_limb, far_px);
+                   frames[r].pelvis, min_limb[r], far_px[r]);
       for (int role = 0; role < kRoleCount; ++role)
-        if (fit.possible[role]) nearest = std::min(nearest, fit.cost[role]);
+        if (fit.possible[role] && fit.cost[role] <= far_px[r]) near = true;
     }
-    if (nearest <= far_px) {
+    if (near) {
       ++h.attached;
     } else if (far_line < 0) {
       far_line = s;
@@ -595,8 +609,9 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   };
   if (head_status[0] != SketchStatus::kOk && head_status[1] != SketchStatus::kOk)
     return fail(SketchStatus::kHeadFarFromBody, head);
+  const double shortest_limb = std::min(min_limb[0], min_limb[1]);
   for (int i = 0; i < h.limb_count; ++i)
-    if (!(d.shape[h.limbs[i]].length >= min_limb))
+    if (!(d.shape[h.limbs[i]].length >= shortest_limb))
       return fail(SketchStatus::kStrokeTooShort, h.limbs[i]);
   if (far_line >= 0) return fail(SketchStatus::kStrokeFarFromBody, far_line);
 
@@ -608,7 +623,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     const Point2 axis = Sub(r.frame.head, r.frame.pelvis);
     const double axis_len = std::hypot(axis.x, axis.y);
     const double downward = axis_len > 0.0 ? 0.5 * (1.0 + axis.y / axis_len) : 0.5;  // y down
-    return (r.cost + r.split.pairs * params.pair_penalty_fraction * body_len) /
+    return (r.cost + r.split.pairs * params.pair_penalty_fraction * r.frame.length) /
                std::max(d.extent, 1e-9) +
            params.body_bend_penalty * bend + params.upside_down_penalty * downward;
   };
@@ -621,7 +636,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
       continue;
     }
     readings[r] =
-        Evaluate(h.limbs, h.limb_count, frames[r], fits[r], ambiguity_px, far_px, complete);
+        Evaluate(h.limbs, h.limb_count, frames[r], fits[r], ambiguity_px[r], far_px[r], complete);
   }
   const bool valid0 = readings[0].status == SketchStatus::kOk;
   const bool valid1 = readings[1].status == SketchStatus::kOk;
@@ -650,7 +665,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   h.reading = readings[chosen];
   const Split& split = h.reading.split;
   for (int i = 0; i < h.limb_count; ++i)
-    if (h.reading.fits[i].cost[split.role[i]] > far_px)
+    if (h.reading.fits[i].cost[split.role[i]] > far_px[chosen])
       return fail(SketchStatus::kStrokeFarFromBody, h.limbs[i]);
   h.score = score_of(h.reading);
   return h;
@@ -667,17 +682,21 @@ Hypothesis Understand(const Drawing& d, const SketchParams& params, bool complet
   for (int s = 0; s < d.count; ++s) {
     if (d.shape[s].kind != Kind::kLine) continue;
     if (longest_line < 0 || d.shape[s].length > d.shape[longest_line].length) longest_line = s;
-    if (!(d.shape[s].length >= params.min_body_length_px)) continue;
-    const double head_size_px = params.head_size_fraction * d.shape[s].length;
+    // The body is measured on to a head shape's centre: a line that starts at a head loop's
+    // edge may be the body of a figure whose torso is short (seen from above, bent over).
+    const bool long_enough = d.shape[s].length >= params.min_body_length_px;
     for (int head = -1; head < d.count; ++head) {
-      if (head >= 0 && !IsHeadCandidate(d.shape[head], head_size_px)) continue;
+      if (head < 0 ? !long_enough
+                   : !IsHeadCandidate(d.shape[head], d.shape[s], params) ||
+                         !(d.shape[s].length + d.shape[head].radius >= params.min_body_length_px))
+        continue;
       Hypothesis h = TryBody(d, s, head, params, complete);
       if (h.status == SketchStatus::kOk) {
         if (!have_best || h.score < best.score) best = h, have_best = true;
         continue;
       }
       // A head-sized loop or scribble that fits no limb role is a head in the wrong place.
-      if (h.bad >= 0 && h.bad != h.body && IsHeadCandidate(d.shape[h.bad], head_size_px) &&
+      if (h.bad >= 0 && h.bad != h.body && IsHeadCandidate(d.shape[h.bad], d.shape[s], params) &&
           (h.status == SketchStatus::kStrokeFarFromBody ||
            h.status == SketchStatus::kTooManyLines)) {
         h.status = SketchStatus::kExtraHead;

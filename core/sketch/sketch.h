@@ -9,7 +9,8 @@
 // - one body line from the head to the pelvis (required);
 // - a head: a closed or nearly closed loop, a filled dot or a scribble at the body's head end
 //   (optional; without it the head is the body line's end). The body may start at the loop's
-//   edge: the head is the loop's centre;
+//   edge: the head is the loop's centre, and the body is measured on to it (its length decides
+//   which shapes are small enough to be its head, and the fractions "of the body" below);
 // - two arms from the Neck point of the body, as two strokes or as one stroke through the
 //   Neck; two legs from the Pelvis end, as two strokes or as one inverted V with its apex there;
 // - tiny dots elsewhere, and scribbles inside the head, which are ignored.
@@ -146,8 +147,9 @@ struct SketchParams {
   // and round: closed by its chord, it covers at least loop_fill of the ellipse inscribed in its
   // bounding box (a circle or an oval about 1, a triangle 0.64). A scribble is dense: its length
   // at least scribble_density times its bounding-box diagonal. A loop or scribble is a head
-  // candidate when its diagonal is at most head_size_fraction of the body's length, otherwise
-  // it is read as a limb (two arms with the hands together make a loop too).
+  // candidate when its diagonal is at most head_size_fraction of the body's length on to its
+  // centre (the body line's length plus its radius), otherwise it is read as a limb (two arms
+  // with the hands together make a loop too).
   double dot_fraction = 0.04;
   double loop_gap_fraction = 0.35;
   double loop_fill = 0.7;

@@ -751,6 +751,66 @@ TEST(SketchNatural, HeadLoopShapes) {
   ExpectJoints(s, want);
 }
 
+// A figure seen from above or bent towards the viewer has a short torso, and the body line
+// that starts at its head loop's edge is shorter still, by the loop's radius. Measured against
+// the line alone, the loop was too big to be its head (then a limb or a second head, and the
+// figure refused: kHeadFarFromBody here, kLimbsAmbiguous or kStrokeFarFromBody in the
+// evaluation's head-loop habit), and a line under min_body_length_px no body at all. The body
+// is measured on to the loop's centre.
+TEST(SketchNatural, HeadLoopOnAShortTorso) {
+  struct Figure {
+    Point2 pelvis, head;
+    double radius;
+  };
+  // The loop's diagonal (68 px) is over the body line (56 px); the body line (34 px) is under
+  // min_body_length_px (40), the body on to the loop's centre (50 px) is not.
+  const std::array<Figure, 2> figures = {Figure{{500, 500}, {500, 420}, 24},
+                                         Figure{{500, 480}, {500, 430}, 16}};
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    const Figure& f = figures[k];
+    const double body = f.pelvis.y - f.head.y;  // pelvis -> head centre, straight up
+    const Point2 neck{f.pelvis.x, f.pelvis.y - kNeckFraction * body};
+    const Point2 spine{f.pelvis.x, f.pelvis.y - kSpineFraction * body};
+    // Arms from a few pixels off the neck (the attachment gap), legs long and from the pelvis.
+    const Point2 root{neck.x + 3, neck.y + 4};
+    const Point2 l_hand{neck.x + 75, neck.y + 30}, r_hand{neck.x - 70, neck.y + 40};
+    const Point2 l_elbow{neck.x + 40, neck.y - 5};
+    const Point2 l_foot{f.pelvis.x + 45, f.pelvis.y + 150},
+        r_foot{f.pelvis.x - 40, f.pelvis.y + 150};
+    const Point2 l_knee{f.pelvis.x + 35, f.pelvis.y + 75};
+    const std::vector<Stroke> strokes = {
+        Loop(f.head, f.radius, 1.2, true, 0.95), Dense({{f.head.x, f.head.y + f.radius}, f.pelvis}),
+        Dense({root, l_elbow, l_hand}),          Dense({root, r_hand}),
+        Dense({f.pelvis, l_knee, l_foot}),       Dense({f.pelvis, r_foot})};
+    LabelledSketch s;
+    ASSERT_EQ(Label(strokes, &s), SketchStatus::kOk) << k;
+    EXPECT_EQ(s.head_stroke, 0) << k;
+    EXPECT_EQ(s.head_shape, HeadShape::kLoop) << k;
+    EXPECT_EQ(s.body_stroke, 1) << k;
+    EXPECT_EQ(s.stroke_for_limb[kLArm], 2) << k;
+    EXPECT_EQ(s.stroke_for_limb[kRArm], 3) << k;
+    EXPECT_EQ(s.stroke_for_limb[kLLeg], 4) << k;
+    EXPECT_EQ(s.stroke_for_limb[kRLeg], 5) << k;
+    ExpectConsistent(s, 6);
+    // In joint order; the tolerances of the reference figure with a shape head.
+    const std::array<Point2, kJointCount> drawn = {f.pelvis,
+                                                   spine,
+                                                   neck,
+                                                   f.head,
+                                                   l_elbow,
+                                                   l_hand,
+                                                   Mid(root, r_hand),
+                                                   r_hand,
+                                                   l_knee,
+                                                   l_foot,
+                                                   Mid(f.pelvis, r_foot),
+                                                   r_foot};
+    Expected want = ShapeHeadJoints();
+    for (int j = 0; j < kJointCount; ++j) want.joints[j] = Up(drawn[j]);
+    ExpectJoints(s, want);
+  }
+}
+
 TEST(SketchNatural, HeadDotAndScribble) {
   const Expected want = ShapeHeadJoints();
   // A filled dot of radius 3 (a tight spiral) touching the body's top end.
