@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/projection/projection.h"
+#include "core/retrieval/best_sink.h"
 #include "core/sketch/sketch.h"
 
 namespace sketchmo {
@@ -18,32 +19,6 @@ struct PartialSketch {
   std::uint16_t mask = 0;                  // joints drawn, in the labelling's joint order
   int n = 0;
   double norm_sq = 0;
-};
-
-// Keeps the best k candidates, one per motion, sorted by `fine` (ascending).
-class TopK {
- public:
-  explicit TopK(std::span<Candidate> out) : out_(out) {}
-  float worst() const {
-    return size_ < static_cast<int>(out_.size()) ? std::numeric_limits<float>::infinity()
-                                                 : out_[static_cast<std::size_t>(size_ - 1)].fine;
-  }
-  // Motions arrive one at a time with their best point, so no motion is offered twice.
-  void Offer(const Candidate& c) {
-    if (!(c.fine < worst())) return;
-    int i = std::min(size_, static_cast<int>(out_.size()) - 1);
-    while (i > 0 && out_[static_cast<std::size_t>(i - 1)].fine > c.fine) {
-      out_[static_cast<std::size_t>(i)] = out_[static_cast<std::size_t>(i - 1)];
-      --i;
-    }
-    out_[static_cast<std::size_t>(i)] = c;
-    size_ = std::min(size_ + 1, static_cast<int>(out_.size()));
-  }
-  int size() const { return size_; }
-
- private:
-  std::span<Candidate> out_;
-  int size_ = 0;
 };
 
 }  // namespace
@@ -98,55 +73,53 @@ int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,
     if (!(ps.norm_sq > 0)) return 0;
   }
 
-  TopK top(out);
+  // One entry per motion at its best point; the ranking distance is the measure itself.
+  detail::BestSink<kMaxTopK> top(static_cast<int>(out.size()), detail::SinkKey::kMotion,
+                                 point_motion_.data());
   const std::size_t n = point_count();
-  std::size_t p = 0;
-  while (p < n) {
-    // One motion's points are contiguous (FORMAT.md orders key postures by motion).
-    const std::int32_t motion = point_motion_[p];
-    Candidate best;
-    best.fine = std::numeric_limits<float>::infinity();
-    for (; p < n && point_motion_[p] == motion; ++p) {
-      const float* q = &projected_[p * 2 * kJointCount];
-      for (int l = 0; l < kLabellingCount; ++l) {
-        const PartialSketch& ps = labelled[static_cast<std::size_t>(l)];
-        // Similarity Procrustes of the pose's drawn joints onto the sketch's: with the sketch
-        // centred, a = sum s.q and b = sum s x q need no centring of q; the residual is
-        // |s|^2 - (a^2 + b^2) / |q - mean q|^2.
-        float sx = 0, sy = 0, qq = 0, a = 0, b = 0;
-        for (int j = 0; j < kJointCount; ++j) {
-          if (!(ps.mask >> j & 1u)) continue;
-          const float x = q[2 * j], y = q[2 * j + 1];
-          const float u = ps.s[static_cast<std::size_t>(2 * j)],
-                      v = ps.s[static_cast<std::size_t>(2 * j + 1)];
-          sx += x;
-          sy += y;
-          qq += x * x + y * y;
-          a += u * x + v * y;
-          b += v * x - u * y;
-        }
-        const double q_norm = qq - (double{sx} * sx + double{sy} * sy) / ps.n;
-        const double residual =
-            q_norm > 1e-12 ? std::max(0.0, ps.norm_sq - (double{a} * a + double{b} * b) / q_norm)
-                           : ps.norm_sq;
-        // RMS over the drawn joints, relative to the sketch's own RMS spread: scale-free.
-        const float fine = static_cast<float>(std::sqrt(residual / ps.norm_sq));
-        if (fine < best.fine) {
-          best.fine = fine;
-          best.point = static_cast<std::uint32_t>(p);
-          best.labelling = l;
-        }
+  for (std::size_t p = 0; p < n; ++p) {
+    const float* q = &projected_[p * 2 * kJointCount];
+    for (int l = 0; l < kLabellingCount; ++l) {
+      const PartialSketch& ps = labelled[static_cast<std::size_t>(l)];
+      // Similarity Procrustes of the pose's drawn joints onto the sketch's: with the sketch
+      // centred, a = sum s.q and b = sum s x q need no centring of q; the residual is
+      // |s|^2 - (a^2 + b^2) / |q - mean q|^2.
+      float sx = 0, sy = 0, qq = 0, a = 0, b = 0;
+      for (int j = 0; j < kJointCount; ++j) {
+        if (!(ps.mask >> j & 1u)) continue;
+        const float x = q[2 * j], y = q[2 * j + 1];
+        const float u = ps.s[static_cast<std::size_t>(2 * j)],
+                    v = ps.s[static_cast<std::size_t>(2 * j + 1)];
+        sx += x;
+        sy += y;
+        qq += x * x + y * y;
+        a += u * x + v * y;
+        b += v * x - u * y;
       }
+      const double q_norm = qq - (double{sx} * sx + double{sy} * sy) / ps.n;
+      const double residual =
+          q_norm > 1e-12 ? std::max(0.0, ps.norm_sq - (double{a} * a + double{b} * b) / q_norm)
+                         : ps.norm_sq;
+      // RMS over the drawn joints, relative to the sketch's own RMS spread: scale-free.
+      const float fine = static_cast<float>(std::sqrt(residual / ps.norm_sq));
+      if (!(fine < top.WorstDistSq())) continue;
+      const std::uint32_t point = static_cast<std::uint32_t>(p);
+      top.Offer({fine, point, point_motion_[p], l, 0, fine, ViewFit{}});
     }
-    if (!std::isfinite(best.fine)) continue;
-    best.keypose = static_cast<int>(best.point / kViewCount);
-    best.motion = motion;
-    best.view = static_cast<int>(best.point % kViewCount) + 1;
-    best.distance = 0;
-    best.azimuth = static_cast<float>(ViewAzimuth(best.view));
-    top.Offer(best);
   }
-  return top.size();
+  for (int i = 0; i < top.count(); ++i) {
+    const auto& e = top.entry(i);
+    Candidate& c = out[static_cast<std::size_t>(i)];
+    c = Candidate{};
+    c.point = e.point;
+    c.keypose = static_cast<int>(e.point / kViewCount);
+    c.motion = e.motion;
+    c.view = static_cast<int>(e.point % kViewCount) + 1;
+    c.labelling = e.labelling;
+    c.fine = e.d2;
+    c.azimuth = static_cast<float>(ViewAzimuth(c.view));
+  }
+  return top.count();
 }
 
 }  // namespace sketchmo

@@ -43,9 +43,8 @@ class Retriever {
                        std::span<SequenceMatch> out, QueryStatus* status) = 0;
   // Provisional candidates of a figure still being drawn: the joints of `sketch` (y up) whose
   // bit is set in `known_joints`. None by default (a retriever without the matcher).
-  virtual int Provisional(const Posture2D& sketch, std::uint16_t known_joints,
-                          std::span<Candidate> out) {
-    (void)sketch, (void)known_joints, (void)out;
+  virtual int Provisional(const Posture2D& /*sketch*/, std::uint16_t /*known_joints*/,
+                          std::span<Candidate> /*out*/) {
     return 0;
   }
 };
