@@ -241,15 +241,16 @@ void LiveKiosk::Loop() {
     last_screen = flow_->screen();
     RenderFrame(*flow_, &ttf_, &text_, frame_.get());
     presenter_->Present(frame_->data(), frame_->canvas().stride_bytes);
-    if (MonotonicUs() >= stop_at) break;  // after the frame: a slow start still shows one
-    // Pace to about 60 Hz when the driver has no vsync (dummy, some KMSDRM set-ups).
-    const std::int64_t spent = MonotonicUs() - now;
-    if (spent < 16'000) SDL_Delay(static_cast<Uint32>((16'000 - spent) / 1000));
+    // Said as soon as it is shown, so a start slower than --run-for still reports it.
     if (first_frame) {
       first_frame = false;
       std::fprintf(stderr, "sketchmo-kiosk: first frame after %.0f ms\n",
                    (MonotonicUs() - start_us_) / 1000.0);
     }
+    if (MonotonicUs() >= stop_at) break;  // after the frame: a slow start still shows one
+    // Pace to about 60 Hz when the driver has no vsync (dummy, some KMSDRM set-ups).
+    const std::int64_t spent = MonotonicUs() - now;
+    if (spent < 16'000) SDL_Delay(static_cast<Uint32>((16'000 - spent) / 1000));
   }
 }
 
