@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKETCHMO_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SKETCHMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SKETCHMO_TSAN "Build with ThreadSanitizer (tools/check --tsan: the thread tests only)" OFF)
+option(SKETCHMO_FUZZ "Build the libFuzzer harnesses (clang; tools/check --fuzz)" OFF)
 option(SKETCHMO_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Warnings for our own targets only (Debian's headers are included as SYSTEM).
@@ -25,6 +26,15 @@ endif()
 if(SKETCHMO_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+if(SKETCHMO_FUZZ)
+  # Coverage instrumentation everywhere; only the fuzz_* programs link libFuzzer's main.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SKETCHMO_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Every dependency comes from Debian's packages (see tools/lib/common.sh).

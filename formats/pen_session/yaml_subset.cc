@@ -180,7 +180,7 @@ class Parser {
       } else {
         value = Empty(l.number);
       }
-      node.map.emplace_back(std::move(key.scalar), std::move(value));
+      node.map.push_back(YamlEntry{std::move(key.scalar), std::move(value)});
     }
     return node;
   }
@@ -230,7 +230,7 @@ class Parser {
             return n;
           }
           ++*pos;
-          n.map.emplace_back(std::move(key.scalar), Flow(s, pos, line, true));
+          n.map.push_back(YamlEntry{std::move(key.scalar), Flow(s, pos, line, true)});
         } else {
           n.seq.push_back(Flow(s, pos, line, true));
         }

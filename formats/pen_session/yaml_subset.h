@@ -15,13 +15,17 @@
 
 namespace sketchmo::pen_session {
 
+struct YamlEntry;
+
 struct YamlNode {
   enum class Kind { kScalar, kMap, kSeq };
   Kind kind = Kind::kScalar;
   int line = 0;        // 1-based line where the node starts
   std::string scalar;  // kScalar ("" for an empty value)
   bool quoted = false;
-  std::vector<std::pair<std::string, YamlNode>> map;  // kMap, in file order
+  // kMap, in file order. A struct of its own, not std::pair: a pair of a type still being
+  // defined is ill-formed, and clang with libstdc++ (the fuzz build) rejects it.
+  std::vector<YamlEntry> map;
   std::vector<YamlNode> seq;                          // kSeq
 
   bool is_map() const { return kind == Kind::kMap; }
@@ -29,6 +33,11 @@ struct YamlNode {
   bool is_scalar() const { return kind == Kind::kScalar; }
   // The value of `key` in a mapping, or nullptr.
   const YamlNode* Find(std::string_view key) const;
+};
+
+struct YamlEntry {
+  std::string key;
+  YamlNode value;
 };
 
 Result<YamlNode> ParseYamlSubset(std::string_view text, std::string_view file_name);

@@ -4,9 +4,11 @@
 #include "formats/file_io/file_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -130,25 +132,29 @@ TEST_F(FileIoTest, ASymlinkAtTheOldFixedTemporaryNameIsIgnored) {
 }
 
 TEST_F(FileIoTest, AFailedWriteLeavesTheOldOutputAndNoTemporary) {
-  const std::string p = Path("sub");
-  fs::create_directories(p);
-  std::ofstream(p + "/report.json") << "old\n";
-  ::chmod(p.c_str(), 0500);  // the folder cannot take the temporary file
-  const Status s = WriteFileAtomically(p + "/report.json", "new\n");
-  ::chmod(p.c_str(), 0700);
-  if (::geteuid() == 0) {
-    // root ignores the folder's mode; use a path whose folder does not exist instead.
-    const Status missing = WriteFileAtomically(Path("nowhere/report.json"), "new\n");
-    ASSERT_FALSE(missing.ok());
-    EXPECT_NE(missing.error.find("nowhere/report.json: cannot create a temporary file"),
-              std::string::npos);
-  } else {
-    ASSERT_FALSE(s.ok());
-  }
-  EXPECT_EQ(Slurp(p + "/report.json"), "old\n");
-  int n = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(p)) ++n;
-  EXPECT_EQ(n, 1);
+  const std::string p = Path("report.json");
+  std::ofstream(p) << "old\n";
+  // A file-size limit makes the write fail half-way, for root too (a read-only folder would
+  // not stop root). SIGXFSZ ignored: write() then returns EFBIG instead of killing us.
+  struct rlimit old_limit {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old_limit;
+  small.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const Status s = WriteFileAtomically(p, std::string(1 << 20, 'x'));
+  ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error.rfind(p + ": cannot write: ", 0), 0u) << s.error;
+  EXPECT_EQ(Slurp(p), "old\n");
+  EXPECT_EQ(EntriesIn(), 1);  // the half-written temporary is gone
+
+  // A folder that does not exist: nothing to create the temporary in.
+  const Status missing = WriteFileAtomically(Path("nowhere/report.json"), "new\n");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error.find("nowhere/report.json: cannot create a temporary file"),
+            std::string::npos);
 }
 
 TEST_F(FileIoTest, EnsureDirectoryCreatesParentsAndRefusesAFile) {

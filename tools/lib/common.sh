@@ -12,10 +12,19 @@ SKETCHMO_PACKAGES=(
   libsdl2-dev libsdl2-ttf-dev libevdev-dev fonts-dejavu-core
 )
 
+# tools/check --fuzz only: clang and its libFuzzer and sanitizer runtimes.
+SKETCHMO_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
+sketchmo_install_fuzz_deps() { sketchmo_install_deps "${SKETCHMO_FUZZ_PACKAGES[@]}"; }
+
+# sketchmo_install_deps [PACKAGE...]: installs the packages (default: SKETCHMO_PACKAGES) that
+# are missing.
 sketchmo_install_deps() {
   local missing=()
   local p
-  for p in "${SKETCHMO_PACKAGES[@]}"; do
+  local wanted=("$@")
+  [ ${#wanted[@]} -eq 0 ] && wanted=("${SKETCHMO_PACKAGES[@]}")
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
       missing+=("$p")
   done
