@@ -150,7 +150,7 @@ int JointPairIndex(int a, int b) { return kPairIndex[a][b]; }
 
 DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
   bool finite = true;
-  for (const Point2& q : p) finite &= std::isfinite(q.x) & std::isfinite(q.y);
+  for (const Point2& q : p) finite = finite && std::isfinite(q.x) && std::isfinite(q.y);
   if (!finite) return DescriptorStatus::kNonFiniteInput;
 
   // Structure of arrays throughout, so that the loops vectorise with baseline SSE2.
@@ -279,7 +279,7 @@ void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q
   }
   for (int i = 0; i < kJointPairCount; ++i) {
     const double s = RoughAtan2(uy[i], ux[i]) * sectors_per_radian + n_s;
-    sector[i] = (s >= 0.0) & (s < 2.0 * n_s) ? s : 0.0;  // NaN
+    sector[i] = ((s >= 0.0) & (s < 2.0 * n_s)) ? s : 0.0;  // NaN
   }
   for (int i = 0; i < kJointPairCount; ++i) {
     const int k = static_cast<int>(sector[i]);
@@ -292,7 +292,7 @@ void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q
     const bool take_hi = (dot_hi > dot_lo) | ((dot_hi == dot_lo) & (hi < lo));
     const float cx = static_cast<float>(((take_hi ? xh : xl) + 1) / 2);
     const float cy = static_cast<float>(((take_hi ? yh : yl) + 1) / 2);
-    const bool none = (ux[i] == 0.0) & (uy[i] == 0.0);
+    const bool none = ux[i] == 0.0 && uy[i] == 0.0;
     d[kDirectionOffset + 2 * i] = none ? 0.5f : cx;
     d[kDirectionOffset + 2 * i + 1] = none ? 0.5f : cy;
   }
