@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "tools/query/query_json.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <vector>
 
 #include "core/projection/projection.h"
-#include "core/sketch/sketch.h"
 
 namespace sketchmo::query {
 namespace {
@@ -32,13 +34,74 @@ json CandidateJson(const Engine& engine, const Candidate& c) {
           {"distance", Round4(c.distance)}};
 }
 
+// Every answer is written this way: bytes that are not UTF-8 (in a parser's message quoting
+// the input) become U+FFFD instead of throwing.
+std::string Dump(const json& answer) {
+  return answer.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 json Refuse(const json& id, const std::string& why) {
   return {{"id", id}, {"ok", false}, {"error", why}};
 }
 
+std::string LinePrefix(std::uint64_t line_number) {
+  return "line " + std::to_string(line_number) + ": ";
+}
+
+// An integer field of an object, in [lo, hi]. Only an integer literal counts: 3.0 or 1e12 is a
+// float to JSON and is refused, as is a value out of range (never truncated or wrapped).
+bool ReadIntField(const json& object, const char* field, std::int64_t lo, std::int64_t hi,
+                  const std::string& where, int* out, std::string* error) {
+  const auto it = object.find(field);
+  if (it == object.end()) {
+    *error = where + ": \"" + field + "\" is missing";
+    return false;
+  }
+  bool in_range = false;
+  std::int64_t value = 0;
+  if (it->is_number_unsigned()) {
+    const std::uint64_t u = it->get<std::uint64_t>();
+    in_range = u <= static_cast<std::uint64_t>(hi);
+    if (in_range) value = static_cast<std::int64_t>(u);
+  } else if (it->is_number_integer()) {
+    value = it->get<std::int64_t>();
+    in_range = true;
+  }
+  if (!in_range || value < lo || value > hi) {
+    *error = where + ": \"" + field + "\" must be an integer in " + std::to_string(lo) + ".." +
+             std::to_string(hi);
+    return false;
+  }
+  *out = static_cast<int>(value);
+  return true;
+}
+
 }  // namespace
 
-bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error) {
+std::size_t NestingDepth(std::string_view text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;  // the escaped character cannot end the string
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error,
+                     const Limits& limits) {
   if (!sketch.is_object()) {
     *error = "a sketch must be an object with \"strokes\" or \"joints\"";
     return false;
@@ -89,10 +152,22 @@ bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::
     *error = "\"strokes\" must be an array of polylines";
     return false;
   }
+  // Counted before anything is copied; the labeller then applies its own, tighter rules.
+  if (strokes.size() > static_cast<std::size_t>(limits.max_strokes)) {
+    *error = "\"strokes\" has " + std::to_string(strokes.size()) + " strokes, over the limit of " +
+             std::to_string(limits.max_strokes) + " (--max-strokes)";
+    return false;
+  }
   std::vector<std::vector<Point2>> points;
   for (std::size_t s = 0; s < strokes.size(); ++s) {
     if (!strokes[s].is_array()) {
       *error = "stroke " + std::to_string(s + 1) + " must be an array of [x, y] points";
+      return false;
+    }
+    if (strokes[s].size() > static_cast<std::size_t>(limits.max_points)) {
+      *error = "stroke " + std::to_string(s + 1) + " has " + std::to_string(strokes[s].size()) +
+               " points, over the limit of " + std::to_string(limits.max_points) +
+               " (--max-points)";
       return false;
     }
     points.emplace_back();
@@ -117,51 +192,49 @@ bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::
   return true;
 }
 
-std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
-                       const Options& options) {
-  json query;
-  try {
-    query = json::parse(line);
-  } catch (const json::parse_error& e) {
-    return Refuse(nullptr, "line " + std::to_string(line_number) + ": invalid JSON: " + e.what())
-        .dump();
-  }
-  const json id = query.is_object() && query.contains("id") ? query["id"] : json(nullptr);
-  if (!query.is_object()) return Refuse(id, "a query must be a JSON object").dump();
+namespace {
+
+json AnswerQuery(Engine& engine, const json& query, const json& id, const Options& options) {
+  if (!query.is_object()) return Refuse(id, "a query must be a JSON object");
   if (!query.contains("sketches") || !query["sketches"].is_array() || query["sketches"].empty())
-    return Refuse(id, "\"sketches\" must be a non-empty array").dump();
+    return Refuse(id, "\"sketches\" must be a non-empty array");
   const json& sketches = query["sketches"];
   if (sketches.size() > static_cast<std::size_t>(kMaxSequence))
-    return Refuse(id, "at most 8 sketches per query").dump();
+    return Refuse(id, "at most 8 sketches per query");
   const Bundle& bundle = engine.bundle();
 
   std::vector<SketchQuery> prepared(sketches.size());
   for (std::size_t i = 0; i < sketches.size(); ++i) {
     Posture2D posture;
     std::string why;
-    if (!SketchToPosture(sketches[i], &posture, &why))
-      return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + why).dump();
+    if (!SketchToPosture(sketches[i], &posture, &why, options.limits))
+      return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + why);
     if (engine.PrepareQuery(posture, &prepared[i]) != QueryStatus::kOk)
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " +
-                            QueryStatusMessage(QueryStatus::kNonFinite))
-          .dump();
+                            QueryStatusMessage(QueryStatus::kNonFinite));
   }
   std::vector<Pick> picks;
   if (query.contains("picks")) {
     const json& ps = query["picks"];
-    if (!ps.is_array()) return Refuse(id, "\"picks\" must be an array").dump();
-    for (const json& p : ps) {
-      if (!p.is_object() || !p.contains("sketch") || !p["sketch"].is_number_integer() ||
-          !p.contains("motion") || !p["motion"].is_string() || !p.contains("frame") ||
-          !p["frame"].is_number_integer() || !p.contains("view") ||
-          !p["view"].is_number_integer())
-        return Refuse(id, "a pick is {\"sketch\": i, \"motion\": id, \"frame\": f, \"view\": v}")
-            .dump();
-      const int s = p["sketch"].get<int>(), frame = p["frame"].get<int>(),
-                view = p["view"].get<int>();
+    if (!ps.is_array()) return Refuse(id, "\"picks\" must be an array");
+    // The engine takes at most kMaxSequence picks (kTooManyPicks). Refused here before any is
+    // looked up, and also for a single sketch, where picks are otherwise not used.
+    if (ps.size() > static_cast<std::size_t>(kMaxSequence))
+      return Refuse(id, "\"picks\" has " + std::to_string(ps.size()) + ": " +
+                            QueryStatusMessage(QueryStatus::kTooManyPicks));
+    for (std::size_t n = 0; n < ps.size(); ++n) {
+      const json& p = ps[n];
+      if (!p.is_object() || !p.contains("motion") || !p["motion"].is_string())
+        return Refuse(id, "a pick is {\"sketch\": i, \"motion\": id, \"frame\": f, \"view\": v}");
+      const std::string where = "pick " + std::to_string(n + 1);
+      int s = 0, frame = 0, view = 0;
+      std::string why;
+      if (!ReadIntField(p, "sketch", 0, static_cast<std::int64_t>(sketches.size()) - 1, where, &s,
+                        &why) ||
+          !ReadIntField(p, "frame", 0, std::numeric_limits<int>::max(), where, &frame, &why) ||
+          !ReadIntField(p, "view", 1, kViewCount, where, &view, &why))
+        return Refuse(id, why);
       const std::string motion = p["motion"].get<std::string>();
-      if (s < 0 || s >= static_cast<int>(sketches.size()) || view < 1 || view > kViewCount)
-        return Refuse(id, "pick: sketch or view out of range").dump();
       int keypose = -1;
       for (const BundleMotion& m : bundle.motions) {
         if (m.name != motion) continue;
@@ -170,8 +243,7 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
       }
       if (keypose < 0)
         return Refuse(id, "pick: motion " + motion + " has no key posture at frame " +
-                              std::to_string(frame))
-            .dump();
+                              std::to_string(frame));
       picks.push_back({s, static_cast<std::uint32_t>(keypose * kViewCount + view - 1)});
     }
   }
@@ -197,7 +269,7 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
     QueryStatus status;
     QueryScratch scratch = engine.MakeScratch();
     const int found = engine.QuerySequence(prepared, picks, so, scratch, matches, &status);
-    if (status != QueryStatus::kOk) return Refuse(id, QueryStatusMessage(status)).dump();
+    if (status != QueryStatus::kOk) return Refuse(id, QueryStatusMessage(status));
     json motions = json::array();
     for (int i = 0; i < found; ++i) {
       const SequenceMatch& m = matches[i];
@@ -218,7 +290,48 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
     }
     answer["motions"] = motions;
   }
-  return answer.dump();
+  return answer;
+}
+
+}  // namespace
+
+std::string AnswerOverlongLine(std::uint64_t line_number, const Options& options) {
+  return Dump(Refuse(nullptr, LinePrefix(line_number) + "longer than " +
+                                  std::to_string(options.limits.max_line_bytes) +
+                                  " bytes (--max-line-bytes); skipped"));
+}
+
+std::string AnswerLine(Engine& engine, const std::string& line, std::uint64_t line_number,
+                       const Options& options) {
+  json id = nullptr;
+  try {
+    if (line.size() > options.limits.max_line_bytes)
+      return AnswerOverlongLine(line_number, options);
+    // Checked before parsing: a deep value would recurse when copied, echoed or dumped.
+    if (NestingDepth(line) > static_cast<std::size_t>(options.limits.max_depth)) {
+      return Dump(Refuse(nullptr, LinePrefix(line_number) + "nesting deeper than " +
+                                      std::to_string(options.limits.max_depth) +
+                                      " levels (--max-depth)"));
+    }
+    json query;
+    try {
+      query = json::parse(line);
+    } catch (const json::exception& e) {
+      // parse_error, and out_of_range for a number beyond double such as 1e400.
+      return Dump(Refuse(nullptr, LinePrefix(line_number) + "invalid JSON: " + e.what()));
+    }
+    if (query.is_object() && query.contains("id")) id = query["id"];
+    return Dump(AnswerQuery(engine, query, id, options));
+  } catch (const std::exception& e) {
+    try {
+      return Dump(Refuse(id, LinePrefix(line_number) + "cannot answer: " + e.what()));
+    } catch (...) {
+    }
+  } catch (...) {
+  }
+  // Even the refusal could not be built (out of memory): a fixed answer.
+  return "{\"id\":null,\"ok\":false,\"error\":\"line " + std::to_string(line_number) +
+         ": cannot answer\"}";
 }
 
 }  // namespace sketchmo::query

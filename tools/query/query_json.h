@@ -3,25 +3,49 @@
 // by the command and the kiosk's tests.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "core/retrieval/retrieval.h"
+#include "core/sketch/sketch.h"
 #include "core/skeleton/pose.h"
 
 namespace sketchmo::query {
+
+// The tool's own bounds on one query line (QUERY.md "Limits"); each has a flag. The counts the
+// engine and the labeller bound themselves (sketches, picks, --top) are fixed there.
+struct Limits {
+  std::size_t max_line_bytes = std::size_t{4} << 20;  // 4 MiB, '\n' excluded
+  int max_depth = 64;                                  // nested arrays and objects
+  int max_strokes = 64;                                // per sketch
+  int max_points = kMaxStrokeInputPoints;              // per stroke
+};
 
 struct Options {
   int top_k = 4;
   bool several_per_motion = false;
   bool brute_force = false;
+  Limits limits;
 };
 
-// Answers one query line (line_number is for error messages). Never throws.
-std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
+// Answers one query line (line_number is for error messages). Never throws: any failure is
+// one {"ok": false} answer. The answer is always valid UTF-8 (invalid bytes echoed in an error
+// message become U+FFFD).
+std::string AnswerLine(Engine& engine, const std::string& line, std::uint64_t line_number,
                        const Options& options);
 
+// The answer to a line longer than options.limits.max_line_bytes, which the reader skipped.
+std::string AnswerOverlongLine(std::uint64_t line_number, const Options& options);
+
+// Deepest nesting of arrays and objects in `text`, outside strings; exact for valid JSON and,
+// for invalid JSON, for the prefix a parser reads before it fails. Never recurses.
+std::size_t NestingDepth(std::string_view text);
+
 // One sketch object of the protocol -> a 2D posture (y up). False with *error set.
-bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error);
+bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error,
+                     const Limits& limits = Limits{});
 
 }  // namespace sketchmo::query

@@ -1,33 +1,96 @@
 // SPDX-License-Identifier: MIT
 // sketchmo-query: JSON Lines queries in, JSON Lines answers out (QUERY.md beside this file).
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "core/bundle/bundle.h"
 #include "core/retrieval/retrieval.h"
 #include "core/sketch/sketch.h"
+#include "formats/file_io/file_io.h"
+#include "tools/query/line_reader.h"
 #include "tools/query/query_json.h"
+
+namespace {
+
+// Opens --in for reading: a regular file only. A FIFO or a device would block or never end.
+// O_NONBLOCK keeps the open itself from waiting on a FIFO swapped in after the check; fstat on
+// the descriptor then re-checks what was opened. -1 with *error set on a refusal.
+int OpenQueries(const std::string& path, std::string* error) {
+  if (const sketchmo::Status s = sketchmo::file_io::CheckRegularFile(path); !s.ok()) {
+    *error = s.error;
+    return -1;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    *error = path + ": cannot open: " + std::strerror(errno);
+    return -1;
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    *error = path + ": not a regular file";
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string bundle_path, in_path;
   sketchmo::query::Options options;
+  sketchmo::query::Limits& limits = options.limits;
   bool json = false;
   CLI::App app{"sketchmo-query: answers JSON Lines posture and sequence queries"};
   app.add_option("--bundle,-b", bundle_path, "posture bundle")->required();
   app.add_option("--top,-k", options.top_k, "candidates per sketch and motions returned")
-      ->check(CLI::Range(1, sketchmo::kMaxTopK));
-  app.add_option("--in", in_path, "read queries from FILE instead of standard input");
+      ->check(CLI::Range(1, sketchmo::kMaxTopK))
+      ->capture_default_str();
+  app.add_option("--in", in_path,
+                 "read queries from FILE (a regular file) instead of standard input; - is stdin");
   app.add_flag("--json", json, "JSON Lines output (always on; accepted for scripts)");
   app.add_flag("--several-per-motion", options.several_per_motion,
                "allow several candidates from one motion");
   app.add_flag("--brute-force", options.brute_force, "scan every point (reference search)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--max-line-bytes", limits.max_line_bytes,
+                 "longest query line; a longer one is refused and skipped")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40))
+      ->capture_default_str();
+  app.add_option("--max-depth", limits.max_depth, "deepest nesting of arrays and objects")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--max-strokes", limits.max_strokes, "most strokes in one sketch")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-points", limits.max_points,
+                 "most points in one stroke (the labeller refuses more anyway)")
+      ->check(CLI::Range(1, sketchmo::kMaxStrokeInputPoints))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // QUERY.md: 2 on bad flags (CLI11's own codes vary by kind); --help is not an error.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
+  // Input first: a refused --in is reported without waiting for the bundle to load.
+  int fd = STDIN_FILENO;
+  if (!in_path.empty() && in_path != "-") {
+    std::string error;
+    fd = OpenQueries(in_path, &error);
+    if (fd < 0) {
+      std::fprintf(stderr, "sketchmo-query: %s\n", error.c_str());
+      return 1;
+    }
+  }
   sketchmo::Bundle bundle;
   const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle);
   if (!load.ok()) {
@@ -40,19 +103,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), error.c_str());
     return 1;
   }
-  std::ifstream file;
-  if (!in_path.empty()) {
-    file.open(in_path);
-    if (!file) {
-      std::fprintf(stderr, "sketchmo-query: %s: cannot open\n", in_path.c_str());
+  sketchmo::query::LineReader reader(fd, limits.max_line_bytes);
+  std::string line;
+  for (;;) {
+    const sketchmo::query::LineReader::Got got = reader.Next(&line);
+    if (got == sketchmo::query::LineReader::Got::kEnd) break;
+    if (got == sketchmo::query::LineReader::Got::kError) {
+      std::fprintf(stderr, "sketchmo-query: %s: read failed after line %llu: %s\n",
+                   fd == STDIN_FILENO ? "standard input" : in_path.c_str(),
+                   static_cast<unsigned long long>(reader.line_number()),
+                   std::strerror(reader.error_number()));
       return 1;
     }
-  }
-  std::istream& in = in_path.empty() ? std::cin : file;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
+    if (got == sketchmo::query::LineReader::Got::kTooLong) {
+      std::cout << sketchmo::query::AnswerOverlongLine(reader.line_number(), options) << '\n'
+                << std::flush;
+      continue;
+    }
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::cout << sketchmo::query::AnswerLine(engine, line, n, options) << '\n' << std::flush;
+    std::cout << sketchmo::query::AnswerLine(engine, line, reader.line_number(), options) << '\n'
+              << std::flush;
+  }
+  if (!std::cout) {
+    std::fprintf(stderr, "sketchmo-query: writing the answers failed\n");
+    return 1;
   }
   return 0;
 }
