@@ -12,3 +12,78 @@ add_test(NAME query_command_refuses_a_missing_bundle
          COMMAND sketchmo-query --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo)
 set_tests_properties(query_command_refuses_a_missing_bundle PROPERTIES
   PASS_REGULAR_EXPRESSION "sketchmo-query: .*none.sketchmo: cannot open")
+
+# Issue 16, hostile input. Limits and refusals line by line, on a synthetic bundle.
+sketchmo_add_test(query_limits_test SOURCES query_limits_test.cc
+                  LIBS sketchmo_query_json sketchmo_projection sketchmo_synthetic_bundle)
+
+# The stream survives: a number beyond double, a non-UTF-8 byte, an id nested 70,000 deep and
+# invalid JSON each get one refusal, and the good query after them is still answered.
+add_test(NAME query_command_survives_hostile_lines
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hostile_stream.sh $<TARGET_FILE:sketchmo-query>
+                 ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo
+                 ${SKETCHMO_SOURCE_DIR}/tests/data/query/queries.jsonl
+                 ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+set_tests_properties(query_command_survives_hostile_lines PROPERTIES
+  FIXTURES_REQUIRED test_bundle TIMEOUT 60
+  PASS_REGULAR_EXPRESSION
+  "^exit 0\n{\"id\":null,\"ok\":false,\"error\":\"line 1: invalid JSON: \\[json.exception.out_of_range.406\\] number overflow parsing '1e400'\"}\n{\"id\":null,\"ok\":false,\"error\":\"line 2: invalid JSON: [^\n]*caf�[^\n]*\"}\n{\"id\":null,\"ok\":false,\"error\":\"line 3: nesting deeper than 64 levels \\(--max-depth\\)\"}\n{\"id\":null,\"ok\":false,\"error\":\"line 4: invalid JSON: [^\n]*\"}\n{\"id\":1,\"ok\":true,\"candidates\":\\[\\[{\"motion\":[^\n]*\\]\\]}\n$")
+
+# A 1 GB line (and so endless input without a newline) is refused and skipped with bounded
+# memory: the address space is capped at 512 MiB, which the old unbounded getline overran.
+# ASan reserves far more address space than that, so the sanitizer build runs it uncapped.
+if(SKETCHMO_SANITIZE)
+  set(_query_memory_cap "")
+else()
+  set(_query_memory_cap "ulimit -v 524288 && ")
+endif()
+add_test(NAME query_command_skips_a_1gb_line_in_bounded_memory
+         COMMAND sh -c "${_query_memory_cap}(head -c 1000000000 /dev/zero; echo; head -n 1 \"$1\") | \"$0\" --bundle \"$2\""
+                 $<TARGET_FILE:sketchmo-query> ${SKETCHMO_SOURCE_DIR}/tests/data/query/queries.jsonl
+                 ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo)
+set_tests_properties(query_command_skips_a_1gb_line_in_bounded_memory PROPERTIES
+  FIXTURES_REQUIRED test_bundle TIMEOUT 120
+  PASS_REGULAR_EXPRESSION
+  "^{\"id\":null,\"ok\":false,\"error\":\"line 1: longer than 4194304 bytes \\(--max-line-bytes\\); skipped\"}\n{\"id\":1,\"ok\":true,\"candidates\":\\[\\[{\"motion\":[^\n]*\\]\\]}\n$")
+
+# --in must be a regular file: a FIFO (which used to hang the open), a device (which used to
+# grow without bound) and a directory are refused at once with what they are.
+add_test(NAME query_command_refuses_a_fifo_as_input
+         COMMAND sh -c "rm -f \"$1\" && mkfifo \"$1\" && \"$0\" --bundle \"$2\" --in \"$1\"; echo \"exit $?\""
+                 $<TARGET_FILE:sketchmo-query> ${CMAKE_CURRENT_BINARY_DIR}/queries.fifo
+                 ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo)
+set_tests_properties(query_command_refuses_a_fifo_as_input PROPERTIES
+  FIXTURES_REQUIRED test_bundle TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "^sketchmo-query: [^\n]*queries.fifo: is a FIFO, not a regular file\nexit 1\n$")
+add_test(NAME query_command_refuses_a_device_as_input
+         COMMAND sh -c "\"$0\" --bundle \"$1\" --in /dev/zero; echo \"exit $?\""
+                 $<TARGET_FILE:sketchmo-query> ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo)
+set_tests_properties(query_command_refuses_a_device_as_input PROPERTIES
+  FIXTURES_REQUIRED test_bundle TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "^sketchmo-query: /dev/zero: is a character device, not a regular file\nexit 1\n$")
+add_test(NAME query_command_refuses_a_directory_as_input
+         COMMAND sh -c "\"$0\" --bundle \"$1\" --in \"$2\"; echo \"exit $?\""
+                 $<TARGET_FILE:sketchmo-query> ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo
+                 ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(query_command_refuses_a_directory_as_input PROPERTIES
+  FIXTURES_REQUIRED test_bundle TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "^sketchmo-query: [^\n]*: is a directory, not a regular file\nexit 1\n$")
+# Standard input stays usable: - names it.
+add_test(NAME query_command_reads_stdin_as_dash
+         COMMAND sh -c "head -n 1 \"$1\" | \"$0\" --bundle \"$2\" --in -"
+                 $<TARGET_FILE:sketchmo-query> ${SKETCHMO_SOURCE_DIR}/tests/data/query/queries.jsonl
+                 ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo)
+set_tests_properties(query_command_reads_stdin_as_dash PROPERTIES
+  FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "^{\"id\":1,\"ok\":true,\"candidates\":\\[\\[{\"motion\":[^\n]*\\]\\]}\n$")
+
+# The limits and their defaults are shown by --help; values out of a flag's range are refused.
+add_test(NAME query_command_help_shows_the_limits COMMAND sketchmo-query --help)
+set_tests_properties(query_command_help_shows_the_limits PROPERTIES
+  PASS_REGULAR_EXPRESSION
+  "--max-line-bytes[^\n]*=4194304.*--max-depth[^\n]*=64.*--max-strokes[^\n]*=64.*--max-points[^\n]*=65536")
+add_test(NAME query_command_refuses_a_huge_top
+         COMMAND sh -c "\"$0\" --bundle none.sketchmo --top 1000000000000 2>&1; echo \"exit $?\""
+                 $<TARGET_FILE:sketchmo-query>)
+set_tests_properties(query_command_refuses_a_huge_top PROPERTIES
+  PASS_REGULAR_EXPRESSION "^--top: Value 1000000000000 not in range 1 to 64\n[^\n]*\nexit 2\n$")

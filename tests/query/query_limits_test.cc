@@ -134,6 +134,21 @@ TEST_F(QueryLimits, StrokeAndPointCountsAreBounded) {
   EXPECT_EQ(query::Limits{}.max_strokes, 64);
 }
 
+TEST_F(QueryLimits, AbsurdJointCoordinatesAreRefused) {
+  // Before: a pelvis at x = 1e308 (finite) was answered ok, with ordinary-looking candidates.
+  for (const char* value : {"1e308", "-1000001"}) {
+    json sketch = JointsSketch(4);
+    std::string line = json{{"sketches", json::array({sketch})}}.dump();
+    const std::string pelvis = "\"Pelvis\":[";
+    line.replace(line.find(pelvis) + pelvis.size(), line.find(',', line.find(pelvis)) -
+                                                        line.find(pelvis) - pelvis.size(),
+                 value);
+    EXPECT_EQ(Error(line),
+              "sketch 1: joint Pelvis must be [x, y] with finite numbers within +-1000000 pixels")
+        << line;
+  }
+}
+
 TEST_F(QueryLimits, PickIntegersOutOfRangeAreRefusedByName) {
   const json ok = json::parse(Answer(PickQuery("frame", "10")));
   ASSERT_TRUE(ok["ok"].get<bool>()) << ok.dump();

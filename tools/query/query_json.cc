@@ -119,8 +119,11 @@ bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::
         return false;
       }
       Point2 p;
-      if (!ReadPoint(joints[name], &p) || !std::isfinite(p.x) || !std::isfinite(p.y)) {
-        *error = "joint " + name + " must be [x, y] with finite numbers";
+      // The labeller's bound on stroke coordinates holds for joints too: 1e308 is finite, but
+      // no screen is that large and the engine would answer it as some normal posture.
+      if (!ReadPoint(joints[name], &p) || !(std::abs(p.x) <= kMaxCoordinatePx) ||
+          !(std::abs(p.y) <= kMaxCoordinatePx)) {
+        *error = "joint " + name + " must be [x, y] with finite numbers within +-1000000 pixels";
         return false;
       }
       (*out)[j] = {p.x, -p.y};  // screen y down -> y up
