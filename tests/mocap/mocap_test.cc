@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,7 @@ double Dist(const Point3& a, const Point3& b) {
 std::string ReadAll(const std::string& path) {
   std::string text;
   ImportError error;
-  EXPECT_TRUE(detail::ReadWholeFile(path, &text, &error)) << error.ToString();
+  EXPECT_TRUE(detail::ReadWholeFile(path, ImportLimits{}, &text, &error)) << error.ToString();
   return text;
 }
 
@@ -385,7 +386,7 @@ TEST(MocapErrors, MalformedInputsSayFileLineWhat) {
   }
   // Files that cannot be read or named.
   EXPECT_EQ(ImportMotionFile(dir.path() + "/03_01.bvh", 0).error,
-            dir.path() + "/03_01.bvh:0: cannot open file");
+            dir.path() + "/03_01.bvh:0: cannot open: No such file or directory");
   EXPECT_EQ(ImportMotionFile(dir.path() + "/walk.bvh", 0).error,
             dir.path() + "/walk.bvh:0: file name is not SUBJECT_TRIAL (like 02_01.amc)");
   std::string raw;
@@ -468,6 +469,43 @@ TEST(MocapCorpus, FrameCountsMatchCmuTrialList) {
     ++checked;
   }
   EXPECT_EQ(checked, 40);
+}
+
+// FNV-1a 64 over the exact bits of every imported joint, frame flag, rate and format of the
+// shipped corpus. The constant was taken from the importers before the hostile-input limits
+// and value checks (issue 16) were added: real data must import bit for bit as before.
+TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
+  std::vector<std::string> files;
+  for (const char* sub : {"amc", "bvh"})
+    for (const auto& e : fs::directory_iterator(kAssets + sub)) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&h](const void* data, size_t n) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    const Result<RawMotion> r = ImportMotionFile(f, 0);
+    ASSERT_TRUE(r.ok()) << r.error;
+    const RawMotion& m = *r.value;
+    add(m.format.data(), m.format.size());
+    add(&m.fps, sizeof m.fps);
+    add(&m.file_fps, sizeof m.file_fps);
+    add(&m.source_frame_offset, sizeof m.source_frame_offset);
+    for (size_t i = 0; i < m.frames.size(); ++i) {
+      const bool bad = m.bad_frame[i];
+      add(&bad, 1);
+      for (const Point3& p : m.frames[i]) {
+        add(&p.x, sizeof p.x);
+        add(&p.y, sizeof p.y);
+        add(&p.z, sizeof p.z);
+      }
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  EXPECT_EQ(std::string(hex), "eb62ff0a3b1053c6") << files.size() << " files";
 }
 
 // Every shipped motion imports, has an index entry, and the whole corpus parses quickly.

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 sketchmo_add_library(sketchmo_builder
                      SOURCES build_bundle.cc bundle_writer.cc categories.cc keyposes.cc
-                     PUBLIC sketchmo_descriptor sketchmo_skeleton
-                     PRIVATE sketchmo_bundle sketchmo_projection sketchmo_mocap
+                     PUBLIC sketchmo_descriptor sketchmo_skeleton sketchmo_mocap
+                     PRIVATE sketchmo_bundle sketchmo_projection sketchmo_file_io
                              sketchmo_selection sketchmo_parallel SQLite::SQLite3)
 sketchmo_add_program(sketchmo-build SOURCES sketchmo_build_main.cc
                      LIBS sketchmo_builder CLI11::CLI11)

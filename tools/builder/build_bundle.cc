@@ -22,6 +22,7 @@
 #include "core/bundle/bundle.h"
 #include "core/bundle/schema.h"
 #include "core/projection/projection.h"
+#include "formats/file_io/file_io.h"
 #include "tools/builder/bundle_writer.h"
 #include "tools/builder/categories.h"
 #include "tools/builder/keyposes.h"
@@ -91,6 +92,8 @@ Pose3D Lerp(const Pose3D& a, const Pose3D& b, double t) {
   return out;
 }
 
+std::string Num(double v);
+
 // Frames with bad ones replaced by the nearest good frame before them (after them at the start).
 std::vector<Pose3D> RepairedFrames(const mocap::RawMotion& m) {
   std::vector<Pose3D> f = m.frames;
@@ -146,6 +149,34 @@ Pose3D PerturbProportions(const Pose3D& p, double s, std::mt19937_64& rng) {
               out[parent].z + f * (p[j].z - p[parent].z)};
   }
   return out;
+}
+
+// Why a motion that imported cannot go into a bundle, or "" when it can: a joint that is not
+// finite or absurdly far out (the importers refuse these already; checked again here because
+// the bundle must never hold one), or more playback frames than the limit.
+std::string MotionProblem(const mocap::RawMotion& m, const BuildOptions& o) {
+  const std::string where = m.source_file + ":0: ";
+  for (std::size_t f = 0; f < m.frames.size(); ++f)
+    for (int j = 0; j < kJointCount; ++j) {
+      const Point3& p = m.frames[f][j];
+      for (double v : {p.x, p.y, p.z})
+        if (!std::isfinite(v) || std::fabs(v) > mocap::kMaxJointMetres)
+          return where + "frame " + std::to_string(f) + ": joint " + std::string(kJointNames[j]) +
+                 " is not finite or beyond 10000 m";
+    }
+  if (!(m.fps >= mocap::kMinFps && m.fps <= mocap::kMaxFps))
+    return where + "frame rate " + Num(m.fps) + " is outside 1 to 10000";
+  const double playback =
+      std::floor((static_cast<double>(m.frames.size()) - 1) / m.fps * o.playback_fps + 1e-9) + 1;
+  if (playback > o.limits.max_frames)
+    return where + Num(playback) + " playback frames at " + Num(o.playback_fps) +
+           " fps, over the limit of " + std::to_string(o.limits.max_frames) + " (--max-frames)";
+  return "";
+}
+
+// True when every joint about to be written is finite: the last guard before the file.
+bool AllFinite(const std::vector<float>& values) {
+  return std::all_of(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
 }
 
 struct Keypose {
@@ -348,10 +379,11 @@ bool Build::ReadIndexAndHashCorpus() {
     if (!mocap::LoadMotionIndex(index_path, &index_, &ie)) return Fail(ie.ToString());
   }
   for (const InputFile& f : files_) {
-    std::ifstream in(f.path, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Bounded and regular files only (a FIFO named x.bvh must not hang the build); a file that
+    // cannot be read adds only its name here, and the import reports it and skips it.
+    Result<std::string> bytes = file_io::ReadRegularFile(f.path, o_.limits.max_file_bytes);
     corpus_.AddString(f.name);
-    corpus_.AddString(bytes);
+    corpus_.AddString(bytes.ok() ? *bytes.value : std::string());
   }
   return true;
 }
@@ -368,7 +400,14 @@ bool Build::Parse() {
       const std::string stem = fs::path(files_[i].path).filename().string();
       if (std::sscanf(stem.c_str(), "%d_%d", &subject, &trial) == 2)
         if (const mocap::IndexEntry* e = index_.Find(subject, trial)) fps_hint = e->fps;
-      parsed_[i] = mocap::ImportMotionFile(files_[i].path, fps_hint);
+      mocap::ImportOptions import;
+      import.fps_hint = fps_hint;
+      import.limits = o_.limits;
+      parsed_[i] = mocap::ImportMotionFile(files_[i].path, import);
+      if (parsed_[i].ok()) {
+        const std::string problem = MotionProblem(*parsed_[i].value, o_);
+        if (!problem.empty()) parsed_[i] = Result<mocap::RawMotion>::Fail(problem);
+      }
       progress.Tick();
     });
   }
@@ -632,6 +671,13 @@ bool Build::Write() {
       {key::kBuildTime, IsoTimeNow()},
   };
   std::sort(bundle_.meta.begin(), bundle_.meta.end());
+  if (!AllFinite(bundle_.playback) || !AllFinite(bundle_.features) ||
+      !std::all_of(bundle_.keyposes.begin(), bundle_.keyposes.end(),
+                   [](const auto& k) {
+                     return std::all_of(k.pose.begin(), k.pose.end(),
+                                        [](float v) { return std::isfinite(v); });
+                   }))
+    return Fail("internal error: a joint or feature is not finite; no bundle written");
   if (!WriteBundle(o_.out, bundle_, &report_->content_hash, error_)) return false;
   report_->seconds_write = Since(t);
   return true;

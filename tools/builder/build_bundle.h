@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/descriptor/descriptor.h"
+#include "tools/mocap/motion.h"
 
 namespace sketchmo::builder {
 
@@ -38,6 +39,9 @@ struct BuildOptions {
   bool pair_consecutive = true;     // consecutive key postures closer than 2x the error bound
   std::string labels_csv;           // curator pairs: motion_a,time_a,motion_b,time_b
   bool strict = false;              // the first bad input file is fatal
+  // Per input file (tools/mocap/FORMATS.md "Limits"); max_frames also bounds a motion's
+  // playback frames. A file past a limit is skipped like any bad file.
+  mocap::ImportLimits limits;
   bool progress = true;             // progress on stderr
 };
 

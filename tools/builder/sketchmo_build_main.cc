@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <unistd.h>
 
@@ -61,8 +62,37 @@ int main(int argc, char** argv) {
   app.add_flag("--no-consecutive-pairs", no_consecutive, "no consecutive-key-posture pairs");
   app.add_option("--labels", o.labels_csv, "curator CSV of similar pairs");
   app.add_flag("--strict", o.strict, "stop at the first bad input file");
+  // Per-file limits (tools/mocap/FORMATS.md): a file past one is skipped with PATH:LINE: why.
+  std::uint64_t max_file_mb = o.limits.max_file_bytes >> 20;
+  std::uint64_t max_inflated_mb = o.limits.max_inflated_bytes >> 20;
+  app.add_option("--max-file-mb", max_file_mb, "largest motion or skeleton file read, MiB")
+      ->check(CLI::Range(1, 2047))
+      ->capture_default_str();
+  app.add_option("--max-inflated-mb", max_inflated_mb,
+                 "largest text a .gz file may inflate to, MiB (a gzip bomb stops here)")
+      ->check(CLI::Range(1, 2047))
+      ->capture_default_str();
+  app.add_option("--max-line-bytes", o.limits.max_line_bytes, "longest line in a file")
+      ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-joints", o.limits.max_joints, "most ASF bones or BVH joints in a file")
+      ->check(CLI::Range(12, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-depth", o.limits.max_depth, "deepest joint chain from the root")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
+  app.add_option("--max-channels", o.limits.max_channels,
+                 "most values per frame (BVH channels, ASF dofs)")
+      ->check(CLI::Range(1, 6000000))
+      ->capture_default_str();
+  app.add_option("--max-frames", o.limits.max_frames,
+                 "most frames in one file, and playback frames of one motion")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);
+  o.limits.max_file_bytes = max_file_mb << 20;
+  o.limits.max_inflated_bytes = max_inflated_mb << 20;
   o.pair_consecutive = !no_consecutive;
   o.progress = !quiet;
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <numbers>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/skeleton/skeleton.h"
@@ -16,6 +17,8 @@ namespace sketchmo::mocap::detail {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+// Accepted `:units length` values (CMU: 0.45); outside, metres per unit would be absurd.
+constexpr double kMinLengthUnit = 1e-3, kMaxLengthUnit = 1e3;
 
 // A degree of freedom: rotation (0..2 = rx, ry, rz) or translation (3..5 = tx, ty, tz).
 bool ParseDof(std::string_view token, int* dof) {
@@ -73,18 +76,19 @@ struct AsfSkeleton {
   Eigen::Vector3d root_position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d root_c = Eigen::Matrix3d::Identity(), root_c_inv = Eigen::Matrix3d::Identity();
   std::vector<AsfBone> bones;
+  std::unordered_map<std::string, int> bone_index;  // name -> index in bones
   std::vector<int> fk_order;  // bones, parents before children
 };
 
 int FindBone(const AsfSkeleton& s, std::string_view name) {
-  for (size_t i = 0; i < s.bones.size(); ++i)
-    if (s.bones[i].name == name) return static_cast<int>(i);
-  return -1;
+  const auto it = s.bone_index.find(std::string(name));
+  return it == s.bone_index.end() ? -1 : it->second;
 }
 
 class AsfParser {
  public:
-  AsfParser(const std::string& path, std::string_view text) : path_(path), lines_(text) {}
+  AsfParser(const std::string& path, std::string_view text, const ImportLimits& limits)
+      : path_(path), lines_(text), limits_(limits) {}
 
   bool Parse(AsfSkeleton* s, ImportError* error) {
     error_ = error;
@@ -118,7 +122,7 @@ class AsfParser {
         if (EqualsNoCase(key, "begin")) {
           if (!ParseBone(s)) return false;
         } else {
-          return Fail("expected 'begin' in :bonedata, found '" + std::string(key) + "'");
+          return Fail("expected 'begin' in :bonedata, found '" + Shown(key) + "'");
         }
       } else if (EqualsNoCase(section, ":hierarchy")) {
         if (EqualsNoCase(key, "begin") || EqualsNoCase(key, "end")) continue;
@@ -142,7 +146,8 @@ class AsfParser {
     for (int i = 0; i < n; ++i) {
       std::string_view t;
       if (!NextToken(rest, &t)) return Fail("expected " + std::to_string(n) + " numbers");
-      if (!ParseDouble(t, &out[i])) return Fail("bad number '" + std::string(t) + "'");
+      if (!ParseDouble(t, &out[i])) return Fail("bad number '" + Shown(t) + "'");
+      if (!InValueRange(out[i])) return Fail("value " + Shown(t) + " is out of range (|v| <= 1e6)");
     }
     return true;
   }
@@ -150,11 +155,11 @@ class AsfParser {
   bool ParseUnitsPair(std::string_view line, AsfSkeleton* s) {
     std::string_view key, value;
     if (!NextToken(&line, &key)) return true;
-    if (!NextToken(&line, &value)) return Fail("unit '" + std::string(key) + "' has no value");
+    if (!NextToken(&line, &value)) return Fail("unit '" + Shown(key) + "' has no value");
     if (EqualsNoCase(key, "length")) {
       double l = 0;
-      if (!ParseDouble(value, &l) || l <= 0)
-        return Fail("bad length unit '" + std::string(value) + "'");
+      if (!ParseDouble(value, &l) || !(l >= kMinLengthUnit && l <= kMaxLengthUnit))
+        return Fail("bad length unit '" + Shown(value) + "' (0.001 to 1000)");
       s->metres_per_unit = AsfMetresPerUnit(l);
     } else if (EqualsNoCase(key, "angle")) {
       if (EqualsNoCase(value, "deg"))
@@ -162,7 +167,7 @@ class AsfParser {
       else if (EqualsNoCase(value, "rad"))
         s->angle_scale = 1.0;
       else
-        return Fail("unknown angle unit '" + std::string(value) + "'");
+        return Fail("unknown angle unit '" + Shown(value) + "'");
     }
     return true;  // mass and unknown units do not matter here
   }
@@ -172,7 +177,7 @@ class AsfParser {
       std::string_view t;
       while (NextToken(&rest, &t)) {
         int dof = 0;
-        if (!ParseDof(t, &dof)) return Fail("unknown root channel '" + std::string(t) + "'");
+        if (!ParseDof(t, &dof)) return Fail("unknown root channel '" + Shown(t) + "'");
         if (s->root_order.size() == 6) return Fail("more than 6 root channels");
         s->root_order.push_back(dof);
       }
@@ -204,8 +209,16 @@ class AsfParser {
       if (EqualsNoCase(key, "end")) {
         if (bone.name.empty()) return Fail("bone without a name");
         if (!bone.has_length || !bone.has_direction)
-          return Fail("bone '" + bone.name + "' lacks its length or direction");
-        if (FindBone(*s, bone.name) >= 0) return Fail("bone '" + bone.name + "' defined twice");
+          return Fail("bone '" + Shown(bone.name) + "' lacks its length or direction");
+        if (FindBone(*s, bone.name) >= 0) return Fail("bone '" + Shown(bone.name) + "' defined twice");
+        if (static_cast<int>(s->bones.size()) >= limits_.max_joints)
+          return Fail("more bones than the limit of " + std::to_string(limits_.max_joints) +
+                      " (--max-joints)");
+        dofs_ += static_cast<int>(bone.dofs.size());
+        if (dofs_ > limits_.max_channels)
+          return Fail("more dofs than the limit of " + std::to_string(limits_.max_channels) +
+                      " (--max-channels)");
+        s->bone_index.emplace(bone.name, static_cast<int>(s->bones.size()));
         s->bones.push_back(std::move(bone));
         return true;
       }
@@ -220,6 +233,7 @@ class AsfParser {
         bone.has_direction = true;
       } else if (EqualsNoCase(key, "length")) {
         if (!ReadNumbers(&rest, 1, &bone.length)) return false;
+        if (bone.length < 0) return Fail("negative bone length in bone '" + Shown(bone.name) + "'");
         bone.has_length = true;
       } else if (EqualsNoCase(key, "axis")) {
         double v[3];
@@ -227,13 +241,14 @@ class AsfParser {
         bone.axis_angles = {v[0], v[1], v[2]};
         std::string_view order;
         if (!NextToken(&rest, &order) || !ParseAxisOrder(order, &bone.axis_order))
-          return Fail("bad axis order in bone '" + bone.name + "'");
+          return Fail("bad axis order in bone '" + Shown(bone.name) + "'");
       } else if (EqualsNoCase(key, "dof")) {
         std::string_view t;
         while (NextToken(&rest, &t)) {
           int dof = 0;
-          if (!ParseDof(t, &dof)) return Fail("unsupported dof '" + std::string(t) + "'");
-          if (bone.dofs.size() == 6) return Fail("more than 6 dofs in bone '" + bone.name + "'");
+          if (!ParseDof(t, &dof)) return Fail("unsupported dof '" + Shown(t) + "'");
+          if (bone.dofs.size() == 6)
+            return Fail("more than 6 dofs in bone '" + Shown(bone.name) + "'");
           bone.dofs.push_back(dof);
         }
       }
@@ -246,14 +261,14 @@ class AsfParser {
     int p = -1;
     if (!EqualsNoCase(parent, "root")) {
       p = FindBone(*s, parent);
-      if (p < 0) return Fail("hierarchy names unknown bone '" + std::string(parent) + "'");
+      if (p < 0) return Fail("hierarchy names unknown bone '" + Shown(parent) + "'");
     }
     std::string_view child;
     while (NextToken(&rest, &child)) {
       const int c = FindBone(*s, child);
-      if (c < 0) return Fail("hierarchy names unknown bone '" + std::string(child) + "'");
+      if (c < 0) return Fail("hierarchy names unknown bone '" + Shown(child) + "'");
       if (linked_.size() < s->bones.size()) linked_.resize(s->bones.size(), false);
-      if (linked_[c]) return Fail("bone '" + std::string(child) + "' has two parents");
+      if (linked_[c]) return Fail("bone '" + Shown(child) + "' has two parents");
       linked_[c] = true;
       s->bones[c].parent = p;
     }
@@ -271,19 +286,35 @@ class AsfParser {
     }
     s->root_c = EulerRotation(s->root_axis_order, root_orientation_ * s->angle_scale);
     s->root_c_inv = s->root_c.transpose();
-    // Parents before children; a cycle leaves bones unplaced.
-    std::vector<bool> placed(s->bones.size(), false);
-    for (size_t round = 0; round < s->bones.size() && s->fk_order.size() < s->bones.size();
-         ++round) {
-      for (size_t i = 0; i < s->bones.size(); ++i) {
-        const int p = s->bones[i].parent;
-        if (!placed[i] && (p < 0 || placed[p])) {
-          placed[i] = true;
-          s->fk_order.push_back(static_cast<int>(i));
-        }
+    // Parents before children, breadth first from the root, without recursion. A bone the walk
+    // never reaches has a parent (it is linked) but no path to the root: it sits on a cycle.
+    std::vector<std::vector<int>> children(s->bones.size());
+    std::vector<int> depth(s->bones.size(), 0);
+    for (size_t i = 0; i < s->bones.size(); ++i)
+      if (s->bones[i].parent >= 0) children[s->bones[i].parent].push_back(static_cast<int>(i));
+    for (size_t i = 0; i < s->bones.size(); ++i) {
+      if (s->bones[i].parent >= 0) continue;
+      depth[i] = 2;  // the root is the chain's first joint
+      s->fk_order.push_back(static_cast<int>(i));
+    }
+    for (size_t next = 0; next < s->fk_order.size(); ++next) {
+      const int b = s->fk_order[next];
+      if (depth[b] > limits_.max_depth)
+        return FailAt(s->bones[b].line, "bone '" + Shown(s->bones[b].name) + "' is " +
+                                            std::to_string(depth[b]) +
+                                            " joints deep, over the limit of " +
+                                            std::to_string(limits_.max_depth) + " (--max-depth)");
+      for (int c : children[b]) {
+        depth[c] = depth[b] + 1;
+        s->fk_order.push_back(c);
       }
     }
-    if (s->fk_order.size() != s->bones.size()) return FailAt(0, "ASF hierarchy has a cycle");
+    if (s->fk_order.size() != s->bones.size()) {
+      for (size_t i = 0; i < s->bones.size(); ++i)
+        if (depth[i] == 0)
+          return FailAt(0, "ASF hierarchy has a cycle (through bone '" + Shown(s->bones[i].name) +
+                               "')");
+    }
     return true;
   }
 
@@ -292,6 +323,8 @@ class AsfParser {
   ImportError* error_ = nullptr;
   Eigen::Vector3d root_orientation_ = Eigen::Vector3d::Zero();
   std::vector<bool> linked_;
+  const ImportLimits& limits_;
+  int dofs_ = 0;
 };
 
 // Where each of the 12 joints sits in a CMU ASF skeleton (docs/METHOD.md §4): the end of a bone,
@@ -320,7 +353,7 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
                std::string_view asf_text, const ImportOptions& options, RawMotion* out,
                ImportError* error) {
   AsfSkeleton skel;
-  if (!AsfParser(asf_path, asf_text).Parse(&skel, error)) return false;
+  if (!AsfParser(asf_path, asf_text, options.limits).Parse(&skel, error)) return false;
   for (const std::string& name : options.zero_length_bones) {
     const int b = FindBone(skel, name);
     if (b < 0) {
@@ -404,6 +437,7 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
     StorePoint(t, m, &pose[kPelvis]);
     for (const AsfJointRef& ref : kAsfJoints)
       StorePoint(end[joint_bone[ref.joint]], m, &pose[ref.joint]);
+    if (!CheckPose(amc_path, frame_line, frame_index, pose, error)) return false;
     out->frames.push_back(pose);
     bool at_origin = true;
     for (size_t i = 0; i < skel.root_order.size(); ++i)
@@ -430,10 +464,16 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
     if (c0 >= '0' && c0 <= '9') {
       int number = 0;
       if (!ParseInt(name, &number) || !Trim(rest).empty()) {
-        *error = {amc_path, lines.line_number(), "bad frame number '" + std::string(line) + "'"};
+        *error = {amc_path, lines.line_number(), "bad frame number '" + Shown(line) + "'"};
         return false;
       }
       if (frame_index >= 0 && !finish_frame()) return false;
+      if (frame_index + 1 >= options.limits.max_frames) {
+        *error = {amc_path, lines.line_number(),
+                  "more frames than the limit of " + std::to_string(options.limits.max_frames) +
+                      " (--max-frames)"};
+        return false;
+      }
       ++frame_index;
       frame_line = lines.line_number();
       frame_bones = 0;
@@ -461,13 +501,13 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
         b = FindBone(skel, name);
       if (b < 0) {
         *error = {amc_path, lines.line_number(),
-                  "unknown segment '" + std::string(name) + "' (not in " + asf_path + ")"};
+                  "unknown segment '" + Shown(name) + "' (not in " + asf_path + ")"};
         return false;
       }
       hint = b + 1;
       if (seen[b] == frame_index) {
         *error = {amc_path, lines.line_number(),
-                  "segment '" + std::string(name) + "' listed twice in one frame"};
+                  "segment '" + Shown(name) + "' listed twice in one frame"};
         return false;
       }
       seen[b] = frame_index;
@@ -478,15 +518,22 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
     size_t got = 0;
     std::string_view tok;
     while (NextToken(&rest, &tok)) {
-      if (got < want && !ParseDouble(tok, &dst[got])) {
-        *error = {amc_path, lines.line_number(), "bad number '" + std::string(tok) + "'"};
-        return false;
+      if (got < want) {
+        if (!ParseDouble(tok, &dst[got])) {
+          *error = {amc_path, lines.line_number(), "bad number '" + Shown(tok) + "'"};
+          return false;
+        }
+        if (!InValueRange(dst[got])) {
+          *error = {amc_path, lines.line_number(),
+                    "value " + Shown(tok) + " is out of range (|v| <= 1e6)"};
+          return false;
+        }
       }
       ++got;
     }
     if (got != want) {
       *error = {amc_path, lines.line_number(),
-                "segment '" + std::string(name) + "' has " + std::to_string(got) +
+                "segment '" + Shown(name) + "' has " + std::to_string(got) +
                     " values, the ASF gives it " + std::to_string(want) + " dofs"};
       return false;
     }

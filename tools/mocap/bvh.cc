@@ -2,8 +2,10 @@
 // BVH reading, naming-convention detection and forward kinematics. See FORMATS.md.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <numbers>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/skeleton/skeleton.h"
@@ -137,93 +139,30 @@ class TokenStream {
 
 class BvhParser {
  public:
-  BvhParser(const std::string& path, std::string_view text, ImportError* error)
-      : path_(path), tokens_(text), error_(error) {}
+  BvhParser(const std::string& path, std::string_view text, const ImportLimits& limits,
+            ImportError* error)
+      : path_(path), tokens_(text), limits_(limits), error_(error) {}
 
+  // The hierarchy, read without recursion: `open` holds the joints whose closing brace is still
+  // to come, so a deeply nested file costs heap, bounded by limits.max_depth, never stack.
   bool ParseHierarchy(std::vector<BvhJoint>* joints, int* channel_count, int* root_line) {
     std::string_view t;
     if (!tokens_.Next(&t) || t != "HIERARCHY") return Fail("expected HIERARCHY");
     if (!tokens_.Next(&t) || t != "ROOT") return Fail("expected ROOT");
     *root_line = tokens_.line();
     joints_ = joints;
-    if (!ParseJoint(-1)) return false;
-    *channel_count = channels_;
-    return true;
-  }
-
-  bool ParseMotionHeader(int* frames, double* frame_time) {
-    std::string_view t;
-    if (!tokens_.Next(&t) || t != "MOTION") return Fail("expected MOTION after the hierarchy");
-    if (!tokens_.Next(&t) || t != "Frames:") return Fail("expected 'Frames:'");
-    if (!tokens_.Next(&t) || !ParseInt(t, frames) || *frames < 0)
-      return Fail("bad frame count '" + std::string(t) + "'");
-    std::string_view t2;
-    if (!tokens_.Next(&t) || !tokens_.Next(&t2) || t != "Frame" || t2 != "Time:")
-      return Fail("expected 'Frame Time:'");
-    if (!tokens_.Next(&t) || !ParseDouble(t, frame_time) || *frame_time < 0)
-      return Fail("bad frame time '" + std::string(t) + "'");
-    std::string_view extra = tokens_.rest_of_line();
-    if (NextToken(&extra, &t)) return Fail("unexpected '" + std::string(t) + "' after frame time");
-    return true;
-  }
-
-  LineCursor* lines() { return tokens_.lines(); }
-
- private:
-  bool Fail(const std::string& what) {
-    *error_ = {path_, tokens_.line(), what};
-    return false;
-  }
-  bool Expect(std::string_view want) {
-    std::string_view t;
-    if (!tokens_.Next(&t)) return Fail("file ends where '" + std::string(want) + "' was expected");
-    if (t != want)
-      return Fail("expected '" + std::string(want) + "', found '" + std::string(t) + "'");
-    return true;
-  }
-  bool ReadVector(Eigen::Vector3d* v) {
-    for (int i = 0; i < 3; ++i) {
-      std::string_view t;
-      if (!tokens_.Next(&t)) return Fail("file ends inside OFFSET");
-      if (!ParseDouble(t, &(*v)[i])) return Fail("bad number '" + std::string(t) + "'");
-    }
-    return true;
-  }
-
-  // After "ROOT"/"JOINT": name { OFFSET x y z CHANNELS n ... children }.
-  bool ParseJoint(int parent) {
-    if (++depth_ > 256) return Fail("hierarchy nested too deeply");
-    std::string_view t;
-    if (!tokens_.Next(&t)) return Fail("joint name missing");
-    BvhJoint joint;
-    joint.name = std::string(t);
-    joint.parent = parent;
-    for (const BvhJoint& j : *joints_)
-      if (j.name == joint.name) return Fail("joint '" + joint.name + "' defined twice");
-    if (!Expect("{") || !Expect("OFFSET") || !ReadVector(&joint.offset) || !Expect("CHANNELS"))
-      return false;
-    int n = 0;
-    if (!tokens_.Next(&t) || !ParseInt(t, &n) || n < 0 || n > 6)
-      return Fail("bad channel count '" + std::string(t) + "'");
-    for (int i = 0; i < n; ++i) {
-      static constexpr std::array<std::string_view, 6> kNames = {
-          "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
-      if (!tokens_.Next(&t)) return Fail("file ends inside CHANNELS");
-      int c = -1;
-      for (int k = 0; k < 6; ++k)
-        if (t == kNames[k]) c = k;
-      if (c < 0) return Fail("unknown channel '" + std::string(t) + "'");
-      joint.channels.push_back(c);
-    }
-    joint.first_channel = channels_;
-    channels_ += n;
-    const int self = static_cast<int>(joints_->size());
-    joints_->push_back(std::move(joint));
-    for (;;) {
-      if (!tokens_.Next(&t)) return Fail("file ends inside joint '" + (*joints_)[self].name + "'");
-      if (t == "}") break;
-      if (t == "JOINT") {
-        if (!ParseJoint(self)) return false;
+    std::vector<int> open;
+    if (!OpenJoint(-1, &open)) return false;
+    while (!open.empty()) {
+      const int self = open.back();
+      if (!tokens_.Next(&t)) return Fail("file ends inside joint '" + Shown((*joints_)[self].name) + "'");
+      if (t == "}") {
+        open.pop_back();
+      } else if (t == "JOINT") {
+        if (static_cast<int>(open.size()) >= limits_.max_depth)
+          return Fail("hierarchy deeper than the limit of " + std::to_string(limits_.max_depth) +
+                      " joints (--max-depth)");
+        if (!OpenJoint(self, &open)) return false;
       } else if (t == "End") {
         Eigen::Vector3d end;
         if (!Expect("Site") || !Expect("{") || !Expect("OFFSET") || !ReadVector(&end) ||
@@ -232,19 +171,118 @@ class BvhParser {
         (*joints_)[self].has_end = true;
         (*joints_)[self].end_offset = end;
       } else {
-        return Fail("unexpected '" + std::string(t) + "' in joint '" + (*joints_)[self].name + "'");
+        return Fail("unexpected '" + Shown(t) + "' in joint '" + Shown((*joints_)[self].name) + "'");
       }
     }
-    --depth_;
+    if (channels_ == 0) return FailAt(*root_line, "the hierarchy has no channels");
+    *channel_count = channels_;
+    return true;
+  }
+
+  bool ParseMotionHeader(int channel_count, int* frames, double* frame_time) {
+    std::string_view t;
+    if (!tokens_.Next(&t) || t != "MOTION") return Fail("expected MOTION after the hierarchy");
+    if (!tokens_.Next(&t) || t != "Frames:") return Fail("expected 'Frames:'");
+    if (!tokens_.Next(&t) || !ParseInt(t, frames) || *frames < 0)
+      return Fail("bad frame count '" + Shown(t) + "'");
+    const int frames_line = tokens_.line();
+    std::string_view t2;
+    if (!tokens_.Next(&t) || !tokens_.Next(&t2) || t != "Frame" || t2 != "Time:")
+      return Fail("expected 'Frame Time:'");
+    if (!tokens_.Next(&t) || !ParseDouble(t, frame_time))
+      return Fail("bad frame time '" + Shown(t) + "'");
+    if (!(*frame_time >= kMinFrameTime && *frame_time <= kMaxFrameTime))
+      return Fail("frame time " + Shown(t) + " s is outside the accepted 0.0001 to 1 s");
+    std::string_view extra = tokens_.rest_of_line();
+    if (NextToken(&extra, &t)) return Fail("unexpected '" + Shown(t) + "' after frame time");
+    // Each frame line holds channel_count numbers, each at least one digit and one separator:
+    // a claim the rest of the file cannot hold is refused before anything is allocated for it.
+    const std::uint64_t need = static_cast<std::uint64_t>(*frames) * 2u *
+                               static_cast<std::uint64_t>(channel_count);
+    const std::uint64_t have = tokens_.lines()->remaining();
+    if (*frames > 0 && need > have + 1)
+      return FailAt(frames_line, "the header claims " + std::to_string(*frames) + " frames of " +
+                                     std::to_string(channel_count) +
+                                     " values, which need at least " + std::to_string(need - 1) +
+                                     " bytes; the file has " + std::to_string(have) +
+                                     " after the header");
+    if (*frames > limits_.max_frames)
+      return FailAt(frames_line, "the header claims " + std::to_string(*frames) +
+                                     " frames, over the limit of " +
+                                     std::to_string(limits_.max_frames) + " (--max-frames)");
+    return true;
+  }
+
+  LineCursor* lines() { return tokens_.lines(); }
+
+ private:
+  bool Fail(const std::string& what) { return FailAt(tokens_.line(), what); }
+  bool FailAt(int line, const std::string& what) {
+    *error_ = {path_, line, what};
+    return false;
+  }
+  bool Expect(std::string_view want) {
+    std::string_view t;
+    if (!tokens_.Next(&t)) return Fail("file ends where '" + std::string(want) + "' was expected");
+    if (t != want) return Fail("expected '" + std::string(want) + "', found '" + Shown(t) + "'");
+    return true;
+  }
+  bool ReadVector(Eigen::Vector3d* v) {
+    for (int i = 0; i < 3; ++i) {
+      std::string_view t;
+      if (!tokens_.Next(&t)) return Fail("file ends inside OFFSET");
+      if (!ParseDouble(t, &(*v)[i])) return Fail("bad number '" + Shown(t) + "'");
+      if (!InValueRange((*v)[i])) return Fail("offset " + Shown(t) + " is out of range (|v| <= 1e6)");
+    }
+    return true;
+  }
+
+  // After "ROOT"/"JOINT": name { OFFSET x y z CHANNELS n ... ; its children and closing brace
+  // are read by ParseHierarchy.
+  bool OpenJoint(int parent, std::vector<int>* open) {
+    std::string_view t;
+    if (!tokens_.Next(&t)) return Fail("joint name missing");
+    if (static_cast<int>(joints_->size()) >= limits_.max_joints)
+      return Fail("more joints than the limit of " + std::to_string(limits_.max_joints) +
+                  " (--max-joints)");
+    BvhJoint joint;
+    joint.name = std::string(t);
+    joint.parent = parent;
+    const int self = static_cast<int>(joints_->size());
+    if (!names_.emplace(joint.name, self).second)
+      return Fail("joint '" + Shown(joint.name) + "' defined twice");
+    if (!Expect("{") || !Expect("OFFSET") || !ReadVector(&joint.offset) || !Expect("CHANNELS"))
+      return false;
+    int n = 0;
+    if (!tokens_.Next(&t) || !ParseInt(t, &n) || n < 0 || n > 6)
+      return Fail("bad channel count '" + Shown(t) + "' (0 to 6)");
+    if (channels_ + n > limits_.max_channels)
+      return Fail("more channels than the limit of " + std::to_string(limits_.max_channels) +
+                  " (--max-channels)");
+    for (int i = 0; i < n; ++i) {
+      static constexpr std::array<std::string_view, 6> kNames = {
+          "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+      if (!tokens_.Next(&t)) return Fail("file ends inside CHANNELS");
+      int c = -1;
+      for (int k = 0; k < 6; ++k)
+        if (t == kNames[k]) c = k;
+      if (c < 0) return Fail("unknown channel '" + Shown(t) + "'");
+      joint.channels.push_back(c);
+    }
+    joint.first_channel = channels_;
+    channels_ += n;
+    joints_->push_back(std::move(joint));
+    open->push_back(self);
     return true;
   }
 
   const std::string& path_;
   TokenStream tokens_;
+  const ImportLimits& limits_;
   ImportError* error_;
   std::vector<BvhJoint>* joints_ = nullptr;
+  std::unordered_map<std::string, int> names_;
   int channels_ = 0;
-  int depth_ = 0;
 };
 
 int FindJoint(const std::vector<BvhJoint>& joints, std::string_view name) {
@@ -257,7 +295,7 @@ int FindJoint(const std::vector<BvhJoint>& joints, std::string_view name) {
 
 bool ImportBvh(const std::string& path, std::string_view text, const ImportOptions& options,
                RawMotion* out, ImportError* error) {
-  BvhParser parser(path, text, error);
+  BvhParser parser(path, text, options.limits, error);
   std::vector<BvhJoint> joints;
   int channel_count = 0, root_line = 0;
   if (!parser.ParseHierarchy(&joints, &channel_count, &root_line)) return false;
@@ -297,7 +335,7 @@ bool ImportBvh(const std::string& path, std::string_view text, const ImportOptio
 
   int n_frames = 0;
   double frame_time = 0;
-  if (!parser.ParseMotionHeader(&n_frames, &frame_time)) return false;
+  if (!parser.ParseMotionHeader(channel_count, &n_frames, &frame_time)) return false;
 
   const size_t nj = joints.size();
   std::vector<double> values(static_cast<size_t>(channel_count));
@@ -306,7 +344,7 @@ bool ImportBvh(const std::string& path, std::string_view text, const ImportOptio
   const int drop = conv->drops_first_frame && !options.keep_tpose_frame ? 1 : 0;
 
   out->format = std::string(conv->format);
-  out->file_fps = frame_time > 0 ? 1.0 / frame_time : 0;
+  out->file_fps = 1.0 / frame_time;
   out->source_frame_offset = drop;
   out->frames.clear();
   out->bad_frame.clear();
@@ -320,9 +358,16 @@ bool ImportBvh(const std::string& path, std::string_view text, const ImportOptio
     size_t got = 0;
     std::string_view tok;
     while (NextToken(&line, &tok)) {
-      if (got < values.size() && !ParseDouble(tok, &values[got])) {
-        *error = {path, lines->line_number(), "bad number '" + std::string(tok) + "'"};
-        return false;
+      if (got < values.size()) {
+        if (!ParseDouble(tok, &values[got])) {
+          *error = {path, lines->line_number(), "bad number '" + Shown(tok) + "'"};
+          return false;
+        }
+        if (!InValueRange(values[got])) {
+          *error = {path, lines->line_number(),
+                    "value " + Shown(tok) + " is out of range (|v| <= 1e6)"};
+          return false;
+        }
       }
       ++got;
     }
@@ -376,6 +421,7 @@ bool ImportBvh(const std::string& path, std::string_view text, const ImportOptio
       const Eigen::Vector3d p = pos[j] + rot[j] * local;
       StorePoint(p, conv->metres_per_unit, &pose[ref.joint]);
     }
+    if (!CheckPose(path, lines->line_number(), frame - 1, pose, error)) return false;
     out->frames.push_back(pose);
     out->bad_frame.push_back(root_at_origin);
   }

@@ -2,10 +2,12 @@
 #include "tools/mocap/motion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <string_view>
 
+#include "core/skeleton/skeleton.h"
 #include "tools/mocap/importers.h"
 #include "tools/mocap/text.h"
 
@@ -58,6 +60,29 @@ bool ParseStem(const std::string& stem, int* subject, int* trial, std::string* s
 
 }  // namespace
 
+namespace detail {
+
+bool CheckPose(const std::string& path, int line, int frame, const Pose3D& pose,
+               ImportError* error) {
+  for (int j = 0; j < kJointCount; ++j) {
+    const double c[3] = {pose[j].x, pose[j].y, pose[j].z};
+    for (double v : c) {
+      if (std::isfinite(v) && std::fabs(v) <= kMaxJointMetres) continue;
+      char where[64];
+      std::snprintf(where, sizeof where, "%g", v);
+      *error = {path, line,
+                "frame " + std::to_string(frame) + ": joint " + std::string(kJointNames[j]) +
+                    (std::isfinite(v) ? " lies " + std::string(where) +
+                                            " m from the origin on an axis, over 10000 m"
+                                      : std::string(" is not finite"))};
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace detail
+
 std::string ImportError::ToString() const {
   return file + ":" + std::to_string(line) + ": " + what;
 }
@@ -84,7 +109,8 @@ bool Import(const std::string& path, const ImportOptions& options, RawMotion* ou
     return false;
   }
   std::string text;
-  if (!detail::ReadWholeFile(path, &text, e)) return false;
+  if (!detail::ReadWholeFile(path, options.limits, &text, e)) return false;
+  if (!detail::CheckText(path, text, options.limits, e)) return false;
   if (parts.ext == ".amc") {
     const std::string candidates[] = {parts.dir + "/" + subject_text + ".asf",
                                       parts.dir + "/" + subject_text + ".asf.gz",
@@ -92,7 +118,7 @@ bool Import(const std::string& path, const ImportOptions& options, RawMotion* ou
                                       parts.dir + "/../asf/" + subject_text + ".asf.gz"};
     const std::string* asf_path = nullptr;
     for (const std::string& c : candidates) {
-      if (detail::FileReadable(c)) {
+      if (detail::FileExists(c)) {
         asf_path = &c;
         break;
       }
@@ -104,7 +130,8 @@ bool Import(const std::string& path, const ImportOptions& options, RawMotion* ou
       return false;
     }
     std::string asf_text;
-    if (!detail::ReadWholeFile(*asf_path, &asf_text, e)) return false;
+    if (!detail::ReadWholeFile(*asf_path, options.limits, &asf_text, e)) return false;
+    if (!detail::CheckText(*asf_path, asf_text, options.limits, e)) return false;
     if (!detail::ImportAmc(path, text, *asf_path, asf_text, options, &m, e)) return false;
   } else {
     if (!detail::ImportBvh(path, text, options, &m, e)) return false;
@@ -172,7 +199,8 @@ bool SplitCsv(std::string_view line, std::vector<std::string>* fields) {
 
 bool LoadMotionIndex(const std::string& csv_path, MotionIndex* out, ImportError* error) {
   std::string text;
-  if (!detail::ReadWholeFile(csv_path, &text, error)) return false;
+  if (!detail::ReadWholeFile(csv_path, ImportLimits{}, &text, error)) return false;
+  if (!detail::CheckText(csv_path, text, ImportLimits{}, error)) return false;
   out->entries.clear();
   detail::LineCursor lines(text);
   std::string_view line;
@@ -205,8 +233,9 @@ bool LoadMotionIndex(const std::string& csv_path, MotionIndex* out, ImportError*
     const std::string_view fps = detail::Trim(fields[3]);
     if (fps.empty()) {
       e.fps = 0;  // unknown: importers fall back to the file's own rate
-    } else if (!ParseDouble(fps, &e.fps) || e.fps <= 0) {
-      *error = {csv_path, lines.line_number(), "bad frame rate '" + std::string(fps) + "'"};
+    } else if (!ParseDouble(fps, &e.fps) || !(e.fps >= kMinFps && e.fps <= kMaxFps)) {
+      *error = {csv_path, lines.line_number(),
+                "bad frame rate '" + detail::Shown(fps) + "' (1 to 10000, or empty)"};
       return false;
     }
     e.description = fields[2];

@@ -8,6 +8,7 @@
 // file, which line (0 when not tied to one) and what.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,30 @@ struct RawMotion {
 };
 
 
+// Resource limits per file (FORMATS.md "Limits"). A file past one is refused, naming the file,
+// the line and the limit; the defaults are far above anything in CMU's database (the largest
+// shipped file is 11 MB of text, 43 joints, 96 channels, 1.4 kB lines, 9 bones deep) so that only
+// broken or hostile files reach them. sketchmo-build has a flag for each.
+struct ImportLimits {
+  std::uint64_t max_file_bytes = 256ull << 20;      // a file as stored (compressed for .gz)
+  std::uint64_t max_inflated_bytes = 512ull << 20;  // a .gz file's text after inflation
+  std::uint64_t max_line_bytes = 1u << 20;          // one line of text
+  int max_joints = 1000;                            // ASF bones or BVH joints (End Sites excluded)
+  int max_depth = 128;                              // joints from the root to the deepest leaf
+  int max_channels = 6000;                          // values per frame (BVH channels, AMC dofs)
+  int max_frames = 1000000;                         // frames in one file
+};
+
+// Value rules that are not resource limits (FORMATS.md "Values"): every number in a motion or
+// skeleton file is finite with |v| <= kMaxAbsValue (file units or degrees); a BVH Frame Time and
+// an index frame rate lie in these ranges; every imported joint is within kMaxJointMetres of
+// the origin on each axis.
+inline constexpr double kMaxAbsValue = 1e6;
+inline constexpr double kMinFrameTime = 1e-4;  // seconds: 10,000 frames per second
+inline constexpr double kMaxFrameTime = 1.0;   // seconds: one frame per second
+inline constexpr double kMinFps = 1.0, kMaxFps = 10000.0;
+inline constexpr double kMaxJointMetres = 1e4;
+
 // Options beyond the frame rate. The defaults are what the product uses.
 struct ImportOptions {
   double fps_hint = 0;  // the CMU index's frame rate; 0 = unknown
@@ -51,6 +76,7 @@ struct ImportOptions {
   std::vector<std::string> zero_length_bones;
   // Keep every frame of the file even where FORMATS.md says a T-pose frame is dropped.
   bool keep_tpose_frame = false;
+  ImportLimits limits;
 };
 
 // Reads one file by extension: .amc (needs the subject's .asf, looked up as <dir>/SS.asf then

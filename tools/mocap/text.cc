@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "tools/mocap/text.h"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+
+#include "formats/file_io/file_io.h"
 
 namespace sketchmo::mocap::detail {
 namespace {
@@ -17,59 +21,136 @@ bool EndsWith(std::string_view s, std::string_view suffix) {
 
 }  // namespace
 
-bool FileReadable(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::fclose(f);
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+namespace {
+
+// "PATH: what" from file_io, as ImportError{PATH, 0, what}.
+ImportError FromFileIo(const std::string& path, const std::string& message) {
+  const std::string prefix = path + ": ";
+  return {path, 0,
+          message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message};
+}
+
+// Inflates one or more concatenated gzip members (as gzip itself writes them), stopping as
+// soon as the output would pass max_bytes, so a small file that claims gigabytes costs only the
+// bound. Bytes after the last member that do not start another member are ignored, as zlib's
+// gzread does.
+bool Inflate(const std::string& path, std::string_view in, std::uint64_t max_bytes,
+             std::string* out, ImportError* error) {
+  z_stream z{};
+  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) {
+    *error = {path, 0, "cannot start zlib"};
+    return false;
+  }
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = static_cast<uInt>(std::min<size_t>(in.size(), 1u << 30));
+  size_t fed = z.avail_in;
+  char chunk[1 << 16];
+  bool ok = true;
+  for (;;) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    const int rc = inflate(&z, Z_NO_FLUSH);
+    const size_t produced = sizeof chunk - z.avail_out;
+    if (out->size() + produced > max_bytes) {
+      *error = {path, 0,
+                "gzip stream inflates past the limit of " + std::to_string(max_bytes) +
+                    " bytes (--max-inflated-mb)"};
+      ok = false;
+      break;
+    }
+    out->append(chunk, produced);
+    if (z.avail_in == 0 && fed < in.size()) {
+      const size_t more = std::min<size_t>(in.size() - fed, 1u << 30);
+      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data() + fed));
+      z.avail_in = static_cast<uInt>(more);
+      fed += more;
+    }
+    if (rc == Z_STREAM_END) {
+      const size_t left = z.avail_in + (in.size() - fed);
+      const size_t at = in.size() - left;
+      if (left >= 2 && static_cast<unsigned char>(in[at]) == 0x1f &&
+          static_cast<unsigned char>(in[at + 1]) == 0x8b) {
+        inflateReset(&z);
+        continue;
+      }
+      break;
+    }
+    if (rc == Z_OK || (rc == Z_BUF_ERROR && z.avail_in > 0)) continue;
+    // Z_BUF_ERROR with no input left: the stream ends early; anything else: corrupt.
+    *error = {path, 0, "gzip stream is truncated or corrupt"};
+    ok = false;
+    break;
+  }
+  inflateEnd(&z);
+  if (!ok) out->clear();
+  return ok;
+}
+
+}  // namespace
+
+bool ReadWholeFile(const std::string& path, const ImportLimits& limits, std::string* out,
+                   ImportError* error) {
+  out->clear();
+  Result<std::string> bytes = file_io::ReadRegularFile(path, limits.max_file_bytes);
+  if (!bytes.ok()) {
+    *error = FromFileIo(path, bytes.error);
+    if (error->what.find("over the limit") != std::string::npos) error->what += " (--max-file-mb)";
+    return false;
+  }
+  if (!EndsWith(path, ".gz")) {
+    *out = std::move(*bytes.value);
+    return true;
+  }
+  return Inflate(path, *bytes.value, limits.max_inflated_bytes, out, error);
+}
+
+bool CheckText(const std::string& path, std::string_view text, const ImportLimits& limits,
+               ImportError* error) {
+  int line = 1;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t nl = text.find('\n', start);
+    const size_t end = nl == std::string_view::npos ? text.size() : nl;
+    if (end - start > limits.max_line_bytes) {
+      *error = {path, line,
+                "line of " + std::to_string(end - start) + " bytes, over the limit of " +
+                    std::to_string(limits.max_line_bytes) + " (--max-line-bytes)"};
+      return false;
+    }
+    if (std::memchr(text.data() + start, '\0', end - start) != nullptr) {
+      *error = {path, line, "NUL byte in the text (a binary or damaged file)"};
+      return false;
+    }
+    if (nl == std::string_view::npos) break;
+    start = nl + 1;
+    ++line;
+  }
   return true;
 }
 
-bool ReadWholeFile(const std::string& path, std::string* out, ImportError* error) {
-  out->clear();
-  if (EndsWith(path, ".gz")) {
-    gzFile gz = gzopen(path.c_str(), "rb");
-    if (!gz) {
-      *error = {path, 0, "cannot open file"};
-      return false;
+std::string Shown(std::string_view token) {
+  constexpr size_t kMax = 40;
+  std::string s;
+  for (size_t i = 0; i < token.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      s += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
     }
-    gzbuffer(gz, 1 << 17);
-    char chunk[1 << 16];
-    for (;;) {
-      const int n = gzread(gz, chunk, sizeof chunk);
-      if (n < 0) {
-        *error = {path, 0, "gzip stream is truncated or corrupt"};
-        gzclose(gz);
-        return false;
-      }
-      if (n == 0) break;
-      out->append(chunk, static_cast<size_t>(n));
-    }
-    // A truncated gzip stream reads as a short file with Z_BUF_ERROR set.
-    int code = 0;
-    gzerror(gz, &code);
-    gzclose(gz);
-    if (code != Z_OK && code != Z_STREAM_END) {
-      *error = {path, 0, "gzip stream is truncated or corrupt"};
-      return false;
-    }
-    return true;
   }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) {
-    *error = {path, 0, "cannot open file"};
-    return false;
-  }
-  char chunk[1 << 16];
-  size_t n = 0;
-  while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) out->append(chunk, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) {
-    *error = {path, 0, "read error"};
-    return false;
-  }
-  return true;
+  if (token.size() > kMax) s += "...";
+  return s;
 }
+
+bool InValueRange(double v) { return std::isfinite(v) && std::fabs(v) <= kMaxAbsValue; }
 
 bool LineCursor::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;

@@ -10,11 +10,28 @@
 
 namespace sketchmo::mocap::detail {
 
-// Reads the whole file into *out; a name ending in ".gz" is inflated through zlib.
-bool ReadWholeFile(const std::string& path, std::string* out, ImportError* error);
+// Reads the whole file into *out; a name ending in ".gz" is inflated through zlib. Only a
+// regular file is read (a FIFO or a device is refused, never waited on); a file over
+// limits.max_file_bytes, or inflating past limits.max_inflated_bytes, is refused without
+// reading or inflating further.
+bool ReadWholeFile(const std::string& path, const ImportLimits& limits, std::string* out,
+                   ImportError* error);
 
-// True for a file that exists and can be opened for reading.
-bool FileReadable(const std::string& path);
+// True when something exists at the path (stat succeeds); whether it can be read as a file is
+// ReadWholeFile's to say, so that a FIFO is reported rather than skipped or waited on.
+bool FileExists(const std::string& path);
+
+// Checks the text as a whole before parsing: no NUL byte (a binary file, or a text file cut
+// into one) and no line longer than limits.max_line_bytes. Fails naming the first bad line.
+bool CheckText(const std::string& path, std::string_view text, const ImportLimits& limits,
+               ImportError* error);
+
+// A token from the file as it appears in an error message: at most 40 bytes, and bytes
+// outside printable ASCII written as \xNN, so a message stays one short readable line.
+std::string Shown(std::string_view token);
+
+// True for a finite number with |v| <= kMaxAbsValue (FORMATS.md "Values").
+bool InValueRange(double v);
 
 // Walks a buffer line by line. Accepts LF, CRLF and mixed endings; the returned line never
 // holds the '\r'. line_number() is 1-based and names the line last returned.
@@ -25,6 +42,8 @@ class LineCursor {
   // Back up so the next Next() returns the line last returned again.
   void Unread();
   int line_number() const { return line_; }
+  // Bytes not yet returned.
+  size_t remaining() const { return text_.size() - pos_; }
   bool at_end() const { return pos_ >= text_.size(); }
 
  private:
