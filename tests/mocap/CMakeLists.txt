@@ -14,3 +14,7 @@ add_test(NAME mocap_dump_refuses_amc_without_asf
          WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR})
 set_tests_properties(mocap_dump_refuses_amc_without_asf PROPERTIES PASS_REGULAR_EXPRESSION
                      "error: tests/data/mocap/noskel/13_29.amc:0: no skeleton for subject 13")
+
+# Hostile and damaged files under the default limits (issue 16); uses only the public import
+# call, so it also builds against the importers as they were before the limits.
+sketchmo_add_test(mocap_hostile_test SOURCES hostile_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)
