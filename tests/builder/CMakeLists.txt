@@ -27,7 +27,7 @@ target_compile_definitions(builder_bundle_test PRIVATE
 add_test(NAME builder_reports_bad_files_and_goes_on
          COMMAND sketchmo-build ${_data} --out ${CMAKE_CURRENT_BINARY_DIR}/bad.sketchmo -q)
 set_tests_properties(builder_reports_bad_files_and_goes_on PROPERTIES PASS_REGULAR_EXPRESSION
-  "bad/90_02.bvh:193: frame 5 has 13 values, the hierarchy has 96 channels.*bad/90_03.bvh:190: bad number '1.2.3x'.*bad/90_04.bvh:2: joint names match no known BVH convention.*motions 1 \\(files skipped 3\\)")
+  "bad/90_02.bvh:193: frame 5 has 13 values, the hierarchy has 96 channels.*bad/90_03.bvh:190: bad number '1.2.3x'.*bad/90_04.bvh:2: joint names match no known BVH convention.*hostile/91_01.bvh:186: .*motions 1 \\(files skipped 6\\)")
 add_test(NAME builder_strict_stops_at_first_bad_file
          COMMAND sketchmo-build ${_data} --strict --out ${CMAKE_CURRENT_BINARY_DIR}/strict.sketchmo)
 set_tests_properties(builder_strict_stops_at_first_bad_file PROPERTIES WILL_FAIL TRUE)
@@ -45,3 +45,29 @@ set_tests_properties(inspect_checks_the_test_bundle PROPERTIES FIXTURES_REQUIRED
 add_test(NAME inspect_refuses_a_non_bundle COMMAND sketchmo-inspect ${_data}/90_01.bvh)
 set_tests_properties(inspect_refuses_a_non_bundle PROPERTIES PASS_REGULAR_EXPRESSION
   "90_01.bvh: not a bundle")
+
+# Hostile files (issue 16): each is skipped with PATH:LINE: why and the build goes on; before
+# the limits, 91_01 aborted the whole build with std::bad_alloc and 91_02 failed it.
+add_test(NAME builder_skips_hostile_files_and_goes_on
+         COMMAND sketchmo-build ${_data}/90_01.bvh ${_data}/hostile
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/hostile.sketchmo -q)
+set_tests_properties(builder_skips_hostile_files_and_goes_on PROPERTIES PASS_REGULAR_EXPRESSION
+  "skipped: [^\n]*hostile/91_01.bvh:186: the header claims 2147483647 frames of 96 values, which need at least 412316860223 bytes; the file has 1306 after the header\nskipped: [^\n]*hostile/91_02.bvh:187: frame time 1e300 s is outside the accepted 0.0001 to 1 s\nskipped: [^\n]*hostile/91_03.bvh:12: offset 1e308 is out of range \\(\\|v\\| <= 1e6\\).*motions 1 \\(files skipped 3\\)")
+add_test(NAME builder_strict_fails_on_hostile_file
+         COMMAND sketchmo-build ${_data}/90_01.bvh ${_data}/hostile --strict
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/hostile_strict.sketchmo -q)
+set_tests_properties(builder_strict_fails_on_hostile_file PROPERTIES WILL_FAIL TRUE)
+add_test(NAME builder_strict_names_the_hostile_file
+         COMMAND sketchmo-build ${_data}/90_01.bvh ${_data}/hostile --strict
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/hostile_strict.sketchmo -q)
+set_tests_properties(builder_strict_names_the_hostile_file PROPERTIES PASS_REGULAR_EXPRESSION
+  "sketchmo-build: [^\n]*hostile/91_01.bvh:186: the header claims 2147483647 frames[^\n]*\\(--strict\\)")
+# The per-file limits are flags with their defaults in --help, and a lowered one applies.
+add_test(NAME builder_help_lists_limits COMMAND sketchmo-build --help)
+set_tests_properties(builder_help_lists_limits PROPERTIES PASS_REGULAR_EXPRESSION
+  "--max-file-mb[^\n]*=256\n.*--max-inflated-mb[^\n]*=512\n.*--max-line-bytes[^\n]*=1048576\n.*--max-joints[^\n]*=1000\n.*--max-depth[^\n]*=128\n.*--max-channels[^\n]*=6000\n.*--max-frames[^\n]*=1000000\n")
+add_test(NAME builder_limit_flag_applies
+         COMMAND sketchmo-build ${_data}/90_01.bvh --max-joints 20
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/limited.sketchmo -q)
+set_tests_properties(builder_limit_flag_applies PROPERTIES PASS_REGULAR_EXPRESSION
+  "90_01.bvh:107: more joints than the limit of 20 \\(--max-joints\\)\nsketchmo-build: no motion could be imported \\(1 files skipped\\)")
