@@ -18,3 +18,5 @@ set_tests_properties(mocap_dump_refuses_amc_without_asf PROPERTIES PASS_REGULAR_
 # Hostile and damaged files under the default limits (issue 16); uses only the public import
 # call, so it also builds against the importers as they were before the limits.
 sketchmo_add_test(mocap_hostile_test SOURCES hostile_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)
+# Each per-file limit lowered below a real file's needs.
+sketchmo_add_test(mocap_limits_test SOURCES limits_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)
