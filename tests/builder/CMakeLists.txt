@@ -71,3 +71,21 @@ add_test(NAME builder_limit_flag_applies
                  --out ${CMAKE_CURRENT_BINARY_DIR}/limited.sketchmo -q)
 set_tests_properties(builder_limit_flag_applies PROPERTIES PASS_REGULAR_EXPRESSION
   "90_01.bvh:107: more joints than the limit of 20 \\(--max-joints\\)\nsketchmo-build: no motion could be imported \\(1 files skipped\\)")
+# A device or FIFO where the builder expects a file is refused at once: before, --index and
+# --labels /dev/zero read without end (memory grew until killed) and a FIFO blocked.
+add_test(NAME builder_refuses_device_as_index
+         COMMAND sketchmo-build ${_data}/90_01.bvh --index /dev/zero
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/dev.sketchmo -q)
+set_tests_properties(builder_refuses_device_as_index PROPERTIES TIMEOUT 20 PASS_REGULAR_EXPRESSION
+  "sketchmo-build: /dev/zero:0: is a character device, not a regular file\n")
+add_test(NAME builder_refuses_device_as_labels
+         COMMAND sketchmo-build ${_data}/90_01.bvh --labels /dev/zero
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/dev.sketchmo -q)
+set_tests_properties(builder_refuses_device_as_labels PROPERTIES TIMEOUT 20 PASS_REGULAR_EXPRESSION
+  "sketchmo-build: /dev/zero:0: cannot read labels file: /dev/zero: is a character device, not a regular file\n")
+add_test(NAME builder_refuses_fifo_as_input
+         COMMAND sh -c "rm -f 94_01.bvh && mkfifo 94_01.bvh && exec \"$0\" 94_01.bvh --out fifo.sketchmo -q"
+                 $<TARGET_FILE:sketchmo-build>
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(builder_refuses_fifo_as_input PROPERTIES TIMEOUT 20 PASS_REGULAR_EXPRESSION
+  "sketchmo-build: 94_01.bvh: is a FIFO, not a regular file\n")

@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <random>
@@ -206,11 +205,14 @@ struct CuratorPair {
   int line;
 };
 bool ReadLabels(const std::string& path, std::vector<CuratorPair>* out, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ":0: cannot open labels file";
+  // A regular file of bounded size: a FIFO would block, /dev/zero would fill the memory.
+  constexpr std::uint64_t kMaxLabelsBytes = 64u << 20;
+  Result<std::string> bytes = file_io::ReadRegularFile(path, kMaxLabelsBytes);
+  if (!bytes.ok()) {
+    *error = path + ":0: cannot read labels file: " + bytes.error;
     return false;
   }
+  std::istringstream in(*bytes.value);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     line = Trim(line);
@@ -299,6 +301,9 @@ bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>
       }
     } else if (fs::is_regular_file(in)) {
       found.push_back({in, fs::path(in).filename().string()});
+    } else if (std::error_code ec; fs::exists(in, ec)) {
+      *error = file_io::CheckRegularFile(in).error;  // "PATH: is a FIFO, not a regular file"
+      return false;
     } else {
       *error = in + ": no such file or folder";
       return false;

@@ -45,9 +45,9 @@ struct RawMotion {
 
 
 // Resource limits per file (FORMATS.md "Limits"). A file past one is refused, naming the file,
-// the line and the limit; the defaults are far above anything in CMU's database (the largest
-// shipped file is 11 MB of text, 43 joints, 96 channels, 1.4 kB lines, 9 bones deep) so that only
-// broken or hostile files reach them. sketchmo-build has a flag for each.
+// the line and the limit; the defaults are far above anything in CMU's data (the shipped files
+// reach 3.5 MB of text, 43 joints, 96 channels, 1.4 kB lines, chains 10 joints deep) so that
+// only broken or hostile files reach them. sketchmo-build has a flag for each.
 struct ImportLimits {
   std::uint64_t max_file_bytes = 256ull << 20;      // a file as stored (compressed for .gz)
   std::uint64_t max_inflated_bytes = 512ull << 20;  // a .gz file's text after inflation
