@@ -98,8 +98,8 @@ TEST(MocapHostile, BvhFrameTimeMustBeSane) {
   // Before the fix 1e300 imported (file_fps 1e-300) and then failed the build; 0 imported as
   // "rate unknown"; 1e-9 gave a billion frames per second.
   for (const char* t : {"1e300", "0", "1e-9", "2", "-0.0083333"})
-    EXPECT_EQ(ErrorOf(dir, "91_03.bvh", Replace(Bvh(), "Frame Time: .0083333",
-                                                std::string("Frame Time: ") + t)),
+    EXPECT_EQ(ErrorOf(dir, "91_03.bvh",
+                      Replace(Bvh(), "Frame Time: .0083333", std::string("Frame Time: ") + t)),
               "91_03.bvh:187: frame time " + std::string(t) + why);
   EXPECT_EQ(ErrorOf(dir, "91_03.bvh", Replace(Bvh(), "Frame Time: .0083333", "Frame Time: nan")),
             "91_03.bvh:187: bad frame time 'nan'");
@@ -108,9 +108,10 @@ TEST(MocapHostile, BvhFrameTimeMustBeSane) {
 TEST(MocapHostile, HugeValuesNeverBecomeInfiniteJoints) {
   TempDir dir;
   // Before the fix each of these imported, with joints at inf or NaN.
-  EXPECT_EQ(ErrorOf(dir, "91_04.bvh",
-                    Replace(Bvh(), "OFFSET 1.65674 -1.80282 0.62477", "OFFSET 1e308 -1.80282 0.62477")),
-            "91_04.bvh:12: offset 1e308 is out of range (|v| <= 1e6)");
+  EXPECT_EQ(
+      ErrorOf(dir, "91_04.bvh",
+              Replace(Bvh(), "OFFSET 1.65674 -1.80282 0.62477", "OFFSET 1e308 -1.80282 0.62477")),
+      "91_04.bvh:12: offset 1e308 is out of range (|v| <= 1e6)");
   const size_t frame0 = Bvh().find('\n', Bvh().find("Frame Time")) + 1;
   std::string big_value = Bvh();
   big_value.replace(frame0, big_value.find(' ', frame0) - frame0, "-1e308");  // Hips X, frame 0
@@ -164,12 +165,14 @@ TEST(MocapHostile, AsfHierarchyCyclesAndSelfParents) {
     return r.ok() ? std::string("imported") : r.error.substr(dir.path().size() + 1);
   };
   // lowerback taken from the root and hung under upperneck, its own descendant.
-  EXPECT_EQ(error(Replace(Replace(asf, "root lhipjoint rhipjoint lowerback", "root lhipjoint rhipjoint"),
-                          "lowerback upperback", "lowerback upperback\n    upperneck lowerback")),
-            "02.asf:0: ASF hierarchy has a cycle (through bone 'lowerback')");
-  EXPECT_EQ(error(Replace(Replace(asf, "root lhipjoint rhipjoint lowerback", "root lhipjoint rhipjoint"),
-                          "lowerback upperback", "lowerback lowerback upperback")),
-            "02.asf:0: ASF hierarchy has a cycle (through bone 'lowerback')");
+  EXPECT_EQ(
+      error(Replace(Replace(asf, "root lhipjoint rhipjoint lowerback", "root lhipjoint rhipjoint"),
+                    "lowerback upperback", "lowerback upperback\n    upperneck lowerback")),
+      "02.asf:0: ASF hierarchy has a cycle (through bone 'lowerback')");
+  EXPECT_EQ(
+      error(Replace(Replace(asf, "root lhipjoint rhipjoint lowerback", "root lhipjoint rhipjoint"),
+                    "lowerback upperback", "lowerback lowerback upperback")),
+      "02.asf:0: ASF hierarchy has a cycle (through bone 'lowerback')");
   EXPECT_EQ(error(Replace(asf, "lfemur ltibia", "lfemur ltibia\n    rfemur ltibia")),
             "02.asf:317: bone 'ltibia' has two parents");
 }
@@ -189,7 +192,8 @@ TEST(MocapHostile, TooManyBonesAreRefused) {
     if (i > 0) chain += "\n    x" + std::to_string(i - 1) + " x" + std::to_string(i);
   }
   asf = Replace(asf, ":hierarchy", extra + ":hierarchy");
-  asf = Replace(asf, "root lhipjoint rhipjoint lowerback", "root lhipjoint rhipjoint lowerback" + chain);
+  asf = Replace(asf, "root lhipjoint rhipjoint lowerback",
+                "root lhipjoint rhipjoint lowerback" + chain);
   dir.Write("02.asf", asf);
   const Result<RawMotion> r = ImportMotionFile(dir.path() + "/02_01.amc", 0);
   ASSERT_FALSE(r.ok());
@@ -202,7 +206,8 @@ TEST(MocapHostile, TooManyBonesAreRefused) {
 // on line 6 + 4i; j127 would be the 129th joint of the chain.
 TEST(MocapHostile, DeepBvhNestingIsRefusedWithoutRecursion) {
   TempDir dir;
-  std::string deep = "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
+  std::string deep =
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
   for (int i = 0; i < 100000; ++i)
     deep += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 0\n";
   EXPECT_EQ(ErrorOf(dir, "91_08.bvh", deep),
@@ -221,7 +226,8 @@ TEST(MocapHostile, BinaryBytesAndLongLines) {
   EXPECT_EQ(ErrorOf(dir, "91_10.bvh", long_line),
             "91_10.bvh:1: line of 2097161 bytes, over the limit of 1048576 (--max-line-bytes)");
   // Bytes outside printable ASCII are escaped and long tokens cut in messages.
-  EXPECT_EQ(ErrorOf(dir, "91_11.bvh", Replace(Bvh(), "OFFSET 1.65674", "OFFSET \xff\xfe" + std::string(60, '7'))),
+  EXPECT_EQ(ErrorOf(dir, "91_11.bvh",
+                    Replace(Bvh(), "OFFSET 1.65674", "OFFSET \xff\xfe" + std::string(60, '7'))),
             "91_11.bvh:12: bad number '\\xff\\xfe" + std::string(38, '7') + "...'");
 }
 
@@ -257,7 +263,8 @@ TEST(MocapHostile, ChannelCountsAndMissingSections) {
             "92_06.bvh:10: joint 'LHipJoint' defined twice");
   // A hierarchy without any channel has nothing to animate.
   std::string still = Bvh();
-  for (size_t at; (at = still.find("CHANNELS 3 Zrotation Yrotation Xrotation")) != std::string::npos;)
+  for (size_t at;
+       (at = still.find("CHANNELS 3 Zrotation Yrotation Xrotation")) != std::string::npos;)
     still.replace(at, 40, "CHANNELS 0");
   still = Replace(still, "CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation",
                   "CHANNELS 0");

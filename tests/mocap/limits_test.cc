@@ -65,8 +65,7 @@ class Limits : public ::testing::Test {
     const Result<RawMotion> r = ImportMotionFile(path, options_);
     if (r.ok()) return "ok " + std::to_string(r.value->frames.size());
     const std::string prefix = dir_.string() + "/";
-    return r.error.compare(0, prefix.size(), prefix) == 0 ? r.error.substr(prefix.size())
-                                                          : r.error;
+    return r.error.compare(0, prefix.size(), prefix) == 0 ? r.error.substr(prefix.size()) : r.error;
   }
   // 02_01.amc with its first `frames` frames, beside 02.asf.
   std::string Amc(int frames) {
@@ -92,8 +91,8 @@ TEST_F(Limits, FileSize) {
 // Concatenated members inflate as one text; a bomb stops at the bound without inflating on.
 TEST_F(Limits, GzipMembersAndBombs) {
   const std::string text = Slurp(kBvh);
-  const std::string two = Write("90_02.bvh.gz", GzipMember(text.substr(0, 3000)) +
-                                                    GzipMember(text.substr(3000)));
+  const std::string two =
+      Write("90_02.bvh.gz", GzipMember(text.substr(0, 3000)) + GzipMember(text.substr(3000)));
   EXPECT_EQ(Import(two), "ok 5");
   // 100 members of 1 MiB of spaces after the header: 100 MiB from 100 kB.
   const std::string member = GzipMember(std::string(1 << 20, ' '));
@@ -113,7 +112,8 @@ TEST_F(Limits, LineLength) {
   const std::string bvh = Write("90_01.bvh", Slurp(kBvh));
   options_.limits.max_line_bytes = 600;  // the hierarchy's lines are short, frame lines not
   // Frame 0 (line 188) is the T-pose, all zeros and short; frame 1 is 748 bytes.
-  EXPECT_EQ(Import(bvh), "90_01.bvh:189: line of 748 bytes, over the limit of 600 (--max-line-bytes)");
+  EXPECT_EQ(Import(bvh),
+            "90_01.bvh:189: line of 748 bytes, over the limit of 600 (--max-line-bytes)");
 }
 
 TEST_F(Limits, Joints) {
@@ -130,8 +130,9 @@ TEST_F(Limits, Depth) {
             "90_01.bvh:22: hierarchy deeper than the limit of 5 joints (--max-depth)");
   // Hips, LHipJoint, LeftUpLeg, LeftLeg, LeftFoot: LeftToeBase (line 22) is the sixth. In the
   // ASF: root, lhipjoint, lfemur, ltibia, lfoot; ltoes (its block begins on line 55) is sixth.
-  EXPECT_EQ(Import(Amc(2)), "02.asf:55: bone 'ltoes' is 6 joints deep, over the limit of 5 "
-                            "(--max-depth)");
+  EXPECT_EQ(Import(Amc(2)),
+            "02.asf:55: bone 'ltoes' is 6 joints deep, over the limit of 5 "
+            "(--max-depth)");
   options_.limits.max_depth = 9;  // root ... lhand, lfingers: CMU's deepest chain is 10
   EXPECT_EQ(Import(Amc(2)),
             "02.asf:225: bone 'lfingers' is 10 joints deep, over the limit of 9 (--max-depth)");
@@ -140,7 +141,8 @@ TEST_F(Limits, Depth) {
 }
 
 TEST_F(Limits, Channels) {
-  // Hips 6, two legs 15 each, LowerBack, Spine, Spine1, Neck 3 each (48): Neck1 (line 83) passes 50.
+  // Hips 6, two legs 15 each, LowerBack, Spine, Spine1, Neck 3 each (48): Neck1 (line 83)
+  // passes 50.
   options_.limits.max_channels = 50;
   EXPECT_EQ(Import(Write("90_01.bvh", Slurp(kBvh))),
             "90_01.bvh:83: more channels than the limit of 50 (--max-channels)");

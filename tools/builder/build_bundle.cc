@@ -677,11 +677,9 @@ bool Build::Write() {
   };
   std::sort(bundle_.meta.begin(), bundle_.meta.end());
   if (!AllFinite(bundle_.playback) || !AllFinite(bundle_.features) ||
-      !std::all_of(bundle_.keyposes.begin(), bundle_.keyposes.end(),
-                   [](const auto& k) {
-                     return std::all_of(k.pose.begin(), k.pose.end(),
-                                        [](float v) { return std::isfinite(v); });
-                   }))
+      !std::all_of(bundle_.keyposes.begin(), bundle_.keyposes.end(), [](const auto& k) {
+        return std::all_of(k.pose.begin(), k.pose.end(), [](float v) { return std::isfinite(v); });
+      }))
     return Fail("internal error: a joint or feature is not finite; no bundle written");
   if (!WriteBundle(o_.out, bundle_, &report_->content_hash, error_)) return false;
   report_->seconds_write = Since(t);

@@ -77,7 +77,7 @@ struct AsfSkeleton {
   Eigen::Matrix3d root_c = Eigen::Matrix3d::Identity(), root_c_inv = Eigen::Matrix3d::Identity();
   std::vector<AsfBone> bones;
   std::unordered_map<std::string, int> bone_index;  // name -> index in bones
-  std::vector<int> fk_order;  // bones, parents before children
+  std::vector<int> fk_order;                        // bones, parents before children
 };
 
 int FindBone(const AsfSkeleton& s, std::string_view name) {
@@ -210,7 +210,8 @@ class AsfParser {
         if (bone.name.empty()) return Fail("bone without a name");
         if (!bone.has_length || !bone.has_direction)
           return Fail("bone '" + Shown(bone.name) + "' lacks its length or direction");
-        if (FindBone(*s, bone.name) >= 0) return Fail("bone '" + Shown(bone.name) + "' defined twice");
+        if (FindBone(*s, bone.name) >= 0)
+          return Fail("bone '" + Shown(bone.name) + "' defined twice");
         if (static_cast<int>(s->bones.size()) >= limits_.max_joints)
           return Fail("more bones than the limit of " + std::to_string(limits_.max_joints) +
                       " (--max-joints)");
@@ -312,8 +313,8 @@ class AsfParser {
     if (s->fk_order.size() != s->bones.size()) {
       for (size_t i = 0; i < s->bones.size(); ++i)
         if (depth[i] == 0)
-          return FailAt(0, "ASF hierarchy has a cycle (through bone '" + Shown(s->bones[i].name) +
-                               "')");
+          return FailAt(
+              0, "ASF hierarchy has a cycle (through bone '" + Shown(s->bones[i].name) + "')");
     }
     return true;
   }

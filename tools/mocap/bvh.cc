@@ -155,7 +155,8 @@ class BvhParser {
     if (!OpenJoint(-1, &open)) return false;
     while (!open.empty()) {
       const int self = open.back();
-      if (!tokens_.Next(&t)) return Fail("file ends inside joint '" + Shown((*joints_)[self].name) + "'");
+      if (!tokens_.Next(&t))
+        return Fail("file ends inside joint '" + Shown((*joints_)[self].name) + "'");
       if (t == "}") {
         open.pop_back();
       } else if (t == "JOINT") {
@@ -171,7 +172,8 @@ class BvhParser {
         (*joints_)[self].has_end = true;
         (*joints_)[self].end_offset = end;
       } else {
-        return Fail("unexpected '" + Shown(t) + "' in joint '" + Shown((*joints_)[self].name) + "'");
+        return Fail("unexpected '" + Shown(t) + "' in joint '" + Shown((*joints_)[self].name) +
+                    "'");
       }
     }
     if (channels_ == 0) return FailAt(*root_line, "the hierarchy has no channels");
@@ -197,8 +199,8 @@ class BvhParser {
     if (NextToken(&extra, &t)) return Fail("unexpected '" + Shown(t) + "' after frame time");
     // Each frame line holds channel_count numbers, each at least one digit and one separator:
     // a claim the rest of the file cannot hold is refused before anything is allocated for it.
-    const std::uint64_t need = static_cast<std::uint64_t>(*frames) * 2u *
-                               static_cast<std::uint64_t>(channel_count);
+    const std::uint64_t need =
+        static_cast<std::uint64_t>(*frames) * 2u * static_cast<std::uint64_t>(channel_count);
     const std::uint64_t have = tokens_.lines()->remaining();
     if (*frames > 0 && need > have + 1)
       return FailAt(frames_line, "the header claims " + std::to_string(*frames) + " frames of " +
@@ -232,7 +234,8 @@ class BvhParser {
       std::string_view t;
       if (!tokens_.Next(&t)) return Fail("file ends inside OFFSET");
       if (!ParseDouble(t, &(*v)[i])) return Fail("bad number '" + Shown(t) + "'");
-      if (!InValueRange((*v)[i])) return Fail("offset " + Shown(t) + " is out of range (|v| <= 1e6)");
+      if (!InValueRange((*v)[i]))
+        return Fail("offset " + Shown(t) + " is out of range (|v| <= 1e6)");
     }
     return true;
   }
