@@ -16,7 +16,9 @@ std::string FixedAmc() {
   std::string amc;
   mocap::ImportError error;
   const std::string path = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/mocap/02_01.amc.gz";
-  if (!mocap::detail::ReadWholeFile(path, &amc, &error)) fuzz::Die("fixture missing");
+  if (!mocap::detail::ReadWholeFile(path, mocap::ImportLimits{}, &amc, &error)) {
+    fuzz::Die("fixture missing");
+  }
   const std::size_t fourth = amc.find("\n4\n");
   if (fourth == std::string::npos) fuzz::Die("fixture too short");
   amc.resize(fourth + 1);
