@@ -4,9 +4,10 @@
 #include <charconv>
 #include <cinttypes>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <vector>
+
+#include "formats/file_io/file_io.h"
 
 namespace sketchmo::pen_session {
 namespace {
@@ -33,7 +34,8 @@ bool ParseInt(std::string_view s, int base, T* out) {
 
 class Parser {
  public:
-  Parser(std::string_view text, std::string_view file) : text_(text), file_(file) {}
+  Parser(std::string_view text, std::string_view file, const ReadLimits& limits)
+      : text_(text), file_(file), limits_(limits) {}
 
   Result<Session> Run() {
     std::size_t pos = 0;
@@ -41,7 +43,12 @@ class Parser {
       std::size_t nl = text_.find('\n', pos);
       if (nl == std::string_view::npos) nl = text_.size();
       ++line_;
-      Line(text_.substr(pos, nl - pos));
+      const std::string_view line = text_.substr(pos, nl - pos);
+      if (const std::string bad = CheckLine(line, limits_); !bad.empty()) {
+        Fail(bad);
+      } else {
+        Line(line);
+      }
       pos = nl + 1;
     }
     if (!error_.empty()) return Result<Session>::Fail(error_);
@@ -143,7 +150,7 @@ class Parser {
 
   void Bits(const std::vector<std::string_view>& f) {
     int type = 0;
-    if (f.empty() || !ParseInt(f[0], 16, &type) || type > evcode::kEvMax) {
+    if (f.empty() || !ParseInt(f[0], 16, &type) || type < 0 || type > evcode::kEvMax) {
       return Fail("B: needs an event type 00..1f first");
     }
     Bytes(f, 1, &session_.device.bits[type], "B:");
@@ -153,7 +160,7 @@ class Parser {
     // evemu 1.0/1.1 write "code min max fuzz flat", 1.2 and later add the resolution.
     int code = 0;
     if (f.size() != 5 && f.size() != 6) return Fail("A: needs a code and 4 or 5 numbers");
-    if (!ParseInt(f[0], 16, &code) || code > evcode::kAbsMax) {
+    if (!ParseInt(f[0], 16, &code) || code < 0 || code > evcode::kAbsMax) {
       return Fail("A: bad axis code '" + std::string(f[0]) + "'");
     }
     std::int32_t v[5] = {0, 0, 0, 0, 0};
@@ -166,8 +173,12 @@ class Parser {
 
   void State(char kind, const std::vector<std::string_view>& f) {
     int code = 0, value = 0;
-    if (f.size() != 2 || !ParseInt(f[0], 16, &code) || !ParseInt(f[1], 10, &value)) {
-      return Fail(std::string(1, kind) + ": needs a hex code and a value");
+    // Codes as the kernel has them: LED_MAX 0x0f, SW_MAX 0x10 (evemu writes them with %02x).
+    const int max_code = kind == 'L' ? 0x0f : 0x10;
+    if (f.size() != 2 || !ParseInt(f[0], 16, &code) || !ParseInt(f[1], 10, &value) || code < 0 ||
+        code > max_code) {
+      return Fail(std::string(1, kind) + ": needs a hex code 00.." + (kind == 'L' ? "0f" : "10") +
+                  " and a value");
     }
     (kind == 'L' ? session_.device.leds : session_.device.switches).emplace_back(code, value);
   }
@@ -194,13 +205,17 @@ class Parser {
     if (!session_.events.empty() && e.time_us < session_.events.back().time_us) {
       return Fail("E: time goes backwards");
     }
+    if (session_.events.size() >= limits_.max_events) {
+      return Fail("more than " + std::to_string(limits_.max_events) + " events, over the limit");
+    }
     seen_events_ = true;
     session_.events.push_back(e);
   }
 
   std::string_view text_;
   std::string_view file_;
-  int line_ = 0;
+  ReadLimits limits_;
+  long long line_ = 0;
   std::string error_;
   Session session_;
   bool have_name_ = false;
@@ -223,14 +238,17 @@ void AppendBytesLines(std::string* out, const char* prefix, const std::vector<st
 
 }  // namespace
 
-Result<Session> ParseEvemu(std::string_view text, std::string_view file_name) {
-  return Parser(text, file_name).Run();
+Result<Session> ParseEvemu(std::string_view text, std::string_view file_name,
+                           const ReadLimits& limits) {
+  return Parser(text, file_name, limits).Run();
 }
 
-Result<Session> ReadEvemuFile(const std::string& path) {
+Result<Session> ReadEvemuFile(const std::string& path, const ReadLimits& limits) {
   std::string text, error;
-  if (!ReadTextFile(path, &text, &error)) return Result<Session>::Fail(error);
-  return ParseEvemu(text, path);
+  if (!ReadTextFile(path, &text, &error, limits.max_file_bytes)) {
+    return Result<Session>::Fail(error);
+  }
+  return ParseEvemu(text, path, limits);
 }
 
 std::string FormatEvemuHeader(const EvdevDevice& d) {
@@ -288,13 +306,11 @@ std::string FormatEvemu(const Session& session) {
   return out;
 }
 
-bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  const std::string text = FormatEvemu(session);
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) {
-    *error = path + ": cannot write";
+bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error,
+                    unsigned mode) {
+  const Status written = file_io::WriteFileAtomically(path, FormatEvemu(session), mode);
+  if (!written.ok()) {
+    *error = written.error;
     return false;
   }
   return true;

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/session.h"
 
 namespace sketchmo::pen_session {
@@ -14,9 +15,12 @@ namespace sketchmo::pen_session {
 inline constexpr int kEvemuMajor = 1;
 inline constexpr int kEvemuMaxMinor = 3;
 
-// Parses evemu text; `file_name` is only used in error messages ("file:line: what").
-Result<Session> ParseEvemu(std::string_view text, std::string_view file_name);
-Result<Session> ReadEvemuFile(const std::string& path);
+// Parses evemu text; `file_name` is only used in error messages ("file:line: what"). A line or
+// event count over `limits` refuses the whole file.
+Result<Session> ParseEvemu(std::string_view text, std::string_view file_name,
+                           const ReadLimits& limits = {});
+// Reads a regular file of at most limits.max_file_bytes (a FIFO or a device is refused).
+Result<Session> ReadEvemuFile(const std::string& path, const ReadLimits& limits = {});
 
 // The session as "# EVEMU 1.3" text that evemu-device / evemu-play accept.
 std::string FormatEvemu(const Session& session);
@@ -24,7 +28,10 @@ std::string FormatEvemu(const Session& session);
 // description (everything before the first event), then one "E:" line per event.
 std::string FormatEvemuHeader(const EvdevDevice& device);
 std::string FormatEvemuEvent(const InputEvent& event);
-// Writes FormatEvemu() to `path`; false with `error` set when it cannot.
-bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error);
+// Writes FormatEvemu() to `path` through a temporary file and a rename (file_io.h), with
+// `mode` whatever the umask: a recording is a visitor's drawing, private by default. False with
+// `error` set when it cannot; an existing file at `path` is then left as it was.
+bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error,
+                    unsigned mode = file_io::kModePrivate);
 
 }  // namespace sketchmo::pen_session

@@ -13,7 +13,7 @@ using Sessions = std::vector<Session>;
 
 class Reader {
  public:
-  explicit Reader(std::string_view file) : file_(file) {}
+  Reader(std::string_view file, const ReadLimits& limits) : file_(file), limits_(limits) {}
 
   Result<Sessions> Run(const YamlNode& root) {
     Sessions out;
@@ -165,6 +165,10 @@ class Reader {
         if (!s->events.empty() && ev.time_us < s->events.back().time_us) {
           return Error(e, "event: time goes backwards");
         }
+        if (++events_ > limits_.max_events) {
+          return Error(e, "more than " + std::to_string(limits_.max_events) +
+                              " events, over the limit");
+        }
         s->events.push_back(ev);
       }
     }
@@ -172,21 +176,26 @@ class Reader {
   }
 
   std::string_view file_;
+  ReadLimits limits_;
+  std::uint64_t events_ = 0;  // in the whole file, all devices
   std::string error_;
 };
 
 }  // namespace
 
-Result<Sessions> ParseLibinputRecord(std::string_view text, std::string_view file_name) {
-  Result<YamlNode> yaml = ParseYamlSubset(text, file_name);
+Result<Sessions> ParseLibinputRecord(std::string_view text, std::string_view file_name,
+                                     const ReadLimits& limits) {
+  Result<YamlNode> yaml = ParseYamlSubset(text, file_name, limits);
   if (!yaml.ok()) return Result<Sessions>::Fail(yaml.error);
-  return Reader(file_name).Run(*yaml.value);
+  return Reader(file_name, limits).Run(*yaml.value);
 }
 
-Result<Sessions> ReadLibinputRecordFile(const std::string& path) {
+Result<Sessions> ReadLibinputRecordFile(const std::string& path, const ReadLimits& limits) {
   std::string text, error;
-  if (!ReadTextFile(path, &text, &error)) return Result<Sessions>::Fail(error);
-  return ParseLibinputRecord(text, path);
+  if (!ReadTextFile(path, &text, &error, limits.max_file_bytes)) {
+    return Result<Sessions>::Fail(error);
+  }
+  return ParseLibinputRecord(text, path, limits);
 }
 
 }  // namespace sketchmo::pen_session

@@ -2,8 +2,8 @@
 #include "formats/pen_session/session.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
+
+#include "formats/file_io/file_io.h"
 
 namespace sketchmo::pen_session {
 namespace {
@@ -73,16 +73,24 @@ EvdevDevice EvdevDevice::FromDescription(const DeviceDescription& d) {
   return dev;
 }
 
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open";
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error,
+                  std::uint64_t max_bytes) {
+  Result<std::string> r = file_io::ReadRegularFile(path, max_bytes);
+  if (!r.ok()) {
+    *error = std::move(r.error);
     return false;
   }
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
+  *text = std::move(*r.value);
   return true;
+}
+
+std::string CheckLine(std::string_view line, const ReadLimits& limits) {
+  if (line.size() > limits.max_line_bytes) {
+    return "line of " + std::to_string(line.size()) + " bytes, over the limit of " +
+           std::to_string(limits.max_line_bytes);
+  }
+  if (line.find('\0') != std::string_view::npos) return "NUL byte in the line (not a text file?)";
+  return {};
 }
 
 }  // namespace sketchmo::pen_session

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -18,6 +19,18 @@
 namespace sketchmo::pen_session {
 
 using sketchmo::Result;  // a value, or an error message "file:line: what"
+
+// Bounds on what a reader accepts, so a hostile or broken file is refused with a message rather
+// than exhausting memory or the stack. The defaults are generous for real recordings (the
+// longest shipped one, a 13HD session, is 4 MB, 150,000 events, lines under 200 bytes); the
+// kiosk raises them with --max-session-bytes, --max-session-line and --max-session-events.
+// EVEMU.md and LIBINPUT_RECORD.md list them.
+struct ReadLimits {
+  std::uint64_t max_file_bytes = 64ull << 20;  // the whole file
+  std::uint64_t max_line_bytes = 64ull << 10;  // one line, its end of line excluded
+  std::uint64_t max_events = 4'000'000;        // evdev events in the file (all devices)
+  int max_depth = 64;                          // YAML nesting, block and flow together
+};
 
 // Everything evemu-device needs to recreate the device.
 struct EvdevDevice {
@@ -51,8 +64,15 @@ struct Session {
   std::vector<InputEvent> events;  // in file order, times as the file gives them
 };
 
-// Reads a whole file into `text`; false (and an error "path: why") when it cannot.
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error);
+// Reads a whole regular file of at most `max_bytes` into `text`; false (and an error
+// "path: why") when it cannot, when it is not a regular file (a FIFO, /dev/zero, a folder: never
+// blocks on them) or when it is larger.
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error,
+                  std::uint64_t max_bytes = ReadLimits{}.max_file_bytes);
+
+// The checks both readers make on every line before parsing it: no NUL byte, not longer than
+// the limit. Empty when fine, else the reason (without "file:line: ").
+std::string CheckLine(std::string_view line, const ReadLimits& limits);
 
 // Feeds every event of `session` to `machine`, times made relative to the first event, and
 // calls on_event(const PenEvent&) for each pen event. Returns the number of frames fed.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "formats/pen_session/yaml_subset.h"
 
+#include <climits>
+
 namespace sketchmo::pen_session {
 namespace {
 
@@ -43,7 +45,10 @@ std::string_view Trim(std::string_view s) {
 
 class Parser {
  public:
-  Parser(std::string_view text, std::string_view file) : file_(file) { Split(text); }
+  Parser(std::string_view text, std::string_view file, const ReadLimits& limits)
+      : file_(file), limits_(limits) {
+    Split(text);
+  }
 
   Result<YamlNode> Run() {
     YamlNode root;
@@ -70,7 +75,9 @@ class Parser {
       if (nl == std::string_view::npos) nl = text.size();
       std::string_view raw = text.substr(pos, nl - pos);
       pos = nl + 1;
+      if (number == INT_MAX) return Fail(number, "more lines than this reader counts");
       ++number;
+      if (const std::string bad = CheckLine(raw, limits_); !bad.empty()) return Fail(number, bad);
       Line l;
       l.number = number;
       while (static_cast<std::size_t>(l.indent) < raw.size() && raw[l.indent] == ' ') ++l.indent;
@@ -107,13 +114,26 @@ class Parser {
     return s;
   }
 
+  // Every block and flow collection is one level of nesting; the parser recurses per level, so
+  // the limit is what keeps a hostile file from overflowing the stack.
+  bool Enter(int line) {
+    if (++depth_ <= limits_.max_depth) return true;
+    Fail(line, "nested deeper than " + std::to_string(limits_.max_depth) +
+                   " levels, over the limit");
+    --depth_;
+    return false;
+  }
+
   YamlNode Block(int min_indent) {
     const Line& l = lines_[i_];
     if (l.indent < min_indent) {
       Fail(l.number, "expected an indented block");
       return {};
     }
-    return IsDash(l.content) ? Seq(l.indent) : Map(l.indent);
+    if (!Enter(l.number)) return {};
+    YamlNode n = IsDash(l.content) ? Seq(l.indent) : Map(l.indent);
+    --depth_;
+    return n;
   }
 
   YamlNode Seq(int indent) {
@@ -213,38 +233,47 @@ class Parser {
     n.line = line;
     while (*pos < s.size() && s[*pos] == ' ') ++*pos;
     if (*pos < s.size() && (s[*pos] == '[' || s[*pos] == '{')) {
-      const bool is_map = s[*pos] == '{';
-      const char close = is_map ? '}' : ']';
-      n.kind = is_map ? YamlNode::Kind::kMap : YamlNode::Kind::kSeq;
-      ++*pos;
-      while (error_.empty()) {
-        while (*pos < s.size() && s[*pos] == ' ') ++*pos;
-        if (*pos < s.size() && s[*pos] == close) {
-          ++*pos;
-          return n;
-        }
-        if (is_map) {
-          YamlNode key = Scalar(s, pos, line, true, true);
-          if (*pos >= s.size() || s[*pos] != ':') {
-            Fail(line, "expected ':' in a flow mapping");
-            return n;
-          }
-          ++*pos;
-          n.map.emplace_back(std::move(key.scalar), Flow(s, pos, line, true));
-        } else {
-          n.seq.push_back(Flow(s, pos, line, true));
-        }
-        while (*pos < s.size() && s[*pos] == ' ') ++*pos;
-        if (*pos < s.size() && s[*pos] == ',') {
-          ++*pos;
-        } else if (*pos >= s.size() || s[*pos] != close) {
-          Fail(line, std::string("unterminated flow collection (missing '") + close + "')");
-          return n;
-        }
-      }
+      if (!Enter(line)) return n;
+      n = FlowCollection(s, pos, line);
+      --depth_;
       return n;
     }
     return Scalar(s, pos, line, in_flow, false);
+  }
+
+  YamlNode FlowCollection(std::string_view s, std::size_t* pos, int line) {
+    YamlNode n;
+    n.line = line;
+    const bool is_map = s[*pos] == '{';
+    const char close = is_map ? '}' : ']';
+    n.kind = is_map ? YamlNode::Kind::kMap : YamlNode::Kind::kSeq;
+    ++*pos;
+    while (error_.empty()) {
+      while (*pos < s.size() && s[*pos] == ' ') ++*pos;
+      if (*pos < s.size() && s[*pos] == close) {
+        ++*pos;
+        return n;
+      }
+      if (is_map) {
+        YamlNode key = Scalar(s, pos, line, true, true);
+        if (*pos >= s.size() || s[*pos] != ':') {
+          Fail(line, "expected ':' in a flow mapping");
+          return n;
+        }
+        ++*pos;
+        n.map.emplace_back(std::move(key.scalar), Flow(s, pos, line, true));
+      } else {
+        n.seq.push_back(Flow(s, pos, line, true));
+      }
+      while (*pos < s.size() && s[*pos] == ' ') ++*pos;
+      if (*pos < s.size() && s[*pos] == ',') {
+        ++*pos;
+      } else if (*pos >= s.size() || s[*pos] != close) {
+        Fail(line, std::string("unterminated flow collection (missing '") + close + "')");
+        return n;
+      }
+    }
+    return n;
   }
 
   YamlNode Scalar(std::string_view s, std::size_t* pos, int line, bool in_flow, bool is_key) {
@@ -288,6 +317,8 @@ class Parser {
   }
 
   std::string_view file_;
+  ReadLimits limits_;
+  int depth_ = 0;
   std::vector<Line> lines_;
   std::size_t i_ = 0;
   std::string error_;
@@ -302,8 +333,9 @@ const YamlNode* YamlNode::Find(std::string_view key) const {
   return nullptr;
 }
 
-Result<YamlNode> ParseYamlSubset(std::string_view text, std::string_view file_name) {
-  return Parser(text, file_name).Run();
+Result<YamlNode> ParseYamlSubset(std::string_view text, std::string_view file_name,
+                                 const ReadLimits& limits) {
+  return Parser(text, file_name, limits).Run();
 }
 
 }  // namespace sketchmo::pen_session

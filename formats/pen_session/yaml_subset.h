@@ -31,6 +31,9 @@ struct YamlNode {
   const YamlNode* Find(std::string_view key) const;
 };
 
-Result<YamlNode> ParseYamlSubset(std::string_view text, std::string_view file_name);
+// Lines over limits.max_line_bytes, NUL bytes and nesting deeper than limits.max_depth (block
+// and flow levels added up) are refused with "file:line: what".
+Result<YamlNode> ParseYamlSubset(std::string_view text, std::string_view file_name,
+                                 const ReadLimits& limits = {});
 
 }  // namespace sketchmo::pen_session

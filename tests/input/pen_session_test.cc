@@ -134,7 +134,7 @@ TEST(PenSessionEvemu, MalformedFilesNameTheFileAndLine) {
   EXPECT_EQ(ParseError("# EVEMU 1.3\n# nothing else\n"),
             "bad.evemu:3: no device description (N: and I: lines)");
   EXPECT_EQ(ReadEvemuFile(kData + "no-such-file.evemu").error,
-            kData + "no-such-file.evemu: cannot open");
+            kData + "no-such-file.evemu: cannot open: No such file or directory");
 }
 
 // Every fixture survives write -> read unchanged, and writing again gives the same text.
@@ -408,7 +408,7 @@ TEST(PenSessionLibinput, MalformedFilesNameTheFileAndLine) {
             "bad.yml:14: absinfo [min, max, fuzz, flat, resolution]: expected a list of 5 "
             "integers");
   EXPECT_EQ(ReadLibinputRecordFile(kData + "missing.yml").error,
-            kData + "missing.yml: cannot open");
+            kData + "missing.yml: cannot open: No such file or directory");
 }
 
 // The derived YAML files carry exactly the events and the device of their evemu originals.

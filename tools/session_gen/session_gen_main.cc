@@ -515,7 +515,9 @@ int main(int argc, char** argv) {
     s.script(pen);
     const std::string base = (std::filesystem::path(out_dir) / s.name).string();
     std::string error;
-    if (!pen_session::WriteEvemuFile(pen.session(), base + ".evemu", &error)) {
+    // Test fixtures, shared like any source file (a visitor's recording would be private).
+    if (!pen_session::WriteEvemuFile(pen.session(), base + ".evemu", &error,
+                                     file_io::kModeShared)) {
       std::fprintf(stderr, "sketchmo-session-gen: %s\n", error.c_str());
       return 1;
     }
