@@ -4,22 +4,47 @@
 #include <algorithm>
 
 namespace sketchmo::kiosk {
+namespace {
 
-bool AxisMap::Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width, int height) {
+// Axis spans in double: max - min of two int32 values does not fit an int32.
+double Span(const AbsInfo& a) { return static_cast<double>(a.maximum) - a.minimum; }
+
+// Physical extent of each native axis (mm when both resolutions are known, else units).
+void Extents(const AbsInfo& x, const AbsInfo& y, double* ex, double* ey) {
+  const bool mm = x.resolution > 0 && y.resolution > 0;
+  *ex = Span(x) / (mm ? x.resolution : 1);
+  *ey = Span(y) / (mm ? y.resolution : 1);
+}
+
+}  // namespace
+
+const char* AxisMap::Problem(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width,
+                             int height) {
   if (rotate_degrees != 0 && rotate_degrees != 90 && rotate_degrees != 180 &&
       rotate_degrees != 270) {
-    return false;
+    return "--rotate is not 0, 90, 180 or 270";
   }
-  if (x.maximum <= x.minimum || y.maximum <= y.minimum || width < 2 || height < 2) return false;
+  if (width < 2 || height < 2) return "the canvas is smaller than 2 x 2 pixels";
+  if (x.maximum <= x.minimum || y.maximum <= y.minimum) {
+    return "a position axis has no range (max <= min)";
+  }
+  double ex = 0, ey = 0;
+  Extents(x, y, &ex, &ey);
+  if (!(ex / ey <= kMaxAxisAspect && ey / ex <= kMaxAxisAspect)) {
+    return "the position axes are degenerate (one is over 1000 times longer than the other)";
+  }
+  return nullptr;
+}
+
+bool AxisMap::Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width, int height) {
+  if (Problem(x, y, rotate_degrees, width, height) != nullptr) return false;
   x_ = x;
   y_ = y;
   rotate_ = rotate_degrees;
   width_ = width;
   height_ = height;
-  // Physical extent of each native axis (mm when both resolutions are known, else units).
-  const bool mm = x.resolution > 0 && y.resolution > 0;
-  const double ex = (static_cast<double>(x.maximum) - x.minimum) / (mm ? x.resolution : 1);
-  const double ey = (static_cast<double>(y.maximum) - y.minimum) / (mm ? y.resolution : 1);
+  double ex = 0, ey = 0;
+  Extents(x, y, &ex, &ey);
   const bool quarter = rotate_ == 90 || rotate_ == 270;
   const double tw = quarter ? ey : ex, th = quarter ? ex : ey;
   // Pixel centres span (width - 1) x (height - 1): that is the canvas's aspect here.
@@ -40,8 +65,8 @@ bool AxisMap::Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int w
 }
 
 void AxisMap::Map(std::int32_t raw_x, std::int32_t raw_y, float* cx, float* cy) const {
-  const double nx = (static_cast<double>(raw_x) - x_.minimum) / (x_.maximum - x_.minimum);
-  const double ny = (static_cast<double>(raw_y) - y_.minimum) / (y_.maximum - y_.minimum);
+  const double nx = (static_cast<double>(raw_x) - x_.minimum) / Span(x_);
+  const double ny = (static_cast<double>(raw_y) - y_.minimum) / Span(y_);
   // Native (nx right, ny down) -> as the visitor sees the turned tablet.
   double u = nx, v = ny;
   switch (rotate_) {

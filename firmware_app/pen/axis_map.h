@@ -10,11 +10,20 @@
 
 namespace sketchmo::kiosk {
 
+// An axis may be at most this many times longer than the other (after resolutions). Real
+// tablets and touch screens are within 1:4; beyond this the used part of the surface would
+// round to nothing and positions to NaN.
+inline constexpr double kMaxAxisAspect = 1000;
+
 class AxisMap {
  public:
-  // False when the rotation is not one of 0/90/180/270, an axis has max <= min, or the canvas
-  // has fewer than 2 pixels a side. Axis resolutions (units/mm) are used for the physical aspect
-  // when both are set.
+  // Why Init would refuse these axes (a sentence), or nullptr when it would not: a rotation not
+  // one of 0/90/180/270, a canvas under 2 pixels a side, an axis with max <= min, or axes whose
+  // physical aspect is beyond kMaxAxisAspect. Any int32 min and max are handled (in double).
+  static const char* Problem(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width,
+                             int height);
+  // False when Problem() is not null. Axis resolutions (units/mm) are used for the physical
+  // aspect when both are set.
   bool Init(const AbsInfo& x, const AbsInfo& y, int rotate_degrees, int width, int height);
   // Raw axis values -> canvas pixels (y down).
   void Map(std::int32_t raw_x, std::int32_t raw_y, float* cx, float* cy) const;

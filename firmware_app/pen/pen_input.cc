@@ -26,10 +26,12 @@ bool PenPipeline::Init(const DeviceDescription& device, const PenConfig& config,
   const bool mt = machine_.mode() == InputMode::kTouch && !device.HasAbs(config.x_axis);
   const AbsInfo& ax = device.absinfo[mt ? evcode::kAbsMtPositionX : config.x_axis];
   const AbsInfo& ay = device.absinfo[mt ? evcode::kAbsMtPositionY : config.y_axis];
-  if (!map_.Init(ax, ay, rotate, flow->config().width, flow->config().height)) {
-    *error = "the position axes have no range, or --rotate is not 0, 90, 180 or 270";
+  if (const char* why =
+          AxisMap::Problem(ax, ay, rotate, flow->config().width, flow->config().height)) {
+    *error = why;
     return false;
   }
+  map_.Init(ax, ay, rotate, flow->config().width, flow->config().height);
   return true;
 }
 

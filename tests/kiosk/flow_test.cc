@@ -8,6 +8,7 @@
 #include <bit>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -593,6 +594,46 @@ TEST(KioskAxisMap, ResolutionGivesThePhysicalAspect) {
   ASSERT_TRUE(m.Init(Axis(2000, 100), Axis(2000, 200), 0, 201, 101));
   EXPECT_EQ(At(m, 0, 0), "0.000,0.000");
   EXPECT_EQ(At(m, 2000, 2000), "200.000,100.000");
+}
+
+// Was: max - min overflowed int32 in Map (axis_map.cc:43): the whole range mapped to x = 0.
+TEST(KioskAxisMap, FullInt32RangesMapWithoutOverflow) {
+  const AbsInfo wide{0, INT32_MIN, INT32_MAX, 0, 0, 0};
+  AxisMap m;
+  EXPECT_EQ(AxisMap::Problem(wide, wide, 0, 101, 101), nullptr);
+  ASSERT_TRUE(m.Init(wide, wide, 0, 101, 101));
+  EXPECT_EQ(At(m, INT32_MIN, INT32_MIN), "0.000,0.000");
+  EXPECT_EQ(At(m, INT32_MAX, INT32_MAX), "100.000,100.000");
+  EXPECT_EQ(At(m, 0, 0), "50.000,50.000");
+  for (int rotate : {90, 180, 270}) {
+    ASSERT_TRUE(m.Init(wide, wide, rotate, 101, 101));
+    float x = -1, y = -1;
+    m.Map(INT32_MAX, INT32_MIN, &x, &y);
+    EXPECT_TRUE(x == 0 || x == 100) << rotate << " " << x;
+    EXPECT_TRUE(y == 0 || y == 100) << rotate << " " << y;
+  }
+}
+
+// Degenerate ranges are refused with a reason, not mapped to NaN.
+TEST(KioskAxisMap, DegenerateRangesAreRefused) {
+  const AbsInfo wide{0, INT32_MIN, INT32_MAX, 0, 0, 1};
+  const AbsInfo unit_at_max_res{0, 0, 1, 0, 0, INT32_MAX};  // 1 unit at 2^31 units/mm
+  EXPECT_STREQ(AxisMap::Problem(unit_at_max_res, wide, 0, 101, 101),
+               "the position axes are degenerate (one is over 1000 times longer than the other)");
+  AxisMap m;
+  EXPECT_FALSE(m.Init(unit_at_max_res, wide, 0, 101, 101));
+  EXPECT_FALSE(m.Init(wide, unit_at_max_res, 90, 101, 101));
+  EXPECT_STREQ(AxisMap::Problem(Axis(1), Axis(1001), 0, 101, 101),
+               "the position axes are degenerate (one is over 1000 times longer than the other)");
+  EXPECT_EQ(AxisMap::Problem(Axis(1), Axis(1000), 0, 101, 101), nullptr);
+  EXPECT_STREQ(AxisMap::Problem(AbsInfo{0, 5, 5, 0, 0, 0}, Axis(10), 0, 101, 101),
+               "a position axis has no range (max <= min)");
+  EXPECT_STREQ(AxisMap::Problem(Axis(10), Axis(10), 45, 101, 101),
+               "--rotate is not 0, 90, 180 or 270");
+  EXPECT_STREQ(AxisMap::Problem(Axis(10), Axis(10), 0, 1, 101),
+               "the canvas is smaller than 2 x 2 pixels");
+  // Resolutions that are negative are not used for the aspect (only both > 0 are).
+  EXPECT_EQ(AxisMap::Problem(Axis(100, -5), Axis(100, 7), 0, 101, 101), nullptr);
 }
 
 // The generator's canvas -> tablet mapping inverts the kiosk's, at every rotation.
