@@ -2,6 +2,7 @@
 // sketchmo-kiosk: the museum kiosk. Live on a display with a pen tablet, or headless on a
 // recorded session (--headless --replay FILE) for tests and scripts.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 
 #include "firmware_app/app/headless.h"
@@ -38,6 +39,17 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", o.quiet, "headless: print nothing but errors");
   app.add_option("--run-for", o.run_for_s, "live: stop after SECONDS (smoke tests, timing)")
       ->check(CLI::Range(0.0, 1e9));
+  // Raised, not removed: a session is read whole into memory. The caps keep line numbers and
+  // indentation within int.
+  app.add_option("--max-session-bytes", o.session_limits.max_file_bytes,
+                 "largest --replay file accepted (default 64 MiB)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 31));
+  app.add_option("--max-session-line", o.session_limits.max_line_bytes,
+                 "longest line of a --replay file (default 64 KiB)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
+  app.add_option("--max-session-events", o.session_limits.max_events,
+                 "most events in a --replay file (default 4000000)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
   CLI11_PARSE(app, argc, argv);
 
   if (!o.headless) {
@@ -56,7 +68,7 @@ int main(int argc, char** argv) {
   if (!text.Open(o.font, &font_error) && !o.quiet) {
     std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
   }
-  const auto r = sketchmo::kiosk::RunHeadless(o, &text);
+  const auto r = sketchmo::kiosk::RunHeadless(o, &text);  // catches everything a session throws
   if (!r.ok()) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", r.error.c_str());
     return 1;

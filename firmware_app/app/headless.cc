@@ -2,14 +2,15 @@
 #include "firmware_app/app/headless.h"
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
-#include <fstream>
 
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/app/report.h"
 #include "firmware_app/pen/pen_input.h"
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
 
@@ -19,10 +20,11 @@ namespace {
 Result<HeadlessRun> Fail(std::string why) { return Result<HeadlessRun>::Fail(std::move(why)); }
 
 // The first device of a libinput recording, or the evemu session.
-bool ReadSession(const std::string& path, pen_session::Session* out, std::string* error) {
+bool ReadSession(const std::string& path, const pen_session::ReadLimits& limits,
+                 pen_session::Session* out, std::string* error) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".yml" || ext == ".yaml") {
-    auto r = pen_session::ReadLibinputRecordFile(path);
+    auto r = pen_session::ReadLibinputRecordFile(path, limits);
     if (!r.ok()) {
       *error = r.error;
       return false;
@@ -34,7 +36,7 @@ bool ReadSession(const std::string& path, pen_session::Session* out, std::string
     *out = std::move(r.value->front());
     return true;
   }
-  auto r = pen_session::ReadEvemuFile(path);
+  auto r = pen_session::ReadEvemuFile(path, limits);
   if (!r.ok()) {
     *error = r.error;
     return false;
@@ -48,7 +50,7 @@ bool ReadSession(const std::string& path, pen_session::Session* out, std::string
 bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* out,
                    std::string* error) {
   pen_session::Session session;
-  if (!ReadSession(options.replay, &session, error)) return false;
+  if (!ReadSession(options.replay, options.session_limits, &session, error)) return false;
   Flow& flow = *core->flow;
   PenPipeline pen;
   PenConfig config;
@@ -83,8 +85,16 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
   return true;
 }
 
-Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_painter) {
+namespace {
+
+Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter* text_painter) {
   if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
+  // The record folder is made (or found unusable) before anything is written.
+  if (!options.record_dir.empty()) {
+    if (Status made = file_io::EnsureDirectory(options.record_dir); !made.ok()) {
+      return Fail(made.error);
+    }
+  }
   std::string error;
   KioskCore core;
   if (!core.Load(options, &error)) return Fail(error);
@@ -100,15 +110,6 @@ Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_p
   }
 
   HeadlessRun result;
-  if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
-    return Fail(error);
-  }
-  if (!options.record_dir.empty()) {
-    const pen_session::Session rec{replay.device, replay.recorded};
-    const std::string stem = std::filesystem::path(options.replay).stem().string();
-    result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();
-    if (!pen_session::WriteEvemuFile(rec, result.recorded_path, &error)) return Fail(error);
-  }
   ReportInputs in;
   in.session = options.replay;
   in.device_name = replay.device_name;
@@ -123,22 +124,41 @@ Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_p
   in.screenshot = options.screenshot;
   result.report = BuildReport(flow, in);
   result.summary = SummaryText(result.report);
-  if (!options.report.empty()) {
-    // Written beside the old report and renamed over it, so a failed run never empties it.
-    const std::string tmp = options.report + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << result.report.dump(2) << '\n';
-      if (!out) {
-        std::filesystem::remove(tmp);
-        return Fail(options.report + ": cannot write the report");
-      }
+  // Everything is made before the first file is written, so a run that fails here changes no
+  // output; each output is then a unique temporary file renamed over the old one.
+  const std::string report_text = options.report.empty() ? "" : ReportText(result.report);
+  if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
+    return Fail(error);
+  }
+  if (!options.record_dir.empty()) {
+    const pen_session::Session rec{replay.device, replay.recorded};
+    const std::string stem = std::filesystem::path(options.replay).stem().string();
+    result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();
+    if (!pen_session::WriteEvemuFile(rec, result.recorded_path, &error, file_io::kModePrivate)) {
+      return Fail(error);
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, options.report, ec);
-    if (ec) return Fail(options.report + ": cannot write the report: " + ec.message());
+  }
+  if (!options.report.empty()) {
+    if (Status written =
+            file_io::WriteFileAtomically(options.report, report_text, file_io::kModeShared);
+        !written.ok()) {
+      return Fail("cannot write the report: " + written.error);
+    }
   }
   return Result<HeadlessRun>::Ok(std::move(result));
+}
+
+}  // namespace
+
+Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_painter) {
+  // Nothing a hostile session does may abort the kiosk: whatever escapes (an allocation that
+  // fails, a JSON error) refuses this session with a message. Outputs are only ever renamed
+  // into place whole, so an exception leaves every existing one as it was.
+  try {
+    return RunHeadlessOrThrow(options, text_painter);
+  } catch (const std::exception& e) {
+    return Fail(options.replay + ": session refused: " + e.what());
+  }
 }
 
 }  // namespace sketchmo::kiosk

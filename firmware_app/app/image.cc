@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
 #include <vector>
+
+#include "formats/file_io/file_io.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -62,17 +65,13 @@ bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string
   Chunk(&png, "IHDR", ihdr);
   Chunk(&png, "IDAT", packed);
   Chunk(&png, "IEND", {});
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
-  const bool written = std::fwrite(png.data(), 1, png.size(), f) == png.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    *error = path + ": write failed";
+  // A unique temporary file renamed into place: nothing planted at the path is followed, and
+  // an existing screenshot survives a failure.
+  const Status written = file_io::WriteFileAtomically(
+      path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+      file_io::kModeShared);
+  if (!written.ok()) {
+    *error = written.error;
     return false;
   }
   return true;

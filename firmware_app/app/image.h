@@ -11,7 +11,8 @@
 
 namespace sketchmo::kiosk {
 
-// Writes `canvas` as a PNG file. False with *error ("PATH: why") on failure.
+// Writes `canvas` as a PNG file, mode 0644, through a temporary file and a rename (file_io.h).
+// False with *error ("PATH: why") on failure; an existing file at `path` is then untouched.
 bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string* error);
 
 inline constexpr int kThumbWidth = 32;

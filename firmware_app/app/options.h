@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "formats/pen_session/session.h"
+
 namespace sketchmo::kiosk {
 
 // The default font (Debian's fonts-dejavu-core).
@@ -27,6 +29,8 @@ struct KioskOptions {
   int x_axis = 0, y_axis = 1;  // evdev ABS codes carrying the position
   bool quiet = false;
   double run_for_s = 0;  // live: stop after this many seconds (smoke tests, timing); 0 = never
+  // What --replay accepts (--max-session-bytes, --max-session-line, --max-session-events).
+  pen_session::ReadLimits session_limits;
 };
 
 }  // namespace sketchmo::kiosk

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "firmware_app/flow/flow.h"
 #include "firmware_app/pen/pen_input.h"
@@ -24,7 +25,16 @@ struct ReportInputs {
   std::string pixel_hash, thumbnail, screenshot;
 };
 
+// Every text taken from outside (the session path, the device name, motion names, the
+// screenshot path) goes in as valid UTF-8: invalid bytes become U+FFFD (ValidUtf8).
 nlohmann::ordered_json BuildReport(const Flow& flow, const ReportInputs& in);
+// The report file's text: the JSON indented by 2, then a newline. Never throws on text (any
+// invalid UTF-8 left is replaced too).
+std::string ReportText(const nlohmann::ordered_json& report);
+// `text` with every byte that is not part of a well-formed UTF-8 sequence (stray continuation
+// bytes, truncated, overlong or surrogate sequences, code points over U+10FFFF) replaced by
+// U+FFFD.
+std::string ValidUtf8(std::string_view text);
 // A few human-readable lines: strokes, each sketch's outcome, the motions, the final screen.
 std::string SummaryText(const nlohmann::ordered_json& report);
 

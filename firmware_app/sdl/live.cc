@@ -19,6 +19,7 @@
 #include "firmware_app/pen/pen_input.h"
 #include "firmware_app/sdl/presenter.h"
 #include "firmware_app/sdl/ttf_text.h"
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/evemu.h"
 
 namespace sketchmo::kiosk {
@@ -33,19 +34,33 @@ std::int64_t MonotonicUs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
 }
 
-// Writes the events of one visitor session as evemu (--record-dir), then forgets them.
+// Writes the events of one visitor session as evemu (--record-dir), then forgets them. The
+// folder is made if missing (it may have been removed while the kiosk runs); the file is
+// private (0600) and never replaces an earlier recording, even after a restart in the same
+// second.
 void SaveRecording(const KioskOptions& o, const pen_session::EvdevDevice& device,
                    std::vector<InputEvent>* events, int* counter) {
   if (o.record_dir.empty() || events->empty()) return;
-  char name[64];
+  std::string error;
+  if (Status made = file_io::EnsureDirectory(o.record_dir); !made.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: recording failed: %s\n", made.error.c_str());
+    events->clear();
+    return;
+  }
+  char name[80];
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
   gmtime_r(&now, &tm);
-  std::snprintf(name, sizeof name, "session-%04d%02d%02dT%02d%02d%02d-%d.evemu", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ++*counter);
-  const std::string path = (std::filesystem::path(o.record_dir) / name).string();
-  std::string error;
-  if (pen_session::WriteEvemuFile({device, *events}, path, &error)) {
+  std::string path;
+  std::error_code ec;
+  do {
+    std::snprintf(name, sizeof name, "session-%04d%02d%02dT%02d%02d%02d-%d.evemu",
+                  tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                  ++*counter);
+    path = (std::filesystem::path(o.record_dir) / name).string();
+  } while (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found
+           && *counter < INT_MAX);
+  if (pen_session::WriteEvemuFile({device, *events}, path, &error, file_io::kModePrivate)) {
     std::fprintf(stderr, "sketchmo-kiosk: recorded %zu events to %s\n", events->size(),
                  path.c_str());
   } else {
@@ -140,6 +155,12 @@ bool LiveKiosk::LoadEngine() {
 }
 
 void LiveKiosk::StartPen() {
+  if (!o_.record_dir.empty()) {
+    // Said at start, so a wrong --record-dir is seen before the first visitor, not after.
+    if (Status made = file_io::EnsureDirectory(o_.record_dir); !made.ok()) {
+      std::fprintf(stderr, "sketchmo-kiosk: --record-dir: %s\n", made.error.c_str());
+    }
+  }
   pen_ = std::make_unique<PenPipeline>();
   EvdevSource::Callbacks cb;
   cb.opened = [this](const pen_session::EvdevDevice& d, const std::string& path) {

@@ -71,3 +71,37 @@ add_test(NAME kiosk_sessions_regenerate_identically
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_sessions.cmake)
 set_tests_properties(kiosk_sessions_regenerate_identically PROPERTIES
   FIXTURES_REQUIRED kiosk_bundle PASS_REGULAR_EXPRESSION "sessions regenerate identically")
+
+# Hostile sessions and outputs (issue 16): each case replays on the test bundle.
+add_executable(kiosk_hostile_test hostile_test.cc)
+target_link_libraries(kiosk_hostile_test PRIVATE sketchmo_kiosk_app GTest::gtest_main
+                      sketchmo_warnings)
+target_include_directories(kiosk_hostile_test PRIVATE ${SKETCHMO_SOURCE_DIR})
+target_compile_definitions(kiosk_hostile_test PRIVATE SKETCHMO_SOURCE_DIR="${SKETCHMO_SOURCE_DIR}"
+                           KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+gtest_discover_tests(kiosk_hostile_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR}
+                     DISCOVERY_TIMEOUT 60 TEST_PREFIX "kiosk_hostile."
+                     PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 120)
+
+# The flags that raise the session limits, and a device that is not a session.
+add_test(NAME kiosk_cli_session_event_limit
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --max-session-events 10
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_session_event_limit PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "clean_to_playback.evemu:[0-9]+: more than 10 events, over the limit")
+add_test(NAME kiosk_cli_session_byte_limit
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --max-session-bytes 100
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_session_byte_limit PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "bytes, over the limit of 100")
+add_test(NAME kiosk_cli_session_limits_raised
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --max-session-line 1000000
+                 --max-session-bytes 1000000000 --max-session-events 100000000
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_session_limits_raised PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "final screen: playback")
+add_test(NAME kiosk_cli_replay_dev_zero_is_refused
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --headless --replay /dev/zero)
+set_tests_properties(kiosk_cli_replay_dev_zero_is_refused PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "sketchmo-kiosk: /dev/zero: is a character device, not a regular file")
