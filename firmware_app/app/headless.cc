@@ -131,6 +131,11 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
     return Fail(error);
   }
   if (!options.record_dir.empty()) {
+    if (replay.recorded.size() >= kMaxRecordedEvents && static_cast<std::size_t>(replay.events) > replay.recorded.size()) {
+      return Fail(options.replay + ": " + std::to_string(replay.events) +
+                  " events, more than a recording keeps (" + std::to_string(kMaxRecordedEvents) +
+                  "); not recorded");
+    }
     const pen_session::Session rec{replay.device, replay.recorded};
     const std::string stem = std::filesystem::path(options.replay).stem().string();
     result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();

@@ -44,7 +44,7 @@ PointerSample PenPipeline::Sample(const PenEvent& e) const {
 }
 
 void PenPipeline::Feed(const InputEvent& event) {
-  if (keep_) recorded_.push_back(event);
+  if (keep_ && !recording_full()) recorded_.push_back(event);
   for (const PenEvent& e : machine_.Feed(event)) Handle(e);
 }
 

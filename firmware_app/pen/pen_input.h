@@ -5,6 +5,7 @@
 // --record-dir.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,11 @@ namespace sketchmo::kiosk {
 // sketches, 2048 samples (about 10 s at 200 Hz) per stroke before decimation starts.
 inline constexpr int kKioskMaxStrokes = 32;
 inline constexpr int kKioskMaxPointsPerStroke = 2048;
+// The most raw events kept for one recording (about 14 minutes of continuous drawing at 200 Hz,
+// some 30 MB of evemu): memory stays bounded however long a session runs, and the file stays
+// well within the readers' default limits (64 MiB, 4,000,000 events), so it always replays.
+// The live kiosk writes a recording and starts the next when it is reached.
+inline constexpr std::size_t kMaxRecordedEvents = 1'000'000;
 
 struct PenCounts {
   int strokes = 0;  // contacts of a drawing tool (pen or finger): kStrokeBegin
@@ -47,6 +53,8 @@ class PenPipeline {
   bool in_proximity() const { return machine_.state().tool != PenTool::kNone; }
   const PenStateMachine& machine() const { return machine_; }
   std::vector<InputEvent>& recorded() { return recorded_; }
+  // The recording holds kMaxRecordedEvents; later events were not kept.
+  bool recording_full() const { return recorded_.size() >= kMaxRecordedEvents; }
 
  private:
   void Handle(const PenEvent& e);

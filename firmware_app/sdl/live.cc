@@ -256,6 +256,7 @@ void LiveKiosk::Loop() {
     SDL_Event e;
     while (SDL_PollEvent(&e)) OnSdlEvent(e, now);
     source_.Poll(now);
+    if (pen_ready_ && pen_->recording_full()) SaveIfRecording();  // and go on in a new file
     flow_->Tick(now);
     // A visitor's session ends when the kiosk falls back to attract.
     if (flow_->screen() == Screen::kAttract && last_screen != Screen::kAttract) SaveIfRecording();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "firmware_app/pen/axis_map.h"
+#include "firmware_app/pen/pen_input.h"
 #include "firmware_app/flow/layout.h"
 #include "tools/session_gen/pen_script.h"
 
@@ -468,6 +469,32 @@ TEST(KioskFlowProvisional, CandidatesAppearOnceTheBodyAndTwoLimbsAreDrawn) {
   flow.Undo(t += 1000);
   EXPECT_TRUE(flow.provisional().empty());  // back to the body and one limb
   EXPECT_EQ(flow.screen(), Screen::kDrawing);
+}
+
+// Was: every raw event of a session was kept for --record-dir, so a live session that never
+// returned to attract (a stuck or noisy device) grew without bound.
+TEST_F(KioskFlow, ARecordingKeepsAtMostItsLimit) {
+  DeviceDescription d;
+  d.keys.set(evcode::kBtnToolPen);
+  d.keys.set(evcode::kBtnTouch);
+  d.SetAbs(evcode::kAbsX, 0, 1000);
+  d.SetAbs(evcode::kAbsY, 0, 1000);
+  d.SetAbs(evcode::kAbsPressure, 0, 1023);
+  PenPipeline pen;
+  std::string error;
+  ASSERT_TRUE(pen.Init(d, PenConfig{}, 0, &flow_, true, &error)) << error;
+  InputEvent e{0, evcode::kEvAbs, evcode::kAbsX, 0};
+  for (std::size_t i = 0; i < kMaxRecordedEvents + 10; ++i) {
+    e.time_us = static_cast<std::int64_t>(i);
+    e.value = static_cast<std::int32_t>(i % 1000);
+    pen.Feed(e);
+  }
+  EXPECT_TRUE(pen.recording_full());
+  EXPECT_EQ(pen.recorded().size(), kMaxRecordedEvents);
+  pen.recorded().clear();  // what the live kiosk does once it has written the file
+  EXPECT_FALSE(pen.recording_full());
+  pen.Feed(e);
+  EXPECT_EQ(pen.recorded().size(), 1u);
 }
 
 TEST(KioskFlowInit, RefusesABadConfig) {
