@@ -4,9 +4,11 @@
 #include "formats/file_io/file_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -137,7 +139,21 @@ TEST_F(FileIoTest, AFailedWriteLeavesTheOldOutputAndNoTemporary) {
   const Status s = WriteFileAtomically(p + "/report.json", "new\n");
   ::chmod(p.c_str(), 0700);
   if (::geteuid() == 0) {
-    // root ignores the folder's mode; use a path whose folder does not exist instead.
+    // root ignores the folder's mode, so the write above succeeded: put the old output back
+    // and make the write itself fail instead, with a file size limit that root obeys too.
+    ASSERT_TRUE(s.ok()) << s.error;
+    std::ofstream(p + "/report.json") << "old\n";
+    rlimit old_limit{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+    rlimit tiny = old_limit;
+    tiny.rlim_cur = 2;
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of a signal
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tiny), 0);
+    const Status too_big = WriteFileAtomically(p + "/report.json", "new\n");
+    ::setrlimit(RLIMIT_FSIZE, &old_limit);
+    std::signal(SIGXFSZ, old_handler);
+    ASSERT_FALSE(too_big.ok());
+    EXPECT_NE(too_big.error.find("report.json: cannot write"), std::string::npos) << too_big.error;
     const Status missing = WriteFileAtomically(Path("nowhere/report.json"), "new\n");
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error.find("nowhere/report.json: cannot create a temporary file"),
