@@ -131,7 +131,8 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
     return Fail(error);
   }
   if (!options.record_dir.empty()) {
-    if (replay.recorded.size() >= kMaxRecordedEvents && static_cast<std::size_t>(replay.events) > replay.recorded.size()) {
+    if (replay.recorded.size() >= kMaxRecordedEvents &&
+        static_cast<std::size_t>(replay.events) > replay.recorded.size()) {
       return Fail(options.replay + ": " + std::to_string(replay.events) +
                   " events, more than a recording keeps (" + std::to_string(kMaxRecordedEvents) +
                   "); not recorded");

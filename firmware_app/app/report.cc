@@ -127,12 +127,12 @@ json BuildReport(const Flow& flow, const ReportInputs& in) {
   r["message"] = ValidUtf8(flow.message());
   r["timeouts"] = flow.timeouts();
   r["ignored_taps"] = flow.ignored_taps();
-  r["frame"] = json{{"width", in.frame_width},
-                    {"height", in.frame_height},
-                    {"pixel_hash", in.pixel_hash},
-                    {"thumbnail", in.thumbnail},
-                    {"screenshot", in.screenshot.empty() ? json(nullptr)
-                                                         : json(ValidUtf8(in.screenshot))}};
+  r["frame"] =
+      json{{"width", in.frame_width},
+           {"height", in.frame_height},
+           {"pixel_hash", in.pixel_hash},
+           {"thumbnail", in.thumbnail},
+           {"screenshot", in.screenshot.empty() ? json(nullptr) : json(ValidUtf8(in.screenshot))}};
   return r;
 }
 

@@ -58,8 +58,9 @@ void SaveRecording(const KioskOptions& o, const pen_session::EvdevDevice& device
                   tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
                   ++*counter);
     path = (std::filesystem::path(o.record_dir) / name).string();
-  } while (std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found
-           && *counter < INT_MAX);
+  } while (std::filesystem::symlink_status(path, ec).type() !=
+               std::filesystem::file_type::not_found &&
+           *counter < INT_MAX);
   if (pen_session::WriteEvemuFile({device, *events}, path, &error, file_io::kModePrivate)) {
     std::fprintf(stderr, "sketchmo-kiosk: recorded %zu events to %s\n", events->size(),
                  path.c_str());

@@ -166,8 +166,8 @@ class Reader {
           return Error(e, "event: time goes backwards");
         }
         if (++events_ > limits_.max_events) {
-          return Error(e, "more than " + std::to_string(limits_.max_events) +
-                              " events, over the limit");
+          return Error(
+              e, "more than " + std::to_string(limits_.max_events) + " events, over the limit");
         }
         s->events.push_back(ev);
       }

@@ -118,8 +118,8 @@ class Parser {
   // the limit is what keeps a hostile file from overflowing the stack.
   bool Enter(int line) {
     if (++depth_ <= limits_.max_depth) return true;
-    Fail(line, "nested deeper than " + std::to_string(limits_.max_depth) +
-                   " levels, over the limit");
+    Fail(line,
+         "nested deeper than " + std::to_string(limits_.max_depth) + " levels, over the limit");
     --depth_;
     return false;
   }

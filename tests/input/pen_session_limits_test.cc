@@ -3,10 +3,9 @@
 // "file:line: what" message, files that are not regular are refused without blocking, and
 // nesting that used to overflow the stack is refused at the limit.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
@@ -26,8 +25,7 @@ namespace fs = std::filesystem;
 
 const std::string kData = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/pen/";
 const std::string kTap = kData + "wacom-intuos4_6x9_stylus_tap-evemu_devices.evemu";
-const std::string kTapYaml =
-    kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml";
+const std::string kTapYaml = kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml";
 
 constexpr std::string_view kHeader =
     "# EVEMU 1.3\n"
@@ -148,16 +146,17 @@ TEST(PenSessionLimits, FileSizeIsBoundedBeforeReading) {
   const std::uint64_t size = fs::file_size(kTap);
   EXPECT_EQ(ReadEvemuFile(kTap, small).error,
             kTap + ": " + std::to_string(size) + " bytes, over the limit of 100");
-  EXPECT_EQ(ReadLibinputRecordFile(kTapYaml, small).error,
-            kTapYaml + ": " + std::to_string(fs::file_size(kTapYaml)) +
-                " bytes, over the limit of 100");
+  EXPECT_EQ(
+      ReadLibinputRecordFile(kTapYaml, small).error,
+      kTapYaml + ": " + std::to_string(fs::file_size(kTapYaml)) + " bytes, over the limit of 100");
   small.max_file_bytes = size;
   EXPECT_TRUE(ReadEvemuFile(kTap, small).ok());
 }
 
 // Was: /dev/zero read until memory ran out.
 TEST(PenSessionLimits, DevicesAndFoldersAreNotSessions) {
-  EXPECT_EQ(ReadEvemuFile("/dev/zero").error, "/dev/zero: is a character device, not a regular file");
+  EXPECT_EQ(ReadEvemuFile("/dev/zero").error,
+            "/dev/zero: is a character device, not a regular file");
   EXPECT_EQ(ReadLibinputRecordFile("/dev/null").error,
             "/dev/null: is a character device, not a regular file");
   EXPECT_EQ(ReadEvemuFile(kData).error, kData + ": is a directory, not a regular file");

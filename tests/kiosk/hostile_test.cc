@@ -4,10 +4,9 @@
 // recording are written whole, with exact modes, never through a planted symlink, and an
 // existing output survives every failure.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
@@ -76,11 +75,11 @@ TEST(KioskUtf8, InvalidBytesBecomeReplacementCharacters) {
   EXPECT_EQ(ValidUtf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x96\x8a"),
             "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x96\x8a");
   EXPECT_EQ(ValidUtf8("caf\xe9"), "caf\xef\xbf\xbd");
-  EXPECT_EQ(ValidUtf8("\x80\xbf"), "\xef\xbf\xbd\xef\xbf\xbd");           // stray continuations
-  EXPECT_EQ(ValidUtf8("\xc0\xaf"), "\xef\xbf\xbd\xef\xbf\xbd");           // overlong '/'
+  EXPECT_EQ(ValidUtf8("\x80\xbf"), "\xef\xbf\xbd\xef\xbf\xbd");  // stray continuations
+  EXPECT_EQ(ValidUtf8("\xc0\xaf"), "\xef\xbf\xbd\xef\xbf\xbd");  // overlong '/'
   EXPECT_EQ(ValidUtf8("\xed\xa0\x80"), "\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd");  // surrogate
-  EXPECT_EQ(ValidUtf8("\xf4\x90\x80\x80").size(), 12u);                  // over U+10FFFF
-  EXPECT_EQ(ValidUtf8("\xe2\x82"), "\xef\xbf\xbd\xef\xbf\xbd");           // truncated at the end
+  EXPECT_EQ(ValidUtf8("\xf4\x90\x80\x80").size(), 12u);                          // over U+10FFFF
+  EXPECT_EQ(ValidUtf8("\xe2\x82"), "\xef\xbf\xbd\xef\xbf\xbd");          // truncated at the end
   EXPECT_EQ(ValidUtf8(std::string("a\0b", 3)), std::string("a\0b", 3));  // NUL is valid UTF-8
 }
 
@@ -243,9 +242,9 @@ TEST(KioskHostile, SessionLimitsRefuseTheSessionWithAMessage) {
             std::string::npos);
   o = Options(kSession);
   o.session_limits.max_file_bytes = 1000;
-  EXPECT_EQ(RunHeadless(o, nullptr).error,
-            kSession + ": " + std::to_string(fs::file_size(kSession)) +
-                " bytes, over the limit of 1000");
+  EXPECT_EQ(
+      RunHeadless(o, nullptr).error,
+      kSession + ": " + std::to_string(fs::file_size(kSession)) + " bytes, over the limit of 1000");
   o = Options(kSession);
   o.session_limits.max_line_bytes = 10;
   EXPECT_EQ(RunHeadless(o, nullptr).error, kSession + ":1: line of 11 bytes, over the limit of 10");
