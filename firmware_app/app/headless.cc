@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <utility>
 
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
@@ -18,6 +19,33 @@ namespace sketchmo::kiosk {
 namespace {
 
 Result<HeadlessRun> Fail(std::string why) { return Result<HeadlessRun>::Fail(std::move(why)); }
+
+// True when `output` names the same existing file as `input` (a typo in a script, or a link).
+bool SameFile(const std::string& output, const std::string& input) {
+  std::error_code ec;
+  return !output.empty() && !input.empty() && std::filesystem::equivalent(output, input, ec) &&
+         !ec;
+}
+
+// An output must never replace the inputs of the run: "" when none does, else why.
+std::string OutputOverInput(const KioskOptions& o) {
+  const std::string recorded =
+      o.record_dir.empty()
+          ? std::string()
+          : (std::filesystem::path(o.record_dir) /
+             (std::filesystem::path(o.replay).stem().string() + ".evemu"))
+                .string();
+  const std::pair<const char*, const std::string*> outputs[] = {
+      {"--report", &o.report}, {"--screenshot", &o.screenshot}, {"--record-dir", &recorded}};
+  for (const auto& [flag, path] : outputs) {
+    if (SameFile(*path, o.bundle)) return *path + ": " + flag + " would overwrite the bundle";
+    // Re-recording a session into its own file is allowed: the events are the same.
+    if (std::string(flag) != "--record-dir" && SameFile(*path, o.replay)) {
+      return *path + ": " + flag + " would overwrite the session being replayed";
+    }
+  }
+  return {};
+}
 
 // The first device of a libinput recording, or the evemu session.
 bool ReadSession(const std::string& path, const pen_session::ReadLimits& limits,
@@ -89,6 +117,7 @@ namespace {
 
 Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter* text_painter) {
   if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
+  if (std::string clash = OutputOverInput(options); !clash.empty()) return Fail(clash);
   // The record folder is made (or found unusable) before anything is written.
   if (!options.record_dir.empty()) {
     if (Status made = file_io::EnsureDirectory(options.record_dir); !made.ok()) {

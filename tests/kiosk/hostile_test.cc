@@ -206,6 +206,31 @@ TEST(KioskHostile, AFailingRunLeavesTheOldOutputs) {
   EXPECT_EQ(Slurp(o.screenshot), "old png\n");
 }
 
+// Was: --report (or --screenshot) naming the session or the bundle replaced it.
+TEST(KioskHostile, OutputsNeverReplaceTheInputs) {
+  const fs::path dir = Dir("inputs");
+  const fs::path session = dir / "session.evemu";
+  fs::copy_file(kSession, session);
+  fs::copy_file(KIOSK_TEST_BUNDLE, dir / "bundle.sketchmo");
+  const std::string before = Slurp(session.string());
+  KioskOptions o = Options(session.string());
+  o.report = session.string();
+  Result<HeadlessRun> r = RunHeadless(o, nullptr);
+  EXPECT_EQ(r.error, session.string() + ": --report would overwrite the session being replayed");
+  o = Options(session.string());
+  o.bundle = (dir / "bundle.sketchmo").string();
+  o.screenshot = (dir / "." / "bundle.sketchmo").string();
+  r = RunHeadless(o, nullptr);
+  EXPECT_EQ(r.error, o.screenshot + ": --screenshot would overwrite the bundle");
+  EXPECT_EQ(Slurp(session.string()), before);
+  EXPECT_EQ(Slurp((dir / "bundle.sketchmo").string()), Slurp(KIOSK_TEST_BUNDLE));
+  // Recording a session into the folder it came from rewrites the same events: allowed.
+  o = Options(session.string());
+  o.record_dir = dir.string();
+  r = RunHeadless(o, nullptr);
+  ASSERT_TRUE(r.ok()) << r.error;
+}
+
 // Was: std::ifstream on a FIFO blocked forever; /dev/zero grew without bound.
 TEST(KioskHostile, ReplayInputsMustBeRegularFiles) {
   const fs::path dir = Dir("fifo");
