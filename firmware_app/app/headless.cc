@@ -23,18 +23,16 @@ Result<HeadlessRun> Fail(std::string why) { return Result<HeadlessRun>::Fail(std
 // True when `output` names the same existing file as `input` (a typo in a script, or a link).
 bool SameFile(const std::string& output, const std::string& input) {
   std::error_code ec;
-  return !output.empty() && !input.empty() && std::filesystem::equivalent(output, input, ec) &&
-         !ec;
+  return !output.empty() && !input.empty() && std::filesystem::equivalent(output, input, ec) && !ec;
 }
 
 // An output must never replace the inputs of the run: "" when none does, else why.
 std::string OutputOverInput(const KioskOptions& o) {
-  const std::string recorded =
-      o.record_dir.empty()
-          ? std::string()
-          : (std::filesystem::path(o.record_dir) /
-             (std::filesystem::path(o.replay).stem().string() + ".evemu"))
-                .string();
+  const std::string recorded = o.record_dir.empty()
+                                   ? std::string()
+                                   : (std::filesystem::path(o.record_dir) /
+                                      (std::filesystem::path(o.replay).stem().string() + ".evemu"))
+                                         .string();
   const std::pair<const char*, const std::string*> outputs[] = {
       {"--report", &o.report}, {"--screenshot", &o.screenshot}, {"--record-dir", &recorded}};
   for (const auto& [flag, path] : outputs) {
