@@ -26,10 +26,12 @@ bool PenPipeline::Init(const DeviceDescription& device, const PenConfig& config,
   const bool mt = machine_.mode() == InputMode::kTouch && !device.HasAbs(config.x_axis);
   const AbsInfo& ax = device.absinfo[mt ? evcode::kAbsMtPositionX : config.x_axis];
   const AbsInfo& ay = device.absinfo[mt ? evcode::kAbsMtPositionY : config.y_axis];
-  if (!map_.Init(ax, ay, rotate, flow->config().width, flow->config().height)) {
-    *error = "the position axes have no range, or --rotate is not 0, 90, 180 or 270";
+  if (const char* why =
+          AxisMap::Problem(ax, ay, rotate, flow->config().width, flow->config().height)) {
+    *error = why;
     return false;
   }
+  map_.Init(ax, ay, rotate, flow->config().width, flow->config().height);
   return true;
 }
 
@@ -42,7 +44,7 @@ PointerSample PenPipeline::Sample(const PenEvent& e) const {
 }
 
 void PenPipeline::Feed(const InputEvent& event) {
-  if (keep_) recorded_.push_back(event);
+  if (keep_ && !recording_full()) recorded_.push_back(event);
   for (const PenEvent& e : machine_.Feed(event)) Handle(e);
 }
 

@@ -8,12 +8,14 @@
 #include <bit>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
 #include <vector>
 
 #include "firmware_app/pen/axis_map.h"
+#include "firmware_app/pen/pen_input.h"
 #include "firmware_app/flow/layout.h"
 #include "tools/session_gen/pen_script.h"
 
@@ -469,6 +471,32 @@ TEST(KioskFlowProvisional, CandidatesAppearOnceTheBodyAndTwoLimbsAreDrawn) {
   EXPECT_EQ(flow.screen(), Screen::kDrawing);
 }
 
+// Was: every raw event of a session was kept for --record-dir, so a live session that never
+// returned to attract (a stuck or noisy device) grew without bound.
+TEST_F(KioskFlow, ARecordingKeepsAtMostItsLimit) {
+  DeviceDescription d;
+  d.keys.set(evcode::kBtnToolPen);
+  d.keys.set(evcode::kBtnTouch);
+  d.SetAbs(evcode::kAbsX, 0, 1000);
+  d.SetAbs(evcode::kAbsY, 0, 1000);
+  d.SetAbs(evcode::kAbsPressure, 0, 1023);
+  PenPipeline pen;
+  std::string error;
+  ASSERT_TRUE(pen.Init(d, PenConfig{}, 0, &flow_, true, &error)) << error;
+  InputEvent e{0, evcode::kEvAbs, evcode::kAbsX, 0};
+  for (std::size_t i = 0; i < kMaxRecordedEvents + 10; ++i) {
+    e.time_us = static_cast<std::int64_t>(i);
+    e.value = static_cast<std::int32_t>(i % 1000);
+    pen.Feed(e);
+  }
+  EXPECT_TRUE(pen.recording_full());
+  EXPECT_EQ(pen.recorded().size(), kMaxRecordedEvents);
+  pen.recorded().clear();  // what the live kiosk does once it has written the file
+  EXPECT_FALSE(pen.recording_full());
+  pen.Feed(e);
+  EXPECT_EQ(pen.recorded().size(), 1u);
+}
+
 TEST(KioskFlowInit, RefusesABadConfig) {
   Flow flow;
   FakeRetriever fake;
@@ -593,6 +621,46 @@ TEST(KioskAxisMap, ResolutionGivesThePhysicalAspect) {
   ASSERT_TRUE(m.Init(Axis(2000, 100), Axis(2000, 200), 0, 201, 101));
   EXPECT_EQ(At(m, 0, 0), "0.000,0.000");
   EXPECT_EQ(At(m, 2000, 2000), "200.000,100.000");
+}
+
+// Was: max - min overflowed int32 in Map (axis_map.cc:43): the whole range mapped to x = 0.
+TEST(KioskAxisMap, FullInt32RangesMapWithoutOverflow) {
+  const AbsInfo wide{0, INT32_MIN, INT32_MAX, 0, 0, 0};
+  AxisMap m;
+  EXPECT_EQ(AxisMap::Problem(wide, wide, 0, 101, 101), nullptr);
+  ASSERT_TRUE(m.Init(wide, wide, 0, 101, 101));
+  EXPECT_EQ(At(m, INT32_MIN, INT32_MIN), "0.000,0.000");
+  EXPECT_EQ(At(m, INT32_MAX, INT32_MAX), "100.000,100.000");
+  EXPECT_EQ(At(m, 0, 0), "50.000,50.000");
+  for (int rotate : {90, 180, 270}) {
+    ASSERT_TRUE(m.Init(wide, wide, rotate, 101, 101));
+    float x = -1, y = -1;
+    m.Map(INT32_MAX, INT32_MIN, &x, &y);
+    EXPECT_TRUE(x == 0 || x == 100) << rotate << " " << x;
+    EXPECT_TRUE(y == 0 || y == 100) << rotate << " " << y;
+  }
+}
+
+// Degenerate ranges are refused with a reason, not mapped to NaN.
+TEST(KioskAxisMap, DegenerateRangesAreRefused) {
+  const AbsInfo wide{0, INT32_MIN, INT32_MAX, 0, 0, 1};
+  const AbsInfo unit_at_max_res{0, 0, 1, 0, 0, INT32_MAX};  // 1 unit at 2^31 units/mm
+  EXPECT_STREQ(AxisMap::Problem(unit_at_max_res, wide, 0, 101, 101),
+               "the position axes are degenerate (one is over 1000 times longer than the other)");
+  AxisMap m;
+  EXPECT_FALSE(m.Init(unit_at_max_res, wide, 0, 101, 101));
+  EXPECT_FALSE(m.Init(wide, unit_at_max_res, 90, 101, 101));
+  EXPECT_STREQ(AxisMap::Problem(Axis(1), Axis(1001), 0, 101, 101),
+               "the position axes are degenerate (one is over 1000 times longer than the other)");
+  EXPECT_EQ(AxisMap::Problem(Axis(1), Axis(1000), 0, 101, 101), nullptr);
+  EXPECT_STREQ(AxisMap::Problem(AbsInfo{0, 5, 5, 0, 0, 0}, Axis(10), 0, 101, 101),
+               "a position axis has no range (max <= min)");
+  EXPECT_STREQ(AxisMap::Problem(Axis(10), Axis(10), 45, 101, 101),
+               "--rotate is not 0, 90, 180 or 270");
+  EXPECT_STREQ(AxisMap::Problem(Axis(10), Axis(10), 0, 1, 101),
+               "the canvas is smaller than 2 x 2 pixels");
+  // Resolutions that are negative are not used for the aspect (only both > 0 are).
+  EXPECT_EQ(AxisMap::Problem(Axis(100, -5), Axis(100, 7), 0, 101, 101), nullptr);
 }
 
 // The generator's canvas -> tablet mapping inverts the kiosk's, at every rotation.
