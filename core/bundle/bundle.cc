@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include "core/bundle/bundle.h"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "core/bundle/schema.h"
@@ -68,10 +73,20 @@ bool HashQuery(sqlite3* db, const char* sql, Fnv1a64* h) {
   return true;
 }
 
+// A double as the refusals print it: "nan", "inf", "1e+300", "0.25".
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
 bool ParseInt(const std::string& s, int* out) {
   char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0') return false;
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE || v < std::numeric_limits<int>::min() ||
+      v > std::numeric_limits<int>::max())
+    return false;
   *out = static_cast<int>(v);
   return true;
 }
@@ -125,6 +140,10 @@ std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
 
 Pose3D Bundle::PlaybackFrame(const BundleMotion& m, int f) const {
   Pose3D p;
+  // The loader guarantees at least one frame; a frame past either end is clamped, and a
+  // motion without frames (only a hand-made Bundle can have one) gives the zero pose.
+  if (m.playback_frames < 1) return p;
+  f = f < 0 ? 0 : (f >= m.playback_frames ? m.playback_frames - 1 : f);
   const float* src = &playback[(m.first_playback_frame + static_cast<std::size_t>(f)) * kPoseFloats];
   for (int j = 0; j < kJointCount; ++j) p[j] = {src[3 * j], src[3 * j + 1], src[3 * j + 2]};
   return p;
@@ -186,9 +205,14 @@ std::string ReadMeta(sqlite3* db, Bundle* b) {
   if (!meta_int(key::kDims, &b->dims) || b->dims < 1 || b->dims > kDimensionCount)
     return "meta.dims missing or out of range 1..783";
   b->selection = meta[key::kSelection];
-  b->playback_fps = std::strtod(meta[key::kPlaybackFps].c_str(), nullptr);
+  const std::string& fps = meta[key::kPlaybackFps];
+  char* end = nullptr;
+  b->playback_fps = std::strtod(fps.c_str(), &end);
   b->every_frame = meta[key::kEveryFrame] == "1";
-  if (!(b->playback_fps > 0)) return "meta.playback_fps missing or not positive";
+  if (fps.empty() || *end != '\0' || !std::isfinite(b->playback_fps) || b->playback_fps <= 0 ||
+      b->playback_fps > kMaxBundleFrameRate)
+    return "meta.playback_fps '" + fps + "' is not a frame rate in (0, " +
+           Number(kMaxBundleFrameRate) + "]";
   return "";
 }
 
@@ -215,35 +239,93 @@ std::string ReadSelectedDims(sqlite3* db, Bundle* b) {
   return "";
 }
 
+// "motions id 3 (49_02)": the row a refusal names.
+std::string MotionRow(std::int64_t id, const std::string& name) {
+  return "motions id " + std::to_string(id) + " (" + name + ")";
+}
+
+// An integer column that must fit in [lo, hi]; "" or what is wrong, naming the field.
+std::string CheckRange(const char* field, std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (v >= lo && v <= hi) return "";
+  return std::string(field) + " " + std::to_string(v) + " outside " + std::to_string(lo) +
+         ".." + std::to_string(hi);
+}
+
+// A frame rate column: finite, positive and at most kMaxBundleFrameRate.
+std::string CheckFrameRate(const char* field, double fps) {
+  if (std::isfinite(fps) && fps > 0 && fps <= kMaxBundleFrameRate) return "";
+  return std::string(field) + " " + Number(fps) + " is not a frame rate in (0, " +
+         Number(kMaxBundleFrameRate) + "]";
+}
+
+// Reads `floats` coordinates of poses (kPoseFloats each) and checks every one is finite and
+// within kMaxBundleCoordinate; "" or the first bad one, as "FIELD frame F joint NAME ...".
+std::string ReadPoseFloats(const std::uint8_t* blob, std::size_t floats, const char* field,
+                           float* out) {
+  for (std::size_t i = 0; i < floats; ++i) {
+    const float v = ReadFloat32LE(blob + 4 * i);
+    if (!(std::fabs(v) <= kMaxBundleCoordinate)) {  // false for NaN too
+      const std::size_t frame = i / kPoseFloats, joint = i % kPoseFloats / 3;
+      return std::string(field) + " frame " + std::to_string(frame) + " joint " +
+             std::string(kJointNames[joint]) + " " + "xyz"[i % 3] + " is " + Number(v) +
+             ", not a finite coordinate within " + Number(kMaxBundleCoordinate) + " m";
+    }
+    out[i] = v;
+  }
+  return "";
+}
+
 std::string ReadMotions(sqlite3* db, Bundle* b) {
   namespace col = schema::motions;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no motions table: ") + sqlite3_errmsg(db);
+  constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+  constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
   while (st.Step()) {
     BundleMotion m;
-    if (st.Int(col::kId) != static_cast<std::int64_t>(b->motions.size()))
+    const std::int64_t id = st.Int(col::kId);
+    if (id != static_cast<std::int64_t>(b->motions.size()))
       return "motions: ids are not consecutive from 0";
     m.name = st.Text(col::kName);
-    m.subject = static_cast<int>(st.Int(col::kSubject));
-    m.trial = static_cast<int>(st.Int(col::kTrial));
+    const std::int64_t subject = st.Int(col::kSubject), trial = st.Int(col::kTrial),
+                       offset = st.Int(col::kSourceFrameOffset),
+                       source_frames = st.Int(col::kSourceFrames),
+                       frames = st.Int(col::kPlaybackFrames);
+    m.source_fps = st.Real(col::kSourceFps);
+    m.playback_fps = st.Real(col::kPlaybackFps);
+    // Counts in 64 bits: a 32-bit product of a huge frame count can wrap to the blob's size.
+    std::string why = CheckRange("subject", subject, kIntMin, kIntMax);
+    if (why.empty()) why = CheckRange("trial", trial, kIntMin, kIntMax);
+    if (why.empty()) why = CheckRange("source_frame_offset", offset, 0, kIntMax);
+    if (why.empty()) why = CheckRange("source_frames", source_frames, 1, kIntMax - offset);
+    if (why.empty()) why = CheckRange("playback_frames", frames, 1, kIntMax);
+    if (why.empty()) why = CheckFrameRate("source_fps", m.source_fps);
+    if (why.empty()) why = CheckFrameRate("playback_fps", m.playback_fps);
+    if (!why.empty()) return MotionRow(id, m.name) + ": " + why;
+    m.subject = static_cast<int>(subject);
+    m.trial = static_cast<int>(trial);
+    m.source_frame_offset = static_cast<int>(offset);
+    m.source_frames = static_cast<int>(source_frames);
+    m.playback_frames = static_cast<int>(frames);
     m.description = st.Text(col::kDescription);
     m.categories = st.Text(col::kCategories);
     m.source_file = st.Text(col::kSourceFile);
     m.source_format = st.Text(col::kSourceFormat);
-    m.source_fps = st.Real(col::kSourceFps);
-    m.source_frame_offset = static_cast<int>(st.Int(col::kSourceFrameOffset));
-    m.source_frames = static_cast<int>(st.Int(col::kSourceFrames));
-    m.playback_fps = st.Real(col::kPlaybackFps);
-    m.playback_frames = static_cast<int>(st.Int(col::kPlaybackFrames));
     int size = 0;
     const std::uint8_t* blob = st.Blob(col::kJoints, &size);
-    if (m.playback_frames < 0 || size != m.playback_frames * kJointCount * 3 * 4)
-      return "motion " + m.name + ": joints blob has " + std::to_string(size) +
-             " bytes, expected " + std::to_string(m.playback_frames * kJointCount * 12);
+    const std::int64_t expected = frames * kPoseFloats * 4;
+    if (static_cast<std::int64_t>(size) != expected)
+      return MotionRow(id, m.name) + ": joints blob has " + std::to_string(size) +
+             " bytes, playback_frames " + std::to_string(frames) + " needs " +
+             std::to_string(expected);
     m.first_playback_frame = b->playback.size() / kPoseFloats;
-    for (int i = 0; i < size; i += 4) b->playback.push_back(ReadFloat32LE(blob + i));
+    const std::size_t floats = static_cast<std::size_t>(size) / 4;
+    b->playback.resize(b->playback.size() + floats);
+    why = ReadPoseFloats(blob, floats, "joints", b->playback.data() + b->playback.size() - floats);
+    if (!why.empty()) return MotionRow(id, m.name) + ": " + why;
     b->motions.push_back(std::move(m));
   }
+  if (b->motions.empty()) return "the bundle has no motions";
   return "";
 }
 
@@ -253,28 +335,44 @@ std::string ReadKeyposes(sqlite3* db, Bundle* b) {
   if (!st.ok()) return std::string("no keyposes table: ") + sqlite3_errmsg(db);
   while (st.Step()) {
     BundleKeypose k;
-    const int id = static_cast<int>(st.Int(col::kId));
-    if (id != static_cast<int>(b->keyposes.size())) return "keyposes: ids are not consecutive from 0";
-    k.motion = static_cast<int>(st.Int(col::kMotion));
-    if (k.motion < 0 || k.motion >= static_cast<int>(b->motions.size()))
-      return "keypose " + std::to_string(id) + ": unknown motion " + std::to_string(k.motion);
+    const std::int64_t id = st.Int(col::kId);
+    if (id != static_cast<std::int64_t>(b->keyposes.size()))
+      return "keyposes: ids are not consecutive from 0";
+    const std::string row = "keyposes id " + std::to_string(id);
+    const std::int64_t motion = st.Int(col::kMotion);
+    if (motion < 0 || motion >= static_cast<std::int64_t>(b->motions.size()))
+      return row + ": motion " + std::to_string(motion) + " is not a motions id (0.." +
+             std::to_string(b->motions.size() - 1) + ")";
+    k.motion = static_cast<int>(motion);
     BundleMotion& m = b->motions[static_cast<std::size_t>(k.motion)];
     if (m.keypose_count == 0) {
-      m.first_keypose = id;
+      m.first_keypose = static_cast<int>(id);
     } else if (m.first_keypose + m.keypose_count != id) {
       return "keyposes: motion " + m.name + "'s key postures are not contiguous";
     }
     ++m.keypose_count;
-    k.source_frame = static_cast<int>(st.Int(col::kSourceFrame));
+    // Within the frames kept from the source, and at the time FORMAT.md derives from them.
+    const std::int64_t frame = st.Int(col::kSourceFrame);
+    const std::int64_t first = m.source_frame_offset, last = first + m.source_frames - 1;
+    if (frame < first || frame > last)
+      return row + ": source_frame " + std::to_string(frame) + " outside motion " + m.name +
+             "'s kept frames " + std::to_string(first) + ".." + std::to_string(last);
+    k.source_frame = static_cast<int>(frame);
     k.time_s = st.Real(col::kTimeS);
+    const double length_s = (m.source_frames - 1) / m.source_fps;
+    if (!std::isfinite(k.time_s) || k.time_s < 0 || k.time_s > length_s * (1 + 1e-9) + 1e-9)
+      return row + ": time_s " + Number(k.time_s) + " outside motion " + m.name + "'s 0.." +
+             Number(length_s) + " s";
     int size = 0;
     const std::uint8_t* blob = st.Blob(col::kPose, &size);
     if (size != kPoseFloats * 4)
-      return "keypose " + std::to_string(id) + ": pose blob has " + std::to_string(size) +
-             " bytes, expected " + std::to_string(kPoseFloats * 4);
-    for (int i = 0; i < kPoseFloats; ++i) k.pose[i] = ReadFloat32LE(blob + 4 * i);
+      return row + ": pose blob has " + std::to_string(size) + " bytes, expected " +
+             std::to_string(kPoseFloats * 4);
+    const std::string why = ReadPoseFloats(blob, kPoseFloats, "pose", k.pose.data());
+    if (!why.empty()) return row + ": " + why;
     b->keyposes.push_back(k);
   }
+  if (b->keyposes.empty()) return "the bundle has no key postures";
   return "";
 }
 
@@ -286,28 +384,73 @@ std::string ReadPoints(sqlite3* db, Bundle* b) {
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->point_keypose.size()))
       return "points: ids are not consecutive from 0";
+    const std::string row = "points id " + std::to_string(id);
     const std::int64_t kp = st.Int(col::kKeypose), view = st.Int(col::kView);
     if (kp < 0 || kp >= static_cast<std::int64_t>(b->keyposes.size()))
-      return "point " + std::to_string(id) + ": unknown keypose " + std::to_string(kp);
+      return row + ": keypose " + std::to_string(kp) + " is not a keyposes id (0.." +
+             std::to_string(b->keyposes.size() - 1) + ")";
     if (view < 1 || view > kViewCount)
-      return "point " + std::to_string(id) + ": view " + std::to_string(view) + " outside 1.." +
-             std::to_string(kViewCount);
+      return row + ": view " + std::to_string(view) + " outside 1.." + std::to_string(kViewCount);
     int size = 0;
     const std::uint8_t* blob = st.Blob(col::kFeatures, &size);
     if (size != b->dims * 4)
-      return "point " + std::to_string(id) + ": features blob has " + std::to_string(size) +
-             " bytes, expected " + std::to_string(b->dims * 4);
+      return row + ": features blob has " + std::to_string(size) + " bytes, expected " +
+             std::to_string(b->dims * 4);
     b->point_keypose.push_back(static_cast<std::int32_t>(kp));
     b->point_view.push_back(static_cast<std::uint8_t>(view));
-    for (int i = 0; i < size; i += 4) b->features.push_back(ReadFloat32LE(blob + i));
+    // The 2GPD is a histogram in [0, 1]; one NaN would make every distance NaN and every
+    // query answer nothing.
+    for (int i = 0; i < b->dims; ++i) {
+      const float v = ReadFloat32LE(blob + 4 * i);
+      if (!(v >= 0.0f && v <= 1.0f))
+        return row + ": features[" + std::to_string(i) + "] (" +
+               b->selected_names[static_cast<std::size_t>(i)] + ") is " + Number(v) +
+               ", not a number in [0, 1]";
+      b->features.push_back(v);
+    }
   }
   if (b->point_keypose.empty()) return "the bundle has no index points";
   return "";
 }
 
+// The stored content hash against the tables' (FORMAT.md, "Content hash at load").
+std::string CheckContentHash(sqlite3* db, const Bundle& b) {
+  const std::string* stored = b.Meta(schema::key::kContentHash);
+  if (!stored || stored->empty()) return "meta.content_hash missing (load without the hash check to use it)";
+  std::string error;
+  const std::string actual = ComputeBundleContentHash(db, &error);
+  if (actual.empty()) return error;
+  if (actual != *stored)
+    return "content hash " + actual + " differs from meta.content_hash " + *stored +
+           ": the file was changed after it was built (rebuild it; or load without the hash "
+           "check, e.g. --no-hash-check, to use it anyway)";
+  return "";
+}
+
+// A regular file, checked without blocking: open() of a FIFO with no writer would wait
+// forever, and SQLite would open it plainly. "" or why not.
+std::string CheckRegularFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
+  struct stat st {};
+  const int r = ::fstat(fd, &st);
+  const int saved = errno;
+  ::close(fd);
+  if (r != 0) return std::string("cannot open: ") + std::strerror(saved);
+  if (S_ISREG(st.st_mode)) return "";
+  const char* what = S_ISDIR(st.st_mode)    ? "a folder"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO"
+                     : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                                            : "not a regular file";
+  return std::string("is ") + what + ", not a regular file";
+}
+
 }  // namespace
 
-Status LoadBundle(const std::string& path, Bundle* out) {
+Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions& options) {
+  const std::string not_regular = CheckRegularFile(path);
+  if (!not_regular.empty()) return Status::Fail(path + ": " + not_regular);
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
@@ -326,6 +469,8 @@ Status LoadBundle(const std::string& path, Bundle* out) {
     if (!why.empty()) break;
     why = stage(db, &b);
   }
+  // Last, so a file that fails a check above is named by that check.
+  if (why.empty() && options.verify_content_hash) why = CheckContentHash(db, b);
   if (!why.empty()) return Status::Fail(path + ": " + why);
   *out = std::move(b);
   return Status::Ok();

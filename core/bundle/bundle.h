@@ -68,9 +68,22 @@ struct Bundle {
   const std::string* Meta(const std::string& key) const;
 };
 
-// Opens PATH read-only, checks the format version, descriptor version and parameters, and
-// every blob's size; fills `out` only when all of it is sound.
-Status LoadBundle(const std::string& path, Bundle* out);  // error: "PATH: what"
+// Limits of what the reader accepts (FORMAT.md, "Validation at load").
+inline constexpr double kMaxBundleFrameRate = 10000;  // frames per second, source and playback
+inline constexpr double kMaxBundleCoordinate = 1e4;   // metres, any joint coordinate
+
+struct BundleLoadOptions {
+  // Recompute the content hash and refuse the bundle when it differs from meta.content_hash.
+  // On by default; its cost is in FORMAT.md ("Content hash at load").
+  bool verify_content_hash = true;
+};
+
+// Opens PATH read-only (a regular file only: a FIFO, device or folder is refused without
+// blocking), checks the format version, descriptor version and parameters, every blob's size,
+// every stored value's range and every reference between tables, then the content hash;
+// fills `out` only when all of it is sound.
+Status LoadBundle(const std::string& path, Bundle* out,
+                  const BundleLoadOptions& options = {});  // error: "PATH: what"
 
 // FNV-1a 64 over the bundle's content as FORMAT.md defines it, as 16 hex digits; "" with
 // `error` set when a table cannot be read. Shared by the writer and the readers.

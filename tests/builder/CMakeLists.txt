@@ -23,6 +23,12 @@ target_compile_definitions(builder_bundle_test PRIVATE
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}"
                            SKETCHMO_BUILD_TOOL="$<TARGET_FILE:sketchmo-build>")
 
+sketchmo_add_test(builder_bundle_validation_test SOURCES bundle_validation_test.cc
+                  LIBS sketchmo_bundle SQLite::SQLite3
+                  PROPERTIES FIXTURES_REQUIRED test_bundle TIMEOUT 120)
+target_compile_definitions(builder_bundle_validation_test PRIVATE
+                           SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}")
+
 # Error messages of the command line tools.
 add_test(NAME builder_reports_bad_files_and_goes_on
          COMMAND sketchmo-build ${_data} --out ${CMAKE_CURRENT_BINARY_DIR}/bad.sketchmo -q)
@@ -45,3 +51,18 @@ set_tests_properties(inspect_checks_the_test_bundle PROPERTIES FIXTURES_REQUIRED
 add_test(NAME inspect_refuses_a_non_bundle COMMAND sketchmo-inspect ${_data}/90_01.bvh)
 set_tests_properties(inspect_refuses_a_non_bundle PROPERTIES PASS_REGULAR_EXPRESSION
   "90_01.bvh: not a bundle")
+
+# A FIFO as the bundle is refused at once instead of hanging (TIMEOUT).
+set(_fifo ${CMAKE_CURRENT_BINARY_DIR}/inspect_bundle.fifo)
+add_test(NAME inspect_refuses_a_fifo_without_blocking
+         COMMAND sh -c "rm -f \"$1\" && mkfifo \"$1\" && shift && exec \"$@\"" sh ${_fifo}
+                 $<TARGET_FILE:sketchmo-inspect> ${_fifo})
+set_tests_properties(inspect_refuses_a_fifo_without_blocking PROPERTIES TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "sketchmo-inspect: [^\n]*inspect_bundle.fifo: is a FIFO, not a regular file")
+# A bundle changed after it was built: inspect still summarises it and reports the mismatch.
+set(_changed ${CMAKE_CURRENT_BINARY_DIR}/changed.sketchmo)
+add_test(NAME inspect_reports_a_changed_bundle
+         COMMAND sh -c "cp \"$1\" \"$2\" && sqlite3 \"$2\" \"UPDATE motions SET description='x' WHERE id=0\" && exec \"$3\" \"$2\""
+                 sh ${SKETCHMO_TEST_BUNDLE} ${_changed} $<TARGET_FILE:sketchmo-inspect>)
+set_tests_properties(inspect_reports_a_changed_bundle PROPERTIES FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "motions [0-9]+, key postures.*integrity_check: ok\ncontent_hash: [0-9a-f]+ \\(MISMATCH\\)")

@@ -262,7 +262,7 @@ TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
                 .find("does not match this sketchmo's descriptor"),
             std::string::npos);
   EXPECT_NE(LoadError("UPDATE points SET features=substr(features,1,8) WHERE id=3")
-                .find("point 3: features blob has 8 bytes, expected 324"),
+                .find("points id 3: features blob has 8 bytes, expected 324"),
             std::string::npos);
   EXPECT_NE(LoadError("UPDATE meta SET value='7' WHERE key='direction_sectors'")
                 .find("descriptor parameters out of range"),

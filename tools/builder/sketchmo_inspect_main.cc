@@ -15,7 +15,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle b;
-  const sketchmo::Status load = sketchmo::LoadBundle(path, &b);
+  // The hash is checked below and reported either way, so a changed file still gets its
+  // summary and the integrity check; every other check of the reader applies.
+  sketchmo::BundleLoadOptions options;
+  options.verify_content_hash = false;
+  const sketchmo::Status load = sketchmo::LoadBundle(path, &b, options);
   if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-inspect: %s\n", load.error.c_str());
     return 1;
