@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   std::string bundle_path, in_path;
   sketchmo::query::Options options;
   bool json = false;
+  sketchmo::BundleLoadOptions load_options;
   CLI::App app{"sketchmo-query: answers JSON Lines posture and sequence queries"};
   app.add_option("--bundle,-b", bundle_path, "posture bundle")->required();
   app.add_option("--top,-k", options.top_k, "candidates per sketch and motions returned")
@@ -26,10 +27,14 @@ int main(int argc, char** argv) {
   app.add_flag("--several-per-motion", options.several_per_motion,
                "allow several candidates from one motion");
   app.add_flag("--brute-force", options.brute_force, "scan every point (reference search)");
+  bool no_hash_check = false;
+  app.add_flag("--no-hash-check", no_hash_check,
+               "load without recomputing the content hash (core/bundle/FORMAT.md)");
   CLI11_PARSE(app, argc, argv);
+  load_options.verify_content_hash = !no_hash_check;
 
   sketchmo::Bundle bundle;
-  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle);
+  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle, load_options);
   if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-query: %s\n", load.error.c_str());
     return 1;
