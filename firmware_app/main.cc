@@ -14,6 +14,11 @@ int main(int argc, char** argv) {
   CLI::App app{"sketchmo-kiosk: sketch a stick figure, find motions that contain it"};
   app.set_config("--config", "", "read these options from a file (INI/TOML: key = value)");
   app.add_option("--bundle,-b", o.bundle, "posture bundle (sketchmo-build output)")->required();
+  app.add_flag("--no-hash-check", o.no_hash_check,
+               "load the bundle without recomputing its content hash (core/bundle/FORMAT.md)");
+  app.add_option("--bundle-retry", o.bundle_retry_s,
+                 "live, out of order: look at the bundle file again every SECONDS")
+      ->check(CLI::Range(0.5, 86400.0));
   app.add_flag("--headless", o.headless, "no display: replay a session and report");
   app.add_option("--replay", o.replay, "recorded session: evemu text or libinput record YAML");
   app.add_option("--screenshot", o.screenshot, "write the final frame as PNG");
@@ -65,6 +70,10 @@ int main(int argc, char** argv) {
     std::fputs(r.value->summary.c_str(), stdout);
     if (!o.screenshot.empty()) std::printf("screenshot: %s\n", o.screenshot.c_str());
     if (!o.report.empty()) std::printf("report: %s\n", o.report.c_str());
+  }
+  if (!r.value->out_of_order.empty()) {
+    std::fprintf(stderr, "sketchmo-kiosk: out of order: %s\n", r.value->out_of_order.c_str());
+    return 1;  // the session was shown the out-of-order screen, not processed
   }
   return 0;
 }

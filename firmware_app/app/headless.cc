@@ -87,7 +87,8 @@ Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_p
   if (options.replay.empty()) return Fail("headless mode needs --replay FILE");
   std::string error;
   KioskCore core;
-  if (!core.Load(options, &error)) return Fail(error);
+  // A bundle that cannot be used gives the out-of-order screen, shot and reported like any.
+  if (!core.LoadOrShowOutOfOrder(options, &error)) return Fail(error);
   ReplayOutcome replay;
   if (!ReplaySession(options, &core, &replay, &error)) return Fail(error);
   const Flow& flow = *core.flow;
@@ -100,6 +101,7 @@ Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_p
   }
 
   HeadlessRun result;
+  result.out_of_order = core.out_of_order;
   if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
     return Fail(error);
   }

@@ -20,12 +20,14 @@
 
 namespace sketchmo::kiosk {
 
-// What a replay that could be processed gives; RunHeadless fails instead when the session or
-// the bundle cannot be used.
+// What a replay that could be processed gives; RunHeadless fails instead when the session
+// cannot be used. A bundle that cannot be used is replayed on the out-of-order screen (input
+// ignored): the frame, screenshot and report show it, and out_of_order says why.
 struct HeadlessRun {
   nlohmann::ordered_json report;
   std::string summary;        // SummaryText(report)
   std::string recorded_path;  // with --record-dir: the evemu file written
+  std::string out_of_order;   // "PATH: what" when the bundle could not be used, else ""
 };
 
 // `text_painter` draws the final frame's text (null: a frame without text).

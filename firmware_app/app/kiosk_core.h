@@ -20,9 +20,16 @@ struct KioskCore {
   PartialMatcher partial;  // provisional candidates while drawing
   std::unique_ptr<EngineRetriever> retriever;
   std::unique_ptr<Flow> flow;
+  // Why the kiosk is out of order ("PATH: what"), or "" when it is in service.
+  std::string out_of_order;
+
   // Loads options.bundle and starts the flow at options.width x options.height. False with
   // *error ("PATH: what") when the bundle cannot be used.
   bool Load(const KioskOptions& options, std::string* error);
+  // Load(), and when the bundle cannot be used, the flow in its out-of-order state instead,
+  // with the error as its staff line (and in out_of_order). False with *error only when not
+  // even that can start (a bad canvas size). Use a fresh KioskCore for each call.
+  bool LoadOrShowOutOfOrder(const KioskOptions& options, std::string* error);
 };
 
 }  // namespace sketchmo::kiosk

@@ -12,6 +12,9 @@ inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/De
 
 struct KioskOptions {
   std::string bundle;
+  bool no_hash_check = false;  // load the bundle without its content hash check (FORMAT.md)
+  // Live, out of order: how often to look at the bundle file again; a changed file is loaded.
+  double bundle_retry_s = 10;
   bool headless = false;
   std::string replay;      // evemu (.evemu/.txt) or libinput record (.yml/.yaml)
   std::string screenshot;  // PNG of the final frame (headless) or of every exit (live)

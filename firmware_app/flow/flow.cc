@@ -35,6 +35,27 @@ bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retri
   return true;
 }
 
+bool Flow::InitOutOfOrder(const FlowConfig& config, const std::string& staff_note,
+                          std::string* error) {
+  ready_ = false;
+  if (!config.Validate()) {
+    *error = "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0)";
+    return false;
+  }
+  config_ = config;
+  bundle_ = nullptr;
+  retriever_ = nullptr;
+  outcomes_.clear();
+  timeouts_ = 0;
+  ignored_taps_ = 0;
+  started_ = false;
+  connected_ = true;
+  ResetToAttract(0);
+  Enter(Screen::kOutOfOrder, 0);
+  message_ = staff_note;
+  return true;  // ready_ stays false: nothing a visitor does reaches the missing engine
+}
+
 void Flow::Enter(Screen s, std::int64_t time_us) {
   // The attract screen has no buttons, so leaving it by a stroke needs no grace.
   tap_grace_until_us_ = screen_ == Screen::kAttract ? time_us : time_us + config_.tap_grace_us;
@@ -216,6 +237,7 @@ void Flow::PointerDown(const PointerSample& p) {
       }
       break;
     case Screen::kAttract:
+    case Screen::kOutOfOrder:  // not reached: ready_ is false out of order
       break;
   }
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The kiosk's screens as a state machine: attract -> drawing -> candidates -> key-posture strip
-// -> results -> playback, and back to attract after an idle timeout. Pure logic: pointer input
+// -> results -> playback, and back to attract after an idle timeout; or, with no usable bundle,
+// out of order (InitOutOfOrder: one screen that ignores all input). Pure logic: pointer input
 // in canvas pixels and the time (microseconds, any origin, never decreasing) are passed in;
 // nothing here reads a clock, a device or a file, or draws. Searches go through a Retriever so
 // tests can run it without a bundle. Strokes, candidates and the sequence live in fixed arrays
@@ -113,6 +114,12 @@ class Flow {
   // flow. False (with *error) on a bad config.
   bool Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,
             std::string* error);
+  // The out-of-order state, when there is no bundle to search: the flow stays on
+  // Screen::kOutOfOrder, ignores all input, and message() is `staff_note` (the error, for the
+  // staff line of the screen and the report). False (with *error) on a bad config.
+  bool InitOutOfOrder(const FlowConfig& config, const std::string& staff_note,
+                      std::string* error);
+  bool out_of_order() const { return screen_ == Screen::kOutOfOrder; }
 
   // Pointer: a contact (pen tip, mouse button, finger) and its samples.
   void PointerDown(const PointerSample& p);
@@ -206,7 +213,7 @@ class Flow {
   FlowConfig config_{};
   const Bundle* bundle_ = nullptr;
   Retriever* retriever_ = nullptr;
-  bool ready_ = false;
+  bool ready_ = false;  // false: input and ticks are ignored (not initialised, or out of order)
 
   Screen screen_ = Screen::kAttract;
   std::int64_t now_us_ = 0, last_activity_us_ = 0, screen_since_us_ = 0, last_tick_us_ = 0;

@@ -17,6 +17,8 @@ const char* ScreenName(Screen screen) {
       return "results";
     case Screen::kPlayback:
       return "playback";
+    case Screen::kOutOfOrder:
+      return "out_of_order";
   }
   return "unknown";
 }

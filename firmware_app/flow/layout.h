@@ -15,9 +15,10 @@ enum class Screen : std::uint8_t {
   kStrip,
   kResults,
   kPlayback,
+  kOutOfOrder,  // no usable bundle: a notice for visitors and a line for staff, no input
 };
-inline constexpr int kScreenCount = 6;
-const char* ScreenName(Screen screen);  // "attract", "drawing", ...
+inline constexpr int kScreenCount = 7;
+const char* ScreenName(Screen screen);  // "attract", "drawing", ..., "out_of_order"
 
 // A rectangle in fractions of the canvas: [x0, x1) x [y0, y1), y down.
 struct FracRect {

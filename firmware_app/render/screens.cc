@@ -341,6 +341,68 @@ void Playback(Ctx& c) {
   c.Text(t, 0.5f, 0.93f, 0.028f, kDim, TextAlign::kCentre);
 }
 
+// A figure lying on its back, one knee up, an arm behind the head (y up): the exhibit resting.
+constexpr Posture2D kRestingFigure = {{
+    {0.80, 0.00},   // Pelvis
+    {0.50, 0.03},   // Spine
+    {0.22, 0.06},   // Neck
+    {0.00, 0.12},   // Head
+    {0.05, 0.34},   // LElbow
+    {-0.14, 0.20},  // LHand
+    {0.40, 0.00},   // RElbow
+    {0.62, 0.04},   // RHand
+    {1.05, 0.30},   // LKnee
+    {1.30, 0.00},   // LFoot
+    {1.15, 0.02},   // RKnee
+    {1.50, 0.00},   // RFoot
+}};
+
+// The next line of `text` from `*pos`, at most `width` characters, broken at a space when
+// there is one; advances *pos past it. False at the end of the text.
+bool NextLine(const std::string& text, std::size_t* pos, std::size_t width, char* out,
+              std::size_t out_size) {
+  while (*pos < text.size() && text[*pos] == ' ') ++*pos;
+  if (*pos >= text.size()) return false;
+  std::size_t n = std::min(width, text.size() - *pos);
+  if (*pos + n < text.size()) {
+    const std::size_t space = text.rfind(' ', *pos + n);
+    if (space != std::string::npos && space > *pos) n = space - *pos;
+  }
+  n = std::min(n, out_size - 1);
+  std::memcpy(out, text.data() + *pos, n);
+  out[n] = '\0';
+  *pos += n;
+  return true;
+}
+
+// No bundle to search: a calm notice for visitors, and the error for staff at the bottom.
+void OutOfOrder(Ctx& c) {
+  const RectI figure = c.PxI({0.28f, 0.50f, 0.72f, 0.665f});
+  const raster::StickFigureStyle style = FigureStyle(0.012f * c.h);
+  raster::FigureFit fit;
+  if (raster::FitFigure(raster::PostureBounds(kRestingFigure), figure, style, &fit).ok())
+    c.Note(raster::DrawStickFigure(c.canvas, kRestingFigure, fit, figure, style));
+  c.Note(raster::FillRect(c.canvas, c.Px({0.22f, 0.665f, 0.78f, 0.672f}), kDim));  // the floor
+  c.Text("z", 0.42f, 0.53f, 0.035f, kDim, TextAlign::kCentre);
+  c.Text("z", 0.40f, 0.47f, 0.045f, kDim, TextAlign::kCentre);
+  c.Text("This exhibit is resting", 0.5f, 0.16f, 0.075f, kText, TextAlign::kCentre);
+  c.Text("We are sorry: it cannot search for motions just now.", 0.5f, 0.26f, 0.035f, kText,
+         TextAlign::kCentre);
+  c.Text("Please come back a little later, or tell a member of staff.", 0.5f, 0.76f, 0.035f,
+         kAccent, TextAlign::kCentre);
+  // The staff line: the error, wrapped to three lines at most.
+  const std::string& note = c.flow.message();
+  std::size_t pos = 0;
+  char line[128];
+  static constexpr char kPrefix[] = "For staff: ";
+  std::memcpy(line, kPrefix, sizeof kPrefix);
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t used = i == 0 ? sizeof kPrefix - 1 : 0;
+    if (!NextLine(note, &pos, 110 - used, line + used, sizeof line - used)) break;
+    c.Text(line, 0.02f, 0.87f + 0.035f * static_cast<float>(i), 0.022f, kDim);
+  }
+}
+
 void Common(Ctx& c) {
   if (c.flow.hovering() && !c.flow.drawing_stroke()) {
     const Point2 h = c.flow.hover_point();
@@ -394,6 +456,9 @@ raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas
     case Screen::kPlayback:
       Playback(c);
       break;
+    case Screen::kOutOfOrder:
+      OutOfOrder(c);
+      return c.first_error;  // no buttons, and no tablet notice over it
   }
   DrawButtons(c);
   Common(c);

@@ -2,6 +2,7 @@
 #include "firmware_app/sdl/live.h"
 
 #include <SDL2/SDL.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <chrono>
@@ -54,6 +55,32 @@ void SaveRecording(const KioskOptions& o, const pen_session::EvdevDevice& device
   events->clear();
 }
 
+// What identifies one version of the bundle file, so an out-of-order kiosk loads it again
+// only when it was replaced or changed (stat never blocks, even on a FIFO).
+struct FileStamp {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  off_t size = 0;
+  std::int64_t mtime_ns = 0;
+  bool operator==(const FileStamp& o) const {
+    return exists == o.exists && dev == o.dev && ino == o.ino && size == o.size &&
+           mtime_ns == o.mtime_ns;
+  }
+};
+
+FileStamp StampOf(const std::string& path) {
+  struct stat st {};
+  FileStamp f;
+  if (::stat(path.c_str(), &st) != 0) return f;
+  f.exists = true;
+  f.dev = st.st_dev;
+  f.ino = st.st_ino;
+  f.size = st.st_size;
+  f.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+  return f;
+}
+
 bool ExitChord(const SDL_KeyboardEvent& k) {
   const Uint16 m = k.keysym.mod;
   return k.keysym.sym == SDLK_q && (m & KMOD_CTRL) && (m & KMOD_ALT) && (m & KMOD_SHIFT);
@@ -87,6 +114,8 @@ class LiveKiosk {
   void OnMouse(const SDL_Event& e, std::int64_t now);
   void OnFinger(const SDL_Event& e, std::int64_t now);
   void SaveIfRecording();
+  void BindPen();
+  void RetryBundle(std::int64_t now);
 
   SdlSession sdl_;
   KioskOptions o_;  // width/height become the presenter's canvas
@@ -99,10 +128,15 @@ class LiveKiosk {
   TextList text_;
   std::unique_ptr<PenPipeline> pen_;
   bool pen_ready_ = false;
+  bool pen_open_ = false;  // a device is open (pen_device_ is it)
   pen_session::EvdevDevice pen_device_;
+  std::string pen_path_;
   int recordings_ = 0;
   EvdevSource source_;
   bool mouse_down_ = false;
+  // Out of order: the bundle file as last tried, and when to look at it again.
+  FileStamp tried_{};
+  std::int64_t next_retry_us_ = 0;
 };
 
 bool LiveKiosk::StartVideo() {
@@ -128,9 +162,18 @@ bool LiveKiosk::StartVideo() {
 bool LiveKiosk::LoadEngine() {
   core_ = std::make_unique<KioskCore>();
   std::string error;
-  if (!core_->Load(o_, &error)) {
+  tried_ = StampOf(o_.bundle);
+  // A bundle that cannot be used keeps the kiosk up on its out-of-order screen: exiting would
+  // only make systemd restart it into the same error, with a black screen in between.
+  if (!core_->LoadOrShowOutOfOrder(o_, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
     return false;
+  }
+  if (!core_->out_of_order.empty()) {
+    std::fprintf(stderr,
+                 "sketchmo-kiosk: out of order: %s (showing the out-of-order screen; the bundle "
+                 "is loaded again when its file changes, looked at every %g s)\n",
+                 core_->out_of_order.c_str(), o_.bundle_retry_s);
   }
   flow_ = core_->flow.get();
   if (!ttf_.Open(o_.font, &error))
@@ -143,14 +186,9 @@ void LiveKiosk::StartPen() {
   pen_ = std::make_unique<PenPipeline>();
   EvdevSource::Callbacks cb;
   cb.opened = [this](const pen_session::EvdevDevice& d, const std::string& path) {
-    PenConfig config;
-    config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
-    config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
     pen_device_ = d;
-    std::string error;
-    pen_ready_ =
-        pen_->Init(d.Description(), config, o_.rotate, flow_, !o_.record_dir.empty(), &error);
-    if (!pen_ready_) std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", path.c_str(), error.c_str());
+    pen_path_ = path;
+    BindPen();
     flow_->DeviceBack(MonotonicUs());
   };
   cb.event = [this](const InputEvent& e) {
@@ -163,8 +201,46 @@ void LiveKiosk::StartPen() {
     flow_->DeviceLost(t);
     SaveIfRecording();
     pen_ready_ = false;
+    pen_open_ = false;
   };
   source_.Start(o_.device, cb);
+}
+
+// The open device's pipeline, feeding the current flow (again after the flow was replaced).
+void LiveKiosk::BindPen() {
+  PenConfig config;
+  config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
+  config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
+  std::string error;
+  pen_open_ = true;
+  pen_ready_ = pen_->Init(pen_device_.Description(), config, o_.rotate, flow_,
+                          !o_.record_dir.empty(), &error);
+  if (!pen_ready_) std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", pen_path_.c_str(), error.c_str());
+}
+
+// Out of order: every bundle_retry_s, loads the bundle again if its file changed since the
+// last try, and goes into service when it loads.
+void LiveKiosk::RetryBundle(std::int64_t now) {
+  if (core_->out_of_order.empty() || now < next_retry_us_) return;
+  next_retry_us_ = now + static_cast<std::int64_t>(o_.bundle_retry_s * 1e6);
+  const FileStamp stamp = StampOf(o_.bundle);
+  if (stamp == tried_) return;
+  tried_ = stamp;
+  auto fresh = std::make_unique<KioskCore>();
+  std::string error;
+  if (!fresh->LoadOrShowOutOfOrder(o_, &error)) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+    return;
+  }
+  if (fresh->out_of_order.empty()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s loaded: back in service\n", o_.bundle.c_str());
+  } else {
+    std::fprintf(stderr, "sketchmo-kiosk: still out of order: %s\n",
+                 fresh->out_of_order.c_str());
+  }
+  core_ = std::move(fresh);
+  flow_ = core_->flow.get();
+  if (pen_open_) BindPen();
 }
 
 void LiveKiosk::SaveIfRecording() {
@@ -235,6 +311,7 @@ void LiveKiosk::Loop() {
     SDL_Event e;
     while (SDL_PollEvent(&e)) OnSdlEvent(e, now);
     source_.Poll(now);
+    RetryBundle(now);
     flow_->Tick(now);
     // A visitor's session ends when the kiosk falls back to attract.
     if (flow_->screen() == Screen::kAttract && last_screen != Screen::kAttract) SaveIfRecording();

@@ -22,6 +22,17 @@ target_compile_definitions(kiosk_sessions_test PRIVATE SKETCHMO_SOURCE_DIR="${SK
 gtest_discover_tests(kiosk_sessions_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR}
                      DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED kiosk_bundle)
 
+# The out-of-order state: flow, screen, and headless replays on bundles that cannot be used.
+add_executable(kiosk_out_of_order_test out_of_order_test.cc)
+target_link_libraries(kiosk_out_of_order_test PRIVATE sketchmo_kiosk_sdl SQLite::SQLite3
+                      GTest::gtest_main sketchmo_warnings)
+target_include_directories(kiosk_out_of_order_test PRIVATE ${SKETCHMO_SOURCE_DIR})
+target_compile_definitions(kiosk_out_of_order_test PRIVATE
+                           SKETCHMO_SOURCE_DIR="${SKETCHMO_SOURCE_DIR}"
+                           KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+gtest_discover_tests(kiosk_out_of_order_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR}
+                     DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 120)
+
 # The command line: exit codes and messages.
 set(_s ${SKETCHMO_SOURCE_DIR}/tests/data/sessions)
 add_test(NAME kiosk_cli_replay_prints_results
@@ -46,6 +57,25 @@ add_test(NAME kiosk_cli_rejects_bad_rotation
                  --replay ${_s}/clean_to_playback.evemu)
 set_tests_properties(kiosk_cli_rejects_bad_rotation PROPERTIES WILL_FAIL TRUE)
 
+# A bundle that cannot be used: the headless run shows, shoots and reports the out-of-order
+# screen and exits 1; a FIFO is refused at once instead of hanging (TIMEOUT).
+add_test(NAME kiosk_cli_missing_bundle_is_out_of_order
+         COMMAND sketchmo-kiosk --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo --headless
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_missing_bundle_is_out_of_order PROPERTIES PASS_REGULAR_EXPRESSION
+  "(final screen: out_of_order\n.*out of order: [^\n]*none.sketchmo: cannot open|out of order: [^\n]*none.sketchmo: cannot open.*final screen: out_of_order\n)")
+add_test(NAME kiosk_cli_missing_bundle_exits_1
+         COMMAND sketchmo-kiosk --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo --headless
+                 --replay ${_s}/clean_to_playback.evemu -q)
+set_tests_properties(kiosk_cli_missing_bundle_exits_1 PROPERTIES WILL_FAIL TRUE)
+set(_fifo ${CMAKE_CURRENT_BINARY_DIR}/kiosk_bundle.fifo)
+add_test(NAME kiosk_cli_fifo_bundle_does_not_block
+         COMMAND sh -c "rm -f \"$1\" && mkfifo \"$1\" && shift && exec \"$@\"" sh ${_fifo}
+                 $<TARGET_FILE:sketchmo-kiosk> --bundle ${_fifo} --headless
+                 --replay ${_s}/clean_to_playback.evemu)
+set_tests_properties(kiosk_cli_fifo_bundle_does_not_block PROPERTIES TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "out of order: .*kiosk_bundle.fifo: is a FIFO, not a regular file")
+
 # Flags from a config file (CLI11 INI): the same run as kiosk_cli_replay_prints_results.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kiosk_test.conf
      "bundle = ${_kiosk_bundle}\nheadless = true\nreplay = ${_s}/clean_to_playback.evemu\n")
@@ -61,6 +91,26 @@ add_test(NAME kiosk_live_dummy_driver_smoke
 set_tests_properties(kiosk_live_dummy_driver_smoke PROPERTIES FIXTURES_REQUIRED kiosk_bundle
   ENVIRONMENT "SDL_VIDEODRIVER=dummy" PASS_REGULAR_EXPRESSION "first frame after.*stopped"
   TIMEOUT 30)
+
+# Live with a bundle that cannot be used: it stays up on the out-of-order screen (no exit for
+# systemd to restart into the same error), logs why, and stops on time.
+add_test(NAME kiosk_live_out_of_order_stays_up
+         COMMAND sketchmo-kiosk --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo --windowed
+                 --width 640 --height 360 --device /nonexistent/event99 --run-for 1
+                 --bundle-retry 0.5)
+set_tests_properties(kiosk_live_out_of_order_stays_up PROPERTIES
+  ENVIRONMENT "SDL_VIDEODRIVER=dummy" TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "out of order: [^\n]*none.sketchmo: cannot open: No such file[^\n]*\n.*first frame after.*stopped")
+
+# ... and goes back into service once a good bundle appears at its path (put in place by rename,
+# as sketchmo-build does).
+set(_late ${CMAKE_CURRENT_BINARY_DIR}/late.sketchmo)
+add_test(NAME kiosk_live_back_in_service_when_the_bundle_appears
+         COMMAND sh -c "rm -f \"$2\"; \"$1\" --bundle \"$2\" --windowed --width 640 --height 360 --device /nonexistent/event99 --run-for 8 --bundle-retry 0.5 & sleep 1; cp \"$3\" \"$2.tmp\" && mv \"$2.tmp\" \"$2\"; wait $!"
+                 sh $<TARGET_FILE:sketchmo-kiosk> ${_late} ${_kiosk_bundle})
+set_tests_properties(kiosk_live_back_in_service_when_the_bundle_appears PROPERTIES
+  FIXTURES_REQUIRED kiosk_bundle ENVIRONMENT "SDL_VIDEODRIVER=dummy" TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "out of order: [^\n]*late.sketchmo: cannot open.*late.sketchmo loaded: back in service.*stopped")
 
 # The committed sessions are what tools/session_gen writes today.
 set(_regen ${CMAKE_CURRENT_BINARY_DIR}/regenerated_sessions)

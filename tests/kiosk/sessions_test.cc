@@ -206,10 +206,10 @@ TEST(KioskHeadless, UnprocessableInputFails) {
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.error.find("no_such_session"), std::string::npos) << r.error;
   o.replay = kSessions + "clean_to_playback.evemu";
-  o.bundle = kSessions + "README.md";  // not a bundle
+  o.bundle = kSessions + "README.md";  // not a bundle: replayed on the out-of-order screen
   r = RunHeadless(o, Text());
-  EXPECT_FALSE(r.ok());
-  EXPECT_FALSE(r.error.empty());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->out_of_order, o.bundle + ": not a bundle: file is not a database");
   // A keyboard has no position axes: the pen machine refuses it.
   const fs::path kb = fs::path(testing::TempDir()) / "keyboard.evemu";
   std::ofstream(kb) << "# EVEMU 1.3\nN: keyboard\nI: 0003 0001 0001 0001\nB: 00 03 00 00 00\n"
