@@ -46,30 +46,33 @@ class Statement {
   bool ok_ = false;
 };
 
+// Hashes every column of the statement's current row, as the content hash defines it.
+void HashRow(const Statement& st, Fnv1a64* h) {
+  for (int c = 0; c < st.Columns(); ++c) {
+    const int type = st.Type(c);
+    h->Add(&type, sizeof type);
+    if (type == SQLITE_INTEGER) {
+      const std::int64_t v = st.Int(c);
+      h->Add(&v, sizeof v);
+    } else if (type == SQLITE_FLOAT) {
+      const double v = st.Real(c);
+      h->Add(&v, sizeof v);
+    } else if (type == SQLITE_BLOB) {
+      int size = 0;
+      const std::uint8_t* p = st.Blob(c, &size);
+      h->Add(&size, sizeof size);
+      h->Add(p, static_cast<std::size_t>(size));
+    } else {
+      h->AddString(st.Text(c));
+    }
+  }
+}
+
 // Hashes every column of every row of `sql` (which must order its rows).
 bool HashQuery(sqlite3* db, const char* sql, Fnv1a64* h) {
   Statement st(db, sql);
   if (!st.ok()) return false;
-  while (st.Step()) {
-    for (int c = 0; c < st.Columns(); ++c) {
-      const int type = st.Type(c);
-      h->Add(&type, sizeof type);
-      if (type == SQLITE_INTEGER) {
-        const std::int64_t v = st.Int(c);
-        h->Add(&v, sizeof v);
-      } else if (type == SQLITE_FLOAT) {
-        const double v = st.Real(c);
-        h->Add(&v, sizeof v);
-      } else if (type == SQLITE_BLOB) {
-        int size = 0;
-        const std::uint8_t* p = st.Blob(c, &size);
-        h->Add(&size, sizeof size);
-        h->Add(p, static_cast<std::size_t>(size));
-      } else {
-        h->AddString(st.Text(c));
-      }
-    }
-  }
+  while (st.Step()) HashRow(st, h);
   return true;
 }
 
@@ -176,12 +179,18 @@ std::string CheckFormatVersion(sqlite3* db) {
   return "";
 }
 
-std::string ReadMeta(sqlite3* db, Bundle* b) {
+std::string ReadMeta(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   std::map<std::string, std::string> meta;
   {
     Statement st(db, schema::meta::kSelect);
     if (!st.ok()) return std::string("not a bundle (no meta table): ") + sqlite3_errmsg(db);
-    while (st.Step()) meta[st.Text(schema::meta::kKey)] = st.Text(schema::meta::kValue);
+    while (st.Step()) {
+      std::string k = st.Text(schema::meta::kKey);
+      // The two keys the content hash leaves out (schema::kContentHashQueries).
+      if (hash && k != schema::key::kBuildTime && k != schema::key::kContentHash)
+        HashRow(st, hash);
+      meta[std::move(k)] = st.Text(schema::meta::kValue);
+    }
   }
   for (const auto& kv : meta) b->meta.push_back(kv);
   auto meta_int = [&](const char* key, int* v) {
@@ -216,11 +225,12 @@ std::string ReadMeta(sqlite3* db, Bundle* b) {
   return "";
 }
 
-std::string ReadSelectedDims(sqlite3* db, Bundle* b) {
+std::string ReadSelectedDims(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::dims;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no selected_dims table: ") + sqlite3_errmsg(db);
   while (st.Step()) {
+    if (hash) HashRow(st, hash);
     const int rank = static_cast<int>(st.Int(col::kRank)), dim = static_cast<int>(st.Int(col::kDim));
     const std::string name = st.Text(col::kName);
     if (rank != static_cast<int>(b->selected_dims.size()))
@@ -275,13 +285,14 @@ std::string ReadPoseFloats(const std::uint8_t* blob, std::size_t floats, const c
   return "";
 }
 
-std::string ReadMotions(sqlite3* db, Bundle* b) {
+std::string ReadMotions(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::motions;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no motions table: ") + sqlite3_errmsg(db);
   constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
   constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
   while (st.Step()) {
+    if (hash) HashRow(st, hash);
     BundleMotion m;
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->motions.size()))
@@ -329,11 +340,12 @@ std::string ReadMotions(sqlite3* db, Bundle* b) {
   return "";
 }
 
-std::string ReadKeyposes(sqlite3* db, Bundle* b) {
+std::string ReadKeyposes(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::keyposes;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no keyposes table: ") + sqlite3_errmsg(db);
   while (st.Step()) {
+    if (hash) HashRow(st, hash);
     BundleKeypose k;
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->keyposes.size()))
@@ -376,11 +388,12 @@ std::string ReadKeyposes(sqlite3* db, Bundle* b) {
   return "";
 }
 
-std::string ReadPoints(sqlite3* db, Bundle* b) {
+std::string ReadPoints(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::points;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no points table: ") + sqlite3_errmsg(db);
   while (st.Step()) {
+    if (hash) HashRow(st, hash);
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->point_keypose.size()))
       return "points: ids are not consecutive from 0";
@@ -413,13 +426,12 @@ std::string ReadPoints(sqlite3* db, Bundle* b) {
   return "";
 }
 
-// The stored content hash against the tables' (FORMAT.md, "Content hash at load").
-std::string CheckContentHash(sqlite3* db, const Bundle& b) {
+// The stored content hash against the tables' (FORMAT.md, "Content hash at load"), which the
+// stages computed while reading: every row once, in the order and columns the hash covers.
+std::string CheckContentHash(const Bundle& b, const std::string& actual) {
   const std::string* stored = b.Meta(schema::key::kContentHash);
-  if (!stored || stored->empty()) return "meta.content_hash missing (load without the hash check to use it)";
-  std::string error;
-  const std::string actual = ComputeBundleContentHash(db, &error);
-  if (actual.empty()) return error;
+  if (!stored || stored->empty())
+    return "meta.content_hash missing (load without the hash check to use it)";
   if (actual != *stored)
     return "content hash " + actual + " differs from meta.content_hash " + *stored +
            ": the file was changed after it was built (rebuild it; or load without the hash "
@@ -464,13 +476,16 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
 
   Bundle b;
   std::string why = CheckFormatVersion(db);
-  using Stage = std::string (*)(sqlite3*, Bundle*);
+  Fnv1a64 hash;
+  Fnv1a64* hashing = options.verify_content_hash ? &hash : nullptr;
+  // In kContentHashQueries order, so the rows read are the rows hashed.
+  using Stage = std::string (*)(sqlite3*, Bundle*, Fnv1a64*);
   for (Stage stage : {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints}) {
     if (!why.empty()) break;
-    why = stage(db, &b);
+    why = stage(db, &b, hashing);
   }
   // Last, so a file that fails a check above is named by that check.
-  if (why.empty() && options.verify_content_hash) why = CheckContentHash(db, b);
+  if (why.empty() && hashing) why = CheckContentHash(b, hash.Hex());
   if (!why.empty()) return Status::Fail(path + ": " + why);
   *out = std::move(b);
   return Status::Ok();
