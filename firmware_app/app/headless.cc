@@ -124,7 +124,8 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
   }
   std::string error;
   KioskCore core;
-  if (!core.Load(options, &error)) return Fail(error);
+  // A bundle that cannot be used gives the out-of-order screen, shot and reported like any.
+  if (!core.LoadOrShowOutOfOrder(options, &error)) return Fail(error);
   ReplayOutcome replay;
   if (!ReplaySession(options, &core, &replay, &error)) return Fail(error);
   const Flow& flow = *core.flow;
@@ -137,6 +138,7 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
   }
 
   HeadlessRun result;
+  result.out_of_order = core.out_of_order;
   ReportInputs in;
   in.session = options.replay;
   in.device_name = replay.device_name;

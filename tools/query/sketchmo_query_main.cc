@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   sketchmo::query::Options options;
   sketchmo::query::Limits& limits = options.limits;
   bool json = false;
+  sketchmo::BundleLoadOptions load_options;
   CLI::App app{"sketchmo-query: answers JSON Lines posture and sequence queries"};
   app.add_option("--bundle,-b", bundle_path, "posture bundle")->required();
   app.add_option("--top,-k", options.top_k, "candidates per sketch and motions returned")
@@ -60,6 +61,9 @@ int main(int argc, char** argv) {
   app.add_flag("--several-per-motion", options.several_per_motion,
                "allow several candidates from one motion");
   app.add_flag("--brute-force", options.brute_force, "scan every point (reference search)");
+  bool no_hash_check = false;
+  app.add_flag("--no-hash-check", no_hash_check,
+               "load without recomputing the content hash (core/bundle/FORMAT.md)");
   app.add_option("--max-line-bytes", limits.max_line_bytes,
                  "longest query line; a longer one is refused and skipped")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40))
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
     // QUERY.md: 2 on bad flags (CLI11's own codes vary by kind); --help is not an error.
     return app.exit(e) == 0 ? 0 : 2;
   }
+  load_options.verify_content_hash = !no_hash_check;
 
   // Input first: a refused --in is reported without waiting for the bundle to load.
   int fd = STDIN_FILENO;
@@ -92,7 +97,7 @@ int main(int argc, char** argv) {
     }
   }
   sketchmo::Bundle bundle;
-  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle);
+  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle, load_options);
   if (!load.ok()) {
     std::fprintf(stderr, "sketchmo-query: %s\n", load.error.c_str());
     return 1;
