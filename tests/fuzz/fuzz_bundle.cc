@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The bundle loader on mutated SQLite files. A bundle the loader accepts must then be safe to
+// The bundle loader on mutated SQLite files, its content hash check off. A bundle the loader accepts must then be safe to
 // use the way the kiosk uses it: index built, every motion's first and last playback frame and
 // every key posture read, one query answered with finite distances.
 #include <sys/stat.h>
@@ -55,7 +55,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::fwrite(data, 1, size, f);
   std::fclose(f);
   Bundle bundle;
-  const Status loaded = LoadBundle(path, &bundle);
+  // Without the content hash: almost every mutation would fail it, and the value checks
+  // behind it (what a bundle with a recomputed hash could still hold) would go unfuzzed.
+  BundleLoadOptions options;
+  options.verify_content_hash = false;
+  const Status loaded = LoadBundle(path, &bundle, options);
   if (!loaded.ok()) return 0;
   for (const BundleMotion& m : bundle.motions) {
     if (m.playback_frames <= 0) fuzz::Die("accepted motion without playback frames");
