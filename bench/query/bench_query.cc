@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Single-posture query latency on a bundle: PrepareQuery (4 labellings) + QueryPosture (k-d
-// tree, distinct motions) ranked by descriptor (the paper) and re-ranked by the fine measure,
-// against brute force, plus the k-d tree build time at load.
+// Single-posture query latency on a bundle: PrepareQuery (4 labellings) + QueryPosture
+// (distinct motions) ranked by descriptor (the paper) with each exact search of core/index
+// (the quantised scan, the k-d tree, the float brute force), a plain quantised scan that is not
+// exact (the memory-bound floor of any full scan), and re-ranked by the fine measure; plus
+// load, index build (start-up) and peak memory. Exits 1 if an exact search disagrees with the
+// brute force (points or bitwise distances).
 // Prints median and p99 over the queries of one run. Query postures are key postures of the
 // bundle seen from a random azimuth with joint jitter, so they are near, not on, index points.
 #include <CLI/CLI.hpp>
@@ -11,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -31,6 +35,75 @@ double ThreadCpuUs() {
   return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
 }
 
+// Resident memory now and at its peak, MB (Linux /proc).
+double ResidentMb(const char* field) {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  double kb = -1;
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, field, std::strlen(field)) == 0) kb = std::atof(line + std::strlen(field));
+  std::fclose(f);
+  return kb / 1024;
+}
+
+// The baseline the issue measured: every point's every selected dimension as one byte (255
+// levels over each dimension's range, so not exact), all four labellings in one pass, keeping
+// the nearest point. What any full scan of the points costs, with no pruning.
+class QuantisedBruteForce {
+ public:
+  void Build(const sketchmo::PostureIndex& index) {
+    n_ = index.size();
+    dims_ = index.dims();
+    padded_ = (dims_ + 31) / 32 * 32;
+    low_.assign(dims_, 0);
+    scale_.assign(dims_, 1);
+    for (int d = 0; d < dims_; ++d) {
+      float lo = index.Point(0)[d], hi = lo;
+      for (std::size_t p = 0; p < n_; ++p) {
+        lo = std::min(lo, index.Point(static_cast<std::uint32_t>(p))[d]);
+        hi = std::max(hi, index.Point(static_cast<std::uint32_t>(p))[d]);
+      }
+      low_[d] = lo;
+      scale_[d] = hi > lo ? 255 / (hi - lo) : 1;
+    }
+    codes_.assign(n_ * padded_, 0);
+    for (std::size_t p = 0; p < n_; ++p)
+      Encode(index.Point(static_cast<std::uint32_t>(p)), &codes_[p * padded_]);
+  }
+  void Encode(const float* x, std::uint8_t* out) const {
+    for (int d = 0; d < dims_; ++d)
+      out[d] = static_cast<std::uint8_t>(std::clamp((x[d] - low_[d]) * scale_[d] + 0.5f, 0.0f, 255.0f));
+  }
+  // Nearest point to any of the four queries; the query codes live on the stack.
+  std::uint32_t Nearest(const sketchmo::SketchQuery& q) const {
+    alignas(32) std::uint8_t qc[4][sketchmo::kDimensionCount + 32] = {};
+    for (int l = 0; l < 4; ++l) Encode(q.features[l].data(), qc[l]);
+    std::uint32_t best = ~0u, best_point = 0;
+    for (std::size_t p = 0; p < n_; ++p) {
+      const std::uint8_t* c = &codes_[p * padded_];
+      for (int l = 0; l < 4; ++l) {
+        std::uint32_t sum = 0;
+        for (int d = 0; d < padded_; ++d) {
+          const int diff = c[d] - qc[l][d];
+          sum += static_cast<std::uint32_t>(diff * diff);
+        }
+        if (sum < best) {
+          best = sum;
+          best_point = static_cast<std::uint32_t>(p);
+        }
+      }
+    }
+    return best_point;
+  }
+
+ private:
+  std::size_t n_ = 0;
+  int dims_ = 0, padded_ = 0;
+  std::vector<float> low_, scale_;
+  std::vector<std::uint8_t> codes_;
+};
+
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
@@ -42,12 +115,17 @@ int main(int argc, char** argv) {
   std::string path;
   int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool,
       sequences = 300;
+  bool partial_bench = true;
+  std::string only;
   CLI::App app{"bench_query: single-posture query latency"};
   app.add_option("bundle", path, "bundle file")->required();
   app.add_option("--queries", queries, "number of queries");
   app.add_option("--top", top_k, "candidates per query");
   app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
+  app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
+  app.add_option("--only", only, "time only these single-posture searches, e.g. scan,tree "
+                 "(of scan, tree, brute, uint8, reranked)");
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle bundle;
@@ -58,7 +136,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  sketchmo::Engine engine;
+  enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kVariants };
+  const char* names[kVariants] = {"descriptor: scan (new)", "descriptor: k-d tree",
+                                  "descriptor: brute float", "brute uint8 (not exact)",
+                                  "re-ranked (pool + fine)"};
+  const char* keys[kVariants] = {"scan", "tree", "brute", "uint8", "reranked"};
+  bool enabled[kVariants];
+  for (int v = 0; v < kVariants; ++v)
+    enabled[v] = only.empty() || ("," + only + ",").find(std::string(",") + keys[v] + ",") != std::string::npos;
+  const double loaded_mb = ResidentMb("VmRSS:");
+  // The kiosk's engine (the scan only), then one that also builds the k-d tree to compare.
+  sketchmo::Engine engine, tree_engine;
   std::string error;
   t0 = Clock::now();
   if (!engine.Init(&bundle, &error)) {
@@ -66,6 +154,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double engine_mb = ResidentMb("VmRSS:") - loaded_mb;
+  t0 = Clock::now();
+  if (enabled[kTree] && !tree_engine.Init(&bundle, &error, {.tree = true})) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  const double tree_init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  t0 = Clock::now();
+  QuantisedBruteForce quantised;
+  if (enabled[kQuantised]) quantised.Build(engine.index());
+  const double quantised_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 
   std::mt19937 rng(1);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(bundle.keyposes.size()) - 1);
@@ -78,51 +177,67 @@ int main(int argc, char** argv) {
   }
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
-  std::printf("load %.1f ms, k-d tree build (Engine::Init) %.1f ms\n", load_ms, init_ms);
-  // The three pipelines take turns on each query, so that all see the same machine noise;
-  // each timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query
-  // does. "descriptor" is the paper's ranking (the old default), "re-ranked" the pool + fine
-  // measure (the new default), "brute force" the paper's ranking by scanning every point.
-  enum Variant { kTree, kReranked, kBrute, kVariants };
-  const char* names[kVariants] = {"descriptor (k-d tree)", "re-ranked (pool + fine)",
-                                  "brute force (descriptor)"};
+  std::printf("load %.1f ms (resident %.0f MB); Engine::Init with the scan %.1f ms (+%.0f MB), "
+              "with the k-d tree too %.1f ms; quantised brute force codes %.1f ms; scan kernel %s\n",
+              load_ms, loaded_mb, init_ms, engine_mb, tree_init_ms, quantised_ms,
+              engine.index().scan_kernel());
+  // The pipelines take turns on each query, so that all see the same machine noise; each
+  // timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query does.
+  // The descriptor rows are the paper's ranking (distinct motions) by each search; "re-ranked"
+  // is the kiosk's default (pool + fine measure, with the scan).
   std::vector<std::vector<sketchmo::Candidate>> outs(
       kVariants, std::vector<sketchmo::Candidate>(static_cast<std::size_t>(top_k)));
   std::vector<double> prepare_us, us[kVariants], cpu_us[kVariants];
   int disagree = 0;
+  std::uint32_t sink_point = 0;  // keeps the quantised scan's answer alive
   sketchmo::SketchQuery q;
   for (int i = 0; i < queries; ++i) {
     for (int v = 0; v < kVariants; ++v) {
+      if (!enabled[v]) continue;
       sketchmo::QueryOptions o;
       o.top_k = top_k;
       o.pool = pool;
       o.brute_force = v == kBrute;
+      o.index = v == kTree ? sketchmo::IndexMethod::kTree : sketchmo::IndexMethod::kScan;
       o.method = v == kReranked ? sketchmo::QueryOptions::RankMethod::kReranked
                                 : sketchmo::QueryOptions::RankMethod::kDescriptor;
+      const sketchmo::Engine& e = v == kTree ? tree_engine : engine;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();
-      engine.PrepareQuery(postures[i], &q);
+      e.PrepareQuery(postures[i], &q);
       const auto t_prepared = Clock::now();
-      engine.QueryPosture(q, o, outs[v]);
+      if (v == kQuantised) {
+        sink_point += quantised.Nearest(q);
+      } else {
+        e.QueryPosture(q, o, outs[v]);
+      }
       const auto t_done = Clock::now();
       cpu_us[v].push_back(ThreadCpuUs() - cpu);
       us[v].push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
-      if (v == kTree)
+      if (prepare_us.size() == static_cast<std::size_t>(i))
         prepare_us.push_back(std::chrono::duration<double, std::micro>(t_prepared - t).count());
     }
-    for (int c = 0; c < top_k; ++c)
-      disagree += std::abs(outs[kTree][c].distance - outs[kBrute][c].distance) > 1e-4f;
+    // Exact means the same points at bitwise equal distances.
+    for (int c = 0; c < top_k && enabled[kBrute]; ++c) {
+      for (int v : {kScan, kTree})
+        disagree += enabled[v] && (outs[v][c].point != outs[kBrute][c].point ||
+                                   outs[v][c].distance != outs[kBrute][c].distance ||
+                                   outs[v][c].labelling != outs[kBrute][c].labelling);
+    }
   }
+  if (sink_point == 0xffffffffu) std::printf(" ");
   std::printf("PrepareQuery median %8.1f us (included below)\n", Percentile(prepare_us, 0.5));
   for (int v = 0; v < kVariants; ++v)
-    std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+    if (enabled[v]) std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
                 names[v], Percentile(us[v], 0.5), Percentile(us[v], 0.99),
                 Percentile(cpu_us[v], 0.5), Percentile(cpu_us[v], 0.99));
-  std::printf("brute force / k-d tree, medians: %.2fx; re-ranked / descriptor: %.2fx (pool %d)\n",
-              Percentile(us[kBrute], 0.5) / Percentile(us[kTree], 0.5),
-              Percentile(us[kReranked], 0.5) / Percentile(us[kTree], 0.5), pool);
-  std::printf("candidates where tree and brute force distances differ: %d of %d\n", disagree,
-              queries * top_k);
+  if (only.empty())
+    std::printf("medians over the scan's: k-d tree %.2fx, brute float %.2fx, brute uint8 %.2fx\n",
+                Percentile(us[kTree], 0.5) / Percentile(us[kScan], 0.5),
+                Percentile(us[kBrute], 0.5) / Percentile(us[kScan], 0.5),
+                Percentile(us[kQuantised], 0.5) / Percentile(us[kScan], 0.5));
+  std::printf("candidates where the scan or the tree differ from brute force (point, labelling "
+              "or bitwise distance): %d of %d\n", disagree, 2 * queries * top_k);
 
   // Sequences of 4 sketches: 4 key postures of one motion in time order (at least a key
   // posture apart), one random azimuth with joint jitter; PrepareQuery x 4 + QuerySequence,
@@ -172,6 +287,10 @@ int main(int argc, char** argv) {
 
   // Provisional candidates while drawing (PartialMatcher, issue 11): the body and two limbs,
   // then the body and three, as the kiosk queries after each stroke. Target p99 <= 5 ms.
+  if (!partial_bench) {
+    std::printf("peak resident memory %.0f MB\n", ResidentMb("VmHWM:"));
+    return disagree == 0 ? 0 : 1;
+  }
   sketchmo::PartialMatcher partial;
   t0 = Clock::now();
   if (!partial.Init(&bundle, &error)) {
@@ -201,5 +320,6 @@ int main(int argc, char** argv) {
   std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
               "provisional (partial)", Percentile(partial_us, 0.5), Percentile(partial_us, 0.99),
               Percentile(partial_cpu_us, 0.5), Percentile(partial_cpu_us, 0.99));
+  std::printf("peak resident memory %.0f MB\n", ResidentMb("VmHWM:"));
   return disagree == 0 ? 0 : 1;
 }

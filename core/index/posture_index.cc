@@ -5,8 +5,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
+#include <numeric>
 #include <variant>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SKETCHMO_X86 1
+#endif
 
 namespace sketchmo {
 namespace {
@@ -108,6 +115,320 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<EarlyExitL2, Dataset, kDim, s
 // Supported compile-time sizes; a bundle's dims is padded up to the first that fits.
 constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, 783};
 
+
+// ---- The quantised scan (INDEX.md) ----
+//
+// Each of a point's first kCodeDims coordinates is stored as a 7-bit cell number c: the value
+// lies in [low + c step, low + (c + 1) step), one step for all of them. A query coordinate gets
+// its cell Q the same way (clamped to 0..127), and then |q - x| >= step * max(0, |Q - c| - 1)
+// for every real q and x in those cells (and for a clamped q). So
+//   L = sum over the coded dims of max(0, |Q - c| - 1)^2
+// times step^2 is a lower bound on the squared distance, computed in 8- and 16-bit integers.
+// A point is skipped only when step^2 L exceeds the sink's worst by a margin (kBoundMargin)
+// far larger than the float distance's rounding; every other point gets the float distance
+// of the brute-force scan, so the scan offers what the brute-force scan offers, at bitwise
+// equal distances.
+
+constexpr int kBlock = PostureIndex::kBlockPoints;
+// Three tiers of codes per block, each its own array: the first 4 coded dimensions (one cache
+// line per block: most blocks are ruled out there, so the scan streams 4 bytes per point),
+// the next 12, and the next 32 (only when the points have more than 16 dimensions).
+constexpr int kTiers = 3;
+constexpr int kTierDims[kTiers] = {4, 12, 32};
+constexpr int kTierFirstDim[kTiers] = {0, 4, 16};
+constexpr int kAllCodes = 48;
+constexpr int kAllPairs = kAllCodes / 2;
+constexpr int kPairBytes = 2 * kBlock;  // one pair of dimensions of a block's points
+static_assert(kTierFirstDim[2] + kTierDims[2] == kAllCodes &&
+              kAllCodes == PostureIndex::kCodeDims + PostureIndex::kExtraCodeDims);
+int TierOf(int d) { return d < kTierFirstDim[1] ? 0 : d < kTierFirstDim[2] ? 1 : 2; }
+
+// The tiers' arrays, and where things are in them.
+struct Codes {
+  const std::uint8_t* tier[kTiers];
+  std::size_t blocks;
+  int pairs;  // pairs coded (8, or 24 with the third tier)
+  // Pair j of block b: 32 bytes, (dim 2j, dim 2j+1) of each of the block's points in turn.
+  const std::uint8_t* Pair(std::size_t b, int j) const {
+    const int t = TierOf(2 * j);
+    return tier[t] + b * kBlock * kTierDims[t] + (2 * j - kTierFirstDim[t]) / 2 * kPairBytes;
+  }
+};
+// Where the code of dimension d < kAllCodes of a block's point p is, in its block of its tier.
+std::size_t CodeAt(int d, std::size_t p) {
+  const int e = d - kTierFirstDim[TierOf(d)];
+  return static_cast<std::size_t>(e / 2) * kPairBytes + 2 * p + e % 2;
+}
+constexpr int kMaxCode = 127;  // 7 bits: |Q - c| fits a signed byte for maddubs
+// Float distances of at most 783 terms err by a relative 783 * 2^-23 < 1e-4 (each difference,
+// square and partial sum rounds once); 1e-3 is ten times that.
+constexpr double kBoundMargin = 1e-3;
+constexpr std::uint32_t kNoPruning = 65536;  // above every (saturated) 16-bit L
+// Bounding boxes over the first kBoxDims coordinates, per block and per group of kGroupBlocks
+// blocks, let the scan skip blocks without reading their codes; the points are stored in an
+// order that keeps near points in the same block (PartitionOrder), so the boxes are small.
+constexpr int kBoxDims = 4;
+constexpr std::size_t kGroupBlocks = 32;
+
+std::uint8_t CellOf(double v, double low, double step) {
+  const double c = std::floor((v - low) / step);
+  if (!(c >= 0)) return 0;  // below the range, or NaN (whose distance is never offered)
+  return static_cast<std::uint8_t>(std::clamp(c, 0.0, static_cast<double>(kMaxCode)));
+}
+
+// One search's scan state, on the caller's stack.
+struct ScanState {
+  std::span<const float* const> queries;
+  const float* rows;
+  const float* head;
+  const std::uint32_t* order;
+  int dims;
+  std::size_t n;
+  double inv_step_sq;  // (1 + kBoundMargin) / step^2
+  ResultSink* sink;
+  const float* box;  // per block then per group: kBoxDims lows, then kBoxDims highs
+  std::size_t blocks;
+  float worst = 0;
+  std::uint32_t threshold = 0;  // skip a point whose L >= threshold
+  float box_limit = 0;          // skip a box whose float lower bound is above this
+
+  void UpdateWorst() {
+    worst = sink->WorstDistSq();
+    const double t = std::ceil(static_cast<double>(worst) * inv_step_sq);
+    threshold = t < kNoPruning ? static_cast<std::uint32_t>(t) : kNoPruning;
+    box_limit = static_cast<float>(worst * (1 + kBoundMargin));
+  }
+
+  // Whether box `at` (kBoxDims lows, then highs) may hold a point nearer than the worst for
+  // some query: its float lower bound (rounding far below kBoundMargin) against box_limit.
+  bool BoxIn(std::size_t at) const {
+    const float* lo = box + at * 2 * kBoxDims;
+    const float* hi = lo + kBoxDims;
+    for (const float* q : queries) {
+      float lb = 0;
+      for (int d = 0; d < kBoxDims; ++d) {
+        const float below = lo[d] - q[d], above = q[d] - hi[d];
+        const float gap = below > 0 ? below : above > 0 ? above : 0;
+        lb += gap * gap;
+      }
+      if (lb <= box_limit) return true;
+    }
+    return false;
+  }
+
+  // The block starting at `first_row`, with L[q][i] for query q and the block's point i:
+  // the float distance of every (point, query) whose L is below the current threshold.
+  void Refine(std::size_t first_row, const std::uint16_t (&L)[PostureIndex::kMaxQueries][kBlock]) {
+    const std::size_t end = std::min(first_row + kBlock, n);
+    for (std::size_t row = first_row; row < end; ++row) {
+      const std::size_t i = row - first_row;
+      for (std::size_t q = 0; q < queries.size(); ++q) {
+        if (L[q][i] >= threshold) continue;
+        const float d2 = PartialDistSq(queries[q], head + row * kHead, rows + row * dims, dims,
+                                       worst);
+        if (d2 < worst) {
+          sink->SetQuery(static_cast<int>(q));
+          sink->Add(d2, order[row]);
+          UpdateWorst();
+        }
+      }
+    }
+  }
+};
+
+// The query's cells, repeated for the kernels: pair j of query q is the bytes (Q[2j], Q[2j+1]).
+struct QueryCells {
+  std::array<std::array<std::uint16_t, kAllPairs>, PostureIndex::kMaxQueries> pair{};
+};
+
+// Visits the blocks in seed-then-rest order, calling block(b) for each whose box (and whose
+// group's box) may hold a point nearer than the worst: first the first block of every group,
+// spread over the whole index, to give the sink a worst distance soon; then the rest in order.
+template <class BlockFn>
+inline void VisitBlocks(ScanState& state, BlockFn&& block) {
+  const std::size_t blocks = state.blocks;
+  const std::size_t groups = (blocks + kGroupBlocks - 1) / kGroupBlocks;
+  for (std::size_t b = 0; b < blocks; b += kGroupBlocks)
+    if (state.BoxIn(b)) block(b);
+  for (std::size_t g = 0; g < groups; ++g) {
+    if (!state.BoxIn(blocks + g)) continue;
+    const std::size_t end = std::min(blocks, (g + 1) * kGroupBlocks);
+    for (std::size_t b = g * kGroupBlocks + 1; b < end; ++b)
+      if (state.BoxIn(b)) block(b);
+  }
+}
+
+// Portable kernel (also the reference for the SIMD ones in tests): the first two tiers.
+void ScanPortable(const Codes& codes, const QueryCells& cells, ScanState& state) {
+  const std::size_t nq = state.queries.size();
+  VisitBlocks(state, [&](std::size_t b) {
+    std::uint16_t L[PostureIndex::kMaxQueries][kBlock];
+    bool any = false;
+    for (std::size_t q = 0; q < nq; ++q) {
+      for (int i = 0; i < kBlock; ++i) {
+        std::uint32_t sum = 0;
+        for (int j = 0; j < 8; ++j) {
+          for (int h = 0; h < 2; ++h) {
+            const int c = codes.Pair(b, j)[2 * i + h];
+            const int Q = (cells.pair[q][j] >> (8 * h)) & 0xff;
+            const int d = std::max(0, std::abs(Q - c) - 1);
+            sum += static_cast<std::uint32_t>(d * d);
+          }
+        }
+        L[q][i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(sum, 65535));
+        any |= L[q][i] < state.threshold;
+      }
+    }
+    if (any) state.Refine(b * kBlock, L);
+  });
+}
+
+#if SKETCHMO_X86
+// Baseline x86-64 kernel, the first two tiers: 8 points per 16 bytes, squares summed in 32
+// bits.
+void ScanSse2(const Codes& codes, const QueryCells& cells, ScanState& state) {
+  const std::size_t nq = state.queries.size();
+  __m128i qv[PostureIndex::kMaxQueries][8];
+  for (std::size_t q = 0; q < nq; ++q)
+    for (int j = 0; j < 8; ++j) qv[q][j] = _mm_set1_epi16(static_cast<short>(cells.pair[q][j]));
+  const __m128i one = _mm_set1_epi8(1), zero = _mm_setzero_si128();
+  VisitBlocks(state, [&](std::size_t b) {
+    __m128i acc[PostureIndex::kMaxQueries][4];
+    for (std::size_t q = 0; q < nq; ++q)
+      for (auto& a : acc[q]) a = zero;
+    for (int j = 0; j < 8; ++j) {
+      const std::uint8_t* pair = codes.Pair(b, j);
+      for (int h = 0; h < 2; ++h) {
+        const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pair + h * 16));
+        for (std::size_t q = 0; q < nq; ++q) {
+          __m128i d = _mm_or_si128(_mm_subs_epu8(c, qv[q][j]), _mm_subs_epu8(qv[q][j], c));
+          d = _mm_subs_epu8(d, one);
+          const __m128i lo = _mm_unpacklo_epi8(d, zero), hi = _mm_unpackhi_epi8(d, zero);
+          acc[q][2 * h] = _mm_add_epi32(acc[q][2 * h], _mm_madd_epi16(lo, lo));
+          acc[q][2 * h + 1] = _mm_add_epi32(acc[q][2 * h + 1], _mm_madd_epi16(hi, hi));
+        }
+      }
+    }
+    const __m128i t = _mm_set1_epi32(static_cast<int>(state.threshold));
+    int any = 0;
+    for (std::size_t q = 0; q < nq; ++q)
+      for (const __m128i& a : acc[q]) any |= _mm_movemask_epi8(_mm_cmplt_epi32(a, t));
+    if (!any) return;
+    // Signed saturation to 32767 only lowers L: still a lower bound.
+    std::uint16_t L[PostureIndex::kMaxQueries][kBlock];
+    for (std::size_t q = 0; q < nq; ++q) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&L[q][0]), _mm_packs_epi32(acc[q][0], acc[q][1]));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&L[q][8]), _mm_packs_epi32(acc[q][2], acc[q][3]));
+    }
+    state.Refine(b * kBlock, L);
+  });
+}
+
+// AVX2 kernel (chosen at run time): a block's 16 points per register, a dimension pair's two
+// squares summed by maddubs, L saturated at 65535; tier by tier, each read only while some
+// point of the block is still in. (A lambda would not inherit the target.)
+struct Avx2Query {
+  __m256i pair[PostureIndex::kMaxQueries][kAllPairs];
+};
+
+__attribute__((target("avx2"))) inline void AddPairs(const std::uint8_t* codes, int first,
+                                                      int count, const Avx2Query& qv,
+                                                      std::size_t nq, __m256i* acc) {
+  const __m256i one = _mm256_set1_epi8(1);
+  for (int j = 0; j < count; ++j) {
+    const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(codes + j * kPairBytes));
+    for (std::size_t q = 0; q < nq; ++q) {
+      const __m256i x = qv.pair[q][first + j];
+      __m256i d = _mm256_or_si256(_mm256_subs_epu8(c, x), _mm256_subs_epu8(x, c));
+      d = _mm256_subs_epu8(d, one);
+      acc[q] = _mm256_adds_epu16(acc[q], _mm256_maddubs_epi16(d, d));
+    }
+  }
+}
+
+// Whether some point of the block has L below the threshold for some query.
+__attribute__((target("avx2"))) inline bool AnyBelow(const __m256i* acc, std::size_t nq,
+                                                      __m256i threshold) {
+  const __m256i zero = _mm256_setzero_si256();
+  int any = 0;
+  for (std::size_t q = 0; q < nq; ++q)  // acc < threshold <=> threshold -sat acc != 0
+    any |= ~_mm256_movemask_epi8(_mm256_cmpeq_epi16(_mm256_subs_epu16(threshold, acc[q]), zero));
+  return any != 0;
+}
+
+__attribute__((target("avx2"))) void BlockAvx2(const Codes& codes, std::size_t b,
+                                                const Avx2Query& qv, ScanState& state) {
+  const std::size_t nq = state.queries.size();
+  __m256i acc[PostureIndex::kMaxQueries];
+  for (std::size_t q = 0; q < nq; ++q) acc[q] = _mm256_setzero_si256();
+  const bool pruning = state.threshold < kNoPruning;
+  const __m256i t = _mm256_set1_epi16(static_cast<short>(pruning ? state.threshold : 0));
+  for (int tier = 0; tier < kTiers; ++tier) {
+    const int first = kTierFirstDim[tier] / 2;
+    if (first >= codes.pairs) break;
+    AddPairs(codes.Pair(b, first), first, kTierDims[tier] / 2, qv, nq, acc);
+    if (pruning && !AnyBelow(acc, nq, t)) return;
+  }
+  std::uint16_t L[PostureIndex::kMaxQueries][kBlock];
+  for (std::size_t q = 0; q < nq; ++q)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(&L[q][0]), acc[q]);
+  state.Refine(b * kBlock, L);
+}
+
+__attribute__((target("avx2"))) void ScanAvx2(const Codes& codes, const QueryCells& cells,
+                                               ScanState& state) {
+  Avx2Query qv;
+  for (std::size_t q = 0; q < state.queries.size(); ++q)
+    for (int j = 0; j < kAllPairs; ++j)
+      qv.pair[q][j] = _mm256_set1_epi16(static_cast<short>(cells.pair[q][j]));
+  VisitBlocks(state, [&](std::size_t b) { BlockAvx2(codes, b, qv, state); });
+}
+#endif
+
+// A storage order that keeps near points together: split the points at the median of their
+// widest coordinate among the first kSplitDims, recursively, down to groups of a block, every
+// split on a block boundary (a k-d tree's leaf order, built in O(n log n) with nth_element).
+void PartitionOrder(const float* data, std::size_t n, int dims, std::vector<std::uint32_t>* order) {
+  constexpr int kSplitDims = 8;
+  const int split_dims = std::min(dims, kSplitDims);
+  std::iota(order->begin(), order->end(), 0u);
+  struct Range {
+    std::size_t begin, end;
+  };
+  std::vector<Range> todo = {{0, n}};
+  while (!todo.empty()) {
+    const Range r = todo.back();
+    todo.pop_back();
+    if (r.end - r.begin <= static_cast<std::size_t>(kBlock)) continue;
+    int widest = 0;
+    float widest_spread = -1;
+    for (int d = 0; d < split_dims; ++d) {
+      float lo = data[static_cast<std::size_t>((*order)[r.begin]) * dims + d], hi = lo;
+      for (std::size_t i = r.begin; i < r.end; ++i) {
+        const float v = data[static_cast<std::size_t>((*order)[i]) * dims + d];
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      if (hi - lo > widest_spread) {
+        widest_spread = hi - lo;
+        widest = d;
+      }
+    }
+    const std::size_t half_blocks = (r.end - r.begin + kBlock - 1) / kBlock / 2;
+    const std::size_t mid = r.begin + std::max<std::size_t>(1, half_blocks) * kBlock;
+    std::nth_element(order->begin() + static_cast<std::ptrdiff_t>(r.begin),
+                     order->begin() + static_cast<std::ptrdiff_t>(mid),
+                     order->begin() + static_cast<std::ptrdiff_t>(r.end),
+                     [&](std::uint32_t a, std::uint32_t b) {
+                       const float va = data[static_cast<std::size_t>(a) * dims + widest];
+                       const float vb = data[static_cast<std::size_t>(b) * dims + widest];
+                       return va != vb ? va < vb : a < b;
+                     });
+    todo.push_back({r.begin, mid});
+    todo.push_back({mid, r.end});
+  }
+}
+
 }  // namespace
 
 struct PostureIndex::Tree {
@@ -123,7 +444,8 @@ struct PostureIndex::Tree {
 PostureIndex::PostureIndex() = default;
 PostureIndex::~PostureIndex() = default;
 
-bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string* error) {
+bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string* error,
+                         const IndexBuildOptions& options) {
   if (dims < 1 || dims > kMaxDims) {
     *error = "index: dims " + std::to_string(dims) + " outside 1.." + std::to_string(kMaxDims);
     return false;
@@ -132,23 +454,38 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
     *error = "index: " + std::to_string(n) + " points";
     return false;
   }
-  auto tree = std::make_unique<Tree>();
-  tree->dataset.data = data;
-  tree->dataset.n = n;
-  tree->dataset.dims = dims;
-  const nanoflann::KDTreeSingleIndexAdaptorParams params(64);
-  bool built = false;
-  auto make = [&]<int kDim>() {
-    if (built || dims > kDim) return;
-    tree->tree = std::make_unique<KdTree<kDim>>(kDim, tree->dataset, params);
-    tree->padded = kDim;
-    built = true;
-  };
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (make.template operator()<kSizes[I]>(), ...);
-  }(std::make_index_sequence<std::size(kSizes)>{});
-  // Copy the rows in the tree's leaf order (nanoflann's vAcc) and read them from there.
-  std::visit([&](const auto& t) { order_.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
+  for (std::size_t i = 0; i < n * dims; ++i) {
+    if (!std::isfinite(data[i])) {
+      *error = "index: point " + std::to_string(i / dims) + " dimension " +
+               std::to_string(i % dims) + " is not a finite number";
+      return false;
+    }
+  }
+  tree_.reset();
+  avx2_ = sse2_ = false;
+  std::unique_ptr<Tree> tree;
+  order_.resize(n);
+  if (options.tree) {
+    tree = std::make_unique<Tree>();
+    tree->dataset.data = data;
+    tree->dataset.n = n;
+    tree->dataset.dims = dims;
+    const nanoflann::KDTreeSingleIndexAdaptorParams params(64);
+    bool built = false;
+    auto make = [&]<int kDim>() {
+      if (built || dims > kDim) return;
+      tree->tree = std::make_unique<KdTree<kDim>>(kDim, tree->dataset, params);
+      tree->padded = kDim;
+      built = true;
+    };
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      (make.template operator()<kSizes[I]>(), ...);
+    }(std::make_index_sequence<std::size(kSizes)>{});
+    // Store the rows in the tree's leaf order (nanoflann's vAcc) and read them from there.
+    std::visit([&](const auto& t) { order_.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
+  } else {
+    PartitionOrder(data, n, dims, &order_);
+  }
   rows_.resize(n * dims);
   head_.assign(n * kHead, 0.0f);
   row_of_.resize(n);
@@ -157,37 +494,152 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
     std::copy_n(&rows_[i * dims], std::min(dims, kHead), &head_[i * kHead]);
     row_of_[order_[i]] = static_cast<std::uint32_t>(i);
   }
-  tree->dataset.data = rows_.data();
-  tree->dataset.head = head_.data();
-  tree->dataset.row = row_of_.data();
+  // The scan's cells: one step for every coded dimension, 128 cells over the widest range.
+  const int coded = std::min(dims, kAllCodes);
+  double widest = 0;
+  double low[kAllCodes] = {};
+  for (int d = 0; d < kAllCodes; ++d) low_[d] = 0;
+  for (int d = 0; d < coded; ++d) {
+    float lo = rows_[d], hi = rows_[d];
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = std::min(lo, rows_[i * dims + d]);
+      hi = std::max(hi, rows_[i * dims + d]);
+    }
+    low_[d] = lo;
+    low[d] = lo;
+    widest = std::max(widest, static_cast<double>(hi) - lo);
+  }
+  // Slightly more than widest / 128, so the top of the range is still in cell 127.
+  step_ = widest > 0 ? static_cast<float>(widest / (kMaxCode + 0.5)) : 1.0f;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  // Uncoded dims and padding points: cell 0. The third tier only when there are such dims.
+  for (int t = 0; t < kTiers; ++t)
+    tiers_[t].assign(t < 2 || dims > kTierFirstDim[2] ? blocks * kBlock * kTierDims[t] : 0, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = i / kBlock, p = i % kBlock;
+    for (int d = 0; d < coded; ++d) {
+      const float x = rows_[i * dims + d];
+      std::uint8_t c = CellOf(x, low[d], step_);
+      // The value must lie in its cell exactly (the bound's premise): correct any rounding.
+      while (c > 0 && x < low[d] + c * static_cast<double>(step_)) --c;
+      while (c < kMaxCode && x >= low[d] + (c + 1) * static_cast<double>(step_)) ++c;
+      const int t = TierOf(d);
+      tiers_[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] = c;
+    }
+  }
+  // Boxes over the first kBoxDims coordinates: per block, then per group of blocks.
+  const std::size_t groups = (blocks + kGroupBlocks - 1) / kGroupBlocks;
+  boxes_.assign((blocks + groups) * 2 * kBoxDims, 0.0f);
+  for (std::size_t b = 0; b < blocks + groups; ++b) {
+    const bool group = b >= blocks;
+    const std::size_t first = group ? (b - blocks) * kGroupBlocks * kBlock : b * kBlock;
+    const std::size_t end = std::min(n, first + (group ? kGroupBlocks * kBlock : kBlock));
+    float* lo = &boxes_[b * 2 * kBoxDims];
+    float* hi = lo + kBoxDims;
+    for (int d = 0; d < kBoxDims; ++d) {
+      if (d >= dims) {  // no such coordinate: a box that never adds a gap
+        lo[d] = -std::numeric_limits<float>::infinity();
+        hi[d] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      lo[d] = hi[d] = rows_[first * dims + d];
+      for (std::size_t i = first; i < end; ++i) {
+        lo[d] = std::min(lo[d], rows_[i * dims + d]);
+        hi[d] = std::max(hi[d], rows_[i * dims + d]);
+      }
+    }
+  }
+#if SKETCHMO_X86
+  using Kernel = IndexBuildOptions::Kernel;
+  avx2_ = options.kernel == Kernel::kBest && __builtin_cpu_supports("avx2");
+  sse2_ = options.kernel != Kernel::kPortable;
+#endif
+  if (tree) {
+    tree->dataset.data = rows_.data();
+    tree->dataset.head = head_.data();
+    tree->dataset.row = row_of_.data();
+  }
   tree_ = std::move(tree);
   n_ = n;
   dims_ = dims;
   return true;
 }
 
-void PostureIndex::Search(const float* query, ResultSink& sink) const {
-  if (!tree_) return;
-  // The tree reads tree_->padded dims: pad the query with zeros on the stack (no allocation,
-  // nothing shared written, so concurrent searches are safe).
-  SearchState state{};
-  std::copy_n(query, dims_, state.begin());
-  state[kWorstSlot] = sink.WorstDistSq();
-  SinkAdaptor adaptor{&sink, &state};
-  std::visit(
-      [&](const auto& t) { t->findNeighbors(adaptor, state.data(), nanoflann::SearchParams()); },
-      tree_->tree);
+const char* PostureIndex::scan_kernel() const {
+  return avx2_ ? "avx2" : sse2_ ? "sse2" : "portable";
 }
 
-void PostureIndex::SearchBruteForce(const float* query, ResultSink& sink) const {
-  // Rows in storage order (the tree's leaf order), each offered as its point.
-  float worst = sink.WorstDistSq();
-  for (std::size_t i = 0; i < n_; ++i) {
-    const float d2 = PartialDistSq(query, &head_[i * kHead], &rows_[i * static_cast<std::size_t>(dims_)],
-                                   dims_, worst);
-    if (d2 < worst) {
-      sink.Add(d2, order_[i]);
-      worst = sink.WorstDistSq();
+void PostureIndex::Search(const float* query, ResultSink& sink, IndexMethod method) const {
+  SearchMany(std::span<const float* const>(&query, 1), sink, method);
+}
+
+void PostureIndex::SearchMany(std::span<const float* const> queries, ResultSink& sink,
+                              IndexMethod method) const {
+  if (n_ == 0 || queries.empty()) return;
+  if (queries.size() > static_cast<std::size_t>(kMaxQueries)) queries = queries.first(kMaxQueries);
+  switch (method) {
+    case IndexMethod::kBruteForce:
+      BruteForceMany(queries, sink);
+      return;
+    case IndexMethod::kTree:
+      if (tree_) {
+        for (std::size_t q = 0; q < queries.size(); ++q) {
+          sink.SetQuery(static_cast<int>(q));
+          // The tree reads tree_->padded dims: pad the query with zeros on the stack (no
+          // allocation, nothing shared written, so concurrent searches are safe).
+          SearchState state{};
+          std::copy_n(queries[q], dims_, state.begin());
+          state[kWorstSlot] = sink.WorstDistSq();
+          SinkAdaptor adaptor{&sink, &state};
+          std::visit([&](const auto& t) {
+            t->findNeighbors(adaptor, state.data(), nanoflann::SearchParams());
+          }, tree_->tree);
+        }
+        return;
+      }
+      break;  // no tree: the scan
+    case IndexMethod::kAuto:
+    case IndexMethod::kScan:
+      break;
+  }
+  ScanMany(queries, sink);
+}
+
+void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& sink) const {
+  QueryCells cells;
+  const int coded = std::min(dims_, kAllCodes);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    for (int d = 0; d < coded; ++d) {
+      const std::uint16_t c = CellOf(queries[q][d], low_[d], step_);
+      cells.pair[q][d / 2] = static_cast<std::uint16_t>(cells.pair[q][d / 2] | c << (8 * (d % 2)));
+    }
+  }
+  ScanState state{queries, rows_.data(), head_.data(), order_.data(), dims_, n_,
+                  (1 + kBoundMargin) / (static_cast<double>(step_) * step_), &sink,
+                  boxes_.data(), tiers_[0].size() / (kBlock * kTierDims[0])};
+  state.UpdateWorst();
+  const Codes codes{{tiers_[0].data(), tiers_[1].data(), tiers_[2].data()},
+                    tiers_[0].size() / (kBlock * kTierDims[0]),
+                    tiers_[2].empty() ? 8 : kAllPairs};
+#if SKETCHMO_X86
+  if (avx2_) return ScanAvx2(codes, cells, state);
+  if (sse2_) return ScanSse2(codes, cells, state);
+#endif
+  ScanPortable(codes, cells, state);
+}
+
+void PostureIndex::BruteForceMany(std::span<const float* const> queries, ResultSink& sink) const {
+  // Query by query, rows in storage order, each offered as its point.
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    sink.SetQuery(static_cast<int>(q));
+    float worst = sink.WorstDistSq();
+    for (std::size_t i = 0; i < n_; ++i) {
+      const float d2 = PartialDistSq(queries[q], &head_[i * kHead],
+                                     &rows_[i * static_cast<std::size_t>(dims_)], dims_, worst);
+      if (d2 < worst) {
+        sink.Add(d2, order_[i]);
+        worst = sink.WorstDistSq();
+      }
     }
   }
 }

@@ -1,16 +1,19 @@
 // SPDX-License-Identifier: MIT
-// Nearest-neighbour search over the bundle's index points: a nanoflann k-d tree behind this one
-// header (Debian ships nanoflann 1.4.3; nothing else in sketchmo includes it), and a brute-force
-// search with the same interface, the reference in tests and benchmarks.
+// Nearest-neighbour search over the bundle's index points, behind this one header: a quantised
+// scan (the default, see INDEX.md), a nanoflann k-d tree (Debian ships nanoflann 1.4.3; nothing
+// else in sketchmo includes it) and a brute-force scan of the float rows, the reference in tests
+// and benchmarks. All three offer a sink every point the brute-force scan offers, with bitwise
+// equal distances: they share one float distance function over the same stored rows.
 //
-// Build() allocates (once, at bundle load). Search() does not allocate: the tree's dimension
-// is a compile-time constant (the data is zero-padded to the next supported size) so nanoflann
-// keeps its per-query state on the stack, and results go to a caller's ResultSink.
+// Build() allocates (once, at bundle load). The searches do not allocate: their state lives on
+// the caller's stack and in its sink, so any number of threads may search one index at once,
+// each with its own sink.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,22 @@ class ResultSink {
   virtual ~ResultSink() = default;
   virtual void Add(float dist_sq, std::uint32_t point) = 0;
   virtual float WorstDistSq() const = 0;
+  // SearchMany calls this before offering a point for query `query` (its place in the span).
+  virtual void SetQuery(int /*query*/) {}
+};
+
+enum class IndexMethod : std::uint8_t {
+  kAuto,        // the quantised scan (measured fastest at every bundle size, INDEX.md)
+  kScan,        // the quantised scan with exact refinement
+  kTree,        // the k-d tree (only when built with IndexBuildOptions::tree; else the scan)
+  kBruteForce,  // every float row, the reference
+};
+
+struct IndexBuildOptions {
+  bool tree = false;  // also build the k-d tree (seconds at 750k points; benchmarks, tests)
+  // The scan's kernel: the best this machine runs (AVX2, else SSE2), or a lesser one (tests
+  // compare them).
+  enum class Kernel : std::uint8_t { kBest, kSse2, kPortable } kernel = Kernel::kBest;
 };
 
 class PostureIndex {
@@ -33,17 +52,23 @@ class PostureIndex {
   PostureIndex(const PostureIndex&) = delete;
   PostureIndex& operator=(const PostureIndex&) = delete;
 
-  // Builds the tree over n points of `dims` floats each (row-major), and keeps its own copy of
-  // them in the tree's leaf order. False with *error when dims is outside [1, kMaxDims] or n
-  // is 0.
-  bool Build(const float* data, std::size_t n, int dims, std::string* error);
+  // Indexes n points of `dims` floats each (row-major), keeping its own copy of them. False
+  // with *error when dims is outside [1, kMaxDims], n is 0, or a value is not finite.
+  bool Build(const float* data, std::size_t n, int dims, std::string* error,
+             const IndexBuildOptions& options = {});
 
-  // Exact search with the k-d tree: every point closer than the sink's worst is offered.
-  // The search's state lives on the caller's stack and in its sink, so any number of threads
-  // may search one index at once, each with its own sink.
-  void Search(const float* query, ResultSink& sink) const;
-  // The same result by scanning every point.
-  void SearchBruteForce(const float* query, ResultSink& sink) const;
+  // Exact search: every point closer than the sink's worst is offered.
+  void Search(const float* query, ResultSink& sink, IndexMethod method = IndexMethod::kAuto) const;
+  // The same result by scanning every float row.
+  void SearchBruteForce(const float* query, ResultSink& sink) const {
+    Search(query, sink, IndexMethod::kBruteForce);
+  }
+  // Up to kMaxQueries queries into one sink, as if searched one after the other, calling
+  // sink.SetQuery(i) before each offer for queries[i]. The scan reads the points once for all
+  // of them (the engine's four left/right labellings).
+  static constexpr int kMaxQueries = 4;
+  void SearchMany(std::span<const float* const> queries, ResultSink& sink,
+                  IndexMethod method = IndexMethod::kAuto) const;
 
   // Point `point`'s row (the `dims` values given to Build).
   const float* Point(std::uint32_t point) const {
@@ -51,15 +76,36 @@ class PostureIndex {
   }
   std::size_t size() const { return n_; }
   int dims() const { return dims_; }
+  bool has_tree() const { return tree_ != nullptr; }
+  // Which scan kernel this index runs ("avx2", "sse2" or "portable"), for benchmarks.
+  const char* scan_kernel() const;
   static constexpr int kMaxDims = 783;
+
+  // The scan's code blocks: kBlockPoints points, their first kCodeDims + kExtraCodeDims
+  // coordinates as 7-bit cell numbers, two dimensions of one point side by side, in three
+  // tiers (INDEX.md).
+  static constexpr int kBlockPoints = 16;
+  static constexpr int kCodeDims = 16;
+  static constexpr int kExtraCodeDims = 32;
 
  private:
   struct Tree;
+  void ScanMany(std::span<const float* const> queries, ResultSink& sink) const;
+  void BruteForceMany(std::span<const float* const> queries, ResultSink& sink) const;
+
   std::unique_ptr<Tree> tree_;
-  std::vector<float> rows_;             // the points' rows, in leaf order
+  std::vector<float> rows_;             // the points' rows, in storage order
   std::vector<float> head_;             // each row's first dims again, packed (see the .cc)
   std::vector<std::uint32_t> order_;    // point stored in each row
   std::vector<std::uint32_t> row_of_;   // row of each point
+  // The scan: each tier holds ceil(n / kBlockPoints) blocks of its dims' codes. A coordinate
+  // x of a coded dimension d lies in [low_[d] + c step_, low_[d] + (c + 1) step_) for its code
+  // c; a query coordinate outside the range takes the nearest end cell.
+  std::vector<std::uint8_t> tiers_[3];
+  std::vector<float> boxes_;  // per block, then per group of blocks: lows then highs
+  float low_[kCodeDims + kExtraCodeDims] = {};
+  float step_ = 1;
+  bool avx2_ = false, sse2_ = false;
   std::size_t n_ = 0;
   int dims_ = 0;
 };

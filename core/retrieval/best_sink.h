@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -22,6 +23,12 @@ enum class SinkKey : std::uint8_t { kPoint, kKeypose, kMotion };
 // cap, at most `cap` per motion (so that k entries hold at least k / cap motions). Fixed
 // capacity N, on the stack. Every entry it could take is nearer than WorstDistSq(), so a search
 // that skips the rest stays exact.
+//
+// Entries are ordered by distance, then point, then labelling (Better), a strict order, so the
+// result depends only on which entries are offered, not in which order: the k-d tree, the scan
+// (all labellings in one pass) and the brute-force scan (labelling by labelling) agree even on
+// ties. (The kept set is a greedy basis of a matroid, k entries with at most `cap` per motion;
+// with distinct weights its online update gives the same basis in any order.)
 template <int N>
 class BestSink final : public ResultSink {
  public:
@@ -38,6 +45,13 @@ class BestSink final : public ResultSink {
   BestSink(int k, SinkKey key, const std::int32_t* point_motion, int cap = 0)
       : k_(std::min(k, N)), key_(key), cap_(cap), point_motion_(point_motion) {}
   void set_labelling(int l) { labelling_ = l; }
+  void SetQuery(int query) override { labelling_ = query; }
+
+  static bool Better(const Entry& a, const Entry& b) {
+    if (a.d2 != b.d2) return a.d2 < b.d2;
+    if (a.point != b.point) return a.point < b.point;
+    return a.labelling < b.labelling;
+  }
 
   void Add(float d2, std::uint32_t point) override { Add(d2, point, false); }
   void Add(float d2, std::uint32_t point, bool is_new) {
@@ -58,29 +72,34 @@ class BestSink final : public ResultSink {
         motion_worst = i;  // entries are sorted: the last one seen is the motion's worst
       }
       if (entry_[i].key != e.key) continue;
-      if (e.d2 >= entry_[i].d2) return;  // already there, at least as near
+      if (!Better(e, entry_[i])) return;  // already there, at least as near
       slot = i;                          // replace it, then move it up
       same_motion = -1;                  // (the motion's count does not change)
       break;
     }
     if (slot == count_ && cap_ > 0 && same_motion >= cap_) {
-      if (e.d2 >= entry_[motion_worst].d2) return;  // the motion has cap nearer entries
+      if (!Better(e, entry_[motion_worst])) return;  // the motion has cap nearer entries
       slot = motion_worst;
     }
     if (slot == count_) {
       if (count_ == k_) {
-        if (e.d2 >= entry_[k_ - 1].d2) return;
+        if (!Better(e, entry_[k_ - 1])) return;
         slot = k_ - 1;  // evict the worst
       } else {
         ++count_;
       }
     }
     entry_[slot] = e;
-    for (int i = slot; i > 0 && entry_[i].d2 < entry_[i - 1].d2; --i)
+    for (int i = slot; i > 0 && Better(entry_[i], entry_[i - 1]); --i)
       std::swap(entry_[i], entry_[i - 1]);
   }
-  float WorstDistSq() const override {
+  // The k-th distance (infinite until k entries are held). An entry at exactly that distance
+  // may still enter (a lower point number wins the tie), so searches are asked for up to it.
+  float KthDistSq() const {
     return count_ < k_ ? std::numeric_limits<float>::infinity() : entry_[k_ - 1].d2;
+  }
+  float WorstDistSq() const override {
+    return std::nextafter(KthDistSq(), std::numeric_limits<float>::infinity());
   }
 
   int count() const { return count_; }

@@ -64,7 +64,8 @@ bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_m
   return true;
 }
 
-bool Engine::Init(const Bundle* bundle, std::string* error) {
+bool Engine::Init(const Bundle* bundle, std::string* error,
+                  const IndexBuildOptions& index_options) {
   bundle_ = bundle;
   if (PrepareQuantiser(bundle->params, &quantiser_) != DescriptorStatus::kOk) {
     *error = "bundle descriptor parameters are out of range";
@@ -106,7 +107,7 @@ bool Engine::Init(const Bundle* bundle, std::string* error) {
   shapes_.resize(bundle->keyposes.size());
   for (std::size_t k = 0; k < shapes_.size(); ++k)
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
-  return index_.Build(rotated.data(), n, dims, error);
+  return index_.Build(rotated.data(), n, dims, error, index_options);
 }
 
 QueryScratch Engine::MakeScratch() const {
@@ -193,17 +194,16 @@ float Engine::BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelli
 namespace {
 
 // The four labellings of `query` into one sink, which keeps each key's best.
-template <int N>
-void SearchLabellings(const PostureIndex& index, const SketchQuery& query, bool brute_force,
-                      BestSink<N>& sink) {
-  for (int l = 0; l < kLabellingCount; ++l) {
-    sink.set_labelling(l);
-    if (brute_force) {
-      index.SearchBruteForce(query.features[l].data(), sink);
-    } else {
-      index.Search(query.features[l].data(), sink);
-    }
-  }
+// (The index calls sink.SetQuery(l) before offering a point for labelling l.)
+void SearchLabellings(const PostureIndex& index, const SketchQuery& query, IndexMethod method,
+                      ResultSink& sink) {
+  std::array<const float*, kLabellingCount> queries;
+  for (int l = 0; l < kLabellingCount; ++l) queries[l] = query.features[l].data();
+  index.SearchMany(queries, sink, method);
+}
+
+IndexMethod MethodOf(const QueryOptions& options) {
+  return options.brute_force ? IndexMethod::kBruteForce : options.index;
 }
 
 void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
@@ -230,7 +230,7 @@ int Engine::QueryPosture(const SketchQuery& query, const QueryOptions& options,
   // One sink across the four labellings: it keeps each point's (or motion's) best.
   BestSink<kMaxTopK> sink(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
                           point_motion_.data());
-  SearchLabellings(index_, query, options.brute_force, sink);
+  SearchLabellings(index_, query, MethodOf(options), sink);
   for (int i = 0; i < sink.count(); ++i) WriteCandidate(*bundle_, sink.entry(i), false, &out[i]);
   return sink.count();
 }
@@ -243,7 +243,7 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   // holds k motions to choose from.
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
-  SearchLabellings(index_, query, options.brute_force, pool);
+  SearchLabellings(index_, query, MethodOf(options), pool);
   // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
   // small and FitView's bound skips most of the rest.
   BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
@@ -294,6 +294,7 @@ int Engine::CandidateMotions(std::span<const SketchQuery> sketches, std::span<co
   q.top_k = options.candidates_per_sketch;
   q.distinct_motions = false;
   q.method = QueryOptions::RankMethod::kDescriptor;
+  q.index = options.index;
   std::array<Candidate, kMaxTopK> cands;
   for (std::size_t i = 0; i < sketches.size(); ++i) {
     const int found = QueryPosture(sketches[i], q, cands);
@@ -461,7 +462,7 @@ class RadiusSink final : public ResultSink {
   }
 
  private:
-  float Limit() const { return nearest_.WorstDistSq() * slack_sq_; }
+  float Limit() const { return nearest_.KthDistSq() * slack_sq_; }
   BestSink<kMaxTopK> nearest_;
   float slack_sq_;
   float* d2_;
@@ -509,7 +510,7 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
       const float slack = static_cast<float>(options.found_slack);
       RadiusSink sink(options.candidates_per_sketch, slack * slack, point_motion_.data(), d2,
                       found, &count);
-      for (int l = 0; l < kLabellingCount; ++l) index_.Search(sketches[i].features[l].data(), sink);
+      SearchLabellings(index_, sketches[i], options.index, sink);
       sink.Radius();
     }
     std::sort(found, found + count);  // in point order = motion by motion, key postures in time

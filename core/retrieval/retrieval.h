@@ -61,7 +61,8 @@ struct QueryOptions {
   };
   int top_k = 4;                 // 1..kMaxTopK
   bool distinct_motions = true;  // at most one candidate per motion (the best)
-  bool brute_force = false;      // scan every point instead of the k-d tree (the reference)
+  bool brute_force = false;      // scan every float row (the reference); overrides `index`
+  IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   RankMethod method = RankMethod::kReranked;
   int pool = 32;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
   bool pool_per_keypose = true;  // one pool entry per key posture (its nearest view); else points
@@ -76,6 +77,7 @@ struct Pick {
 struct SequenceOptions {
   int top_k = 4;                  // motions returned, 1..kMaxTopK
   int candidates_per_sketch = 64;  // nearest index points taken per sketch (several per motion)
+  IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   // A sketch counts as found in a motion when its distance there is at most this times the
   // distance of its candidates_per_sketch-th nearest point overall; the motions of those
   // points are the ones searched.
@@ -145,7 +147,8 @@ class Engine {
  public:
   // Builds the index over `bundle` (not copied: it must outlive the engine). False with
   // *error when the bundle's points are not stored as FORMAT.md orders them.
-  bool Init(const Bundle* bundle, std::string* error);
+  // `index_options.tree` also builds the k-d tree (benchmarks; the scan is faster).
+  bool Init(const Bundle* bundle, std::string* error, const IndexBuildOptions& index_options = {});
 
   QueryStatus PrepareQuery(const Posture2D& sketch, SketchQuery* out) const;
 

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
 #include <limits>
 #include <random>
 #include <vector>
@@ -56,14 +59,15 @@ TEST_P(IndexVsBruteForce, KdTreeFindsTheSameDistances) {
   for (float& v : data) v = bin(rng) / 16.0f;
   PostureIndex index;
   std::string error;
-  ASSERT_TRUE(index.Build(data.data(), n, dims, &error)) << error;
+  ASSERT_TRUE(index.Build(data.data(), n, dims, &error, {.tree = true})) << error;
+  ASSERT_TRUE(index.has_tree());
   for (int q = 0; q < 20; ++q) {
     std::vector<float> query(dims);
     for (float& v : query) v = bin(rng) / 16.0f;
     if (q % 5 == 0) std::copy_n(&data[q * dims], dims, query.begin());  // an exact hit
     for (int k : {1, 4, 32}) {
       TopK tree(k), brute(k);
-      index.Search(query.data(), tree);
+      index.Search(query.data(), tree, IndexMethod::kTree);
       index.SearchBruteForce(query.data(), brute);
       const std::vector<float> ref = AllDistances(data, dims, query.data());
       ASSERT_EQ(tree.best_.size(), static_cast<std::size_t>(k));
@@ -92,7 +96,7 @@ TEST(PostureIndex, KeepsItsOwnCopyAndReportsTheCallersPointNumbers) {
   std::string error;
   {
     std::vector<float> temporary = kept;
-    ASSERT_TRUE(index.Build(temporary.data(), n, dims, &error)) << error;
+    ASSERT_TRUE(index.Build(temporary.data(), n, dims, &error, {.tree = true})) << error;
     std::fill(temporary.begin(), temporary.end(), 99.0f);  // then freed
   }
   for (std::uint32_t p = 0; p < n; ++p)
@@ -101,9 +105,10 @@ TEST(PostureIndex, KeepsItsOwnCopyAndReportsTheCallersPointNumbers) {
   for (int q = 0; q < 10; ++q) {
     std::vector<float> query(dims);
     for (float& v : query) v = u(rng);
-    for (bool brute : {false, true}) {
+    for (IndexMethod method : {IndexMethod::kTree, IndexMethod::kScan, IndexMethod::kBruteForce}) {
+      const bool brute = method == IndexMethod::kBruteForce;
       TopK sink(8);
-      brute ? index.SearchBruteForce(query.data(), sink) : index.Search(query.data(), sink);
+      index.Search(query.data(), sink, method);
       ASSERT_EQ(sink.best_.size(), 8u);
       for (const auto& [d2, point] : sink.best_) {
         double ref = 0;
@@ -113,6 +118,171 @@ TEST(PostureIndex, KeepsItsOwnCopyAndReportsTheCallersPointNumbers) {
       }
     }
   }
+}
+
+// The k nearest (point, query) offers under a strict order (distance, point, query), so the
+// result does not depend on the order of the offers, ties included; each point at most once
+// per query (a second offer would show as a duplicate entry).
+class StrictTopK final : public ResultSink {
+ public:
+  explicit StrictTopK(int k) : k_(k) {}
+  void SetQuery(int query) override { query_ = query; }
+  void Add(float d2, std::uint32_t point) override {
+    offers_.emplace_back(d2, point, query_);
+    best_.emplace_back(d2, point, query_);
+    std::sort(best_.begin(), best_.end());
+    if (static_cast<int>(best_.size()) > k_) best_.pop_back();
+  }
+  float WorstDistSq() const override {
+    const float kth = static_cast<int>(best_.size()) < k_ ? std::numeric_limits<float>::infinity()
+                                                          : std::get<0>(best_.back());
+    return std::nextafter(kth, std::numeric_limits<float>::infinity());
+  }
+  std::vector<std::tuple<float, std::uint32_t, int>> best_, offers_;
+
+ private:
+  int k_;
+  int query_ = 0;
+};
+
+// What the data looks like: descriptor-like values on a grid (many ties), the same with many
+// duplicated points, or continuous values.
+enum class Data { kGrid, kDuplicates, kContinuous };
+
+struct ScanCase {
+  std::size_t n;
+  int dims;
+  Data data;
+};
+
+std::vector<float> MakeData(const ScanCase& c, std::mt19937& rng) {
+  std::uniform_int_distribution<int> bin(1, 16);
+  std::normal_distribution<float> normal(0, 1);
+  std::vector<float> data(c.n * c.dims);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    // Later dimensions spread less, as in principal axes.
+    const float scale = 1.0f / (1 + static_cast<float>(i % c.dims) / 4);
+    data[i] = c.data == Data::kContinuous ? normal(rng) * scale : bin(rng) / 16.0f;
+  }
+  if (c.data == Data::kDuplicates) {
+    // Every point a copy of one of the first n / 8 + 1.
+    std::uniform_int_distribution<std::size_t> source(0, c.n / 8);
+    for (std::size_t p = c.n / 8 + 1; p < c.n; ++p)
+      std::copy_n(&data[source(rng) * c.dims], c.dims, &data[p * c.dims]);
+  }
+  return data;
+}
+
+class ScanVsBruteForce : public ::testing::TestWithParam<ScanCase> {};
+
+// The scan (every kernel) and the k-d tree offer what the brute-force scan offers: the same k
+// nearest points per query, at bitwise equal distances, ties and duplicates included, one query
+// or four at once; and the brute-force distances are the true ones.
+TEST_P(ScanVsBruteForce, SameNearestPointsAndBitwiseEqualDistances) {
+  const ScanCase c = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(c.n * 1000 + c.dims));
+  const std::vector<float> data = MakeData(c, rng);
+  using Kernel = IndexBuildOptions::Kernel;
+  std::vector<std::unique_ptr<PostureIndex>> indexes;
+  for (Kernel kernel : {Kernel::kBest, Kernel::kSse2, Kernel::kPortable}) {
+    indexes.push_back(std::make_unique<PostureIndex>());
+    std::string error;
+    ASSERT_TRUE(indexes.back()->Build(data.data(), c.n, c.dims, &error,
+                                      {.tree = kernel == Kernel::kBest, .kernel = kernel}))
+        << error;
+  }
+  EXPECT_STREQ(indexes[1]->scan_kernel(), "sse2");
+  EXPECT_STREQ(indexes[2]->scan_kernel(), "portable");
+  const PostureIndex& reference = *indexes[0];
+  std::uniform_int_distribution<std::size_t> point(0, c.n - 1);
+  std::normal_distribution<float> noise(0, 0.05f);
+  for (int q = 0; q < 12; ++q) {
+    // Queries on points (distance 0, and ties among duplicates), near points, and far away.
+    std::array<std::vector<float>, 4> queries;
+    for (int l = 0; l < 4; ++l) {
+      const std::size_t p = point(rng);
+      queries[l].assign(data.begin() + p * c.dims, data.begin() + (p + 1) * c.dims);
+      if (q % 3 == 1) for (float& v : queries[l]) v += noise(rng);
+      if (q % 3 == 2 && l == 3) for (float& v : queries[l]) v = 40.0f;
+    }
+    const std::array<const float*, 4> many = {queries[0].data(), queries[1].data(),
+                                              queries[2].data(), queries[3].data()};
+    for (int k : {1, 5, 64}) {
+      const int expected = std::min<int>(k, static_cast<int>(c.n) * 4);
+      StrictTopK brute(k);
+      reference.SearchMany(many, brute, IndexMethod::kBruteForce);
+      ASSERT_EQ(static_cast<int>(brute.best_.size()), expected);
+      for (const auto& [d2, p, l] : brute.best_) {
+        double ref = 0;
+        for (int d = 0; d < c.dims; ++d) {
+          const double diff = double{data[p * c.dims + d]} - queries[l][d];
+          ref += diff * diff;
+        }
+        ASSERT_NEAR(d2, ref, 1e-5 * (1 + ref));
+      }
+      for (const auto& index : indexes) {
+        for (IndexMethod m : {IndexMethod::kAuto, IndexMethod::kScan, IndexMethod::kTree}) {
+          if (m == IndexMethod::kTree && !index->has_tree()) continue;
+          StrictTopK got(k);
+          index->SearchMany(many, got, m);
+          ASSERT_EQ(got.best_, brute.best_) << index->scan_kernel() << " method "
+                                            << static_cast<int>(m) << " k " << k << " query " << q;
+          // Nothing offered twice.
+          std::vector<std::tuple<float, std::uint32_t, int>> offers = got.offers_;
+          std::sort(offers.begin(), offers.end(), [](const auto& a, const auto& b) {
+            return std::tie(std::get<1>(a), std::get<2>(a)) < std::tie(std::get<1>(b), std::get<2>(b));
+          });
+          for (std::size_t i = 1; i < offers.size(); ++i)
+            ASSERT_FALSE(std::get<1>(offers[i]) == std::get<1>(offers[i - 1]) &&
+                         std::get<2>(offers[i]) == std::get<2>(offers[i - 1]));
+        }
+      }
+      // One query alone, as Search: the same as its entries in a 4-query brute force of it.
+      StrictTopK one_scan(k), one_brute(k);
+      indexes[0]->Search(many[1], one_scan, IndexMethod::kScan);
+      indexes[0]->Search(many[1], one_brute, IndexMethod::kBruteForce);
+      ASSERT_EQ(one_scan.best_, one_brute.best_);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SizesAndDims, ScanVsBruteForce,
+    ::testing::Values(ScanCase{1, 81, Data::kGrid}, ScanCase{15, 3, Data::kGrid},
+                      ScanCase{17, 16, Data::kDuplicates}, ScanCase{33, 1, Data::kGrid},
+                      ScanCase{1000, 17, Data::kContinuous}, ScanCase{3000, 81, Data::kGrid},
+                      ScanCase{3000, 81, Data::kDuplicates}, ScanCase{20000, 81, Data::kGrid},
+                      ScanCase{5000, 40, Data::kContinuous}, ScanCase{2000, 783, Data::kGrid}));
+
+// All points equal: every distance ties, and the k smallest point numbers win.
+TEST(PostureIndex, AllPointsEqualGiveTheLowestPointNumbers) {
+  const int dims = 81;
+  const std::size_t n = 500;
+  std::vector<float> data(n * dims, 0.5f);
+  PostureIndex index;
+  std::string error;
+  ASSERT_TRUE(index.Build(data.data(), n, dims, &error)) << error;
+  std::vector<float> query(dims, 0.75f);
+  StrictTopK sink(3);
+  index.Search(query.data(), sink);
+  const float d2 = 81 * 0.0625f;
+  const std::vector<std::tuple<float, std::uint32_t, int>> expected = {
+      {d2, 0u, 0}, {d2, 1u, 0}, {d2, 2u, 0}};
+  EXPECT_EQ(sink.best_, expected);
+}
+
+// The scan prunes: on clustered data far fewer points reach the sink than exist.
+TEST(PostureIndex, ScanRefinesFewPoints) {
+  const ScanCase c{20000, 81, Data::kContinuous};
+  std::mt19937 rng(5);
+  const std::vector<float> data = MakeData(c, rng);
+  PostureIndex index;
+  std::string error;
+  ASSERT_TRUE(index.Build(data.data(), c.n, c.dims, &error)) << error;
+  StrictTopK sink(4);
+  index.Search(&data[123 * c.dims], sink);
+  EXPECT_EQ(std::get<1>(sink.best_[0]), 123u);
+  EXPECT_LT(sink.offers_.size(), c.n / 20);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, IndexVsBruteForce, ::testing::Values(3, 16, 40, 81, 100, 783));
@@ -125,6 +295,9 @@ TEST(PostureIndex, RejectsBadSizes) {
   EXPECT_FALSE(index.Build(data.data(), 2, 0, &error));
   EXPECT_FALSE(index.Build(data.data(), 2, 784, &error));
   EXPECT_NE(error.find("dims 784"), std::string::npos) << error;
+  data[7] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(index.Build(data.data(), 2, 5, &error));
+  EXPECT_EQ(error, "index: point 1 dimension 2 is not a finite number");
 }
 
 // A fixed-capacity sink, so the only allocations could come from the search itself.
@@ -149,9 +322,19 @@ TEST(PostureIndex, SearchAllocatesNothing) {
   std::string error;
   ASSERT_TRUE(index.Build(data.data(), 5000, dims, &error));
   std::vector<float> query(dims, 0.5f);
+  std::vector<float> other(dims, 0.25f);
+  const std::array<const float*, 4> queries = {query.data(), other.data(), query.data(),
+                                               other.data()};
+  PostureIndex with_tree;
+  ASSERT_TRUE(with_tree.Build(data.data(), 5000, dims, &error, {.tree = true}));
   testing::AllocationScope scope;
   Nearest sink;
   for (int i = 0; i < 50; ++i) index.Search(query.data(), sink);
+  for (IndexMethod m : {IndexMethod::kScan, IndexMethod::kTree, IndexMethod::kBruteForce}) {
+    Nearest many;
+    with_tree.SearchMany(queries, many, m);
+    EXPECT_LT(many.best, std::numeric_limits<float>::infinity());
+  }
   EXPECT_EQ(scope.Count(), 0u);
   EXPECT_LT(sink.best, std::numeric_limits<float>::infinity());
 }
