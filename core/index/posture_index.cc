@@ -118,16 +118,20 @@ constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, 783};
 
 // ---- The quantised scan (INDEX.md) ----
 //
-// Each of a point's first kCodeDims coordinates is stored as a 7-bit cell number c: the value
-// lies in [low + c step, low + (c + 1) step), one step for all of them. A query coordinate gets
-// its cell Q the same way (clamped to 0..127), and then |q - x| >= step * max(0, |Q - c| - 1)
-// for every real q and x in those cells (and for a clamped q). So
-//   L = sum over the coded dims of max(0, |Q - c| - 1)^2
-// times step^2 is a lower bound on the squared distance, computed in 8- and 16-bit integers.
-// A point is skipped only when step^2 L exceeds the sink's worst by a margin (kBoundMargin)
-// far larger than the float distance's rounding; every other point gets the float distance
-// of the brute-force scan, so the scan offers what the brute-force scan offers, at bitwise
-// equal distances.
+// Each of a point's first 48 coordinates (fewer if it has fewer) is stored as 2c, c its 7-bit
+// cell: the value x lies in [low + c step, low + (c + 1) step), one step for all of them. A
+// query coordinate q gets its half cell h, q in [low + h step/2, low + (h + 1) step/2)
+// (clamped to 0..255). In half steps, then,
+//   |q - x| > max(0, 2c - (h + 1), (h - 2) - 2c)        (the gap g)
+// for every real q and x in those cells, and still for a clamped h (checked at both ends:
+// h + 1 is capped at 255 >= 2c, h - 2 at 0). The kernels compute g with two saturating byte
+// subtractions (one of them is always 0), cap it at 127 (maddubs reads a signed byte; a smaller
+// gap is still a bound), and sum L = sum g^2 in saturating 16 bits, so (step/2)^2 L is a lower
+// bound on the squared distance. A point is skipped only when (step/2)^2 L exceeds the sink's
+// worst by a margin (kBoundMargin) far larger than the float distance's rounding; every other
+// point gets the float distance of the brute-force scan, so the scan offers what the
+// brute-force scan offers, at bitwise equal distances. Block and group boxes (exact float
+// bounds, same margin) skip whole blocks before their codes are read.
 
 constexpr int kBlock = PostureIndex::kBlockPoints;
 // Three tiers of codes per block, each its own array: the first 4 coded dimensions (one cache
@@ -159,7 +163,7 @@ std::size_t CodeAt(int d, std::size_t p) {
   const int e = d - kTierFirstDim[TierOf(d)];
   return static_cast<std::size_t>(e / 2) * kPairBytes + 2 * p + e % 2;
 }
-constexpr int kMaxCode = 127;  // 7 bits: |Q - c| fits a signed byte for maddubs
+constexpr int kMaxCode = 127;  // 7 bits: 2c fits a byte
 // Float distances of at most 783 terms err by a relative 783 * 2^-23 < 1e-4 (each difference,
 // square and partial sum rounds once); 1e-3 is ten times that.
 constexpr double kBoundMargin = 1e-3;
@@ -170,10 +174,10 @@ constexpr std::uint32_t kNoPruning = 65536;  // above every (saturated) 16-bit L
 constexpr int kBoxDims = 4;
 constexpr std::size_t kGroupBlocks = 32;
 
-std::uint8_t CellOf(double v, double low, double step) {
+std::uint8_t CellOf(double v, double low, double step, int max_cell = kMaxCode) {
   const double c = std::floor((v - low) / step);
   if (!(c >= 0)) return 0;  // below the range, or NaN (whose distance is never offered)
-  return static_cast<std::uint8_t>(std::clamp(c, 0.0, static_cast<double>(kMaxCode)));
+  return static_cast<std::uint8_t>(std::min(c, static_cast<double>(max_cell)));
 }
 
 // One search's scan state, on the caller's stack.
@@ -184,10 +188,11 @@ struct ScanState {
   const std::uint32_t* order;
   int dims;
   std::size_t n;
-  double inv_step_sq;  // (1 + kBoundMargin) / step^2
+  double inv_step_sq;  // (1 + kBoundMargin) / (step / 2)^2: L counts half cells
   ResultSink* sink;
   const float* box;  // per block then per group: kBoxDims lows, then kBoxDims highs
   std::size_t blocks;
+  Codes codes;
   float worst = 0;
   std::uint32_t threshold = 0;  // skip a point whose L >= threshold
   float box_limit = 0;          // skip a box whose float lower bound is above this
@@ -238,7 +243,7 @@ struct ScanState {
 
 // The query's cells, repeated for the kernels: pair j of query q is the bytes (Q[2j], Q[2j+1]).
 struct QueryCells {
-  std::array<std::array<std::uint16_t, kAllPairs>, PostureIndex::kMaxQueries> pair{};
+  std::array<std::array<std::uint16_t, kAllPairs>, PostureIndex::kMaxQueries> above{}, below{};
 };
 
 // Visits the blocks in seed-then-rest order, calling block(b) for each whose box (and whose
@@ -252,9 +257,19 @@ inline void VisitBlocks(ScanState& state, BlockFn&& block) {
     if (state.BoxIn(b)) block(b);
   for (std::size_t g = 0; g < groups; ++g) {
     if (!state.BoxIn(blocks + g)) continue;
+    // The group's blocks whose boxes are in, their first two tiers fetched ahead: the blocks
+    // visited are scattered, so a cache miss per tier would otherwise stall every block.
+    std::size_t in[kGroupBlocks];
+    std::size_t count = 0;
     const std::size_t end = std::min(blocks, (g + 1) * kGroupBlocks);
-    for (std::size_t b = g * kGroupBlocks + 1; b < end; ++b)
-      if (state.BoxIn(b)) block(b);
+    for (std::size_t b = g * kGroupBlocks + 1; b < end; ++b) {
+      if (!state.BoxIn(b)) continue;
+      in[count++] = b;
+      __builtin_prefetch(state.codes.Pair(b, 0));
+      const std::uint8_t* tier1 = state.codes.Pair(b, kTierFirstDim[1] / 2);
+      for (int line = 0; line < kBlock * kTierDims[1]; line += 64) __builtin_prefetch(tier1 + line);
+    }
+    for (std::size_t i = 0; i < count; ++i) block(in[i]);
   }
 }
 
@@ -270,8 +285,9 @@ void ScanPortable(const Codes& codes, const QueryCells& cells, ScanState& state)
         for (int j = 0; j < 8; ++j) {
           for (int h = 0; h < 2; ++h) {
             const int c = codes.Pair(b, j)[2 * i + h];
-            const int Q = (cells.pair[q][j] >> (8 * h)) & 0xff;
-            const int d = std::max(0, std::abs(Q - c) - 1);
+            const int a = (cells.above[q][j] >> (8 * h)) & 0xff;
+            const int w = (cells.below[q][j] >> (8 * h)) & 0xff;
+            const int d = std::max({0, c - a, w - c});
             sum += static_cast<std::uint32_t>(d * d);
           }
         }
@@ -288,10 +304,14 @@ void ScanPortable(const Codes& codes, const QueryCells& cells, ScanState& state)
 // bits.
 void ScanSse2(const Codes& codes, const QueryCells& cells, ScanState& state) {
   const std::size_t nq = state.queries.size();
-  __m128i qv[PostureIndex::kMaxQueries][8];
-  for (std::size_t q = 0; q < nq; ++q)
-    for (int j = 0; j < 8; ++j) qv[q][j] = _mm_set1_epi16(static_cast<short>(cells.pair[q][j]));
-  const __m128i one = _mm_set1_epi8(1), zero = _mm_setzero_si128();
+  __m128i above[PostureIndex::kMaxQueries][8], below[PostureIndex::kMaxQueries][8];
+  for (std::size_t q = 0; q < nq; ++q) {
+    for (int j = 0; j < 8; ++j) {
+      above[q][j] = _mm_set1_epi16(static_cast<short>(cells.above[q][j]));
+      below[q][j] = _mm_set1_epi16(static_cast<short>(cells.below[q][j]));
+    }
+  }
+  const __m128i zero = _mm_setzero_si128();
   VisitBlocks(state, [&](std::size_t b) {
     __m128i acc[PostureIndex::kMaxQueries][4];
     for (std::size_t q = 0; q < nq; ++q)
@@ -301,17 +321,17 @@ void ScanSse2(const Codes& codes, const QueryCells& cells, ScanState& state) {
       for (int h = 0; h < 2; ++h) {
         const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pair + h * 16));
         for (std::size_t q = 0; q < nq; ++q) {
-          __m128i d = _mm_or_si128(_mm_subs_epu8(c, qv[q][j]), _mm_subs_epu8(qv[q][j], c));
-          d = _mm_subs_epu8(d, one);
+          const __m128i d = _mm_or_si128(_mm_subs_epu8(c, above[q][j]), _mm_subs_epu8(below[q][j], c));
           const __m128i lo = _mm_unpacklo_epi8(d, zero), hi = _mm_unpackhi_epi8(d, zero);
           acc[q][2 * h] = _mm_add_epi32(acc[q][2 * h], _mm_madd_epi16(lo, lo));
           acc[q][2 * h + 1] = _mm_add_epi32(acc[q][2 * h + 1], _mm_madd_epi16(hi, hi));
         }
       }
     }
+    // (Unsaturated here, L may pass kNoPruning: then every point goes on.)
     const __m128i t = _mm_set1_epi32(static_cast<int>(state.threshold));
-    int any = 0;
-    for (std::size_t q = 0; q < nq; ++q)
+    int any = state.threshold >= kNoPruning;
+    for (std::size_t q = 0; q < nq && !any; ++q)
       for (const __m128i& a : acc[q]) any |= _mm_movemask_epi8(_mm_cmplt_epi32(a, t));
     if (!any) return;
     // Signed saturation to 32767 only lowers L: still a lower bound.
@@ -328,19 +348,19 @@ void ScanSse2(const Codes& codes, const QueryCells& cells, ScanState& state) {
 // squares summed by maddubs, L saturated at 65535; tier by tier, each read only while some
 // point of the block is still in. (A lambda would not inherit the target.)
 struct Avx2Query {
-  __m256i pair[PostureIndex::kMaxQueries][kAllPairs];
+  __m256i above[PostureIndex::kMaxQueries][kAllPairs], below[PostureIndex::kMaxQueries][kAllPairs];
 };
 
 __attribute__((target("avx2"))) inline void AddPairs(const std::uint8_t* codes, int first,
                                                       int count, const Avx2Query& qv,
                                                       std::size_t nq, __m256i* acc) {
-  const __m256i one = _mm256_set1_epi8(1);
+  const __m256i max_gap = _mm256_set1_epi8(127);  // maddubs reads one side as signed
   for (int j = 0; j < count; ++j) {
     const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(codes + j * kPairBytes));
     for (std::size_t q = 0; q < nq; ++q) {
-      const __m256i x = qv.pair[q][first + j];
-      __m256i d = _mm256_or_si256(_mm256_subs_epu8(c, x), _mm256_subs_epu8(x, c));
-      d = _mm256_subs_epu8(d, one);
+      __m256i d = _mm256_or_si256(_mm256_subs_epu8(c, qv.above[q][first + j]),
+                                  _mm256_subs_epu8(qv.below[q][first + j], c));
+      d = _mm256_min_epu8(d, max_gap);  // a smaller gap is still a lower bound
       acc[q] = _mm256_adds_epu16(acc[q], _mm256_maddubs_epi16(d, d));
     }
   }
@@ -379,8 +399,10 @@ __attribute__((target("avx2"))) void ScanAvx2(const Codes& codes, const QueryCel
                                                ScanState& state) {
   Avx2Query qv;
   for (std::size_t q = 0; q < state.queries.size(); ++q)
-    for (int j = 0; j < kAllPairs; ++j)
-      qv.pair[q][j] = _mm256_set1_epi16(static_cast<short>(cells.pair[q][j]));
+    for (int j = 0; j < kAllPairs; ++j) {
+      qv.above[q][j] = _mm256_set1_epi16(static_cast<short>(cells.above[q][j]));
+      qv.below[q][j] = _mm256_set1_epi16(static_cast<short>(cells.below[q][j]));
+    }
   VisitBlocks(state, [&](std::size_t b) { BlockAvx2(codes, b, qv, state); });
 }
 #endif
@@ -524,7 +546,7 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
       while (c > 0 && x < low[d] + c * static_cast<double>(step_)) --c;
       while (c < kMaxCode && x >= low[d] + (c + 1) * static_cast<double>(step_)) ++c;
       const int t = TierOf(d);
-      tiers_[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] = c;
+      tiers_[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] = static_cast<std::uint8_t>(2 * c);
     }
   }
   // Boxes over the first kBoxDims coordinates: per block, then per group of blocks.
@@ -610,17 +632,20 @@ void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& s
   const int coded = std::min(dims_, kAllCodes);
   for (std::size_t q = 0; q < queries.size(); ++q) {
     for (int d = 0; d < coded; ++d) {
-      const std::uint16_t c = CellOf(queries[q][d], low_[d], step_);
-      cells.pair[q][d / 2] = static_cast<std::uint16_t>(cells.pair[q][d / 2] | c << (8 * (d % 2)));
+      // The query's half cell h: q in [low + h step / 2, low + (h + 1) step / 2), clamped.
+      const int h = CellOf(2 * (static_cast<double>(queries[q][d]) - low_[d]), 0, step_, 255);
+      const int shift = 8 * (d % 2);
+      cells.above[q][d / 2] = static_cast<std::uint16_t>(cells.above[q][d / 2] | std::min(255, h + 1) << shift);
+      cells.below[q][d / 2] = static_cast<std::uint16_t>(cells.below[q][d / 2] | std::max(0, h - 2) << shift);
     }
   }
-  ScanState state{queries, rows_.data(), head_.data(), order_.data(), dims_, n_,
-                  (1 + kBoundMargin) / (static_cast<double>(step_) * step_), &sink,
-                  boxes_.data(), tiers_[0].size() / (kBlock * kTierDims[0])};
-  state.UpdateWorst();
   const Codes codes{{tiers_[0].data(), tiers_[1].data(), tiers_[2].data()},
                     tiers_[0].size() / (kBlock * kTierDims[0]),
                     tiers_[2].empty() ? 8 : kAllPairs};
+  ScanState state{queries, rows_.data(), head_.data(), order_.data(), dims_, n_,
+                  4 * (1 + kBoundMargin) / (static_cast<double>(step_) * step_), &sink,
+                  boxes_.data(), codes.blocks, codes};
+  state.UpdateWorst();
 #if SKETCHMO_X86
   if (avx2_) return ScanAvx2(codes, cells, state);
   if (sse2_) return ScanSse2(codes, cells, state);
