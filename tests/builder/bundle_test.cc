@@ -286,26 +286,54 @@ class RealEngine : public ::testing::Test {
   Engine engine_;
 };
 
-TEST_F(RealEngine, KdTreeEqualsBruteForce) {
+// On the real test bundle, every exact search (the quantised scan, the k-d tree, the float
+// brute force) returns the same candidates: points, labellings, and bitwise equal distances,
+// with and without distinct motions, ranked by descriptor and re-ranked, for sketches on
+// index points and near them.
+TEST_F(RealEngine, ScanAndKdTreeEqualBruteForceExactly) {
   const Bundle& b = TestBundle();
+  Engine with_tree;
+  std::string error;
+  ASSERT_TRUE(with_tree.Init(&b, &error, {.tree = true})) << error;
+  ASSERT_TRUE(with_tree.index().has_tree());
+  ASSERT_FALSE(engine_.index().has_tree());
   std::mt19937 rng(4);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(b.keyposes.size()) - 1);
-  std::uniform_real_distribution<double> azimuth(0, 2 * M_PI);
-  for (int trial = 0; trial < 40; ++trial) {
+  std::uniform_real_distribution<double> azimuth(0, 2 * M_PI), jitter(-0.05, 0.05);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Posture2D sketch = ProjectPose(b.KeyposePose(pick(rng)), trial % 2 ? azimuth(rng)
+                                                                        : ViewAzimuth(1 + trial % 8));
+    if (trial % 3 == 2)
+      for (auto& p : sketch) p = {p.x + jitter(rng), p.y + jitter(rng)};
     SketchQuery q;
-    ASSERT_EQ(engine_.PrepareQuery(ProjectPose(b.KeyposePose(pick(rng)), azimuth(rng)), &q),
-              QueryStatus::kOk);
+    ASSERT_EQ(engine_.PrepareQuery(sketch, &q), QueryStatus::kOk);
     for (bool distinct : {true, false}) {
-      std::array<Candidate, 8> tree, brute;
-      QueryOptions o;
-      o.top_k = 8;
-      o.distinct_motions = distinct;
-      ASSERT_EQ(engine_.QueryPosture(q, o, tree), 8);
-      o.brute_force = true;
-      ASSERT_EQ(engine_.QueryPosture(q, o, brute), 8);
-      for (int i = 0; i < 8; ++i) EXPECT_NEAR(tree[i].distance, brute[i].distance, 1e-4);
+      for (auto method : {QueryOptions::RankMethod::kDescriptor, QueryOptions::RankMethod::kReranked}) {
+        QueryOptions o;
+        o.top_k = 8;
+        o.distinct_motions = distinct;
+        o.method = method;
+        o.brute_force = true;
+        std::array<Candidate, 8> brute;
+        ASSERT_EQ(engine_.QueryPosture(q, o, brute), 8);
+        o.brute_force = false;
+        for (IndexMethod m : {IndexMethod::kAuto, IndexMethod::kScan, IndexMethod::kTree}) {
+          o.index = m;
+          std::array<Candidate, 8> got;
+          ASSERT_EQ((m == IndexMethod::kTree ? with_tree : engine_).QueryPosture(q, o, got), 8);
+          for (int i = 0; i < 8; ++i) {
+            EXPECT_EQ(got[i].point, brute[i].point) << trial << " " << i;
+            EXPECT_EQ(got[i].distance, brute[i].distance) << trial << " " << i;
+            EXPECT_EQ(got[i].labelling, brute[i].labelling) << trial << " " << i;
+            EXPECT_EQ(got[i].fine, brute[i].fine) << trial << " " << i;
+            ++compared;
+          }
+        }
+      }
     }
   }
+  EXPECT_EQ(compared, 60 * 2 * 2 * 3 * 8);
 }
 
 TEST_F(RealEngine, AKeyPostureInOneOfTheViewsFindsItsMotionFirst) {
