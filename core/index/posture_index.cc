@@ -351,9 +351,11 @@ struct Avx2Query {
   __m256i above[PostureIndex::kMaxQueries][kAllPairs], below[PostureIndex::kMaxQueries][kAllPairs];
 };
 
+// NQ, the number of queries, is a template argument so that the accumulators stay in registers.
+template <std::size_t nq>
 __attribute__((target("avx2"))) inline void AddPairs(const std::uint8_t* codes, int first,
                                                       int count, const Avx2Query& qv,
-                                                      std::size_t nq, __m256i* acc) {
+                                                      __m256i* acc) {
   const __m256i max_gap = _mm256_set1_epi8(127);  // maddubs reads one side as signed
   for (int j = 0; j < count; ++j) {
     const __m256i c = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(codes + j * kPairBytes));
@@ -367,8 +369,8 @@ __attribute__((target("avx2"))) inline void AddPairs(const std::uint8_t* codes, 
 }
 
 // Whether some point of the block has L below the threshold for some query.
-__attribute__((target("avx2"))) inline bool AnyBelow(const __m256i* acc, std::size_t nq,
-                                                      __m256i threshold) {
+template <std::size_t nq>
+__attribute__((target("avx2"))) inline bool AnyBelow(const __m256i* acc, __m256i threshold) {
   const __m256i zero = _mm256_setzero_si256();
   int any = 0;
   for (std::size_t q = 0; q < nq; ++q)  // acc < threshold <=> threshold -sat acc != 0
@@ -376,18 +378,18 @@ __attribute__((target("avx2"))) inline bool AnyBelow(const __m256i* acc, std::si
   return any != 0;
 }
 
+template <std::size_t nq>
 __attribute__((target("avx2"))) void BlockAvx2(const Codes& codes, std::size_t b,
                                                 const Avx2Query& qv, ScanState& state) {
-  const std::size_t nq = state.queries.size();
-  __m256i acc[PostureIndex::kMaxQueries];
+  __m256i acc[nq];
   for (std::size_t q = 0; q < nq; ++q) acc[q] = _mm256_setzero_si256();
   const bool pruning = state.threshold < kNoPruning;
   const __m256i t = _mm256_set1_epi16(static_cast<short>(pruning ? state.threshold : 0));
   for (int tier = 0; tier < kTiers; ++tier) {
     const int first = kTierFirstDim[tier] / 2;
     if (first >= codes.pairs) break;
-    AddPairs(codes.Pair(b, first), first, kTierDims[tier] / 2, qv, nq, acc);
-    if (pruning && !AnyBelow(acc, nq, t)) return;
+    AddPairs<nq>(codes.Pair(b, first), first, kTierDims[tier] / 2, qv, acc);
+    if (pruning && !AnyBelow<nq>(acc, t)) return;
   }
   std::uint16_t L[PostureIndex::kMaxQueries][kBlock];
   for (std::size_t q = 0; q < nq; ++q)
@@ -403,7 +405,12 @@ __attribute__((target("avx2"))) void ScanAvx2(const Codes& codes, const QueryCel
       qv.above[q][j] = _mm256_set1_epi16(static_cast<short>(cells.above[q][j]));
       qv.below[q][j] = _mm256_set1_epi16(static_cast<short>(cells.below[q][j]));
     }
-  VisitBlocks(state, [&](std::size_t b) { BlockAvx2(codes, b, qv, state); });
+  switch (state.queries.size()) {
+    case 1: return VisitBlocks(state, [&](std::size_t b) { BlockAvx2<1>(codes, b, qv, state); });
+    case 2: return VisitBlocks(state, [&](std::size_t b) { BlockAvx2<2>(codes, b, qv, state); });
+    case 3: return VisitBlocks(state, [&](std::size_t b) { BlockAvx2<3>(codes, b, qv, state); });
+    default: return VisitBlocks(state, [&](std::size_t b) { BlockAvx2<4>(codes, b, qv, state); });
+  }
 }
 #endif
 
@@ -413,7 +420,17 @@ __attribute__((target("avx2"))) void ScanAvx2(const Codes& codes, const QueryCel
 void PartitionOrder(const float* data, std::size_t n, int dims, std::vector<std::uint32_t>* order) {
   constexpr int kSplitDims = 8;
   const int split_dims = std::min(dims, kSplitDims);
-  std::iota(order->begin(), order->end(), 0u);
+  // The split coordinates beside each point's number, in one array that the partition moves
+  // (reading them through `order` would miss the cache at every step).
+  struct Item {
+    float x[kSplitDims];
+    std::uint32_t point;
+  };
+  std::vector<Item> items(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    items[i].point = static_cast<std::uint32_t>(i);
+    for (int d = 0; d < kSplitDims; ++d) items[i].x[d] = d < split_dims ? data[i * dims + d] : 0;
+  }
   struct Range {
     std::size_t begin, end;
   };
@@ -422,33 +439,31 @@ void PartitionOrder(const float* data, std::size_t n, int dims, std::vector<std:
     const Range r = todo.back();
     todo.pop_back();
     if (r.end - r.begin <= static_cast<std::size_t>(kBlock)) continue;
-    int widest = 0;
-    float widest_spread = -1;
-    for (int d = 0; d < split_dims; ++d) {
-      float lo = data[static_cast<std::size_t>((*order)[r.begin]) * dims + d], hi = lo;
-      for (std::size_t i = r.begin; i < r.end; ++i) {
-        const float v = data[static_cast<std::size_t>((*order)[i]) * dims + d];
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-      if (hi - lo > widest_spread) {
-        widest_spread = hi - lo;
-        widest = d;
+    float lo[kSplitDims], hi[kSplitDims];
+    std::copy_n(items[r.begin].x, kSplitDims, lo);
+    std::copy_n(items[r.begin].x, kSplitDims, hi);
+    for (std::size_t i = r.begin; i < r.end; ++i) {
+      for (int d = 0; d < kSplitDims; ++d) {
+        lo[d] = std::min(lo[d], items[i].x[d]);
+        hi[d] = std::max(hi[d], items[i].x[d]);
       }
     }
+    int widest = 0;
+    for (int d = 1; d < split_dims; ++d)
+      if (hi[d] - lo[d] > hi[widest] - lo[widest]) widest = d;
     const std::size_t half_blocks = (r.end - r.begin + kBlock - 1) / kBlock / 2;
     const std::size_t mid = r.begin + std::max<std::size_t>(1, half_blocks) * kBlock;
-    std::nth_element(order->begin() + static_cast<std::ptrdiff_t>(r.begin),
-                     order->begin() + static_cast<std::ptrdiff_t>(mid),
-                     order->begin() + static_cast<std::ptrdiff_t>(r.end),
-                     [&](std::uint32_t a, std::uint32_t b) {
-                       const float va = data[static_cast<std::size_t>(a) * dims + widest];
-                       const float vb = data[static_cast<std::size_t>(b) * dims + widest];
-                       return va != vb ? va < vb : a < b;
+    std::nth_element(items.begin() + static_cast<std::ptrdiff_t>(r.begin),
+                     items.begin() + static_cast<std::ptrdiff_t>(mid),
+                     items.begin() + static_cast<std::ptrdiff_t>(r.end),
+                     [widest](const Item& a, const Item& b) {
+                       return a.x[widest] != b.x[widest] ? a.x[widest] < b.x[widest]
+                                                         : a.point < b.point;
                      });
     todo.push_back({r.begin, mid});
     todo.push_back({mid, r.end});
   }
+  for (std::size_t i = 0; i < n; ++i) (*order)[i] = items[i].point;
 }
 
 }  // namespace
