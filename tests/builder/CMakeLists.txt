@@ -15,11 +15,21 @@ add_test(NAME builder_make_test_bundle
                  --index ${_assets}/index.csv --out ${SKETCHMO_TEST_BUNDLE} -q)
 set_tests_properties(builder_make_test_bundle PROPERTIES FIXTURES_SETUP test_bundle)
 
+# CMU's own download layouts as they unpack (tests/data/cmu_layout/README.md): the folders given
+# as they stand, the index found beside them.
+set(SKETCHMO_CMU_LAYOUT_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/cmu_layout.sketchmo)
+add_test(NAME builder_make_cmu_layout_bundle
+         COMMAND sketchmo-build ${SKETCHMO_SOURCE_DIR}/tests/data/cmu_layout/allasfamc
+                 ${SKETCHMO_SOURCE_DIR}/tests/data/cmu_layout/bvh
+                 --out ${SKETCHMO_CMU_LAYOUT_BUNDLE} -q)
+set_tests_properties(builder_make_cmu_layout_bundle PROPERTIES FIXTURES_SETUP cmu_layout)
+
 sketchmo_add_test(builder_bundle_test SOURCES bundle_test.cc
                   LIBS sketchmo_builder sketchmo_bundle sketchmo_mocap sketchmo_projection
                        sketchmo_retrieval sketchmo_query_json SQLite::SQLite3
-                  PROPERTIES FIXTURES_REQUIRED test_bundle)
+                  PROPERTIES FIXTURES_REQUIRED "test_bundle;cmu_layout")
 target_compile_definitions(builder_bundle_test PRIVATE
+                           SKETCHMO_CMU_LAYOUT_BUNDLE="${SKETCHMO_CMU_LAYOUT_BUNDLE}"
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}"
                            SKETCHMO_BUILD_TOOL="$<TARGET_FILE:sketchmo-build>")
 

@@ -272,6 +272,30 @@ TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
             std::string::npos);
 }
 
+// tests/data/cmu_layout: allasfamc.zip's subjects/SS/SS.asf + SS_TT.amc, and a BVH release's
+// SS/SS_TT.bvh, each given as a folder; CMU's index beside them gives descriptions and rates.
+TEST(CmuLayout, BuildsFromTheFoldersAsTheyUnpackWithTheIndex) {
+  Bundle b;
+  const Status s = LoadBundle(SKETCHMO_CMU_LAYOUT_BUNDLE, &b);
+  ASSERT_TRUE(s.ok()) << s.error;
+  ASSERT_EQ(b.motions.size(), 2u);
+  const BundleMotion& amc = b.motions[0];
+  EXPECT_EQ(amc.name, "02_01");
+  EXPECT_EQ(amc.description, "walk");
+  EXPECT_EQ(amc.source_file, "subjects/02/02_01.amc");
+  EXPECT_EQ(amc.source_format, "amc");
+  EXPECT_EQ(amc.source_fps, 120.0);
+  EXPECT_EQ(amc.source_frames, 180);
+  const BundleMotion& bvh = b.motions[1];
+  EXPECT_EQ(bvh.name, "09_10");
+  EXPECT_EQ(bvh.description, "run");
+  EXPECT_EQ(bvh.source_file, "09/09_10.bvh");
+  EXPECT_EQ(bvh.source_format, "bvh-motionbuilder");
+  EXPECT_EQ(bvh.source_fps, 120.0);
+  EXPECT_GT(amc.keypose_count, 0);
+  EXPECT_GT(bvh.keypose_count, 0);
+}
+
 class RealEngine : public ::testing::Test {
  protected:
   void SetUp() override {
