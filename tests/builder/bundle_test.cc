@@ -279,14 +279,15 @@ TEST(CmuLayout, BuildsFromTheFoldersAsTheyUnpackWithTheIndex) {
   const Status s = LoadBundle(SKETCHMO_CMU_LAYOUT_BUNDLE, &b);
   ASSERT_TRUE(s.ok()) << s.error;
   ASSERT_EQ(b.motions.size(), 2u);
-  const BundleMotion& amc = b.motions[0];
+  // In the order of the files' names below the folders given: 09/... before subjects/...
+  const BundleMotion& amc = b.motions[1];
   EXPECT_EQ(amc.name, "02_01");
   EXPECT_EQ(amc.description, "walk");
   EXPECT_EQ(amc.source_file, "subjects/02/02_01.amc");
   EXPECT_EQ(amc.source_format, "amc");
   EXPECT_EQ(amc.source_fps, 120.0);
   EXPECT_EQ(amc.source_frames, 180);
-  const BundleMotion& bvh = b.motions[1];
+  const BundleMotion& bvh = b.motions[0];
   EXPECT_EQ(bvh.name, "09_10");
   EXPECT_EQ(bvh.description, "run");
   EXPECT_EQ(bvh.source_file, "09/09_10.bvh");
