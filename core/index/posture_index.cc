@@ -193,6 +193,7 @@ struct ScanState {
   const float* box;  // per block then per group: kBoxDims lows, then kBoxDims highs
   std::size_t blocks;
   Codes codes;
+  int box_dims;  // min(dims, kBoxDims)
   float worst = 0;
   std::uint32_t threshold = 0;  // skip a point whose L >= threshold
   float box_limit = 0;          // skip a box whose float lower bound is above this
@@ -211,7 +212,7 @@ struct ScanState {
     const float* hi = lo + kBoxDims;
     for (const float* q : queries) {
       float lb = 0;
-      for (int d = 0; d < kBoxDims; ++d) {
+      for (int d = 0; d < box_dims; ++d) {  // (a query has only `dims` values)
         const float below = lo[d] - q[d], above = q[d] - hi[d];
         const float gap = below > 0 ? below : above > 0 ? above : 0;
         lb += gap * gap;
@@ -574,7 +575,7 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
     float* lo = &boxes_[b * 2 * kBoxDims];
     float* hi = lo + kBoxDims;
     for (int d = 0; d < kBoxDims; ++d) {
-      if (d >= dims) {  // no such coordinate: a box that never adds a gap
+      if (d >= dims) {  // no such coordinate (never read: BoxIn stops at dims)
         lo[d] = -std::numeric_limits<float>::infinity();
         hi[d] = std::numeric_limits<float>::infinity();
         continue;
@@ -659,7 +660,7 @@ void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& s
                     tiers_[2].empty() ? 8 : kAllPairs};
   ScanState state{queries, rows_.data(), head_.data(), order_.data(), dims_, n_,
                   4 * (1 + kBoundMargin) / (static_cast<double>(step_) * step_), &sink,
-                  boxes_.data(), codes.blocks, codes};
+                  boxes_.data(), codes.blocks, codes, std::min(dims_, kBoxDims)};
   state.UpdateWorst();
 #if SKETCHMO_X86
   if (avx2_) return ScanAvx2(codes, cells, state);
