@@ -21,5 +21,5 @@ sketchmo_add_library(sketchmo_kiosk_evdev SOURCES evdev/evdev_source.cc
                      PUBLIC sketchmo_pen_session sketchmo_input PRIVATE PkgConfig::LIBEVDEV)
 sketchmo_add_library(sketchmo_kiosk_sdl SOURCES sdl/ttf_text.cc sdl/presenter.cc sdl/live.cc
                      PUBLIC sketchmo_kiosk_app sketchmo_kiosk_evdev
-                     PRIVATE SDL2::SDL2 SDL2_ttf::SDL2_ttf)
+                     PRIVATE SDL2::SDL2 SDL2_ttf::SDL2_ttf sketchmo_file_io)
 sketchmo_add_program(sketchmo-kiosk SOURCES main.cc LIBS sketchmo_kiosk_sdl CLI11::CLI11)

@@ -43,6 +43,7 @@ class PenPipeline {
   // After libevdev's sync mode: the device's full state.
   void Resync(const DeviceSnapshot& snapshot, std::int64_t time_us);
   const PenCounts& counts() const { return counts_; }
+  void ResetCounts() { counts_ = {}; }
   bool contact() const { return machine_.state().contact; }
   bool in_proximity() const { return machine_.state().tool != PenTool::kNone; }
   const PenStateMachine& machine() const { return machine_; }

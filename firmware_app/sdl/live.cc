@@ -15,10 +15,12 @@
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
+#include "firmware_app/app/report.h"
 #include "firmware_app/evdev/evdev_source.h"
 #include "firmware_app/pen/pen_input.h"
 #include "firmware_app/sdl/presenter.h"
 #include "firmware_app/sdl/ttf_text.h"
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/evemu.h"
 
 namespace sketchmo::kiosk {
@@ -80,13 +82,17 @@ class LiveKiosk {
   bool LoadEngine();
   void StartPen();
   void Loop();
-  void Stop();
+  bool Stop();
 
  private:
   void OnSdlEvent(const SDL_Event& e, std::int64_t now);
   void OnMouse(const SDL_Event& e, std::int64_t now);
   void OnFinger(const SDL_Event& e, std::int64_t now);
   void SaveIfRecording();
+  // Folds the pen pipeline's counts into the run's totals (the pipeline restarts at zero on
+  // every device it is bound to, and a replugged tablet must not erase the strokes before).
+  void BankPenCounts();
+  bool WriteReport();
 
   SdlSession sdl_;
   KioskOptions o_;  // width/height become the presenter's canvas
@@ -103,6 +109,11 @@ class LiveKiosk {
   int recordings_ = 0;
   EvdevSource source_;
   bool mouse_down_ = false;
+  // For the report: totals over every device of this run, and the name of the last one.
+  PenCounts pen_totals_{};
+  long long pen_events_ = 0;
+  std::string device_name_;
+  bool ever_connected_ = false;
 };
 
 bool LiveKiosk::StartVideo() {
@@ -146,7 +157,10 @@ void LiveKiosk::StartPen() {
     PenConfig config;
     config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
     config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
+    BankPenCounts();
     pen_device_ = d;
+    device_name_ = d.name;
+    ever_connected_ = true;
     std::string error;
     pen_ready_ =
         pen_->Init(d.Description(), config, o_.rotate, flow_, !o_.record_dir.empty(), &error);
@@ -154,6 +168,7 @@ void LiveKiosk::StartPen() {
     flow_->DeviceBack(MonotonicUs());
   };
   cb.event = [this](const InputEvent& e) {
+    ++pen_events_;
     if (pen_ready_) pen_->Feed(e);
   };
   cb.resync = [this](const DeviceSnapshot& s, std::int64_t t) {
@@ -165,6 +180,18 @@ void LiveKiosk::StartPen() {
     pen_ready_ = false;
   };
   source_.Start(o_.device, cb);
+}
+
+void LiveKiosk::BankPenCounts() {
+  if (!pen_) return;
+  const PenCounts& c = pen_->counts();
+  pen_totals_.strokes += c.strokes;
+  pen_totals_.undos += c.undos;
+  pen_totals_.drops += c.drops;
+  pen_totals_.resyncs += c.resyncs;
+  // Init() zeroes the pipeline's counts too, but a device that fails Init must not be
+  // counted twice: start from zero here.
+  pen_->ResetCounts();
 }
 
 void LiveKiosk::SaveIfRecording() {
@@ -254,13 +281,44 @@ void LiveKiosk::Loop() {
   }
 }
 
-void LiveKiosk::Stop() {
+// The same report as a headless replay (REPORT.md), of everything since the start.
+bool LiveKiosk::WriteReport() {
+  BankPenCounts();
+  ReportInputs in;
+  in.session = "";
+  in.device_name = device_name_;
+  in.events = pen_events_;
+  in.duration_s = (MonotonicUs() - start_us_) * 1e-6;
+  in.pen = pen_totals_;
+  in.device_lost = ever_connected_ && !source_.connected();
+  in.frame_width = o_.width;
+  in.frame_height = o_.height;
+  in.pixel_hash = PixelHash(frame_->canvas());
+  in.thumbnail = LumaThumbnail(frame_->canvas());
+  in.screenshot = o_.screenshot;
+  const std::string text = BuildReport(*flow_, in).dump(2) + "\n";
+  const Status written = file_io::WriteFileAtomically(o_.report, text, file_io::kModeShared);
+  if (!written.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s: cannot write the report: %s\n", o_.report.c_str(),
+                 written.error.c_str());
+    return false;
+  }
+  std::fprintf(stderr, "sketchmo-kiosk: report %s\n", o_.report.c_str());
+  return true;
+}
+
+// Returns false when an output asked for could not be written.
+bool LiveKiosk::Stop() {
   SaveIfRecording();
+  bool ok = true;
   std::string error;
   if (!o_.screenshot.empty() && !WritePng(frame_->canvas(), o_.screenshot, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+    ok = false;
   }
+  if (!o_.report.empty() && !WriteReport()) ok = false;
   std::fprintf(stderr, "sketchmo-kiosk: stopped\n");
+  return ok;
 }
 
 }  // namespace
@@ -270,8 +328,7 @@ int RunLive(const KioskOptions& options) {
   if (!kiosk.StartVideo() || !kiosk.LoadEngine()) return 1;
   kiosk.StartPen();
   kiosk.Loop();
-  kiosk.Stop();
-  return 0;
+  return kiosk.Stop() ? 0 : 1;
 }
 
 }  // namespace sketchmo::kiosk
