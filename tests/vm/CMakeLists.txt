@@ -20,24 +20,22 @@ if(NOT SKETCHMO_VM_TESTS)
 endif()
 
 set(_vm_work ${CMAKE_CURRENT_BINARY_DIR}/work)
-set(_vm_bundle ${CMAKE_BINARY_DIR}/tests/kiosk/kiosk_test.sketchmo)  # tests/kiosk's fixture
 file(MAKE_DIRECTORY ${_vm_work})
 
 add_test(NAME vm_prepare
-         COMMAND ${_vm_run} prepare ${_vm_work} $<TARGET_FILE:sketchmo-kiosk> ${_vm_bundle})
+         COMMAND ${_vm_run} prepare ${_vm_work} $<TARGET_FILE:sketchmo-kiosk>
+                 $<TARGET_FILE:sketchmo-build>)
 set_tests_properties(vm_prepare PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 900
-                     FIXTURES_SETUP vm_initramfs FIXTURES_REQUIRED kiosk_bundle
-                     RESOURCE_LOCK vm_apt)
+                     FIXTURES_SETUP vm_initramfs)
 
 # vm_scenario(NAME SCENARIO [ARGS]): one VM boot running scenarios.sh's scenario_SCENARIO.
 function(vm_scenario name scenario)
   set(args "${ARGN}")
   string(REPLACE ";" "," args "${args}")
   add_test(NAME ${name}
-           COMMAND ${_vm_run} one ${_vm_work} $<TARGET_FILE:sketchmo-kiosk> ${_vm_bundle}
-                   ${scenario} ${args})
+           COMMAND ${_vm_run} one ${_vm_work} $<TARGET_FILE:sketchmo-kiosk> ${scenario} ${args})
   set_tests_properties(${name} PROPERTIES LABELS vm SKIP_RETURN_CODE 77 TIMEOUT 600
-                       FIXTURES_REQUIRED "vm_initramfs;kiosk_bundle")
+                       FIXTURES_REQUIRED vm_initramfs)
 endfunction()
 
 # Every real tablet recording of tests/data/pen, in groups of about the same replay time.

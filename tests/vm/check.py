@@ -203,9 +203,13 @@ def check_grab(c, _):
     def count(k):
         p = c.out(f"grab.{k}.txt")
         return int(open(p).read().strip() or -1) if os.path.exists(p) else -1
-    during, after = count("during"), count("after")
+    # Bytes read by `cat` on the node: 24 per input_event on x86-64.
+    during, after = count("during") // 24, count("after") // 24
     expect(during == 0, f"grab: another reader saw {during} events while the kiosk held the pen")
     expect(after > 100, f"grab: after the kiosk exited the other reader saw {after} events")
+    p = c.out("grab.record_during.txt")
+    said = open(p).read() if os.path.exists(p) else ""
+    expect("grabbed" in said, f"grab: evemu-record did not find the device grabbed: {said[:300]}")
     if live is not None and ref is not None:
         c.same("grab", live, ref, ["strokes", "undos", "sketches", "final_screen"])
     print(f"grab: other reader saw {during} events during, {after} after the kiosk")

@@ -138,15 +138,17 @@ scenario_two_devices() {
   kiosk_up two_default
   wait_for /out/two_default.log "pen device" 1 10
   play "$touch_node" "$touch_file" &
+  bg=$!
   play "$pen_node" "$pen_file"
-  wait
+  wait $bg
   sleep 0.5
   kiosk_down two_default
   kiosk_up two_touch --device "$touch_node"
   wait_for /out/two_touch.log "pen device" 1 10
   play "$pen_node" "$pen_file" &
+  bg=$!
   play "$touch_node" "$touch_file"
-  wait
+  wait $bg
   sleep 0.5
   kiosk_down two_touch
   kiosk_up two_pen --device "$pen_node"
@@ -158,28 +160,31 @@ scenario_two_devices() {
   dev_down touch
 }
 
-# The kiosk grabs the pen: another reader of the node sees none of its events while the
-# kiosk runs, and sees them again once it has exited.
+# The kiosk grabs the pen: a plain reader of the node (cat, which does not care about
+# grabs) gets none of its events while the kiosk runs, and gets them once it has exited;
+# evemu-record, which checks, says the device is grabbed.
 scenario_grab() {
   f=/data/pen/wacom-intuos4_6x9_stylus_tap-evemu_devices.evemu
   dev_up pen "$f" || return 1
   kiosk_up grab
   wait_for /out/grab.log "pen device" 1 10
-  evemu-record "$DEV_NODE" > /tmp/spy_during.txt 2>&1 &
+  cat "$DEV_NODE" > /tmp/spy_during.bin &
   spy=$!
+  evemu-record "$DEV_NODE" > /out/grab.record_during.txt 2>&1 &
+  rec=$!
   sleep 1
   play "$DEV_NODE" "$f"
   sleep 0.5
-  kill "$spy"
+  kill "$spy" "$rec" 2>/dev/null
   kiosk_down grab
-  evemu-record "$DEV_NODE" > /tmp/spy_after.txt 2>&1 &
+  cat "$DEV_NODE" > /tmp/spy_after.bin &
   spy=$!
   sleep 1
   play "$DEV_NODE" "$f"
   sleep 0.5
   kill "$spy"
-  grep -c '^E:' /tmp/spy_during.txt > /out/grab.during.txt
-  grep -c '^E:' /tmp/spy_after.txt > /out/grab.after.txt
+  wc -c < /tmp/spy_during.bin > /out/grab.during.txt
+  wc -c < /tmp/spy_after.bin > /out/grab.after.txt
   dev_down pen
 }
 
