@@ -71,3 +71,22 @@ add_test(NAME kiosk_sessions_regenerate_identically
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/regenerate_sessions.cmake)
 set_tests_properties(kiosk_sessions_regenerate_identically PROPERTIES
   FIXTURES_REQUIRED kiosk_bundle PASS_REGULAR_EXPRESSION "sessions regenerate identically")
+
+# The live loop writes the session report when SIGTERM stops it (and --run-for, below).
+add_test(NAME kiosk_live_report_on_sigterm
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_report.sh $<TARGET_FILE:sketchmo-kiosk>
+                 ${_kiosk_bundle} ${CMAKE_CURRENT_BINARY_DIR}/live_report)
+set_tests_properties(kiosk_live_report_on_sigterm PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  PASS_REGULAR_EXPRESSION "live report on SIGTERM: as expected" TIMEOUT 60)
+add_test(NAME kiosk_live_report_on_run_for
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --windowed --width 640 --height 360
+                 --device /nonexistent/event99 --run-for 0.5
+                 --report ${CMAKE_CURRENT_BINARY_DIR}/live_run_for.json)
+set_tests_properties(kiosk_live_report_on_run_for PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  ENVIRONMENT "SDL_VIDEODRIVER=dummy" PASS_REGULAR_EXPRESSION "report .*live_run_for.json.*stopped"
+  TIMEOUT 30)
+add_test(NAME kiosk_live_report_unwritable_fails
+         COMMAND sketchmo-kiosk --bundle ${_kiosk_bundle} --windowed --width 640 --height 360
+                 --device /nonexistent/event99 --run-for 0.2 --report /nonexistent/dir/r.json)
+set_tests_properties(kiosk_live_report_unwritable_fails PROPERTIES FIXTURES_REQUIRED kiosk_bundle
+  ENVIRONMENT "SDL_VIDEODRIVER=dummy" WILL_FAIL TRUE TIMEOUT 30)
