@@ -22,9 +22,17 @@ constexpr std::int64_t kMaxBackoffUs = 4'000'000;
 
 int PenSuitability(const DeviceDescription& d, bool direct) {
   const bool xy = d.HasAbs(evcode::kAbsX) && d.HasAbs(evcode::kAbsY);
-  if (xy && d.HasKey(evcode::kBtnToolPen)) return 2;
+  // The pen signs core/input's state machine goes by: some tablets (the UC-Logic WP5540U)
+  // have BTN_STYLUS and BTN_TOUCH but no BTN_TOOL_PEN.
+  const bool pen_signs = d.HasKey(evcode::kBtnToolPen) || d.HasKey(evcode::kBtnToolRubber) ||
+                         d.HasKey(evcode::kBtnStylus) || d.HasAbs(evcode::kAbsTiltX);
+  if (xy && pen_signs) return 2;
   const bool mt = d.HasAbs(evcode::kAbsMtPositionX) && d.HasAbs(evcode::kAbsMtPositionY);
-  if (direct && (xy || mt) && d.HasKey(evcode::kBtnTouch)) return 1;
+  // A touch screen says INPUT_PROP_DIRECT; older drivers (the N-Trig of tests/data/pen) set
+  // no property, so like udev's input_id a touch device without BTN_TOOL_FINGER counts too.
+  // A touch pad has BTN_TOOL_FINGER and is not a drawing surface.
+  const bool touch_pad = !direct && d.HasKey(evcode::kBtnToolFinger);
+  if ((xy || mt) && d.HasKey(evcode::kBtnTouch) && !touch_pad) return 1;
   return 0;
 }
 

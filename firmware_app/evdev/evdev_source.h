@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The live pen: finds the tablet by capability (ABS_X/ABS_Y with BTN_TOOL_PEN first, a touch
-// screen second) or opens --device, grabs it so the desktop does not also get the pen, reads
+// The live pen: finds the tablet by capability (ABS_X/ABS_Y with a pen sign: BTN_TOOL_PEN,
+// BTN_TOOL_RUBBER, BTN_STYLUS or ABS_TILT_X, first; a touch screen second: BTN_TOUCH and
+// INPUT_PROP_DIRECT, or no BTN_TOOL_FINGER) or opens --device, grabs it so the desktop does not also get the pen, reads
 // it with libevdev (sync mode after SYN_DROPPED: the device's state is handed to the pen
 // pipeline as a snapshot), and survives unplug/replug: on ENODEV it closes, reports the loss,
 // and retries with a backoff doubling from 0.25 s to 4 s. Non-blocking: Poll() never waits.

@@ -26,11 +26,44 @@ TEST(KioskEvdev, PenTabletsComeBeforeTouchScreens) {
   const pen_session::EvdevDevice touch =
       Read("touch-fallback/atmel-maxtouch_1_finger_drag-evemu_devices.evemu");
   EXPECT_EQ(PenSuitability(touch.Description(), touch.HasProperty(INPUT_PROP_DIRECT)), 1);
-  // A touch pad (not direct) is not a drawing surface.
-  EXPECT_EQ(PenSuitability(touch.Description(), false), 0);
+  // A touch pad (not direct, BTN_TOOL_FINGER) is not a drawing surface.
+  DeviceDescription pad = touch.Description();
+  pad.keys.set(evcode::kBtnToolFinger);
+  EXPECT_EQ(PenSuitability(pad, false), 0);
   DeviceDescription keyboard;
   keyboard.keys.set(30);
   EXPECT_EQ(PenSuitability(keyboard, false), 0);
+}
+
+// Found by the VM tests (tests/vm, vm_recordings_*): the live kiosk never opened the UC-Logic
+// WP5540U (BTN_STYLUS and BTN_TOUCH, no BTN_TOOL_PEN) nor the N-Trig touch screen (no
+// INPUT_PROP_DIRECT), while their direct replays drew strokes. Every real tablet of
+// tests/data/pen must be found as a pen tablet, every touch screen at least as a touch screen
+// (the eGalax has BTN_TOOL_PEN: a pen tablet to the kiosk).
+TEST(KioskEvdev, EveryRealTabletIsFoundAsAPenTablet) {
+  for (const char* f : {"genius-easypen_i405x_hover-evemu_devices.evemu",
+                        "uclogic-wp5540u_pen_stroke-evemu_devices.evemu",
+                        "wacom-cintiq_12wx_pen_eraser-evemu_devices.evemu",
+                        "wacom-cintiq_13hd_long_session-evemu_devices.evemu",
+                        "wacom-cintiq_13hd_touch_pen_taps-evemu_devices.evemu",
+                        "wacom-cintiq_22hdt_pen_long_session-evemu_devices.evemu",
+                        "wacom-dth2242_pen_strokes-evemu_devices.evemu",
+                        "wacom-intuos4_6x9_stylus_drag-evemu_devices.evemu",
+                        "wacom-intuos5_touch_l_pen_lens_cursor_drag-evemu_devices.evemu",
+                        "wacom-intuos5_touch_m_pen_hover_expresskeys-xorg_integration_tests.evemu",
+                        "wacom-isdv4_4200_dell_canvas_pen-evemu_devices.evemu"}) {
+    const pen_session::EvdevDevice d = Read(f);
+    EXPECT_EQ(PenSuitability(d.Description(), d.HasProperty(INPUT_PROP_DIRECT)), 2) << f;
+  }
+  for (const char* f : {"touch-fallback/advanced_silicon-cooltouch_dell_canvas_touch-evemu_devices.evemu",
+                        "touch-fallback/atmel-maxtouch_1_finger_drag-evemu_devices.evemu",
+                        "touch-fallback/egalax-usb_touchcontroller_single_touch-evemu_devices.evemu",
+                        "touch-fallback/elan-cando_windows7_1_finger_drag-evemu_devices.evemu",
+                        "touch-fallback/n_trig-multitouch_1_finger_drag-evemu_devices.evemu",
+                        "touch-fallback/wacom-dth2242_finger-evemu_devices.evemu"}) {
+    const pen_session::EvdevDevice d = Read(f);
+    EXPECT_GE(PenSuitability(d.Description(), d.HasProperty(INPUT_PROP_DIRECT)), 1) << f;
+  }
 }
 
 TEST(KioskEvdev, DescribesALibevdevDevice) {
