@@ -68,3 +68,7 @@ vm_scenario(vm_replug replug)
 vm_scenario(vm_grab grab)
 vm_scenario(vm_two_devices two_devices)
 vm_scenario(vm_unprivileged unprivileged)
+
+# The longest first, so that two at a time finish about together.
+set_tests_properties(vm_recordings_pens vm_recordings_touch_screens vm_recordings_cintiq_13hd_long
+                     vm_recordings_cintiq_22hdt_long PROPERTIES COST 1000)

@@ -113,6 +113,11 @@ def check_recordings(c, files):
             continue
         c.same(name, live, ref, SAME_KEYS + ["device"])
         expect(not live["device_lost"], f"{name}: the device still there, yet reported lost")
+        # The drawing screen shows the strokes (the attract screen is an animation: skipped).
+        if live["final_screen"] == "drawing":
+            d = thumb_distance(live["frame"]["thumbnail"], ref["frame"]["thumbnail"])
+            expect(d <= 1.0, f"{name}: the strokes on screen differ from the direct replay's "
+                   f"(thumbnail mean difference {d:.2f} > 1)")
         print(f"{stem}: {live['strokes']} strokes, {len(live['sketches'])} sketches, "
               f"final screen {live['final_screen']}, {live['events']} events live / "
               f"{ref['events']} recorded: as the direct replay")
