@@ -43,12 +43,13 @@ vm_scenario(vm_recordings_cintiq_13hd_long recordings
             pen/wacom-cintiq_13hd_long_session-evemu_devices.evemu)
 vm_scenario(vm_recordings_cintiq_22hdt_long recordings
             pen/wacom-cintiq_22hdt_pen_long_session-evemu_devices.evemu)
-vm_scenario(vm_recordings_pens recordings
+vm_scenario(vm_recordings_pens_a recordings
             pen/genius-easypen_i405x_hover-evemu_devices.evemu
             pen/uclogic-wp5540u_pen_stroke-evemu_devices.evemu
             pen/wacom-cintiq_12wx_pen_eraser-evemu_devices.evemu
             pen/wacom-cintiq_13hd_touch_pen_taps-evemu_devices.evemu
-            pen/wacom-dth2242_pen_strokes-evemu_devices.evemu
+            pen/wacom-dth2242_pen_strokes-evemu_devices.evemu)
+vm_scenario(vm_recordings_pens_b recordings
             pen/wacom-intuos4_6x9_stylus_drag-evemu_devices.evemu
             pen/wacom-intuos4_6x9_stylus_move-evemu_devices.evemu
             pen/wacom-intuos4_6x9_stylus_tap-evemu_devices.evemu
@@ -70,5 +71,6 @@ vm_scenario(vm_two_devices two_devices)
 vm_scenario(vm_unprivileged unprivileged)
 
 # The longest first, so that two at a time finish about together.
-set_tests_properties(vm_recordings_pens vm_recordings_touch_screens vm_recordings_cintiq_13hd_long
+set_tests_properties(vm_recordings_pens_a vm_recordings_pens_b vm_recordings_touch_screens
+                     vm_recordings_cintiq_13hd_long
                      vm_recordings_cintiq_22hdt_long PROPERTIES COST 1000)
