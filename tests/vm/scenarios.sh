@@ -4,9 +4,7 @@
 # its exit status (NAME.exit), plus notes (NAME.*.txt). tests/vm/check.py decides pass/fail
 # on the host; nothing here judges, so a broken VM shows up as missing files, not as a pass.
 
-# Niced: under emulation every frame is late, so the kiosk never sleeps; evemu-play must still
-# wake on time, or a recording plays twice as slow as it was made (measured: 81 s took 180 s).
-KIOSK="nice -n 10 sketchmo-kiosk --bundle /data/bundle.sketchmo --windowed --width 960 --height 540"
+KIOSK="sketchmo-kiosk --bundle /data/bundle.sketchmo --windowed --width 960 --height 540"
 
 # wait_for FILE PATTERN [COUNT] [SECONDS]: until PATTERN is in FILE COUNT times (default 1).
 wait_for() {
