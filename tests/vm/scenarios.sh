@@ -9,7 +9,9 @@ KIOSK="sketchmo-kiosk --bundle /data/bundle.sketchmo --windowed --width 960 --he
 # wait_for FILE PATTERN [COUNT] [SECONDS]: until PATTERN is in FILE COUNT times (default 1).
 wait_for() {
   n=0
-  while [ "$(grep -c "$2" "$1" 2>/dev/null)" -lt "${3:-1}" ]; do
+  # grep -c prints nothing for a file not there yet (a background job may not have opened
+  # it): count that as 0, never as "bad number", which would end the wait at once.
+  while c=$(grep -c "$2" "$1" 2>/dev/null); [ "${c:-0}" -lt "${3:-1}" ]; do
     n=$((n + 1))
     [ $n -gt $((${4:-60} * 10)) ] && { echo "timeout waiting for '$2' in $1"; return 1; }
     sleep 0.1
