@@ -16,6 +16,7 @@
 #include "firmware_app/app/frame.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
+#include "firmware_app/app/report.h"
 #include "firmware_app/evdev/evdev_source.h"
 #include "firmware_app/pen/pen_input.h"
 #include "firmware_app/sdl/presenter.h"
@@ -123,7 +124,7 @@ class LiveKiosk {
   bool LoadEngine();
   void StartPen();
   void Loop();
-  void Stop();
+  bool Stop();
 
  private:
   void OnSdlEvent(const SDL_Event& e, std::int64_t now);
@@ -132,6 +133,10 @@ class LiveKiosk {
   void SaveIfRecording();
   void BindPen();
   void RetryBundle(std::int64_t now);
+  // Folds the pen pipeline's counts into the run's totals (the pipeline restarts at zero on
+  // every device it is bound to, and a replugged tablet must not erase the strokes before).
+  void BankPenCounts();
+  bool WriteReport();
 
   SdlSession sdl_;
   KioskOptions o_;  // width/height become the presenter's canvas
@@ -153,6 +158,11 @@ class LiveKiosk {
   // Out of order: the bundle file as last tried, and when to look at it again.
   FileStamp tried_{};
   std::int64_t next_retry_us_ = 0;
+  // For the report: totals over every device of this run, and the name of the last one.
+  PenCounts pen_totals_{};
+  long long pen_events_ = 0;
+  std::string device_name_;
+  bool ever_connected_ = false;
 };
 
 bool LiveKiosk::StartVideo() {
@@ -210,10 +220,13 @@ void LiveKiosk::StartPen() {
   cb.opened = [this](const pen_session::EvdevDevice& d, const std::string& path) {
     pen_device_ = d;
     pen_path_ = path;
+    device_name_ = d.name;
+    ever_connected_ = true;
     BindPen();
     flow_->DeviceBack(MonotonicUs());
   };
   cb.event = [this](const InputEvent& e) {
+    ++pen_events_;
     if (pen_ready_) pen_->Feed(e);
   };
   cb.resync = [this](const DeviceSnapshot& s, std::int64_t t) {
@@ -230,6 +243,7 @@ void LiveKiosk::StartPen() {
 
 // The open device's pipeline, feeding the current flow (again after the flow was replaced).
 void LiveKiosk::BindPen() {
+  BankPenCounts();  // Init() below starts the pipeline's counts again at zero
   PenConfig config;
   config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
   config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
@@ -263,6 +277,18 @@ void LiveKiosk::RetryBundle(std::int64_t now) {
   core_ = std::move(fresh);
   flow_ = core_->flow.get();
   if (pen_open_) BindPen();
+}
+
+void LiveKiosk::BankPenCounts() {
+  if (!pen_) return;
+  const PenCounts& c = pen_->counts();
+  pen_totals_.strokes += c.strokes;
+  pen_totals_.undos += c.undos;
+  pen_totals_.drops += c.drops;
+  pen_totals_.resyncs += c.resyncs;
+  // Init() zeroes the pipeline's counts too, but a device that fails Init must not be
+  // counted twice: start from zero here.
+  pen_->ResetCounts();
 }
 
 void LiveKiosk::SaveIfRecording() {
@@ -354,13 +380,44 @@ void LiveKiosk::Loop() {
   }
 }
 
-void LiveKiosk::Stop() {
+// The same report as a headless replay (REPORT.md), of everything since the start.
+bool LiveKiosk::WriteReport() {
+  BankPenCounts();
+  ReportInputs in;
+  in.session = "";
+  in.device_name = device_name_;
+  in.events = pen_events_;
+  in.duration_s = (MonotonicUs() - start_us_) * 1e-6;
+  in.pen = pen_totals_;
+  in.device_lost = ever_connected_ && !source_.connected();
+  in.frame_width = o_.width;
+  in.frame_height = o_.height;
+  in.pixel_hash = PixelHash(frame_->canvas());
+  in.thumbnail = LumaThumbnail(frame_->canvas());
+  in.screenshot = o_.screenshot;
+  const std::string text = BuildReport(*flow_, in).dump(2) + "\n";
+  const Status written = file_io::WriteFileAtomically(o_.report, text, file_io::kModeShared);
+  if (!written.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s: cannot write the report: %s\n", o_.report.c_str(),
+                 written.error.c_str());
+    return false;
+  }
+  std::fprintf(stderr, "sketchmo-kiosk: report %s\n", o_.report.c_str());
+  return true;
+}
+
+// Returns false when an output asked for could not be written.
+bool LiveKiosk::Stop() {
   SaveIfRecording();
+  bool ok = true;
   std::string error;
   if (!o_.screenshot.empty() && !WritePng(frame_->canvas(), o_.screenshot, &error)) {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+    ok = false;
   }
+  if (!o_.report.empty() && !WriteReport()) ok = false;
   std::fprintf(stderr, "sketchmo-kiosk: stopped\n");
+  return ok;
 }
 
 }  // namespace
@@ -370,8 +427,7 @@ int RunLive(const KioskOptions& options) {
   if (!kiosk.StartVideo() || !kiosk.LoadEngine()) return 1;
   kiosk.StartPen();
   kiosk.Loop();
-  kiosk.Stop();
-  return 0;
+  return kiosk.Stop() ? 0 : 1;
 }
 
 }  // namespace sketchmo::kiosk
