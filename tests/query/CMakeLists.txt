@@ -12,3 +12,26 @@ add_test(NAME query_command_refuses_a_missing_bundle
          COMMAND sketchmo-query --bundle ${CMAKE_CURRENT_BINARY_DIR}/none.sketchmo)
 set_tests_properties(query_command_refuses_a_missing_bundle PROPERTIES
   PASS_REGULAR_EXPRESSION "sketchmo-query: .*none.sketchmo: cannot open")
+
+# Query by example: a frame of a motion file as the posture (QUERY.md).
+sketchmo_add_test(query_pose_test SOURCES pose_query_test.cc
+                  LIBS sketchmo_pose_query sketchmo_query_json sketchmo_bundle sketchmo_retrieval
+                       sketchmo_mocap
+                  PROPERTIES FIXTURES_REQUIRED test_bundle)
+target_compile_definitions(query_pose_test PRIVATE
+                           SKETCHMO_TEST_BUNDLE="${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo"
+                           SKETCHMO_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_test(NAME query_command_example_file_as_a_sequence
+         COMMAND sketchmo-query --bundle ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo
+                 --root ${SKETCHMO_SOURCE_DIR}/assets/cmu --example bvh/49_02.bvh.gz
+                 --example-frames 200,400)
+set_tests_properties(query_command_example_file_as_a_sequence PROPERTIES
+  FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "^{\"id\":\"example\",\"ok\":true,\"candidates\":\\[\\[{\"motion\":\"49_02\",[^\n]*\\]\\],\"motions\":\\[{\"motion\":\"49_02\",\"cost\":[0-9.]+,\"times_s\":\\[")
+add_test(NAME query_command_example_refuses_an_escape
+         COMMAND sketchmo-query --bundle ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo
+                 --root ${SKETCHMO_SOURCE_DIR}/assets/cmu/bvh --example ../amc/02_01.amc.gz
+                 --example-frames 10)
+set_tests_properties(query_command_example_refuses_an_escape PROPERTIES
+  FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "\"ok\":false,\"error\":\"sketch 1: pose: \\.\\./amc/02_01\\.amc\\.gz: resolves outside --root")

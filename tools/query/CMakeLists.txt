@@ -2,5 +2,9 @@
 sketchmo_add_library(sketchmo_query_json SOURCES query_json.cc
                      PUBLIC sketchmo_retrieval nlohmann_json::nlohmann_json
                      PRIVATE sketchmo_sketch sketchmo_projection)
+# Query by example: a frame of a motion file as the posture (QUERY.md).
+sketchmo_add_library(sketchmo_pose_query SOURCES pose_query.cc
+                     PUBLIC sketchmo_mocap sketchmo_result nlohmann_json::nlohmann_json
+                     PRIVATE sketchmo_projection sketchmo_file_io)
 sketchmo_add_program(sketchmo-query SOURCES sketchmo_query_main.cc
-                     LIBS sketchmo_query_json CLI11::CLI11)
+                     LIBS sketchmo_query_json sketchmo_pose_query CLI11::CLI11)

@@ -128,6 +128,9 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
   }
   const json id = query.is_object() && query.contains("id") ? query["id"] : json(nullptr);
   if (!query.is_object()) return Refuse(id, "a query must be a JSON object").dump();
+  // A query by example may give its one posture as "pose" in place of "sketches".
+  if (!query.contains("sketches") && query.contains("pose"))
+    query["sketches"] = json::array({json{{"pose", query["pose"]}}});
   if (!query.contains("sketches") || !query["sketches"].is_array() || query["sketches"].empty())
     return Refuse(id, "\"sketches\" must be a non-empty array").dump();
   const json& sketches = query["sketches"];
@@ -139,7 +142,12 @@ std::string AnswerLine(Engine& engine, const std::string& line, int line_number,
   for (std::size_t i = 0; i < sketches.size(); ++i) {
     Posture2D posture;
     std::string why;
-    if (!SketchToPosture(sketches[i], &posture, &why))
+    const bool by_example = sketches[i].is_object() && sketches[i].contains("pose");
+    if (by_example && !options.read_pose)
+      return Refuse(id, "sketch " + std::to_string(i + 1) + ": \"pose\" is not available here")
+          .dump();
+    if (by_example ? !options.read_pose(sketches[i]["pose"], &posture, &why)
+                   : !SketchToPosture(sketches[i], &posture, &why))
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + why).dump();
     if (engine.PrepareQuery(posture, &prepared[i]) != QueryStatus::kOk)
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " +

@@ -3,6 +3,7 @@
 // by the command and the kiosk's tests.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,6 +16,10 @@ struct Options {
   int top_k = 4;
   bool several_per_motion = false;
   bool brute_force = false;
+  // Reads a sketch's "pose" object (a frame of a motion file, QUERY.md) into a posture; unset:
+  // such sketches are refused. sketchmo-query sets it to a PoseReader (pose_query.h).
+  std::function<bool(const nlohmann::ordered_json& pose, Posture2D* out, std::string* error)>
+      read_pose;
 };
 
 // Answers one query line (line_number is for error messages). Never throws.

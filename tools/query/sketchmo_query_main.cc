@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "core/bundle/bundle.h"
 #include "core/retrieval/retrieval.h"
 #include "core/sketch/sketch.h"
+#include "tools/query/pose_query.h"
 #include "tools/query/query_json.h"
 
 int main(int argc, char** argv) {
@@ -26,7 +28,31 @@ int main(int argc, char** argv) {
   app.add_flag("--several-per-motion", options.several_per_motion,
                "allow several candidates from one motion");
   app.add_flag("--brute-force", options.brute_force, "scan every point (reference search)");
+  sketchmo::query::PoseFiles pose_files;
+  std::string example_file;
+  std::vector<int> example_frames;
+  double example_azimuth = 0, example_elevation = 0;
+  app.add_option("--root", pose_files.root, "folder that \"pose\" file names are relative to")
+      ->default_val(".");
+  app.add_flag("--allow-outside-root", pose_files.allow_outside_root,
+               "accept absolute \"pose\" files and names resolving outside --root");
+  auto* example = app.add_option("--example", example_file,
+                                 "answer one sequence query made of frames of this motion file "
+                                 "(under --root) instead of reading queries");
+  app.add_option("--example-frames", example_frames, "the frames of --example, e.g. 40,120,200")
+      ->delimiter(',')->needs(example);
+  app.add_option("--example-azimuth-deg", example_azimuth, "view azimuth of --example")
+      ->default_val(0.0)->needs(example);
+  app.add_option("--example-elevation-deg", example_elevation, "view elevation of --example")
+      ->default_val(0.0)->needs(example);
   CLI11_PARSE(app, argc, argv);
+  if (!example_file.empty() && (example_frames.empty() || example_frames.size() > 8)) {
+    std::fprintf(stderr, "sketchmo-query: --example needs --example-frames with 1 to 8 frames\n");
+    return 2;
+  }
+  auto reader = std::make_shared<sketchmo::query::PoseReader>(pose_files);
+  options.read_pose = [reader](const nlohmann::ordered_json& pose, sketchmo::Posture2D* out,
+                               std::string* error) { return reader->Read(pose, out, error); };
 
   sketchmo::Bundle bundle;
   const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle);
@@ -39,6 +65,16 @@ int main(int argc, char** argv) {
   if (!engine.Init(&bundle, &error)) {
     std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), error.c_str());
     return 1;
+  }
+  if (!example_file.empty()) {
+    nlohmann::ordered_json query = {{"id", "example"}, {"sketches", nlohmann::ordered_json::array()}};
+    for (int frame : example_frames)
+      query["sketches"].push_back({{"pose", {{"file", example_file},
+                                             {"frame", frame},
+                                             {"azimuth_deg", example_azimuth},
+                                             {"elevation_deg", example_elevation}}}});
+    std::cout << sketchmo::query::AnswerLine(engine, query.dump(), 1, options) << '\n';
+    return 0;
   }
   std::ifstream file;
   if (!in_path.empty()) {
