@@ -54,8 +54,10 @@ ToolRun Export(const std::string& args) {
   fs::create_directories(kTmp);
   const std::string err_file =
       kTmp + "/stderr." + std::to_string(::getpid()) + "." + std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(SKETCHMO_EXPORT_TOOL) + " --bundle " SKETCHMO_TEST_BUNDLE
-                          " --source-dir " + kAssets + " " + args + " 2>" + err_file;
+  const std::string source_dir =
+      args.find("--source-dir") == std::string::npos ? " --source-dir " + kAssets : "";
+  const std::string cmd = std::string(SKETCHMO_EXPORT_TOOL) + " --bundle " SKETCHMO_TEST_BUNDLE +
+                          source_dir + " " + args + " 2>" + err_file;
   ToolRun r;
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -95,28 +97,36 @@ TEST_P(SourceSkeleton, ReimportsWithTheSourcePositions) {
   fs::create_directories(kTmp + "/source");
   const ToolRun run = Export("--motion " + c.motion + " --from 1.0 --to 2.0 --handles 0.25 --out " + out);
   ASSERT_EQ(run.status, 0) << run.err;
-  Result<mocap::RawMotion> source = mocap::ImportMotionFile(kAssets + "/bvh/" + c.file, 0.0);
+  Result<mocap::RawMotion> source = mocap::ImportMotionFile(kAssets + "/" + c.file, 0.0);
   Result<mocap::RawMotion> cut = mocap::ImportMotionFile(out, 0.0);
   ASSERT_TRUE(source.ok()) << source.error;
   ASSERT_TRUE(cut.ok()) << cut.error;
   EXPECT_EQ(cut.value->format, c.format);
-  EXPECT_EQ(cut.value->file_fps, source.value->file_fps);
+  // A BVH source's Frame Time line is copied; an AMC has none, its rate (the index's) is written.
+  EXPECT_NEAR(cut.value->file_fps,
+              source.value->format == "amc" ? m.source_fps : source.value->file_fps, 1e-6);
   const int first = static_cast<int>(std::lround(0.75 * m.source_fps));
   const int last = static_cast<int>(std::lround(2.25 * m.source_fps));
   ASSERT_EQ(static_cast<int>(cut.value->frames.size()), last - first + 1);
   double worst = 0;
   for (int k = 0; k <= last - first; ++k)
     worst = std::max(worst, MaxJointDistance(cut.value->frames[k], source.value->frames[first + k]));
+  std::printf("%s: worst joint distance %.3g m over %d frames\n", c.motion.c_str(), worst,
+              last - first + 1);
   EXPECT_LT(worst, 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryBvhConvention, SourceSkeleton,
-    ::testing::Values(SourceCase{"49_02", "49_02.bvh.gz", "bvh-motionbuilder"},
-                      SourceCase{"131_01", "131_01.bvh.gz", "bvh-3dsmax"},
-                      SourceCase{"10_01", "10_01.bvh.gz", "bvh-daz"},
-                      SourceCase{"16_01", "16_01.bvh.gz", "bvh-asfnames"}),
-    [](const auto& info) { return info.param.format.substr(4); });
+    ::testing::Values(SourceCase{"49_02", "bvh/49_02.bvh.gz", "bvh-motionbuilder"},
+                      SourceCase{"131_01", "bvh/131_01.bvh.gz", "bvh-3dsmax"},
+                      SourceCase{"10_01", "bvh/10_01.bvh.gz", "bvh-daz"},
+                      SourceCase{"16_01", "bvh/16_01.bvh.gz", "bvh-asfnames"},
+                      // ASF/AMC: written on the ASF's bones, read back by the asfnames rules.
+                      SourceCase{"02_01", "amc/02_01.amc.gz", "bvh-asfnames"},
+                      SourceCase{"05_13", "amc/05_13.amc.gz", "bvh-asfnames"},
+                      SourceCase{"11_01", "amc/11_01.amc.gz", "bvh-asfnames"}),
+    [](const auto& info) { return info.param.format.substr(4) + "_" + info.param.motion; });
 
 // The stick skeleton: the bundle's playback frames (30 fps). For a 120 fps source every 4th
 // source frame is a playback frame exactly, so the re-import is compared with the source.
@@ -174,10 +184,10 @@ TEST(Errors, NameTheProblem) {
   ToolRun r = Export("--motion 99_99 --out " + out);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("test.sketchmo: no motion 99_99"), std::string::npos) << r.err;
-  r = Export("--motion 02_01 --out " + out);
+  r = Export("--motion 02_01 --source-dir " + kTmp + " --out " + out);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("motion 02_01 comes from amc: only BVH sources export on their own "
-                       "skeleton so far; use --skeleton stick"),
+  EXPECT_NE(r.err.find("motion 02_01: source file 02_01.amc.gz not found (looked for " + kTmp +
+                       "/02_01.amc.gz, " + kTmp + "/amc/02_01.amc.gz)"),
             std::string::npos)
       << r.err;
   r = Export("--motion 49_02 --from 500 --to 600 --out " + out);

@@ -12,6 +12,7 @@
 
 #include "core/bundle/bundle.h"
 #include "formats/file_io/file_io.h"
+#include "tools/export/amc_to_bvh.h"
 #include "tools/export/clip_export.h"
 
 namespace {
@@ -112,18 +113,26 @@ int main(int argc, char** argv) {
     if (!range.ok()) return Fail("motion " + m.name + ": " + range.error);
     bvh = ex::StickBvh(ex::PlaybackFrames(bundle, motion, *range.value), m.playback_fps);
   } else {
-    if (m.source_format.rfind("bvh", 0) != 0)
-      return Fail("motion " + m.name + " comes from " + m.source_format +
-                  ": only BVH sources export on their own skeleton so far; use --skeleton stick");
     const auto range = ex::FramesOfSpan(span, m.source_fps, m.source_frames);
     if (!range.ok()) return Fail("motion " + m.name + ": " + range.error);
     const auto path = ex::FindSourceFile(source_dir, m);
     if (!path.ok()) return Fail(path.error);
     const auto text = ex::ReadMotionText(*path.value);
     if (!text.ok()) return Fail(text.error);
-    auto cut = ex::CutBvhText(*text.value, *path.value, m.source_frame_offset, *range.value);
-    if (!cut.ok()) return Fail(cut.error);
-    bvh = std::move(*cut.value);
+    if (m.source_format == "amc") {
+      const auto asf_path = ex::FindAsfFor(*path.value);
+      if (!asf_path.ok()) return Fail(asf_path.error);
+      const auto asf = ex::ReadMotionText(*asf_path.value);
+      if (!asf.ok()) return Fail(asf.error);
+      auto cut = ex::AmcToBvh(*asf.value, *asf_path.value, *text.value, *path.value, *range.value,
+                              m.source_fps);
+      if (!cut.ok()) return Fail(cut.error);
+      bvh = std::move(*cut.value);
+    } else {
+      auto cut = ex::CutBvhText(*text.value, *path.value, m.source_frame_offset, *range.value);
+      if (!cut.ok()) return Fail(cut.error);
+      bvh = std::move(*cut.value);
+    }
   }
   const sketchmo::Status written = sketchmo::file_io::WriteFileAtomically(out_path, bvh, sketchmo::file_io::kModeShared);
   if (!written.ok()) return Fail(written.error);
