@@ -35,3 +35,8 @@ add_test(NAME query_command_example_refuses_an_escape
 set_tests_properties(query_command_example_refuses_an_escape PROPERTIES
   FIXTURES_REQUIRED test_bundle
   PASS_REGULAR_EXPRESSION "\"ok\":false,\"error\":\"sketch 1: pose: \\.\\./amc/02_01\\.amc\\.gz: resolves outside --root")
+add_test(NAME query_command_example_needs_frames
+         COMMAND sketchmo-query --bundle ${CMAKE_BINARY_DIR}/tests/builder/test.sketchmo
+                 --example bvh/49_02.bvh.gz)
+set_tests_properties(query_command_example_needs_frames PROPERTIES
+  PASS_REGULAR_EXPRESSION "--example needs --example-frames with 1 to 8 frames")
