@@ -197,8 +197,15 @@ bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::
 
 namespace {
 
-json AnswerQuery(Engine& engine, const json& query, const json& id, const Options& options) {
-  if (!query.is_object()) return Refuse(id, "a query must be a JSON object");
+json AnswerQuery(Engine& engine, const json& given, const json& id, const Options& options) {
+  if (!given.is_object()) return Refuse(id, "a query must be a JSON object");
+  // A query by example may give its one posture as "pose" in place of "sketches".
+  json by_example;
+  if (!given.contains("sketches") && given.contains("pose")) {
+    by_example = given;
+    by_example["sketches"] = json::array({json{{"pose", given["pose"]}}});
+  }
+  const json& query = by_example.is_null() ? given : by_example;
   if (!query.contains("sketches") || !query["sketches"].is_array() || query["sketches"].empty())
     return Refuse(id, "\"sketches\" must be a non-empty array");
   const json& sketches = query["sketches"];
@@ -210,7 +217,11 @@ json AnswerQuery(Engine& engine, const json& query, const json& id, const Option
   for (std::size_t i = 0; i < sketches.size(); ++i) {
     Posture2D posture;
     std::string why;
-    if (!SketchToPosture(sketches[i], &posture, &why, options.limits))
+    const bool from_file = sketches[i].is_object() && sketches[i].contains("pose");
+    if (from_file && !options.read_pose)
+      return Refuse(id, "sketch " + std::to_string(i + 1) + ": \"pose\" is not available here");
+    if (from_file ? !options.read_pose(sketches[i]["pose"], &posture, &why)
+                  : !SketchToPosture(sketches[i], &posture, &why, options.limits))
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + why);
     if (engine.PrepareQuery(posture, &prepared[i]) != QueryStatus::kOk)
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " +

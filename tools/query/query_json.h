@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -29,6 +30,10 @@ struct Options {
   bool several_per_motion = false;
   bool brute_force = false;
   Limits limits;
+  // Reads a sketch's "pose" object (a frame of a motion file, QUERY.md) into a posture; unset:
+  // such sketches are refused. sketchmo-query sets it to a PoseReader (pose_query.h).
+  std::function<bool(const nlohmann::ordered_json& pose, Posture2D* out, std::string* error)>
+      read_pose;
 };
 
 // Answers one query line (line_number is for error messages). Never throws: any failure is

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/bundle/bundle.h"
@@ -16,6 +18,7 @@
 #include "core/sketch/sketch.h"
 #include "formats/file_io/file_io.h"
 #include "tools/query/line_reader.h"
+#include "tools/query/pose_query.h"
 #include "tools/query/query_json.h"
 
 namespace {
@@ -78,6 +81,23 @@ int main(int argc, char** argv) {
                  "most points in one stroke (the labeller refuses more anyway)")
       ->check(CLI::Range(1, sketchmo::kMaxStrokeInputPoints))
       ->capture_default_str();
+  sketchmo::query::PoseFiles pose_files;
+  std::string example_file;
+  std::vector<int> example_frames;
+  double example_azimuth = 0, example_elevation = 0;
+  app.add_option("--root", pose_files.root, "folder that \"pose\" file names are relative to")
+      ->default_val(".");
+  app.add_flag("--allow-outside-root", pose_files.allow_outside_root,
+               "accept absolute \"pose\" files and names resolving outside --root");
+  auto* example = app.add_option("--example", example_file,
+                                 "answer one sequence query made of frames of this motion file "
+                                 "(under --root) instead of reading queries");
+  app.add_option("--example-frames", example_frames, "the frames of --example, e.g. 40,120,200")
+      ->delimiter(',')->needs(example);
+  app.add_option("--example-azimuth-deg", example_azimuth, "view azimuth of --example")
+      ->default_val(0.0)->needs(example);
+  app.add_option("--example-elevation-deg", example_elevation, "view elevation of --example")
+      ->default_val(0.0)->needs(example);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -85,6 +105,13 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   load_options.verify_content_hash = !no_hash_check;
+  if (!example_file.empty() && (example_frames.empty() || example_frames.size() > 8)) {
+    std::fprintf(stderr, "sketchmo-query: --example needs --example-frames with 1 to 8 frames\n");
+    return 2;
+  }
+  auto pose_reader = std::make_shared<sketchmo::query::PoseReader>(pose_files);
+  options.read_pose = [pose_reader](const nlohmann::ordered_json& pose, sketchmo::Posture2D* out,
+                               std::string* error) { return pose_reader->Read(pose, out, error); };
 
   // Input first: a refused --in is reported without waiting for the bundle to load.
   int fd = STDIN_FILENO;
@@ -107,6 +134,16 @@ int main(int argc, char** argv) {
   if (!engine.Init(&bundle, &error)) {
     std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), error.c_str());
     return 1;
+  }
+  if (!example_file.empty()) {
+    nlohmann::ordered_json query = {{"id", "example"}, {"sketches", nlohmann::ordered_json::array()}};
+    for (int frame : example_frames)
+      query["sketches"].push_back({{"pose", {{"file", example_file},
+                                             {"frame", frame},
+                                             {"azimuth_deg", example_azimuth},
+                                             {"elevation_deg", example_elevation}}}});
+    std::cout << sketchmo::query::AnswerLine(engine, query.dump(), 1, options) << '\n';
+    return 0;
   }
   sketchmo::query::LineReader reader(fd, limits.max_line_bytes);
   std::string line;
