@@ -202,7 +202,7 @@ Result<std::string> ReadMotionText(const std::string& path) {
   if (!regular.ok()) return Result<std::string>::Fail(regular.error);
   std::string text;
   mocap::ImportError error;
-  if (!mocap::detail::ReadWholeFile(path, &text, &error))
+  if (!mocap::detail::ReadWholeFile(path, mocap::ImportLimits{}, &text, &error))
     return Result<std::string>::Fail(error.ToString());
   return Result<std::string>::Ok(std::move(text));
 }
