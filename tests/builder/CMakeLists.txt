@@ -22,12 +22,14 @@ add_test(NAME builder_make_cmu_layout_bundle
          COMMAND sketchmo-build ${SKETCHMO_SOURCE_DIR}/tests/data/cmu_layout/allasfamc
                  ${SKETCHMO_SOURCE_DIR}/tests/data/cmu_layout/bvh
                  --out ${SKETCHMO_CMU_LAYOUT_BUNDLE} -q)
-set_tests_properties(builder_make_cmu_layout_bundle PROPERTIES FIXTURES_SETUP cmu_layout)
+# A second setup of the test_bundle fixture: a list value ("a;b") does not survive
+# gtest_discover_tests' PROPERTIES, so the tests below require the one fixture name.
+set_tests_properties(builder_make_cmu_layout_bundle PROPERTIES FIXTURES_SETUP test_bundle)
 
 sketchmo_add_test(builder_bundle_test SOURCES bundle_test.cc
                   LIBS sketchmo_builder sketchmo_bundle sketchmo_mocap sketchmo_projection
                        sketchmo_retrieval sketchmo_query_json SQLite::SQLite3
-                  PROPERTIES FIXTURES_REQUIRED "test_bundle;cmu_layout")
+                  PROPERTIES FIXTURES_REQUIRED test_bundle)
 target_compile_definitions(builder_bundle_test PRIVATE
                            SKETCHMO_CMU_LAYOUT_BUNDLE="${SKETCHMO_CMU_LAYOUT_BUNDLE}"
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}"
