@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
 #include "formats/pen_session/yaml_subset.h"
@@ -139,7 +141,9 @@ TEST(PenSessionEvemu, MalformedFilesNameTheFileAndLine) {
 
 // Every fixture survives write -> read unchanged, and writing again gives the same text.
 TEST(PenSessionEvemu, RoundTripKeepsEveryEventAndTheDescription) {
-  const fs::path out_dir = fs::temp_directory_path() / "sketchmo_pen_roundtrip";
+  // Per process: two trees (or two checkouts) may run this test at the same time.
+  const fs::path out_dir =
+      fs::temp_directory_path() / ("sketchmo_pen_roundtrip_" + std::to_string(::getpid()));
   fs::create_directories(out_dir);
   int files = 0;
   for (const char* sub : {"", "touch-fallback"}) {
