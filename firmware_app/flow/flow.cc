@@ -22,15 +22,7 @@ bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retri
     *error = "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0, a retriever)";
     return false;
   }
-  config_ = config;
-  bundle_ = bundle && !bundle->motions.empty() ? bundle : nullptr;
-  retriever_ = retriever;
-  outcomes_.clear();
-  timeouts_ = 0;
-  ignored_taps_ = 0;
-  started_ = false;
-  connected_ = true;
-  ResetToAttract(0);
+  Start(config, bundle && !bundle->motions.empty() ? bundle : nullptr, retriever);
   ready_ = true;
   return true;
 }
@@ -42,18 +34,22 @@ bool Flow::InitOutOfOrder(const FlowConfig& config, const std::string& staff_not
     *error = "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0)";
     return false;
   }
+  Start(config, nullptr, nullptr);
+  Enter(Screen::kOutOfOrder, 0);
+  message_ = staff_note;
+  return true;  // ready_ stays false: nothing a visitor does reaches the missing engine
+}
+
+void Flow::Start(const FlowConfig& config, const Bundle* bundle, Retriever* retriever) {
   config_ = config;
-  bundle_ = nullptr;
-  retriever_ = nullptr;
+  bundle_ = bundle;
+  retriever_ = retriever;
   outcomes_.clear();
   timeouts_ = 0;
   ignored_taps_ = 0;
   started_ = false;
   connected_ = true;
   ResetToAttract(0);
-  Enter(Screen::kOutOfOrder, 0);
-  message_ = staff_note;
-  return true;  // ready_ stays false: nothing a visitor does reaches the missing engine
 }
 
 void Flow::Enter(Screen s, std::int64_t time_us) {

@@ -195,6 +195,8 @@ class Flow {
   void ScrubTo(double fraction);
 
  private:
+  // What both Init()s share: the configuration, the engine (or none) and a fresh attract screen.
+  void Start(const FlowConfig& config, const Bundle* bundle, Retriever* retriever);
   void Enter(Screen s, std::int64_t time_us);
   void Activity(std::int64_t time_us);
   void ResetToAttract(std::int64_t time_us);
