@@ -230,10 +230,11 @@ struct ScanState {
       const std::size_t i = row - first_row;
       for (std::size_t q = 0; q < queries.size(); ++q) {
         if (L[q][i] >= threshold) continue;
+        sink->SetQuery(static_cast<int>(q));
+        const float limit = sink->WorstDistSqFor(order[row]);
         const float d2 = PartialDistSq(queries[q], head + row * kHead, rows + row * dims, dims,
-                                       worst);
-        if (d2 < worst) {
-          sink->SetQuery(static_cast<int>(q));
+                                       limit);
+        if (d2 < limit) {
           sink->Add(d2, order[row]);
           UpdateWorst();
         }

@@ -439,7 +439,7 @@ class RadiusSink final : public ResultSink {
     // record says whether the point is new to them, or already there at least as near.
     const float seen = d2_[point];
     if (d2 >= seen) return;
-    nearest_.Add(d2, point, seen == kInf);
+    nearest_.Add(d2, point);
     if (d2 > Limit()) return;
     if (seen == kInf) found_[(*count_)++] = point;
     d2_[point] = d2;
