@@ -3,7 +3,8 @@
 #   cmake -DROOT=DIR -P cmake/check_includes.cmake
 # scans the C++ sources under DIR's floors and fails, naming file and line, on
 # - a project include ("floor/...") of a floor the file's own floor may not stand on;
-# - SDL or libevdev outside firmware_app/ (the core and the tools never touch the front end).
+# - SDL or libevdev outside firmware_app/ (the core and the tools never touch the front end);
+# - systemd (sd_notify) outside firmware_app/service/ (headless runs and tests need no systemd).
 cmake_minimum_required(VERSION 3.25)
 if(NOT DEFINED ROOT)
   message(FATAL_ERROR "check_includes: pass -DROOT=<repository root>")
@@ -34,6 +35,11 @@ foreach(_floor IN LISTS _floors)
       if(NOT _floor STREQUAL "firmware_app" AND _inc MATCHES "^(SDL2?/|SDL\\.h|libevdev)")
         message(SEND_ERROR "${_file}:${_n}: includes ${_inc}: only firmware_app/ may use SDL "
                            "or libevdev")
+        math(EXPR _violations "${_violations} + 1")
+      endif()
+      if(NOT _file MATCHES "^firmware_app/service/" AND _inc MATCHES "^systemd/")
+        message(SEND_ERROR "${_file}:${_n}: includes ${_inc}: only firmware_app/service/ may "
+                           "use libsystemd")
         math(EXPR _violations "${_violations} + 1")
       endif()
     endforeach()
