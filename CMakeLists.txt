@@ -48,6 +48,9 @@ find_package(SDL2 REQUIRED)
 find_package(SDL2_ttf REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEVDEV REQUIRED IMPORTED_TARGET libevdev)
+# sd_notify for the kiosk's systemd unit (Type=notify, WatchdogSec); optional for a plain build,
+# used by the Debian package (cmake/SketchmoPackage.cmake).
+pkg_check_modules(LIBSYSTEMD IMPORTED_TARGET libsystemd)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_package(Threads REQUIRED)
 if(SKETCHMO_BENCHMARKS)

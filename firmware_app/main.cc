@@ -24,7 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--replay", o.replay, "recorded session: evemu text or libinput record YAML");
   app.add_option("--screenshot", o.screenshot, "write the final frame as PNG");
   app.add_option("--report", o.report, "write the session report as JSON (REPORT.md)");
-  app.add_option("--record-dir", o.record_dir, "record each visitor session (evemu) here");
+  app.add_option("--record-dir", o.record_dir,
+                 "record each visitor session (evemu) here: the evdev device's events only "
+                 "(pen tablet or touch screen); SDL mouse and touch input is not recorded");
   app.add_flag("--allow-exit", o.allow_exit, "let the operator quit: Ctrl+Alt+Shift+Q");
   app.add_option("--device", o.device,
                  "pen device /dev/input/eventN (default: find by capability)");

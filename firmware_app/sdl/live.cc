@@ -14,11 +14,13 @@
 #include <memory>
 
 #include "firmware_app/app/frame.h"
+#include "firmware_app/app/heartbeat.h"
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/app/report.h"
 #include "firmware_app/evdev/evdev_source.h"
 #include "firmware_app/pen/pen_input.h"
+#include "firmware_app/service/notify.h"
 #include "firmware_app/sdl/presenter.h"
 #include "firmware_app/sdl/ttf_text.h"
 #include "formats/file_io/file_io.h"
@@ -115,7 +117,8 @@ struct SdlSession {
 // in reverse order of declaration, so the pen stops before the engine and SDL stops last.
 class LiveKiosk {
  public:
-  explicit LiveKiosk(const KioskOptions& options) : o_(options), start_us_(MonotonicUs()) {}
+  explicit LiveKiosk(const KioskOptions& options)
+      : o_(options), start_us_(MonotonicUs()), heartbeat_(ServiceWatchdogUs(), NotifyService) {}
   LiveKiosk(const LiveKiosk&) = delete;
   LiveKiosk& operator=(const LiveKiosk&) = delete;
 
@@ -141,6 +144,8 @@ class LiveKiosk {
   SdlSession sdl_;
   KioskOptions o_;  // width/height become the presenter's canvas
   const std::int64_t start_us_;
+  // READY=1 on the first frame, WATCHDOG=1 from the loop (systemd's Type=notify, WatchdogSec).
+  Heartbeat heartbeat_;
   std::unique_ptr<Presenter> presenter_;
   std::unique_ptr<KioskCore> core_;
   Flow* flow_ = nullptr;
@@ -182,6 +187,10 @@ bool LiveKiosk::StartVideo() {
   }
   std::fprintf(stderr, "sketchmo-kiosk: video driver %s, canvas %dx%d\n", presenter_->driver(),
                o_.width, o_.height);
+  if (heartbeat_.ping_interval_us() > 0) {
+    std::fprintf(stderr, "sketchmo-kiosk: systemd watchdog: WATCHDOG=1 every %.1f s\n",
+                 heartbeat_.ping_interval_us() * 1e-6);
+  }
   return true;
 }
 
@@ -214,6 +223,13 @@ void LiveKiosk::StartPen() {
     if (Status made = file_io::EnsureDirectory(o_.record_dir); !made.ok()) {
       std::fprintf(stderr, "sketchmo-kiosk: --record-dir: %s\n", made.error.c_str());
     }
+    // Only the evdev device's raw events can be replayed (evemu); SDL's mouse and touch events
+    // reach the flow as pointer calls, with no kernel device to describe them.
+    std::fprintf(stderr,
+                 "sketchmo-kiosk: --record-dir %s: records the evdev device's sessions only (the "
+                 "pen tablet or touch screen opened by --device or found); mouse and touch "
+                 "input through SDL is not recorded\n",
+                 o_.record_dir.c_str());
   }
   pen_ = std::make_unique<PenPipeline>();
   EvdevSource::Callbacks cb;
@@ -367,6 +383,7 @@ void LiveKiosk::Loop() {
     last_screen = flow_->screen();
     RenderFrame(*flow_, &ttf_, &text_, frame_.get());
     presenter_->Present(frame_->data(), frame_->canvas().stride_bytes);
+    heartbeat_.FrameShown(MonotonicUs());
     // Said as soon as it is shown, so a start slower than --run-for still reports it.
     if (first_frame) {
       first_frame = false;
@@ -408,6 +425,7 @@ bool LiveKiosk::WriteReport() {
 
 // Returns false when an output asked for could not be written.
 bool LiveKiosk::Stop() {
+  heartbeat_.Stopping();
   SaveIfRecording();
   bool ok = true;
   std::string error;

@@ -174,3 +174,15 @@ add_test(NAME kiosk_live_report_unwritable_fails
                  --device /nonexistent/event99 --run-for 0.2 --report /nonexistent/dir/r.json)
 set_tests_properties(kiosk_live_report_unwritable_fails PROPERTIES FIXTURES_REQUIRED kiosk_bundle
   ENVIRONMENT "SDL_VIDEODRIVER=dummy" WILL_FAIL TRUE TIMEOUT 30)
+
+# The systemd heartbeat: the seam on a fake clock, the notifier on a socket of the test's, and
+# the live kiosk sending READY, WATCHDOG and STOPPING (firmware_app/service/notify.h).
+add_executable(kiosk_heartbeat_test heartbeat_test.cc)
+target_link_libraries(kiosk_heartbeat_test PRIVATE sketchmo_kiosk_app sketchmo_kiosk_service
+                      GTest::gtest_main sketchmo_warnings)
+target_include_directories(kiosk_heartbeat_test PRIVATE ${SKETCHMO_SOURCE_DIR})
+target_compile_definitions(kiosk_heartbeat_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}"
+                           KIOSK_BINARY="$<TARGET_FILE:sketchmo-kiosk>")
+add_dependencies(kiosk_heartbeat_test sketchmo-kiosk)
+gtest_discover_tests(kiosk_heartbeat_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 90)
