@@ -121,3 +121,9 @@ add_test(NAME inspect_reports_a_changed_bundle
                  sh ${SKETCHMO_TEST_BUNDLE} ${_changed} $<TARGET_FILE:sketchmo-inspect>)
 set_tests_properties(inspect_reports_a_changed_bundle PROPERTIES FIXTURES_REQUIRED test_bundle
   PASS_REGULAR_EXPRESSION "motions [0-9]+, key postures.*integrity_check: ok\ncontent_hash: [0-9a-f]+ \\(MISMATCH\\)")
+# The motion list, checked against the bundle's tables read independently with SQLite.
+add_test(NAME inspect_lists_the_motions
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/inspect_motions.py
+                 $<TARGET_FILE:sketchmo-inspect> ${SKETCHMO_TEST_BUNDLE})
+set_tests_properties(inspect_lists_the_motions PROPERTIES FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "inspect --motions: [0-9]+ motions as in the bundle")

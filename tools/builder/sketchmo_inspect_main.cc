@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // sketchmo-inspect BUNDLE: the bundle's summary, its selected dimensions, and SQLite's
 // integrity check plus our content hash check. Exit 1 when any check fails.
+// sketchmo-inspect --motions BUNDLE: the summary and the motion library, one line a motion.
 #include <sqlite3.h>
 
 #include <CLI/CLI.hpp>
@@ -10,8 +11,13 @@
 
 int main(int argc, char** argv) {
   std::string path;
+  bool motions = false;
   CLI::App app{"sketchmo-inspect: summary and checks of a posture bundle"};
   app.add_option("bundle", path, "bundle file")->required();
+  app.add_flag("--motions", motions,
+               "list the motions (id, seconds, key postures, source format, description) "
+               "instead of the selected dimensions and the checks; the reader's own checks "
+               "still apply");
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle b;
@@ -28,6 +34,17 @@ int main(int argc, char** argv) {
   for (const auto& [k, v] : b.meta) std::printf("  %-20s %s\n", k.c_str(), v.c_str());
   std::printf("motions %zu, key postures %zu, index points %zu, dims %d\n", b.motions.size(),
               b.keyposes.size(), b.point_count(), b.dims);
+  if (motions) {
+    // Seconds are the frames kept from the source at the source's rate (FORMAT.md).
+    std::printf("%-12s %9s %12s  %-18s %s\n", "id", "seconds", "key_postures", "format",
+                "description");
+    for (const sketchmo::BundleMotion& m : b.motions) {
+      std::printf("%-12s %9.2f %12d  %-18s %s\n", m.name.c_str(), m.source_frames / m.source_fps,
+                  m.keypose_count, m.source_format.c_str(),
+                  m.description.empty() ? "-" : m.description.c_str());
+    }
+    return 0;
+  }
   std::printf("selected dimensions (rank, dim, name, Laplacian Score):\n");
   for (int i = 0; i < b.dims; ++i)
     std::printf("  %3d %4d %-44s %.6g\n", i, b.selected_dims[i], b.selected_names[i].c_str(),
