@@ -12,6 +12,8 @@ option(SKETCHMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SKETCHMO_TSAN "Build with ThreadSanitizer (tools/check --tsan: the thread tests only)" OFF)
 option(SKETCHMO_FUZZ "Build the libFuzzer harnesses (clang; tools/check --fuzz)" OFF)
 option(SKETCHMO_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SKETCHMO_DEFAULT_BUNDLE
+       "Build the default bundle from assets/cmu with the build (tools/kiosk, the package)" ON)
 
 # Warnings for our own targets only (Debian's headers are included as SYSTEM).
 add_library(sketchmo_warnings INTERFACE)
@@ -73,3 +75,4 @@ if(SKETCHMO_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 sketchmo_check_floors()
+include(SketchmoPackage)

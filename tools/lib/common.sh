@@ -9,8 +9,11 @@ SKETCHMO_PACKAGES=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libnanoflann-dev libsqlite3-dev sqlite3 zlib1g-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
-  libsdl2-dev libsdl2-ttf-dev libevdev-dev fonts-dejavu-core
+  libsdl2-dev libsdl2-ttf-dev libevdev-dev fonts-dejavu-core libsystemd-dev
 )
+
+# tools/check --package only: what builds the .deb and checks it (tests/package/README.md).
+SKETCHMO_PACKAGE_PACKAGES=(dpkg-dev lintian)
 
 # tools/check --fuzz only: clang and its libFuzzer and sanitizer runtimes.
 SKETCHMO_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
@@ -45,20 +48,14 @@ sketchmo_build() {
   cmake --build "$dir" -- -j"$(nproc)"
 }
 
-# sketchmo_default_bundle BUILD_DIR: prints the path of the default bundle, building it first
-# when it is missing or stale. Stale = the shipped corpus or the builder binary changed since
-# it was built (a stamp beside the bundle holds their sha256 sums).
+# sketchmo_default_bundle BUILD_DIR: prints the path of the default bundle. The build makes it
+# from assets/cmu (target sketchmo_default_bundle, cmake/SketchmoPackage.cmake) whenever the
+# corpus or the builder changed, so it is never stale after sketchmo_build.
 sketchmo_default_bundle() {
-  local build=$1
-  local bundle="$build/default.sketchmo"
-  local builder="$build/tools/builder/sketchmo-build"
-  local stamp
-  stamp=$(cd "$SKETCHMO_ROOT" && sha256sum "$builder" $(find assets/cmu -type f | sort) |
-          sed "s|$build|BUILD|" | sha256sum | cut -d' ' -f1)
-  if [ ! -f "$bundle" ] || [ "$(cat "$bundle.stamp" 2>/dev/null)" != "$stamp" ]; then
-    echo "sketchmo: building the default bundle from assets/cmu" >&2
-    "$builder" "$SKETCHMO_ROOT/assets/cmu" --out "$bundle" --threads "$(nproc)" -q >&2
-    echo "$stamp" >"$bundle.stamp"
+  local bundle="$1/default.sketchmo"
+  if [ ! -f "$bundle" ]; then
+    echo "sketchmo: $bundle is missing: configure with -DSKETCHMO_DEFAULT_BUNDLE=ON" >&2
+    return 1
   fi
   echo "$bundle"
 }
