@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -156,26 +157,26 @@ TEST(ServiceNotify, ReadsTheWatchdogIntervalAndSendsToTheNotifySocket) {
 }
 
 #ifdef KIOSK_BINARY
-// The live kiosk as systemd runs it (Type=notify, WatchdogSec=0.4): READY once, a ping about
-// every 0.2 s while it runs, STOPPING at the end.
-TEST(ServiceNotify, LiveKioskSendsReadyWatchdogAndStopping) {
-  if (!ServiceNotifyBuiltIn()) GTEST_FAIL() << "built without libsystemd: no notify to test";
+// The messages the live kiosk (SDL dummy driver, no tablet) sends in `run_for` seconds on
+// `bundle`, as systemd would see them under WatchdogSec=0.4; `exit_status` gets its status.
+std::vector<std::string> LiveKioskMessages(const char* bundle, const char* run_for,
+                                           int* exit_status) {
+  std::vector<std::string> got;
   FakeNotifySocket sock;
-  ASSERT_TRUE(sock.bound()) << sock.path();
+  EXPECT_TRUE(sock.bound()) << sock.path();
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return got;
   if (pid == 0) {
     ::setenv("NOTIFY_SOCKET", sock.path().c_str(), 1);
     ::setenv("WATCHDOG_USEC", "400000", 1);
     ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
     ::setenv("SDL_VIDEODRIVER", "dummy", 1);
-    ::execl(KIOSK_BINARY, KIOSK_BINARY, "--bundle", KIOSK_TEST_BUNDLE, "--windowed", "--width",
-            "320", "--height", "200", "--device", "/nonexistent/event99", "--run-for", "2",
+    ::execl(KIOSK_BINARY, KIOSK_BINARY, "--bundle", bundle, "--windowed", "--width", "320",
+            "--height", "200", "--device", "/nonexistent/event99", "--run-for", run_for,
             "--quiet", static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::vector<std::string> got;
   int status = 0;
   while (::waitpid(pid, &status, WNOHANG) == 0) {
     sock.Drain(50, &got);
@@ -184,22 +185,47 @@ TEST(ServiceNotify, LiveKioskSendsReadyWatchdogAndStopping) {
     }
   }
   sock.Drain(100, &got);
-  ASSERT_TRUE(WIFEXITED(status)) << status;
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  *exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return got;
+}
+
+int Count(const std::vector<std::string>& got, const std::string& what) {
+  return static_cast<int>(std::count(got.begin(), got.end(), what));
+}
+
+// READY once, a ping about every 0.2 s while it runs, STOPPING at the end.
+TEST(ServiceNotify, LiveKioskSendsReadyWatchdogAndStopping) {
+  if (!ServiceNotifyBuiltIn()) GTEST_FAIL() << "built without libsystemd: no notify to test";
+  int status = -1;
+  const std::vector<std::string> got = LiveKioskMessages(KIOSK_TEST_BUNDLE, "2", &status);
+  EXPECT_EQ(status, 0);
   ASSERT_GE(got.size(), 3u);
   EXPECT_EQ(got.front(), "READY=1");
   EXPECT_EQ(got.back(), "STOPPING=1");
-  int readies = 0, pings = 0;
-  for (const std::string& m : got) {
-    readies += m == "READY=1";
-    pings += m == "WATCHDOG=1";
-  }
-  EXPECT_EQ(readies, 1);
+  EXPECT_EQ(Count(got, "READY=1"), 1);
+  const int pings = Count(got, "WATCHDOG=1");
   std::printf("live kiosk: %d WATCHDOG=1 of %zu messages\n", pings, got.size());
   // 2 s of frames at one ping per 0.2 s: about 10 (+1 with READY); a slow shared machine may
   // show fewer frames, never more pings than that.
   EXPECT_GE(pings, 5);
   EXPECT_LE(pings, 12);
+}
+
+// With no usable bundle the out-of-order screen is the kiosk's service: it is ready, and its
+// loop keeps the watchdog fed (so systemd does not restart it into the same error).
+TEST(ServiceNotify, OutOfOrderKioskIsReadyAndFedToo) {
+  if (!ServiceNotifyBuiltIn()) GTEST_FAIL() << "built without libsystemd: no notify to test";
+  const std::string missing = (std::filesystem::temp_directory_path() /
+                               ("sketchmo_no_bundle_" + std::to_string(::getpid())))
+                                  .string();
+  int status = -1;
+  const std::vector<std::string> got = LiveKioskMessages(missing.c_str(), "1.5", &status);
+  EXPECT_EQ(status, 0);
+  ASSERT_GE(got.size(), 3u);
+  EXPECT_EQ(got.front(), "READY=1");
+  EXPECT_EQ(got.back(), "STOPPING=1");
+  EXPECT_EQ(Count(got, "READY=1"), 1);
+  EXPECT_GE(Count(got, "WATCHDOG=1"), 4);
 }
 #endif
 
