@@ -24,9 +24,21 @@ endif()
 
 # The programs an operator or an animator runs; the evaluation and the session generator stay
 # developer tools in the build tree.
-install(TARGETS sketchmo-kiosk sketchmo-build sketchmo-inspect sketchmo-query sketchmo-export
-                sketchmo-mocap-dump
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(_programs sketchmo-kiosk sketchmo-build sketchmo-inspect sketchmo-query sketchmo-export
+              sketchmo-mocap-dump)
+install(TARGETS ${_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Their manual pages, made from their --help at build time (packaging/deb/help_to_man.sh).
+foreach(_program IN LISTS _programs)
+  set(_man ${CMAKE_BINARY_DIR}/packaging/man/${_program}.1.gz)
+  add_custom_command(OUTPUT ${_man}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/packaging/man
+                     COMMAND sh ${_pkg}/help_to_man.sh $<TARGET_FILE:${_program}>
+                             ${PROJECT_VERSION} ${_man}
+                     DEPENDS ${_program} ${_pkg}/help_to_man.sh VERBATIM)
+  list(APPEND _man_pages ${_man})
+endforeach()
+add_custom_target(sketchmo_man_pages ALL DEPENDS ${_man_pages})
+install(FILES ${_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 # The corpus the bundle is built from (to rebuild it, or export clips on their own skeleton),
 # and the demo session the headless kiosk replays.
 install(DIRECTORY ${SKETCHMO_SOURCE_DIR}/assets/cmu DESTINATION ${_share}

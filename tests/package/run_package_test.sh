@@ -49,7 +49,11 @@ step "install"
 "${sudo[@]}" apt-get install -y -qq --no-install-recommends "$deb" >"$build/apt.log" 2>&1 ||
   { cat "$build/apt.log"; exit 1; }
 check "installed" grep -q "install ok installed" <<<"$(dpkg-query -W -f='${Status}' sketchmo)"
-for p in "${programs[@]}"; do check "/usr/bin/$p" test -x "/usr/bin/$p"; done
+for p in "${programs[@]}"; do
+  check "/usr/bin/$p" test -x "/usr/bin/$p"
+  check "man page of $p" test -s "/usr/share/man/man1/$p.1.gz"
+done
+check "the kiosk's man page lists --record-dir" grep -q -- "--record-dir" <<<"$(zcat /usr/share/man/man1/sketchmo-kiosk.1.gz)"
 check "default bundle" test -s "$share/default.sketchmo"
 check "corpus" test -s "$share/cmu/index.csv"
 check "corpus motions" test "$(find "$share/cmu" -name '*.gz' | wc -l)" -eq 40
@@ -112,7 +116,10 @@ echo "lintian warnings: $(grep -c '^W:' <<<"$lint" || true)"
 
 step "remove"
 "${sudo[@]}" dpkg -r sketchmo >/dev/null
-for p in "${programs[@]}"; do check "removed /usr/bin/$p" test ! -e "/usr/bin/$p"; done
+for p in "${programs[@]}"; do
+  check "removed /usr/bin/$p" test ! -e "/usr/bin/$p"
+  check "removed the man page of $p" test ! -e "/usr/share/man/man1/$p.1.gz"
+done
 check "removed $share" test ! -e "$share"
 check "removed the unit" test ! -e "$unit"
 check "kept the conffile until purge" test -e /etc/sketchmo/kiosk.conf
