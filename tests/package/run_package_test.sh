@@ -106,6 +106,12 @@ check "inspect --motions lists 40 motions" \
   test "$(/usr/bin/sketchmo-inspect --motions "$share/default.sketchmo" | grep -c "^[0-9]*_[0-9]* ")" -eq 40
 rm -rf "$tmp"
 
+step "reinstall keeps an edited conffile"
+"${sudo[@]}" sed -i 's/^idle-timeout = 90$/idle-timeout = 123/' /etc/sketchmo/kiosk.conf
+"${sudo[@]}" dpkg -i "$deb" >"$build/reinstall.log" 2>&1 || { cat "$build/reinstall.log"; exit 1; }
+check "edited kiosk.conf kept" grep -qx "idle-timeout = 123" /etc/sketchmo/kiosk.conf
+check "still enabled for boot" test -L "$wants"
+
 step "lintian"
 # As root lintian says so and goes on; --fail-on error: warnings are listed, not fatal.
 lint=$(lintian --fail-on error --tag-display-limit 0 "$deb" 2>&1) && lint_rc=0 || lint_rc=$?
@@ -129,6 +135,8 @@ step "purge"
 check "purged /etc/sketchmo" test ! -e /etc/sketchmo
 check "purged the boot link" test ! -e "$wants"
 check "purged /var/lib/sketchmo" test ! -e /var/lib/sketchmo
+check "no deb-systemd-helper state left" \
+  test -z "$(ls /var/lib/systemd/deb-systemd-helper-enabled /var/lib/systemd/deb-systemd-helper-masked 2>/dev/null | grep sketchmo || true)"
 check "not known to dpkg" test -z "$(dpkg-query -W -f='${Status}' sketchmo 2>/dev/null | grep installed || true)"
 trap - EXIT
 
