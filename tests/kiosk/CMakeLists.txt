@@ -181,8 +181,13 @@ add_executable(kiosk_heartbeat_test heartbeat_test.cc)
 target_link_libraries(kiosk_heartbeat_test PRIVATE sketchmo_kiosk_app sketchmo_kiosk_service
                       GTest::gtest_main sketchmo_warnings)
 target_include_directories(kiosk_heartbeat_test PRIVATE ${SKETCHMO_SOURCE_DIR})
-target_compile_definitions(kiosk_heartbeat_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}"
-                           KIOSK_BINARY="$<TARGET_FILE:sketchmo-kiosk>")
+target_compile_definitions(kiosk_heartbeat_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+# The live runs need a kiosk that speaks sd_notify; without libsystemd they are not built (the
+# notifier test then checks that nothing is claimed or sent).
+if(LIBSYSTEMD_FOUND)
+  target_compile_definitions(kiosk_heartbeat_test PRIVATE
+                             KIOSK_BINARY="$<TARGET_FILE:sketchmo-kiosk>")
+endif()
 add_dependencies(kiosk_heartbeat_test sketchmo-kiosk)
 gtest_discover_tests(kiosk_heartbeat_test DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 90)
