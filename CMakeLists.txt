@@ -12,6 +12,8 @@ option(SKETCHMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SKETCHMO_TSAN "Build with ThreadSanitizer (tools/check --tsan: the thread tests only)" OFF)
 option(SKETCHMO_FUZZ "Build the libFuzzer harnesses (clang; tools/check --fuzz)" OFF)
 option(SKETCHMO_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SKETCHMO_DEFAULT_BUNDLE
+       "Build the default bundle from assets/cmu with the build (tools/kiosk, the package)" ON)
 
 # Warnings for our own targets only (Debian's headers are included as SYSTEM).
 add_library(sketchmo_warnings INTERFACE)
@@ -48,6 +50,9 @@ find_package(SDL2 REQUIRED)
 find_package(SDL2_ttf REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEVDEV REQUIRED IMPORTED_TARGET libevdev)
+# sd_notify for the kiosk's systemd unit (Type=notify, WatchdogSec); optional for a plain build,
+# used by the Debian package (cmake/SketchmoPackage.cmake).
+pkg_check_modules(LIBSYSTEMD IMPORTED_TARGET libsystemd)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_package(Threads REQUIRED)
 if(SKETCHMO_BENCHMARKS)
@@ -70,3 +75,4 @@ if(SKETCHMO_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 sketchmo_check_floors()
+include(SketchmoPackage)
