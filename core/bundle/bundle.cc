@@ -250,8 +250,10 @@ std::string ReadSelectedDims(sqlite3* db, Bundle* b, Fnv1a64* hash) {
 }
 
 // "motions id 3 (49_02)": the row a refusal names.
+// The name only when it is a valid one: a hostile name must not reach a terminal as it is.
 std::string MotionRow(std::int64_t id, const std::string& name) {
-  return "motions id " + std::to_string(id) + " (" + name + ")";
+  return "motions id " + std::to_string(id) +
+         (MotionNameProblem(name).empty() ? " (" + name + ")" : std::string());
 }
 
 // An integer column that must fit in [lo, hi]; "" or what is wrong, naming the field.
@@ -298,6 +300,8 @@ std::string ReadMotions(sqlite3* db, Bundle* b, Fnv1a64* hash) {
     if (id != static_cast<std::int64_t>(b->motions.size()))
       return "motions: ids are not consecutive from 0";
     m.name = st.Text(col::kName);
+    if (const std::string bad = MotionNameProblem(m.name); !bad.empty())
+      return MotionRow(id, m.name) + ": name " + bad;
     const std::int64_t subject = st.Int(col::kSubject), trial = st.Int(col::kTrial),
                        offset = st.Int(col::kSourceFrameOffset),
                        source_frames = st.Int(col::kSourceFrames),
@@ -489,6 +493,28 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
   if (!why.empty()) return Status::Fail(path + ": " + why);
   *out = std::move(b);
   return Status::Ok();
+}
+
+std::string MotionNameProblem(std::string_view name) {
+  if (name.empty()) return "is empty";
+  if (name.size() > kMaxMotionNameBytes)
+    return "is " + std::to_string(name.size()) + " bytes, over the limit of " +
+           std::to_string(kMaxMotionNameBytes);
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    if (c < 0x20 || c > 0x7e) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      return "has byte " + std::string(byte) + " at " + std::to_string(i) +
+             ", not printable ASCII (0x20 to 0x7e)";
+    }
+    if (c == ',' || c == '"' || c == '\\' || c == '/')
+      return "has '" + std::string(1, static_cast<char>(c)) + "' at " + std::to_string(i) +
+             " (a motion name has no , \" \\ or /)";
+  }
+  if (name.front() == '#' || name.front() == ' ') return "begins with '#' or a space";
+  if (name.back() == ' ') return "ends with a space";
+  return "";
 }
 
 }  // namespace sketchmo

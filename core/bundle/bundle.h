@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/descriptor/descriptor.h"
@@ -21,8 +22,8 @@ inline constexpr int kBundleFormatVersion = 1;
 inline constexpr int kPoseFloats = kJointCount * 3;
 
 struct BundleMotion {
-  std::string name;  // "49_02"
-  int subject = 0, trial = 0;
+  std::string name;  // the motion id: "49_02" for a CMU trial, else the file's stem ("walk")
+  int subject = 0, trial = 0;  // CMU's numbers; -1 for a motion that is not a CMU trial
   std::string description, categories, source_file, source_format;
   double source_fps = 0;
   int source_frame_offset = 0, source_frames = 0;
@@ -71,6 +72,13 @@ struct Bundle {
 // Limits of what the reader accepts (FORMAT.md, "Validation at load").
 inline constexpr double kMaxBundleFrameRate = 10000;  // frames per second, source and playback
 inline constexpr double kMaxBundleCoordinate = 1e4;   // metres, any joint coordinate
+
+// Motion names (FORMAT.md "Motion names"): 1 to 64 bytes of printable ASCII, without
+// , " \ or /, not beginning with # or a space, not ending with a space. Safe as they are in
+// JSON, CSV fields, terminals, the kiosk's text and file names.
+inline constexpr std::size_t kMaxMotionNameBytes = 64;
+// Why `name` cannot name a motion ("is empty", "has byte 0x07 at 3, ..."), or "" when it can.
+std::string MotionNameProblem(std::string_view name);
 
 struct BundleLoadOptions {
   // Recompute the content hash and refuse the bundle when it differs from meta.content_hash.

@@ -11,8 +11,8 @@
 
 namespace sketchmo::exporter {
 
-// The subject's ASF for an AMC path, found as the importer finds it (tools/mocap/FORMATS.md):
-// <dir>/SS.asf, <dir>/SS.asf.gz, <dir>/../asf/SS.asf, <dir>/../asf/SS.asf.gz.
+// The ASF for an AMC path, found as the importer finds it (mocap::FindAsfForAmc,
+// tools/mocap/FORMATS.md "Files and names").
 Result<std::string> FindAsfFor(const std::string& amc_path);
 
 // AMC frames range.first .. range.last (0-based, file order) on the ASF's skeleton, at `fps`.

@@ -5,10 +5,10 @@
 #include <array>
 #include <numbers>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "core/skeleton/skeleton.h"
+#include "tools/mocap/asf.h"
 #include "tools/mocap/importers.h"
 #include "tools/mocap/rotation.h"
 #include "tools/mocap/text.h"
@@ -55,35 +55,7 @@ Eigen::Matrix3d EulerRotation(const std::array<int, 3>& order, const Eigen::Vect
          AxisRotation(order[0], radians[order[0]]);
 }
 
-struct AsfBone {
-  std::string name;
-  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
-  double length = 0;
-  Eigen::Vector3d axis_angles = Eigen::Vector3d::Zero();
-  std::array<int, 3> axis_order = {0, 1, 2};
-  Eigen::Matrix3d c = Eigen::Matrix3d::Identity(), c_inv = Eigen::Matrix3d::Identity();
-  std::vector<int> dofs;  // in the order AMC lists the values
-  int parent = -1;        // bone index; -1 = the root
-  int line = 0;
-  bool has_length = false, has_direction = false;
-};
-
-struct AsfSkeleton {
-  double metres_per_unit = AsfMetresPerUnit(0.45);
-  double angle_scale = kDegree;  // radians per file angle unit
-  std::vector<int> root_order;   // dofs of the AMC root line, e.g. TX TY TZ RX RY RZ
-  std::array<int, 3> root_axis_order = {0, 1, 2};
-  Eigen::Vector3d root_position = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d root_c = Eigen::Matrix3d::Identity(), root_c_inv = Eigen::Matrix3d::Identity();
-  std::vector<AsfBone> bones;
-  std::unordered_map<std::string, int> bone_index;  // name -> index in bones
-  std::vector<int> fk_order;                        // bones, parents before children
-};
-
-int FindBone(const AsfSkeleton& s, std::string_view name) {
-  const auto it = s.bone_index.find(std::string(name));
-  return it == s.bone_index.end() ? -1 : it->second;
-}
+int FindBone(const AsfSkeleton& s, std::string_view name) { return FindAsfBone(s, name); }
 
 class AsfParser {
  public:
@@ -354,7 +326,7 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
                std::string_view asf_text, const ImportOptions& options, RawMotion* out,
                ImportError* error) {
   AsfSkeleton skel;
-  if (!AsfParser(asf_path, asf_text, options.limits).Parse(&skel, error)) return false;
+  if (!ParseAsf(asf_path, asf_text, options.limits, &skel, error)) return false;
   for (const std::string& name : options.zero_length_bones) {
     const int b = FindBone(skel, name);
     if (b < 0) {
@@ -547,3 +519,18 @@ bool ImportAmc(const std::string& amc_path, std::string_view amc_text, const std
 }
 
 }  // namespace sketchmo::mocap::detail
+
+namespace sketchmo::mocap {
+
+int FindAsfBone(const AsfSkeleton& s, std::string_view name) {
+  const auto it = s.bone_index.find(std::string(name));
+  return it == s.bone_index.end() ? -1 : it->second;
+}
+
+bool ParseAsf(const std::string& path, std::string_view text, const ImportLimits& limits,
+              AsfSkeleton* out, ImportError* error) {
+  *out = AsfSkeleton{};
+  return detail::AsfParser(path, text, limits).Parse(out, error);
+}
+
+}  // namespace sketchmo::mocap

@@ -4,10 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 
+#include "core/bundle/bundle.h"
 #include "core/skeleton/skeleton.h"
+#include "tools/mocap/asf.h"
 #include "tools/mocap/importers.h"
 #include "tools/mocap/text.h"
 
@@ -58,7 +62,85 @@ bool ParseStem(const std::string& stem, int* subject, int* trial, std::string* s
          ParseInt(std::string_view(stem).substr(us + 1), trial) && *subject >= 0 && *trial >= 0;
 }
 
+// True for a regular file (or a link to one): a folder or a FIFO named x.asf is no skeleton.
+bool IsRegularFile(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+bool IsAsfName(std::string name) {
+  for (char& c : name) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return (EndsWith(name, ".asf") && name.size() > 4) ||
+         (EndsWith(name, ".asf.gz") && name.size() > 7);
+}
+
 }  // namespace
+
+MotionName MotionNameOf(const std::string& path) {
+  const PathParts parts = SplitPath(path);
+  MotionName n;
+  std::string subject_text;
+  if (ParseStem(parts.stem, &n.subject, &n.trial, &subject_text)) {
+    n.id = Pad2(n.subject) + "_" + Pad2(n.trial);
+  } else {
+    n.subject = n.trial = -1;
+    n.id = parts.stem;
+  }
+  return n;
+}
+
+bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportError* error) {
+  const PathParts parts = SplitPath(amc_path);
+  int subject = 0, trial = 0;
+  std::string subject_text;
+  if (ParseStem(parts.stem, &subject, &trial, &subject_text)) {
+    // CMU: the subject's skeleton, beside the AMC or in the asf folder of CMU's layout.
+    const std::string candidates[] = {parts.dir + "/" + subject_text + ".asf",
+                                      parts.dir + "/" + subject_text + ".asf.gz",
+                                      parts.dir + "/../asf/" + subject_text + ".asf",
+                                      parts.dir + "/../asf/" + subject_text + ".asf.gz"};
+    for (const std::string& c : candidates) {
+      if (detail::FileExists(c)) {
+        *asf_path = c;
+        return true;
+      }
+    }
+    *error = {amc_path, 0,
+              "no skeleton for subject " + subject_text + ": looked for " + candidates[0] +
+                  " and " + candidates[2] + " (also .gz)"};
+    return false;
+  }
+  // Any other name: the ASF of the same stem, else the only ASF in the folder.
+  for (const char* ext : {".asf", ".asf.gz"}) {
+    const std::string same = parts.dir + "/" + parts.stem + ext;
+    if (IsRegularFile(same)) {
+      *asf_path = same;
+      return true;
+    }
+  }
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(parts.dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (IsAsfName(name) && IsRegularFile(entry.path().string())) found.push_back(name);
+  }
+  if (found.size() == 1) {
+    *asf_path = parts.dir + "/" + found.front();
+    return true;
+  }
+  std::sort(found.begin(), found.end());
+  std::string listed;
+  for (std::size_t i = 0; i < found.size() && i < 3; ++i)
+    listed += (i ? ", " : "") + detail::Shown(found[i]);
+  if (found.size() > 3) listed += ", ...";
+  *error = {amc_path, 0,
+            "no skeleton: looked for " + parts.dir + "/" + parts.stem +
+                ".asf (also .gz), and the folder holds " +
+                (found.empty() ? std::string("no .asf file")
+                               : std::to_string(found.size()) + " .asf files (" + listed +
+                                     "), so none is taken for it")};
+  return false;
+}
 
 namespace detail {
 
@@ -97,12 +179,10 @@ namespace {
 bool Import(const std::string& path, const ImportOptions& options, RawMotion* out, ImportError* e) {
   RawMotion& m = *out;
   const PathParts parts = SplitPath(path);
-  std::string subject_text;
-  if (!ParseStem(parts.stem, &m.subject, &m.trial, &subject_text)) {
-    *e = {path, 0, "file name is not SUBJECT_TRIAL (like 02_01.amc)"};
-    return false;
-  }
-  m.id = Pad2(m.subject) + "_" + Pad2(m.trial);
+  const MotionName name = MotionNameOf(path);
+  m.id = name.id;
+  m.subject = name.subject;
+  m.trial = name.trial;
   m.source_file = path;
   if (parts.ext != ".amc" && parts.ext != ".bvh") {
     *e = {path, 0, "unknown extension '" + parts.ext + "' (want .amc, .bvh, optionally .gz)"};
@@ -112,27 +192,12 @@ bool Import(const std::string& path, const ImportOptions& options, RawMotion* ou
   if (!detail::ReadWholeFile(path, options.limits, &text, e)) return false;
   if (!detail::CheckText(path, text, options.limits, e)) return false;
   if (parts.ext == ".amc") {
-    const std::string candidates[] = {parts.dir + "/" + subject_text + ".asf",
-                                      parts.dir + "/" + subject_text + ".asf.gz",
-                                      parts.dir + "/../asf/" + subject_text + ".asf",
-                                      parts.dir + "/../asf/" + subject_text + ".asf.gz"};
-    const std::string* asf_path = nullptr;
-    for (const std::string& c : candidates) {
-      if (detail::FileExists(c)) {
-        asf_path = &c;
-        break;
-      }
-    }
-    if (!asf_path) {
-      *e = {path, 0,
-            "no skeleton for subject " + subject_text + ": looked for " + candidates[0] + " and " +
-                candidates[2] + " (also .gz)"};
-      return false;
-    }
+    std::string asf_path;
+    if (!FindAsfForAmc(path, &asf_path, e)) return false;
     std::string asf_text;
-    if (!detail::ReadWholeFile(*asf_path, options.limits, &asf_text, e)) return false;
-    if (!detail::CheckText(*asf_path, asf_text, options.limits, e)) return false;
-    if (!detail::ImportAmc(path, text, *asf_path, asf_text, options, &m, e)) return false;
+    if (!detail::ReadWholeFile(asf_path, options.limits, &asf_text, e)) return false;
+    if (!detail::CheckText(asf_path, asf_text, options.limits, e)) return false;
+    if (!detail::ImportAmc(path, text, asf_path, asf_text, options, &m, e)) return false;
   } else {
     if (!detail::ImportBvh(path, text, options, &m, e)) return false;
   }
@@ -154,6 +219,12 @@ Result<RawMotion> ImportMotionFile(const std::string& path, const ImportOptions&
   ImportError e;
   if (!Import(path, options, &m, &e)) return Result<RawMotion>::Fail(e.ToString());
   return Result<RawMotion>::Ok(std::move(m));
+}
+
+const IndexEntry* MotionIndex::Find(const std::string& motion_id) const {
+  for (const IndexEntry& e : entries)
+    if (e.motion == motion_id) return &e;
+  return nullptr;
 }
 
 const IndexEntry* MotionIndex::Find(int subject, int trial) const {
@@ -195,57 +266,138 @@ bool SplitCsv(std::string_view line, std::vector<std::string>* fields) {
   return !quoted;
 }
 
-}  // namespace
+// An index frame rate: empty (0, unknown) or 1 to 10000.
+bool ParseIndexFps(std::string_view text, double* fps) {
+  text = detail::Trim(text);
+  *fps = 0;
+  return text.empty() || (ParseDouble(text, fps) && *fps >= kMinFps && *fps <= kMaxFps);
+}
 
-bool LoadMotionIndex(const std::string& csv_path, MotionIndex* out, ImportError* error) {
-  std::string text;
-  if (!detail::ReadWholeFile(csv_path, ImportLimits{}, &text, error)) return false;
-  if (!detail::CheckText(csv_path, text, ImportLimits{}, error)) return false;
-  out->entries.clear();
-  detail::LineCursor lines(text);
+// CMU's index.csv: the header row, then subject, trial, "description", framerate, ...
+bool LoadCmuIndex(const std::string& path, detail::LineCursor* lines, MotionIndex* out,
+                  ImportError* error) {
   std::string_view line;
   std::vector<std::string> fields;
   bool header = true;
-  while (lines.Next(&line)) {
+  while (lines->Next(&line)) {
     if (detail::Trim(line).empty()) continue;
     if (!SplitCsv(line, &fields)) {
-      *error = {csv_path, lines.line_number(), "unterminated quote"};
+      *error = {path, lines->line_number(), "unterminated quote"};
       return false;
     }
     if (header) {
       header = false;
       if (fields.size() < 4 || fields[0] != "Subject") {
-        *error = {csv_path, lines.line_number(), "expected the header Subject,Trial #,..."};
+        *error = {path, lines->line_number(),
+                  "expected the header Subject,Trial #,... (CMU) or the line '" +
+                      std::string(kSketchmoIndexMagic) + " 1' (MOTION_INDEX.md)"};
         return false;
       }
       continue;
     }
     if (fields.size() < 4) {
-      *error = {csv_path, lines.line_number(), "expected at least 4 fields"};
+      *error = {path, lines->line_number(), "expected at least 4 fields"};
       return false;
     }
-    IndexEntry e{};
+    IndexEntry e;
     if (!ParseInt(detail::Trim(fields[0]), &e.subject) ||
         !ParseInt(detail::Trim(fields[1]), &e.trial)) {
-      *error = {csv_path, lines.line_number(), "bad subject or trial number"};
+      *error = {path, lines->line_number(), "bad subject or trial number"};
       return false;
     }
-    const std::string_view fps = detail::Trim(fields[3]);
-    if (fps.empty()) {
-      e.fps = 0;  // unknown: importers fall back to the file's own rate
-    } else if (!ParseDouble(fps, &e.fps) || !(e.fps >= kMinFps && e.fps <= kMaxFps)) {
-      *error = {csv_path, lines.line_number(),
-                "bad frame rate '" + detail::Shown(fps) + "' (1 to 10000, or empty)"};
+    if (!ParseIndexFps(fields[3], &e.fps)) {
+      *error = {path, lines->line_number(),
+                "bad frame rate '" + detail::Shown(detail::Trim(fields[3])) +
+                    "' (1 to 10000, or empty)"};
       return false;
     }
+    e.motion = Pad2(e.subject) + "_" + Pad2(e.trial);
     e.description = fields[2];
     out->entries.push_back(std::move(e));
   }
   if (header) {
-    *error = {csv_path, 0, "empty index"};
+    *error = {path, 0, "empty index"};
     return false;
   }
   return true;
+}
+
+// A sketchmo index (MOTION_INDEX.md), after its first line: '#' comments, the header
+// motion,description,fps, then one row per motion.
+bool LoadSketchmoIndex(const std::string& path, detail::LineCursor* lines, MotionIndex* out,
+                       ImportError* error) {
+  std::string_view line;
+  std::vector<std::string> fields;
+  bool header = true;
+  std::unordered_map<std::string, int> first_line;
+  auto fail = [&](const std::string& what) {
+    *error = {path, lines->line_number(), what};
+    return false;
+  };
+  while (lines->Next(&line)) {
+    const std::string_view trimmed = detail::Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    if (!SplitCsv(line, &fields)) return fail("unterminated quote");
+    if (fields.size() != 3) return fail("expected 3 fields motion,description,fps");
+    if (header) {
+      header = false;
+      if (detail::Trim(fields[0]) != "motion" || detail::Trim(fields[1]) != "description" ||
+          detail::Trim(fields[2]) != "fps")
+        return fail("expected the header motion,description,fps");
+      continue;
+    }
+    IndexEntry e;
+    e.motion = std::string(detail::Trim(fields[0]));
+    if (const std::string bad = MotionNameProblem(e.motion); !bad.empty())
+      return fail("motion id " + bad + " (core/bundle/FORMAT.md, \"Motion names\")");
+    if (const auto [it, fresh] = first_line.emplace(e.motion, lines->line_number()); !fresh)
+      return fail("motion " + e.motion + " is listed twice (first on line " +
+                  std::to_string(it->second) + ")");
+    e.description = fields[1];
+    if (e.description.size() > kMaxIndexDescriptionBytes)
+      return fail("description is " + std::to_string(e.description.size()) +
+                  " bytes, over the limit of " + std::to_string(kMaxIndexDescriptionBytes));
+    for (const char c : e.description)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        return fail("description holds a control character");
+    if (!ParseIndexFps(fields[2], &e.fps))
+      return fail("bad frame rate '" + detail::Shown(detail::Trim(fields[2])) +
+                  "' (1 to 10000, or empty)");
+    out->entries.push_back(std::move(e));
+  }
+  if (header) return fail("no header motion,description,fps");
+  return true;
+}
+
+}  // namespace
+
+bool LoadMotionIndex(const std::string& path, MotionIndex* out, ImportError* error) {
+  std::string text;
+  if (!detail::ReadWholeFile(path, ImportLimits{}, &text, error)) return false;
+  if (!detail::CheckText(path, text, ImportLimits{}, error)) return false;
+  out->entries.clear();
+  detail::LineCursor lines(text);
+  std::string_view line;
+  while (lines.Next(&line) && detail::Trim(line).empty()) {
+  }
+  const std::string_view first = detail::Trim(line);
+  if (first.substr(0, kSketchmoIndexMagic.size()) != kSketchmoIndexMagic) {
+    lines.Unread();
+    return LoadCmuIndex(path, &lines, out, error);
+  }
+  int version = 0;
+  if (!ParseInt(detail::Trim(first.substr(kSketchmoIndexMagic.size())), &version)) {
+    *error = {path, lines.line_number(),
+              "expected '" + std::string(kSketchmoIndexMagic) + " VERSION'"};
+    return false;
+  }
+  if (version != kSketchmoIndexVersion) {
+    *error = {path, lines.line_number(),
+              "sketchmo index version " + std::to_string(version) +
+                  ", this sketchmo reads version " + std::to_string(kSketchmoIndexVersion)};
+    return false;
+  }
+  return LoadSketchmoIndex(path, &lines, out, error);
 }
 
 }  // namespace sketchmo::mocap

@@ -9,7 +9,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/result/result.h"
@@ -29,9 +31,10 @@ struct ImportError {
 };
 
 struct RawMotion {
-  std::string id;  // "49_02": subject_trial from the file name, each at least 2 digits
-  int subject = 0;
-  int trial = 0;
+  // From the file name (MotionNameOf): "49_02" for a CMU trial, else the file's stem ("walk").
+  std::string id;
+  int subject = -1;  // the CMU subject and trial numbers; -1 when the name is not a CMU trial
+  int trial = -1;
   std::string source_file;  // the path as given
   // "amc", "bvh-motionbuilder", "bvh-3dsmax", "bvh-daz", "bvh-asfnames".
   std::string format;
@@ -79,26 +82,46 @@ struct ImportOptions {
   ImportLimits limits;
 };
 
-// Reads one file by extension: .amc (needs the subject's .asf, looked up as <dir>/SS.asf then
-// <dir>/../asf/SS.asf, each also as .asf.gz), .bvh; each also as .gz read through zlib.
+// A motion's id and CMU numbers from its file's path (FORMATS.md "Files and names"): a stem
+// SUBJECT_TRIAL of two whole numbers (02_01, 131_4) is a CMU trial, id "SS_TT" with at least two
+// digits each ("131_04"); any other stem is the id as it stands (walk.bvh.gz -> "walk"), with
+// subject and trial -1. Whether such an id may go into a bundle is the bundle's rule
+// (MotionNameProblem, core/bundle/FORMAT.md).
+struct MotionName {
+  std::string id;
+  int subject = -1, trial = -1;
+  bool cmu() const { return subject >= 0; }
+};
+MotionName MotionNameOf(const std::string& path);
+
+// Reads one file by extension: .amc (needs a skeleton, FindAsfForAmc in asf.h), .bvh; each also
+// as .gz read through zlib.
 // fps_hint: the frame rate from the CMU index (0 = unknown: the file's own, else 120).
 // Fails with ImportError::ToString() ("file:line: what").
 Result<RawMotion> ImportMotionFile(const std::string& path, double fps_hint);
 Result<RawMotion> ImportMotionFile(const std::string& path, const ImportOptions& options);
 
-// The CMU motion index (index.csv): description and frame rate per (subject, trial).
+// A motion index: description and frame rate per motion id, read from CMU's index.csv or from
+// a sketchmo index keyed by motion id (MOTION_INDEX.md beside this file).
 struct IndexEntry {
-  int subject, trial;
+  std::string motion;         // the motion id it describes: "02_01", "walk"
+  int subject = -1, trial = -1;  // CMU's numbers (CMU index rows); -1 in a sketchmo index
   std::string description;
-  double fps;
+  double fps = 0;  // 0 = unknown
 };
 struct MotionIndex {
   std::vector<IndexEntry> entries;
-  // nullptr when the index has no such trial. Pointers stay valid until entries changes.
+  // nullptr when the index does not list the motion (the first row wins in a CMU index, which
+  // may repeat one). Pointers stay valid until the index is loaded again.
+  const IndexEntry* Find(const std::string& motion_id) const;
   const IndexEntry* Find(int subject, int trial) const;
 };
-// Reads index.csv (plain or .gz): header row, then subject, trial, "description", framerate,
-// any further columns ignored. Returns false with *error set on a malformed row.
-bool LoadMotionIndex(const std::string& csv_path, MotionIndex* out, ImportError* error);
+// A sketchmo index begins with the line "# sketchmo-index 1"; this reader reads version 1.
+inline constexpr std::string_view kSketchmoIndexMagic = "# sketchmo-index";
+inline constexpr int kSketchmoIndexVersion = 1;
+inline constexpr std::size_t kMaxIndexDescriptionBytes = 256;  // in a sketchmo index
+// Reads either format (plain or .gz), told apart by the first line (MOTION_INDEX.md). Returns
+// false with *error ("file:line: what") on a malformed row.
+bool LoadMotionIndex(const std::string& path, MotionIndex* out, ImportError* error);
 
 }  // namespace sketchmo::mocap
