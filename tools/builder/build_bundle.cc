@@ -15,7 +15,6 @@
 #include <map>
 #include <numbers>
 #include <random>
-#include <set>
 #include <sstream>
 
 #include "core/bundle/bundle.h"
@@ -393,20 +392,30 @@ bool Build::ReadIndexAndHashCorpus() {
   return true;
 }
 
-// In parallel. The frame rate comes from CMU's index when it knows the trial.
+// In parallel. The frame rate comes from the index (--index) when it lists the motion.
 bool Build::Parse() {
   const auto t = Clock::now();
   parsed_.resize(files_.size());
   {
     Progress progress(o_.progress, "parsing", static_cast<int>(files_.size()));
     ParallelFor(static_cast<int>(files_.size()), o_.threads, [&](int i) {
-      int subject = 0, trial = 0;
-      double fps_hint = 0;
-      const std::string stem = fs::path(files_[i].path).filename().string();
-      if (std::sscanf(stem.c_str(), "%d_%d", &subject, &trial) == 2)
-        if (const mocap::IndexEntry* e = index_.Find(subject, trial)) fps_hint = e->fps;
+      const mocap::MotionName name = mocap::MotionNameOf(files_[i].path);
+      if (const std::string bad = MotionNameProblem(name.id); !bad.empty()) {
+        // Shown escaped: the id is the file name, and this one is not safe to print.
+        std::string shown;
+        for (const char c : name.id) {
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+          shown += c >= 0x20 && c < 0x7f ? std::string(1, c) : std::string(hex);
+        }
+        parsed_[i] = Result<mocap::RawMotion>::Fail(
+            files_[i].path + ":0: the file name gives the motion id '" + shown +
+            "', which " + bad + " (core/bundle/FORMAT.md, \"Motion names\"): rename the file");
+        progress.Tick();
+        return;
+      }
       mocap::ImportOptions import;
-      import.fps_hint = fps_hint;
+      if (const mocap::IndexEntry* e = index_.Find(name.id)) import.fps_hint = e->fps;
       import.limits = o_.limits;
       parsed_[i] = mocap::ImportMotionFile(files_[i].path, import);
       if (parsed_[i].ok()) {
@@ -416,22 +425,29 @@ bool Build::Parse() {
       progress.Tick();
     });
   }
-  std::set<std::string> ids;
+  // Ids are unique: of two files giving one id, the first in input order (ExpandInputs) keeps
+  // it and the other is skipped, naming both.
+  std::map<std::string, std::size_t> taken;  // id -> file
   for (std::size_t i = 0; i < parsed_.size(); ++i) {
     if (!parsed_[i].ok()) {
       report_->skipped.push_back(parsed_[i].error);
     } else if (parsed_[i].value->frames.empty()) {
       report_->skipped.push_back(files_[i].path + ":0: no frames");
-    } else if (!ids.insert(parsed_[i].value->id).second) {
-      report_->skipped.push_back(files_[i].path + ":0: motion " + parsed_[i].value->id +
-                                 " already read from another file");
+    } else if (const auto [it, fresh] = taken.emplace(parsed_[i].value->id, i); !fresh) {
+      report_->skipped.push_back(files_[i].path + ":0: motion id " + parsed_[i].value->id +
+                                 " is already taken by " + files_[it->second].path +
+                                 " (ids come from file names: rename one of them)");
     } else {
       order_.push_back(static_cast<int>(i));
       continue;
     }
-    if (o_.strict) return Fail(report_->skipped.back() + " (--strict)");
+    report_->skipped_files.push_back(files_[i].path);
   }
   report_->seconds_parse = Since(t);
+  if (o_.strict && !report_->skipped.empty())
+    return Fail(report_->skipped.front() + " (--strict; " +
+                std::to_string(report_->skipped.size()) +
+                " files skipped in all, no bundle written)");
   if (order_.empty())
     return Fail("no motion could be imported (" + std::to_string(report_->skipped.size()) +
                 " files skipped)");
@@ -453,7 +469,7 @@ void Build::PlaybackAndKeyposes() {
     w.name = m.id;
     w.subject = m.subject;
     w.trial = m.trial;
-    if (const mocap::IndexEntry* e = index_.Find(m.subject, m.trial)) w.description = e->description;
+    if (const mocap::IndexEntry* e = index_.Find(m.id)) w.description = e->description;
     w.categories = CategoriesOf(w.description);
     w.source_file = files_[order_[mi]].name;
     w.source_format = m.format;

@@ -17,7 +17,9 @@ inline constexpr const char* kBuilderVersion = "sketchmo-build 1";
 struct BuildOptions {
   std::vector<std::string> inputs;  // files, folders (searched recursively) or glob patterns
   std::string out;                  // bundle path
-  std::string index_csv;            // CMU index.csv; "" = the first index.csv(.gz) in an input folder
+  // Descriptions and frame rates (tools/mocap/MOTION_INDEX.md: CMU's index.csv or a sketchmo
+  // index keyed by motion id); "" = the first index.csv(.gz) in or beside an input folder.
+  std::string index_csv;
   int threads = 2;
   int dims = 81;                    // selected dimensions; 783 or more keeps all
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
@@ -38,7 +40,7 @@ struct BuildOptions {
   double pair_proportion = 0.15;    // same posture with bone lengths scaled by up to this; 0 = off
   bool pair_consecutive = true;     // consecutive key postures closer than 2x the error bound
   std::string labels_csv;           // curator pairs: motion_a,time_a,motion_b,time_b
-  bool strict = false;              // the first bad input file is fatal
+  bool strict = false;              // any skipped input file fails the build: no bundle written
   // Per input file (tools/mocap/FORMATS.md "Limits"); max_frames also bounds a motion's
   // playback frames. A file past a limit is skipped like any bad file.
   mocap::ImportLimits limits;
@@ -54,7 +56,8 @@ struct MotionReport {
 
 struct BuildReport {
   std::vector<MotionReport> motions;
-  std::vector<std::string> skipped;  // "file:line: what" of each skipped input file
+  std::vector<std::string> skipped;        // "file:line: what" of each skipped input file
+  std::vector<std::string> skipped_files;  // the same files' paths, in the same order
   long long frames = 0, keyposes = 0, points = 0;
   int dims = 0;
   int labelled_pairs = 0;
@@ -67,7 +70,8 @@ struct BuildReport {
 
 // Builds the bundle at options.out (written to a temporary file and renamed into place only
 // when complete). Returns false with *error set on a fatal problem: no input, no motion
-// imported, a bad labels file, a bad input file with strict, or a write failure.
+// imported, a bad labels file, a skipped input file with strict, or a write failure. Files
+// skipped without strict are in report->skipped and report->skipped_files.
 bool BuildBundle(const BuildOptions& options, BuildReport* report, std::string* error);
 
 struct InputFile {

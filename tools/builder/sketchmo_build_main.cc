@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "tools/builder/build_bundle.h"
@@ -25,19 +27,54 @@ void OnSignal(int sig) {
 
 }  // namespace
 
+// Exit statuses (also in --help and README "For animators").
+constexpr int kExitBuilt = 0;          // the bundle is written, every input file went in
+constexpr int kExitFailed = 1;         // no bundle written; a bundle already at --out is untouched
+constexpr int kExitUsage = 2;          // bad command line
+constexpr int kExitBuiltSkipping = 3;  // the bundle is written without the files skipped
+
+constexpr const char* kExitHelp =
+    "Exit status:\n"
+    "  0  bundle written, no input file skipped\n"
+    "  1  failed: no bundle written, a bundle already at --out is left as it was (with\n"
+    "     --strict: any skipped file)\n"
+    "  2  bad command line\n"
+    "  3  bundle written, but some input files were skipped (each named on stderr as\n"
+    "     'skipped: FILE:LINE: why', then 'built N motions; skipped M files: ...')\n"
+    "Motion ids: SS_TT for a CMU trial name (02_01.amc), else the file name without its\n"
+    "extensions (walk.bvh.gz -> walk); see tools/mocap/FORMATS.md.\n";
+
+// "built 38 motions; skipped 2 files: a.bvh, b.bvh", the files listed up to a bound.
+std::string Summary(std::size_t motions, const std::vector<std::string>& skipped) {
+  std::string s = "built " + std::to_string(motions) + " motions; skipped " +
+                  std::to_string(skipped.size()) + " files";
+  constexpr std::size_t kListed = 20;
+  for (std::size_t i = 0; i < skipped.size() && i < kListed; ++i)
+    s += (i ? ", " : ": ") + skipped[i];
+  if (skipped.size() > kListed) s += ", and " + std::to_string(skipped.size() - kListed) + " more";
+  return s;
+}
+
 int main(int argc, char** argv) {
   sketchmo::builder::BuildOptions o;
   bool quiet = false;
-  CLI::App app{"sketchmo-build: builds a posture bundle from CMU motion capture (ASF/AMC, BVH)"};
+  CLI::App app{"sketchmo-build: builds a posture bundle from motion capture (ASF/AMC, BVH; CMU's "
+               "trials or any other file names)"};
+  app.footer(kExitHelp);
+  // Every option shows its default in --help; flags and options without one say it in words.
+  app.option_defaults()->always_capture_default();
   app.add_option("inputs", o.inputs, "motion files, folders (searched recursively) or globs")
       ->required();
   app.add_option("--out,-o", o.out, "bundle to write")->required();
-  app.add_option("--index", o.index_csv, "CMU index.csv (default: found beside the inputs)");
+  app.add_option("--index", o.index_csv,
+                 "descriptions and frame rates: CMU's index.csv or a sketchmo index keyed by "
+                 "motion id (tools/mocap/MOTION_INDEX.md); default: the first index.csv(.gz) in "
+                 "or beside an input folder, else none");
   app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
       ->check(CLI::Range(1, 783));
   app.add_flag("--select-highest", o.select_highest,
-               "keep the largest Laplacian Scores (the paper's literal wording)");
+               "keep the largest Laplacian Scores (the paper's literal wording); default: off");
   app.add_option("--max-correlation", o.max_correlation,
                  "skip a dimension this correlated with one already selected (1 = off, the "
                  "plain Laplacian Score ranking)")
@@ -45,7 +82,7 @@ int main(int argc, char** argv) {
   app.add_option("--keypose-error", o.keypose_error_m, "key-posture error bound, metres")
       ->check(CLI::PositiveNumber);
   app.add_flag("--every-frame", o.every_frame,
-               "index every playback frame instead of key postures (scale tests)");
+               "index every playback frame instead of key postures (scale tests); default: off");
   app.add_option("--playback-fps", o.playback_fps, "frame rate of stored playback")
       ->check(CLI::Range(1.0, 240.0));
   app.add_option("--distance-bins", o.params.distance_bins, "n_d");
@@ -59,9 +96,14 @@ int main(int argc, char** argv) {
   app.add_option("--pair-azimuth", o.pair_azimuth_deg, "degrees; 0 disables azimuth pairs");
   app.add_option("--pair-proportion", o.pair_proportion, "0 disables proportion pairs");
   bool no_consecutive = false;
-  app.add_flag("--no-consecutive-pairs", no_consecutive, "no consecutive-key-posture pairs");
-  app.add_option("--labels", o.labels_csv, "curator CSV of similar pairs");
-  app.add_flag("--strict", o.strict, "stop at the first bad input file");
+  app.add_flag("--no-consecutive-pairs", no_consecutive,
+               "no consecutive-key-posture pairs; default: off (they are made)");
+  app.add_option("--labels", o.labels_csv,
+                 "curator CSV of similar pairs (motion_a,time_a,motion_b,time_b); default: none");
+  app.add_flag("--strict", o.strict,
+               "any skipped input file (bad, unreadable, a clashing motion id) fails the build "
+               "with exit status 1 and no bundle written; default: off (skipped files give exit "
+               "status 3)");
   // Per-file limits (tools/mocap/FORMATS.md): a file past one is skipped with PATH:LINE: why.
   std::uint64_t max_file_mb = o.limits.max_file_bytes >> 20;
   std::uint64_t max_inflated_mb = o.limits.max_inflated_bytes >> 20;
@@ -89,8 +131,13 @@ int main(int argc, char** argv) {
                  "most frames in one file, and playback frames of one motion")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
-  app.add_flag("--quiet,-q", quiet, "no progress output");
-  CLI11_PARSE(app, argc, argv);
+  app.add_flag("--quiet,-q", quiet, "no progress output; default: off");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes vary by kind; --help is not an error.
+    return app.exit(e) == 0 ? kExitBuilt : kExitUsage;
+  }
   o.limits.max_file_bytes = max_file_mb << 20;
   o.limits.max_inflated_bytes = max_inflated_mb << 20;
   o.pair_consecutive = !no_consecutive;
@@ -106,7 +153,7 @@ int main(int argc, char** argv) {
   for (const std::string& s : r.skipped) std::fprintf(stderr, "skipped: %s\n", s.c_str());
   if (!ok) {
     std::fprintf(stderr, "sketchmo-build: %s\n", error.c_str());
-    return 1;
+    return kExitFailed;
   }
   for (const auto& m : r.motions)
     std::printf("%-8s frames %6d  key postures %5d  max error %.4f m\n", m.id.c_str(),
@@ -120,5 +167,6 @@ int main(int argc, char** argv) {
       r.labelled_pairs, r.max_error_m, r.seconds_total, r.seconds_parse, r.seconds_keyposes,
       r.seconds_selection, r.seconds_descriptors, r.seconds_write, r.peak_rss_kib / 1024.0,
       r.content_hash.c_str());
-  return 0;
+  std::fprintf(stderr, "sketchmo-build: %s\n", Summary(r.motions.size(), r.skipped_files).c_str());
+  return r.skipped_files.empty() ? kExitBuilt : kExitBuiltSkipping;
 }
