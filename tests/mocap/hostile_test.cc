@@ -5,56 +5,26 @@
 // against the importers before the fix, to show each case failing there.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
-#include <zlib.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "core/skeleton/skeleton.h"
+#include "tests/mocap/test_files.h"
 #include "tools/mocap/motion.h"
 
 namespace sketchmo::mocap {
 namespace {
 
-namespace fs = std::filesystem;
+using test::Slurp;
 
-const std::string kMocap = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/mocap/";
-const std::string kBuilder = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/builder/";
+const std::string& kMocap = test::kMocapData;
+const std::string& kBuilder = test::kBuilderData;
 
-// Plain or gzip, without the library's reader (its signature is part of what changed).
-std::string Slurp(const std::string& path) {
-  gzFile gz = gzopen(path.c_str(), "rb");
-  std::string out;
-  char buf[1 << 15];
-  int n = 0;
-  while (gz && (n = gzread(gz, buf, sizeof buf)) > 0) out.append(buf, static_cast<size_t>(n));
-  if (gz) gzclose(gz);
-  return out;
-}
-
-class TempDir {
+class TempDir : public test::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("sketchmo_hostile_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  std::string path() const { return path_.string(); }
-
- private:
-  fs::path path_;
+  TempDir() : test::TempDir("sketchmo_hostile") {}
 };
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
@@ -69,9 +39,7 @@ std::string ErrorOf(const TempDir& dir, const std::string& name, const std::stri
   const std::string path = dir.Write(name, text);
   const Result<RawMotion> r = ImportMotionFile(path, 0);
   if (r.ok()) return "imported " + std::to_string(r.value->frames.size()) + " frames";
-  return r.error.compare(0, dir.path().size() + 1, dir.path() + "/") == 0
-             ? r.error.substr(dir.path().size() + 1)
-             : r.error;
+  return dir.Stripped(r.error);
 }
 
 // tests/data/builder/90_01.bvh: a 6-frame MotionBuilder BVH, 96 channels; MOTION on line 185,

@@ -2,13 +2,11 @@
 // Each ImportLimits field (FORMATS.md "Limits"), lowered below a real file's needs: the file
 // is refused with PATH:LINE, the limit and its sketchmo-build flag; at the default it reads.
 #include <gtest/gtest.h>
-#include <unistd.h>
-#include <zlib.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
+#include "tests/mocap/test_files.h"
 #include "tools/mocap/motion.h"
 
 namespace sketchmo::mocap {
@@ -16,56 +14,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kMocap = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/mocap/";
-const std::string kBvh = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/builder/90_01.bvh";
+using test::GzipMember;
+using test::Slurp;
 
-std::string Slurp(const std::string& path) {
-  gzFile gz = gzopen(path.c_str(), "rb");
-  std::string out;
-  char buf[1 << 15];
-  int n = 0;
-  while (gz && (n = gzread(gz, buf, sizeof buf)) > 0) out.append(buf, static_cast<size_t>(n));
-  if (gz) gzclose(gz);
-  return out;
-}
-
-// One gzip member holding `text`.
-std::string GzipMember(const std::string& text) {
-  z_stream z{};
-  EXPECT_EQ(deflateInit2(&z, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
-  std::string out(deflateBound(&z, text.size()), '\0');
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  z.avail_in = static_cast<uInt>(text.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
-}
+const std::string& kMocap = test::kMocapData;
+const std::string kBvh = test::kBuilderData + "90_01.bvh";
 
 class Limits : public ::testing::Test {
  protected:
-  Limits() {
-    dir_ = fs::temp_directory_path() /
-           ("sketchmo_limits_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Limits() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& bytes) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
+    return dir_.Write(name, bytes);
   }
   // "NAME:LINE: what" with the folder stripped, or "ok N" with the frame count.
   std::string Import(const std::string& path) {
     const Result<RawMotion> r = ImportMotionFile(path, options_);
     if (r.ok()) return "ok " + std::to_string(r.value->frames.size());
-    const std::string prefix = dir_.string() + "/";
-    return r.error.compare(0, prefix.size(), prefix) == 0 ? r.error.substr(prefix.size()) : r.error;
+    return dir_.Stripped(r.error);
   }
   // 02_01.amc with its first `frames` frames, beside 02.asf.
   std::string Amc(int frames) {
@@ -77,7 +41,7 @@ class Limits : public ::testing::Test {
     return Write("02_01.amc", amc.substr(0, amc.find(next_frame) + 1));
   }
 
-  fs::path dir_;
+  test::TempDir dir_{"sketchmo_limits"};
   ImportOptions options_;
 };
 
