@@ -121,3 +121,12 @@ add_test(NAME inspect_reports_a_changed_bundle
                  sh ${SKETCHMO_TEST_BUNDLE} ${_changed} $<TARGET_FILE:sketchmo-inspect>)
 set_tests_properties(inspect_reports_a_changed_bundle PROPERTIES FIXTURES_REQUIRED test_bundle
   PASS_REGULAR_EXPRESSION "motions [0-9]+, key postures.*integrity_check: ok\ncontent_hash: [0-9a-f]+ \\(MISMATCH\\)")
+
+# Own libraries (issue 15): any file name, an own index, exit statuses, --strict, --help, and
+# the ids through sketchmo-export and sketchmo-query (fixtures: tests/data/own_library).
+sketchmo_add_test(builder_own_library_test SOURCES own_library_test.cc
+                  LIBS sketchmo_bundle sketchmo_mocap SQLite::SQLite3 ZLIB::ZLIB)
+target_compile_definitions(builder_own_library_test PRIVATE
+                           SKETCHMO_BUILD_TOOL="$<TARGET_FILE:sketchmo-build>"
+                           SKETCHMO_EXPORT_TOOL="$<TARGET_FILE:sketchmo-export>"
+                           SKETCHMO_QUERY_TOOL="$<TARGET_FILE:sketchmo-query>")

@@ -20,3 +20,5 @@ set_tests_properties(mocap_dump_refuses_amc_without_asf PROPERTIES PASS_REGULAR_
 sketchmo_add_test(mocap_hostile_test SOURCES hostile_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)
 # Each per-file limit lowered below a real file's needs.
 sketchmo_add_test(mocap_limits_test SOURCES limits_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)
+# Own libraries: ids from any file name, own AMC pairing, the sketchmo index (issue 15).
+sketchmo_add_test(mocap_own_names_test SOURCES own_names_test.cc LIBS sketchmo_mocap ZLIB::ZLIB)

@@ -387,8 +387,9 @@ TEST(MocapErrors, MalformedInputsSayFileLineWhat) {
   // Files that cannot be read or named.
   EXPECT_EQ(ImportMotionFile(dir.path() + "/03_01.bvh", 0).error,
             dir.path() + "/03_01.bvh:0: cannot open: No such file or directory");
+  // Any name is read (FORMATS.md "Files and names"): a missing walk.bvh is only missing.
   EXPECT_EQ(ImportMotionFile(dir.path() + "/walk.bvh", 0).error,
-            dir.path() + "/walk.bvh:0: file name is not SUBJECT_TRIAL (like 02_01.amc)");
+            dir.path() + "/walk.bvh:0: cannot open: No such file or directory");
   std::string raw;
   {
     std::ifstream in(kData + "02_01.bvh.gz", std::ios::binary);

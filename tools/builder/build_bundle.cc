@@ -445,9 +445,9 @@ bool Build::Parse() {
   }
   report_->seconds_parse = Since(t);
   if (o_.strict && !report_->skipped.empty())
-    return Fail(report_->skipped.front() + " (--strict; " +
+    return Fail(report_->skipped.front() + " (--strict); " +
                 std::to_string(report_->skipped.size()) +
-                " files skipped in all, no bundle written)");
+                " files skipped in all, no bundle written");
   if (order_.empty())
     return Fail("no motion could be imported (" + std::to_string(report_->skipped.size()) +
                 " files skipped)");

@@ -46,12 +46,8 @@ struct AsfSkeleton {
 int FindAsfBone(const AsfSkeleton& skeleton, std::string_view name);
 
 // Parses an ASF's text (FORMATS.md "ASF"), checking the limits; `path` names it in errors.
+// Which ASF an AMC uses: FindAsfForAmc (motion.h).
 bool ParseAsf(const std::string& path, std::string_view text, const ImportLimits& limits,
               AsfSkeleton* out, ImportError* error);
-
-// The skeleton file an AMC uses (FORMATS.md "Files and names"): for a CMU trial name
-// <dir>/SS.asf, <dir>/SS.asf.gz, <dir>/../asf/SS.asf, <dir>/../asf/SS.asf.gz; for any other
-// name <dir>/STEM.asf(.gz), else the one ASF in <dir>. False with *error when there is none.
-bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportError* error);
 
 }  // namespace sketchmo::mocap

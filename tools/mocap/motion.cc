@@ -131,7 +131,7 @@ bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportErr
   std::sort(found.begin(), found.end());
   std::string listed;
   for (std::size_t i = 0; i < found.size() && i < 3; ++i)
-    listed += (i ? ", " : "") + detail::Shown(found[i]);
+    listed += (i ? ", '" : "'") + detail::Shown(found[i]) + "'";
   if (found.size() > 3) listed += ", ...";
   *error = {amc_path, 0,
             "no skeleton: looked for " + parts.dir + "/" + parts.stem +
@@ -365,7 +365,10 @@ bool LoadSketchmoIndex(const std::string& path, detail::LineCursor* lines, Motio
                   "' (1 to 10000, or empty)");
     out->entries.push_back(std::move(e));
   }
-  if (header) return fail("no header motion,description,fps");
+  if (header) {
+    *error = {path, 0, "no header motion,description,fps"};
+    return false;
+  }
   return true;
 }
 

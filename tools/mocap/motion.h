@@ -94,8 +94,13 @@ struct MotionName {
 };
 MotionName MotionNameOf(const std::string& path);
 
-// Reads one file by extension: .amc (needs a skeleton, FindAsfForAmc in asf.h), .bvh; each also
-// as .gz read through zlib.
+// The skeleton file an AMC uses (FORMATS.md "Files and names"): for a CMU trial name
+// <dir>/SS.asf, <dir>/SS.asf.gz, <dir>/../asf/SS.asf, <dir>/../asf/SS.asf.gz; for any other
+// name <dir>/STEM.asf(.gz), else the one ASF in <dir>. False with *error when there is none.
+bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportError* error);
+
+// Reads one file by extension: .amc (needs a skeleton, FindAsfForAmc), .bvh; each also as .gz
+// read through zlib.
 // fps_hint: the frame rate from the CMU index (0 = unknown: the file's own, else 120).
 // Fails with ImportError::ToString() ("file:line: what").
 Result<RawMotion> ImportMotionFile(const std::string& path, double fps_hint);
