@@ -127,6 +127,7 @@ TEST(MotionIndexes, ASketchmoIndexIsKeyedByMotionId) {
   EXPECT_EQ(index.Find("jump_high")->fps, 0);  // empty: the file's own rate
   EXPECT_EQ(index.Find("take-1")->fps, 30);
   EXPECT_EQ(index.Find("nope"), nullptr);
+  EXPECT_EQ(index.Find(-1, -1), nullptr);  // an own file's numbers match no row
   // The same index, gzip-compressed.
   TempDir dir("sketchmo_own_names");
   const std::string gz = dir.Write("motions.csv.gz", test::GzipMember(Slurp(kOwn + "motions.csv")));

@@ -29,12 +29,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "error: %s\n", error.ToString().c_str());
       return 1;
     }
-    // The file name gives subject and trial; a first import finds them.
-    const auto probe = mc::ImportMotionFile(file, 0.0);
-    if (probe.ok()) {
-      if (const mc::IndexEntry* e = index.Find(probe.value->subject, probe.value->trial))
-        fps = e->fps;
-    }
+    // The file name gives the motion id (FORMATS.md "Files and names").
+    if (const mc::IndexEntry* e = index.Find(mc::MotionNameOf(file).id)) fps = e->fps;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = mc::ImportMotionFile(file, fps);

@@ -228,6 +228,7 @@ const IndexEntry* MotionIndex::Find(const std::string& motion_id) const {
 }
 
 const IndexEntry* MotionIndex::Find(int subject, int trial) const {
+  if (subject < 0 || trial < 0) return nullptr;  // -1: not a CMU trial, nor a CMU row
   for (const IndexEntry& e : entries)
     if (e.subject == subject && e.trial == trial) return &e;
   return nullptr;
