@@ -67,6 +67,9 @@ scenario_recordings() {
     dev_up rec "/data/$f" || continue
     kiosk_up "rec-$stem"
     wait_for "/out/rec-$stem.log" "pen device" 1 10
+    # As in the other scenarios: let the kiosk's loop settle after opening the device (one
+    # run under load drew 0 strokes of 1 when played at once; not understood, not seen since).
+    sleep 0.5
     play "$DEV_NODE" "/data/$f"
     sleep 0.5
     kiosk_down "rec-$stem"
