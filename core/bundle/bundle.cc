@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <map>
 
@@ -132,13 +133,107 @@ float ReadFloat32LE(const std::uint8_t* p) {
 
 std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
   Fnv1a64 h;
+  std::int64_t version = 0;
+  {
+    Statement st(db, "PRAGMA user_version");
+    if (st.ok() && st.Step()) version = st.Int(0);
+  }
   for (const char* q : schema::kContentHashQueries) {
+    // A version 1 bundle has no titles table and hashes without it.
+    if (q == std::end(schema::kContentHashQueries)[-1] && version < schema::kFirstFormatWithTitles)
+      continue;
     if (!HashQuery(db, q, &h)) {
       if (error) *error = std::string("cannot read bundle tables: ") + sqlite3_errmsg(db);
       return "";
     }
   }
   return h.Hex();
+}
+
+namespace {
+
+// ASCII letters only: descriptions are CMU's English, and a byte of a UTF-8 sequence is
+// never an ASCII letter.
+bool IsLower(char c) { return c >= 'a' && c <= 'z'; }
+bool IsUpper(char c) { return c >= 'A' && c <= 'Z'; }
+
+std::string Trimmed(const std::string& s) {
+  const std::size_t a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+// At most `max_bytes`, cut at a word with an ellipsis, never inside a UTF-8 sequence.
+std::string Bounded(const std::string& s, std::size_t max_bytes) {
+  if (s.size() <= max_bytes) return s;
+  static constexpr char kEllipsis[] = "\u2026";
+  const std::size_t room = max_bytes - (sizeof kEllipsis - 1);
+  std::size_t cut = room;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0u) == 0x80u) --cut;
+  const std::size_t space = s.rfind(' ', cut);
+  if (space != std::string::npos && space > room / 2) cut = space;
+  std::string out = s.substr(0, cut);
+  while (!out.empty() && (out.back() == ' ' || out.back() == ',')) out.pop_back();
+  return out + kEllipsis;
+}
+
+}  // namespace
+
+MotionTitle FallbackTitle(const std::string& description, const std::string& name) {
+  // Spaced out: "charleston_side_by_side" and "ZombieWalk" read as words.
+  std::string spaced;
+  for (std::size_t i = 0; i < description.size(); ++i) {
+    const char c = description[i];
+    if (c == '_' || c == '\t') {
+      spaced += ' ';
+      continue;
+    }
+    if (IsUpper(c) && i > 0 && IsLower(description[i - 1])) spaced += ' ';
+    spaced += c;
+  }
+  std::string words;
+  for (char c : spaced)
+    if (!(c == ' ' && (words.empty() || words.back() == ' '))) words += c;
+  words = Trimmed(words);
+  // The first clause ends at " - ", a comma, a semicolon, a colon or a parenthesis.
+  std::size_t end = words.find(" - ");
+  std::size_t rest = end == std::string::npos ? end : end + 3;
+  const std::size_t mark = words.find_first_of(",;:(");
+  if (mark != std::string::npos && mark < end) {
+    end = mark;
+    rest = mark + 1;
+  }
+  MotionTitle t;
+  t.title = Trimmed(words.substr(0, end));
+  if (rest != std::string::npos && rest < words.size()) t.subtitle = Trimmed(words.substr(rest));
+  if (!t.subtitle.empty() && t.subtitle.back() == ')') t.subtitle.pop_back();
+  if (t.title.empty()) {
+    t.title = "Motion " + name;
+  } else if (IsLower(t.title[0])) {
+    t.title[0] = static_cast<char>(t.title[0] - 'a' + 'A');
+  }
+  t.title = Bounded(t.title, kMaxTitleBytes);
+  t.subtitle = Bounded(t.subtitle, kMaxSubtitleBytes);
+  return t;
+}
+
+std::string CheckTitleText(const std::string& s, std::size_t max_bytes) {
+  if (s.size() > max_bytes)
+    return std::to_string(s.size()) + " bytes, more than " + std::to_string(max_bytes);
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return "control character at byte " + std::to_string(i);
+    const std::size_t n = c < 0x80 ? 1
+                          : (c & 0xE0u) == 0xC0u ? 2
+                          : (c & 0xF0u) == 0xE0u ? 3
+                          : (c & 0xF8u) == 0xF0u ? 4
+                                                 : 0;
+    bool ok = n > 0 && i + n <= s.size() && !(n == 2 && c < 0xC2);
+    for (std::size_t k = 1; ok && k < n; ++k)
+      ok = (static_cast<unsigned char>(s[i + k]) & 0xC0u) == 0x80u;
+    if (!ok) return "not UTF-8 at byte " + std::to_string(i);
+    i += n;
+  }
+  return "";
 }
 
 Pose3D Bundle::PlaybackFrame(const BundleMotion& m, int f) const {
@@ -169,13 +264,15 @@ namespace {
 
 // The stages of LoadBundle, in order. Each reads one part of the file into `b` and returns ""
 // or what is wrong ("meta.dims missing"); LoadBundle prefixes the path.
-std::string CheckFormatVersion(sqlite3* db) {
+std::string CheckFormatVersion(sqlite3* db, int* format_version) {
   Statement st(db, "PRAGMA user_version");
   if (!st.ok() || !st.Step()) return std::string("not a bundle: ") + sqlite3_errmsg(db);
   const std::int64_t version = st.Int(0);
-  if (version != kBundleFormatVersion)
-    return "format version " + std::to_string(version) + ", this sketchmo reads version " +
+  if (version < kOldestBundleFormatVersion || version > kBundleFormatVersion)
+    return "format version " + std::to_string(version) + ", this sketchmo reads versions " +
+           std::to_string(kOldestBundleFormatVersion) + " to " +
            std::to_string(kBundleFormatVersion);
+  *format_version = static_cast<int>(version);
   return "";
 }
 
@@ -426,6 +523,39 @@ std::string ReadPoints(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   return "";
 }
 
+// Curated titles (format version 2 on), then a fallback title for every motion without one.
+std::string ReadTitles(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+  if (b->format_version >= schema::kFirstFormatWithTitles) {
+    namespace col = schema::titles;
+    Statement st(db, col::kSelect);
+    if (!st.ok()) return std::string("no titles table: ") + sqlite3_errmsg(db);
+    while (st.Step()) {
+      if (hash) HashRow(st, hash);
+      const std::int64_t motion = st.Int(col::kMotion);
+      if (motion < 0 || motion >= static_cast<std::int64_t>(b->motions.size()))
+        return "titles motion " + std::to_string(motion) + ": not a motions id (0.." +
+               std::to_string(b->motions.size() - 1) + ")";
+      BundleMotion& m = b->motions[static_cast<std::size_t>(motion)];
+      m.title = st.Text(col::kTitle);
+      m.subtitle = st.Text(col::kSubtitle);
+      const std::string row = "titles motion " + std::to_string(motion) + " (" + m.name + "): ";
+      if (m.title.empty()) return row + "title is empty";
+      std::string why = CheckTitleText(m.title, kMaxTitleBytes);
+      if (!why.empty()) return row + "title: " + why;
+      why = CheckTitleText(m.subtitle, kMaxSubtitleBytes);
+      if (!why.empty()) return row + "subtitle: " + why;
+      m.curated_title = true;
+    }
+  }
+  for (BundleMotion& m : b->motions) {
+    if (m.curated_title) continue;
+    MotionTitle t = FallbackTitle(m.description, m.name);
+    m.title = std::move(t.title);
+    m.subtitle = std::move(t.subtitle);
+  }
+  return "";
+}
+
 // The stored content hash against the tables' (FORMAT.md, "Content hash at load"), which the
 // stages computed while reading: every row once, in the order and columns the hash covers.
 std::string CheckContentHash(const Bundle& b, const std::string& actual) {
@@ -475,12 +605,13 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
   } closer{db};
 
   Bundle b;
-  std::string why = CheckFormatVersion(db);
+  std::string why = CheckFormatVersion(db, &b.format_version);
   Fnv1a64 hash;
   Fnv1a64* hashing = options.verify_content_hash ? &hash : nullptr;
   // In kContentHashQueries order, so the rows read are the rows hashed.
   using Stage = std::string (*)(sqlite3*, Bundle*, Fnv1a64*);
-  for (Stage stage : {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints}) {
+  for (Stage stage :
+       {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints, ReadTitles}) {
     if (!why.empty()) break;
     why = stage(db, &b, hashing);
   }

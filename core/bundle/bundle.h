@@ -16,7 +16,10 @@ struct sqlite3;
 
 namespace sketchmo {
 
-inline constexpr int kBundleFormatVersion = 1;
+// The version written; the reader also reads every version from kOldestBundleFormatVersion
+// (FORMAT.md, "Versioning": version 1 has no titles, which then come from the descriptions).
+inline constexpr int kBundleFormatVersion = 2;
+inline constexpr int kOldestBundleFormatVersion = 1;
 // Floats per stored pose (playback frames and key postures): 12 joints x (x, y, z).
 inline constexpr int kPoseFloats = kJointCount * 3;
 
@@ -24,6 +27,10 @@ struct BundleMotion {
   std::string name;  // "49_02"
   int subject = 0, trial = 0;
   std::string description, categories, source_file, source_format;
+  // What a visitor reads: "Cartwheel" / "dance, pirouettes and a jete". Curated (the titles
+  // table) or, without a curated row, FallbackTitle() of the description.
+  std::string title, subtitle;
+  bool curated_title = false;
   double source_fps = 0;
   int source_frame_offset = 0, source_frames = 0;
   double playback_fps = 0;
@@ -40,6 +47,7 @@ struct BundleKeypose {
 };
 
 struct Bundle {
+  int format_version = kBundleFormatVersion;  // PRAGMA user_version of the file read
   // Parameters the bundle was built with.
   DescriptorParams params;
   int dims = 0;
@@ -67,6 +75,24 @@ struct Bundle {
   Pose3D KeyposePose(int keypose) const;
   const std::string* Meta(const std::string& key) const;
 };
+
+// Bounds of a title and a subtitle, in bytes of UTF-8 (the builder's table and the reader
+// refuse longer ones; FallbackTitle cuts at a word to stay within them).
+inline constexpr std::size_t kMaxTitleBytes = 48;
+inline constexpr std::size_t kMaxSubtitleBytes = 96;
+
+struct MotionTitle {
+  std::string title, subtitle;
+};
+// A title from CMU's description when no curated one exists (FORMAT.md, "Titles"): the first
+// clause ("dance - cartwheel-like start, pirouettes" -> "Dance"), underscores and CamelCase
+// spaced out, capitalised; the rest of the description is the subtitle. Both are bounded by
+// the limits above (cut at a word, with an ellipsis). An empty description gives
+// "Motion NAME" and no subtitle.
+MotionTitle FallbackTitle(const std::string& description, const std::string& name);
+// "" when `s` is a title or subtitle the bundle may hold (valid UTF-8, no control
+// characters, at most `max_bytes`), else what is wrong with it.
+std::string CheckTitleText(const std::string& s, std::size_t max_bytes);
 
 // Limits of what the reader accepts (FORMAT.md, "Validation at load").
 inline constexpr double kMaxBundleFrameRate = 10000;  // frames per second, source and playback

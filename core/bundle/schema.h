@@ -21,6 +21,7 @@ CREATE TABLE keyposes(id INTEGER PRIMARY KEY, motion INTEGER NOT NULL, source_fr
                       time_s REAL NOT NULL, pose BLOB NOT NULL);
 CREATE TABLE points(id INTEGER PRIMARY KEY, keypose INTEGER NOT NULL, view INTEGER NOT NULL,
                     features BLOB NOT NULL);
+CREATE TABLE titles(motion INTEGER PRIMARY KEY, title TEXT NOT NULL, subtitle TEXT NOT NULL);
 )sql";
 
 // Each table's columns in kCreateTables order. The enums index both the SELECT results and
@@ -82,6 +83,14 @@ inline constexpr const char* kInsert =
 enum Column { kId = 0, kKeypose, kView, kFeatures };
 }  // namespace points
 
+// Since format version 2: the curated title and subtitle of some motions.
+namespace titles {
+inline constexpr const char* kSelect = "SELECT motion, title, subtitle FROM titles ORDER BY motion";
+inline constexpr const char* kInsert =
+    "INSERT INTO titles(motion, title, subtitle) VALUES (?, ?, ?)";
+enum Column { kMotion = 0, kTitle, kSubtitle };
+}  // namespace titles
+
 // Meta keys (FORMAT.md, "meta").
 namespace key {
 inline constexpr const char* kFormat = "format";  // always kFormatName
@@ -108,13 +117,16 @@ inline constexpr const char* kContentHash = "content_hash";
 inline constexpr const char* kFormatName = "sketchmo-bundle";
 
 // The rows the content hash covers, in hashing order: every table, every column, with only
-// build_time and the hash itself left out of meta.
+// build_time and the hash itself left out of meta. The titles table (format version 2 on)
+// comes last, so a version 1 bundle hashes as it always did.
 inline constexpr const char* kContentHashQueries[] = {
     "SELECT key, value FROM meta WHERE key NOT IN ('build_time', 'content_hash') ORDER BY key",
     "SELECT * FROM selected_dims ORDER BY rank",
     "SELECT * FROM motions ORDER BY id",
     "SELECT * FROM keyposes ORDER BY id",
     "SELECT * FROM points ORDER BY id",
+    "SELECT * FROM titles ORDER BY motion",
 };
+inline constexpr int kFirstFormatWithTitles = 2;
 
 }  // namespace sketchmo::schema

@@ -3,6 +3,7 @@ set(_data ${SKETCHMO_SOURCE_DIR}/tests/data/builder)
 set(_assets ${SKETCHMO_SOURCE_DIR}/assets/cmu)
 
 sketchmo_add_test(builder_unit_test SOURCES keyposes_test.cc LIBS sketchmo_builder)
+sketchmo_add_test(builder_titles_test SOURCES titles_test.cc LIBS sketchmo_builder sketchmo_bundle)
 
 # A bundle built once from part of the shipped corpus, shared by the tests below: one file of
 # each format and naming convention.
@@ -42,6 +43,13 @@ target_compile_definitions(builder_bundle_validation_test PRIVATE
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}")
 
 # Error messages of the command line tools.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_titles.tsv "# sketchmo-titles 9\n")
+add_test(NAME builder_refuses_a_bad_titles_table
+         COMMAND sketchmo-build ${_assets}/bvh/49_07.bvh.gz --index ${_assets}/index.csv
+                 --titles ${CMAKE_CURRENT_BINARY_DIR}/bad_titles.tsv
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_titles.sketchmo -q)
+set_tests_properties(builder_refuses_a_bad_titles_table PROPERTIES PASS_REGULAR_EXPRESSION
+  "sketchmo-build: [^\n]*bad_titles.tsv:1: first line must be '# sketchmo-titles 1'")
 add_test(NAME builder_reports_bad_files_and_goes_on
          COMMAND sketchmo-build ${_data} --out ${CMAKE_CURRENT_BINARY_DIR}/bad.sketchmo -q)
 set_tests_properties(builder_reports_bad_files_and_goes_on PROPERTIES PASS_REGULAR_EXPRESSION
@@ -63,6 +71,9 @@ set_tests_properties(inspect_checks_the_test_bundle PROPERTIES FIXTURES_REQUIRED
 add_test(NAME inspect_refuses_a_non_bundle COMMAND sketchmo-inspect ${_data}/90_01.bvh)
 set_tests_properties(inspect_refuses_a_non_bundle PROPERTIES PASS_REGULAR_EXPRESSION
   "90_01.bvh: not a bundle")
+add_test(NAME inspect_lists_the_curated_titles COMMAND sketchmo-inspect ${SKETCHMO_TEST_BUNDLE})
+set_tests_properties(inspect_lists_the_curated_titles PROPERTIES FIXTURES_REQUIRED test_bundle
+  PASS_REGULAR_EXPRESSION "format version 2\\).*\n  05_13    \\* Little leaps / dance: small jetes and a pirouette\n")
 
 # Hostile files (issue 16): each is skipped with PATH:LINE: why and the build goes on; before
 # the limits, 91_01 aborted the whole build with std::bad_alloc and 91_02 failed it.

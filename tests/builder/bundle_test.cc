@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -18,6 +20,7 @@
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
 #include "tools/builder/build_bundle.h"
+#include "tools/builder/titles.h"
 #include "tools/mocap/motion.h"
 #include "tools/query/query_json.h"
 
@@ -235,6 +238,79 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
   fs::remove_all(dir);
 }
 
+TEST(BuiltBundle, TitlesComeFromTheCuratedTable) {
+  const Bundle& b = TestBundle();
+  EXPECT_EQ(b.format_version, kBundleFormatVersion);
+  std::vector<builder::CuratedTitle> rows;
+  std::string error;
+  ASSERT_TRUE(builder::ReadTitlesTable(kAssets + "/titles.tsv", &rows, &error)) << error;
+  std::map<std::string, builder::CuratedTitle> by_id;
+  for (const auto& t : rows) by_id[t.motion] = t;
+  ASSERT_FALSE(b.motions.empty());
+  for (const BundleMotion& m : b.motions) {
+    ASSERT_TRUE(by_id.count(m.name)) << m.name;
+    EXPECT_TRUE(m.curated_title) << m.name;
+    EXPECT_EQ(m.title, by_id[m.name].title);
+    EXPECT_EQ(m.subtitle, by_id[m.name].subtitle);
+  }
+}
+
+// A version 1 bundle, as the earlier writer made it: no titles table, content hash without it.
+TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
+  const fs::path dir = TempDir();
+  const fs::path copy = dir / "v1.sketchmo";
+  fs::copy_file(SKETCHMO_TEST_BUNDLE, copy, fs::copy_options::overwrite_existing);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE titles; PRAGMA user_version=1", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  std::string error;
+  const std::string hash = ComputeBundleContentHash(db, &error);
+  ASSERT_FALSE(hash.empty()) << error;
+  // Dropping the table changes the hash: the stored one covered the titles.
+  EXPECT_NE(hash, *TestBundle().Meta("content_hash"));
+  ASSERT_EQ(sqlite3_exec(db, ("UPDATE meta SET value='" + hash + "' WHERE key='content_hash'").c_str(),
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  Bundle b;
+  const Status r = LoadBundle(copy.string(), &b);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(b.format_version, 1);
+  ASSERT_EQ(b.motions.size(), TestBundle().motions.size());
+  for (const BundleMotion& m : b.motions) {
+    EXPECT_FALSE(m.curated_title) << m.name;
+    const MotionTitle t = FallbackTitle(m.description, m.name);
+    EXPECT_EQ(m.title, t.title);
+    EXPECT_EQ(m.subtitle, t.subtitle);
+    EXPECT_FALSE(m.title.empty());
+  }
+  // 05_13 is "dance - small jetes, pirouette" in CMU's index.
+  for (const BundleMotion& m : b.motions)
+    if (m.name == "05_13") {
+      EXPECT_EQ(m.title, "Dance");
+      EXPECT_EQ(m.subtitle, "small jetes, pirouette");
+    }
+  fs::remove_all(dir);
+}
+
+TEST(BuiltBundle, WithoutTheTableEveryTitleComesFromTheDescription) {
+  const fs::path dir = TempDir();
+  const std::string out = (dir / "untitled.sketchmo").string();
+  const std::string cmd = std::string(SKETCHMO_BUILD_TOOL) + " " + kAssets +
+                          "/bvh/49_07.bvh.gz --index " + kAssets + "/index.csv --no-titles -q --out " +
+                          out + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  Bundle b;
+  const Status r = LoadBundle(out, &b);
+  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_EQ(b.motions.size(), 1u);
+  EXPECT_FALSE(b.motions[0].curated_title);
+  EXPECT_EQ(b.motions[0].title, "Cartwheel");  // CMU: "cartwheel"
+  EXPECT_EQ(b.motions[0].subtitle, "");
+  fs::remove_all(dir);
+}
+
 // Copies the test bundle, applies `sql` to the copy and returns LoadBundle's error.
 std::string LoadError(const std::string& sql) {
   const fs::path dir = TempDir();
@@ -252,8 +328,20 @@ std::string LoadError(const std::string& sql) {
 }
 
 TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
-  EXPECT_NE(LoadError("PRAGMA user_version=2").find(
-                "format version 2, this sketchmo reads version 1"),
+  EXPECT_NE(LoadError("PRAGMA user_version=3").find(
+                "format version 3, this sketchmo reads versions 1 to 2"),
+            std::string::npos);
+  EXPECT_NE(LoadError("PRAGMA user_version=0").find(
+                "format version 0, this sketchmo reads versions 1 to 2"),
+            std::string::npos);
+  EXPECT_NE(LoadError("DROP TABLE titles").find("no titles table"), std::string::npos);
+  EXPECT_NE(LoadError("INSERT INTO titles VALUES (99, 'x', '')")
+                .find("titles motion 99: not a motions id"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE titles SET title='' WHERE motion=0").find("title is empty"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE titles SET subtitle=char(65,9,66) WHERE motion=0")
+                .find("subtitle: control character at byte 1"),
             std::string::npos);
   EXPECT_NE(LoadError("UPDATE meta SET value='99' WHERE key='descriptor_version'")
                 .find("descriptor version 99, this sketchmo computes version 1"),

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 sketchmo_add_library(sketchmo_builder
-                     SOURCES build_bundle.cc bundle_writer.cc categories.cc keyposes.cc
+                     SOURCES build_bundle.cc bundle_writer.cc categories.cc keyposes.cc titles.cc
                      PUBLIC sketchmo_descriptor sketchmo_skeleton sketchmo_mocap
                      PRIVATE sketchmo_bundle sketchmo_projection sketchmo_file_io
                              sketchmo_selection sketchmo_parallel SQLite::SQLite3)

@@ -25,6 +25,7 @@
 #include "tools/builder/bundle_writer.h"
 #include "tools/builder/categories.h"
 #include "tools/builder/keyposes.h"
+#include "tools/builder/titles.h"
 #include "tools/mocap/motion.h"
 #include "tools/parallel/parallel_for.h"
 #include "tools/selection/laplacian_score.h"
@@ -237,8 +238,9 @@ bool ReadLabels(const std::string& path, std::vector<CuratorPair>* out, std::str
   return true;
 }
 
-std::string FindIndex(const BuildOptions& o, const std::vector<InputFile>& files) {
-  if (!o.index_csv.empty()) return o.index_csv;
+// Where the index and the titles table are looked for, in order: the folders given as inputs,
+// then each motion file's folder and the one above it.
+std::vector<fs::path> SearchFolders(const BuildOptions& o, const std::vector<InputFile>& files) {
   std::vector<fs::path> dirs;
   for (const std::string& in : o.inputs)
     if (fs::is_directory(in)) dirs.push_back(in);
@@ -246,9 +248,27 @@ std::string FindIndex(const BuildOptions& o, const std::vector<InputFile>& files
     dirs.push_back(fs::path(f.path).parent_path());
     dirs.push_back(fs::path(f.path).parent_path().parent_path());
   }
-  for (const fs::path& d : dirs)
+  return dirs;
+}
+
+std::string FindIndex(const BuildOptions& o, const std::vector<InputFile>& files) {
+  if (!o.index_csv.empty()) return o.index_csv;
+  for (const fs::path& d : SearchFolders(o, files))
     for (const char* name : {"index.csv", "index.csv.gz"})
       if (fs::exists(d / name)) return (d / name).string();
+  return "";
+}
+
+// The curated titles table: the one named, else titles.tsv where the index is, else where
+// FindIndex looks.
+std::string FindTitles(const BuildOptions& o, const std::string& index_path,
+                       const std::vector<InputFile>& files) {
+  if (!o.curated_titles) return "";
+  if (!o.titles_tsv.empty()) return o.titles_tsv;
+  std::vector<fs::path> dirs = SearchFolders(o, files);
+  if (!index_path.empty()) dirs.insert(dirs.begin(), fs::path(index_path).parent_path());
+  for (const fs::path& d : dirs)
+    if (fs::exists(d / "titles.tsv")) return (d / "titles.tsv").string();
   return "";
 }
 
@@ -355,6 +375,7 @@ class Build {
   std::vector<InputFile> files_;
   std::vector<CuratorPair> curator_;
   mocap::MotionIndex index_;
+  std::map<std::string, CuratedTitle> titles_;  // by motion id
   Fnv1a64 corpus_;
   std::vector<Result<mocap::RawMotion>> parsed_;
   std::vector<int> order_;  // parsed motions kept, in file order, unique ids
@@ -382,6 +403,12 @@ bool Build::ReadIndexAndHashCorpus() {
   if (!index_path.empty()) {
     mocap::ImportError ie;
     if (!mocap::LoadMotionIndex(index_path, &index_, &ie)) return Fail(ie.ToString());
+  }
+  report_->titles_table = FindTitles(o_, index_path, files_);
+  if (!report_->titles_table.empty()) {
+    std::vector<CuratedTitle> rows;
+    if (!ReadTitlesTable(report_->titles_table, &rows, error_)) return false;
+    for (CuratedTitle& t : rows) titles_.emplace(t.motion, std::move(t));
   }
   for (const InputFile& f : files_) {
     // Bounded and regular files only (a FIFO named x.bvh must not hang the build); a file that
@@ -455,6 +482,11 @@ void Build::PlaybackAndKeyposes() {
     w.trial = m.trial;
     if (const mocap::IndexEntry* e = index_.Find(m.subject, m.trial)) w.description = e->description;
     w.categories = CategoriesOf(w.description);
+    if (auto it = titles_.find(m.id); it != titles_.end()) {
+      w.title = it->second.title;
+      w.subtitle = it->second.subtitle;
+      w.curated_title = true;
+    }
     w.source_file = files_[order_[mi]].name;
     w.source_format = m.format;
     w.source_fps = m.fps;
@@ -494,6 +526,7 @@ void Build::PlaybackAndKeyposes() {
   }
   parsed_.clear();
   report_->keyposes = static_cast<long long>(keyposes_.size());
+  for (const BundleMotion& m : bundle_.motions) report_->curated_titles += m.curated_title ? 1 : 0;
   report_->seconds_keyposes = Since(t);
 }
 

@@ -18,6 +18,9 @@ struct BuildOptions {
   std::vector<std::string> inputs;  // files, folders (searched recursively) or glob patterns
   std::string out;                  // bundle path
   std::string index_csv;            // CMU index.csv; "" = the first index.csv(.gz) in an input folder
+  // Curated titles (TITLES.md); "" = a titles.tsv beside the index or in an input folder.
+  std::string titles_tsv;
+  bool curated_titles = true;       // false: no titles table is read (titles from descriptions)
   int threads = 2;
   int dims = 81;                    // selected dimensions; 783 or more keeps all
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
@@ -58,6 +61,8 @@ struct BuildReport {
   long long frames = 0, keyposes = 0, points = 0;
   int dims = 0;
   int labelled_pairs = 0;
+  int curated_titles = 0;                 // motions built with a title from the table
+  std::string titles_table;               // the table read, "" for none
   double max_error_m = 0;
   double seconds_parse = 0, seconds_keyposes = 0, seconds_descriptors = 0, seconds_selection = 0,
          seconds_write = 0, seconds_total = 0;

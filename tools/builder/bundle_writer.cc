@@ -141,7 +141,17 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
     BindBlob(pt, pc::kFeatures + 1, Blob(&b.features[i * d], d));
     if (!w.Done(pt)) return fail("point");
   }
-  for (sqlite3_stmt* st : {meta, dims, mo, kp, pt}) sqlite3_finalize(st);
+  namespace tc = schema::titles;
+  sqlite3_stmt* ti = w.Prepare(tc::kInsert);
+  for (std::size_t i = 0; i < b.motions.size(); ++i) {
+    const BundleMotion& m = b.motions[i];
+    if (!m.curated_title) continue;
+    sqlite3_bind_int64(ti, tc::kMotion + 1, static_cast<sqlite3_int64>(i));
+    BindText(ti, tc::kTitle + 1, m.title);
+    BindText(ti, tc::kSubtitle + 1, m.subtitle);
+    if (!w.Done(ti)) return fail("title of " + m.name);
+  }
+  for (sqlite3_stmt* st : {meta, dims, mo, kp, pt, ti}) sqlite3_finalize(st);
   if (!w.Exec("COMMIT")) return fail("commit");
 
   std::string hash_error;

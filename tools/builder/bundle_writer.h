@@ -14,10 +14,11 @@ namespace sketchmo::builder {
 // is atomic). A program that wants to remove it from a signal handler computes it up front.
 std::string BundleTempPath(const std::string& path);
 
-// Writes `bundle` to `path`: every field the reader fills except the derived ones
-// (BundleMotion::first_playback_frame / first_keypose / keypose_count, and the meta row
-// content_hash, which is computed here and also returned in *content_hash). `bundle.meta`
-// must not hold content_hash. On failure the temporary file is removed and `path` is untouched.
+// Writes `bundle` to `path` at kBundleFormatVersion: every field the reader fills except the
+// derived ones (BundleMotion::first_playback_frame / first_keypose / keypose_count, the
+// fallback titles of motions without curated_title, and the meta row content_hash, which is
+// computed here and also returned in *content_hash). `bundle.meta` must not hold
+// content_hash. On failure the temporary file is removed and `path` is untouched.
 bool WriteBundle(const std::string& path, const Bundle& bundle, std::string* content_hash,
                  std::string* error);
 

@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--out,-o", o.out, "bundle to write")->required();
   app.add_option("--index", o.index_csv, "CMU index.csv (default: found beside the inputs)");
+  app.add_option("--titles", o.titles_tsv,
+                 "curated titles table, TITLES.md (default: titles.tsv beside the index)");
+  app.add_flag("--no-titles{false}", o.curated_titles,
+               "read no titles table: every title comes from the motion's description");
   app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
       ->check(CLI::Range(1, 783));
@@ -120,5 +124,7 @@ int main(int argc, char** argv) {
       r.labelled_pairs, r.max_error_m, r.seconds_total, r.seconds_parse, r.seconds_keyposes,
       r.seconds_selection, r.seconds_descriptors, r.seconds_write, r.peak_rss_kib / 1024.0,
       r.content_hash.c_str());
+  std::printf("  curated titles %d of %zu motions (%s)\n", r.curated_titles, r.motions.size(),
+              r.titles_table.empty() ? "no titles table" : r.titles_table.c_str());
   return 0;
 }

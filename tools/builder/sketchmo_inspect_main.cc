@@ -24,10 +24,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sketchmo-inspect: %s\n", load.error.c_str());
     return 1;
   }
-  std::printf("bundle %s\n", path.c_str());
+  std::printf("bundle %s (format version %d)\n", path.c_str(), b.format_version);
   for (const auto& [k, v] : b.meta) std::printf("  %-20s %s\n", k.c_str(), v.c_str());
   std::printf("motions %zu, key postures %zu, index points %zu, dims %d\n", b.motions.size(),
               b.keyposes.size(), b.point_count(), b.dims);
+  std::printf("motion titles (* curated, otherwise from the description):\n");
+  for (const auto& m : b.motions)
+    std::printf("  %-8s %c %s / %s\n", m.name.c_str(), m.curated_title ? '*' : ' ',
+                m.title.c_str(), m.subtitle.c_str());
   std::printf("selected dimensions (rank, dim, name, Laplacian Score):\n");
   for (int i = 0; i < b.dims; ++i)
     std::printf("  %3d %4d %-44s %.6g\n", i, b.selected_dims[i], b.selected_names[i].c_str(),
