@@ -9,7 +9,7 @@ sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc
                      PRIVATE sketchmo_projection)
 sketchmo_add_library(sketchmo_kiosk_pen SOURCES pen/axis_map.cc pen/pen_input.cc
                      PUBLIC sketchmo_kiosk_flow sketchmo_input)
-sketchmo_add_library(sketchmo_kiosk_render SOURCES render/screens.cc
+sketchmo_add_library(sketchmo_kiosk_render SOURCES render/screens.cc render/text_fit.cc
                      PUBLIC sketchmo_kiosk_flow sketchmo_raster PRIVATE sketchmo_projection)
 sketchmo_add_library(sketchmo_kiosk_app
                      SOURCES app/engine_retriever.cc app/image.cc app/kiosk_core.cc app/report.cc

@@ -5,8 +5,9 @@ namespace sketchmo::kiosk {
 
 raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
                                  FrameBuffer* frame) {
-  const raster::RasterResult r = RenderScreen(flow, frame->canvas(), scratch);
-  if (text && text->ready()) text->Draw(*scratch, frame->canvas());
+  TextPainter* painter = text && text->ready() ? text : nullptr;
+  const raster::RasterResult r = RenderScreen(flow, frame->canvas(), scratch, painter);
+  if (painter) painter->Draw(*scratch, frame->canvas());
   return r;
 }
 

@@ -12,8 +12,9 @@
 
 namespace sketchmo::kiosk {
 
-// Draws a screen's text items onto the canvas (glyphs come from a font library).
-class TextPainter {
+// Draws a screen's text items onto the canvas (glyphs come from a font library), and measures
+// text with the same font so the screens lay it out into their boxes.
+class TextPainter : public TextMeasure {
  public:
   virtual ~TextPainter() = default;
   virtual bool ready() const = 0;  // false: no font; frames are drawn without text
@@ -33,7 +34,8 @@ class FrameBuffer {
   raster::Canvas canvas_;
 };
 
-// Renders the flow's screen into `frame`, then the text when `text` is ready (it may be null).
+// Renders the flow's screen into `frame`, its text laid out with `text`'s metrics, then the
+// text when `text` is ready (it may be null).
 raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
                                  FrameBuffer* frame);
 

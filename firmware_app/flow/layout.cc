@@ -74,10 +74,18 @@ bool FindButton(Screen screen, Button button, FracRect* out) {
   return false;
 }
 
-FracRect TileRect(int i) {
-  const float x0 = 0.03f + 0.24f * static_cast<float>(i);
-  return {x0, 0.16f, x0 + 0.22f, 0.80f};
+namespace {
+
+// Five columns of one width: the sketch, then the tiles.
+FracRect TileColumn(int k) {
+  const float x0 = 0.02f + 0.195f * static_cast<float>(k);
+  return {x0, 0.16f, x0 + 0.18f, 0.80f};
 }
+
+}  // namespace
+
+FracRect TileRect(int i) { return TileColumn(i + 1); }
+FracRect SketchTileRect() { return TileColumn(0); }
 
 FracRect StripSlotRect(int i) {
   const float x0 = 0.02f + 0.12f * static_cast<float>(i);

@@ -77,9 +77,11 @@ bool FindButton(Screen screen, Button button, FracRect* out);
 // The drawing area of the drawing screen (strokes that start below it are button presses).
 inline constexpr FracRect kDrawArea = {0.0f, 0.10f, 1.0f, 0.86f};
 
-// Candidate and result tiles: kTileCount in a row.
+// Candidate and result tiles: kTileCount in a row, right of the visitor's sketch (drawn at
+// the same size, not tappable), so the sketch can be compared with each.
 inline constexpr int kTileCount = 4;
 FracRect TileRect(int i);  // i in [0, kTileCount)
+FracRect SketchTileRect();
 
 // The strip's key-posture slots and their remove buttons.
 inline constexpr int kStripSlots = 8;

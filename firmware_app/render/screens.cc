@@ -21,6 +21,7 @@ using raster::Vec2;
 
 constexpr Rgba kBackground{22, 26, 34, 255};
 constexpr Rgba kPanel{36, 42, 54, 255};
+constexpr Rgba kSketchPanel{30, 50, 46, 255};  // the visitor's own tile: not an answer
 constexpr Rgba kButtonFill{58, 68, 88, 255};
 constexpr Rgba kButtonPressed{96, 120, 160, 255};
 constexpr Rgba kText{236, 238, 242, 255};
@@ -30,10 +31,16 @@ constexpr Rgba kOverlay{120, 230, 140, 200};
 constexpr Rgba kWarning{150, 60, 40, 235};
 constexpr Rgba kAccent{255, 200, 60, 255};
 
+// Text sizes are fractions of the canvas height; a string may shrink to this share of its
+// size (and never below kSmallestTextPx) before it wraps or is cut.
+constexpr float kShrink = 0.7f;
+constexpr float kSmallestTextPx = 10.0f;
+
 struct Ctx {
   const Flow& flow;
   const Canvas& canvas;
   TextList* text;
+  TextMeasure* measure;
   float w, h;
   RasterResult first_error{};
   void Note(RasterResult r) {
@@ -54,11 +61,25 @@ struct Ctx {
     const Canvas view = raster::Crop(canvas, PxI(f));
     if (view.width > 0 && view.height > 0) Note(raster::Clear(view, colour));
   }
-  void Text(const char* s, float fx, float fy, float size_frac, Rgba c,
-            TextAlign a = TextAlign::kLeft) {
-    text->Add(s, fx * w, fy * h, size_frac * h, c, a);
+  // `s` fitted into `box` (text_fit.h): `size` and `min_size` in fractions of the height
+  // (min_size 0: kShrink of size), wrapped up to `lines` lines.
+  void Text(const char* s, const FracRect& box, float size, Rgba c,
+            TextAlign a = TextAlign::kLeft, int lines = 1, float min_size = 0) {
+    TextBoxStyle style;
+    style.size_px = size * h;
+    style.min_size_px = std::min(style.size_px,
+                                 std::max(kSmallestTextPx, (min_size > 0 ? min_size : kShrink * size) * h));
+    style.max_lines = lines;
+    style.colour = c;
+    style.align = a;
+    AddTextInBox(text, measure, s, Px(box), style);
   }
 };
+
+// `r` less a margin on each side (fractions of the canvas).
+FracRect Inset(const FracRect& r, float dx, float dy) {
+  return {r.x0 + dx, r.y0 + dy, r.x1 - dx, r.y1 - dy};
+}
 
 raster::StickFigureStyle FigureStyle(float line_width) {
   raster::StickFigureStyle style;
@@ -68,7 +89,7 @@ raster::StickFigureStyle FigureStyle(float line_width) {
 
 void DrawButton(Ctx& c, const FracRect& r, const char* label, bool pressed) {
   c.Panel(r, pressed ? kButtonPressed : kButtonFill);
-  c.Text(label, (r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2, 0.03f, kText, TextAlign::kCentre);
+  c.Text(label, Inset(r, 0.006f, 0.006f), 0.03f, kText, TextAlign::kCentre, 2);
 }
 
 void DrawButtons(Ctx& c) {
@@ -87,16 +108,20 @@ void DrawButtons(Ctx& c) {
   }
 }
 
+// A figure seen by an orbit camera, fitted into `target` by `frame` (posture units).
+void DrawPosture(Ctx& c, const Posture2D& p, const RectI& target, const raster::Bounds2& frame,
+                 const raster::StickFigureStyle& style) {
+  raster::FigureFit fit;
+  if (!raster::FitFigure(frame, target, style, &fit).ok()) return;
+  c.Note(raster::DrawStickFigure(c.canvas, p, fit, target, style));
+}
+
 // A 3D pose seen by an orbit camera, fitted into `target` (bounds `fit_to` when given).
 void DrawPose(Ctx& c, const Pose3D& pose, double azimuth, double elevation, const RectI& target,
               const raster::Bounds2* fit_to, float line_width) {
   Posture2D p;
   if (!raster::ProjectOrbit(pose, {azimuth, elevation}, &p).ok()) return;
-  const raster::StickFigureStyle style = FigureStyle(line_width);
-  raster::FigureFit fit;
-  const raster::Bounds2 b = fit_to ? *fit_to : raster::PostureBounds(p);
-  if (!raster::FitFigure(b, target, style, &fit).ok()) return;
-  c.Note(raster::DrawStickFigure(c.canvas, p, fit, target, style));
+  DrawPosture(c, p, target, fit_to ? *fit_to : raster::PostureBounds(p), FigureStyle(line_width));
 }
 
 // Bounds of a motion's frames (every 10th) under one camera, so previews do not breathe.
@@ -119,33 +144,48 @@ int FrameAt(const BundleMotion& m, double t) {
   return std::clamp(f, 0, m.playback_frames - 1);
 }
 
+const BundleMotion* MotionOf(const Flow& flow, int motion) {
+  const Bundle* bundle = flow.bundle();
+  if (!bundle || motion < 0 || motion >= static_cast<int>(bundle->motions.size())) return nullptr;
+  return &bundle->motions[static_cast<std::size_t>(motion)];
+}
+
+// `fit_to`: the frame to fit (posture units); null: the motion's own bounds.
 void DrawMotionFigure(Ctx& c, int motion, double t, double az, double el, const RectI& target,
-                      float line_width) {
-  const Bundle* bundle = c.flow.bundle();
-  if (!bundle || motion < 0 || motion >= static_cast<int>(bundle->motions.size())) return;
-  const BundleMotion& m = bundle->motions[static_cast<std::size_t>(motion)];
-  const raster::Bounds2 b = MotionBounds(*bundle, m, az, el);
-  DrawPose(c, bundle->PlaybackFrame(m, FrameAt(m, t)), az, el, target, &b, line_width);
+                      float line_width, const raster::Bounds2* fit_to = nullptr) {
+  const BundleMotion* m = MotionOf(c.flow, motion);
+  if (!m) return;
+  const Bundle& bundle = *c.flow.bundle();
+  const raster::Bounds2 b = fit_to ? *fit_to : MotionBounds(bundle, *m, az, el);
+  DrawPose(c, bundle.PlaybackFrame(*m, FrameAt(*m, t)), az, el, target, &b, line_width);
+}
+
+// "CMU 49_18": where a motion came from, in small print.
+void MotionId(const BundleMotion& m, char* out, std::size_t size) {
+  std::snprintf(out, size, "CMU motion %s", m.name.c_str());
 }
 
 void DrawMessage(Ctx& c) {
   if (c.flow.message().empty()) return;
   const FracRect r{0.15f, 0.74f, 0.85f, 0.85f};
   c.Note(raster::FillRect(c.canvas, c.Px(r), kWarning));
-  c.Text(c.flow.message().c_str(), 0.5f, 0.795f, 0.028f, kText, TextAlign::kCentre);
+  c.Text(c.flow.message().c_str(), Inset(r, 0.01f, 0.005f), 0.028f, kText, TextAlign::kCentre, 2);
 }
 
 void Attract(Ctx& c) {
   const RectI figure = c.PxI({0.25f, 0.12f, 0.75f, 0.78f});
   DrawMotionFigure(c, c.flow.attract_motion(), c.flow.attract_time_s(),
                    0.4 + 0.1 * c.flow.attract_time_s(), 0.15, figure, 0.012f * c.h);
-  c.Text("Draw a stick figure, find a motion", 0.5f, 0.06f, 0.055f, kText, TextAlign::kCentre);
-  c.Text("Touch the tablet with the pen to start drawing", 0.5f, 0.86f, 0.035f, kAccent,
+  c.Text("Draw a stick figure, find a motion", {0.03f, 0.015f, 0.97f, 0.105f}, 0.055f, kText,
          TextAlign::kCentre);
-  const Bundle* b = c.flow.bundle();
-  if (b && c.flow.attract_motion() < static_cast<int>(b->motions.size())) {
-    const BundleMotion& m = b->motions[static_cast<std::size_t>(c.flow.attract_motion())];
-    c.Text((m.name + "  " + m.description).c_str(), 0.5f, 0.92f, 0.025f, kDim, TextAlign::kCentre);
+  c.Text("Touch the tablet with the pen to start drawing", {0.03f, 0.80f, 0.97f, 0.865f}, 0.035f,
+         kAccent, TextAlign::kCentre);
+  if (const BundleMotion* m = MotionOf(c.flow, c.flow.attract_motion())) {
+    c.Text(m->title.c_str(), {0.1f, 0.87f, 0.9f, 0.92f}, 0.034f, kText, TextAlign::kCentre);
+    c.Text(m->subtitle.c_str(), {0.1f, 0.92f, 0.9f, 0.958f}, 0.024f, kDim, TextAlign::kCentre);
+    char id[48];
+    MotionId(*m, id, sizeof id);
+    c.Text(id, {0.1f, 0.96f, 0.9f, 0.99f}, 0.017f, kDim, TextAlign::kCentre);
   }
 }
 
@@ -201,7 +241,7 @@ void DrawProvisional(Ctx& c) {
   const Bundle* b = c.flow.bundle();
   const auto prov = c.flow.provisional();
   if (!b || prov.empty()) return;
-  c.Text("Looks like:", 0.345f, 0.935f, 0.022f, kDim);
+  c.Text("Looks like:", {0.335f, 0.895f, 0.425f, 0.975f}, 0.022f, kDim, TextAlign::kLeft, 2);
   for (int i = 0; i < static_cast<int>(prov.size()); ++i) {
     const Candidate& k = prov[static_cast<std::size_t>(i)];
     if (k.keypose < 0 || k.keypose >= static_cast<int>(b->keyposes.size())) continue;
@@ -215,12 +255,14 @@ void DrawProvisional(Ctx& c) {
 
 void Drawing(Ctx& c) {
   c.Panel({0, 0, 1, kDrawArea.y0}, kPanel);
+  const bool complete = c.flow.progress().complete;
   c.Text(c.flow.stroke_count() == 0
              ? "Draw a stick figure: a body from the head to the hips, two arms, two legs"
              : c.flow.prompt(),
-         0.02f, 0.05f, 0.035f, kText);
-  if (c.flow.progress().complete)
-    c.Text("Press Search when it is ready", 0.78f, 0.05f, 0.028f, kAccent, TextAlign::kRight);
+         {0.02f, 0.005f, complete ? 0.57f : 0.78f, 0.095f}, 0.035f, kText, TextAlign::kLeft, 2);
+  if (complete)
+    c.Text("Press Search when it is ready", {0.58f, 0.005f, 0.78f, 0.095f}, 0.028f, kAccent,
+           TextAlign::kRight, 2);
   DrawPartsDrawn(c);
   DrawStrokes(c, c.h / 1080.0f);
   DrawOverlay(c);
@@ -228,99 +270,237 @@ void Drawing(Ctx& c) {
   if (c.flow.sequence_size() > 0) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "Posture %d of your sequence", c.flow.sequence_size() + 1);
-    c.Text(buf, 0.5f, 0.93f, 0.028f, kDim, TextAlign::kCentre);
+    c.Text(buf, {0.02f, 0.82f, 0.40f, 0.86f}, 0.026f, kDim);
   }
   DrawMessage(c);
 }
 
+// The parts of a candidate, result or sketch tile (fractions of the canvas): a top line
+// (rank, partial match), the figure, the title, the subtitle and the small print.
+struct TileParts {
+  FracRect top, figure, title, subtitle, small;
+};
+
+TileParts PartsOf(const FracRect& t) {
+  constexpr float m = 0.006f;
+  return {{t.x0 + m, t.y0 + 0.004f, t.x1 - m, t.y0 + 0.044f},
+          {t.x0, t.y0 + 0.044f, t.x1, t.y1 - 0.155f},
+          {t.x0 + m, t.y1 - 0.155f, t.x1 - m, t.y1 - 0.09f},
+          {t.x0 + m, t.y1 - 0.09f, t.x1 - m, t.y1 - 0.032f},
+          {t.x0 + m, t.y1 - 0.032f, t.x1 - m, t.y1 - 0.004f}};
+}
+
+// Title, subtitle and the CMU id of a motion in its tile.
+void DrawMotionText(Ctx& c, const TileParts& p, const BundleMotion& m) {
+  c.Text(m.title.c_str(), p.title, 0.03f, kText, TextAlign::kCentre, 2, 0.02f);
+  c.Text(m.subtitle.c_str(), p.subtitle, 0.021f, kDim, TextAlign::kCentre, 2, 0.015f);
+  char id[48];
+  MotionId(m, id, sizeof id);
+  c.Text(id, p.small, 0.016f, kDim, TextAlign::kCentre);
+}
+
+// Figure line widths on the tiles, in fractions of the canvas height.
+constexpr float kTileLine = 0.008f;
+
+// The visitor's posture in the candidates' pose frame: pelvis at the origin, y up (as the
+// orbit projection gives them), scaled so that its torso (pelvis to neck) is `torso_m` long.
+Posture2D InPoseFrame(const Posture2D& sketch, double torso_m) {
+  const Point2 pelvis = sketch[kPelvis], neck = sketch[kNeck];
+  const double torso = std::hypot(neck.x - pelvis.x, neck.y - pelvis.y);
+  const double s = torso > 1e-9 ? torso_m / torso : 0.0;
+  Posture2D out;
+  for (int j = 0; j < kJointCount; ++j)
+    out[static_cast<std::size_t>(j)] = {(sketch[static_cast<std::size_t>(j)].x - pelvis.x) * s,
+                                        (sketch[static_cast<std::size_t>(j)].y - pelvis.y) * s};
+  return out;
+}
+
+double TorsoLength(const Pose3D& p) {
+  const Point3 a = p[kPelvis], b = p[kNeck];
+  return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) +
+                   (b.z - a.z) * (b.z - a.z));
+}
+
+// Which colour is the figure's left and which its right: two swatches and their words.
+void DrawSideLegend(Ctx& c, const FracRect& area, const raster::StickFigureStyle& style) {
+  const float row = (area.y1 - area.y0) / 2;
+  const Rgba colours[2] = {style.left, style.right};
+  const char* words[2] = {"figure's left", "figure's right"};
+  for (int i = 0; i < 2; ++i) {
+    const float y = area.y0 + row * static_cast<float>(i);
+    const float mid = (y + row / 2) * c.h;
+    c.Note(raster::DrawLine(c.canvas, {(area.x0 + 0.004f) * c.w, mid},
+                            {(area.x0 + 0.03f) * c.w, mid}, kTileLine * c.h, colours[i]));
+    c.Text(words[i], {area.x0 + 0.04f, y, area.x1, y + row}, 0.02f, kText, TextAlign::kLeft, 1,
+           0.014f);
+  }
+}
+
+// The visitor's posture beside the answers, at tile size, in the tiles' frame and colours.
+void DrawSketchTile(Ctx& c, const Posture2D& frame_posture, const raster::Bounds2& frame,
+                    const char* label) {
+  const FracRect t = SketchTileRect();
+  c.Panel(t, kSketchPanel);
+  const TileParts p = PartsOf(t);
+  const raster::StickFigureStyle style = FigureStyle(kTileLine * c.h);
+  DrawPosture(c, frame_posture, c.PxI(p.figure), frame, style);
+  c.Text(label, p.title, 0.03f, kOverlay, TextAlign::kCentre, 2, 0.02f);
+  DrawSideLegend(c, {p.subtitle.x0, p.subtitle.y0, p.subtitle.x1, p.small.y1}, style);
+}
+
 void Candidates(Ctx& c) {
-  c.Text("Is it one of these? Tap the closest, or keep drawing", 0.5f, 0.07f, 0.04f, kText,
-         TextAlign::kCentre);
+  c.Text("Is it one of these? Tap the closest, or keep drawing", {0.03f, 0.025f, 0.97f, 0.12f},
+         0.04f, kText, TextAlign::kCentre, 2);
   const Bundle* b = c.flow.bundle();
   const auto cands = c.flow.candidates();
+  // Every figure in one frame: the union of their bounds, so one scale serves every tile and
+  // a figure's size can be compared with the others' and with the sketch.
+  std::array<Posture2D, kTileCount> shown{};
+  std::array<bool, kTileCount> has{};
+  double torso_sum = 0;
+  int torsos = 0;
+  raster::Bounds2 frame{};
+  bool any = false;
+  for (int i = 0; i < static_cast<int>(cands.size()) && b; ++i) {
+    const Candidate& k = cands[static_cast<std::size_t>(i)];
+    if (k.keypose < 0 || k.keypose >= static_cast<int>(b->keyposes.size())) continue;
+    const Pose3D pose = b->KeyposePose(k.keypose);
+    if (!raster::ProjectOrbit(pose, {ViewAzimuth(k.view), 0.0}, &shown[static_cast<std::size_t>(i)]).ok())
+      continue;
+    has[static_cast<std::size_t>(i)] = true;
+    const raster::Bounds2 bi = raster::PostureBounds(shown[static_cast<std::size_t>(i)]);
+    frame = any ? raster::Union(frame, bi) : bi;
+    any = true;
+    torso_sum += TorsoLength(pose);
+    ++torsos;
+  }
+  const Posture2D sketch = InPoseFrame(c.flow.sketch_posture(), torsos ? torso_sum / torsos : 1.0);
+  frame = any ? raster::Union(frame, raster::PostureBounds(sketch)) : raster::PostureBounds(sketch);
+  DrawSketchTile(c, sketch, frame, "Your sketch");
+  const raster::StickFigureStyle style = FigureStyle(kTileLine * c.h);
   for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
     const FracRect t = TileRect(i);
     c.Panel(t, kPanel);
+    if (!has[static_cast<std::size_t>(i)]) continue;
+    const TileParts p = PartsOf(t);
+    DrawPosture(c, shown[static_cast<std::size_t>(i)], c.PxI(p.figure), frame, style);
+    char rank[16];
+    std::snprintf(rank, sizeof rank, "%d", i + 1);
+    c.Text(rank, p.top, 0.026f, kDim);
     const Candidate& k = cands[static_cast<std::size_t>(i)];
-    if (b && k.keypose >= 0 && k.keypose < static_cast<int>(b->keyposes.size())) {
-      DrawPose(c, b->KeyposePose(k.keypose), ViewAzimuth(k.view), 0.0,
-               c.PxI({t.x0, t.y0, t.x1, t.y1 - 0.08f}), nullptr, 0.01f * c.h);
-      const BundleMotion& m = b->motions[static_cast<std::size_t>(k.motion)];
-      c.Text(m.name.c_str(), (t.x0 + t.x1) / 2, t.y1 - 0.055f, 0.028f, kText, TextAlign::kCentre);
-      c.Text(m.description.c_str(), (t.x0 + t.x1) / 2, t.y1 - 0.022f, 0.02f, kDim,
-             TextAlign::kCentre);
-    }
+    DrawMotionText(c, p, b->motions[static_cast<std::size_t>(k.motion)]);
   }
-  // The sketch as recognised, small, top-left.
-  raster::StickFigureStyle style = FigureStyle(0.004f * c.h);
-  style.colour_sides = false;
-  style.body = kOverlay;
-  c.Note(raster::DrawStickFigure(c.canvas, c.flow.sketch_posture(),
-                                 c.PxI({0.0f, 0.0f, 0.08f, 0.14f}), style));
 }
 
 void Strip(Ctx& c) {
-  c.Text("Your key postures, in order", 0.5f, 0.08f, 0.045f, kText, TextAlign::kCentre);
-  c.Text("Add another posture, remove one, or find the motions", 0.5f, 0.14f, 0.028f, kDim,
+  c.Text("Your key postures, in order", {0.03f, 0.04f, 0.97f, 0.115f}, 0.045f, kText,
          TextAlign::kCentre);
+  c.Text("Add another posture, remove one, or find the motions", {0.03f, 0.12f, 0.97f, 0.165f},
+         0.028f, kDim, TextAlign::kCentre);
   const Bundle* b = c.flow.bundle();
   for (int i = 0; i < std::min(c.flow.sequence_size(), kStripSlots); ++i) {
     const FracRect s = StripSlotRect(i);
     c.Panel(s, kPanel);
     const SequenceEntry& e = c.flow.sequence(i);
     raster::StickFigureStyle style = FigureStyle(0.006f * c.h);
-    c.Note(raster::DrawStickFigure(c.canvas, e.posture, c.PxI({s.x0, s.y0, s.x1, s.y1 - 0.05f}),
+    c.Note(raster::DrawStickFigure(c.canvas, e.posture, c.PxI({s.x0, s.y0, s.x1, s.y1 - 0.06f}),
                                    style));
-    char label[64];
-    if (e.has_pick && b) {
-      std::snprintf(label, sizeof label, "%d: %s", i + 1,
-                    b->motions[static_cast<std::size_t>(e.pick.motion)].name.c_str());
+    char label[96];
+    const BundleMotion* m = e.has_pick && b ? MotionOf(c.flow, e.pick.motion) : nullptr;
+    if (m) {
+      std::snprintf(label, sizeof label, "%d: %s", i + 1, m->title.c_str());
     } else {
       std::snprintf(label, sizeof label, "%d: as drawn", i + 1);
     }
-    c.Text(label, (s.x0 + s.x1) / 2, s.y1 - 0.025f, 0.022f, kText, TextAlign::kCentre);
+    c.Text(label, {s.x0 + 0.004f, s.y1 - 0.06f, s.x1 - 0.004f, s.y1 - 0.004f}, 0.022f, kText,
+           TextAlign::kCentre, 2, 0.014f);
     DrawButton(c, StripRemoveRect(i), "Remove", false);
   }
   DrawMessage(c);
 }
 
+// Seconds each of the visitor's postures is shown on the results' sketch tile.
+constexpr double kSketchTileCycleS = 2.0;
+
 void Results(Ctx& c) {
-  c.Text("Motions with your postures: tap one to play it", 0.5f, 0.07f, 0.04f, kText,
-         TextAlign::kCentre);
+  c.Text("Motions with your postures: tap one to play it", {0.03f, 0.025f, 0.97f, 0.12f}, 0.04f,
+         kText, TextAlign::kCentre, 2);
   const Bundle* b = c.flow.bundle();
   const auto res = c.flow.results();
+  const int n = c.flow.sequence_size();
+  // One frame for every tile, as on the candidates screen; previews keep their whole
+  // motion's bounds so they do not breathe.
+  raster::Bounds2 frame{};
+  bool any = false;
+  double torso_sum = 0;
+  int torsos = 0;
+  for (int i = 0; i < static_cast<int>(res.size()) && b; ++i) {
+    const SequenceMatch& m = res[static_cast<std::size_t>(i)];
+    const BundleMotion* bm = MotionOf(c.flow, m.motion);
+    if (!bm) continue;
+    const int view = m.view[0] >= 1 ? m.view[0] : 1;
+    const raster::Bounds2 bi = MotionBounds(*b, *bm, ViewAzimuth(view), 0.1);
+    frame = any ? raster::Union(frame, bi) : bi;
+    any = true;
+    torso_sum += TorsoLength(b->PlaybackFrame(*bm, 0));
+    ++torsos;
+  }
+  const double torso = torsos ? torso_sum / torsos : 1.0;
+  // The visitor's postures in turn, when there are several.
+  const int shown = n > 0 ? static_cast<int>(c.flow.screen_age_s() / kSketchTileCycleS) % n : 0;
+  const Posture2D sketch = InPoseFrame(n > 0 ? c.flow.sequence(shown).posture : Posture2D{}, torso);
+  if (n > 0) {
+    raster::Bounds2 all_sketches = raster::PostureBounds(sketch);
+    for (int k = 0; k < n; ++k)
+      all_sketches = raster::Union(all_sketches,
+                                   raster::PostureBounds(InPoseFrame(c.flow.sequence(k).posture, torso)));
+    frame = any ? raster::Union(frame, all_sketches) : all_sketches;
+    char label[48];
+    if (n == 1)
+      std::snprintf(label, sizeof label, "Your sketch");
+    else
+      std::snprintf(label, sizeof label, "Your posture %d of %d", shown + 1, n);
+    DrawSketchTile(c, sketch, frame, label);
+  }
   for (int i = 0; i < static_cast<int>(res.size()); ++i) {
     const FracRect t = TileRect(i);
     c.Panel(t, kPanel);
     const SequenceMatch& m = res[static_cast<std::size_t>(i)];
-    if (!b) continue;
+    const BundleMotion* bm = MotionOf(c.flow, m.motion);
+    if (!bm) continue;
+    const TileParts p = PartsOf(t);
     const int view = m.view[0] >= 1 ? m.view[0] : 1;
-    DrawMotionFigure(c, m.motion, c.flow.screen_age_s(), ViewAzimuth(view), 0.1,
-                     c.PxI({t.x0, t.y0, t.x1, t.y1 - 0.08f}), 0.008f * c.h);
-    const BundleMotion& bm = b->motions[static_cast<std::size_t>(m.motion)];
-    char label[96];
+    DrawMotionFigure(c, m.motion, c.flow.screen_age_s(), ViewAzimuth(view), 0.1, c.PxI(p.figure),
+                     kTileLine * c.h, &frame);
+    char rank[16];
+    std::snprintf(rank, sizeof rank, "%d", i + 1);
+    c.Text(rank, p.top, 0.026f, kDim);
     // A motion that holds only some of the postures says so (issue 12: partial matches).
-    if (m.matched < c.flow.sequence_size())
-      std::snprintf(label, sizeof label, "%d. %s (%d of %d postures)", i + 1, bm.name.c_str(),
-                    m.matched, c.flow.sequence_size());
-    else
-      std::snprintf(label, sizeof label, "%d. %s", i + 1, bm.name.c_str());
-    c.Text(label, (t.x0 + t.x1) / 2, t.y1 - 0.055f, 0.028f, kText, TextAlign::kCentre);
-    c.Text(bm.description.c_str(), (t.x0 + t.x1) / 2, t.y1 - 0.022f, 0.02f, kDim,
-           TextAlign::kCentre);
+    if (m.matched < n) {
+      char partial[48];
+      std::snprintf(partial, sizeof partial, "%d of %d postures", m.matched, n);
+      c.Text(partial, {p.top.x0 + 0.03f, p.top.y0, p.top.x1, p.top.y1}, 0.022f, kAccent,
+             TextAlign::kRight);
+    }
+    DrawMotionText(c, p, *bm);
   }
 }
 
 void Playback(Ctx& c) {
-  const Bundle* b = c.flow.bundle();
   const PlaybackState& p = c.flow.playback();
-  if (!b || p.motion < 0) return;
-  const BundleMotion& m = b->motions[static_cast<std::size_t>(p.motion)];
+  const BundleMotion* mp = MotionOf(c.flow, p.motion);
+  if (!mp) return;
+  const Bundle* b = c.flow.bundle();
+  const BundleMotion& m = *mp;
   DrawMotionFigure(c, p.motion, p.time_s, p.azimuth, p.elevation, c.PxI(kPlaybackFigure),
                    0.012f * c.h);
-  c.Text((m.name + "  " + m.description).c_str(), 0.02f, 0.04f, 0.035f, kText);
-  c.Text("Drag the figure to turn it, drag the timeline to scrub", 0.98f, 0.04f, 0.022f, kDim,
-         TextAlign::kRight);
+  c.Text(m.title.c_str(), {0.02f, 0.004f, 0.62f, 0.05f}, 0.038f, kText);
+  c.Text(m.subtitle.c_str(), {0.02f, 0.05f, 0.62f, 0.082f}, 0.024f, kDim);
+  char id[48];
+  MotionId(m, id, sizeof id);
+  c.Text(id, {0.64f, 0.05f, 0.98f, 0.082f}, 0.017f, kDim, TextAlign::kRight);
+  c.Text("Drag the figure to turn it, drag the timeline to scrub", {0.64f, 0.004f, 0.98f, 0.05f},
+         0.022f, kDim, TextAlign::kRight);
   // Timeline: track, played part, key posture marks, head.
   const RectF tl = c.Px(kTimeline);
   const double length = m.playback_frames > 1 ? (m.playback_frames - 1) / m.playback_fps : 0;
@@ -338,7 +518,7 @@ void Playback(Ctx& c) {
   c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, kText));
   char t[48];
   std::snprintf(t, sizeof t, "%.1f / %.1f s", p.time_s, length);
-  c.Text(t, 0.5f, 0.93f, 0.028f, kDim, TextAlign::kCentre);
+  c.Text(t, {0.43f, 0.89f, 0.59f, 0.97f}, 0.028f, kDim, TextAlign::kCentre);
 }
 
 // A figure lying on its back, one knee up, an arm behind the head (y up): the exhibit resting.
@@ -383,13 +563,14 @@ void OutOfOrder(Ctx& c) {
   if (raster::FitFigure(raster::PostureBounds(kRestingFigure), figure, style, &fit).ok())
     c.Note(raster::DrawStickFigure(c.canvas, kRestingFigure, fit, figure, style));
   c.Note(raster::FillRect(c.canvas, c.Px({0.22f, 0.665f, 0.78f, 0.672f}), kDim));  // the floor
-  c.Text("z", 0.42f, 0.53f, 0.035f, kDim, TextAlign::kCentre);
-  c.Text("z", 0.40f, 0.47f, 0.045f, kDim, TextAlign::kCentre);
-  c.Text("This exhibit is resting", 0.5f, 0.16f, 0.075f, kText, TextAlign::kCentre);
-  c.Text("We are sorry: it cannot search for motions just now.", 0.5f, 0.26f, 0.035f, kText,
+  c.Text("z", {0.40f, 0.505f, 0.44f, 0.555f}, 0.035f, kDim, TextAlign::kCentre);
+  c.Text("z", {0.38f, 0.44f, 0.42f, 0.50f}, 0.045f, kDim, TextAlign::kCentre);
+  c.Text("This exhibit is resting", {0.03f, 0.11f, 0.97f, 0.21f}, 0.075f, kText,
          TextAlign::kCentre);
-  c.Text("Please come back a little later, or tell a member of staff.", 0.5f, 0.76f, 0.035f,
-         kAccent, TextAlign::kCentre);
+  c.Text("We are sorry: it cannot search for motions just now.", {0.03f, 0.23f, 0.97f, 0.29f},
+         0.035f, kText, TextAlign::kCentre);
+  c.Text("Please come back a little later, or tell a member of staff.",
+         {0.03f, 0.73f, 0.97f, 0.79f}, 0.035f, kAccent, TextAlign::kCentre);
   // The staff line: the error, wrapped to three lines at most.
   const std::string& note = c.flow.message();
   std::size_t pos = 0;
@@ -399,7 +580,8 @@ void OutOfOrder(Ctx& c) {
   for (int i = 0; i < 3; ++i) {
     const std::size_t used = i == 0 ? sizeof kPrefix - 1 : 0;
     if (!NextLine(note, &pos, 110 - used, line + used, sizeof line - used)) break;
-    c.Text(line, 0.02f, 0.87f + 0.035f * static_cast<float>(i), 0.022f, kDim);
+    const float y = 0.87f + 0.035f * static_cast<float>(i);
+    c.Text(line, {0.02f, y - 0.0175f, 0.98f, y + 0.0175f}, 0.022f, kDim);
   }
 }
 
@@ -411,31 +593,22 @@ void Common(Ctx& c) {
   }
   if (!c.flow.device_connected()) {
     c.Note(raster::FillRect(c.canvas, c.Px({0.25f, 0.40f, 0.75f, 0.56f}), kWarning));
-    c.Text("Tablet disconnected", 0.5f, 0.45f, 0.045f, kText, TextAlign::kCentre);
-    c.Text("Please ask a member of staff", 0.5f, 0.51f, 0.028f, kText, TextAlign::kCentre);
+    c.Text("Tablet disconnected", {0.26f, 0.41f, 0.74f, 0.485f}, 0.045f, kText,
+           TextAlign::kCentre);
+    c.Text("Please ask a member of staff", {0.26f, 0.49f, 0.74f, 0.545f}, 0.028f, kText,
+           TextAlign::kCentre);
   }
 }
 
 }  // namespace
 
-void TextList::Add(const char* text, float x, float y, float size_px, raster::Rgba colour,
-                   TextAlign align) {
-  if (count_ >= kCapacity || text == nullptr || text[0] == '\0') return;
-  TextItem& t = items_[static_cast<std::size_t>(count_++)];
-  std::strncpy(t.text.data(), text, t.text.size() - 1);
-  t.text.back() = '\0';
-  t.x = x;
-  t.y = y;
-  t.size_px = size_px;
-  t.colour = colour;
-  t.align = align;
-}
-
-raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text) {
+raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text,
+                                  TextMeasure* measure) {
   text->Clear();
   const RasterResult v = raster::ValidateCanvas(canvas);
   if (!v.ok()) return v;
-  Ctx c{flow, canvas, text, static_cast<float>(canvas.width), static_cast<float>(canvas.height)};
+  Ctx c{flow,    canvas, text, measure, static_cast<float>(canvas.width),
+        static_cast<float>(canvas.height)};
   c.Note(raster::Clear(canvas, kBackground));
   switch (flow.screen()) {
     case Screen::kAttract:

@@ -11,6 +11,7 @@ namespace sketchmo::kiosk {
 namespace {
 
 constexpr std::size_t kMaxCached = 512;
+constexpr std::size_t kMaxWidthsCached = 8192;  // layout measures prefixes of every string
 
 }  // namespace
 
@@ -70,11 +71,35 @@ SDL_Surface* TtfText::Rendered(const TextItem& item, int size) {
   return argb;
 }
 
+int TtfText::DrawnSize(float size_px) {
+  return std::clamp(static_cast<int>(std::lround(size_px)), 6, 200);
+}
+
+float TtfText::Width(const char* utf8, int size_px) {
+  const int size = DrawnSize(static_cast<float>(size_px));
+  std::string key = std::to_string(size);
+  key += '\t';
+  key += utf8;
+  auto it = widths_.find(key);
+  if (it != widths_.end()) return it->second;
+  TTF_Font* font = ready_ ? Font(size) : nullptr;
+  int w = 0, h = 0;
+  if (!font || TTF_SizeUTF8(font, utf8, &w, &h) != 0) return 0;
+  if (widths_.size() >= kMaxWidthsCached) widths_.clear();
+  widths_.emplace(std::move(key), static_cast<float>(w));
+  return static_cast<float>(w);
+}
+
+float TtfText::Height(int size_px) {
+  TTF_Font* font = ready_ ? Font(DrawnSize(static_cast<float>(size_px))) : nullptr;
+  return font ? static_cast<float>(TTF_FontHeight(font)) : 0.0f;
+}
+
 void TtfText::Draw(const TextList& text, const raster::Canvas& canvas) {
   if (!ready_) return;
   for (int i = 0; i < text.size(); ++i) {
     const TextItem& item = text[i];
-    const int size = std::clamp(static_cast<int>(std::lround(item.size_px)), 6, 200);
+    const int size = DrawnSize(item.size_px);
     SDL_Surface* s = Rendered(item, size);
     if (!s) continue;
     int x0 = static_cast<int>(std::lround(item.x));

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 
 #include "core/raster/raster.h"
 #include "firmware_app/app/frame.h"
@@ -27,6 +28,11 @@ class TtfText final : public TextPainter {
   bool Open(const std::string& font_path, std::string* error);
   bool ready() const override { return ready_; }
   void Draw(const TextList& text, const raster::Canvas& canvas) override;
+  // TTF_SizeUTF8 and TTF_FontHeight at the size drawn (0 without a font); widths are cached.
+  float Width(const char* utf8, int size_px) override;
+  float Height(int size_px) override;
+  // The whole size Draw uses for an item's size_px.
+  static int DrawnSize(float size_px);
 
  private:
   TTF_Font* Font(int size);
@@ -37,6 +43,7 @@ class TtfText final : public TextPainter {
   std::string path_;
   std::map<int, TTF_Font*> fonts_;
   std::map<std::tuple<int, std::uint32_t, std::string>, SDL_Surface*> cache_;
+  std::unordered_map<std::string, float> widths_;  // key: size, a tab, the text
 };
 
 }  // namespace sketchmo::kiosk

@@ -22,6 +22,13 @@ target_compile_definitions(kiosk_sessions_test PRIVATE SKETCHMO_SOURCE_DIR="${SK
 gtest_discover_tests(kiosk_sessions_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR}
                      DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED kiosk_bundle)
 
+# Text into boxes, with a known measure; then every screen's text against its panels with the
+# real font and the shipped bundle's titles.
+sketchmo_add_test(kiosk_text_fit_test SOURCES text_fit_test.cc LIBS sketchmo_kiosk_render)
+sketchmo_add_test(kiosk_layout_test SOURCES layout_test.cc LIBS sketchmo_kiosk_sdl
+                  PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 300)
+target_compile_definitions(kiosk_layout_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+
 # The out-of-order state: flow, screen, and headless replays on bundles that cannot be used.
 add_executable(kiosk_out_of_order_test out_of_order_test.cc)
 target_link_libraries(kiosk_out_of_order_test PRIVATE sketchmo_kiosk_sdl SQLite::SQLite3

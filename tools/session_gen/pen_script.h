@@ -37,7 +37,7 @@ inline constexpr TapTarget kTapTargets[] = {
     {"playback.new_sketch", 0.89, 0.93},
 };
 // Centre of candidate / result tile i (0..3) and of the strip's remove button i.
-inline double TileCentreX(int i) { return 0.03 + 0.24 * i + 0.11; }
+inline double TileCentreX(int i) { return 0.02 + 0.195 * (i + 1) + 0.09; }
 inline constexpr double kTileCentreY = 0.48;
 inline double RemoveCentreX(int i) { return 0.02 + 0.12 * i + 0.055; }
 inline constexpr double kRemoveCentreY = 0.675;

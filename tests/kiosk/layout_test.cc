@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: MIT
+// Every text line of every screen stays inside its box, and every box inside its panel,
+// measured with the font the kiosk ships (DejaVu Sans from fonts-dejavu-core, the default of
+// firmware_app/app/options.h), with the longest title and subtitle of the shipped bundle on
+// every motion, and with titles and subtitles at the bundle's length limits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "firmware_app/app/headless.h"
+#include "firmware_app/app/kiosk_core.h"
+#include "firmware_app/render/screens.h"
+#include "firmware_app/sdl/ttf_text.h"
+
+namespace sketchmo::kiosk {
+namespace {
+
+const std::string kSessions = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/sessions/";
+
+struct Case {
+  const char* session;
+  Screen screen;
+  bool motion_text;  // the screen shows motion titles
+};
+constexpr Case kCases[] = {
+    {"idle_timeout.evemu", Screen::kAttract, true},
+    {"drawing_in_progress.evemu", Screen::kDrawing, false},
+    {"refused_four_strokes.evemu", Screen::kDrawing, false},
+    {"device_vanishes.evemu", Screen::kDrawing, false},
+    {"eraser_undo.evemu", Screen::kCandidates, true},
+    {"strip_add_remove.evemu", Screen::kStrip, true},
+    {"sequence_of_three.evemu", Screen::kResults, true},
+    {"clean_to_playback.evemu", Screen::kPlayback, true},
+};
+
+TtfText& Font() {
+  static TtfText text;
+  static const bool opened = [] {
+    std::string error;
+    const bool ok = text.Open(kDefaultFont, &error);
+    EXPECT_TRUE(ok) << error;
+    return ok;
+  }();
+  EXPECT_TRUE(opened);
+  return text;
+}
+
+KioskOptions Options(const std::string& session) {
+  KioskOptions o;
+  o.bundle = KIOSK_TEST_BUNDLE;
+  o.headless = true;
+  o.quiet = true;
+  o.replay = kSessions + session;
+  return o;
+}
+
+// The widest string of a field over the bundle's motions, by the real font at one size.
+std::string Widest(const Bundle& b, std::string BundleMotion::*field) {
+  std::string best;
+  float best_w = -1;
+  for (const BundleMotion& m : b.motions) {
+    const float w = Font().Width((m.*field).c_str(), 30);
+    if (w > best_w) {
+      best_w = w;
+      best = m.*field;
+    }
+  }
+  return best;
+}
+
+bool Intersects(const raster::RectF& a, const raster::RectF& b) {
+  return a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+}
+bool Inside(const raster::RectF& in, const raster::RectF& out, float tol) {
+  return in.x >= out.x - tol && in.y >= out.y - tol && in.x + in.w <= out.x + out.w + tol &&
+         in.y + in.h <= out.y + out.h + tol;
+}
+
+// The panels of a screen text may sit in (canvas pixels): tiles, slots, buttons.
+std::vector<raster::RectF> Panels(Screen screen, float w, float h) {
+  std::vector<FracRect> f;
+  if (screen == Screen::kCandidates || screen == Screen::kResults) {
+    f.push_back(SketchTileRect());
+    for (int i = 0; i < kTileCount; ++i) f.push_back(TileRect(i));
+  }
+  if (screen == Screen::kStrip)
+    for (int i = 0; i < kStripSlots; ++i) {
+      f.push_back(StripSlotRect(i));
+      f.push_back(StripRemoveRect(i));
+    }
+  for (const ButtonPlace& b : kButtons)
+    if (b.screen == screen) f.push_back(b.rect);
+  std::vector<raster::RectF> px;
+  for (const FracRect& r : f) px.push_back({r.x0 * w, r.y0 * h, (r.x1 - r.x0) * w, (r.y1 - r.y0) * h});
+  return px;
+}
+
+// Every line inside its box by the font's own metrics, every box inside the canvas and inside
+// each panel it touches. Returns the lines, for the caller's checks of what is shown.
+std::vector<std::string> CheckScreen(const Flow& flow, int width, int height, const char* what) {
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 4);
+  const raster::Canvas canvas{pixels.data(), width, height, width * 4};
+  TextList list;
+  EXPECT_TRUE(RenderScreen(flow, canvas, &list, &Font()).ok());
+  const std::vector<raster::RectF> panels =
+      Panels(flow.screen(), static_cast<float>(width), static_cast<float>(height));
+  std::vector<std::string> lines;
+  for (int i = 0; i < list.size(); ++i) {
+    const TextItem& t = list[i];
+    const std::string s = t.text.data();
+    lines.push_back(s);
+    SCOPED_TRACE(std::string(what) + " " + std::to_string(width) + "x" + std::to_string(height) +
+                 ": '" + s + "'");
+    EXPECT_TRUE(t.fitted);
+    const int size = TtfText::DrawnSize(t.size_px);
+    EXPECT_EQ(static_cast<float>(size), t.size_px) << "fitted at a whole size";
+    const float tw = Font().Width(s.c_str(), size), th = Font().Height(size);
+    EXPECT_GT(tw, 0);
+    const float x0 = t.align == TextAlign::kLeft    ? t.x
+                     : t.align == TextAlign::kRight ? t.x - tw
+                                                    : t.x - tw / 2;
+    // The painter rounds the anchor to whole pixels: half a pixel either way.
+    const raster::RectF drawn{x0, t.y - th / 2, tw, th};
+    EXPECT_TRUE(Inside(drawn, t.box, 1.0f))
+        << "drawn " << drawn.x << "," << drawn.y << " " << drawn.w << "x" << drawn.h << " box "
+        << t.box.x << "," << t.box.y << " " << t.box.w << "x" << t.box.h;
+    EXPECT_TRUE(Inside(t.box, {0, 0, static_cast<float>(width), static_cast<float>(height)}, 0.5f));
+    for (const raster::RectF& p : panels) {
+      if (Intersects(t.box, p)) {
+        EXPECT_TRUE(Inside(t.box, p, 0.5f)) << "box crosses the edge of panel " << p.x << ","
+                                             << p.y << " " << p.w << "x" << p.h;
+      }
+    }
+  }
+  return lines;
+}
+
+bool Shows(const std::vector<std::string>& lines, const std::string& text) {
+  const std::string first_word = text.substr(0, text.find(' '));
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.find(first_word) != std::string::npos; });
+}
+
+// Lines whose drawn extent (real font) leaves their box.
+int Overflows(const TextList& list) {
+  int n = 0;
+  for (int i = 0; i < list.size(); ++i) {
+    const TextItem& t = list[i];
+    const int size = TtfText::DrawnSize(t.size_px);
+    const float tw = Font().Width(t.text.data(), size), th = Font().Height(size);
+    const float x0 = t.align == TextAlign::kLeft    ? t.x
+                     : t.align == TextAlign::kRight ? t.x - tw
+                                                    : t.x - tw / 2;
+    n += Inside({x0, t.y - th / 2, tw, th}, t.box, 1.0f) ? 0 : 1;
+  }
+  return n;
+}
+
+void RunCases(const std::string& title, const std::string& subtitle) {
+  for (const Case& k : kCases) {
+    SCOPED_TRACE(k.session);
+    KioskOptions o = Options(k.session);
+    KioskCore core;
+    std::string error;
+    ASSERT_TRUE(core.Load(o, &error)) << error;
+    for (BundleMotion& m : core.bundle.motions) {
+      m.title = title;
+      m.subtitle = subtitle;
+    }
+    ReplayOutcome replay;
+    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    ASSERT_EQ(core.flow->screen(), k.screen);
+    for (const auto& [w, h] : {std::pair{1920, 1080}, std::pair{1280, 720}, std::pair{1024, 768}}) {
+      const std::vector<std::string> lines = CheckScreen(*core.flow, w, h, ScreenName(k.screen));
+      if (k.motion_text) {
+        EXPECT_TRUE(Shows(lines, title)) << "the title is on the screen";
+      }
+    }
+  }
+}
+
+TEST(KioskLayout, LongestShippedTitleAndSubtitleStayInTheirPanelsOnEveryScreen) {
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(Options("idle_timeout.evemu"), &error)) << error;
+  const std::string title = Widest(core.bundle, &BundleMotion::title);
+  const std::string subtitle = Widest(core.bundle, &BundleMotion::subtitle);
+  ASSERT_FALSE(title.empty());
+  ASSERT_FALSE(subtitle.empty());
+  RunCases(title, subtitle);
+}
+
+TEST(KioskLayout, TitlesAtTheBundleLimitsAreShrunkWrappedOrCutButStayInside) {
+  std::string title = "Wide Wonderful Windmills, Whirling With Waves";
+  std::string subtitle;
+  while (subtitle.size() + 5 <= kMaxSubtitleBytes) subtitle += "WWWW ";
+  title.resize(std::min(title.size(), kMaxTitleBytes));
+  RunCases(title, subtitle);
+}
+
+// The check can fail: the same long titles laid out without the font's metrics (one line at
+// the wanted size, as before the fitting) leave their boxes, and fitted they do not.
+TEST(KioskLayout, WithoutFittingLongTitlesWouldLeaveTheirTiles) {
+  KioskOptions o = Options("eraser_undo.evemu");
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  for (BundleMotion& m : core.bundle.motions) {
+    m.title = "Wide Wonderful Windmills, Whirling With Waves";
+    m.subtitle = "spinning arms and legs, round and round, faster and faster";
+  }
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
+  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  TextList list;
+  ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
+  EXPECT_GE(Overflows(list), 8) << "titles and subtitles of 4 tiles";
+  ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, &Font()).ok());
+  EXPECT_EQ(Overflows(list), 0);
+}
+
+TEST(KioskLayout, OutOfOrderScreenStaysInside) {
+  KioskOptions o = Options("clean_to_playback.evemu");
+  o.bundle = std::string(SKETCHMO_SOURCE_DIR) + "/no/such/bundle/anywhere/at/all/" +
+             std::string(80, 'x') + ".sketchmo";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.LoadOrShowOutOfOrder(o, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kOutOfOrder);
+  CheckScreen(*core.flow, 1920, 1080, "out_of_order");
+}
+
+}  // namespace
+}  // namespace sketchmo::kiosk
