@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -221,6 +222,49 @@ TEST(KioskLayout, WithoutFittingLongTitlesWouldLeaveTheirTiles) {
   EXPECT_GE(Overflows(list), 8) << "titles and subtitles of 4 tiles";
   ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, &Font()).ok());
   EXPECT_EQ(Overflows(list), 0);
+}
+
+// The widest horizontal run of light grey pixels (the figure's body colour) in the figure
+// area of a tile column: the head disc's diameter, which the tile's scale sets.
+int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
+  const int x0 = static_cast<int>(tile.x0 * c.width), x1 = static_cast<int>(tile.x1 * c.width);
+  const int y0 = static_cast<int>((tile.y0 + 0.044f) * c.height);
+  const int y1 = static_cast<int>((tile.y1 - 0.155f) * c.height);
+  int best = 0;
+  for (int y = y0; y < y1; ++y) {
+    int run = 0;
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t* p = c.pixels + y * c.stride_bytes + 4 * x;
+      const bool grey = p[0] > 200 && p[1] > 200 && p[2] > 200 && std::abs(p[0] - p[2]) < 12;
+      run = grey ? run + 1 : 0;
+      best = std::max(best, run);
+    }
+  }
+  return best;
+}
+
+// Candidates and results: the sketch and every figure at one scale (so one head size), the
+// sketch at tile size beside them.
+TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
+  for (const char* session : {"eraser_undo.evemu", "sequence_of_three.evemu"}) {
+    SCOPED_TRACE(session);
+    KioskOptions o = Options(session);
+    KioskCore core;
+    std::string error;
+    ASSERT_TRUE(core.Load(o, &error)) << error;
+    ReplayOutcome replay;
+    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+    const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+    TextList list;
+    ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
+    const int sketch = HeadDiameter(canvas, SketchTileRect());
+    EXPECT_GT(sketch, 20) << "the sketch is drawn at tile size";
+    for (int i = 0; i < kTileCount; ++i) {
+      const int d = HeadDiameter(canvas, TileRect(i));
+      EXPECT_NEAR(d, sketch, 2) << "tile " << i;
+    }
+  }
 }
 
 TEST(KioskLayout, OutOfOrderScreenStaysInside) {
