@@ -45,7 +45,8 @@ class Layout {
         line.ellipsis = true;
         return true;
       }
-      line.end = LongestWordFit(pos, size);
+      // Most strings fit whole: one measurement.
+      line.end = Fits(pos, len_, false, size) ? len_ : LongestWordFit(pos, size);
       if (line.end == pos) {
         if (!force) return false;
         line.end = std::max(LongestFit(pos, len_, false, size), NextChar(pos));
@@ -83,16 +84,25 @@ class Layout {
     return m_->Width(buf_, size) <= width_;
   }
   // The end of the most words from `b` that fit on one line (b itself when not one does).
+  // Binary search on the word ends: widths grow with the words.
   std::size_t LongestWordFit(std::size_t b, int size) {
-    std::size_t best = b;
-    for (std::size_t e = b; e < len_;) {
-      std::size_t next = e;
-      while (next < len_ && text_[next] != ' ') ++next;
-      if (!Fits(b, next, false, size)) break;
-      best = next;
-      e = SkipSpaces(next);
+    std::array<std::size_t, kMaxBytes / 2 + 1> ends{};
+    std::size_t n = 0;
+    for (std::size_t e = b; e < len_ && n < ends.size();) {
+      while (e < len_ && text_[e] != ' ') ++e;
+      ends[n++] = e;
+      e = SkipSpaces(e);
     }
-    return best;
+    std::size_t lo = 0, hi = n;  // ends[0, lo) fit; ends[hi, n) do not
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (Fits(b, ends[mid], false, size)) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo == 0 ? b : ends[lo - 1];
   }
   // The longest prefix of [b, e) that fits (with an ellipsis when asked): at a word end when one
   // fits, else at a character. Binary search on characters: widths grow with the prefix.

@@ -77,16 +77,16 @@ int TtfText::DrawnSize(float size_px) {
 
 float TtfText::Width(const char* utf8, int size_px) {
   const int size = DrawnSize(static_cast<float>(size_px));
-  std::string key = std::to_string(size);
-  key += '\t';
-  key += utf8;
-  auto it = widths_.find(key);
+  // One key buffer, reused: a lookup allocates nothing once it has grown.
+  width_key_.assign(reinterpret_cast<const char*>(&size), sizeof size);
+  width_key_ += utf8;
+  auto it = widths_.find(width_key_);
   if (it != widths_.end()) return it->second;
   TTF_Font* font = ready_ ? Font(size) : nullptr;
   int w = 0, h = 0;
   if (!font || TTF_SizeUTF8(font, utf8, &w, &h) != 0) return 0;
   if (widths_.size() >= kMaxWidthsCached) widths_.clear();
-  widths_.emplace(std::move(key), static_cast<float>(w));
+  widths_.emplace(width_key_, static_cast<float>(w));
   return static_cast<float>(w);
 }
 

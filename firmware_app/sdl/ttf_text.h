@@ -43,7 +43,8 @@ class TtfText final : public TextPainter {
   std::string path_;
   std::map<int, TTF_Font*> fonts_;
   std::map<std::tuple<int, std::uint32_t, std::string>, SDL_Surface*> cache_;
-  std::unordered_map<std::string, float> widths_;  // key: size, a tab, the text
+  std::unordered_map<std::string, float> widths_;  // key: the size's bytes, then the text
+  std::string width_key_;
 };
 
 }  // namespace sketchmo::kiosk
