@@ -269,7 +269,7 @@ TEST(OwnLibrary, HelpShowsEveryDefaultAndTheExitStatuses) {
     if (line.empty()) option.clear();
   }
   for (const char* flag : {"--select-highest", "--every-frame", "--no-consecutive-pairs",
-                           "--strict", "--quiet", "--index", "--labels"})
+                           "--strict", "--quiet", "--index", "--labels", "--titles", "--no-titles"})
     EXPECT_NE(text[flag].find("default: "), std::string::npos) << flag << ": " << text[flag];
 }
 

@@ -20,6 +20,9 @@ struct BuildOptions {
   // Descriptions and frame rates (tools/mocap/MOTION_INDEX.md: CMU's index.csv or a sketchmo
   // index keyed by motion id); "" = the first index.csv(.gz) in or beside an input folder.
   std::string index_csv;
+  // Curated titles (TITLES.md); "" = a titles.tsv beside the index or in an input folder.
+  std::string titles_tsv;
+  bool curated_titles = true;       // false: no titles table is read (titles from descriptions)
   int threads = 2;
   int dims = 81;                    // selected dimensions; 783 or more keeps all
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
@@ -61,6 +64,8 @@ struct BuildReport {
   long long frames = 0, keyposes = 0, points = 0;
   int dims = 0;
   int labelled_pairs = 0;
+  int curated_titles = 0;                 // motions built with a title from the table
+  std::string titles_table;               // the table read, "" for none
   double max_error_m = 0;
   double seconds_parse = 0, seconds_keyposes = 0, seconds_descriptors = 0, seconds_selection = 0,
          seconds_write = 0, seconds_total = 0;

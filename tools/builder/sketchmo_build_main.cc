@@ -70,6 +70,12 @@ int main(int argc, char** argv) {
                  "descriptions and frame rates: CMU's index.csv or a sketchmo index keyed by "
                  "motion id (tools/mocap/MOTION_INDEX.md); default: the first index.csv(.gz) in "
                  "or beside an input folder, else none");
+  app.add_option("--titles", o.titles_tsv,
+                 "curated titles table (tools/builder/TITLES.md); default: a titles.tsv beside the "
+                 "index or in an input folder, else none");
+  app.add_flag("--no-titles{false}", o.curated_titles,
+               "read no titles table: every title comes from the motion's description; "
+               "default: off");
   app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
       ->check(CLI::Range(1, 783));
@@ -167,6 +173,8 @@ int main(int argc, char** argv) {
       r.labelled_pairs, r.max_error_m, r.seconds_total, r.seconds_parse, r.seconds_keyposes,
       r.seconds_selection, r.seconds_descriptors, r.seconds_write, r.peak_rss_kib / 1024.0,
       r.content_hash.c_str());
+  std::printf("  curated titles %d of %zu motions (%s)\n", r.curated_titles, r.motions.size(),
+              r.titles_table.empty() ? "no titles table" : r.titles_table.c_str());
   std::fprintf(stderr, "sketchmo-build: %s\n", Summary(r.motions.size(), r.skipped_files).c_str());
   return r.skipped_files.empty() ? kExitBuilt : kExitBuiltSkipping;
 }
