@@ -6,7 +6,9 @@
 set -u
 kiosk=$1 bundle=$2 out=$3
 mkdir -p "$out"
-rm -f "$out/live_report.json"
+# The log too: the background child truncates it only once it runs, and the wait below could
+# otherwise find an earlier run's "first frame" line and stop the kiosk too soon.
+rm -f "$out/live_report.json" "$out/live_report.log"
 SDL_VIDEODRIVER=dummy "$kiosk" --bundle "$bundle" --windowed --width 640 --height 360 \
   --device /nonexistent/event99 --report "$out/live_report.json" > "$out/live_report.log" 2>&1 &
 pid=$!
