@@ -263,7 +263,7 @@ TEST(OwnLibrary, HelpShowsEveryDefaultAndTheExitStatuses) {
       std::istringstream words(line);
       words >> option;
       option = option.substr(option.rfind(',') == std::string::npos ? 0 : option.rfind(',') + 1);
-      option = option.substr(0, option.find('='));
+      option = option.substr(0, option.find_first_of("={"));  // "--x=2", "--no-x{false}"
     }
     if (!option.empty()) text[option] += line;
     if (line.empty()) option.clear();
