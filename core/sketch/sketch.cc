@@ -337,9 +337,10 @@ double TurnCosine(Point2 a, Point2 b, Point2 c) {
 constexpr double kApexTurnCosine = 0.8776;
 
 // `arc[i]`: arc length from p[0] to p[i]. A stroke holds two limbs only when it passes within
-// far_px of their anchor (a single limb beyond far_px is refused later, and says which).
+// far_px of their anchor (a single limb beyond far_px is refused later, and says which), and
+// each half is at least pair_min_limb long.
 RoleFit FitRoles(const Point2* p, const double* arc, int n, const LimbShape& whole, Point2 neck,
-                 Point2 pelvis, double min_limb, double far_px) {
+                 Point2 pelvis, double pair_min_limb, double far_px) {
   RoleFit fit;
   const double a0 = Dist(whole.first, neck), a1 = Dist(whole.last, neck);
   const double p0 = Dist(whole.first, pelvis), p1 = Dist(whole.last, pelvis);
@@ -372,7 +373,7 @@ RoleFit FitRoles(const Point2* p, const double* arc, int n, const LimbShape& who
     }
     fit.split[a] = k;
     fit.possible[role] =
-        fit.cost[role] <= far_px && arc[k] >= min_limb && arc[n - 1] - arc[k] >= min_limb;
+        fit.cost[role] <= far_px && arc[k] >= pair_min_limb && arc[n - 1] - arc[k] >= pair_min_limb;
   }
   return fit;
 }
@@ -575,10 +576,11 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
   // to the head's centre (Frame::length). Without a head shape that is the body line's length
   // (labelling version 1); a body line that starts at a head loop's edge is shorter than the
   // figure's body by about the loop's radius, and its arms would be held to a tighter reach.
-  std::array<double, 2> min_limb{}, far_px{}, ambiguity_px{};
+  std::array<double, 2> min_limb{}, pair_min_limb{}, far_px{}, ambiguity_px{};
   for (int r = 0; r < 2; ++r) {
     const double len = frames[r].length;
     min_limb[r] = std::max(params.min_limb_length_px, params.min_limb_fraction * len);
+    pair_min_limb[r] = std::max(params.min_limb_length_px, params.pair_min_limb_fraction * len);
     far_px[r] = params.attach_far_fraction * len;
     ambiguity_px[r] = params.ambiguity_fraction * len;
   }
@@ -592,7 +594,7 @@ Hypothesis TryBody(const Drawing& d, int body, int head, const SketchParams& par
     for (int r = 0; r < 2; ++r) {
       const RoleFit& fit = fits[r][i] =
           FitRoles(d.points[s].data(), d.arc[s].data(), n, d.shape[s].whole, frames[r].neck,
-                   frames[r].pelvis, min_limb[r], far_px[r]);
+                   frames[r].pelvis, pair_min_limb[r], far_px[r]);
       for (int role = 0; role < kRoleCount; ++role)
         if (fit.possible[role] && fit.cost[role] <= far_px[r]) near = true;
     }
@@ -838,7 +840,7 @@ bool SketchParams::Validate() const {
   const auto length = [](double v) { return std::isfinite(v) && v >= 0.0; };
   return resample_points >= 8 && resample_points <= kMaxResampledPoints && smoothing_passes >= 0 &&
          smoothing_passes <= 16 && length(min_body_length_px) && length(min_limb_length_px) &&
-         fraction(min_limb_fraction) && fraction(straight_fraction) &&
+         fraction(min_limb_fraction) && fraction(pair_min_limb_fraction) && fraction(straight_fraction) &&
          fraction(attach_far_fraction) && fraction(ambiguity_fraction) &&
          fraction(head_margin_fraction) && fraction(dot_fraction) && fraction(loop_gap_fraction) &&
          fraction(loop_fill) && std::isfinite(scribble_density) && scribble_density >= 1.0 &&

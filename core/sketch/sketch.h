@@ -140,6 +140,9 @@ struct SketchParams {
   // A root farther than this from its anchor is too far. 0.35 > 1 - kNeckFraction, so arms drawn
   // from the very top of the body (the head end) are still accepted.
   double attach_far_fraction = 0.35;
+  // A stroke holding both arms (legs) is split where it passes its anchor, and one half may be
+  // shorter than a single limb may be (an arm pointing at the viewer, issue 11).
+  double pair_min_limb_fraction = 0.05;
   double ambiguity_fraction = 0.05;   // anchor distances / split costs closer than this: a tie
   double head_margin_fraction = 0.1;  // cost gap (and level body test) deciding the head
   // Shapes (issue 11). A stroke whose bounding-box diagonal is below dot_fraction of the whole
