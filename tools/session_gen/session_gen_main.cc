@@ -123,6 +123,18 @@ std::vector<CanvasPoint> HeadLoop(const Posture& p, double r) {
   return Sample(line, kStepPx);
 }
 
+// A head drawn as a filled dot: a small tight spiral (radius `r` px, three turns, inwards)
+// centred on the Head joint, as a pen pressed and wiggled in one place draws it.
+std::vector<CanvasPoint> HeadDot(const Posture& p, double r) {
+  std::vector<CanvasPoint> line;
+  const CanvasPoint c{p.joints[kHead].x, p.joints[kHead].y, 0.6};
+  for (int i = 0; i <= 72; ++i) {
+    const double a = 6.2831853 * 3 * i / 72, radius = r * (1 - 0.9 * i / 72.0);
+    line.push_back({c.x + radius * std::cos(a), c.y + radius * std::sin(a), 0.6});
+  }
+  return Sample(line, 1.0);
+}
+
 void TapNamed(PenScript& pen, const std::string& name) {
   for (const TapTarget& t : kTapTargets) {
     if (name == t.name) {
@@ -403,6 +415,23 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2,
                                                                         static_cast<std::size_t>(r / kStepPx)));
          DrawAndSearch(pen, {HeadLoop(balance, r), body, s[1], s[2], s[3], s[4]});
+       }});
+  add({"habit_head_dot",
+       "a filled dot for the head first, then the body from just below it, then the limbs; Search",
+       {},
+       "49_18",
+       json{{"strokes", 7},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}}},
+       [=](PenScript& pen) {
+         const Strokes s = FigureStrokes(balance);
+         const double r = 0.012 * kFigureHeightPx;  // under dot_fraction of the drawing
+         // The body starts a little below the dot, where the pen lands after it.
+         std::vector<CanvasPoint> body = s[0];
+         body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2,
+                                                                        static_cast<std::size_t>(2 * r / kStepPx)));
+         DrawAndSearch(pen, {HeadDot(balance, r), body, s[1], s[2], s[3], s[4]});
        }});
   add({"habit_arms_one_stroke",
        "both arms as one stroke through the shoulders, hand to hand; Search",
