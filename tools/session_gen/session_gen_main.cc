@@ -399,40 +399,31 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        }});
   // Natural drawing habits (issue 11; core/sketch/SKETCH.md), each a figure the paper's rules
   // refused: its source motion must still come first.
-  add({"habit_head_loop",
-       "a round head first, the body from its edge, then the limbs; Search",
-       {},
-       "49_18",
-       json{{"strokes", 7},
-            {"final_screen", "candidates"},
-            {"device_lost", false},
-            {"outcomes", {"answer"}}},
-       [=](PenScript& pen) {
-         const Strokes s = FigureStrokes(balance);
-         const double r = 0.09 * kFigureHeightPx;
-         // The body starts at the loop's edge, not at its centre (the Head joint).
-         std::vector<CanvasPoint> body = s[0];
-         body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2,
-                                                                        static_cast<std::size_t>(r / kStepPx)));
-         DrawAndSearch(pen, {HeadLoop(balance, r), body, s[1], s[2], s[3], s[4]});
-       }});
-  add({"habit_head_dot",
-       "a filled dot for the head first, then the body from just below it, then the limbs; Search",
-       {},
-       "49_18",
-       json{{"strokes", 7},
-            {"final_screen", "candidates"},
-            {"device_lost", false},
-            {"outcomes", {"answer"}}},
-       [=](PenScript& pen) {
-         const Strokes s = FigureStrokes(balance);
-         const double r = 0.012 * kFigureHeightPx;  // under dot_fraction of the drawing
-         // The body starts a little below the dot, where the pen lands after it.
-         std::vector<CanvasPoint> body = s[0];
-         body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2,
-                                                                        static_cast<std::size_t>(2 * r / kStepPx)));
-         DrawAndSearch(pen, {HeadDot(balance, r), body, s[1], s[2], s[3], s[4]});
-       }});
+  // A head shape first, then the body starting `gap_px` below the Head joint (where the pen
+  // lands after the head), then the four limbs.
+  const auto head_first = [=](const char* name, const char* intent, auto head, double gap_px) {
+    add({name, intent, {}, "49_18",
+         json{{"strokes", 7},
+              {"final_screen", "candidates"},
+              {"device_lost", false},
+              {"outcomes", {"answer"}}},
+         [=](PenScript& pen) {
+           const Strokes s = FigureStrokes(balance);
+           std::vector<CanvasPoint> body = s[0];
+           body.erase(body.begin(),
+                      body.begin() + std::min<std::size_t>(body.size() - 2,
+                                                           static_cast<std::size_t>(gap_px / kStepPx)));
+           DrawAndSearch(pen, {head(), body, s[1], s[2], s[3], s[4]});
+         }});
+  };
+  const double loop_r = 0.09 * kFigureHeightPx;
+  const double dot_r = 0.012 * kFigureHeightPx;  // under dot_fraction of the drawing
+  head_first("habit_head_loop", "a round head first, the body from its edge, then the limbs; Search",
+             [=] { return HeadLoop(balance, loop_r); }, loop_r);
+  head_first("habit_head_dot",
+             "a filled dot for the head first, then the body from just below it, then the limbs; "
+             "Search",
+             [=] { return HeadDot(balance, dot_r); }, 2 * dot_r);
   add({"habit_arms_one_stroke",
        "both arms as one stroke through the shoulders, hand to hand; Search",
        {},
