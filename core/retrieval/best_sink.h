@@ -109,7 +109,8 @@ class BestSink final : public ResultSink {
     const float worst = WorstDistSq();
     if (held < 0) return worst;
     // An offer at the held distance may still win the tie (a lower point or labelling).
-    return std::min(worst, std::nextafter(slot_entry_[held].d2, std::numeric_limits<float>::infinity()));
+    const float tie = std::nextafter(slot_entry_[held].d2, std::numeric_limits<float>::infinity());
+    return std::min(worst, tie);
   }
 
   int count() const { return count_; }

@@ -840,7 +840,8 @@ bool SketchParams::Validate() const {
   const auto length = [](double v) { return std::isfinite(v) && v >= 0.0; };
   return resample_points >= 8 && resample_points <= kMaxResampledPoints && smoothing_passes >= 0 &&
          smoothing_passes <= 16 && length(min_body_length_px) && length(min_limb_length_px) &&
-         fraction(min_limb_fraction) && fraction(pair_min_limb_fraction) && fraction(straight_fraction) &&
+         fraction(min_limb_fraction) && fraction(pair_min_limb_fraction) &&
+         fraction(straight_fraction) &&
          fraction(attach_far_fraction) && fraction(ambiguity_fraction) &&
          fraction(head_margin_fraction) && fraction(dot_fraction) && fraction(loop_gap_fraction) &&
          fraction(loop_fill) && std::isfinite(scribble_density) && scribble_density >= 1.0 &&

@@ -410,15 +410,15 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
          [=](PenScript& pen) {
            const Strokes s = FigureStrokes(balance);
            std::vector<CanvasPoint> body = s[0];
-           body.erase(body.begin(),
-                      body.begin() + std::min<std::size_t>(body.size() - 2,
-                                                           static_cast<std::size_t>(gap_px / kStepPx)));
+           const auto gap = static_cast<std::size_t>(gap_px / kStepPx);
+           body.erase(body.begin(), body.begin() + std::min<std::size_t>(body.size() - 2, gap));
            DrawAndSearch(pen, {head(), body, s[1], s[2], s[3], s[4]});
          }});
   };
   const double loop_r = 0.09 * kFigureHeightPx;
   const double dot_r = 0.012 * kFigureHeightPx;  // under dot_fraction of the drawing
-  head_first("habit_head_loop", "a round head first, the body from its edge, then the limbs; Search",
+  head_first("habit_head_loop",
+             "a round head first, the body from its edge, then the limbs; Search",
              [=] { return HeadLoop(balance, loop_r); }, loop_r);
   head_first("habit_head_dot",
              "a filled dot for the head first, then the body from just below it, then the limbs; "
