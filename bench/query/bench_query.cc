@@ -130,12 +130,14 @@ int main(int argc, char** argv) {
 
   sketchmo::Bundle bundle;
   auto t0 = Clock::now();
+  double cpu0 = ThreadCpuUs();
   const sketchmo::Status load = sketchmo::LoadBundle(path, &bundle);
   if (!load.ok()) {
     std::fprintf(stderr, "%s\n", load.error.c_str());
     return 1;
   }
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double load_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kVariants };
   const char* names[kVariants] = {"descriptor: scan (new)", "descriptor: k-d tree",
                                   "descriptor: brute float", "brute uint8 (not exact)",
@@ -149,11 +151,13 @@ int main(int argc, char** argv) {
   sketchmo::Engine engine, tree_engine;
   std::string error;
   t0 = Clock::now();
+  cpu0 = ThreadCpuUs();
   if (!engine.Init(&bundle, &error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
   const double init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double init_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   const double engine_mb = ResidentMb("VmRSS:") - loaded_mb;
   t0 = Clock::now();
   if (enabled[kTree] && !tree_engine.Init(&bundle, &error, {.tree = true})) {
@@ -177,10 +181,15 @@ int main(int argc, char** argv) {
   }
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
-  std::printf("load %.1f ms (resident %.0f MB); Engine::Init with the scan %.1f ms (+%.0f MB), "
-              "with the k-d tree too %.1f ms; quantised brute force codes %.1f ms; scan kernel %s\n",
-              load_ms, loaded_mb, init_ms, engine_mb, tree_init_ms, quantised_ms,
-              engine.index().scan_kernel());
+  std::printf("load %.1f ms wall, %.1f ms CPU (resident %.0f MB); Engine::Init with the scan "
+              "%.1f ms wall, %.1f ms CPU (+%.0f MB), with the k-d tree too %.1f ms; quantised "
+              "brute force codes %.1f ms; scan kernel %s\n",
+              load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb, tree_init_ms,
+              quantised_ms, engine.index().scan_kernel());
+  // The target (issue 13): open to first query ready, i.e. load + Init (the kiosk makes its
+  // scratch later; the first query is timed below with the others).
+  std::printf("open to first query ready: %.1f ms wall, %.1f ms CPU\n", load_ms + init_ms,
+              load_cpu_ms + init_cpu_ms);
   // The pipelines take turns on each query, so that all see the same machine noise; each
   // timing includes PrepareQuery (the four labellings' descriptors), as a kiosk query does.
   // The descriptor rows are the paper's ranking (distinct motions) by each search; "re-ranked"

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +68,29 @@ void HashRow(const Statement& st, Fnv1a64* h) {
       h->AddString(st.Text(c));
     }
   }
+}
+
+// A query's single value (a count, a sum, a maximum), 0 when it has none.
+std::int64_t QueryInt(sqlite3* db, const char* sql) {
+  Statement st(db, sql);
+  return st.ok() && st.Step() ? st.Int(0) : 0;
+}
+double QueryReal(sqlite3* db, const char* sql) {
+  Statement st(db, sql);
+  return st.ok() && st.Step() ? st.Real(0) : 0;
+}
+
+// Reserves room for `wanted` more elements, but never more than the file could hold at
+// `min_bytes` stored bytes per element: the counts come from the file, which may lie, and
+// reserving up front spares the reallocations (copies and page faults: a third of the default
+// bundle's load time before).
+// (`wanted` in double: a hostile count times a row size must not overflow.)
+template <typename T>
+void ReserveFromFile(sqlite3* db, double wanted, int min_bytes, std::vector<T>* v) {
+  const double file_bytes = static_cast<double>(QueryInt(db, "PRAGMA page_count")) *
+                            static_cast<double>(QueryInt(db, "PRAGMA page_size"));
+  const double n = std::clamp(wanted, 0.0, min_bytes > 0 ? file_bytes / min_bytes : 0.0);
+  v->reserve(v->size() + static_cast<std::size_t>(n));
 }
 
 // Hashes every column of every row of `sql` (which must order its rows).
@@ -390,6 +414,8 @@ std::string ReadMotions(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   if (!st.ok()) return std::string("no motions table: ") + sqlite3_errmsg(db);
   constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
   constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
+  ReserveFromFile(db, QueryReal(db, "SELECT total(playback_frames) FROM motions") * kPoseFloats,
+                  4, &b->playback);
   while (st.Step()) {
     if (hash) HashRow(st, hash);
     BundleMotion m;
@@ -445,16 +471,19 @@ std::string ReadKeyposes(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::keyposes;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no keyposes table: ") + sqlite3_errmsg(db);
+  ReserveFromFile(db, QueryReal(db, "SELECT max(id) + 1 FROM keyposes"), kPoseFloats * 4,
+                  &b->keyposes);
   while (st.Step()) {
     if (hash) HashRow(st, hash);
     BundleKeypose k;
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->keyposes.size()))
       return "keyposes: ids are not consecutive from 0";
-    const std::string row = "keyposes id " + std::to_string(id);
+    // Made only for a refusal: a string per row was a tenth of the load.
+    const auto row = [id] { return "keyposes id " + std::to_string(id); };
     const std::int64_t motion = st.Int(col::kMotion);
     if (motion < 0 || motion >= static_cast<std::int64_t>(b->motions.size()))
-      return row + ": motion " + std::to_string(motion) + " is not a motions id (0.." +
+      return row() + ": motion " + std::to_string(motion) + " is not a motions id (0.." +
              std::to_string(b->motions.size() - 1) + ")";
     k.motion = static_cast<int>(motion);
     BundleMotion& m = b->motions[static_cast<std::size_t>(k.motion)];
@@ -468,21 +497,21 @@ std::string ReadKeyposes(sqlite3* db, Bundle* b, Fnv1a64* hash) {
     const std::int64_t frame = st.Int(col::kSourceFrame);
     const std::int64_t first = m.source_frame_offset, last = first + m.source_frames - 1;
     if (frame < first || frame > last)
-      return row + ": source_frame " + std::to_string(frame) + " outside motion " + m.name +
+      return row() + ": source_frame " + std::to_string(frame) + " outside motion " + m.name +
              "'s kept frames " + std::to_string(first) + ".." + std::to_string(last);
     k.source_frame = static_cast<int>(frame);
     k.time_s = st.Real(col::kTimeS);
     const double length_s = (m.source_frames - 1) / m.source_fps;
     if (!std::isfinite(k.time_s) || k.time_s < 0 || k.time_s > length_s * (1 + 1e-9) + 1e-9)
-      return row + ": time_s " + Number(k.time_s) + " outside motion " + m.name + "'s 0.." +
+      return row() + ": time_s " + Number(k.time_s) + " outside motion " + m.name + "'s 0.." +
              Number(length_s) + " s";
     int size = 0;
     const std::uint8_t* blob = st.Blob(col::kPose, &size);
     if (size != kPoseFloats * 4)
-      return row + ": pose blob has " + std::to_string(size) + " bytes, expected " +
+      return row() + ": pose blob has " + std::to_string(size) + " bytes, expected " +
              std::to_string(kPoseFloats * 4);
     const std::string why = ReadPoseFloats(blob, kPoseFloats, "pose", k.pose.data());
-    if (!why.empty()) return row + ": " + why;
+    if (!why.empty()) return row() + ": " + why;
     b->keyposes.push_back(k);
   }
   if (b->keyposes.empty()) return "the bundle has no key postures";
@@ -493,34 +522,45 @@ std::string ReadPoints(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   namespace col = schema::points;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no points table: ") + sqlite3_errmsg(db);
+  const double points = QueryReal(db, "SELECT max(id) + 1 FROM points");
+  ReserveFromFile(db, points, b->dims * 4, &b->point_keypose);
+  ReserveFromFile(db, points, b->dims * 4, &b->point_view);
+  ReserveFromFile(db, points * b->dims, 4, &b->features);
   while (st.Step()) {
     if (hash) HashRow(st, hash);
     const std::int64_t id = st.Int(col::kId);
     if (id != static_cast<std::int64_t>(b->point_keypose.size()))
       return "points: ids are not consecutive from 0";
-    const std::string row = "points id " + std::to_string(id);
+    const auto row = [id] { return "points id " + std::to_string(id); };
     const std::int64_t kp = st.Int(col::kKeypose), view = st.Int(col::kView);
     if (kp < 0 || kp >= static_cast<std::int64_t>(b->keyposes.size()))
-      return row + ": keypose " + std::to_string(kp) + " is not a keyposes id (0.." +
+      return row() + ": keypose " + std::to_string(kp) + " is not a keyposes id (0.." +
              std::to_string(b->keyposes.size() - 1) + ")";
     if (view < 1 || view > kViewCount)
-      return row + ": view " + std::to_string(view) + " outside 1.." + std::to_string(kViewCount);
+      return row() + ": view " + std::to_string(view) + " outside 1.." + std::to_string(kViewCount);
     int size = 0;
     const std::uint8_t* blob = st.Blob(col::kFeatures, &size);
     if (size != b->dims * 4)
-      return row + ": features blob has " + std::to_string(size) + " bytes, expected " +
+      return row() + ": features blob has " + std::to_string(size) + " bytes, expected " +
              std::to_string(b->dims * 4);
     b->point_keypose.push_back(static_cast<std::int32_t>(kp));
     b->point_view.push_back(static_cast<std::uint8_t>(view));
     // The 2GPD is a histogram in [0, 1]; one NaN would make every distance NaN and every
-    // query answer nothing.
+    // query answer nothing. The row is checked whole (a loop the compiler vectorises), and
+    // searched for its first bad value only when it has one.
+    const std::size_t at = b->features.size();
+    b->features.resize(at + static_cast<std::size_t>(b->dims));
+    float* values = b->features.data() + at;
+    bool in_range = true;
     for (int i = 0; i < b->dims; ++i) {
-      const float v = ReadFloat32LE(blob + 4 * i);
-      if (!(v >= 0.0f && v <= 1.0f))
-        return row + ": features[" + std::to_string(i) + "] (" +
-               b->selected_names[static_cast<std::size_t>(i)] + ") is " + Number(v) +
+      values[i] = ReadFloat32LE(blob + 4 * i);
+      in_range &= values[i] >= 0.0f && values[i] <= 1.0f;  // false for NaN
+    }
+    for (int i = 0; !in_range && i < b->dims; ++i) {
+      if (!(values[i] >= 0.0f && values[i] <= 1.0f))
+        return row() + ": features[" + std::to_string(i) + "] (" +
+               b->selected_names[static_cast<std::size_t>(i)] + ") is " + Number(values[i]) +
                ", not a number in [0, 1]";
-      b->features.push_back(v);
     }
   }
   if (b->point_keypose.empty()) return "the bundle has no index points";

@@ -485,6 +485,15 @@ PostureIndex::~PostureIndex() = default;
 
 bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string* error,
                          const IndexBuildOptions& options) {
+  const bool sizes_ok = dims >= 1 && dims <= kMaxDims && n > 0 &&
+                        n <= std::numeric_limits<std::uint32_t>::max();
+  // Bad sizes are refused below, before any row is read.
+  std::vector<float> copy(data, data + (sizes_ok ? n * static_cast<std::size_t>(dims) : 0));
+  return Build(std::move(copy), n, dims, error, options);
+}
+
+bool PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims, std::string* error,
+                         const IndexBuildOptions& options) {
   if (dims < 1 || dims > kMaxDims) {
     *error = "index: dims " + std::to_string(dims) + " outside 1.." + std::to_string(kMaxDims);
     return false;
@@ -493,6 +502,12 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
     *error = "index: " + std::to_string(n) + " points";
     return false;
   }
+  if (owned.size() != n * static_cast<std::size_t>(dims)) {
+    *error = "index: " + std::to_string(owned.size()) + " values for " + std::to_string(n) +
+             " points of " + std::to_string(dims) + " dims";
+    return false;
+  }
+  const float* data = owned.data();
   for (std::size_t i = 0; i < n * dims; ++i) {
     if (!std::isfinite(data[i])) {
       *error = "index: point " + std::to_string(i / dims) + " dimension " +
@@ -525,14 +540,33 @@ bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string
   } else {
     PartitionOrder(data, n, dims, &order_);
   }
-  rows_.resize(n * dims);
-  head_.assign(n * kHead, 0.0f);
+  // The rows in storage order, in place: row i takes point order_[i], cycle by cycle.
+  rows_ = std::move(owned);
   row_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::copy_n(data + static_cast<std::size_t>(order_[i]) * dims, dims, &rows_[i * dims]);
-    std::copy_n(&rows_[i * dims], std::min(dims, kHead), &head_[i * kHead]);
-    row_of_[order_[i]] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i) row_of_[order_[i]] = static_cast<std::uint32_t>(i);
+  {
+    std::vector<bool> placed(n, false);
+    std::vector<float> held(dims);
+    for (std::size_t start = 0; start < n; ++start) {
+      if (placed[start] || order_[start] == start) continue;
+      // Walk the cycle start <- order_[start] <- ...: each row takes its point's values.
+      std::copy_n(&rows_[start * dims], dims, held.data());
+      std::size_t i = start;
+      while (true) {
+        const std::size_t from = order_[i];
+        placed[i] = true;
+        if (from == start) {
+          std::copy_n(held.data(), dims, &rows_[i * dims]);
+          break;
+        }
+        std::copy_n(&rows_[from * dims], dims, &rows_[i * dims]);
+        i = from;
+      }
+    }
   }
+  head_.assign(n * kHead, 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy_n(&rows_[i * dims], std::min(dims, kHead), &head_[i * kHead]);
   // The scan's cells: one step for every coded dimension, 128 cells over the widest range.
   const int coded = std::min(dims, kAllCodes);
   double widest = 0;

@@ -60,6 +60,11 @@ class PostureIndex {
   // with *error when dims is outside [1, kMaxDims], n is 0, or a value is not finite.
   bool Build(const float* data, std::size_t n, int dims, std::string* error,
              const IndexBuildOptions& options = {});
+  // The same, taking `data` (n * dims floats) over as its own storage, reordered in place: a
+  // caller that made the rows for the index alone spares a copy (at bundle load every fresh
+  // page costs a fault, a third of Engine::Init's time on the default bundle before).
+  bool Build(std::vector<float>&& data, std::size_t n, int dims, std::string* error,
+             const IndexBuildOptions& options = {});
 
   // Exact search: every point closer than the sink's worst is offered.
   void Search(const float* query, ResultSink& sink, IndexMethod method = IndexMethod::kAuto) const;

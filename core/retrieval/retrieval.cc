@@ -100,14 +100,20 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
     for (int j = 0; j < dims; ++j)
       basis_[static_cast<std::size_t>(i) * padded + j] = static_cast<float>(eig.eigenvectors()(j, col));
   }
-  std::vector<float> rotated(n * dims);
-  for (std::size_t p = 0; p < n; ++p) Rotate(&bundle->features[p * dims], &rotated[p * dims]);
+  // Appended row by row rather than zero-filled first: each fresh page is then touched once.
+  std::vector<float> rotated;
+  rotated.reserve(n * dims);
+  std::array<float, kDimensionCount> row;
+  for (std::size_t p = 0; p < n; ++p) {
+    Rotate(&bundle->features[p * dims], row.data());
+    rotated.insert(rotated.end(), row.begin(), row.begin() + dims);
+  }
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
   shapes_.resize(bundle->keyposes.size());
   for (std::size_t k = 0; k < shapes_.size(); ++k)
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
-  return index_.Build(rotated.data(), n, dims, error, index_options);
+  return index_.Build(std::move(rotated), n, dims, error, index_options);
 }
 
 QueryScratch Engine::MakeScratch() const {

@@ -127,10 +127,6 @@ class QueryScratch {
  private:
   friend class Engine;
 
-// Checks that `bundle` stores its points as FORMAT.md orders them (point id = key posture * 8
-// + view - 1) and gives each point's motion. False with *error otherwise (allocates).
-bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
-                        std::string* error);
   int max_keyposes_ = 0;  // the longest motion it fits
   std::size_t points_ = 0, motions_ = 0;  // the bundle it fits
   std::vector<float> cost_, best_;
