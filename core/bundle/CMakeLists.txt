@@ -1,4 +1,4 @@
 # SPDX-License-Identifier: MIT
-sketchmo_add_library(sketchmo_bundle SOURCES bundle.cc
-                     PUBLIC sketchmo_descriptor sketchmo_skeleton sketchmo_result
+sketchmo_add_library(sketchmo_bundle SOURCES bundle.cc search_index.cc
+                     PUBLIC sketchmo_descriptor sketchmo_index sketchmo_skeleton sketchmo_result
                      PRIVATE sketchmo_projection SQLite::SQLite3)

@@ -662,6 +662,14 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
   // Last, so a file that fails a check above is named by that check.
   if (why.empty() && hashing) why = CheckContentHash(b, hash.Hex());
   if (!why.empty()) return Status::Fail(path + ": " + why);
+  // Derived data with its own checks: a stored index that does not fit is left out (the
+  // engine builds one), never a reason to refuse the bundle.
+  if (b.format_version >= schema::kFirstFormatWithSearchIndex) {
+    const std::string* content_hash = b.Meta(schema::key::kContentHash);
+    b.search = ReadSearchIndex(db, b.point_count(), b.dims, content_hash ? *content_hash : "",
+                               &b.search_problem);
+    if (!b.search_problem.empty()) b.search_problem = path + ": " + b.search_problem;
+  }
   *out = std::move(b);
   return Status::Ok();
 }

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
 // Reader of the posture bundle (FORMAT.md beside this file). Loading allocates; nothing here
-// is on the query path: the index is built from `features` once, after Load().
+// is on the query path. The engine searches the stored search index when the bundle has a
+// sound one, else it builds one from `features` (Engine::Init).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/bundle/search_index.h"
 #include "core/descriptor/descriptor.h"
 #include "core/result/result.h"
 #include "core/skeleton/pose.h"
@@ -18,8 +21,9 @@ struct sqlite3;
 namespace sketchmo {
 
 // The version written; the reader also reads every version from kOldestBundleFormatVersion
-// (FORMAT.md, "Versioning": version 1 has no titles, which then come from the descriptions).
-inline constexpr int kBundleFormatVersion = 2;
+// (FORMAT.md, "Versioning": version 1 has no titles, which then come from the descriptions;
+// versions 1 and 2 have no stored search index, which the engine then builds).
+inline constexpr int kBundleFormatVersion = 3;
 inline constexpr int kOldestBundleFormatVersion = 1;
 // Floats per stored pose (playback frames and key postures): 12 joints x (x, y, z).
 inline constexpr int kPoseFloats = kJointCount * 3;
@@ -69,6 +73,12 @@ struct Bundle {
   std::vector<std::int32_t> point_keypose;
   std::vector<std::uint8_t> point_view;
   std::vector<float> features;
+
+  // The stored search index (FORMAT.md "Search index"), null when the file has none or one
+  // that does not fit it; then search_problem says why (empty: none stored). The writer
+  // stores it when set.
+  std::shared_ptr<const StoredSearch> search;
+  std::string search_problem;
 
   std::size_t point_count() const { return point_keypose.size(); }
   // Frame f of a motion's playback as a Pose3D.

@@ -22,6 +22,7 @@ CREATE TABLE keyposes(id INTEGER PRIMARY KEY, motion INTEGER NOT NULL, source_fr
 CREATE TABLE points(id INTEGER PRIMARY KEY, keypose INTEGER NOT NULL, view INTEGER NOT NULL,
                     features BLOB NOT NULL);
 CREATE TABLE titles(motion INTEGER PRIMARY KEY, title TEXT NOT NULL, subtitle TEXT NOT NULL);
+CREATE TABLE search_index(part INTEGER PRIMARY KEY, name TEXT NOT NULL, data BLOB NOT NULL);
 )sql";
 
 // Each table's columns in kCreateTables order. The enums index both the SELECT results and
@@ -90,6 +91,13 @@ inline constexpr const char* kInsert =
     "INSERT INTO titles(motion, title, subtitle) VALUES (?, ?, ?)";
 enum Column { kMotion = 0, kTitle, kSubtitle };
 }  // namespace titles
+
+// Since format version 3: the stored search index (search_index.h), outside the content hash.
+namespace search_index {
+inline constexpr const char* kInsert = "INSERT INTO search_index(part, name, data) VALUES (?, ?, ?)";
+enum Column { kPart = 0, kName, kData };
+}  // namespace search_index
+inline constexpr int kFirstFormatWithSearchIndex = 3;
 
 // Meta keys (FORMAT.md, "meta").
 namespace key {

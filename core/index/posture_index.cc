@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <variant>
@@ -468,6 +469,51 @@ void PartitionOrder(const float* data, std::size_t n, int dims, std::vector<std:
   for (std::size_t i = 0; i < n; ++i) (*order)[i] = items[i].point;
 }
 
+// The code byte (2c) of value x in the cells of origin `low` and width `step`: its cell c,
+// checked in double so that the value lies in its cell exactly (the bound's premise).
+std::uint8_t CodeOf(float x, float low, float step) {
+  const double lo = low, s = step;
+  std::uint8_t c = CellOf(x, lo, s);
+  while (c > 0 && x < lo + c * s) --c;
+  while (c < kMaxCode && x >= lo + (c + 1) * s) ++c;
+  return static_cast<std::uint8_t>(2 * c);
+}
+
+// Bytes of code tier t for `blocks` blocks: uncoded dims and padding points hold cell 0, and
+// the third tier exists only when there are dims for it.
+std::size_t TierBytes(int t, std::size_t blocks, int dims) {
+  return t < 2 || dims > kTierFirstDim[2] ? blocks * kBlock * kTierDims[t] : 0;
+}
+
+// Boxes: one per block, then one per group of kGroupBlocks blocks.
+std::size_t BoxCount(std::size_t n) {
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  return blocks + (blocks + kGroupBlocks - 1) / kGroupBlocks;
+}
+
+// Box b's kBoxDims lows then highs over rows (n x dims, storage order); a coordinate the rows
+// lack spans everything (never read: BoxIn stops at dims).
+void BoxOf(const float* rows, std::size_t n, int dims, std::size_t b, float* out) {
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const bool group = b >= blocks;
+  const std::size_t first = group ? (b - blocks) * kGroupBlocks * kBlock : b * kBlock;
+  const std::size_t end = std::min(n, first + (group ? kGroupBlocks * kBlock : kBlock));
+  float* lo = out;
+  float* hi = out + kBoxDims;
+  for (int d = 0; d < kBoxDims; ++d) {
+    if (d >= dims) {
+      lo[d] = -std::numeric_limits<float>::infinity();
+      hi[d] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    lo[d] = hi[d] = rows[first * dims + d];
+    for (std::size_t i = first; i < end; ++i) {
+      lo[d] = std::min(lo[d], rows[i * dims + d]);
+      hi[d] = std::max(hi[d], rows[i * dims + d]);
+    }
+  }
+}
+
 }  // namespace
 
 struct PostureIndex::Tree {
@@ -516,9 +562,12 @@ bool PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims, st
     }
   }
   tree_.reset();
-  avx2_ = sse2_ = false;
+  auto image = std::make_shared<IndexImage>();
+  image->points = n;
+  image->dims = dims;
+  std::vector<std::uint32_t>& order = image->order;
+  order.resize(n);
   std::unique_ptr<Tree> tree;
-  order_.resize(n);
   if (options.tree) {
     tree = std::make_unique<Tree>();
     tree->dataset.data = data;
@@ -536,106 +585,155 @@ bool PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims, st
       (make.template operator()<kSizes[I]>(), ...);
     }(std::make_index_sequence<std::size(kSizes)>{});
     // Store the rows in the tree's leaf order (nanoflann's vAcc) and read them from there.
-    std::visit([&](const auto& t) { order_.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
+    std::visit([&](const auto& t) { order.assign(t->vAcc.begin(), t->vAcc.end()); }, tree->tree);
   } else {
-    PartitionOrder(data, n, dims, &order_);
+    PartitionOrder(data, n, dims, &order);
   }
-  // The rows in storage order, in place: row i takes point order_[i], cycle by cycle.
-  rows_ = std::move(owned);
-  row_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) row_of_[order_[i]] = static_cast<std::uint32_t>(i);
+  // The rows in storage order, in place: row i takes point order[i], cycle by cycle.
+  std::vector<float>& rows = image->rows;
+  rows = std::move(owned);
   {
     std::vector<bool> placed(n, false);
     std::vector<float> held(dims);
     for (std::size_t start = 0; start < n; ++start) {
-      if (placed[start] || order_[start] == start) continue;
-      // Walk the cycle start <- order_[start] <- ...: each row takes its point's values.
-      std::copy_n(&rows_[start * dims], dims, held.data());
+      if (placed[start] || order[start] == start) continue;
+      // Walk the cycle start <- order[start] <- ...: each row takes its point's values.
+      std::copy_n(&rows[start * dims], dims, held.data());
       std::size_t i = start;
       while (true) {
-        const std::size_t from = order_[i];
+        const std::size_t from = order[i];
         placed[i] = true;
         if (from == start) {
-          std::copy_n(held.data(), dims, &rows_[i * dims]);
+          std::copy_n(held.data(), dims, &rows[i * dims]);
           break;
         }
-        std::copy_n(&rows_[from * dims], dims, &rows_[i * dims]);
+        std::copy_n(&rows[from * dims], dims, &rows[i * dims]);
         i = from;
       }
     }
   }
-  head_.assign(n * kHead, 0.0f);
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy_n(&rows_[i * dims], std::min(dims, kHead), &head_[i * kHead]);
   // The scan's cells: one step for every coded dimension, 128 cells over the widest range.
   const int coded = std::min(dims, kAllCodes);
   double widest = 0;
-  double low[kAllCodes] = {};
-  for (int d = 0; d < kAllCodes; ++d) low_[d] = 0;
   for (int d = 0; d < coded; ++d) {
-    float lo = rows_[d], hi = rows_[d];
+    float lo = rows[d], hi = rows[d];
     for (std::size_t i = 0; i < n; ++i) {
-      lo = std::min(lo, rows_[i * dims + d]);
-      hi = std::max(hi, rows_[i * dims + d]);
+      lo = std::min(lo, rows[i * dims + d]);
+      hi = std::max(hi, rows[i * dims + d]);
     }
-    low_[d] = lo;
-    low[d] = lo;
+    image->low[d] = lo;
     widest = std::max(widest, static_cast<double>(hi) - lo);
   }
   // Slightly more than widest / 128, so the top of the range is still in cell 127.
-  step_ = widest > 0 ? static_cast<float>(widest / (kMaxCode + 0.5)) : 1.0f;
+  image->step = widest > 0 ? static_cast<float>(widest / (kMaxCode + 0.5)) : 1.0f;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   // Uncoded dims and padding points: cell 0. The third tier only when there are such dims.
-  for (int t = 0; t < kTiers; ++t)
-    tiers_[t].assign(t < 2 || dims > kTierFirstDim[2] ? blocks * kBlock * kTierDims[t] : 0, 0);
+  for (int t = 0; t < kTiers; ++t) image->tiers[t].assign(TierBytes(t, blocks, dims), 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t b = i / kBlock, p = i % kBlock;
     for (int d = 0; d < coded; ++d) {
-      const float x = rows_[i * dims + d];
-      std::uint8_t c = CellOf(x, low[d], step_);
-      // The value must lie in its cell exactly (the bound's premise): correct any rounding.
-      while (c > 0 && x < low[d] + c * static_cast<double>(step_)) --c;
-      while (c < kMaxCode && x >= low[d] + (c + 1) * static_cast<double>(step_)) ++c;
       const int t = TierOf(d);
-      tiers_[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] = static_cast<std::uint8_t>(2 * c);
+      image->tiers[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] =
+          CodeOf(rows[i * dims + d], image->low[d], image->step);
     }
   }
   // Boxes over the first kBoxDims coordinates: per block, then per group of blocks.
-  const std::size_t groups = (blocks + kGroupBlocks - 1) / kGroupBlocks;
-  boxes_.assign((blocks + groups) * 2 * kBoxDims, 0.0f);
-  for (std::size_t b = 0; b < blocks + groups; ++b) {
-    const bool group = b >= blocks;
-    const std::size_t first = group ? (b - blocks) * kGroupBlocks * kBlock : b * kBlock;
-    const std::size_t end = std::min(n, first + (group ? kGroupBlocks * kBlock : kBlock));
-    float* lo = &boxes_[b * 2 * kBoxDims];
-    float* hi = lo + kBoxDims;
-    for (int d = 0; d < kBoxDims; ++d) {
-      if (d >= dims) {  // no such coordinate (never read: BoxIn stops at dims)
-        lo[d] = -std::numeric_limits<float>::infinity();
-        hi[d] = std::numeric_limits<float>::infinity();
-        continue;
-      }
-      lo[d] = hi[d] = rows_[first * dims + d];
-      for (std::size_t i = first; i < end; ++i) {
-        lo[d] = std::min(lo[d], rows_[i * dims + d]);
-        hi[d] = std::max(hi[d], rows_[i * dims + d]);
-      }
-    }
-  }
-#if SKETCHMO_X86
-  using Kernel = IndexBuildOptions::Kernel;
-  avx2_ = options.kernel == Kernel::kBest && __builtin_cpu_supports("avx2");
-  sse2_ = options.kernel != Kernel::kPortable;
-#endif
+  image->boxes.assign(BoxCount(n) * 2 * kBoxDims, 0.0f);
+  for (std::size_t b = 0; b < BoxCount(n); ++b)
+    BoxOf(rows.data(), n, dims, b, &image->boxes[b * 2 * kBoxDims]);
+  Use(image, options);
   if (tree) {
-    tree->dataset.data = rows_.data();
+    tree->dataset.data = image_->rows.data();
     tree->dataset.head = head_.data();
     tree->dataset.row = row_of_.data();
   }
   tree_ = std::move(tree);
-  n_ = n;
-  dims_ = dims;
   return true;
+}
+
+bool PostureIndex::Adopt(std::shared_ptr<const IndexImage> image, std::string* error,
+                         const IndexBuildOptions& options) {
+  const auto fail = [error](const std::string& why) {
+    *error = "index image: " + why;
+    return false;
+  };
+  if (!image) return fail("none");
+  if (options.tree) return fail("has no k-d tree");
+  const std::size_t n = image->points;
+  const int dims = image->dims;
+  if (dims < 1 || dims > kMaxDims) return fail("dims " + std::to_string(dims));
+  if (n == 0 || n > std::numeric_limits<std::uint32_t>::max())
+    return fail(std::to_string(n) + " points");
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  if (image->rows.size() != n * dims || image->order.size() != n ||
+      image->boxes.size() != BoxCount(n) * 2 * kBoxDims)
+    return fail("array sizes do not fit " + std::to_string(n) + " points of " +
+                std::to_string(dims) + " dims");
+  for (int t = 0; t < kTiers; ++t)
+    if (image->tiers[t].size() != TierBytes(t, blocks, dims))
+      return fail("code tier " + std::to_string(t) + " has the wrong size");
+  {
+    std::vector<bool> seen(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t p = image->order[i];
+      if (p >= n || seen[p]) return fail("row order is not a permutation (row " + std::to_string(i) + ")");
+      seen[p] = true;
+    }
+  }
+  bool finite = true;
+  for (const float v : image->rows) finite &= std::isfinite(v);
+  if (!finite) return fail("a row value is not finite");
+  if (!(std::isfinite(image->step) && image->step > 0)) return fail("cell step");
+  const int coded = std::min(dims, kAllCodes);
+  for (int d = 0; d < coded; ++d)
+    if (!std::isfinite(image->low[d])) return fail("cell origin");
+  std::uint8_t odd = 0, over = 0;
+  for (int t = 0; t < kTiers; ++t)
+    for (const std::uint8_t c : image->tiers[t]) {
+      odd |= c & 1;
+      over |= c > 2 * kMaxCode;
+    }
+  if (odd || over) return fail("a code byte is not a code");
+  // Every box exactly (cheap: four coordinates per point), the codes of a sample of rows.
+  float box[2 * kBoxDims];
+  for (std::size_t b = 0; b < BoxCount(n); ++b) {
+    BoxOf(image->rows.data(), n, dims, b, box);
+    if (std::memcmp(box, &image->boxes[b * 2 * kBoxDims], sizeof box) != 0)
+      return fail("box " + std::to_string(b) + " is not its rows' box");
+  }
+  constexpr std::size_t kSampledRows = 1024;
+  const std::size_t stride = std::max<std::size_t>(1, n / kSampledRows);
+  for (std::size_t i = 0; i < n; i += stride) {
+    const std::size_t b = i / kBlock, p = i % kBlock;
+    for (int d = 0; d < coded; ++d) {
+      const int t = TierOf(d);
+      if (image->tiers[t][b * kBlock * kTierDims[t] + CodeAt(d, p)] !=
+          CodeOf(image->rows[i * dims + d], image->low[d], image->step))
+        return fail("row " + std::to_string(i) + "'s codes are not its values'");
+    }
+  }
+  tree_.reset();
+  Use(std::move(image), options);
+  return true;
+}
+
+void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuildOptions& options) {
+  image_ = std::move(image);
+  n_ = image_->points;
+  dims_ = image_->dims;
+  row_of_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) row_of_[image_->order[i]] = static_cast<std::uint32_t>(i);
+  head_.assign(n_ * kHead, 0.0f);
+  for (std::size_t i = 0; i < n_; ++i)
+    std::copy_n(&image_->rows[i * dims_], std::min(dims_, kHead), &head_[i * kHead]);
+  avx2_ = sse2_ = false;
+#if SKETCHMO_X86
+  using Kernel = IndexBuildOptions::Kernel;
+  avx2_ = options.kernel == Kernel::kBest && __builtin_cpu_supports("avx2");
+  sse2_ = options.kernel != Kernel::kPortable;
+#else
+  (void)options;
+#endif
 }
 
 const char* PostureIndex::scan_kernel() const {
@@ -684,18 +782,20 @@ void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& s
   for (std::size_t q = 0; q < queries.size(); ++q) {
     for (int d = 0; d < coded; ++d) {
       // The query's half cell h: q in [low + h step / 2, low + (h + 1) step / 2), clamped.
-      const int h = CellOf(2 * (static_cast<double>(queries[q][d]) - low_[d]), 0, step_, 255);
+      const int h = CellOf(2 * (static_cast<double>(queries[q][d]) - image_->low[d]), 0,
+                           image_->step, 255);
       const int shift = 8 * (d % 2);
       cells.above[q][d / 2] = static_cast<std::uint16_t>(cells.above[q][d / 2] | std::min(255, h + 1) << shift);
       cells.below[q][d / 2] = static_cast<std::uint16_t>(cells.below[q][d / 2] | std::max(0, h - 2) << shift);
     }
   }
-  const Codes codes{{tiers_[0].data(), tiers_[1].data(), tiers_[2].data()},
-                    tiers_[0].size() / (kBlock * kTierDims[0]),
-                    tiers_[2].empty() ? 8 : kAllPairs};
-  ScanState state{queries, rows_.data(), head_.data(), order_.data(), dims_, n_,
-                  4 * (1 + kBoundMargin) / (static_cast<double>(step_) * step_), &sink,
-                  boxes_.data(), codes.blocks, codes, std::min(dims_, kBoxDims)};
+  const IndexImage& im = *image_;
+  const Codes codes{{im.tiers[0].data(), im.tiers[1].data(), im.tiers[2].data()},
+                    im.tiers[0].size() / (kBlock * kTierDims[0]),
+                    im.tiers[2].empty() ? 8 : kAllPairs};
+  ScanState state{queries, im.rows.data(), head_.data(), im.order.data(), dims_, n_,
+                  4 * (1 + kBoundMargin) / (static_cast<double>(im.step) * im.step), &sink,
+                  im.boxes.data(), codes.blocks, codes, std::min(dims_, kBoxDims)};
   state.UpdateWorst();
 #if SKETCHMO_X86
   if (avx2_) return ScanAvx2(codes, cells, state);
@@ -711,9 +811,10 @@ void PostureIndex::BruteForceMany(std::span<const float* const> queries, ResultS
     float worst = sink.WorstDistSq();
     for (std::size_t i = 0; i < n_; ++i) {
       const float d2 = PartialDistSq(queries[q], &head_[i * kHead],
-                                     &rows_[i * static_cast<std::size_t>(dims_)], dims_, worst);
+                                     &image_->rows[i * static_cast<std::size_t>(dims_)], dims_,
+                                     worst);
       if (d2 < worst) {
-        sink.Add(d2, order_[i]);
+        sink.Add(d2, image_->order[i]);
         worst = sink.WorstDistSq();
       }
     }

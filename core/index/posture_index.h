@@ -10,6 +10,7 @@
 // each with its own sink.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -49,6 +50,22 @@ struct IndexBuildOptions {
   enum class Kernel : std::uint8_t { kBest, kSse2, kPortable } kernel = Kernel::kBest;
 };
 
+// What Build computes from the points (INDEX.md), as a bundle may store it
+// (core/bundle/FORMAT.md "Search index"), so that opening a bundle does not compute it again.
+// An index searches the image it made (Build) or one it was given (Adopt): shared, not copied.
+struct IndexImage {
+  static constexpr std::uint32_t kVersion = 1;  // of this layout; readers rebuild another
+  static constexpr int kCodedDims = 48;         // PostureIndex::kCodeDims + kExtraCodeDims
+  std::size_t points = 0;
+  int dims = 0;
+  std::vector<float> rows;                         // points x dims, in storage order
+  std::vector<std::uint32_t> order;                // the point each row holds
+  std::array<std::vector<std::uint8_t>, 3> tiers;  // the scan's codes, by tier
+  std::vector<float> boxes;                        // per block, then per group
+  std::array<float, kCodedDims> low{};             // each coded dimension's lowest value
+  float step = 1;                                  // one cell's width
+};
+
 class PostureIndex {
  public:
   PostureIndex();
@@ -65,6 +82,14 @@ class PostureIndex {
   // page costs a fault, a third of Engine::Init's time on the default bundle before).
   bool Build(std::vector<float>&& data, std::size_t n, int dims, std::string* error,
              const IndexBuildOptions& options = {});
+  // Searches `image` (kept alive, never copied) after checking it as untrusted input: sizes,
+  // `order` a permutation, every row value finite, every code a code, every box the box of its
+  // rows, and the codes of an even sample of rows those of their values. False with *error
+  // (the caller then builds). Not with options.tree (a stored image has no tree).
+  bool Adopt(std::shared_ptr<const IndexImage> image, std::string* error,
+             const IndexBuildOptions& options = {});
+  // The image searched (to store it), or null before Build/Adopt.
+  const std::shared_ptr<const IndexImage>& image() const { return image_; }
 
   // Exact search: every point closer than the sink's worst is offered.
   void Search(const float* query, ResultSink& sink, IndexMethod method = IndexMethod::kAuto) const;
@@ -81,7 +106,7 @@ class PostureIndex {
 
   // Point `point`'s row (the `dims` values given to Build).
   const float* Point(std::uint32_t point) const {
-    return &rows_[static_cast<std::size_t>(row_of_[point]) * dims_];
+    return &image_->rows[static_cast<std::size_t>(row_of_[point]) * dims_];
   }
   std::size_t size() const { return n_; }
   int dims() const { return dims_; }
@@ -102,18 +127,17 @@ class PostureIndex {
   void ScanMany(std::span<const float* const> queries, ResultSink& sink) const;
   void BruteForceMany(std::span<const float* const> queries, ResultSink& sink) const;
 
+  // Makes head_, row_of_ and the kernel choice for image_.
+  void Use(std::shared_ptr<const IndexImage> image, const IndexBuildOptions& options);
+
   std::unique_ptr<Tree> tree_;
-  std::vector<float> rows_;             // the points' rows, in storage order
+  // The rows, codes and boxes. The scan: each tier holds ceil(n / kBlockPoints) blocks of its
+  // dims' codes. A coordinate x of a coded dimension d lies in [low[d] + c step,
+  // low[d] + (c + 1) step) for its code c; a query coordinate outside the range takes the
+  // nearest end cell.
+  std::shared_ptr<const IndexImage> image_;
   std::vector<float> head_;             // each row's first dims again, packed (see the .cc)
-  std::vector<std::uint32_t> order_;    // point stored in each row
   std::vector<std::uint32_t> row_of_;   // row of each point
-  // The scan: each tier holds ceil(n / kBlockPoints) blocks of its dims' codes. A coordinate
-  // x of a coded dimension d lies in [low_[d] + c step_, low_[d] + (c + 1) step_) for its code
-  // c; a query coordinate outside the range takes the nearest end cell.
-  std::vector<std::uint8_t> tiers_[3];
-  std::vector<float> boxes_;  // per block, then per group of blocks: lows then highs
-  float low_[kCodeDims + kExtraCodeDims] = {};
-  float step_ = 1;
   bool avx2_ = false, sse2_ = false;
   std::size_t n_ = 0;
   int dims_ = 0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -73,8 +74,25 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
   }
   // The sequence search finds a (key posture, view) from its point id without a lookup table.
   if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
-  const std::size_t n = bundle->point_count();
-  const int dims = bundle->dims;
+  max_keyposes_ = 0;
+  for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
+  shapes_.resize(bundle->keyposes.size());
+  for (std::size_t k = 0; k < shapes_.size(); ++k)
+    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
+  std::string why = bundle->search_problem;
+  if (bundle->search && !index_options.tree) {
+    if (AdoptSearch(*bundle->search, &why)) {
+      index_origin_ = "stored";
+      return true;
+    }
+  }
+  index_origin_ = why.empty() ? "built" : "built: " + why;
+  return BuildSearch(index_options, error);
+}
+
+bool Engine::BuildSearch(const IndexBuildOptions& index_options, std::string* error) {
+  const std::size_t n = bundle_->point_count();
+  const int dims = bundle_->dims;
   // Principal axes of the index points (see Rotate); on the default bundle this alone took the
   // query's p99 from 3.7 ms to 0.84 ms. The axes only steer the search (any orthonormal basis
   // gives the same distances), so they come from an evenly spaced sample of at most
@@ -86,7 +104,7 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
   Eigen::MatrixXd x(samples, dims);
   for (Eigen::Index r = 0; r < samples; ++r)
     for (int i = 0; i < dims; ++i)
-      x(r, i) = bundle->features[static_cast<std::size_t>(r) * stride * dims + i];
+      x(r, i) = bundle_->features[static_cast<std::size_t>(r) * stride * dims + i];
   const Eigen::RowVectorXd mean = x.colwise().mean();
   x.rowwise() -= mean;
   const Eigen::MatrixXd cov = x.transpose() * x;
@@ -105,15 +123,59 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
   rotated.reserve(n * dims);
   std::array<float, kDimensionCount> row;
   for (std::size_t p = 0; p < n; ++p) {
-    Rotate(&bundle->features[p * dims], row.data());
+    Rotate(&bundle_->features[p * dims], row.data());
     rotated.insert(rotated.end(), row.begin(), row.begin() + dims);
   }
-  max_keyposes_ = 0;
-  for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
-  shapes_.resize(bundle->keyposes.size());
-  for (std::size_t k = 0; k < shapes_.size(); ++k)
-    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
   return index_.Build(std::move(rotated), n, dims, error, index_options);
+}
+
+bool Engine::AdoptSearch(const StoredSearch& stored, std::string* why) {
+  const int dims = bundle_->dims;
+  const std::size_t padded = static_cast<std::size_t>((dims + 7) / 8 * 8);
+  if (stored.mean.size() != static_cast<std::size_t>(dims) ||
+      stored.basis.size() != dims * padded) {
+    *why = "stored search index: axes do not fit the bundle's dims";
+    return false;
+  }
+  bool sound = true;
+  for (const float v : stored.mean) sound &= std::isfinite(v);
+  for (std::size_t i = 0; i < stored.basis.size(); ++i)
+    sound &= std::isfinite(stored.basis[i]) && (i % padded < static_cast<std::size_t>(dims) ||
+                                                stored.basis[i] == 0.0f);
+  if (!sound) {
+    *why = "stored search index: axes are not finite or not zero-padded";
+    return false;
+  }
+  mean_ = stored.mean;
+  basis_ = stored.basis;
+  if (!index_.Adopt(stored.index, why)) {
+    *why = "stored search index: " + *why;
+    return false;
+  }
+  // The rows must be the bundle's points on these axes, bitwise as Rotate makes them: checked
+  // on an even sample (every value already finite, every code and box its rows'), which also
+  // catches an index made by a build of sketchmo that rounds differently.
+  const std::size_t n = bundle_->point_count();
+  constexpr std::size_t kSampledPoints = 64;
+  std::array<float, kDimensionCount> row;
+  for (std::size_t p = 0; p < n; p += std::max<std::size_t>(1, n / kSampledPoints)) {
+    Rotate(&bundle_->features[p * dims], row.data());
+    if (std::memcmp(row.data(), index_.Point(static_cast<std::uint32_t>(p)),
+                    sizeof(float) * dims) != 0) {
+      *why = "stored search index: point " + std::to_string(p) +
+             " is not the bundle's point on its axes";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::shared_ptr<const StoredSearch> Engine::ExportSearch() const {
+  auto s = std::make_shared<StoredSearch>();
+  s->mean = mean_;
+  s->basis = basis_;
+  s->index = index_.image();
+  return s;
 }
 
 QueryScratch Engine::MakeScratch() const {

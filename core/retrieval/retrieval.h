@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -141,10 +142,16 @@ class QueryScratch {
 
 class Engine {
  public:
-  // Builds the index over `bundle` (not copied: it must outlive the engine). False with
-  // *error when the bundle's points are not stored as FORMAT.md orders them.
-  // `index_options.tree` also builds the k-d tree (benchmarks; the scan is faster).
+  // Readies the search over `bundle` (not copied: it must outlive the engine): the bundle's
+  // stored search index when it has a sound one (index_origin() "stored"), else one built
+  // from its points. False with *error when the bundle's points are not stored as FORMAT.md
+  // orders them. `index_options.tree` also builds the k-d tree (benchmarks; the scan is
+  // faster), and so always builds.
   bool Init(const Bundle* bundle, std::string* error, const IndexBuildOptions& index_options = {});
+  // "stored", or "built" with why a stored index was not used ("built: ...").
+  const std::string& index_origin() const { return index_origin_; }
+  // The search state, as the builder stores it in a bundle (FORMAT.md "Search index").
+  std::shared_ptr<const StoredSearch> ExportSearch() const;
 
   QueryStatus PrepareQuery(const Posture2D& sketch, SketchQuery* out) const;
 
@@ -211,6 +218,10 @@ class Engine {
   // tree's splits prune more and partial distances pass the current worst sooner. Points and
   // queries go through this one function, so equal features give bitwise-equal coordinates.
   void Rotate(const float* in, float* out) const;
+  // Init's two ways to the search state: the principal axes and the index made from the
+  // points, or a stored one taken after checking it against the bundle (false with *why).
+  bool BuildSearch(const IndexBuildOptions& index_options, std::string* error);
+  bool AdoptSearch(const StoredSearch& stored, std::string* why);
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
@@ -221,6 +232,7 @@ class Engine {
   std::vector<std::int32_t> point_motion_;
   std::vector<PoseShape> shapes_;  // per key posture, for the fine measure
   int max_keyposes_ = 0;
+  std::string index_origin_;
 };
 
 }  // namespace sketchmo

@@ -209,6 +209,9 @@ bool LiveKiosk::LoadEngine() {
                  "sketchmo-kiosk: out of order: %s (showing the out-of-order screen; the bundle "
                  "is loaded again when its file changes, looked at every %g s)\n",
                  core_->out_of_order.c_str(), o_.bundle_retry_s);
+  } else {
+    // "stored", or why the stored search index was not used (the start is then slower).
+    std::fprintf(stderr, "sketchmo-kiosk: search index %s\n", core_->engine.index_origin().c_str());
   }
   flow_ = core_->flow.get();
   if (!ttf_.Open(o_.font, &error))

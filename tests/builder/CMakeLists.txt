@@ -36,6 +36,13 @@ target_compile_definitions(builder_bundle_test PRIVATE
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}"
                            SKETCHMO_BUILD_TOOL="$<TARGET_FILE:sketchmo-build>")
 
+sketchmo_add_test(builder_search_index_test SOURCES search_index_test.cc
+                  LIBS sketchmo_bundle sketchmo_retrieval sketchmo_projection SQLite::SQLite3
+                  PROPERTIES FIXTURES_REQUIRED test_bundle)
+target_compile_definitions(builder_search_index_test PRIVATE
+                           SKETCHMO_CMU_LAYOUT_BUNDLE="${SKETCHMO_CMU_LAYOUT_BUNDLE}"
+                           SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}")
+
 sketchmo_add_test(builder_bundle_validation_test SOURCES bundle_validation_test.cc
                   LIBS sketchmo_bundle SQLite::SQLite3
                   PROPERTIES FIXTURES_REQUIRED test_bundle TIMEOUT 120)
@@ -73,7 +80,7 @@ set_tests_properties(inspect_refuses_a_non_bundle PROPERTIES PASS_REGULAR_EXPRES
   "90_01.bvh: not a bundle")
 add_test(NAME inspect_lists_the_curated_titles COMMAND sketchmo-inspect ${SKETCHMO_TEST_BUNDLE})
 set_tests_properties(inspect_lists_the_curated_titles PROPERTIES FIXTURES_REQUIRED test_bundle
-  PASS_REGULAR_EXPRESSION "format version 2\\).*\n  05_13    \\* Little leaps / dance: small jetes and a pirouette\n")
+  PASS_REGULAR_EXPRESSION "format version 3\\).*\n  05_13    \\* Little leaps / dance: small jetes and a pirouette\n")
 
 # Hostile files (issue 16): each is skipped with PATH:LINE: why and the build goes on; before
 # the limits, 91_01 aborted the whole build with std::bad_alloc and 91_02 failed it.

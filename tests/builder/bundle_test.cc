@@ -328,11 +328,11 @@ std::string LoadError(const std::string& sql) {
 }
 
 TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
-  EXPECT_NE(LoadError("PRAGMA user_version=3").find(
-                "format version 3, this sketchmo reads versions 1 to 2"),
+  EXPECT_NE(LoadError("PRAGMA user_version=4").find(
+                "format version 4, this sketchmo reads versions 1 to 3"),
             std::string::npos);
   EXPECT_NE(LoadError("PRAGMA user_version=0").find(
-                "format version 0, this sketchmo reads versions 1 to 2"),
+                "format version 0, this sketchmo reads versions 1 to 3"),
             std::string::npos);
   EXPECT_NE(LoadError("DROP TABLE titles").find("no titles table"), std::string::npos);
   EXPECT_NE(LoadError("INSERT INTO titles VALUES (99, 'x', '')")

@@ -193,6 +193,14 @@ TEST_P(ScanVsBruteForce, SameNearestPointsAndBitwiseEqualDistances) {
   }
   EXPECT_STREQ(indexes[1]->scan_kernel(), "sse2");
   EXPECT_STREQ(indexes[2]->scan_kernel(), "portable");
+  // Indexes that search another's image, as one stored in a bundle is searched (the tree's
+  // leaf order and the partition order): checked, then the same answers.
+  for (int from : {0, 1}) {
+    indexes.push_back(std::make_unique<PostureIndex>());
+    std::string error;
+    ASSERT_TRUE(indexes.back()->Adopt(indexes[from]->image(), &error)) << error;
+    EXPECT_FALSE(indexes.back()->has_tree());
+  }
   const PostureIndex& reference = *indexes[0];
   std::uniform_int_distribution<std::size_t> point(0, c.n - 1);
   std::normal_distribution<float> noise(0, 0.05f);

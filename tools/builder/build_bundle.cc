@@ -19,6 +19,7 @@
 
 #include "core/bundle/bundle.h"
 #include "core/bundle/schema.h"
+#include "core/retrieval/retrieval.h"
 #include "core/projection/projection.h"
 #include "formats/file_io/file_io.h"
 #include "tools/builder/bundle_writer.h"
@@ -730,8 +731,19 @@ bool Build::Write() {
         return std::all_of(k.pose.begin(), k.pose.end(), [](float v) { return std::isfinite(v); });
       }))
     return Fail("internal error: a joint or feature is not finite; no bundle written");
+  if (o_.search_index) {
+    // The search state the kiosk would build at every start, made once here (the same code:
+    // Engine::Init on the bundle as it will be read).
+    const auto t_index = Clock::now();
+    bundle_.dims = static_cast<int>(selected_.size());  // what the reader takes from meta
+    bundle_.params = o_.params;
+    Engine engine;
+    if (!engine.Init(&bundle_, error_)) return Fail("search index: " + *error_);
+    bundle_.search = engine.ExportSearch();
+    report_->seconds_index = Since(t_index);
+  }
   if (!WriteBundle(o_.out, bundle_, &report_->content_hash, error_)) return false;
-  report_->seconds_write = Since(t);
+  report_->seconds_write = Since(t) - report_->seconds_index;
   return true;
 }
 

@@ -23,6 +23,7 @@ struct BuildOptions {
   // Curated titles (TITLES.md); "" = a titles.tsv beside the index or in an input folder.
   std::string titles_tsv;
   bool curated_titles = true;       // false: no titles table is read (titles from descriptions)
+  bool search_index = true;         // store the engine's search index (FORMAT.md "Search index")
   int threads = 2;
   int dims = 81;                    // selected dimensions; 783 or more keeps all
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
@@ -68,7 +69,7 @@ struct BuildReport {
   std::string titles_table;               // the table read, "" for none
   double max_error_m = 0;
   double seconds_parse = 0, seconds_keyposes = 0, seconds_descriptors = 0, seconds_selection = 0,
-         seconds_write = 0, seconds_total = 0;
+         seconds_index = 0, seconds_write = 0, seconds_total = 0;
   long peak_rss_kib = 0;
   std::string content_hash;
 };

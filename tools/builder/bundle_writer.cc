@@ -166,6 +166,26 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
   const bool stored = w.Done(h);
   sqlite3_finalize(h);
   if (!stored) return fail("content_hash");
+  // The search index last: it names the content hash it was made for.
+  if (!b.search) return true;
+  namespace sc = schema::search_index;
+  if (!w.Exec("BEGIN")) return fail("begin");
+  sqlite3_stmt* si = w.Prepare(sc::kInsert);
+  const std::vector<SearchIndexPart> parts = EncodeSearchIndex(*b.search, *hash);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    sqlite3_bind_int64(si, sc::kPart + 1, static_cast<sqlite3_int64>(i));
+    BindText(si, sc::kName + 1, parts[i].name);
+    if (parts[i].data.empty())  // an empty vector's data() may be null, which binds NULL
+      sqlite3_bind_zeroblob(si, sc::kData + 1, 0);
+    else
+      BindBlob(si, sc::kData + 1, parts[i].data);
+    if (!w.Done(si)) {
+      sqlite3_finalize(si);
+      return fail("search index part " + parts[i].name);
+    }
+  }
+  sqlite3_finalize(si);
+  if (!w.Exec("COMMIT")) return fail("commit");
   return true;
 }
 

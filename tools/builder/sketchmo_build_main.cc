@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-titles{false}", o.curated_titles,
                "read no titles table: every title comes from the motion's description; "
                "default: off");
+  app.add_flag("--no-search-index{false}", o.search_index,
+               "store no search index: every start of the kiosk builds it from the points "
+               "(core/bundle/FORMAT.md, \"Search index\"); default: off");
   app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
       ->check(CLI::Range(1, 783));
@@ -167,11 +170,12 @@ int main(int argc, char** argv) {
   std::printf(
       "bundle %s\n  motions %zu (files skipped %zu), frames %lld, key postures %lld, index "
       "points %lld\n  selected dims %d, labelled pairs %d, largest key-posture error %.4f m\n"
-      "  time %.2f s (parse %.2f, key postures %.2f, selection %.2f, descriptors %.2f, write "
-      "%.2f), peak memory %.1f MiB\n  content hash %s\n",
+      "  time %.2f s (parse %.2f, key postures %.2f, selection %.2f, descriptors %.2f, search "
+      "index %.2f, write %.2f), peak memory %.1f MiB\n  content hash %s\n",
       o.out.c_str(), r.motions.size(), r.skipped.size(), r.frames, r.keyposes, r.points, r.dims,
       r.labelled_pairs, r.max_error_m, r.seconds_total, r.seconds_parse, r.seconds_keyposes,
-      r.seconds_selection, r.seconds_descriptors, r.seconds_write, r.peak_rss_kib / 1024.0,
+      r.seconds_selection, r.seconds_descriptors, r.seconds_index, r.seconds_write,
+      r.peak_rss_kib / 1024.0,
       r.content_hash.c_str());
   std::printf("  curated titles %d of %zu motions (%s)\n", r.curated_titles, r.motions.size(),
               r.titles_table.empty() ? "no titles table" : r.titles_table.c_str());

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "core/bundle/bundle.h"
+#include "core/retrieval/retrieval.h"
 
 int main(int argc, char** argv) {
   std::string path;
@@ -34,6 +35,13 @@ int main(int argc, char** argv) {
   for (const auto& [k, v] : b.meta) std::printf("  %-20s %s\n", k.c_str(), v.c_str());
   std::printf("motions %zu, key postures %zu, index points %zu, dims %d\n", b.motions.size(),
               b.keyposes.size(), b.point_count(), b.dims);
+  // What the engine would search: the stored index after its checks, or one it builds.
+  sketchmo::Engine engine;
+  std::string engine_error;
+  if (engine.Init(&b, &engine_error))
+    std::printf("search index: %s\n", engine.index_origin().c_str());
+  else
+    std::printf("search index: the engine refuses the bundle: %s\n", engine_error.c_str());
   if (motions) {
     // Seconds are the frames kept from the source at the source's rate (FORMAT.md).
     std::printf("%-12s %9s %12s  %-18s %s\n", "id", "seconds", "key_postures", "format",

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// The bundle's stored search index (FORMAT.md "Search index", format version 3 on): the
+// engine's search state as the builder made it (Engine::Rotate's axes and the index's image),
+// so that opening a bundle computes nothing but what it checks. Derived data, outside the
+// content hash: it names the content hash it was made for and carries its own checksum, and
+// whatever does not fit is rebuilt from the points, never trusted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/index/posture_index.h"
+
+struct sqlite3;
+
+namespace sketchmo {
+
+struct StoredSearch {
+  std::vector<float> mean;   // dims: the sampled points' mean
+  std::vector<float> basis;  // dims rows of padded dims (a multiple of 8, zeros past dims)
+  std::shared_ptr<const IndexImage> index;
+};
+
+// The header's first line, then "key value" lines (FORMAT.md).
+inline constexpr const char* kSearchIndexMagic = "sketchmo-search-index";
+// Parts longer than this are split into several rows of the same name (SQLite's blob limit
+// is 1e9 bytes by default).
+inline constexpr std::size_t kSearchIndexChunkBytes = std::size_t{64} << 20;
+
+struct SearchIndexPart {
+  std::string name;
+  std::vector<std::uint8_t> data;
+};
+
+// The search_index table's rows for `search`, header first, made for the bundle whose
+// meta.content_hash is `content_hash`.
+std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
+                                               const std::string& content_hash);
+
+// Reads the search_index table of an open bundle whose points are `points` x `dims` and whose
+// meta.content_hash is `content_hash`. Null with *problem when there is one that cannot be
+// used (another version, another bundle's, damaged), null with *problem empty when there is
+// none. Never fails the load: the engine then builds its own.
+std::shared_ptr<const StoredSearch> ReadSearchIndex(sqlite3* db, std::size_t points, int dims,
+                                                    const std::string& content_hash,
+                                                    std::string* problem);
+
+// The checksum the header carries: over the parts after the header, in order (4 lanes of
+// 64-bit multiply-xor over little-endian words; not FNV-1a, which is 8x slower per byte).
+struct SearchIndexChecksum {
+  std::uint64_t lane[4] = {0x243f6a8885a308d3ull, 0x13198a2e03707344ull, 0xa4093822299f31d0ull,
+                           0x082efa98ec4e6c89ull};
+  std::uint64_t bytes = 0;
+  void Add(std::span<const std::uint8_t> data);
+  std::uint64_t Value() const;
+};
+
+}  // namespace sketchmo

@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: MIT
+// The stored search index (core/bundle/FORMAT.md "Search index") on the test bundle: the
+// engine searches it without rebuilding and answers exactly as with an index built at open,
+// and a stored index that is stale, truncated, damaged, from another version or forged with a
+// valid checksum is never trusted: the engine builds its own and says why.
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "core/bundle/bundle.h"
+#include "core/bundle/schema.h"
+#include "core/projection/projection.h"
+#include "core/retrieval/retrieval.h"
+
+namespace fs = std::filesystem;
+
+namespace sketchmo {
+namespace {
+
+class StoredSearchIndex : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("sketchmo_search_index_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A copy of the test bundle with `sql` run on it.
+  std::string Changed(const std::string& sql) {
+    const std::string copy = (dir_ / "b").string() + std::to_string(copies_++) + ".sketchmo";
+    fs::copy_file(SKETCHMO_TEST_BUNDLE, copy, fs::copy_options::overwrite_existing);
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+    char* msg = nullptr;
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg), SQLITE_OK)
+        << sql << ": " << (msg ? msg : "");
+    sqlite3_free(msg);
+    sqlite3_close(db);
+    return copy;
+  }
+
+  // A copy of the test bundle whose stored index is `search`, with a valid header and checksum.
+  std::string WithStoredSearch(const StoredSearch& search, const std::string& content_hash) {
+    const std::string copy = Changed("DELETE FROM search_index");
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db, schema::search_index::kInsert, -1, &st, nullptr), SQLITE_OK);
+    const std::vector<SearchIndexPart> parts = EncodeSearchIndex(search, content_hash);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      sqlite3_bind_int64(st, 1, static_cast<sqlite3_int64>(i));
+      sqlite3_bind_text(st, 2, parts[i].name.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_blob(st, 3, parts[i].data.empty() ? "" : static_cast<const void*>(parts[i].data.data()),
+                        static_cast<int>(parts[i].data.size()), SQLITE_TRANSIENT);
+      EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+      sqlite3_reset(st);
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return copy;
+  }
+
+  static Bundle Load(const std::string& path) {
+    Bundle b;
+    const Status r = LoadBundle(path, &b);
+    EXPECT_TRUE(r.ok()) << r.error;
+    return b;
+  }
+
+  // The engine's index origin on the bundle at `path` (which must load).
+  static std::string Origin(const std::string& path) {
+    const Bundle b = Load(path);
+    Engine e;
+    std::string error;
+    EXPECT_TRUE(e.Init(&b, &error)) << error;
+    return e.index_origin();
+  }
+
+  static const Bundle& Test() {
+    static const Bundle* b = new Bundle(Load(SKETCHMO_TEST_BUNDLE));
+    return *b;
+  }
+
+  fs::path dir_;
+  int copies_ = 0;
+};
+
+TEST_F(StoredSearchIndex, TheBuilderStoresItAndTheEngineSearchesItAsBuilt) {
+  const Bundle& stored = Test();
+  ASSERT_TRUE(stored.search) << stored.search_problem;
+  EXPECT_EQ(stored.search_problem, "");
+  Bundle plain = stored;  // the same bundle without its stored index
+  plain.search = nullptr;
+  Engine from_store, from_points;
+  std::string error;
+  ASSERT_TRUE(from_store.Init(&stored, &error)) << error;
+  ASSERT_TRUE(from_points.Init(&plain, &error)) << error;
+  EXPECT_EQ(from_store.index_origin(), "stored");
+  EXPECT_EQ(from_points.index_origin(), "built");
+  // The stored image is the one Init builds, value for value.
+  const StoredSearch& a = *from_store.ExportSearch();
+  const StoredSearch& b = *from_points.ExportSearch();
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.basis, b.basis);
+  EXPECT_EQ(a.index->order, b.index->order);
+  EXPECT_EQ(a.index->rows, b.index->rows);
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(a.index->tiers[t], b.index->tiers[t]) << t;
+  EXPECT_EQ(a.index->boxes, b.index->boxes);
+  EXPECT_EQ(a.index->low, b.index->low);
+  EXPECT_EQ(a.index->step, b.index->step);
+  // And answers the same, bitwise, in both rankings, and as the brute force does.
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(stored.keyposes.size()) - 1);
+  std::uniform_real_distribution<double> azimuth(0, 6.283185307179586), jitter(-0.03, 0.03);
+  for (int trial = 0; trial < 300; ++trial) {
+    Posture2D sketch = ProjectPose(stored.KeyposePose(pick(rng)), azimuth(rng));
+    for (auto& p : sketch) p = {p.x + jitter(rng), p.y + jitter(rng)};
+    SketchQuery q1, q2;
+    ASSERT_EQ(from_store.PrepareQuery(sketch, &q1), QueryStatus::kOk);
+    ASSERT_EQ(from_points.PrepareQuery(sketch, &q2), QueryStatus::kOk);
+    for (const auto method : {QueryOptions::RankMethod::kDescriptor, QueryOptions::RankMethod::kReranked}) {
+      QueryOptions o;
+      o.method = method;
+      Candidate c1[4], c2[4], c3[4];
+      const int n1 = from_store.QueryPosture(q1, o, c1);
+      const int n2 = from_points.QueryPosture(q2, o, c2);
+      o.brute_force = true;
+      const int n3 = from_store.QueryPosture(q1, o, c3);
+      ASSERT_EQ(n1, n2);
+      ASSERT_EQ(n1, n3);
+      for (int i = 0; i < n1; ++i) {
+        EXPECT_EQ(c1[i].point, c2[i].point);
+        EXPECT_EQ(c1[i].labelling, c2[i].labelling);
+        EXPECT_EQ(c1[i].distance, c2[i].distance);
+        EXPECT_EQ(c1[i].fine, c2[i].fine);
+        EXPECT_EQ(c1[i].point, c3[i].point);
+        EXPECT_EQ(c1[i].distance, c3[i].distance);
+      }
+    }
+  }
+}
+
+TEST_F(StoredSearchIndex, AStaleIndexIsRebuilt) {
+  // Another bundle's index (here: the CMU-layout fixture's) copied in: made for other tables.
+  const std::string copy = Changed(
+      "ATTACH '" + std::string(SKETCHMO_CMU_LAYOUT_BUNDLE) + "' AS other;"
+      "DELETE FROM search_index; INSERT INTO search_index SELECT * FROM other.search_index;");
+  const Bundle b = Load(copy);
+  EXPECT_EQ(b.search, nullptr);
+  EXPECT_NE(b.search_problem.find("(stale)"), std::string::npos) << b.search_problem;
+  EXPECT_NE(b.search_problem.find(copy), std::string::npos) << b.search_problem;
+  const std::string origin = Origin(copy);
+  EXPECT_EQ(origin.rfind("built: ", 0), 0u) << origin;
+  EXPECT_NE(origin.find("(stale)"), std::string::npos) << origin;
+}
+
+TEST_F(StoredSearchIndex, ATruncatedDamagedOrOtherVersionIndexIsRebuilt) {
+  const struct {
+    const char* sql;
+    const char* why;
+  } cases[] = {
+      {"UPDATE search_index SET data = substr(data, 1, length(data) - 4) WHERE name = 'rows'",
+       "(damaged)"},
+      {"UPDATE search_index SET data = substr(data, 1, length(data) - 3) WHERE name = 'order'",
+       "partial value"},
+      {"DELETE FROM search_index WHERE name = 'boxes'", "missing or out of order"},
+      {"UPDATE search_index SET name = 'rows' WHERE name = 'order'", "missing or out of order"},
+      {"UPDATE search_index SET data = CAST(replace(CAST(data AS TEXT), 'index 1', 'index 2') AS BLOB)"
+       " WHERE part = 0",
+       "version 2, this sketchmo reads version 1"},
+      {"UPDATE search_index SET data = CAST(replace(CAST(data AS TEXT), 'checksum', 'cheksum') AS BLOB)"
+       " WHERE part = 0",
+       "header is damaged"},
+      // One byte of a row changed, the checksum not.
+      {"UPDATE search_index SET data = CAST(substr(data, 1, 100) || x'7f' || substr(data, 102) AS"
+       " BLOB) WHERE name = 'rows'",
+       "(damaged)"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.sql);
+    const std::string copy = Changed(c.sql);
+    const Bundle b = Load(copy);
+    EXPECT_EQ(b.search, nullptr);
+    EXPECT_NE(b.search_problem.find(c.why), std::string::npos) << b.search_problem;
+    EXPECT_EQ(Origin(copy), "built: " + b.search_problem);
+  }
+}
+
+TEST_F(StoredSearchIndex, AForgedIndexWithAValidChecksumIsRefusedByTheEngine) {
+  const Bundle& t = Test();
+  ASSERT_TRUE(t.search);
+  const std::string hash = *t.Meta(schema::key::kContentHash);
+  const std::size_t n = t.point_count();
+  const auto forged = [&](auto change) {
+    StoredSearch s = *t.search;
+    auto image = std::make_shared<IndexImage>(*s.index);
+    change(*image, s);
+    s.index = image;
+    return WithStoredSearch(s, hash);
+  };
+  // Each reads as sound (sizes, checksum, binding): only the engine's checks find it.
+  const struct {
+    std::string path;
+    const char* why;
+  } cases[] = {
+      {forged([](IndexImage& im, StoredSearch&) { im.order[1] = im.order[0]; }), "not a permutation"},
+      {forged([](IndexImage& im, StoredSearch&) { im.rows[7] = std::nanf(""); }), "not finite"},
+      {forged([](IndexImage& im, StoredSearch&) { im.tiers[0][3] |= 1; }), "not a code"},
+      {forged([](IndexImage& im, StoredSearch&) { im.boxes[0] -= 1; }), "is not its rows' box"},
+      // A code changed to another valid code, in a sampled row (row 0).
+      {forged([](IndexImage& im, StoredSearch&) { im.tiers[0][0] ^= 2; }), "codes are not its values'"},
+      // Two rows traded (both sampled points), codes and boxes left as they are.
+      {forged([n](IndexImage& im, StoredSearch&) {
+         const std::size_t stride = n / 64;
+         std::size_t ra = 0, rb = 0;
+         for (std::size_t i = 0; i < n; ++i) {
+           if (im.order[i] == 0) ra = i;
+           if (im.order[i] == stride) rb = i;
+         }
+         std::swap(im.order[ra], im.order[rb]);
+       }),
+       "is not the bundle's point"},
+      {forged([](IndexImage&, StoredSearch& s) { s.mean[0] += 0.25f; }), "is not the bundle's point"},
+      {forged([](IndexImage&, StoredSearch& s) { s.basis.back() = 1; }), "zero-padded"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.why);
+    const Bundle b = Load(c.path);
+    ASSERT_TRUE(b.search) << b.search_problem;  // the reader cannot tell
+    Engine e;
+    std::string error;
+    ASSERT_TRUE(e.Init(&b, &error)) << error;
+    EXPECT_EQ(e.index_origin().rfind("built: stored search index: ", 0), 0u) << e.index_origin();
+    EXPECT_NE(e.index_origin().find(c.why), std::string::npos) << e.index_origin();
+  }
+}
+
+TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
+  // Built with --no-search-index: an empty table.
+  const std::string none = Changed("DELETE FROM search_index");
+  EXPECT_EQ(Load(none).search_problem, "");
+  EXPECT_EQ(Origin(none), "built");
+  // A format 2 bundle: no table at all; its content hash is the same.
+  const std::string v2 = Changed("DROP TABLE search_index; PRAGMA user_version=2;");
+  const Bundle b = Load(v2);
+  EXPECT_EQ(b.format_version, 2);
+  EXPECT_EQ(b.search, nullptr);
+  EXPECT_EQ(Origin(v2), "built");
+  // A format 3 bundle that lost the table: rebuilt, and said.
+  const std::string lost = Changed("DROP TABLE search_index");
+  EXPECT_NE(Load(lost).search_problem.find("no such table"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sketchmo
