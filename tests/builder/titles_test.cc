@@ -33,7 +33,7 @@ TEST(TitlesTable, TheShippedTableNamesEveryShippedMotionOnce) {
     EXPECT_LE(t.title.size(), 24u) << t.motion << ": TITLES.md asks for short titles";
     EXPECT_EQ(t.title.find('_'), std::string::npos) << t.motion << " looks like an id";
   }
-  EXPECT_EQ(rows.size(), 40u);
+  EXPECT_EQ(rows.size(), 82u);
   EXPECT_EQ(titled, shipped);
 }
 

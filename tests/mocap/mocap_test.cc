@@ -469,17 +469,12 @@ TEST(MocapCorpus, FrameCountsMatchCmuTrialList) {
     EXPECT_EQ(static_cast<int>(MustImport(path).frames.size()), frames);
     ++checked;
   }
-  EXPECT_EQ(checked, 40);
+  EXPECT_EQ(checked, 82);
 }
 
 // FNV-1a 64 over the exact bits of every imported joint, frame flag, rate and format of the
-// shipped corpus. The constant was taken from the importers before the hostile-input limits
-// and value checks (issue 16) were added: real data must import bit for bit as before.
-TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
-  std::vector<std::string> files;
-  for (const char* sub : {"amc", "bvh"})
-    for (const auto& e : fs::directory_iterator(kAssets + sub)) files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+// given files, in order.
+std::string ImportHash(const std::vector<std::string>& files) {
   std::uint64_t h = 1469598103934665603ull;
   auto add = [&h](const void* data, size_t n) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -488,7 +483,8 @@ TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
   for (const std::string& f : files) {
     SCOPED_TRACE(f);
     const Result<RawMotion> r = ImportMotionFile(f, 0);
-    ASSERT_TRUE(r.ok()) << r.error;
+    EXPECT_TRUE(r.ok()) << r.error;
+    if (!r.ok()) return "import failed";
     const RawMotion& m = *r.value;
     add(m.format.data(), m.format.size());
     add(&m.fps, sizeof m.fps);
@@ -506,7 +502,44 @@ TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  EXPECT_EQ(std::string(hex), "eb62ff0a3b1053c6") << files.size() << " files";
+  return hex;
+}
+
+// The ids of trials_shipped.csv's rows, in file order ("02/02_01.bvh,..." -> "02_01").
+std::vector<std::string> ShippedTrialIds() {
+  const std::string csv = ReadAll(kData + "trials_shipped.csv");
+  detail::LineCursor lines(csv);
+  std::string_view line;
+  lines.Next(&line);  // header
+  std::vector<std::string> ids;
+  while (lines.Next(&line)) {
+    const std::string row(line);
+    ids.push_back(row.substr(row.find('/') + 1, row.find('.') - row.find('/') - 1));
+  }
+  return ids;
+}
+
+// The first constant was taken from the importers over the first 40 shipped trials (the
+// corpus before issue 14 grew it; they are the first 40 rows of trials_shipped.csv) before
+// the hostile-input limits and value checks (issue 16) were added: real data must import bit
+// for bit as before. The second covers the whole shipped corpus, taken when it grew to 82
+// trials, so a change in how any shipped file imports shows.
+TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
+  std::vector<std::string> files;
+  for (const char* sub : {"amc", "bvh"})
+    for (const auto& e : fs::directory_iterator(kAssets + sub)) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  const std::vector<std::string> ids = ShippedTrialIds();
+  ASSERT_GE(ids.size(), 40u);
+  const std::set<std::string> first40(ids.begin(), ids.begin() + 40);
+  std::vector<std::string> original;
+  for (const std::string& f : files) {
+    const std::string name = fs::path(f).filename().string();
+    if (first40.count(name.substr(0, name.find('.')))) original.push_back(f);
+  }
+  EXPECT_EQ(original.size(), 40u);
+  EXPECT_EQ(ImportHash(original), "eb62ff0a3b1053c6");
+  EXPECT_EQ(ImportHash(files), "9b654914b55b6707") << files.size() << " files";
 }
 
 // Every shipped motion imports, has an index entry, and the whole corpus parses quickly.

@@ -56,7 +56,7 @@ done
 check "the kiosk's man page lists --record-dir" grep -q -- "--record-dir" <<<"$(zcat /usr/share/man/man1/sketchmo-kiosk.1.gz)"
 check "default bundle" test -s "$share/default.sketchmo"
 check "corpus" test -s "$share/cmu/index.csv"
-check "corpus motions" test "$(find "$share/cmu" -name '*.gz' | wc -l)" -eq 40
+check "corpus motions" test "$(find "$share/cmu" -name '*.gz' | wc -l)" -eq 82
 check "demo session" test -s "$share/demo/clean_to_playback.evemu"
 check "config" test -s /etc/sketchmo/kiosk.conf
 check "config names the installed bundle" grep -qx "bundle = $share/default.sketchmo" /etc/sketchmo/kiosk.conf
@@ -102,8 +102,8 @@ check "screenshot is a PNG" test "$(head -c 8 "$tmp/demo.png" | od -An -tx1 | tr
 check "report says playback" grep -q '"final_screen": "playback"' "$tmp/demo.json"
 inspect=$(/usr/bin/sketchmo-inspect "$share/default.sketchmo" 2>&1 || true)
 check "installed bundle passes inspect" grep -q "content_hash: [0-9a-f]* (matches)" <<<"$inspect"
-check "inspect --motions lists 40 motions" \
-  test "$(/usr/bin/sketchmo-inspect --motions "$share/default.sketchmo" | grep -c "^[0-9]*_[0-9]* ")" -eq 40
+check "inspect --motions lists 82 motions" \
+  test "$(/usr/bin/sketchmo-inspect --motions "$share/default.sketchmo" | grep -c "^[0-9]*_[0-9]* ")" -eq 82
 rm -rf "$tmp"
 
 step "reinstall keeps an edited conffile"
