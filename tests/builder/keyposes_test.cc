@@ -105,6 +105,12 @@ TEST(Categories, KeywordsGiveCategoryWords) {
   EXPECT_EQ(CategoriesOf("dance - small jetes, pirouette"), "jump dance");
   EXPECT_EQ(CategoriesOf("soccer - kick ball"), "soccer");
   EXPECT_EQ(CategoriesOf("karate - front kick"), "martial_arts");
+  // Subject 135's karate trials, named by technique (assets/cmu/index.csv).
+  for (const char* karate : {"Empi", "Front Kick", "Gedanbarai", "Heiansyodan", "Mawashigeri",
+                             "Oiduki", "Syutouuke", "Yokogeri"})
+    EXPECT_EQ(CategoriesOf(karate), "martial_arts") << karate;
+  EXPECT_EQ(CategoriesOf("wash windows"), "everyday");
+  EXPECT_EQ(CategoriesOf("laugh"), "everyday");  // 14_19, the one shipped trial with no word
   EXPECT_EQ(CategoriesOf("cartwheel"), "acrobatics");
   EXPECT_EQ(CategoriesOf(""), "");
 }
