@@ -2,11 +2,14 @@
 # The kiosk. Only this folder includes SDL or libevdev, and only sdl/ and evdev/ link them, so
 # the flow, the pen pipeline and headless replay build and run without a front end.
 # flow/: the screen state machine (pure logic); pen/: raw evdev events -> flow pointer calls;
-# render/: screens into an RGBA canvas; app/: engine, headless replay, report, PNG;
+# messages/: the visitor-facing text per language; render/: screens into an RGBA canvas; app/: engine, headless replay, report, PNG;
 # sdl/: presenter, fonts, live loop; evdev/: the libevdev pen source; service/: sd_notify to
 # systemd (libsystemd when found), behind app/heartbeat.h's seam.
+sketchmo_add_library(sketchmo_kiosk_messages SOURCES messages/messages.cc
+                     PUBLIC sketchmo_retrieval sketchmo_sketch)
 sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc
                      PUBLIC sketchmo_retrieval sketchmo_sketch sketchmo_bundle
+                            sketchmo_kiosk_messages
                      PRIVATE sketchmo_projection)
 sketchmo_add_library(sketchmo_kiosk_pen SOURCES pen/axis_map.cc pen/pen_input.cc
                      PUBLIC sketchmo_kiosk_flow sketchmo_input)

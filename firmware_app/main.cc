@@ -39,6 +39,17 @@ int main(int argc, char** argv) {
   app.add_option("--height", o.height, "canvas height")->check(CLI::Range(64, 8192));
   app.add_flag("--windowed", o.windowed, "a window instead of full screen");
   app.add_option("--font", o.font, "TrueType font file");
+  app.add_option("--messages-dir", o.messages_dir,
+                 "folder of the message catalogues CODE.txt (firmware_app/messages/MESSAGES.md)");
+  app.add_option("--language", o.language, "the language each visitor starts in (en, de, ...)");
+  app.add_option("--languages", o.languages,
+                 "languages offered on the attract screen, at most 4 (default en,de,fr,es)")
+      ->delimiter(',');
+  app.add_flag("--large-text", o.large_text, "larger text on every screen");
+  app.add_flag("--high-contrast", o.high_contrast, "high-contrast colours");
+  app.add_flag("--left-handed", o.left_handed, "buttons mirrored left to right");
+  app.add_option("--display-dpi", o.display_dpi, "the display's pixels per inch")
+      ->check(CLI::Range(20.0, 1000.0));
   app.add_option("--x-axis", o.x_axis, "ABS code carrying x (default 0 = ABS_X)")
       ->check(CLI::Range(0, 0x2e));
   app.add_option("--y-axis", o.y_axis, "ABS code carrying y (default 1 = ABS_Y)")

@@ -4,9 +4,9 @@
 namespace sketchmo::kiosk {
 
 raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
-                                 FrameBuffer* frame) {
+                                 FrameBuffer* frame, const ScreenLook* look) {
   TextPainter* painter = text && text->ready() ? text : nullptr;
-  const raster::RasterResult r = RenderScreen(flow, frame->canvas(), scratch, painter);
+  const raster::RasterResult r = RenderScreen(flow, frame->canvas(), scratch, painter, look);
   if (painter) painter->Draw(*scratch, frame->canvas());
   return r;
 }

@@ -35,8 +35,8 @@ class FrameBuffer {
 };
 
 // Renders the flow's screen into `frame`, its text laid out with `text`'s metrics, then the
-// text when `text` is ready (it may be null).
+// text when `text` is ready (it may be null). `look`: languages and modes (null: English).
 raster::RasterResult RenderFrame(const Flow& flow, TextPainter* text, TextList* scratch,
-                                 FrameBuffer* frame);
+                                 FrameBuffer* frame, const ScreenLook* look = nullptr);
 
 }  // namespace sketchmo::kiosk

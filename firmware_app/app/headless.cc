@@ -126,13 +126,16 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
   KioskCore core;
   // A bundle that cannot be used gives the out-of-order screen, shot and reported like any.
   if (!core.LoadOrShowOutOfOrder(options, &error)) return Fail(error);
+  if (!options.quiet)
+    for (const std::string& p : core.language_problems)
+      std::fprintf(stderr, "sketchmo-kiosk: messages: %s\n", p.c_str());
   ReplayOutcome replay;
   if (!ReplaySession(options, &core, &replay, &error)) return Fail(error);
   const Flow& flow = *core.flow;
 
   FrameBuffer frame(options.width, options.height);
   TextList text;
-  const raster::RasterResult drawn = RenderFrame(flow, text_painter, &text, &frame);
+  const raster::RasterResult drawn = RenderFrame(flow, text_painter, &text, &frame, &core.look);
   if (!drawn.ok()) {
     return Fail(std::string("rendering failed: ") + raster::RasterStatusMessage(drawn.status));
   }
@@ -151,6 +154,7 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
   in.pixel_hash = PixelHash(frame.canvas());
   in.thumbnail = LumaThumbnail(frame.canvas());
   in.screenshot = options.screenshot;
+  in.language = core.LanguageCode();
   result.report = BuildReport(flow, in);
   result.summary = SummaryText(result.report);
   // Everything is made before the first file is written, so a run that fails here changes no

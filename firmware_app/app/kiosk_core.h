@@ -11,6 +11,8 @@
 #include "firmware_app/app/engine_retriever.h"
 #include "firmware_app/app/options.h"
 #include "firmware_app/flow/flow.h"
+#include "firmware_app/messages/messages.h"
+#include "firmware_app/render/screens.h"
 
 namespace sketchmo::kiosk {
 
@@ -22,6 +24,13 @@ struct KioskCore {
   std::unique_ptr<Flow> flow;
   // Why the kiosk is out of order ("PATH: what"), or "" when it is in service.
   std::string out_of_order;
+  // The languages offered (options.languages, the start language among them) and how the
+  // screens read; what was wrong with the catalogues ("PATH:LINE: what"), for the journal.
+  std::vector<Catalogue> languages;
+  std::vector<std::string> language_problems;
+  ScreenLook look;
+  // The code of the flow's current language ("en" before anything is loaded).
+  std::string LanguageCode() const;
 
   // Loads options.bundle and starts the flow at options.width x options.height. False with
   // *error ("PATH: what") when the bundle cannot be used.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "formats/pen_session/session.h"
 
@@ -11,6 +12,8 @@ namespace sketchmo::kiosk {
 
 // The default font (Debian's fonts-dejavu-core).
 inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// Where the Debian package installs the message catalogues (assets/kiosk/messages).
+inline constexpr const char* kDefaultMessagesDir = "/usr/share/sketchmo/messages";
 
 struct KioskOptions {
   std::string bundle;
@@ -29,6 +32,17 @@ struct KioskOptions {
   int width = 1920, height = 1080;  // canvas (headless: frame size; live: the window's)
   bool windowed = false;            // live: a window instead of full screen
   std::string font = kDefaultFont;
+  // Languages (firmware_app/messages/MESSAGES.md): the catalogues' folder, the language each
+  // visitor starts in, and those offered on the attract screen (at most 4).
+  std::string messages_dir = kDefaultMessagesDir;
+  std::string language = "en";
+  std::vector<std::string> languages = {"en", "de", "fr", "es"};
+  // Access: larger text, high-contrast colours, buttons mirrored for the left hand.
+  bool large_text = false;
+  bool high_contrast = false;
+  bool left_handed = false;
+  // The display's pixels per inch, for the size of touch targets (docs/OPERATING.md).
+  double display_dpi = 96;
   int x_axis = 0, y_axis = 1;  // evdev ABS codes carrying the position
   bool quiet = false;
   double run_for_s = 0;  // live: stop after this many seconds (smoke tests, timing); 0 = never

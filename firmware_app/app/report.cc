@@ -124,6 +124,7 @@ json BuildReport(const Flow& flow, const ReportInputs& in) {
                                                             {"loop", p.loop}}
                                                      : json(nullptr);
   r["final_screen"] = ScreenName(flow.screen());
+  r["language"] = ValidUtf8(in.language);
   r["message"] = ValidUtf8(flow.message());
   r["timeouts"] = flow.timeouts();
   r["ignored_taps"] = flow.ignored_taps();

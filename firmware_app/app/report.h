@@ -23,6 +23,7 @@ struct ReportInputs {
   bool device_lost = false;
   int frame_width = 0, frame_height = 0;
   std::string pixel_hash, thumbnail, screenshot;
+  std::string language = "en";  // the code of the language shown at the end
 };
 
 // Every text taken from outside (the session path, the device name, motion names, the

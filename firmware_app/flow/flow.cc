@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/projection/projection.h"
+#include "firmware_app/messages/messages.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -49,6 +50,7 @@ void Flow::Start(const FlowConfig& config, const Bundle* bundle, Retriever* retr
   ignored_taps_ = 0;
   started_ = false;
   connected_ = true;
+  language_ = config.start_language;
   ResetToAttract(0);
 }
 
@@ -107,6 +109,7 @@ void Flow::Tick(std::int64_t time_us) {
   if (screen_ != Screen::kAttract && !in_stroke_ &&
       now_us_ - last_activity_us_ >= config_.idle_timeout_us) {
     ++timeouts_;
+    language_ = config_.start_language;  // the next visitor starts in the kiosk's language
     ResetToAttract(now_us_);
     return;
   }
@@ -157,7 +160,7 @@ void Flow::UpdateProgress() {
 
 void Flow::BeginStroke(const PointerSample& p) {
   if (stroke_count_ >= kMaxFlowStrokes) {
-    message_ = "That is a lot of strokes: undo some, or clear and start again.";
+    message_ = EnglishText(Msg::kTooManyStrokes);
     gesture_ = Gesture::kNone;
     return;
   }
@@ -184,13 +187,13 @@ void Flow::PointerDown(const PointerSample& p) {
   last_pointer_ = {p.x, p.y};
   gesture_ = Gesture::kNone;
   const float fx = Fx(p.x), fy = Fy(p.y);
-  if (screen_ == Screen::kAttract) {
+  if (screen_ == Screen::kAttract && HitButton(screen_, fx, fy, buttons()) == Button::kNone) {
     ClearStrokes();
     Enter(Screen::kDrawing, p.time_us);
     if (kDrawArea.Contains(fx, fy)) BeginStroke(p);
     return;
   }
-  const Button b = HitButton(screen_, fx, fy);
+  const Button b = HitButton(screen_, fx, fy, buttons());
   if (b != Button::kNone || (screen_ != Screen::kDrawing && InTapGrace())) {
     // A tap this soon after the screen changed was aimed at the screen before: ignored.
     if (InTapGrace()) {
@@ -284,7 +287,7 @@ void Flow::PointerUp(const PointerSample& p) {
     case Gesture::kButton: {
       const Button b = pressed_;
       pressed_ = Button::kNone;
-      if (HitButton(screen_, fx, fy) == b) Press(b, p.time_us);
+      if (HitButton(screen_, fx, fy, buttons()) == b) Press(b, p.time_us);
       break;
     }
     case Gesture::kTile:
@@ -354,7 +357,11 @@ void Flow::Submit(std::int64_t time_us) {
   if (st != SketchStatus::kOk) {
     message_ = SketchStatusMessage(st);
     if (st == SketchStatus::kWrongStrokeCount) {
-      message_ += " (you drew " + std::to_string(stroke_count_) + ")";
+      char drew[48];
+      const std::string count = std::to_string(stroke_count_);
+      const MsgArg args[] = {{"count", count.c_str()}};
+      FormatMessage(EnglishText(Msg::kYouDrew), args, drew, sizeof drew);
+      message_ = message_ + " " + drew;
     }
     outcome.refusal = message_;
   } else {
@@ -370,7 +377,7 @@ void Flow::Submit(std::int64_t time_us) {
     }
     if (qs != QueryStatus::kOk || candidate_count_ == 0) {
       message_ = qs != QueryStatus::kOk ? QueryStatusMessage(qs)
-                                        : "No posture like this one was found. Try again.";
+                                        : EnglishText(Msg::kNoPostureFound);
       outcome.refusal = message_;
     } else {
       outcome.answered = true;
@@ -392,7 +399,7 @@ void Flow::PickCandidate(int i, std::int64_t time_us) {
 
 void Flow::AddToSequence(const Candidate* pick, std::int64_t time_us) {
   if (sequence_size_ >= kMaxSequence) {
-    message_ = "The strip is full: remove a posture first.";
+    message_ = EnglishText(Msg::kStripFull);
     Enter(Screen::kStrip, time_us);
     return;
   }
@@ -450,7 +457,7 @@ void Flow::FindMotions(std::int64_t time_us) {
   }
   if (result_count_ == 0) {
     message_ = status != QueryStatus::kOk ? QueryStatusMessage(status)
-                                          : "No motion has these postures in this order.";
+                                          : EnglishText(Msg::kNoMotionFound);
     return;
   }
   message_.clear();
@@ -530,6 +537,12 @@ void Flow::Press(Button button, std::int64_t time_us) {
       break;
     case Button::kBackToResults:
       Enter(Screen::kResults, time_us);
+      break;
+    case Button::kLanguage0:
+    case Button::kLanguage1:
+    case Button::kLanguage2:
+    case Button::kLanguage3:
+      if (LanguageOf(button) < config_.languages) language_ = LanguageOf(button);
       break;
     case Button::kNone:
       break;

@@ -10,8 +10,8 @@
 //
 // Gestures: a contact that starts on a button of the current screen is a tap (the button fires
 // when the contact ends over it); on the drawing screen any other contact that starts in the
-// drawing area is a stroke; in attract, any contact starts drawing and becomes the first
-// stroke. Nothing is searched by surprise: only Search submits what is drawn (a refusal says
+// drawing area is a stroke; in attract, a contact on a language button switches the language,
+// and any other contact starts drawing and becomes the first stroke. Nothing is searched by surprise: only Search submits what is drawn (a refusal says
 // why), and for FlowConfig::tap_grace_us after any screen change a contact on a button or a
 // tile is ignored, so a tap aimed at the last screen never lands on the new one. While the
 // visitor draws, the strokes so far are read after every stroke (core/sketch's progress): the
@@ -58,8 +58,15 @@ struct FlowConfig {
   // After a screen change, contacts on buttons and tiles are ignored this long.
   std::int64_t tap_grace_us = 500'000;
   SketchParams sketch{};
+  // Languages offered on the attract screen (1: no language buttons), and the one each visitor
+  // starts in (after an idle timeout the kiosk returns to it).
+  int languages = 1;
+  int start_language = 0;
+  bool left_handed = false;  // every button mirrored left to right (layout.h's ButtonSet)
   bool Validate() const {
-    return width >= 64 && height >= 64 && idle_timeout_us > 0 && sketch.Validate();
+    return width >= 64 && height >= 64 && idle_timeout_us > 0 && sketch.Validate() &&
+           languages >= 1 && languages <= kLanguageButtons && start_language >= 0 &&
+           start_language < languages;
   }
 };
 
@@ -162,6 +169,10 @@ class Flow {
   Point2 hover_point() const { return hover_; }
   bool device_connected() const { return connected_; }
   Button pressed_button() const { return pressed_; }
+  // The visitor's language: an index into the languages offered (FlowConfig::languages).
+  int language() const { return language_; }
+  // The buttons of this kiosk's layout (left-handed or not, the language buttons).
+  ButtonSet buttons() const { return {config_.left_handed, config_.languages}; }
 
   std::span<const Candidate> candidates() const {
     return {candidates_.data(), static_cast<std::size_t>(candidate_count_)};
@@ -256,6 +267,7 @@ class Flow {
 
   int attract_motion_ = 0;
   double attract_time_s_ = 0;
+  int language_ = 0;
 
   std::vector<SketchOutcome> outcomes_;
   int timeouts_ = 0;

@@ -53,21 +53,40 @@ const char* ButtonLabel(Button button) {
       return "Loop";
     case Button::kBackToResults:
       return "Results";
+    case Button::kLanguage0:
+    case Button::kLanguage1:
+    case Button::kLanguage2:
+    case Button::kLanguage3:
+      return "Language";
   }
   return "";
 }
 
-Button HitButton(Screen screen, float fx, float fy) {
+int LanguageOf(Button button) {
+  const int k = static_cast<int>(button) - static_cast<int>(Button::kLanguage0);
+  return k >= 0 && k < kLanguageButtons ? k : -1;
+}
+
+bool ButtonSet::Has(const ButtonPlace& b) const {
+  const int language = LanguageOf(b.button);
+  return language < 0 || (languages > 1 && language < languages);
+}
+
+FracRect ButtonSet::Place(const ButtonPlace& b) const {
+  return left_handed ? Mirrored(b.rect) : b.rect;
+}
+
+Button HitButton(Screen screen, float fx, float fy, const ButtonSet& set) {
   for (const ButtonPlace& b : kButtons) {
-    if (b.screen == screen && b.rect.Contains(fx, fy)) return b.button;
+    if (b.screen == screen && set.Has(b) && set.Place(b).Contains(fx, fy)) return b.button;
   }
   return Button::kNone;
 }
 
-bool FindButton(Screen screen, Button button, FracRect* out) {
+bool FindButton(Screen screen, Button button, FracRect* out, const ButtonSet& set) {
   for (const ButtonPlace& b : kButtons) {
-    if (b.screen == screen && b.button == button) {
-      *out = b.rect;
+    if (b.screen == screen && b.button == button && set.Has(b)) {
+      *out = set.Place(b);
       return true;
     }
   }

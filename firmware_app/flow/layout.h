@@ -40,8 +40,13 @@ enum class Button : std::uint8_t {
   kPlayPause,     // playback
   kSpeed,         // playback: 0.5x -> 1x -> 2x
   kLoop,          // playback
-  kBackToResults  // playback
+  kBackToResults,  // playback
+  kLanguage0,      // attract: the first language offered (config `languages`), ...
+  kLanguage1,
+  kLanguage2,
+  kLanguage3,      // ... the fourth (kMaxLanguages)
 };
+inline constexpr int kLanguageButtons = 4;
 const char* ButtonLabel(Button button);
 
 struct ButtonPlace {
@@ -67,12 +72,31 @@ inline constexpr ButtonPlace kButtons[] = {
     {Screen::kPlayback, Button::kLoop, {0.30f, 0.88f, 0.42f, 0.98f}},
     {Screen::kPlayback, Button::kBackToResults, {0.60f, 0.88f, 0.78f, 0.98f}},
     {Screen::kPlayback, Button::kNewSketch, {0.80f, 0.88f, 0.98f, 0.98f}},
+    // A column at the right of the attract loop, beside the figure (shown only when more than
+    // one language is offered, and only as many as are offered).
+    {Screen::kAttract, Button::kLanguage0, {0.84f, 0.22f, 0.98f, 0.32f}},
+    {Screen::kAttract, Button::kLanguage1, {0.84f, 0.34f, 0.98f, 0.44f}},
+    {Screen::kAttract, Button::kLanguage2, {0.84f, 0.46f, 0.98f, 0.56f}},
+    {Screen::kAttract, Button::kLanguage3, {0.84f, 0.58f, 0.98f, 0.68f}},
 };
 
+// Which buttons are there and where: the left-handed layout mirrors every button (x -> 1 - x);
+// the attract screen has a button for each of `languages` when there are at least two.
+struct ButtonSet {
+  bool left_handed = false;
+  int languages = 1;
+  bool Has(const ButtonPlace& b) const;
+  FracRect Place(const ButtonPlace& b) const;  // b.rect, mirrored when left-handed
+};
+// A rectangle mirrored left to right.
+inline FracRect Mirrored(const FracRect& r) { return {1.0f - r.x1, r.y0, 1.0f - r.x0, r.y1}; }
+// The language a language button stands for (0..3), or -1 for any other button.
+int LanguageOf(Button button);
+
 // The button of `screen` under (fx, fy), or kNone.
-Button HitButton(Screen screen, float fx, float fy);
+Button HitButton(Screen screen, float fx, float fy, const ButtonSet& set = {});
 // The place of a button on a screen; false when the screen has no such button.
-bool FindButton(Screen screen, Button button, FracRect* out);
+bool FindButton(Screen screen, Button button, FracRect* out, const ButtonSet& set = {});
 
 // The drawing area of the drawing screen (strokes that start below it are button presses).
 inline constexpr FracRect kDrawArea = {0.0f, 0.10f, 1.0f, 0.86f};

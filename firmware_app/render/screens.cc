@@ -5,9 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
+#include <span>
+#include <string_view>
 
 #include "core/projection/projection.h"
 #include "core/raster/stick_figure.h"
+#include "firmware_app/messages/messages.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -19,17 +23,34 @@ using raster::RectI;
 using raster::Rgba;
 using raster::Vec2;
 
-constexpr Rgba kBackground{22, 26, 34, 255};
-constexpr Rgba kPanel{36, 42, 54, 255};
-constexpr Rgba kSketchPanel{30, 50, 46, 255};  // the visitor's own tile: not an answer
-constexpr Rgba kButtonFill{58, 68, 88, 255};
-constexpr Rgba kButtonPressed{96, 120, 160, 255};
-constexpr Rgba kText{236, 238, 242, 255};
-constexpr Rgba kDim{150, 158, 172, 255};
-constexpr Rgba kInk{250, 250, 250, 255};
-constexpr Rgba kOverlay{120, 230, 140, 200};
-constexpr Rgba kWarning{150, 60, 40, 235};
-constexpr Rgba kAccent{255, 200, 60, 255};
+// The colours of a screen: the standard ones, and a high-contrast set (black ground, white
+// text, no grey text, saturated accents) for visitors who see less well.
+struct Palette {
+  Rgba background, panel, sketch_panel, button, button_pressed, text, dim, ink, overlay,
+      warning, accent;
+};
+constexpr Palette kStandard{
+    {22, 26, 34, 255},    // background
+    {36, 42, 54, 255},    // panel
+    {30, 50, 46, 255},    // the visitor's own tile: not an answer
+    {58, 68, 88, 255},    // button
+    {96, 120, 160, 255},  // button pressed (and the language in use)
+    {236, 238, 242, 255}, // text
+    {150, 158, 172, 255}, // dim text
+    {250, 250, 250, 255}, // ink
+    {120, 230, 140, 200}, // overlay
+    {150, 60, 40, 235},   // warning
+    {255, 200, 60, 255},  // accent
+};
+constexpr Palette kHighContrast{
+    {0, 0, 0, 255},       {16, 16, 16, 255},    {0, 40, 28, 255},  {0, 56, 150, 255},
+    {0, 110, 230, 255},   {255, 255, 255, 255}, {235, 235, 235, 255}, {255, 255, 255, 255},
+    {0, 255, 120, 230},   {170, 0, 0, 245},     {255, 235, 0, 255},
+};
+
+// Large-text mode: every string wanted this much larger, with one more line where its box
+// holds it; it may still shrink to the standard mode's minimum to fit.
+constexpr float kLargeText = 1.3f;
 
 // Text sizes are fractions of the canvas height; a string may shrink to this share of its
 // size (and never below kSmallestTextPx) before it wraps or is cut.
@@ -42,7 +63,47 @@ struct Ctx {
   TextList* text;
   TextMeasure* measure;
   float w, h;
+  const Palette& pal;
+  const Catalogue& cat;
+  std::span<const Catalogue> languages;  // the languages offered, for their buttons
+  bool large_text;
+  ButtonSet buttons;
   RasterResult first_error{};
+  const char* T(Msg m) const { return cat.Text(m); }
+  // Message `m` with its placeholders filled, in `out`.
+  const char* F(Msg m, std::initializer_list<MsgArg> args, char* out, std::size_t size) const {
+    FormatMessage(cat.Text(m), {args.begin(), args.size()}, out, size);
+    return out;
+  }
+  // `r`, mirrored in the left-handed layout (what sits among the buttons moves with them).
+  FracRect Side(const FracRect& r) const { return buttons.left_handed ? Mirrored(r) : r; }
+  // A number as this language writes it ("1.5" or "1,5").
+  const char* Number(const char* format, double v, char* out, std::size_t size) const {
+    std::snprintf(out, size, format, v);
+    if (const char* dp = cat.Text(Msg::kDecimalPoint); std::strcmp(dp, ".") != 0)
+      if (char* dot = std::strchr(out, '.'); dot && std::strlen(dp) == 1) *dot = *dp;
+    return out;
+  }
+  // A sentence of the flow or the core, kept in English there, in this language; in `out`
+  // when it has to be put together ("... (you drew 8)").
+  const char* Localised(const std::string& english, char* out, std::size_t size) const {
+    if (const char* t = cat.FromEnglish(english)) return t;
+    const std::size_t open = english.rfind(" (");
+    if (open == std::string::npos) return english.c_str();
+    const char* tail = english.c_str() + open + 2;
+    char digits[16] = {};
+    for (std::size_t i = 0; i + 1 < sizeof digits && tail[i] >= '0' && tail[i] <= '9'; ++i)
+      digits[i] = tail[i];
+    char english_tail[64], tail_here[64];
+    FormatMessage(EnglishText(Msg::kYouDrew), std::array{MsgArg{"count", digits}}, english_tail,
+                  sizeof english_tail);
+    const char* base = cat.FromEnglish(std::string_view(english).substr(0, open));
+    if (!base || std::strcmp(english_tail, english.c_str() + open + 1) != 0)
+      return english.c_str();
+    std::snprintf(out, size, "%s %s", base, F(Msg::kYouDrew, {{"count", digits}}, tail_here,
+                                              sizeof tail_here));
+    return out;
+  }
   void Note(RasterResult r) {
     if (!r.ok() && first_error.ok()) first_error = r;
   }
@@ -70,6 +131,10 @@ struct Ctx {
     style.min_size_px = std::min(style.size_px,
                                  std::max(kSmallestTextPx, (min_size > 0 ? min_size : kShrink * size) * h));
     style.max_lines = lines;
+    if (large_text) {
+      style.size_px *= kLargeText;
+      style.max_lines = lines + 1;
+    }
     style.colour = c;
     style.align = a;
     AddTextInBox(text, measure, s, Px(box), style);
@@ -88,23 +153,62 @@ raster::StickFigureStyle FigureStyle(float line_width) {
 }
 
 void DrawButton(Ctx& c, const FracRect& r, const char* label, bool pressed) {
-  c.Panel(r, pressed ? kButtonPressed : kButtonFill);
-  c.Text(label, Inset(r, 0.006f, 0.006f), 0.03f, kText, TextAlign::kCentre, 2);
+  c.Panel(r, pressed ? c.pal.button_pressed : c.pal.button);
+  c.Text(label, Inset(r, 0.006f, 0.006f), 0.03f, c.pal.text, TextAlign::kCentre, 2);
+}
+
+// A button's label in the visitor's language (a language button: that language's own name).
+const char* Label(Ctx& c, Button button, char* buf, std::size_t size) {
+  const PlaybackState& p = c.flow.playback();
+  switch (button) {
+    case Button::kUndo:
+      return c.T(Msg::kUndo);
+    case Button::kClear:
+      return c.T(Msg::kClear);
+    case Button::kSearch:
+      return c.T(Msg::kSearch);
+    case Button::kKeepDrawing:
+      return c.T(Msg::kKeepDrawing);
+    case Button::kUseSketch:
+      return c.T(Msg::kUseSketch);
+    case Button::kAddPosture:
+      return c.T(Msg::kAddPosture);
+    case Button::kFindMotions:
+      return c.T(Msg::kFindMotions);
+    case Button::kNewSketch:
+      return c.T(Msg::kStartAgain);
+    case Button::kBackToStrip:
+      return c.T(Msg::kBack);
+    case Button::kPlayPause:
+      return c.T(p.playing ? Msg::kPause : Msg::kPlay);
+    case Button::kSpeed: {
+      char speed[16];
+      return c.F(Msg::kSpeed, {{"speed", c.Number("%g", p.speed, speed, sizeof speed)}}, buf, size);
+    }
+    case Button::kLoop:
+      return c.T(p.loop ? Msg::kLoopOn : Msg::kLoopOff);
+    case Button::kBackToResults:
+      return c.T(Msg::kResults);
+    case Button::kLanguage0:
+    case Button::kLanguage1:
+    case Button::kLanguage2:
+    case Button::kLanguage3: {
+      const std::size_t k = static_cast<std::size_t>(LanguageOf(button));
+      return k < c.languages.size() ? c.languages[k].Text(Msg::kLanguageName) : "";
+    }
+    case Button::kNone:
+      break;
+  }
+  return "";
 }
 
 void DrawButtons(Ctx& c) {
   for (const ButtonPlace& b : kButtons) {
-    if (b.screen != c.flow.screen()) continue;
-    const char* label = ButtonLabel(b.button);
-    char buf[64];
-    const PlaybackState& p = c.flow.playback();
-    if (b.button == Button::kPlayPause) label = p.playing ? "Pause" : "Play";
-    if (b.button == Button::kSpeed) {
-      std::snprintf(buf, sizeof buf, "Speed %gx", p.speed);
-      label = buf;
-    }
-    if (b.button == Button::kLoop) label = p.loop ? "Loop: on" : "Loop: off";
-    DrawButton(c, b.rect, label, c.flow.pressed_button() == b.button);
+    if (b.screen != c.flow.screen() || !c.buttons.Has(b)) continue;
+    char buf[kMaxMessageBytes + 16];
+    // The language in use is shown as pressed.
+    const bool lit = c.flow.pressed_button() == b.button || LanguageOf(b.button) == c.flow.language();
+    DrawButton(c, c.buttons.Place(b), Label(c, b.button, buf, sizeof buf), lit);
   }
 }
 
@@ -160,32 +264,33 @@ void DrawMotionFigure(Ctx& c, int motion, double t, double az, double el, const 
   DrawPose(c, bundle.PlaybackFrame(*m, FrameAt(*m, t)), az, el, target, &b, line_width);
 }
 
-// "CMU 49_18": where a motion came from, in small print.
-void MotionId(const BundleMotion& m, char* out, std::size_t size) {
-  std::snprintf(out, size, "CMU motion %s", m.name.c_str());
+// "CMU motion 49_18": where a motion came from, in small print.
+const char* MotionId(Ctx& c, const BundleMotion& m, char* out, std::size_t size) {
+  return c.F(Msg::kMotionId, {{"id", m.name.c_str()}}, out, size);
 }
 
 void DrawMessage(Ctx& c) {
   if (c.flow.message().empty()) return;
   const FracRect r{0.15f, 0.74f, 0.85f, 0.85f};
-  c.Note(raster::FillRect(c.canvas, c.Px(r), kWarning));
-  c.Text(c.flow.message().c_str(), Inset(r, 0.01f, 0.005f), 0.028f, kText, TextAlign::kCentre, 2);
+  c.Note(raster::FillRect(c.canvas, c.Px(r), c.pal.warning));
+  char buf[2 * kMaxMessageBytes];
+  c.Text(c.Localised(c.flow.message(), buf, sizeof buf), Inset(r, 0.01f, 0.005f), 0.028f,
+         c.pal.text, TextAlign::kCentre, 2);
 }
 
 void Attract(Ctx& c) {
   const RectI figure = c.PxI({0.25f, 0.12f, 0.75f, 0.78f});
   DrawMotionFigure(c, c.flow.attract_motion(), c.flow.attract_time_s(),
                    0.4 + 0.1 * c.flow.attract_time_s(), 0.15, figure, 0.012f * c.h);
-  c.Text("Draw a stick figure, find a motion", {0.03f, 0.015f, 0.97f, 0.105f}, 0.055f, kText,
+  c.Text(c.T(Msg::kAttractTitle), {0.03f, 0.015f, 0.97f, 0.105f}, 0.055f, c.pal.text,
          TextAlign::kCentre);
-  c.Text("Touch the tablet with the pen to start drawing", {0.03f, 0.80f, 0.97f, 0.865f}, 0.035f,
-         kAccent, TextAlign::kCentre);
+  c.Text(c.T(Msg::kAttractInvite), {0.03f, 0.80f, 0.97f, 0.865f}, 0.035f,
+         c.pal.accent, TextAlign::kCentre);
   if (const BundleMotion* m = MotionOf(c.flow, c.flow.attract_motion())) {
-    c.Text(m->title.c_str(), {0.1f, 0.87f, 0.9f, 0.92f}, 0.034f, kText, TextAlign::kCentre);
-    c.Text(m->subtitle.c_str(), {0.1f, 0.92f, 0.9f, 0.958f}, 0.024f, kDim, TextAlign::kCentre);
-    char id[48];
-    MotionId(*m, id, sizeof id);
-    c.Text(id, {0.1f, 0.96f, 0.9f, 0.99f}, 0.017f, kDim, TextAlign::kCentre);
+    c.Text(m->title.c_str(), {0.1f, 0.87f, 0.9f, 0.92f}, 0.034f, c.pal.text, TextAlign::kCentre);
+    c.Text(m->subtitle.c_str(), {0.1f, 0.92f, 0.9f, 0.958f}, 0.024f, c.pal.dim, TextAlign::kCentre);
+    char id[kMaxMessageBytes];
+    c.Text(MotionId(c, *m, id, sizeof id), {0.1f, 0.96f, 0.9f, 0.99f}, 0.017f, c.pal.dim, TextAlign::kCentre);
   }
 }
 
@@ -200,7 +305,7 @@ void DrawStrokes(Ctx& c, float scale) {
           static_cast<float>(s.points[static_cast<std::size_t>(k)].x),
           static_cast<float>(s.points[static_cast<std::size_t>(k)].y), width};
     }
-    c.Note(raster::DrawPolyline(c.canvas, {pts.data(), static_cast<std::size_t>(s.count)}, kInk));
+    c.Note(raster::DrawPolyline(c.canvas, {pts.data(), static_cast<std::size_t>(s.count)}, c.pal.ink));
   }
 }
 
@@ -217,9 +322,9 @@ void DrawOverlay(Ctx& c) {
   auto has = [&](int k) { return (known >> k & 1u) != 0; };
   for (const JointPair& b : kBones)
     if (has(b.from) && has(b.to))
-      c.Note(raster::DrawLine(c.canvas, v(b.from), v(b.to), 0.004f * c.h, kOverlay));
+      c.Note(raster::DrawLine(c.canvas, v(b.from), v(b.to), 0.004f * c.h, c.pal.overlay));
   for (int k = 0; k < kJointCount; ++k)
-    if (has(k)) c.Note(raster::FillDisc(c.canvas, v(k), r, kOverlay));
+    if (has(k)) c.Note(raster::FillDisc(c.canvas, v(k), r, c.pal.overlay));
 }
 
 // What is drawn so far, as five marks: the body, two arms, two legs.
@@ -229,9 +334,9 @@ void DrawPartsDrawn(Ctx& c) {
   for (int i = 0; i < 5; ++i) {
     const Vec2 at{(0.80f + 0.035f * static_cast<float>(i)) * c.w, 0.05f * c.h};
     if (filled[i])
-      c.Note(raster::FillDisc(c.canvas, at, 0.012f * c.h, kAccent));
+      c.Note(raster::FillDisc(c.canvas, at, 0.012f * c.h, c.pal.accent));
     else
-      c.Note(raster::DrawRing(c.canvas, at, 0.012f * c.h, 0.003f * c.h, kDim));
+      c.Note(raster::DrawRing(c.canvas, at, 0.012f * c.h, 0.003f * c.h, c.pal.dim));
   }
 }
 
@@ -241,36 +346,36 @@ void DrawProvisional(Ctx& c) {
   const Bundle* b = c.flow.bundle();
   const auto prov = c.flow.provisional();
   if (!b || prov.empty()) return;
-  c.Text("Looks like:", {0.335f, 0.895f, 0.425f, 0.975f}, 0.022f, kDim, TextAlign::kLeft, 2);
+  c.Text(c.T(Msg::kLooksLike), c.Side({0.335f, 0.895f, 0.425f, 0.975f}), 0.022f, c.pal.dim, TextAlign::kLeft, 2);
   for (int i = 0; i < static_cast<int>(prov.size()); ++i) {
     const Candidate& k = prov[static_cast<std::size_t>(i)];
     if (k.keypose < 0 || k.keypose >= static_cast<int>(b->keyposes.size())) continue;
     const float x0 = 0.43f + 0.095f * static_cast<float>(i);
-    const FracRect t{x0, 0.875f, x0 + 0.085f, 0.99f};
-    c.Panel(t, kPanel);
+    const FracRect t = c.Side({x0, 0.875f, x0 + 0.085f, 0.99f});
+    c.Panel(t, c.pal.panel);
     DrawPose(c, b->KeyposePose(k.keypose), ViewAzimuth(k.view), 0.0, c.PxI(t), nullptr,
              0.004f * c.h);
   }
 }
 
 void Drawing(Ctx& c) {
-  c.Panel({0, 0, 1, kDrawArea.y0}, kPanel);
+  c.Panel({0, 0, 1, kDrawArea.y0}, c.pal.panel);
   const bool complete = c.flow.progress().complete;
-  c.Text(c.flow.stroke_count() == 0
-             ? "Draw a stick figure: a body from the head to the hips, two arms, two legs"
-             : c.flow.prompt(),
-         {0.02f, 0.005f, complete ? 0.57f : 0.78f, 0.095f}, 0.035f, kText, TextAlign::kLeft, 2);
+  char buf[2 * kMaxMessageBytes];
+  c.Text(c.flow.stroke_count() == 0 ? c.T(Msg::kDrawingStart)
+                                    : c.Localised(c.flow.prompt(), buf, sizeof buf),
+         {0.02f, 0.005f, complete ? 0.57f : 0.78f, 0.095f}, 0.035f, c.pal.text, TextAlign::kLeft, 2);
   if (complete)
-    c.Text("Press Search when it is ready", {0.58f, 0.005f, 0.78f, 0.095f}, 0.028f, kAccent,
+    c.Text(c.T(Msg::kDrawingReady), {0.58f, 0.005f, 0.78f, 0.095f}, 0.028f, c.pal.accent,
            TextAlign::kRight, 2);
   DrawPartsDrawn(c);
   DrawStrokes(c, c.h / 1080.0f);
   DrawOverlay(c);
   DrawProvisional(c);
   if (c.flow.sequence_size() > 0) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "Posture %d of your sequence", c.flow.sequence_size() + 1);
-    c.Text(buf, {0.02f, 0.82f, 0.40f, 0.86f}, 0.026f, kDim);
+    char n[16], line[kMaxMessageBytes];
+    std::snprintf(n, sizeof n, "%d", c.flow.sequence_size() + 1);
+    c.Text(c.F(Msg::kPostureOfSequence, {{"n", n}}, line, sizeof line), {0.02f, 0.82f, 0.40f, 0.86f}, 0.026f, c.pal.dim);
   }
   DrawMessage(c);
 }
@@ -292,11 +397,10 @@ TileParts PartsOf(const FracRect& t) {
 
 // Title, subtitle and the CMU id of a motion in its tile.
 void DrawMotionText(Ctx& c, const TileParts& p, const BundleMotion& m) {
-  c.Text(m.title.c_str(), p.title, 0.03f, kText, TextAlign::kCentre, 2, 0.02f);
-  c.Text(m.subtitle.c_str(), p.subtitle, 0.021f, kDim, TextAlign::kCentre, 2, 0.015f);
-  char id[48];
-  MotionId(m, id, sizeof id);
-  c.Text(id, p.small, 0.016f, kDim, TextAlign::kCentre);
+  c.Text(m.title.c_str(), p.title, 0.03f, c.pal.text, TextAlign::kCentre, 2, 0.02f);
+  c.Text(m.subtitle.c_str(), p.subtitle, 0.021f, c.pal.dim, TextAlign::kCentre, 2, 0.015f);
+  char id[kMaxMessageBytes];
+  c.Text(MotionId(c, m, id, sizeof id), p.small, 0.016f, c.pal.dim, TextAlign::kCentre);
 }
 
 // Figure line widths on the tiles, in fractions of the canvas height.
@@ -325,13 +429,13 @@ double TorsoLength(const Pose3D& p) {
 void DrawSideLegend(Ctx& c, const FracRect& area, const raster::StickFigureStyle& style) {
   const float row = (area.y1 - area.y0) / 2;
   const Rgba colours[2] = {style.left, style.right};
-  const char* words[2] = {"figure's left", "figure's right"};
+  const char* words[2] = {c.T(Msg::kFigureLeft), c.T(Msg::kFigureRight)};
   for (int i = 0; i < 2; ++i) {
     const float y = area.y0 + row * static_cast<float>(i);
     const float mid = (y + row / 2) * c.h;
     c.Note(raster::DrawLine(c.canvas, {(area.x0 + 0.004f) * c.w, mid},
                             {(area.x0 + 0.03f) * c.w, mid}, kTileLine * c.h, colours[i]));
-    c.Text(words[i], {area.x0 + 0.04f, y, area.x1, y + row}, 0.02f, kText, TextAlign::kLeft, 1,
+    c.Text(words[i], {area.x0 + 0.04f, y, area.x1, y + row}, 0.02f, c.pal.text, TextAlign::kLeft, 1,
            0.014f);
   }
 }
@@ -340,17 +444,17 @@ void DrawSideLegend(Ctx& c, const FracRect& area, const raster::StickFigureStyle
 void DrawSketchTile(Ctx& c, const Posture2D& frame_posture, const raster::Bounds2& frame,
                     const char* label) {
   const FracRect t = SketchTileRect();
-  c.Panel(t, kSketchPanel);
+  c.Panel(t, c.pal.sketch_panel);
   const TileParts p = PartsOf(t);
   const raster::StickFigureStyle style = FigureStyle(kTileLine * c.h);
   DrawPosture(c, frame_posture, c.PxI(p.figure), frame, style);
-  c.Text(label, p.title, 0.03f, kOverlay, TextAlign::kCentre, 2, 0.02f);
+  c.Text(label, p.title, 0.03f, c.pal.overlay, TextAlign::kCentre, 2, 0.02f);
   DrawSideLegend(c, {p.subtitle.x0, p.subtitle.y0, p.subtitle.x1, p.small.y1}, style);
 }
 
 void Candidates(Ctx& c) {
-  c.Text("Is it one of these? Tap the closest, or keep drawing", {0.03f, 0.025f, 0.97f, 0.12f},
-         0.04f, kText, TextAlign::kCentre, 2);
+  c.Text(c.T(Msg::kCandidatesTitle), {0.03f, 0.025f, 0.97f, 0.12f},
+         0.04f, c.pal.text, TextAlign::kCentre, 2);
   const Bundle* b = c.flow.bundle();
   const auto cands = c.flow.candidates();
   // Every figure in one frame: the union of their bounds, so one scale serves every tile and
@@ -376,45 +480,46 @@ void Candidates(Ctx& c) {
   }
   const Posture2D sketch = InPoseFrame(c.flow.sketch_posture(), torsos ? torso_sum / torsos : 1.0);
   frame = any ? raster::Union(frame, raster::PostureBounds(sketch)) : raster::PostureBounds(sketch);
-  DrawSketchTile(c, sketch, frame, "Your sketch");
+  DrawSketchTile(c, sketch, frame, c.T(Msg::kYourSketch));
   const raster::StickFigureStyle style = FigureStyle(kTileLine * c.h);
   for (int i = 0; i < static_cast<int>(cands.size()); ++i) {
     const FracRect t = TileRect(i);
-    c.Panel(t, kPanel);
+    c.Panel(t, c.pal.panel);
     if (!has[static_cast<std::size_t>(i)]) continue;
     const TileParts p = PartsOf(t);
     DrawPosture(c, shown[static_cast<std::size_t>(i)], c.PxI(p.figure), frame, style);
     char rank[16];
     std::snprintf(rank, sizeof rank, "%d", i + 1);
-    c.Text(rank, p.top, 0.026f, kDim);
+    c.Text(rank, p.top, 0.026f, c.pal.dim);
     const Candidate& k = cands[static_cast<std::size_t>(i)];
     DrawMotionText(c, p, b->motions[static_cast<std::size_t>(k.motion)]);
   }
 }
 
 void Strip(Ctx& c) {
-  c.Text("Your key postures, in order", {0.03f, 0.04f, 0.97f, 0.115f}, 0.045f, kText,
+  c.Text(c.T(Msg::kStripTitle), {0.03f, 0.04f, 0.97f, 0.115f}, 0.045f, c.pal.text,
          TextAlign::kCentre);
-  c.Text("Add another posture, remove one, or find the motions", {0.03f, 0.12f, 0.97f, 0.165f},
-         0.028f, kDim, TextAlign::kCentre);
+  c.Text(c.T(Msg::kStripHint), {0.03f, 0.12f, 0.97f, 0.165f},
+         0.028f, c.pal.dim, TextAlign::kCentre);
   const Bundle* b = c.flow.bundle();
   for (int i = 0; i < std::min(c.flow.sequence_size(), kStripSlots); ++i) {
     const FracRect s = StripSlotRect(i);
-    c.Panel(s, kPanel);
+    c.Panel(s, c.pal.panel);
     const SequenceEntry& e = c.flow.sequence(i);
     raster::StickFigureStyle style = FigureStyle(0.006f * c.h);
     c.Note(raster::DrawStickFigure(c.canvas, e.posture, c.PxI({s.x0, s.y0, s.x1, s.y1 - 0.06f}),
                                    style));
-    char label[96];
+    char label[kMaxMessageBytes + 160], n[16];
+    std::snprintf(n, sizeof n, "%d", i + 1);
     const BundleMotion* m = e.has_pick && b ? MotionOf(c.flow, e.pick.motion) : nullptr;
     if (m) {
-      std::snprintf(label, sizeof label, "%d: %s", i + 1, m->title.c_str());
+      c.F(Msg::kStripSlotPick, {{"n", n}, {"title", m->title.c_str()}}, label, sizeof label);
     } else {
-      std::snprintf(label, sizeof label, "%d: as drawn", i + 1);
+      c.F(Msg::kStripSlotDrawn, {{"n", n}}, label, sizeof label);
     }
-    c.Text(label, {s.x0 + 0.004f, s.y1 - 0.06f, s.x1 - 0.004f, s.y1 - 0.004f}, 0.022f, kText,
+    c.Text(label, {s.x0 + 0.004f, s.y1 - 0.06f, s.x1 - 0.004f, s.y1 - 0.004f}, 0.022f, c.pal.text,
            TextAlign::kCentre, 2, 0.014f);
-    DrawButton(c, StripRemoveRect(i), "Remove", false);
+    DrawButton(c, StripRemoveRect(i), c.T(Msg::kRemove), false);
   }
   DrawMessage(c);
 }
@@ -423,8 +528,8 @@ void Strip(Ctx& c) {
 constexpr double kSketchTileCycleS = 2.0;
 
 void Results(Ctx& c) {
-  c.Text("Motions with your postures: tap one to play it", {0.03f, 0.025f, 0.97f, 0.12f}, 0.04f,
-         kText, TextAlign::kCentre, 2);
+  c.Text(c.T(Msg::kResultsTitle), {0.03f, 0.025f, 0.97f, 0.12f}, 0.04f,
+         c.pal.text, TextAlign::kCentre, 2);
   const Bundle* b = c.flow.bundle();
   const auto res = c.flow.results();
   const int n = c.flow.sequence_size();
@@ -455,16 +560,17 @@ void Results(Ctx& c) {
       all_sketches = raster::Union(all_sketches,
                                    raster::PostureBounds(InPoseFrame(c.flow.sequence(k).posture, torso)));
     frame = any ? raster::Union(frame, all_sketches) : all_sketches;
-    char label[48];
-    if (n == 1)
-      std::snprintf(label, sizeof label, "Your sketch");
-    else
-      std::snprintf(label, sizeof label, "Your posture %d of %d", shown + 1, n);
-    DrawSketchTile(c, sketch, frame, label);
+    char label[kMaxMessageBytes], k[16], count[16];
+    std::snprintf(k, sizeof k, "%d", shown + 1);
+    std::snprintf(count, sizeof count, "%d", n);
+    DrawSketchTile(c, sketch, frame,
+                   n == 1 ? c.T(Msg::kYourSketch)
+                          : c.F(Msg::kYourPostureOf, {{"n", k}, {"count", count}}, label,
+                                sizeof label));
   }
   for (int i = 0; i < static_cast<int>(res.size()); ++i) {
     const FracRect t = TileRect(i);
-    c.Panel(t, kPanel);
+    c.Panel(t, c.pal.panel);
     const SequenceMatch& m = res[static_cast<std::size_t>(i)];
     const BundleMotion* bm = MotionOf(c.flow, m.motion);
     if (!bm) continue;
@@ -474,12 +580,14 @@ void Results(Ctx& c) {
                      kTileLine * c.h, &frame);
     char rank[16];
     std::snprintf(rank, sizeof rank, "%d", i + 1);
-    c.Text(rank, p.top, 0.026f, kDim);
+    c.Text(rank, p.top, 0.026f, c.pal.dim);
     // A motion that holds only some of the postures says so (issue 12: partial matches).
     if (m.matched < n) {
-      char partial[48];
-      std::snprintf(partial, sizeof partial, "%d of %d postures", m.matched, n);
-      c.Text(partial, {p.top.x0 + 0.03f, p.top.y0, p.top.x1, p.top.y1}, 0.022f, kAccent,
+      char partial[kMaxMessageBytes], matched[16], count[16];
+      std::snprintf(matched, sizeof matched, "%d", m.matched);
+      std::snprintf(count, sizeof count, "%d", n);
+      c.Text(c.F(Msg::kPartialMatch, {{"matched", matched}, {"count", count}}, partial,
+                 sizeof partial), {p.top.x0 + 0.03f, p.top.y0, p.top.x1, p.top.y1}, 0.022f, c.pal.accent,
              TextAlign::kRight);
     }
     DrawMotionText(c, p, *bm);
@@ -494,31 +602,31 @@ void Playback(Ctx& c) {
   const BundleMotion& m = *mp;
   DrawMotionFigure(c, p.motion, p.time_s, p.azimuth, p.elevation, c.PxI(kPlaybackFigure),
                    0.012f * c.h);
-  c.Text(m.title.c_str(), {0.02f, 0.004f, 0.62f, 0.05f}, 0.038f, kText);
-  c.Text(m.subtitle.c_str(), {0.02f, 0.05f, 0.62f, 0.082f}, 0.024f, kDim);
-  char id[48];
-  MotionId(m, id, sizeof id);
-  c.Text(id, {0.64f, 0.05f, 0.98f, 0.082f}, 0.017f, kDim, TextAlign::kRight);
-  c.Text("Drag the figure to turn it, drag the timeline to scrub", {0.64f, 0.004f, 0.98f, 0.05f},
-         0.022f, kDim, TextAlign::kRight);
+  c.Text(m.title.c_str(), {0.02f, 0.004f, 0.62f, 0.05f}, 0.038f, c.pal.text);
+  c.Text(m.subtitle.c_str(), {0.02f, 0.05f, 0.62f, 0.082f}, 0.024f, c.pal.dim);
+  char id[kMaxMessageBytes];
+  c.Text(MotionId(c, m, id, sizeof id), {0.64f, 0.05f, 0.98f, 0.082f}, 0.017f, c.pal.dim, TextAlign::kRight);
+  c.Text(c.T(Msg::kPlaybackHint), {0.64f, 0.004f, 0.98f, 0.05f},
+         0.022f, c.pal.dim, TextAlign::kRight);
   // Timeline: track, played part, key posture marks, head.
   const RectF tl = c.Px(kTimeline);
   const double length = m.playback_frames > 1 ? (m.playback_frames - 1) / m.playback_fps : 0;
   const float f = length > 0 ? static_cast<float>(p.time_s / length) : 0;
   const float mid = tl.y + tl.h / 2;
-  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w, tl.h * 0.3f}, kPanel));
-  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w * f, tl.h * 0.3f}, kDim));
+  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w, tl.h * 0.3f}, c.pal.panel));
+  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w * f, tl.h * 0.3f}, c.pal.dim));
   for (int k = 0; k < p.keypose_count; ++k) {
     const int kp = p.keyposes[static_cast<std::size_t>(k)];
     if (kp < 0 || kp >= static_cast<int>(b->keyposes.size()) || length <= 0) continue;
     const float x =
         tl.x + tl.w * static_cast<float>(b->keyposes[static_cast<std::size_t>(kp)].time_s / length);
-    c.Note(raster::FillRect(c.canvas, {x - 0.003f * c.w, tl.y, 0.006f * c.w, tl.h}, kAccent));
+    c.Note(raster::FillRect(c.canvas, {x - 0.003f * c.w, tl.y, 0.006f * c.w, tl.h}, c.pal.accent));
   }
-  c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, kText));
-  char t[48];
-  std::snprintf(t, sizeof t, "%.1f / %.1f s", p.time_s, length);
-  c.Text(t, {0.43f, 0.89f, 0.59f, 0.97f}, 0.028f, kDim, TextAlign::kCentre);
+  c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, c.pal.text));
+  char t[kMaxMessageBytes], now[16], total[16];
+  c.F(Msg::kPlaybackTime, {{"time", c.Number("%.1f", p.time_s, now, sizeof now)},
+                           {"length", c.Number("%.1f", length, total, sizeof total)}}, t, sizeof t);
+  c.Text(t, c.Side({0.43f, 0.89f, 0.59f, 0.97f}), 0.028f, c.pal.dim, TextAlign::kCentre);
 }
 
 // A figure lying on its back, one knee up, an arm behind the head (y up): the exhibit resting.
@@ -562,26 +670,28 @@ void OutOfOrder(Ctx& c) {
   raster::FigureFit fit;
   if (raster::FitFigure(raster::PostureBounds(kRestingFigure), figure, style, &fit).ok())
     c.Note(raster::DrawStickFigure(c.canvas, kRestingFigure, fit, figure, style));
-  c.Note(raster::FillRect(c.canvas, c.Px({0.22f, 0.665f, 0.78f, 0.672f}), kDim));  // the floor
-  c.Text("z", {0.40f, 0.505f, 0.44f, 0.555f}, 0.035f, kDim, TextAlign::kCentre);
-  c.Text("z", {0.38f, 0.44f, 0.42f, 0.50f}, 0.045f, kDim, TextAlign::kCentre);
-  c.Text("This exhibit is resting", {0.03f, 0.11f, 0.97f, 0.21f}, 0.075f, kText,
+  c.Note(raster::FillRect(c.canvas, c.Px({0.22f, 0.665f, 0.78f, 0.672f}), c.pal.dim));  // the floor
+  c.Text("z", {0.40f, 0.505f, 0.44f, 0.555f}, 0.035f, c.pal.dim, TextAlign::kCentre);
+  c.Text("z", {0.38f, 0.44f, 0.42f, 0.50f}, 0.045f, c.pal.dim, TextAlign::kCentre);
+  c.Text(c.T(Msg::kOutOfOrderTitle), {0.03f, 0.11f, 0.97f, 0.21f}, 0.075f, c.pal.text,
          TextAlign::kCentre);
-  c.Text("We are sorry: it cannot search for motions just now.", {0.03f, 0.23f, 0.97f, 0.29f},
-         0.035f, kText, TextAlign::kCentre);
-  c.Text("Please come back a little later, or tell a member of staff.",
-         {0.03f, 0.73f, 0.97f, 0.79f}, 0.035f, kAccent, TextAlign::kCentre);
+  c.Text(c.T(Msg::kOutOfOrderSorry), {0.03f, 0.23f, 0.97f, 0.29f},
+         0.035f, c.pal.text, TextAlign::kCentre);
+  c.Text(c.T(Msg::kOutOfOrderLater),
+         {0.03f, 0.73f, 0.97f, 0.79f}, 0.035f, c.pal.accent, TextAlign::kCentre);
   // The staff line: the error, wrapped to three lines at most.
   const std::string& note = c.flow.message();
   std::size_t pos = 0;
-  char line[128];
-  static constexpr char kPrefix[] = "For staff: ";
-  std::memcpy(line, kPrefix, sizeof kPrefix);
+  // The prefix is the visitor's language; the reason stays English (the report's words).
+  char line[kMaxMessageBytes + 128];
+  const std::size_t prefix = std::min(std::strlen(c.T(Msg::kForStaff)), kMaxMessageBytes);
+  std::memcpy(line, c.T(Msg::kForStaff), prefix);
+  line[prefix] = ' ';
   for (int i = 0; i < 3; ++i) {
-    const std::size_t used = i == 0 ? sizeof kPrefix - 1 : 0;
-    if (!NextLine(note, &pos, 110 - used, line + used, sizeof line - used)) break;
+    const std::size_t used = i == 0 ? prefix + 1 : 0;
+    if (!NextLine(note, &pos, used < 80 ? 110 - used : 30, line + used, sizeof line - used)) break;
     const float y = 0.87f + 0.035f * static_cast<float>(i);
-    c.Text(line, {0.02f, y - 0.0175f, 0.98f, y + 0.0175f}, 0.022f, kDim);
+    c.Text(line, {0.02f, y - 0.0175f, 0.98f, y + 0.0175f}, 0.022f, c.pal.dim);
   }
 }
 
@@ -589,13 +699,13 @@ void Common(Ctx& c) {
   if (c.flow.hovering() && !c.flow.drawing_stroke()) {
     const Point2 h = c.flow.hover_point();
     c.Note(raster::DrawRing(c.canvas, {static_cast<float>(h.x), static_cast<float>(h.y)},
-                            0.012f * c.h, 0.003f * c.h, kAccent));
+                            0.012f * c.h, 0.003f * c.h, c.pal.accent));
   }
   if (!c.flow.device_connected()) {
-    c.Note(raster::FillRect(c.canvas, c.Px({0.25f, 0.40f, 0.75f, 0.56f}), kWarning));
-    c.Text("Tablet disconnected", {0.26f, 0.41f, 0.74f, 0.485f}, 0.045f, kText,
+    c.Note(raster::FillRect(c.canvas, c.Px({0.25f, 0.40f, 0.75f, 0.56f}), c.pal.warning));
+    c.Text(c.T(Msg::kTabletDisconnected), {0.26f, 0.41f, 0.74f, 0.485f}, 0.045f, c.pal.text,
            TextAlign::kCentre);
-    c.Text("Please ask a member of staff", {0.26f, 0.49f, 0.74f, 0.545f}, 0.028f, kText,
+    c.Text(c.T(Msg::kAskStaff), {0.26f, 0.49f, 0.74f, 0.545f}, 0.028f, c.pal.text,
            TextAlign::kCentre);
   }
 }
@@ -603,13 +713,26 @@ void Common(Ctx& c) {
 }  // namespace
 
 raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text,
-                                  TextMeasure* measure) {
+                                  TextMeasure* measure, const ScreenLook* look) {
   text->Clear();
   const RasterResult v = raster::ValidateCanvas(canvas);
   if (!v.ok()) return v;
-  Ctx c{flow,    canvas, text, measure, static_cast<float>(canvas.width),
-        static_cast<float>(canvas.height)};
-  c.Note(raster::Clear(canvas, kBackground));
+  static const Catalogue kEnglish;
+  const std::span<const Catalogue> languages =
+      look ? look->languages : std::span<const Catalogue>{};
+  const std::size_t language = static_cast<std::size_t>(flow.language());
+  Ctx c{flow,
+        canvas,
+        text,
+        measure,
+        static_cast<float>(canvas.width),
+        static_cast<float>(canvas.height),
+        look && look->high_contrast ? kHighContrast : kStandard,
+        language < languages.size() ? languages[language] : kEnglish,
+        languages,
+        look && look->large_text,
+        flow.buttons()};
+  c.Note(raster::Clear(canvas, c.pal.background));
   switch (flow.screen()) {
     case Screen::kAttract:
       Attract(c);

@@ -7,17 +7,28 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "core/raster/raster.h"
 #include "firmware_app/flow/flow.h"
+#include "firmware_app/messages/messages.h"
 #include "firmware_app/render/text_fit.h"
 
 namespace sketchmo::kiosk {
 
+// How the screens read: the languages offered (the flow's language() indexes them; none: the
+// built-in English) and the access modes, each a config option (options.h).
+struct ScreenLook {
+  std::span<const Catalogue> languages;
+  bool large_text = false;     // every string larger, one more line where it fits
+  bool high_contrast = false;  // black ground, white text, no grey text
+};
+
 // The screen's pixels and text. Any canvas size works; layout scales with it. The text list is
 // cleared first. With `measure` (the painter's font), every string is fitted into its box
-// (text_fit.h); without, each is one line at its wanted size.
+// (text_fit.h); without, each is one line at its wanted size. `look` null: English, standard.
 raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text,
-                                  TextMeasure* measure = nullptr);
+                                  TextMeasure* measure = nullptr,
+                                  const ScreenLook* look = nullptr);
 
 }  // namespace sketchmo::kiosk

@@ -204,6 +204,8 @@ bool LiveKiosk::LoadEngine() {
     std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
     return false;
   }
+  for (const std::string& p : core_->language_problems)
+    std::fprintf(stderr, "sketchmo-kiosk: messages: %s\n", p.c_str());
   if (!core_->out_of_order.empty()) {
     std::fprintf(stderr,
                  "sketchmo-kiosk: out of order: %s (showing the out-of-order screen; the bundle "
@@ -381,7 +383,7 @@ void LiveKiosk::Loop() {
     // A visitor's session ends when the kiosk falls back to attract.
     if (flow_->screen() == Screen::kAttract && last_screen != Screen::kAttract) SaveIfRecording();
     last_screen = flow_->screen();
-    RenderFrame(*flow_, &ttf_, &text_, frame_.get());
+    RenderFrame(*flow_, &ttf_, &text_, frame_.get(), &core_->look);
     presenter_->Present(frame_->data(), frame_->canvas().stride_bytes);
     heartbeat_.FrameShown(MonotonicUs());
     // Said as soon as it is shown, so a start slower than --run-for still reports it.
@@ -412,6 +414,7 @@ bool LiveKiosk::WriteReport() {
   in.pixel_hash = PixelHash(frame_->canvas());
   in.thumbnail = LumaThumbnail(frame_->canvas());
   in.screenshot = o_.screenshot;
+  in.language = core_->LanguageCode();
   const std::string text = BuildReport(*flow_, in).dump(2) + "\n";
   const Status written = file_io::WriteFileAtomically(o_.report, text, file_io::kModeShared);
   if (!written.ok()) {
