@@ -24,6 +24,8 @@ gtest_discover_tests(kiosk_sessions_test WORKING_DIRECTORY ${SKETCHMO_SOURCE_DIR
 
 # Text into boxes, with a known measure; then every screen's text against its panels with the
 # real font and the shipped bundle's titles.
+# The message catalogues: the shipped ones complete, the reader's errors.
+sketchmo_add_test(kiosk_messages_test SOURCES messages_test.cc LIBS sketchmo_kiosk_messages)
 sketchmo_add_test(kiosk_text_fit_test SOURCES text_fit_test.cc LIBS sketchmo_kiosk_render)
 sketchmo_add_test(kiosk_layout_test SOURCES layout_test.cc LIBS sketchmo_kiosk_sdl
                   PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 300)

@@ -162,6 +162,93 @@ TEST_F(KioskFlow, StartsInAttractAndTheFirstContactStartsDrawing) {
   EXPECT_NEAR(flow_.overlay()[kNeck].y, 600 - kNeckFraction * 300, 1e-6);
 }
 
+// A flow offering `languages` languages (starting in `start`), left-handed or not.
+class KioskFlowLanguages : public KioskFlow {
+ protected:
+  void Restart(int languages, int start, bool left_handed) {
+    FlowConfig c;
+    c.width = kW;
+    c.height = kH;
+    c.languages = languages;
+    c.start_language = start;
+    c.left_handed = left_handed;
+    std::string error;
+    ASSERT_TRUE(flow_.Init(c, &bundle_, &fake_, &error)) << error;
+    flow_.Tick(0);
+  }
+  void TapLanguage(int k) {
+    FracRect r;
+    ASSERT_TRUE(FindButton(Screen::kAttract, static_cast<Button>(static_cast<int>(Button::kLanguage0) + k),
+                           &r, flow_.buttons()));
+    TapAt((r.x0 + r.x1) / 2, (r.y0 + r.y1) / 2);
+  }
+};
+
+TEST_F(KioskFlowLanguages, ALanguageButtonSwitchesAndTheTimeoutReturnsToTheStartLanguage) {
+  Restart(4, 1, false);
+  EXPECT_EQ(flow_.language(), 1);
+  TapLanguage(3);
+  EXPECT_EQ(flow_.screen(), Screen::kAttract) << "a language tap does not start drawing";
+  EXPECT_EQ(flow_.language(), 3);
+  EXPECT_EQ(flow_.stroke_count(), 0);
+  TapLanguage(0);
+  EXPECT_EQ(flow_.language(), 0);
+  // Any other contact still starts drawing, and the language stays the visitor's.
+  Stroke(Figure()[0]);
+  EXPECT_EQ(flow_.screen(), Screen::kDrawing);
+  EXPECT_EQ(flow_.language(), 0);
+  t_ += 91'000'000;
+  flow_.Tick(t_);
+  EXPECT_EQ(flow_.screen(), Screen::kAttract);
+  EXPECT_EQ(flow_.language(), 1) << "the next visitor starts in the kiosk's language";
+}
+
+TEST_F(KioskFlowLanguages, WithOneLanguageThereAreNoLanguageButtons) {
+  Restart(1, 0, false);
+  FracRect r;
+  EXPECT_FALSE(FindButton(Screen::kAttract, Button::kLanguage0, &r, flow_.buttons()));
+  TapAt(0.91f, 0.27f);  // where the first language button would be
+  EXPECT_EQ(flow_.screen(), Screen::kDrawing);
+  // Only as many buttons as languages.
+  Restart(2, 0, false);
+  EXPECT_TRUE(FindButton(Screen::kAttract, Button::kLanguage1, &r, flow_.buttons()));
+  EXPECT_FALSE(FindButton(Screen::kAttract, Button::kLanguage2, &r, flow_.buttons()));
+}
+
+TEST_F(KioskFlowLanguages, LeftHandedMirrorsEveryButton) {
+  Restart(4, 0, true);
+  for (const ButtonPlace& b : kButtons) {
+    FracRect r;
+    ASSERT_TRUE(FindButton(b.screen, b.button, &r, flow_.buttons()));
+    EXPECT_FLOAT_EQ(r.x0, 1.0f - b.rect.x1);
+    EXPECT_FLOAT_EQ(r.x1, 1.0f - b.rect.x0);
+    EXPECT_EQ(r.y0, b.rect.y0);
+  }
+  // Undo is now where Search was, and Search at the left.
+  for (const auto& s : Figure()) Stroke(s);
+  ASSERT_EQ(flow_.stroke_count(), 5);
+  TapAt(0.90f, 0.93f);
+  EXPECT_EQ(flow_.screen(), Screen::kDrawing);
+  EXPECT_EQ(flow_.stroke_count(), 4);
+  Stroke(Figure()[4]);
+  TapAt(0.10f, 0.93f);
+  EXPECT_EQ(flow_.screen(), Screen::kCandidates);
+}
+
+TEST(KioskFlowConfig, LanguagesMustBeOneToFourAndTheStartAmongThem) {
+  FlowConfig c;
+  EXPECT_TRUE(c.Validate());
+  c.languages = 0;
+  EXPECT_FALSE(c.Validate());
+  c.languages = 5;
+  EXPECT_FALSE(c.Validate());
+  c.languages = 2;
+  c.start_language = 2;
+  EXPECT_FALSE(c.Validate());
+  c.start_language = 1;
+  EXPECT_TRUE(c.Validate());
+}
+
 TEST_F(KioskFlow, LimbsShowTheirJointsBeforeTheFigureIsComplete) {
   const auto f = Figure();
   Stroke(f[0]);
@@ -552,12 +639,17 @@ TEST(KioskLayout, SessionGeneratorTapsHitTheirButtons) {
                          {"playback.speed", Screen::kPlayback, Button::kSpeed},
                          {"playback.loop", Screen::kPlayback, Button::kLoop},
                          {"playback.results", Screen::kPlayback, Button::kBackToResults},
-                         {"playback.new_sketch", Screen::kPlayback, Button::kNewSketch}};
+                         {"playback.new_sketch", Screen::kPlayback, Button::kNewSketch},
+                         {"attract.language_0", Screen::kAttract, Button::kLanguage0},
+                         {"attract.language_1", Screen::kAttract, Button::kLanguage1},
+                         {"attract.language_2", Screen::kAttract, Button::kLanguage2},
+                         {"attract.language_3", Screen::kAttract, Button::kLanguage3}};
+  const ButtonSet all_languages{false, kLanguageButtons};
   int checked = 0;
   for (const session_gen::TapTarget& t : session_gen::kTapTargets) {
     for (const Named& n : names) {
       if (std::string_view(n.name) != std::string_view(t.name)) continue;
-      EXPECT_EQ(HitButton(n.screen, float(t.fx), float(t.fy)), n.button) << t.name;
+      EXPECT_EQ(HitButton(n.screen, float(t.fx), float(t.fy), all_languages), n.button) << t.name;
       ++checked;
     }
   }

@@ -5,6 +5,7 @@
 // SKETCHMO_UPDATE_EXPECTATIONS=1 rewrites the observed fields of the .expect.json files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "firmware_app/app/headless.h"
 #include "firmware_app/app/image.h"
+#include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/sdl/ttf_text.h"
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
@@ -44,6 +46,7 @@ KioskOptions BaseOptions() {
   o.bundle = KIOSK_TEST_BUNDLE;
   o.headless = true;
   o.quiet = true;
+  o.messages_dir = kRoot + "/assets/kiosk/messages";  // the shipped catalogues
   return o;
 }
 
@@ -97,6 +100,9 @@ TEST_P(KioskSession, MatchesItsExpectations) {
   if (e.contains("ignored_taps")) {
     EXPECT_EQ(rep["ignored_taps"], e["ignored_taps"]);
   }
+  if (e.contains("language")) {
+    EXPECT_EQ(rep["language"], e["language"]);
+  }
   if (e.contains("sequence_size")) {
     EXPECT_EQ(rep["sequence"].size(), e["sequence_size"].get<std::size_t>());
   }
@@ -145,6 +151,55 @@ TEST_P(KioskSession, MatchesItsExpectations) {
 
 INSTANTIATE_TEST_SUITE_P(All, KioskSession, ::testing::ValuesIn(SessionNames()),
                          [](const auto& info) { return info.param; });
+
+std::vector<std::string> ScreenLines(const Flow& flow, const ScreenLook* look) {
+  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  TextList list;
+  EXPECT_TRUE(RenderScreen(flow, canvas, &list, Text(), look).ok());
+  std::vector<std::string> lines;
+  for (int i = 0; i < list.size(); ++i) lines.emplace_back(list[i].text.data());
+  return lines;
+}
+
+bool HasLine(const std::vector<std::string>& lines, const std::string& start) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.rfind(start, 0) == 0; });
+}
+
+// The generated session taps Deutsch, then Español on the attract screen, then draws and
+// searches: the candidates screen is in Spanish, its buttons too; the same flow drawn with
+// English only is in English.
+TEST(KioskHeadless, LanguageButtonsSwitchTheScreenText) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "language_switch.evemu";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_EQ(core.languages.size(), 4u);
+  EXPECT_EQ(core.flow->language(), 0);
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
+  EXPECT_EQ(core.LanguageCode(), "es");
+  const std::vector<std::string> spanish = ScreenLines(*core.flow, &core.look);
+  EXPECT_TRUE(HasLine(spanish, "¿Es una de estas?"));
+  EXPECT_TRUE(HasLine(spanish, "Seguir dibujando"));
+  EXPECT_TRUE(HasLine(spanish, "Movimiento CMU "));
+  EXPECT_FALSE(HasLine(spanish, "Is it one of these?"));
+  ScreenLook english_only = core.look;
+  english_only.languages = english_only.languages.first(1);
+  const std::vector<std::string> english = ScreenLines(*core.flow, &english_only);
+  EXPECT_TRUE(HasLine(english, "Is it one of these?"));
+  EXPECT_TRUE(HasLine(english, "Keep drawing"));
+  EXPECT_FALSE(HasLine(english, "¿Es una de estas?"));
+  // Without the language taps (the same session with English alone offered) the first tap
+  // starts a drawing instead: the buttons were what switched.
+  o.languages = {"en"};
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->report["language"], "en");
+}
 
 // Deterministic: two runs give the same report, pixels included.
 TEST(KioskHeadless, Deterministic) {

@@ -35,6 +35,9 @@ inline constexpr TapTarget kTapTargets[] = {
     {"playback.play_pause", 0.08, 0.93},   {"playback.speed", 0.22, 0.93},
     {"playback.loop", 0.36, 0.93},         {"playback.results", 0.69, 0.93},
     {"playback.new_sketch", 0.89, 0.93},
+    // The attract screen's language buttons, first to fourth language offered.
+    {"attract.language_0", 0.91, 0.27},    {"attract.language_1", 0.91, 0.39},
+    {"attract.language_2", 0.91, 0.51},    {"attract.language_3", 0.91, 0.63},
 };
 // Centre of candidate / result tile i (0..3) and of the strip's remove button i.
 inline double TileCentreX(int i) { return 0.02 + 0.195 * (i + 1) + 0.09; }

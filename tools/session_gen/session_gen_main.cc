@@ -469,6 +469,24 @@ std::vector<Scenario> Scenarios(const Bundle& b) {
        }});
   // The surprise tap: Search, and the visitor taps the same place again at once. The
   // candidates screen has "Use my sketch" there; within the tap grace time it is ignored.
+  add({"language_switch",
+       "on the attract screen: Deutsch, then Espanol; then a posture and Search, in Spanish",
+       {},
+       "49_18",
+       json{{"strokes", 8},
+            {"final_screen", "candidates"},
+            {"device_lost", false},
+            {"outcomes", {"answer"}},
+            {"language", "es"}},
+       [=](PenScript& pen) {
+         pen.EnterProximity({1500, 300, 0});
+         TapNamed(pen, "attract.language_1");
+         pen.Wait(1.0);
+         TapNamed(pen, "attract.language_3");
+         pen.Wait(1.0);
+         DrawAndSearch(pen, FigureStrokes(balance));
+         pen.HoverTo({1500, 400, 0}, 1.0);
+       }});
   add({"surprise_tap",
        "Search, then a second tap on the same spot 0.15 s later: ignored, candidates stay",
        {},
