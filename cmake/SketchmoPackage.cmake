@@ -46,6 +46,8 @@ install(DIRECTORY ${SKETCHMO_SOURCE_DIR}/assets/cmu DESTINATION ${_share}
 install(FILES ${SKETCHMO_SOURCE_DIR}/tests/data/sessions/clean_to_playback.evemu
         DESTINATION ${_share}/demo)
 install(FILES ${SKETCHMO_SOURCE_DIR}/assets/kiosk/kiosk.conf DESTINATION /etc/sketchmo)
+# The message catalogues (firmware_app/messages/MESSAGES.md), where options.h looks for them.
+install(DIRECTORY ${SKETCHMO_SOURCE_DIR}/assets/kiosk/messages DESTINATION ${_share})
 install(FILES ${SKETCHMO_SOURCE_DIR}/assets/systemd/sketchmo-kiosk.service
         DESTINATION /lib/systemd/system)
 install(FILES ${SKETCHMO_SOURCE_DIR}/assets/systemd/sketchmo.sysusers

@@ -204,6 +204,9 @@ class Flow {
   void RemovePosture(int i, std::int64_t time_us);
   void OpenResult(int i, std::int64_t time_us);
   void ScrubTo(double fraction);
+  // The left-handed layout on or off while running (FlowConfig::left_handed; tests, and a
+  // staff setting that needs no restart).
+  void SetLeftHanded(bool on) { config_.left_handed = on; }
 
  private:
   // What both Init()s share: the configuration, the engine (or none) and a fresh attract screen.

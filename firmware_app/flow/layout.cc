@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "firmware_app/flow/layout.h"
 
+#include <algorithm>
+
 namespace sketchmo::kiosk {
 
 const char* ScreenName(Screen screen) {
@@ -91,6 +93,18 @@ bool FindButton(Screen screen, Button button, FracRect* out, const ButtonSet& se
     }
   }
   return false;
+}
+
+double SmallestTouchTargetMm(int width, int height, double dpi, const ButtonSet& set) {
+  double smallest = 1e9;
+  auto side = [&](const FracRect& r) {
+    const double w = (r.x1 - r.x0) * width, h = (r.y1 - r.y0) * height;
+    smallest = std::min(smallest, std::min(w, h) / dpi * 25.4);
+  };
+  for (const ButtonPlace& b : kButtons)
+    if (set.Has(b)) side(set.Place(b));
+  for (int i = 0; i < kStripSlots; ++i) side(StripRemoveRect(i));
+  return smallest;
 }
 
 namespace {

@@ -93,6 +93,12 @@ inline FracRect Mirrored(const FracRect& r) { return {1.0f - r.x1, r.y0, 1.0f - 
 // The language a language button stands for (0..3), or -1 for any other button.
 int LanguageOf(Button button);
 
+// The smallest side, in millimetres, of any button of any screen (the strip's Remove buttons
+// too) on a `width` x `height` canvas shown at `dpi` pixels per inch. Touch targets should be
+// at least kMinTouchTargetMm.
+inline constexpr double kMinTouchTargetMm = 15.0;
+double SmallestTouchTargetMm(int width, int height, double dpi, const ButtonSet& set);
+
 // The button of `screen` under (fx, fy), or kNone.
 Button HitButton(Screen screen, float fx, float fy, const ButtonSet& set = {});
 // The place of a button on a screen; false when the screen has no such button.

@@ -346,12 +346,15 @@ void DrawProvisional(Ctx& c) {
   const Bundle* b = c.flow.bundle();
   const auto prov = c.flow.provisional();
   if (!b || prov.empty()) return;
-  c.Text(c.T(Msg::kLooksLike), c.Side({0.335f, 0.895f, 0.425f, 0.975f}), 0.022f, c.pal.dim, TextAlign::kLeft, 2);
+  // The group (x 0.335 .. 0.80) moves with the mirrored buttons, still read left to right.
+  const float dx = c.buttons.left_handed ? (1.0f - 0.80f) - 0.335f : 0.0f;
+  c.Text(c.T(Msg::kLooksLike), {0.335f + dx, 0.895f, 0.425f + dx, 0.975f}, 0.022f, c.pal.dim,
+         TextAlign::kLeft, 2);
   for (int i = 0; i < static_cast<int>(prov.size()); ++i) {
     const Candidate& k = prov[static_cast<std::size_t>(i)];
     if (k.keypose < 0 || k.keypose >= static_cast<int>(b->keyposes.size())) continue;
-    const float x0 = 0.43f + 0.095f * static_cast<float>(i);
-    const FracRect t = c.Side({x0, 0.875f, x0 + 0.085f, 0.99f});
+    const float x0 = 0.43f + 0.095f * static_cast<float>(i) + dx;
+    const FracRect t{x0, 0.875f, x0 + 0.085f, 0.99f};
     c.Panel(t, c.pal.panel);
     DrawPose(c, b->KeyposePose(k.keypose), ViewAzimuth(k.view), 0.0, c.PxI(t), nullptr,
              0.004f * c.h);
@@ -606,8 +609,8 @@ void Playback(Ctx& c) {
   c.Text(m.subtitle.c_str(), {0.02f, 0.05f, 0.62f, 0.082f}, 0.024f, c.pal.dim);
   char id[kMaxMessageBytes];
   c.Text(MotionId(c, m, id, sizeof id), {0.64f, 0.05f, 0.98f, 0.082f}, 0.017f, c.pal.dim, TextAlign::kRight);
-  c.Text(c.T(Msg::kPlaybackHint), {0.64f, 0.004f, 0.98f, 0.05f},
-         0.022f, c.pal.dim, TextAlign::kRight);
+  c.Text(c.T(Msg::kPlaybackHint), {0.64f, 0.004f, 0.98f, 0.05f}, 0.022f, c.pal.dim,
+         TextAlign::kRight, 2);  // 2 lines: the longer languages on a small canvas
   // Timeline: track, played part, key posture marks, head.
   const RectF tl = c.Px(kTimeline);
   const double length = m.playback_frames > 1 ? (m.playback_frames - 1) / m.playback_fps : 0;

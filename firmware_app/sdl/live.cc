@@ -206,6 +206,13 @@ bool LiveKiosk::LoadEngine() {
   }
   for (const std::string& p : core_->language_problems)
     std::fprintf(stderr, "sketchmo-kiosk: messages: %s\n", p.c_str());
+  if (const double mm = SmallestTouchTargetMm(o_.width, o_.height, o_.display_dpi,
+                                              core_->flow->buttons());
+      mm < kMinTouchTargetMm)
+    std::fprintf(stderr,
+                 "sketchmo-kiosk: the smallest button is %.1f mm at %g dpi (%dx%d), under the "
+                 "%.0f mm a finger needs\n",
+                 mm, o_.display_dpi, o_.width, o_.height, kMinTouchTargetMm);
   if (!core_->out_of_order.empty()) {
     std::fprintf(stderr,
                  "sketchmo-kiosk: out of order: %s (showing the out-of-order screen; the bundle "

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,29 @@ KioskOptions Options(const std::string& session) {
   o.headless = true;
   o.quiet = true;
   o.replay = kSessions + session;
+  o.messages_dir = std::string(SKETCHMO_SOURCE_DIR) + "/assets/kiosk/messages";
   return o;
+}
+
+// The access modes, alone and together.
+struct Mode {
+  const char* name;
+  bool large_text, high_contrast, left_handed;
+};
+constexpr Mode kModes[] = {{"standard", false, false, false},
+                           {"large_text", true, false, false},
+                           {"high_contrast", false, true, false},
+                           {"left_handed", false, false, true},
+                           {"all_three", true, true, true}};
+
+// The flow shown in language `k` and `mode` (the language as the visitor's buttons set it).
+ScreenLook Apply(KioskCore* core, int k, const Mode& mode) {
+  core->flow->Press(static_cast<Button>(static_cast<int>(Button::kLanguage0) + k), 0);
+  core->flow->SetLeftHanded(mode.left_handed);
+  ScreenLook look = core->look;
+  look.large_text = mode.large_text;
+  look.high_contrast = mode.high_contrast;
+  return look;
 }
 
 // The widest string of a field over the bundle's motions, by the real font at one size.
@@ -79,8 +102,9 @@ bool Inside(const raster::RectF& in, const raster::RectF& out, float tol) {
          in.y + in.h <= out.y + out.h + tol;
 }
 
-// The panels of a screen text may sit in (canvas pixels): tiles, slots, buttons.
-std::vector<raster::RectF> Panels(Screen screen, float w, float h) {
+// The panels of a screen text may sit in (canvas pixels): tiles, slots, buttons (as placed in
+// this layout).
+std::vector<raster::RectF> Panels(Screen screen, const ButtonSet& set, float w, float h) {
   std::vector<FracRect> f;
   if (screen == Screen::kCandidates || screen == Screen::kResults) {
     f.push_back(SketchTileRect());
@@ -92,7 +116,7 @@ std::vector<raster::RectF> Panels(Screen screen, float w, float h) {
       f.push_back(StripRemoveRect(i));
     }
   for (const ButtonPlace& b : kButtons)
-    if (b.screen == screen) f.push_back(b.rect);
+    if (b.screen == screen && set.Has(b)) f.push_back(set.Place(b));
   std::vector<raster::RectF> px;
   for (const FracRect& r : f) px.push_back({r.x0 * w, r.y0 * h, (r.x1 - r.x0) * w, (r.y1 - r.y0) * h});
   return px;
@@ -100,13 +124,14 @@ std::vector<raster::RectF> Panels(Screen screen, float w, float h) {
 
 // Every line inside its box by the font's own metrics, every box inside the canvas and inside
 // each panel it touches. Returns the lines, for the caller's checks of what is shown.
-std::vector<std::string> CheckScreen(const Flow& flow, int width, int height, const char* what) {
+std::vector<std::string> CheckScreen(const Flow& flow, int width, int height, const char* what,
+                                     const ScreenLook* look = nullptr) {
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 4);
   const raster::Canvas canvas{pixels.data(), width, height, width * 4};
   TextList list;
-  EXPECT_TRUE(RenderScreen(flow, canvas, &list, &Font()).ok());
-  const std::vector<raster::RectF> panels =
-      Panels(flow.screen(), static_cast<float>(width), static_cast<float>(height));
+  EXPECT_TRUE(RenderScreen(flow, canvas, &list, &Font(), look).ok());
+  const std::vector<raster::RectF> panels = Panels(flow.screen(), flow.buttons(),
+                                                   static_cast<float>(width), static_cast<float>(height));
   std::vector<std::string> lines;
   for (int i = 0; i < list.size(); ++i) {
     const TextItem& t = list[i];
@@ -265,6 +290,100 @@ TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
       EXPECT_NEAR(d, sketch, 2) << "tile " << i;
     }
   }
+}
+
+// Every screen x language x mode, with the shipped bundle's widest title and subtitle on every
+// motion: no line leaves its box, no box its panel (by the real font), at three canvas sizes.
+TEST(KioskLayout, EveryScreenInEveryLanguageAndModeStaysInside) {
+  KioskCore probe;
+  std::string error;
+  ASSERT_TRUE(probe.Load(Options("idle_timeout.evemu"), &error)) << error;
+  ASSERT_EQ(probe.languages.size(), 4u) << "the shipped catalogues";
+  ASSERT_TRUE(probe.language_problems.empty()) << probe.language_problems.front();
+  const std::string title = Widest(probe.bundle, &BundleMotion::title);
+  const std::string subtitle = Widest(probe.bundle, &BundleMotion::subtitle);
+  int screens = 0;
+  for (const Case& k : kCases) {
+    SCOPED_TRACE(k.session);
+    KioskOptions o = Options(k.session);
+    KioskCore core;
+    ASSERT_TRUE(core.Load(o, &error)) << error;
+    for (BundleMotion& m : core.bundle.motions) {
+      m.title = title;
+      m.subtitle = subtitle;
+    }
+    ReplayOutcome replay;
+    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    ASSERT_EQ(core.flow->screen(), k.screen);
+    for (int lang = 0; lang < 4; ++lang) {
+      for (const Mode& mode : kModes) {
+        const ScreenLook look = Apply(&core, lang, mode);
+        ASSERT_EQ(core.flow->language(), lang);
+        ASSERT_EQ(core.flow->buttons().left_handed, mode.left_handed);
+        const std::string what = std::string(ScreenName(k.screen)) + " " +
+                                 core.languages[static_cast<std::size_t>(lang)].code() + " " +
+                                 mode.name;
+        for (const auto& [w, h] :
+             {std::pair{1920, 1080}, std::pair{1280, 720}, std::pair{1024, 768}}) {
+          const std::vector<std::string> lines = CheckScreen(*core.flow, w, h, what.c_str(), &look);
+          if (k.motion_text) {
+            EXPECT_TRUE(Shows(lines, title)) << what;
+          }
+          // Shrunk or wrapped, never cut: every sentence is read whole.
+          for (const std::string& l : lines) EXPECT_EQ(l.find("\u2026"), std::string::npos) << l;
+          ++screens;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(screens, 8 * 4 * 5 * 3);
+}
+
+// The out-of-order screen in each language and mode, with a long staff reason.
+TEST(KioskLayout, OutOfOrderScreenInEveryLanguageAndModeStaysInside) {
+  KioskOptions o = Options("clean_to_playback.evemu");
+  o.bundle = std::string(SKETCHMO_SOURCE_DIR) + "/no/such/bundle/anywhere/at/all/" +
+             std::string(80, 'x') + ".sketchmo";
+  for (const std::string language : {"en", "de", "fr", "es"}) {
+    o.language = language;
+    KioskCore core;
+    std::string error;
+    ASSERT_TRUE(core.LoadOrShowOutOfOrder(o, &error)) << error;
+    ASSERT_EQ(core.flow->screen(), Screen::kOutOfOrder);
+    EXPECT_EQ(core.LanguageCode(), language) << "the visitor's language: the configured one";
+    for (const Mode& mode : kModes) {
+      ScreenLook look = core.look;
+      look.large_text = mode.large_text;
+      look.high_contrast = mode.high_contrast;
+      const std::vector<std::string> lines =
+          CheckScreen(*core.flow, 1920, 1080, (language + " " + mode.name).c_str(), &look);
+      const std::string staff = core.languages[core.flow->language()].Text(Msg::kForStaff);
+      EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+        return l.rfind(staff, 0) == 0;
+      })) << "the staff line, with its prefix in the visitor's language";
+    }
+  }
+}
+
+// Touch targets: every button of every screen (language buttons, both hands) at least 15 mm
+// on each side at the shipped configuration's DPI and canvas.
+TEST(KioskLayout, ButtonsKeepFifteenMillimetreTouchTargetsAtTheConfiguredDpi) {
+  std::ifstream conf(std::string(SKETCHMO_SOURCE_DIR) + "/assets/kiosk/kiosk.conf");
+  ASSERT_TRUE(conf);
+  double dpi = KioskOptions{}.display_dpi;
+  std::string line;
+  while (std::getline(conf, line))
+    if (line.rfind("display-dpi = ", 0) == 0) dpi = std::stod(line.substr(14));
+  EXPECT_EQ(dpi, KioskOptions{}.display_dpi) << "kiosk.conf and the default agree";
+  const KioskOptions defaults;
+  for (bool left : {false, true}) {
+    const ButtonSet set{left, kLanguageButtons};
+    const double mm = SmallestTouchTargetMm(defaults.width, defaults.height, dpi, set);
+    EXPECT_GE(mm, kMinTouchTargetMm) << "smallest button side " << mm << " mm";
+  }
+  // The check can fail: the same buttons on a small canvas at a dense display are too small.
+  EXPECT_LT(SmallestTouchTargetMm(1024, 768, 2 * dpi, ButtonSet{false, kLanguageButtons}),
+            kMinTouchTargetMm);
 }
 
 TEST(KioskLayout, OutOfOrderScreenStaysInside) {
