@@ -201,6 +201,51 @@ TEST(KioskHeadless, LanguageButtonsSwitchTheScreenText) {
   EXPECT_EQ(r.value->report["language"], "en");
 }
 
+// Broken catalogues never stop the kiosk: a German file of the wrong version is left out (the
+// visitor starts in English), a French one with a bad line keeps its other texts, and every
+// problem names its file and line.
+TEST(KioskHeadless, BrokenCataloguesFallBackToEnglish) {
+  const fs::path dir = fs::path(testing::TempDir()) / "kiosk_bad_messages";
+  fs::create_directories(dir);
+  fs::copy_file(kRoot + "/assets/kiosk/messages/en.txt", dir / "en.txt",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "de.txt") << "sketchmo-messages 9\nlanguage.name = Deutsch\n";
+  std::ofstream(dir / "fr.txt") << "# partial\nsketchmo-messages 1\nlanguage.name = Français\n"
+                                   "candidates.title = Est-ce l'une d'elles ?\nbutton.search Chercher\n";
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "eraser_undo.evemu";
+  o.messages_dir = dir.string();
+  o.language = "de";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  const std::string all = [&] {
+    std::string j;
+    for (const std::string& p : core.language_problems) j += p + "\n";
+    return j;
+  }();
+  EXPECT_NE(all.find("de.txt:1: the first line must be \"sketchmo-messages 1\""), std::string::npos)
+      << all;
+  EXPECT_NE(all.find("fr.txt:5: not \"key = text\""), std::string::npos) << all;
+  EXPECT_NE(all.find("fr.txt: "), std::string::npos) << "the missing keys: " << all;
+  EXPECT_NE(all.find("language de: not available"), std::string::npos) << all;
+  ASSERT_EQ(core.languages.size(), 2u) << "en and fr (de unusable, es missing: left out)";
+  EXPECT_EQ(core.LanguageCode(), "en");
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
+  EXPECT_TRUE(HasLine(ScreenLines(*core.flow, &core.look), "Is it one of these?"));
+  core.flow->Press(Button::kLanguage1, core.flow->now_us());  // French: given texts, else English
+  const std::vector<std::string> french = ScreenLines(*core.flow, &core.look);
+  EXPECT_TRUE(HasLine(french, "Est-ce l'une d'elles ?"));
+  EXPECT_TRUE(HasLine(french, "Keep drawing"));
+  // And the whole replay runs and reports as usual.
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->report["final_screen"], "candidates");
+  EXPECT_EQ(r.value->report["language"], "en");
+}
+
 // Deterministic: two runs give the same report, pixels included.
 TEST(KioskHeadless, Deterministic) {
   KioskOptions o = BaseOptions();
