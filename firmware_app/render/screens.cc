@@ -90,10 +90,14 @@ struct Ctx {
     if (const char* t = cat.FromEnglish(english)) return t;
     const std::size_t open = english.rfind(" (");
     if (open == std::string::npos) return english.c_str();
-    const char* tail = english.c_str() + open + 2;
+    // The count: the digits before the closing parenthesis.
+    std::size_t end = english.size();
+    if (end > 0 && english[end - 1] == ')') --end;
+    std::size_t first = end;
+    while (first > open && end - first < 15 && english[first - 1] >= '0' && english[first - 1] <= '9')
+      --first;
     char digits[16] = {};
-    for (std::size_t i = 0; i + 1 < sizeof digits && tail[i] >= '0' && tail[i] <= '9'; ++i)
-      digits[i] = tail[i];
+    english.copy(digits, end - first, first);
     char english_tail[64], tail_here[64];
     FormatMessage(EnglishText(Msg::kYouDrew), std::array{MsgArg{"count", digits}}, english_tail,
                   sizeof english_tail);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -15,6 +17,7 @@
 #include "core/retrieval/retrieval.h"
 #include "core/sketch/sketch.h"
 #include "firmware_app/messages/messages.h"
+#include "firmware_app/render/text_fit.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -72,6 +75,26 @@ TEST(KioskMessages, EveryShippedCatalogueHasExactlyTheEnglishKeysAndPlaceholders
     EXPECT_TRUE(c.Parse(ReadAll(kDir + "/" + code + ".txt"), code + ".txt", code, &problems));
     EXPECT_TRUE(problems.empty()) << problems.front();
     for (std::size_t i = 0; i < defs.size(); ++i) EXPECT_EQ(c.TextAt(i), raw.at(defs[i].key));
+  }
+}
+
+// The flow's longest put-together sentence (a stroke-count refusal and its count) fits one
+// screen text (TextItem::text), so no language loses its end.
+TEST(KioskMessages, TheLongestRefusalWithItsCountFitsAScreenText) {
+  for (const std::string& code : kShipped) {
+    Catalogue c;
+    std::vector<std::string> problems;
+    ASSERT_TRUE(c.Parse(ReadAll(kDir + "/" + code + ".txt"), code + ".txt", code, &problems));
+    char tail[64];
+    FormatMessage(c.Text(Msg::kYouDrew), std::array{MsgArg{"count", "16"}}, tail, sizeof tail);
+    std::size_t longest = 0;
+    for (std::size_t i = kOwnMessageCount; i < MessageDefs().size(); ++i)
+      longest = std::max(longest, std::strlen(c.TextAt(i)));
+    EXPECT_LE(std::strlen(c.FromEnglish(SketchStatusMessage(SketchStatus::kWrongStrokeCount))) +
+                  1 + std::strlen(tail),
+              sizeof(TextItem::text) - 1)
+        << code;
+    EXPECT_LE(longest, sizeof(TextItem::text) - 1) << code;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -244,6 +245,49 @@ TEST(KioskHeadless, BrokenCataloguesFallBackToEnglish) {
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.value->report["final_screen"], "candidates");
   EXPECT_EQ(r.value->report["language"], "en");
+}
+
+// A refusal put together by the flow ("... (you drew 8)") is shown in the visitor's language
+// whole; the report keeps it in English.
+TEST(KioskHeadless, AStrokeCountRefusalIsTranslatedWithItsCount) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "idle_timeout.evemu";
+  o.language = "es";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  Flow& flow = *core.flow;
+  std::int64_t t = 1'000'000;
+  flow.Tick(t);
+  for (int i = 0; i < 8; ++i) {  // eight parallel lines: more than a figure has
+    const float x = 400.0f + 120.0f * static_cast<float>(i);
+    flow.PointerDown({x, 300, 0.6f, t});
+    for (int k = 1; k <= 20; ++k) flow.PointerMove({x, 300.0f + 10.0f * k, 0.6f, t += 10'000});
+    flow.PointerUp({x, 500, 0.6f, t += 10'000});
+    flow.Tick(t += 300'000);
+  }
+  ASSERT_EQ(flow.stroke_count(), 8);
+  flow.Press(Button::kSearch, t += 300'000);
+  const std::string english = flow.message();
+  ASSERT_NE(english.find("(you drew 8)"), std::string::npos) << english;
+  const std::vector<std::string> lines = ScreenLines(flow, &core.look);
+  std::string all;
+  for (const std::string& l : lines) all += l + " ";
+  EXPECT_NE(all.find("Dibuja la figura con 3 a 7 trazos"), std::string::npos) << all;
+  EXPECT_NE(all.find("(has dibujado 8)"), std::string::npos) << all;
+  EXPECT_EQ(all.find("you drew"), std::string::npos) << all;
+  // Whole in every language: the count's words are on the screen, nothing cut.
+  for (int k = 0; k < static_cast<int>(core.languages.size()); ++k) {
+    flow.Press(static_cast<Button>(static_cast<int>(Button::kLanguage0) + k), t);
+    char tail[64];
+    FormatMessage(core.languages[static_cast<std::size_t>(k)].Text(Msg::kYouDrew),
+                  std::array{MsgArg{"count", "8"}}, tail, sizeof tail);
+    std::string shown;
+    for (const std::string& l : ScreenLines(flow, &core.look)) shown += l + " ";
+    EXPECT_NE(shown.find(tail), std::string::npos) << core.languages[static_cast<std::size_t>(k)].code() << ": " << shown;
+    EXPECT_EQ(shown.find("\u2026"), std::string::npos) << shown;
+  }
+  EXPECT_EQ(english, flow.message()) << "the flow keeps English";
 }
 
 // Deterministic: two runs give the same report, pixels included.
