@@ -24,7 +24,8 @@ using raster::Rgba;
 using raster::Vec2;
 
 // The colours of a screen: the standard ones, and a high-contrast set (black ground, white
-// text, no grey text, saturated accents) for visitors who see less well.
+// text, no grey text, saturated accents) for visitors who see less well: every text colour at
+// least 7:1 against its panel (WCAG's enhanced contrast; tests/kiosk/layout_test.cc).
 struct Palette {
   Rgba background, panel, sketch_panel, button, button_pressed, text, dim, ink, overlay,
       warning, accent;
@@ -43,8 +44,8 @@ constexpr Palette kStandard{
     {255, 200, 60, 255},  // accent
 };
 constexpr Palette kHighContrast{
-    {0, 0, 0, 255},       {16, 16, 16, 255},    {0, 40, 28, 255},  {0, 56, 150, 255},
-    {0, 110, 230, 255},   {255, 255, 255, 255}, {235, 235, 235, 255}, {255, 255, 255, 255},
+    {0, 0, 0, 255},       {16, 16, 16, 255},    {0, 40, 28, 255},  {0, 40, 110, 255},
+    {0, 70, 190, 255},   {255, 255, 255, 255}, {235, 235, 235, 255}, {255, 255, 255, 255},
     {0, 255, 120, 230},   {170, 0, 0, 245},     {255, 235, 0, 255},
 };
 

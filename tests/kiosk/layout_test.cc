@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -384,6 +385,73 @@ TEST(KioskLayout, ButtonsKeepFifteenMillimetreTouchTargetsAtTheConfiguredDpi) {
   // The check can fail: the same buttons on a small canvas at a dense display are too small.
   EXPECT_LT(SmallestTouchTargetMm(1024, 768, 2 * dpi, ButtonSet{false, kLanguageButtons}),
             kMinTouchTargetMm);
+}
+
+// WCAG relative luminance and contrast ratio.
+double Luminance(const std::uint8_t* rgb) {
+  double l = 0;
+  const double weight[3] = {0.2126, 0.7152, 0.0722};
+  for (int i = 0; i < 3; ++i) {
+    const double c = rgb[i] / 255.0;
+    l += weight[i] * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+  }
+  return l;
+}
+double Contrast(double a, double b) { return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05); }
+
+// The lowest contrast of any text line against the pixels of its panel (the canvas at its box's
+// top-left corner, drawn before the text), and the sizes of the lines.
+struct TextStats {
+  double lowest_contrast = 1e9;
+  float largest_px = 0, smallest_px = 1e9;
+  int lines = 0;
+};
+TextStats Stats(const Flow& flow, const ScreenLook& look) {
+  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  TextList list;
+  EXPECT_TRUE(RenderScreen(flow, canvas, &list, &Font(), &look).ok());
+  TextStats st;
+  for (int i = 0; i < list.size(); ++i) {
+    const TextItem& t = list[i];
+    const int x = std::clamp(static_cast<int>(t.box.x) + 1, 0, 1919);
+    const int y = std::clamp(static_cast<int>(t.box.y) + 1, 0, 1079);
+    const std::uint8_t colour[3] = {t.colour.r, t.colour.g, t.colour.b};
+    st.lowest_contrast = std::min(
+        st.lowest_contrast,
+        Contrast(Luminance(colour), Luminance(canvas.pixels + y * canvas.stride_bytes + 4 * x)));
+    st.largest_px = std::max(st.largest_px, t.size_px);
+    st.smallest_px = std::min(st.smallest_px, t.size_px);
+    ++st.lines;
+  }
+  return st;
+}
+
+// High contrast: every line at least 7:1 against its panel (WCAG's enhanced level) on every
+// screen and language; the standard colours do not reach it, so the check can fail. Large
+// text: every screen's largest line larger, and no line smaller than the standard mode's
+// smallest.
+TEST(KioskLayout, HighContrastReachesSevenToOneAndLargeTextIsLarger) {
+  double standard_lowest = 1e9;
+  for (const Case& k : kCases) {
+    SCOPED_TRACE(k.session);
+    KioskOptions o = Options(k.session);
+    KioskCore core;
+    std::string error;
+    ASSERT_TRUE(core.Load(o, &error)) << error;
+    ReplayOutcome replay;
+    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    for (int lang = 0; lang < 4; ++lang) {
+      const TextStats standard = Stats(*core.flow, Apply(&core, lang, kModes[0]));
+      const TextStats large = Stats(*core.flow, Apply(&core, lang, kModes[1]));
+      const TextStats contrast = Stats(*core.flow, Apply(&core, lang, kModes[2]));
+      standard_lowest = std::min(standard_lowest, standard.lowest_contrast);
+      EXPECT_GE(contrast.lowest_contrast, 7.0) << core.LanguageCode();
+      EXPECT_GT(large.largest_px, standard.largest_px) << core.LanguageCode();
+      EXPECT_GE(large.smallest_px, standard.smallest_px) << core.LanguageCode();
+    }
+  }
+  EXPECT_LT(standard_lowest, 7.0) << "the standard colours are not already high-contrast";
 }
 
 TEST(KioskLayout, OutOfOrderScreenStaysInside) {
