@@ -5,6 +5,8 @@
 // SKETCHMO_UPDATE_EXPECTATIONS=1 rewrites the observed fields of the .expect.json files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +15,7 @@
 
 #include "firmware_app/app/headless.h"
 #include "firmware_app/app/image.h"
+#include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/sdl/ttf_text.h"
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
@@ -44,6 +47,7 @@ KioskOptions BaseOptions() {
   o.bundle = KIOSK_TEST_BUNDLE;
   o.headless = true;
   o.quiet = true;
+  o.messages_dir = kRoot + "/assets/kiosk/messages";  // the shipped catalogues
   return o;
 }
 
@@ -97,6 +101,9 @@ TEST_P(KioskSession, MatchesItsExpectations) {
   if (e.contains("ignored_taps")) {
     EXPECT_EQ(rep["ignored_taps"], e["ignored_taps"]);
   }
+  if (e.contains("language")) {
+    EXPECT_EQ(rep["language"], e["language"]);
+  }
   if (e.contains("sequence_size")) {
     EXPECT_EQ(rep["sequence"].size(), e["sequence_size"].get<std::size_t>());
   }
@@ -145,6 +152,143 @@ TEST_P(KioskSession, MatchesItsExpectations) {
 
 INSTANTIATE_TEST_SUITE_P(All, KioskSession, ::testing::ValuesIn(SessionNames()),
                          [](const auto& info) { return info.param; });
+
+std::vector<std::string> ScreenLines(const Flow& flow, const ScreenLook* look) {
+  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  TextList list;
+  EXPECT_TRUE(RenderScreen(flow, canvas, &list, Text(), look).ok());
+  std::vector<std::string> lines;
+  for (int i = 0; i < list.size(); ++i) lines.emplace_back(list[i].text.data());
+  return lines;
+}
+
+bool HasLine(const std::vector<std::string>& lines, const std::string& start) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.rfind(start, 0) == 0; });
+}
+
+// The generated session taps Deutsch, then Español on the attract screen, then draws and
+// searches: the candidates screen is in Spanish, its buttons too; the same flow drawn with
+// English only is in English.
+TEST(KioskHeadless, LanguageButtonsSwitchTheScreenText) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "language_switch.evemu";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_EQ(core.languages.size(), 4u);
+  EXPECT_EQ(core.flow->language(), 0);
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
+  EXPECT_EQ(core.LanguageCode(), "es");
+  const std::vector<std::string> spanish = ScreenLines(*core.flow, &core.look);
+  EXPECT_TRUE(HasLine(spanish, "¿Es una de estas?"));
+  EXPECT_TRUE(HasLine(spanish, "Seguir dibujando"));
+  EXPECT_TRUE(HasLine(spanish, "Movimiento CMU "));
+  EXPECT_FALSE(HasLine(spanish, "Is it one of these?"));
+  ScreenLook english_only = core.look;
+  english_only.languages = english_only.languages.first(1);
+  const std::vector<std::string> english = ScreenLines(*core.flow, &english_only);
+  EXPECT_TRUE(HasLine(english, "Is it one of these?"));
+  EXPECT_TRUE(HasLine(english, "Keep drawing"));
+  EXPECT_FALSE(HasLine(english, "¿Es una de estas?"));
+  // Without the language taps (the same session with English alone offered) the first tap
+  // starts a drawing instead: the buttons were what switched.
+  o.languages = {"en"};
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->report["language"], "en");
+}
+
+// Broken catalogues never stop the kiosk: a German file of the wrong version is left out (the
+// visitor starts in English), a French one with a bad line keeps its other texts, and every
+// problem names its file and line.
+TEST(KioskHeadless, BrokenCataloguesFallBackToEnglish) {
+  const fs::path dir = fs::path(testing::TempDir()) / "kiosk_bad_messages";
+  fs::create_directories(dir);
+  fs::copy_file(kRoot + "/assets/kiosk/messages/en.txt", dir / "en.txt",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "de.txt") << "sketchmo-messages 9\nlanguage.name = Deutsch\n";
+  std::ofstream(dir / "fr.txt") << "# partial\nsketchmo-messages 1\nlanguage.name = Français\n"
+                                   "candidates.title = Est-ce l'une d'elles ?\nbutton.search Chercher\n";
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "eraser_undo.evemu";
+  o.messages_dir = dir.string();
+  o.language = "de";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  const std::string all = [&] {
+    std::string j;
+    for (const std::string& p : core.language_problems) j += p + "\n";
+    return j;
+  }();
+  EXPECT_NE(all.find("de.txt:1: the first line must be \"sketchmo-messages 1\""), std::string::npos)
+      << all;
+  EXPECT_NE(all.find("fr.txt:5: not \"key = text\""), std::string::npos) << all;
+  EXPECT_NE(all.find("fr.txt: "), std::string::npos) << "the missing keys: " << all;
+  EXPECT_NE(all.find("language de: not available"), std::string::npos) << all;
+  ASSERT_EQ(core.languages.size(), 2u) << "en and fr (de unusable, es missing: left out)";
+  EXPECT_EQ(core.LanguageCode(), "en");
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
+  EXPECT_TRUE(HasLine(ScreenLines(*core.flow, &core.look), "Is it one of these?"));
+  core.flow->Press(Button::kLanguage1, core.flow->now_us());  // French: given texts, else English
+  const std::vector<std::string> french = ScreenLines(*core.flow, &core.look);
+  EXPECT_TRUE(HasLine(french, "Est-ce l'une d'elles ?"));
+  EXPECT_TRUE(HasLine(french, "Keep drawing"));
+  // And the whole replay runs and reports as usual.
+  const Result<HeadlessRun> r = RunHeadless(o, Text());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.value->report["final_screen"], "candidates");
+  EXPECT_EQ(r.value->report["language"], "en");
+}
+
+// A refusal put together by the flow ("... (you drew 8)") is shown in the visitor's language
+// whole; the report keeps it in English.
+TEST(KioskHeadless, AStrokeCountRefusalIsTranslatedWithItsCount) {
+  KioskOptions o = BaseOptions();
+  o.replay = kSessions + "idle_timeout.evemu";
+  o.language = "es";
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  Flow& flow = *core.flow;
+  std::int64_t t = 1'000'000;
+  flow.Tick(t);
+  for (int i = 0; i < 8; ++i) {  // eight parallel lines: more than a figure has
+    const float x = 400.0f + 120.0f * static_cast<float>(i);
+    flow.PointerDown({x, 300, 0.6f, t});
+    for (int k = 1; k <= 20; ++k) flow.PointerMove({x, 300.0f + 10.0f * k, 0.6f, t += 10'000});
+    flow.PointerUp({x, 500, 0.6f, t += 10'000});
+    flow.Tick(t += 300'000);
+  }
+  ASSERT_EQ(flow.stroke_count(), 8);
+  flow.Press(Button::kSearch, t += 300'000);
+  const std::string english = flow.message();
+  ASSERT_NE(english.find("(you drew 8)"), std::string::npos) << english;
+  const std::vector<std::string> lines = ScreenLines(flow, &core.look);
+  std::string all;
+  for (const std::string& l : lines) all += l + " ";
+  EXPECT_NE(all.find("Dibuja la figura con 3 a 7 trazos"), std::string::npos) << all;
+  EXPECT_NE(all.find("(has dibujado 8)"), std::string::npos) << all;
+  EXPECT_EQ(all.find("you drew"), std::string::npos) << all;
+  // Whole in every language: the count's words are on the screen, nothing cut.
+  for (int k = 0; k < static_cast<int>(core.languages.size()); ++k) {
+    flow.Press(static_cast<Button>(static_cast<int>(Button::kLanguage0) + k), t);
+    char tail[64];
+    FormatMessage(core.languages[static_cast<std::size_t>(k)].Text(Msg::kYouDrew),
+                  std::array{MsgArg{"count", "8"}}, tail, sizeof tail);
+    std::string shown;
+    for (const std::string& l : ScreenLines(flow, &core.look)) shown += l + " ";
+    EXPECT_NE(shown.find(tail), std::string::npos) << core.languages[static_cast<std::size_t>(k)].code() << ": " << shown;
+    EXPECT_EQ(shown.find("\u2026"), std::string::npos) << shown;
+  }
+  EXPECT_EQ(english, flow.message()) << "the flow keeps English";
+}
 
 // Deterministic: two runs give the same report, pixels included.
 TEST(KioskHeadless, Deterministic) {
