@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({0, 90, 180, 270}));
   app.add_option("--idle-timeout", o.idle_timeout_s, "seconds without input before attract")
       ->check(CLI::Range(1.0, 86400.0));
+  app.add_flag("--trail", o.trail, "playback: draw the trails of the hands and feet");
   app.add_option("--width", o.width, "canvas width (headless frame; windowed mode)")
       ->check(CLI::Range(64, 8192));
   app.add_option("--height", o.height, "canvas height")->check(CLI::Range(64, 8192));

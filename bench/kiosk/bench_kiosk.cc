@@ -58,8 +58,12 @@ double StatusMb(const char* key) {
   return 0;
 }
 
-void FrameBench(benchmark::State& state, const char* session, bool text) {
+// refade: every 15th frame (0.25 s) goes back to the results and opens the first one again,
+// so that every frame is one of playback fading in (the screen transition's cost).
+void FrameBench(benchmark::State& state, const char* session, bool text, bool trail = false,
+                bool refade = false) {
   KioskOptions o = Options(session);
+  o.trail = trail;
   KioskCore core;
   std::string error;
   if (!core.Load(o, &error)) {
@@ -86,6 +90,10 @@ void FrameBench(benchmark::State& state, const char* session, bool text) {
     for (int i = 0; i < kFrames; ++i) {
       t += 16'667;
       flow.Tick(t);
+      if (refade && i % 15 == 0) {
+        flow.Press(Button::kBackToResults, t);
+        flow.OpenResult(0, t);
+      }
       const auto a = Clock::now();
       RenderFrame(flow, text ? &ttf : nullptr, &list, &frame);
       benchmark::DoNotOptimize(frame.data());
@@ -107,6 +115,15 @@ void BM_CandidatesScreenOnly(benchmark::State& s) { FrameBench(s, "eraser_undo.e
 void BM_Results(benchmark::State& s) { FrameBench(s, "sequence_of_three.evemu", true); }
 void BM_Playback(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", true); }
 void BM_PlaybackScreenOnly(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", false); }
+// Playback with the trails on as well (the floor and the ghosts are always drawn; the 10 s
+// pass the matched posture, so some frames hold a ghost).
+void BM_PlaybackTrail(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", true, true); }
+void BM_PlaybackTrailScreenOnly(benchmark::State& s) {
+  FrameBench(s, "clean_to_playback.evemu", false, true);
+}
+void BM_PlaybackFadingIn(benchmark::State& s) {
+  FrameBench(s, "clean_to_playback.evemu", true, true, true);
+}
 void BM_Attract(benchmark::State& s) { FrameBench(s, "idle_timeout.evemu", true); }
 
 // Load the bundle, build the index, start the flow, open the font, render the first frame:
@@ -193,6 +210,9 @@ BENCHMARK(BM_CandidatesScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Results)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Playback)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlaybackScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackTrail)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackTrailScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackFadingIn)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Attract)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

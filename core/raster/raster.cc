@@ -115,8 +115,15 @@ constexpr int kMinChunk = 32;
 
 // Walks `box` in tiles; every shape of `source` that overlaps a tile is rasterised into it, then
 // the tile is blended into the canvas. Source: Count(), Bounds(i) -> Box, Rasterise(i, tile*).
-template <class Source>
-void FillTiles(const Canvas& canvas, const RectI& box, const Source& source, Rgba colour) {
+// No change to the coverage before it is blended.
+struct NoShade {
+  void operator()(int, int, std::uint8_t*, int) const {}
+};
+
+// `shade(x, y, cov, n)` may scale the coverage of pixels [x, x + n) of row y before the blend.
+template <class Source, class Shade = NoShade>
+void FillTiles(const Canvas& canvas, const RectI& box, const Source& source, Rgba colour,
+               const Shade& shade = Shade{}) {
   const int n = source.Count();
   const int chunk = std::max(kMinChunk, n / kMaxChunks + 1);
   const int chunks = n / chunk + (n % chunk != 0);  // <= kMaxChunks
@@ -143,6 +150,7 @@ void FillTiles(const Canvas& canvas, const RectI& box, const Source& source, Rgb
         if (tile.lo[r] >= tile.hi[r]) continue;
         std::uint8_t* cov = tile.cov + r * kTile + tile.lo[r];
         const int len = tile.hi[r] - tile.lo[r];
+        shade(tile.x0 + tile.lo[r], tile.y0 + r, cov, len);
         BlendSpan(PixelAt(canvas, tile.x0 + tile.lo[r], tile.y0 + r), cov, len, colour);
         std::memset(cov, 0, static_cast<std::size_t>(len));
       }
@@ -364,9 +372,10 @@ class CapsuleSource {
   Get get_;
 };
 
-// Validates every capsule, then fills their union.
-template <class Get>
-RasterResult FillCapsuleSet(const Canvas& canvas, int count, Get get, Rgba colour) {
+// Validates every capsule, then fills their union (its coverage scaled by `shade`).
+template <class Get, class Shade = NoShade>
+RasterResult FillCapsuleSet(const Canvas& canvas, int count, Get get, Rgba colour,
+                            const Shade& shade = Shade{}) {
   if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
   Box all;
   for (int i = 0; i < count; ++i) {
@@ -376,9 +385,67 @@ RasterResult FillCapsuleSet(const Canvas& canvas, int count, Get get, Rgba colou
   }
   RectI box;
   if (count == 0 || !PixelBox(canvas, all, &box)) return {};
-  FillTiles(canvas, box, CapsuleSource<Get>(canvas, count, get), colour);
+  FillTiles(canvas, box, CapsuleSource<Get>(canvas, count, get), colour, shade);
   return {};
 }
+
+// ---------------------------------------------------------------------------------------------
+// Ellipses and falloffs: q is the pixel centre's distance from the centre in units of the radii
+// (1 on the rim).
+
+inline float EllipseQ(float dx, float dy, float inv_rx, float inv_ry) {
+  const float u = dx * inv_rx, v = dy * inv_ry;
+  return std::sqrt(u * u + v * v);
+}
+
+// The x-range of pixel centres strictly inside the ellipse on the row y = yc; false when none.
+bool EllipseSpan(float cx, float cy, float rx, float ry, float yc, float* lo, float* hi) {
+  const float v = (yc - cy) / ry;
+  const float s = 1.0f - v * v;
+  if (s <= 0.0f) return false;
+  const float w = rx * std::sqrt(s);
+  *lo = cx - w;
+  *hi = cx + w;
+  return true;
+}
+
+struct EllipseSource {
+  float cx, cy, rx, ry, soft;
+  int Count() const { return 1; }
+  Box Bounds(int) const { return {cx - rx - 1.0f, cy - ry - 1.0f, cx + rx + 1.0f, cy + ry + 1.0f}; }
+  void Rasterise(int, Tile* tile) const {
+    const float inv_rx = 1.0f / rx, inv_ry = 1.0f / ry, inv_soft = 1.0f / soft;
+    const int ys = std::max(tile->y0, FirstCentreAtOrAfter(cy - ry, tile->y0 - 1, tile->y1 + 1));
+    const int ye = std::min(tile->y1, PastLastCentreAtOrBefore(cy + ry, tile->y0 - 1, tile->y1 + 1));
+    for (int y = ys; y < ye; ++y) {
+      const float yc = static_cast<float>(y) + 0.5f;
+      float lo, hi;
+      if (!EllipseSpan(cx, cy, rx, ry, yc, &lo, &hi)) continue;
+      const int xs = std::max(tile->x0, FirstCentreAtOrAfter(lo, tile->x0 - 1, tile->x1 + 1));
+      const int xe = std::min(tile->x1, PastLastCentreAtOrBefore(hi, tile->x0 - 1, tile->x1 + 1));
+      if (xs >= xe) continue;
+      std::uint8_t* row = tile->At(xs, y);
+      for (int x = xs; x < xe; ++x) {
+        const float q = EllipseQ(static_cast<float>(x) + 0.5f - cx, yc - cy, inv_rx, inv_ry);
+        row[x - xs] = std::max(row[x - xs], ToCoverage((1.0f - q) * inv_soft));
+      }
+      tile->Touch(y, xs, xe);
+    }
+  }
+};
+
+// Scales coverage by clamp(1 - q, 0, 1) for a Falloff.
+struct FalloffShade {
+  float cx, cy, inv_rx, inv_ry;
+  void operator()(int x0, int y, std::uint8_t* cov, int n) const {
+    const float dy = static_cast<float>(y) + 0.5f - cy;
+    for (int i = 0; i < n; ++i) {
+      const float q = EllipseQ(static_cast<float>(x0 + i) + 0.5f - cx, dy, inv_rx, inv_ry);
+      const float f = std::clamp(1.0f - q, 0.0f, 1.0f);
+      cov[i] = static_cast<std::uint8_t>(static_cast<float>(cov[i]) * f + 0.5f);
+    }
+  }
+};
 
 // ---------------------------------------------------------------------------------------------
 // Rings.
@@ -535,6 +602,104 @@ RasterResult DrawRing(const Canvas& canvas, Vec2 centre, float radius, float thi
   if (!PixelBox(canvas, ring.Bounds(0), &box)) return {};
   FillTiles(canvas, box, ring, colour);
   return {};
+}
+
+RasterResult Veil(const Canvas& canvas, Rgba colour) {
+  if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
+  if (colour.a == 0) return {};
+  // Over an opaque pixel the alpha stays 255, which is also what src.A = 255 gives; so every
+  // byte of a run of opaque pixels is Div255(add + byte * inv) with add repeating every 4
+  // bytes. Everything fits 16 bits (add + byte * inv <= 255 * 255), so the block loop below
+  // vectorises eight bytes at a time.
+  const std::uint16_t a = colour.a, inv = static_cast<std::uint16_t>(255 - a);
+  constexpr int kBlock = 64;  // bytes: 16 pixels
+  std::uint16_t add[kBlock];
+  for (int i = 0; i < kBlock; i += 4) {
+    add[i] = static_cast<std::uint16_t>(colour.r * a);
+    add[i + 1] = static_cast<std::uint16_t>(colour.g * a);
+    add[i + 2] = static_cast<std::uint16_t>(colour.b * a);
+    add[i + 3] = static_cast<std::uint16_t>(255 * a);
+  }
+  constexpr int kChunk = 256;  // pixels whose alpha is checked at once
+  std::uint8_t full[kChunk];
+  std::memset(full, 255, sizeof full);
+  for (int y = 0; y < canvas.height; ++y) {
+    std::uint8_t* row = PixelAt(canvas, 0, y);
+    for (int x0 = 0; x0 < canvas.width; x0 += kChunk) {
+      const int n = std::min(kChunk, canvas.width - x0);
+      std::uint8_t* px = row + 4 * x0;
+      unsigned alpha_and = 255;
+      for (int i = 0; i < n; ++i) alpha_and &= px[4 * i + 3];
+      if (alpha_and != 255) {
+        BlendSpan(px, full, n, colour);
+        continue;
+      }
+      const int bytes = 4 * n;
+      int i = 0;
+      for (; i + kBlock <= bytes; i += kBlock) {
+        std::uint8_t* b = px + i;
+        for (int j = 0; j < kBlock; ++j) {
+          std::uint16_t v = static_cast<std::uint16_t>(add[j] + b[j] * inv + 128);
+          b[j] = static_cast<std::uint8_t>((v + (v >> 8)) >> 8);
+        }
+      }
+      for (; i < bytes; ++i) {
+        std::uint16_t v = static_cast<std::uint16_t>(add[i % kBlock] + px[i] * inv + 128);
+        px[i] = static_cast<std::uint8_t>((v + (v >> 8)) >> 8);
+      }
+    }
+  }
+  return {};
+}
+
+RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry,
+                             float softness, Rgba colour) {
+  if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
+  if (!Finite(centre.x) || !Finite(centre.y)) return {RasterStatus::kNonFiniteInput, 0};
+  if (!Finite(rx) || !Finite(ry) || std::fabs(rx) > kMaxShapeSize ||
+      std::fabs(ry) > kMaxShapeSize || !(softness >= 0.0f && softness <= 1.0f)) {
+    return {RasterStatus::kBadSize, 0};
+  }
+  if (!(rx > 0.0f) || !(ry > 0.0f)) return {};
+  const float soft = std::max(softness, 1.0f / std::min(rx, ry));
+  const EllipseSource ellipse{centre.x, centre.y, rx, ry, soft};
+  RectI box;
+  if (!PixelBox(canvas, ellipse.Bounds(0), &box)) return {};
+  FillTiles(canvas, box, ellipse, colour);
+  return {};
+}
+
+RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes,
+                               Rgba colour, const Falloff& falloff) {
+  if (shapes.size() > std::size_t{kMaxShapes}) return {RasterStatus::kBadSize, -1};
+  if (!Finite(falloff.centre.x) || !Finite(falloff.centre.y)) {
+    return {RasterStatus::kNonFiniteInput, -1};
+  }
+  if (!Finite(falloff.rx) || !Finite(falloff.ry) || std::fabs(falloff.rx) > kMaxShapeSize ||
+      std::fabs(falloff.ry) > kMaxShapeSize) {
+    return {RasterStatus::kBadSize, -1};
+  }
+  if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
+  if (!(falloff.rx > 0.0f) || !(falloff.ry > 0.0f)) return {};
+  // Only the ellipse's box can be touched: crop to it, and shift the shapes with the view.
+  const Box fall{falloff.centre.x - falloff.rx, falloff.centre.y - falloff.ry,
+                 falloff.centre.x + falloff.rx, falloff.centre.y + falloff.ry};
+  RectI box;
+  if (!PixelBox(canvas, fall, &box)) return {};
+  const Canvas view = Crop(canvas, box);
+  const float ox = static_cast<float>(box.x), oy = static_cast<float>(box.y);
+  const Capsule* data = shapes.data();
+  const FalloffShade shade{falloff.centre.x - ox, falloff.centre.y - oy, 1.0f / falloff.rx,
+                           1.0f / falloff.ry};
+  return FillCapsuleSet(
+      view, static_cast<int>(shapes.size()),
+      [data, ox, oy](int i) {
+        Capsule s = data[i];
+        s.a = {s.a.x - ox, s.a.y - oy};
+        s.b = {s.b.x - ox, s.b.y - oy};
+        return s;
+      },
+      colour, shade);
 }
 
 RasterResult DrawPolyline(const Canvas& canvas, std::span<const StrokePoint> points, Rgba colour) {

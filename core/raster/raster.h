@@ -116,4 +116,30 @@ RasterResult DrawPolyline(const Canvas& canvas, std::span<const StrokePoint> poi
 RasterResult DrawPolyline(const Canvas& canvas, std::span<const Vec2> points, float width,
                           Rgba colour);
 
+// Every pixel of the canvas blended with `colour` at its alpha, as FillRect over the whole
+// canvas would, but without per-pixel coverage: a uniform veil (a screen fading in). Pixels
+// that are opaque take a fast path.
+RasterResult Veil(const Canvas& canvas, Rgba colour);
+
+// An axis-aligned ellipse with a soft edge (a shadow on the floor): coverage is
+// clamp((1 - q) / soft, 0, 1) with q = |((x - cx) / rx, (y - cy) / ry)| at the pixel centre and
+// soft = max(softness, 1 / min(rx, ry)), so softness 0 still has a one-pixel AA edge and
+// softness 1 fades linearly from the centre to the rim. rx or ry <= 0 draws nothing; softness
+// outside [0, 1] is kBadSize.
+RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry,
+                             float softness, Rgba colour);
+
+// A falloff that scales coverage by clamp(1 - q, 0, 1), q as above for the ellipse (centre,
+// rx, ry): 1 at the centre, 0 on the rim and beyond.
+struct Falloff {
+  Vec2 centre;
+  float rx = 0, ry = 0;
+};
+
+// The union of `shapes` (as FillCapsules), each pixel's coverage scaled by `falloff` before
+// the one blend: lines that fade out towards the rim with no seam where they cross (the floor
+// grid). Pixels on or outside the rim are not touched. rx or ry <= 0 draws nothing.
+RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes,
+                               Rgba colour, const Falloff& falloff);
+
 }  // namespace sketchmo::raster

@@ -149,15 +149,16 @@ RasterResult ProjectOrbit(const Pose3D& pose, const OrbitCamera& camera, Posture
       return {RasterStatus::kNonFiniteInput, j};
     }
   }
+  for (int j = 0; j < kJointCount; ++j) (*out)[j] = ProjectOrbitPoint(pose[j], pose[kPelvis], camera);
+  return {};
+}
+
+Point2 ProjectOrbitPoint(const Point3& p, const Point3& origin, const OrbitCamera& camera) {
   const double sa = std::sin(camera.azimuth), ca = std::cos(camera.azimuth);
   const double se = std::sin(camera.elevation), ce = std::cos(camera.elevation);
   // right = (ca, 0, -sa); up = d x right = (-se sa, ce, -se ca).
-  const Point3 o = pose[kPelvis];
-  for (int j = 0; j < kJointCount; ++j) {
-    const double x = pose[j].x - o.x, y = pose[j].y - o.y, z = pose[j].z - o.z;
-    (*out)[j] = {ca * x - sa * z, -se * sa * x + ce * y - se * ca * z};
-  }
-  return {};
+  const double x = p.x - origin.x, y = p.y - origin.y, z = p.z - origin.z;
+  return {ca * x - sa * z, -se * sa * x + ce * y - se * ca * z};
 }
 
 }  // namespace sketchmo::raster

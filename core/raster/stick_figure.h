@@ -71,4 +71,8 @@ struct OrbitCamera {
 // kNonFiniteInput (index = joint, or -1 for the camera) leaves `out` untouched.
 RasterResult ProjectOrbit(const Pose3D& pose, const OrbitCamera& camera, Posture2D* out);
 
+// The same projection for one point: screen coordinates of `p` around `origin`, y up. Not
+// checked for NaN (validate first).
+Point2 ProjectOrbitPoint(const Point3& p, const Point3& origin, const OrbitCamera& camera);
+
 }  // namespace sketchmo::raster

@@ -32,6 +32,7 @@ bool KioskCore::Load(const KioskOptions& options, std::string* error) {
   config.width = options.width;
   config.height = options.height;
   config.idle_timeout_us = static_cast<std::int64_t>(std::llround(options.idle_timeout_s * 1e6));
+  config.trail = options.trail;
   return flow->Init(config, &bundle, retriever.get(), error);
 }
 

@@ -58,6 +58,9 @@ struct FlowConfig {
   // After a screen change, contacts on buttons and tiles are ignored this long.
   std::int64_t tap_grace_us = 500'000;
   SketchParams sketch{};
+  // Playback draws the trails of the hands and feet (the kiosk's --trail). The flow only
+  // carries it to the renderer.
+  bool trail = false;
   bool Validate() const {
     return width >= 64 && height >= 64 && idle_timeout_us > 0 && sketch.Validate();
   }

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/projection/projection.h"
+#include "core/raster/scene.h"
 #include "core/raster/stick_figure.h"
 
 namespace sketchmo::kiosk {
@@ -486,14 +487,194 @@ void Results(Ctx& c) {
   }
 }
 
+// Playback's scene: matched postures within this many seconds of the playhead show as ghosts
+// (fading with the distance), and the trails reach this far back.
+constexpr double kGhostWindowS = 0.75;
+constexpr double kTrailS = 0.5;
+constexpr int kTrailJoints[] = {kLHand, kRHand, kLFoot, kRFoot};
+
+// The floor's height: the lowest any joint gets in the motion (every 10th frame).
+double FloorHeight(const Bundle& bundle, const BundleMotion& m) {
+  double lowest = 0;
+  bool first = true;
+  for (int f = 0; f < m.playback_frames; f += 10) {
+    for (const Point3& p : bundle.PlaybackFrame(m, f)) {
+      if (!std::isfinite(p.y)) continue;
+      lowest = first ? p.y : std::min(lowest, p.y);
+      first = false;
+    }
+  }
+  return lowest;
+}
+
+// `pose` seen around `origin` (the pelvis of the frame shown), so a ghost stands where the
+// figure stood at its moment, not on top of the figure.
+bool ProjectAround(const Pose3D& pose, const Point3& origin, const raster::OrbitCamera& camera,
+                   Posture2D* out) {
+  for (int j = 0; j < kJointCount; ++j) {
+    const Point3& p = pose[static_cast<std::size_t>(j)];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+    (*out)[static_cast<std::size_t>(j)] = raster::ProjectOrbitPoint(p, origin, camera);
+  }
+  return true;
+}
+
+raster::Rgba WithAlpha(raster::Rgba c, double share) {
+  c.a = static_cast<std::uint8_t>(std::lround(std::clamp(share, 0.0, 1.0) * c.a));
+  return c;
+}
+
+// What the scene functions draw into and what they read.
+struct Scene {
+  const Canvas& canvas;
+  const Bundle& bundle;
+  const PlaybackState& playback;
+  const BundleMotion& motion;
+  raster::FigureFit fit;
+  raster::OrbitCamera camera;
+  RectI clip;  // the figure's area
+  Pose3D now;  // the frame shown
+  RasterResult first_error{};
+  void Note(RasterResult r) {
+    if (!r.ok() && first_error.ok()) first_error = r;
+  }
+};
+
+// The key postures of the sequence matched in the playing motion, as ghost figures while the
+// playhead is near them.
+void DrawGhosts(Scene& s, float line_width) {
+  const BundleMotion& m = s.motion;
+  const PlaybackState& p = s.playback;
+  for (int k = 0; k < p.keypose_count; ++k) {
+    const double share = GhostShare(s.bundle, p, k);
+    if (share <= 0) continue;
+    const int kp = p.keyposes[static_cast<std::size_t>(k)];
+    Posture2D ghost;
+    const double at = s.bundle.keyposes[static_cast<std::size_t>(kp)].time_s;
+    if (!ProjectAround(s.bundle.PlaybackFrame(m, FrameAt(m, at)), s.now[kPelvis], s.camera, &ghost))
+      continue;
+    raster::StickFigureStyle style = FigureStyle(line_width);
+    style.body = WithAlpha(kAccent, share);
+    style.left = WithAlpha(style.left, share);
+    style.right = WithAlpha(style.right, share);
+    s.Note(raster::DrawStickFigure(s.canvas, ghost, s.fit, s.clip, style));
+  }
+}
+
+// Where the hands and feet were over the last kTrailS seconds, thinning into the past.
+void DrawTrails(Scene& s, int frame, float width) {
+  const BundleMotion& m = s.motion;
+  const int back = std::clamp(static_cast<int>(kTrailS * m.playback_fps), 1,
+                              raster::kMaxTrailPoints - 1);
+  const int first = std::max(0, frame - back);
+  const int n = frame - first + 1;
+  if (n < 2) return;
+  std::array<std::array<Point3, raster::kMaxTrailPoints>, std::size(kTrailJoints)> paths;
+  for (int f = first; f <= frame; ++f) {
+    const Pose3D pose = s.bundle.PlaybackFrame(m, f);
+    for (std::size_t t = 0; t < std::size(kTrailJoints); ++t)
+      paths[t][static_cast<std::size_t>(f - first)] = pose[static_cast<std::size_t>(kTrailJoints[t])];
+  }
+  const raster::StickFigureStyle style = FigureStyle(width);
+  for (std::size_t t = 0; t < std::size(kTrailJoints); ++t) {
+    const bool left = kTrailJoints[t] == kLHand || kTrailJoints[t] == kLFoot;
+    s.Note(raster::DrawTrail(s.canvas, {paths[t].data(), static_cast<std::size_t>(n)},
+                             s.now[kPelvis], s.fit, s.camera, s.clip, width,
+                             WithAlpha(left ? style.left : style.right, 0.45)));
+  }
+}
+
+// The timeline: track, played part, the matched postures' marks (the ones shown as ghosts
+// now drawn taller), the head, and a legend for the marks.
+void DrawTimeline(Ctx& c, const BundleMotion& m) {
+  const PlaybackState& p = c.flow.playback();
+  const Bundle* b = c.flow.bundle();
+  const RectF tl = c.Px(kTimeline);
+  const double length = m.playback_frames > 1 ? (m.playback_frames - 1) / m.playback_fps : 0;
+  const float f = length > 0 ? static_cast<float>(p.time_s / length) : 0;
+  const float mid = tl.y + tl.h / 2;
+  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w, tl.h * 0.3f}, kPanel));
+  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w * f, tl.h * 0.3f}, kDim));
+  int marks = 0;
+  for (int k = 0; k < p.keypose_count; ++k) {
+    const int kp = p.keyposes[static_cast<std::size_t>(k)];
+    if (kp < 0 || kp >= static_cast<int>(b->keyposes.size()) || length <= 0) continue;
+    const double at = b->keyposes[static_cast<std::size_t>(kp)].time_s;
+    const float x = tl.x + tl.w * static_cast<float>(at / length);
+    const float grow = GhostShare(*b, p, k) > 0 ? 0.12f * tl.h : 0.0f;
+    c.Note(raster::FillRect(c.canvas, {x - 0.003f * c.w, tl.y - grow, 0.006f * c.w, tl.h + 2 * grow},
+                            kAccent));
+    ++marks;
+  }
+  c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, kText));
+  if (marks > 0) {
+    const FracRect legend{kTimeline.x0, kTimeline.y1 + 0.002f, kTimeline.x1, 0.878f};
+    const RectF sw = c.Px({legend.x0, legend.y0 + 0.006f, legend.x0 + 0.004f, legend.y1 - 0.004f});
+    c.Note(raster::FillRect(c.canvas, sw, kAccent));
+    c.Text(marks == 1 ? "where your posture matched: it shows as a ghost as the playhead nears it"
+                      : "where your postures matched: each shows as a ghost as the playhead nears it",
+           {legend.x0 + 0.01f, legend.y0, legend.x1, legend.y1}, 0.02f, kDim, TextAlign::kLeft, 1,
+           0.014f);
+  }
+  char t[48];
+  std::snprintf(t, sizeof t, "%.1f / %.1f s", p.time_s, length);
+  c.Text(t, {0.43f, 0.89f, 0.59f, 0.97f}, 0.028f, kDim, TextAlign::kCentre);
+}
+
+}  // namespace
+
+double GhostShare(const Bundle& bundle, const PlaybackState& playback, int k) {
+  if (k < 0 || k >= playback.keypose_count) return 0;
+  const int kp = playback.keyposes[static_cast<std::size_t>(k)];
+  if (kp < 0 || kp >= static_cast<int>(bundle.keyposes.size())) return 0;
+  const double dt = std::fabs(bundle.keyposes[static_cast<std::size_t>(kp)].time_s - playback.time_s);
+  const double u = dt / kGhostWindowS;
+  return u < 1.0 ? 0.55 * (1.0 - u * u) : 0.0;
+}
+
+raster::RasterResult DrawPlaybackScene(const raster::Canvas& canvas, const Bundle& bundle,
+                                       const PlaybackState& p, bool trail) {
+  if (p.motion < 0 || p.motion >= static_cast<int>(bundle.motions.size())) return {};
+  const BundleMotion& m = bundle.motions[static_cast<std::size_t>(p.motion)];
+  const float h = static_cast<float>(canvas.height), w = static_cast<float>(canvas.width);
+  auto px = [&](const FracRect& f) {
+    const int x0 = static_cast<int>(std::lround(f.x0 * w)),
+              y0 = static_cast<int>(std::lround(f.y0 * h));
+    return RectI{x0, y0, static_cast<int>(std::lround(f.x1 * w)) - x0,
+                 static_cast<int>(std::lround(f.y1 * h)) - y0};
+  };
+  const int frame = FrameAt(m, p.time_s);
+  Scene s{canvas, bundle, p, m, {}, {p.azimuth, p.elevation}, px(kPlaybackFigure),
+          bundle.PlaybackFrame(m, frame)};
+  const float line_width = 0.012f * h;
+  const raster::StickFigureStyle style = FigureStyle(line_width);
+  const raster::FloorStyle floor;
+  // Room below the lowest pose for the near half of the shadow, so the fit does not breathe
+  // and the shadow is not cut.
+  raster::Bounds2 bounds = MotionBounds(bundle, m, p.azimuth, p.elevation);
+  bounds.y0 -= floor.shadow_radius_m * std::max(std::fabs(std::sin(p.elevation)), 0.02);
+  if (!raster::FitFigure(bounds, s.clip, style, &s.fit).ok()) return {};
+  // The floor may reach down to the timeline.
+  const RectI floor_clip =
+      px({kPlaybackFigure.x0, kPlaybackFigure.y0, kPlaybackFigure.x1, kTimeline.y0});
+  s.Note(raster::DrawFloor(canvas, s.now, FloorHeight(bundle, m), s.fit, s.camera, floor_clip,
+                           floor));
+  DrawGhosts(s, line_width);
+  if (trail) DrawTrails(s, frame, 0.008f * h);
+  Posture2D shown;
+  if (raster::ProjectOrbit(s.now, s.camera, &shown).ok())
+    s.Note(raster::DrawStickFigure(canvas, shown, s.fit, s.clip, style));
+  return s.first_error;
+}
+
+namespace {
+
 void Playback(Ctx& c) {
   const PlaybackState& p = c.flow.playback();
   const BundleMotion* mp = MotionOf(c.flow, p.motion);
   if (!mp) return;
-  const Bundle* b = c.flow.bundle();
   const BundleMotion& m = *mp;
-  DrawMotionFigure(c, p.motion, p.time_s, p.azimuth, p.elevation, c.PxI(kPlaybackFigure),
-                   0.012f * c.h);
+  c.Note(DrawPlaybackScene(c.canvas, *c.flow.bundle(), p, c.flow.config().trail));
   c.Text(m.title.c_str(), {0.02f, 0.004f, 0.62f, 0.05f}, 0.038f, kText);
   c.Text(m.subtitle.c_str(), {0.02f, 0.05f, 0.62f, 0.082f}, 0.024f, kDim);
   char id[48];
@@ -501,24 +682,7 @@ void Playback(Ctx& c) {
   c.Text(id, {0.64f, 0.05f, 0.98f, 0.082f}, 0.017f, kDim, TextAlign::kRight);
   c.Text("Drag the figure to turn it, drag the timeline to scrub", {0.64f, 0.004f, 0.98f, 0.05f},
          0.022f, kDim, TextAlign::kRight);
-  // Timeline: track, played part, key posture marks, head.
-  const RectF tl = c.Px(kTimeline);
-  const double length = m.playback_frames > 1 ? (m.playback_frames - 1) / m.playback_fps : 0;
-  const float f = length > 0 ? static_cast<float>(p.time_s / length) : 0;
-  const float mid = tl.y + tl.h / 2;
-  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w, tl.h * 0.3f}, kPanel));
-  c.Note(raster::FillRect(c.canvas, {tl.x, mid - tl.h * 0.15f, tl.w * f, tl.h * 0.3f}, kDim));
-  for (int k = 0; k < p.keypose_count; ++k) {
-    const int kp = p.keyposes[static_cast<std::size_t>(k)];
-    if (kp < 0 || kp >= static_cast<int>(b->keyposes.size()) || length <= 0) continue;
-    const float x =
-        tl.x + tl.w * static_cast<float>(b->keyposes[static_cast<std::size_t>(kp)].time_s / length);
-    c.Note(raster::FillRect(c.canvas, {x - 0.003f * c.w, tl.y, 0.006f * c.w, tl.h}, kAccent));
-  }
-  c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, kText));
-  char t[48];
-  std::snprintf(t, sizeof t, "%.1f / %.1f s", p.time_s, length);
-  c.Text(t, {0.43f, 0.89f, 0.59f, 0.97f}, 0.028f, kDim, TextAlign::kCentre);
+  DrawTimeline(c, m);
 }
 
 // A figure lying on its back, one knee up, an arm behind the head (y up): the exhibit resting.
@@ -585,6 +749,26 @@ void OutOfOrder(Ctx& c) {
   }
 }
 
+// A new screen fades in from the background over this long (the flow's own frame time, so
+// replays and screenshots are deterministic).
+constexpr double kFadeInS = 0.25;
+
+// How far the current screen has faded in, in [0, 1] (smoothstep of its age).
+float FadeIn(const Flow& flow) {
+  const double t = std::clamp(flow.screen_age_s() / kFadeInS, 0.0, 1.0);
+  return static_cast<float>(t * t * (3 - 2 * t));
+}
+
+// The screen drawn so far, pixels and text, shown at `share` of its strength over the
+// background.
+void Fade(Ctx& c, float share) {
+  if (share >= 1.0f) return;
+  const raster::Rgba veil{kBackground.r, kBackground.g, kBackground.b,
+                          static_cast<std::uint8_t>(std::lround(255.0f * (1.0f - share)))};
+  c.Note(raster::Veil(c.canvas, veil));
+  c.text->ScaleAlpha(share);
+}
+
 void Common(Ctx& c) {
   if (c.flow.hovering() && !c.flow.drawing_stroke()) {
     const Point2 h = c.flow.hover_point();
@@ -634,6 +818,7 @@ raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas
       return c.first_error;  // no buttons, and no tablet notice over it
   }
   DrawButtons(c);
+  Fade(c, FadeIn(flow));
   Common(c);
   return c.first_error;
 }

@@ -20,4 +20,15 @@ namespace sketchmo::kiosk {
 raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text,
                                   TextMeasure* measure = nullptr);
 
+// Playback's figure where it stands (the figure's area, kPlaybackFigure): the floor with its
+// grid and the figure's shadow, the matched postures near the playhead as ghosts, the trails
+// of the hands and feet when `trail`, then the figure. RenderScreen draws it; tests call it.
+raster::RasterResult DrawPlaybackScene(const raster::Canvas& canvas, const Bundle& bundle,
+                                       const PlaybackState& playback, bool trail);
+
+// How strongly matched posture k of `playback` shows as a ghost: 0 unless the playhead is
+// within 0.75 s of it, rising to 0.55 (of full alpha) as the playhead reaches it
+// (0.55 (1 - u^2), u = the distance / 0.75 s).
+double GhostShare(const Bundle& bundle, const PlaybackState& playback, int k);
+
 }  // namespace sketchmo::kiosk

@@ -130,6 +130,14 @@ class Layout {
 
 }  // namespace
 
+void TextList::ScaleAlpha(float share) {
+  const float k = std::clamp(share, 0.0f, 1.0f);
+  for (int i = 0; i < count_; ++i) {
+    raster::Rgba& c = items_[static_cast<std::size_t>(i)].colour;
+    c.a = static_cast<std::uint8_t>(static_cast<float>(c.a) * k + 0.5f);
+  }
+}
+
 TextItem* TextList::Add(const char* text, float x, float y, float size_px, raster::Rgba colour,
                         TextAlign align) {
   if (count_ >= kCapacity || text == nullptr || text[0] == '\0') return nullptr;

@@ -42,6 +42,8 @@ class TextList {
   TextItem* Add(const char* text, float x, float y, float size_px, raster::Rgba colour,
                 TextAlign align);
   int size() const { return count_; }
+  // Every line so far drawn at `share` (in [0, 1]) of its alpha: a screen fading in.
+  void ScaleAlpha(float share);
   const TextItem& operator[](int i) const { return items_[static_cast<std::size_t>(i)]; }
 
  private:
