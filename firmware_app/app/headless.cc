@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "firmware_app/app/headless.h"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -102,6 +103,12 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
   out->device_lost = pen.contact();
   if (out->device_lost) flow.DeviceLost(now);
   flow.Tick(now);
+  // A session that ends on a screen change would otherwise be shot mid fade-in: the replay
+  // runs on until the last screen has faded in, so the final frame shows it settled.
+  if (const double left = kScreenFadeInS - flow.screen_age_s(); left > 0) {
+    now += static_cast<std::int64_t>(std::ceil(left * 1e6));
+    flow.Tick(now);
+  }
   out->device_name = session.device.name;
   out->events = static_cast<long long>(session.events.size());
   out->end_us = now;

@@ -39,6 +39,8 @@ Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_p
 struct ReplayOutcome {
   std::string device_name;
   long long events = 0;
+  // The flow's time at the end: the last event's, or later by what was left of the last
+  // screen's fade-in (kScreenFadeInS), so the final frame shows that screen settled.
   std::int64_t end_us = 0;
   PenCounts pen{};
   bool device_lost = false;

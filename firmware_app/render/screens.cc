@@ -749,13 +749,10 @@ void OutOfOrder(Ctx& c) {
   }
 }
 
-// A new screen fades in from the background over this long (the flow's own frame time, so
-// replays and screenshots are deterministic).
-constexpr double kFadeInS = 0.25;
-
-// How far the current screen has faded in, in [0, 1] (smoothstep of its age).
+// How far the current screen has faded in, in [0, 1] (smoothstep of its age; the flow's time,
+// so replays and screenshots are deterministic).
 float FadeIn(const Flow& flow) {
-  const double t = std::clamp(flow.screen_age_s() / kFadeInS, 0.0, 1.0);
+  const double t = std::clamp(flow.screen_age_s() / kScreenFadeInS, 0.0, 1.0);
   return static_cast<float>(t * t * (3 - 2 * t));
 }
 

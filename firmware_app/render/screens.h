@@ -20,6 +20,9 @@ namespace sketchmo::kiosk {
 raster::RasterResult RenderScreen(const Flow& flow, const raster::Canvas& canvas, TextList* text,
                                   TextMeasure* measure = nullptr);
 
+// A new screen fades in from the background over this long (seconds of the flow's own time).
+inline constexpr double kScreenFadeInS = 0.25;
+
 // Playback's figure where it stands (the figure's area, kPlaybackFigure): the floor with its
 // grid and the figure's shadow, the matched postures near the playhead as ghosts, the trails
 // of the hands and feet when `trail`, then the figure. RenderScreen draws it; tests call it.
