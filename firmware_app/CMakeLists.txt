@@ -5,7 +5,7 @@
 # render/: screens into an RGBA canvas; app/: engine, headless replay, report, PNG;
 # sdl/: presenter, fonts, live loop; evdev/: the libevdev pen source; service/: sd_notify to
 # systemd (libsystemd when found), behind app/heartbeat.h's seam.
-sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc
+sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc flow/lessons.cc
                      PUBLIC sketchmo_retrieval sketchmo_sketch sketchmo_bundle
                      PRIVATE sketchmo_projection)
 sketchmo_add_library(sketchmo_kiosk_pen SOURCES pen/axis_map.cc pen/pen_input.cc

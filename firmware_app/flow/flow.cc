@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/projection/projection.h"
+#include "firmware_app/flow/lessons.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -49,6 +50,8 @@ void Flow::Start(const FlowConfig& config, const Bundle* bundle, Retriever* retr
   ignored_taps_ = 0;
   started_ = false;
   connected_ = true;
+  attract_lesson_ = 0;
+  attract_motion_ = bundle_ ? NextAttractMotion(-1) : 0;
   ResetToAttract(0);
 }
 
@@ -82,6 +85,7 @@ void Flow::ResetToAttract(std::int64_t time_us) {
   result_count_ = 0;
   playback_ = PlaybackState{};
   attract_time_s_ = 0;
+  attract_teaching_ = false;  // back in attract, a motion comes first
   Enter(Screen::kAttract, time_us);
 }
 
@@ -90,6 +94,16 @@ double Flow::MotionDuration(int motion) const {
   const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
   if (m.playback_fps <= 0 || m.playback_frames < 1) return 0;
   return (m.playback_frames - 1) / m.playback_fps;
+}
+
+int Flow::NextAttractMotion(int motion) const {
+  const int n = static_cast<int>(bundle_->motions.size());
+  if (n == 0) return 0;
+  for (int k = 1; k <= n; ++k) {
+    const int m = (motion + k + n) % n;
+    if (bundle_->motions[static_cast<std::size_t>(m)].curated_title) return m;
+  }
+  return (motion + 1 + n) % n;  // no curated titles: every motion in turn
 }
 
 void Flow::Tick(std::int64_t time_us) {
@@ -112,10 +126,20 @@ void Flow::Tick(std::int64_t time_us) {
   }
   if (screen_ == Screen::kAttract && bundle_) {
     attract_time_s_ += dt;
-    const double length = std::min(kAttractMaxSeconds, MotionDuration(attract_motion_));
-    if (attract_time_s_ > length) {
-      attract_time_s_ = 0;
-      attract_motion_ = (attract_motion_ + 1) % static_cast<int>(bundle_->motions.size());
+    if (attract_teaching_) {
+      const std::span<const Lesson> lessons = Lessons();
+      if (attract_time_s_ > LessonDuration(lessons[static_cast<std::size_t>(attract_lesson_)])) {
+        attract_time_s_ = 0;
+        attract_teaching_ = false;
+        attract_lesson_ = (attract_lesson_ + 1) % static_cast<int>(lessons.size());
+      }
+    } else {
+      const double length = std::min(kAttractMaxSeconds, MotionDuration(attract_motion_));
+      if (attract_time_s_ > length) {
+        attract_time_s_ = 0;
+        attract_teaching_ = true;
+        attract_motion_ = NextAttractMotion(attract_motion_);
+      }
     }
   }
   if (screen_ == Screen::kPlayback && playback_.playing) {

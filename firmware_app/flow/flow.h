@@ -176,8 +176,12 @@ class Flow {
     return {results_.data(), static_cast<std::size_t>(result_count_)};
   }
   const PlaybackState& playback() const { return playback_; }
-  // The attract loop's motion and its time (seconds into it).
+  // The attract loop alternates a motion of the bundle (those with curated titles, when there
+  // are any) with a lesson (lessons.h: a figure drawn stroke by stroke in one of the accepted
+  // habits), starting with a motion. Its motion or lesson, and the time (seconds into it).
   int attract_motion() const { return attract_motion_; }
+  bool attract_teaching() const { return attract_teaching_; }
+  int attract_lesson() const { return attract_lesson_; }
   double attract_time_s() const { return attract_time_s_; }
   std::int64_t now_us() const { return now_us_; }
   // Seconds since the current screen was entered.
@@ -212,6 +216,9 @@ class Flow {
   void BeginStroke(const PointerSample& p);
   void AppendToStroke(const PointerSample& p);
   double MotionDuration(int motion) const;
+  // The attract loop's motion after `motion`: the next with a curated title (the bundle's
+  // well-known motions), or simply the next when the bundle has none.
+  int NextAttractMotion(int motion) const;
   float Fx(float x) const { return x / static_cast<float>(config_.width); }
   float Fy(float y) const { return y / static_cast<float>(config_.height); }
 
@@ -258,6 +265,8 @@ class Flow {
   PlaybackState playback_{};
 
   int attract_motion_ = 0;
+  bool attract_teaching_ = false;
+  int attract_lesson_ = 0;
   double attract_time_s_ = 0;
 
   std::vector<SketchOutcome> outcomes_;

@@ -9,6 +9,7 @@
 #include "core/projection/projection.h"
 #include "core/raster/scene.h"
 #include "core/raster/stick_figure.h"
+#include "firmware_app/flow/lessons.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -173,14 +174,84 @@ void DrawMessage(Ctx& c) {
   c.Text(c.flow.message().c_str(), Inset(r, 0.01f, 0.005f), 0.028f, kText, TextAlign::kCentre, 2);
 }
 
+// A hand holding a pen whose tip is at `tip` (pixels), `size` the pen's length: the pen leans
+// up and to the right, as held by a right hand; lifted a little while it travels.
+void DrawHand(Ctx& c, Vec2 tip, bool pen_down, float size) {
+  if (!pen_down) tip.y -= 0.1f * size;
+  const Vec2 d{0.5f, -0.866f}, across{0.866f, 0.5f};  // along the pen, and to its right
+  auto at = [&](float along, float side) {
+    return Vec2{tip.x + size * (d.x * along + across.x * side),
+                tip.y + size * (d.y * along + across.y * side)};
+  };
+  constexpr Rgba kPen{70, 82, 104, 255}, kPenTip{200, 204, 214, 255}, kSkin{232, 186, 150, 255};
+  const raster::Capsule pen[2] = {{at(0.12f, 0), at(1.0f, 0), 0.05f * size, 0.06f * size},
+                                  {tip, at(0.14f, 0), 0.01f * size, 0.05f * size}};
+  c.Note(raster::FillCapsules(c.canvas, {&pen[0], 1}, kPen));
+  c.Note(raster::FillCapsules(c.canvas, {&pen[1], 1}, kPenTip));
+  // Fingers round the pen, the palm behind them.
+  const raster::Capsule hand[4] = {{at(0.64f, 0.26f), at(0.64f, 0.26f), 0.17f * size, 0.17f * size},
+                                   {at(0.55f, 0.18f), at(0.24f, 0.04f), 0.07f * size, 0.06f * size},
+                                   {at(0.60f, 0.30f), at(0.30f, 0.12f), 0.07f * size, 0.06f * size},
+                                   {at(0.50f, -0.06f), at(0.30f, -0.06f), 0.06f * size, 0.05f * size}};
+  c.Note(raster::FillCapsules(c.canvas, hand, kSkin));
+}
+
+// The lesson box (kLessonBoxWidth x kLessonBoxHeight units, y down) fitted into `area`.
+struct LessonFit {
+  float scale = 1, x0 = 0, y0 = 0;
+  Vec2 Map(const Point2& p) const {
+    return {x0 + scale * static_cast<float>(p.x), y0 + scale * static_cast<float>(p.y)};
+  }
+};
+
+LessonFit FitLesson(const RectF& area) {
+  const float s = std::min(area.w / static_cast<float>(kLessonBoxWidth),
+                           area.h / static_cast<float>(kLessonBoxHeight));
+  return {s, area.x + 0.5f * (area.w - s * static_cast<float>(kLessonBoxWidth)),
+          area.y + 0.5f * (area.h - s * static_cast<float>(kLessonBoxHeight))};
+}
+
+// A lesson being drawn: the strokes so far on a sheet, and the hand at the pen.
+void DrawLesson(Ctx& c, const Lesson& lesson, double t) {
+  const FracRect sheet{0.34f, 0.115f, 0.66f, 0.79f};
+  c.Panel(sheet, kPanel);
+  const LessonFit fit = FitLesson(c.Px(Inset(sheet, 0.01f, 0.02f)));
+  const LessonMoment now = LessonAt(lesson, t);
+  std::array<Point2, kLessonPointsMax> pts;
+  std::array<raster::StrokePoint, kLessonPointsMax> px;
+  const float width = 0.0065f * c.h;
+  for (int i = 0; i <= now.done && i < lesson.stroke_count; ++i) {
+    const double fraction = i < now.done ? 1.0 : now.fraction;
+    if (fraction <= 0) continue;
+    const int n = LessonStrokePoints(lesson.strokes[static_cast<std::size_t>(i)], fraction, 4.0, pts);
+    for (int k = 0; k < n; ++k) {
+      const Vec2 v = fit.Map(pts[static_cast<std::size_t>(k)]);
+      px[static_cast<std::size_t>(k)] = {v.x, v.y, width};
+    }
+    c.Note(raster::DrawPolyline(c.canvas, {px.data(), static_cast<std::size_t>(n)}, kInk));
+  }
+  DrawHand(c, fit.Map(now.pen), now.pen_down, 0.2f * c.h);
+  c.Text(lesson.caption, {0.05f, 0.87f, 0.95f, 0.925f}, 0.034f, kText, TextAlign::kCentre, 1,
+         0.024f);
+  c.Text("Then it is your turn: draw any posture you like", {0.1f, 0.93f, 0.9f, 0.97f}, 0.024f,
+         kDim, TextAlign::kCentre);
+}
+
 void Attract(Ctx& c) {
-  const RectI figure = c.PxI({0.25f, 0.12f, 0.75f, 0.78f});
-  DrawMotionFigure(c, c.flow.attract_motion(), c.flow.attract_time_s(),
-                   0.4 + 0.1 * c.flow.attract_time_s(), 0.15, figure, 0.012f * c.h);
   c.Text("Draw a stick figure, find a motion", {0.03f, 0.015f, 0.97f, 0.105f}, 0.055f, kText,
          TextAlign::kCentre);
   c.Text("Touch the tablet with the pen to start drawing", {0.03f, 0.80f, 0.97f, 0.865f}, 0.035f,
          kAccent, TextAlign::kCentre);
+  if (c.flow.attract_teaching()) {
+    const std::span<const Lesson> lessons = Lessons();
+    const int i = c.flow.attract_lesson();
+    if (i >= 0 && i < static_cast<int>(lessons.size()))
+      DrawLesson(c, lessons[static_cast<std::size_t>(i)], c.flow.attract_time_s());
+    return;
+  }
+  const RectI figure = c.PxI({0.25f, 0.12f, 0.75f, 0.78f});
+  DrawMotionFigure(c, c.flow.attract_motion(), c.flow.attract_time_s(),
+                   0.4 + 0.1 * c.flow.attract_time_s(), 0.15, figure, 0.012f * c.h);
   if (const BundleMotion* m = MotionOf(c.flow, c.flow.attract_motion())) {
     c.Text(m->title.c_str(), {0.1f, 0.87f, 0.9f, 0.92f}, 0.034f, kText, TextAlign::kCentre);
     c.Text(m->subtitle.c_str(), {0.1f, 0.92f, 0.9f, 0.958f}, 0.024f, kDim, TextAlign::kCentre);

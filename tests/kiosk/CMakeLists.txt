@@ -34,6 +34,11 @@ sketchmo_add_test(kiosk_playback_look_test SOURCES playback_look_test.cc LIBS sk
                   PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 120)
 target_compile_definitions(kiosk_playback_look_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
 
+# The attract loop's lessons: accepted by the sketch reader, timed, drawn under a hand.
+sketchmo_add_test(kiosk_lessons_test SOURCES lessons_test.cc LIBS sketchmo_kiosk_sdl
+                  PROPERTIES FIXTURES_REQUIRED kiosk_bundle TIMEOUT 120)
+target_compile_definitions(kiosk_lessons_test PRIVATE KIOSK_TEST_BUNDLE="${_kiosk_bundle}")
+
 # The out-of-order state: flow, screen, and headless replays on bundles that cannot be used.
 add_executable(kiosk_out_of_order_test out_of_order_test.cc)
 target_link_libraries(kiosk_out_of_order_test PRIVATE sketchmo_kiosk_sdl SQLite::SQLite3

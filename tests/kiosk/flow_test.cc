@@ -17,6 +17,7 @@
 #include "firmware_app/pen/axis_map.h"
 #include "firmware_app/pen/pen_input.h"
 #include "firmware_app/flow/layout.h"
+#include "firmware_app/flow/lessons.h"
 #include "tools/session_gen/pen_script.h"
 
 namespace sketchmo::kiosk {
@@ -186,10 +187,63 @@ TEST_F(KioskFlow, LimbsShowTheirJointsBeforeTheFigureIsComplete) {
 
 TEST_F(KioskFlow, AttractPlaysMotionsInTurn) {
   EXPECT_EQ(flow_.attract_motion(), 0);
+  EXPECT_FALSE(flow_.attract_teaching());  // a motion first
   flow_.Tick(500'000);
   EXPECT_NEAR(flow_.attract_time_s(), 0.5, 1e-9);
   flow_.Tick(1'200'000);  // past motion A's 1 s
   EXPECT_EQ(flow_.attract_motion(), 1);
+}
+
+TEST(KioskFlowAttract, ShowsTheCuratedMotionsWhenThereAreSome) {
+  Bundle b = TinyBundle();
+  b.motions.push_back(b.motions[0]);
+  b.motions.push_back(b.motions[1]);  // motions 0..3, of which 1 and 3 are curated
+  b.motions[1].curated_title = b.motions[3].curated_title = true;
+  b.motions[0].curated_title = b.motions[2].curated_title = false;
+  FakeRetriever fake;
+  Flow flow;
+  FlowConfig c;
+  std::string error;
+  ASSERT_TRUE(flow.Init(c, &b, &fake, &error)) << error;
+  std::int64_t t = 0;
+  flow.Tick(t);
+  std::vector<int> shown;
+  for (int i = 0; i < 4000 && shown.size() < 3; ++i) {
+    flow.Tick(t += 10'000);
+    if (!flow.attract_teaching() && (shown.empty() || shown.back() != flow.attract_motion()))
+      shown.push_back(flow.attract_motion());
+  }
+  EXPECT_EQ(shown, (std::vector<int>{1, 3, 1}));
+}
+
+TEST_F(KioskFlow, AttractAlternatesMotionsAndLessons) {
+  std::int64_t t = 0;
+  flow_.Tick(t);
+  t += 1'100'000;  // past motion A's 1 s: the first lesson
+  flow_.Tick(t);
+  ASSERT_TRUE(flow_.attract_teaching());
+  EXPECT_EQ(flow_.attract_lesson(), 0);
+  EXPECT_EQ(flow_.attract_time_s(), 0.0);
+  const double lesson = LessonDuration(Lessons()[0]);
+  t += static_cast<std::int64_t>((lesson - 0.1) * 1e6);
+  flow_.Tick(t);
+  EXPECT_TRUE(flow_.attract_teaching()) << "still drawing";
+  t += 200'000;
+  flow_.Tick(t);
+  EXPECT_FALSE(flow_.attract_teaching()) << "then the next motion";
+  EXPECT_EQ(flow_.attract_motion(), 1);
+  t += 1'100'000;
+  flow_.Tick(t);
+  ASSERT_TRUE(flow_.attract_teaching());
+  EXPECT_EQ(flow_.attract_lesson(), 1) << "and the next lesson";
+  // A visitor who leaves and times out comes back to a motion, not mid-lesson.
+  flow_.PointerDown({500, 500, 1, t});
+  flow_.PointerUp({500, 500, 1, t});
+  EXPECT_EQ(flow_.screen(), Screen::kDrawing);
+  t += 91'000'000;
+  flow_.Tick(t);
+  ASSERT_EQ(flow_.screen(), Screen::kAttract);
+  EXPECT_FALSE(flow_.attract_teaching());
 }
 
 TEST_F(KioskFlow, ACompleteFigureWaitsForSearch) {
