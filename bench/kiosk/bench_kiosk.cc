@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -46,6 +47,13 @@ double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
   return v[i];
+}
+
+// This thread's CPU time, in milliseconds.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 // Memory of this process from /proc/self/status, in MB.
@@ -83,10 +91,11 @@ void FrameBench(benchmark::State& state, const char* session, bool text, bool tr
     state.SkipWithError(error.c_str());
     return;
   }
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   std::int64_t t = replay.end_us;
   for (auto _ : state) {
     ms.clear();
+    cpu_ms.clear();
     for (int i = 0; i < kFrames; ++i) {
       t += 16'667;
       flow.Tick(t);
@@ -95,14 +104,20 @@ void FrameBench(benchmark::State& state, const char* session, bool text, bool tr
         flow.OpenResult(0, t);
       }
       const auto a = Clock::now();
+      const double cpu_a = ThreadCpuMs();
       RenderFrame(flow, text ? &ttf : nullptr, &list, &frame);
       benchmark::DoNotOptimize(frame.data());
+      cpu_ms.push_back(ThreadCpuMs() - cpu_a);
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
     }
   }
   state.counters["median_ms"] = Percentile(ms, 0.5);
   state.counters["p99_ms"] = Percentile(ms, 0.99);
   state.counters["max_ms"] = Percentile(ms, 1.0);
+  // The same frames in this thread's CPU time: on a shared machine the wall-clock tail holds
+  // the time other processes ran, this does not.
+  state.counters["cpu_median_ms"] = Percentile(cpu_ms, 0.5);
+  state.counters["cpu_p99_ms"] = Percentile(cpu_ms, 0.99);
   state.SetLabel(ScreenName(flow.screen()));
 }
 
