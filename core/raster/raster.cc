@@ -416,7 +416,8 @@ struct EllipseSource {
   void Rasterise(int, Tile* tile) const {
     const float inv_rx = 1.0f / rx, inv_ry = 1.0f / ry, inv_soft = 1.0f / soft;
     const int ys = std::max(tile->y0, FirstCentreAtOrAfter(cy - ry, tile->y0 - 1, tile->y1 + 1));
-    const int ye = std::min(tile->y1, PastLastCentreAtOrBefore(cy + ry, tile->y0 - 1, tile->y1 + 1));
+    const int ye =
+        std::min(tile->y1, PastLastCentreAtOrBefore(cy + ry, tile->y0 - 1, tile->y1 + 1));
     for (int y = ys; y < ye; ++y) {
       const float yc = static_cast<float>(y) + 0.5f;
       float lo, hi;
@@ -652,8 +653,8 @@ RasterResult Veil(const Canvas& canvas, Rgba colour) {
   return {};
 }
 
-RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry,
-                             float softness, Rgba colour) {
+RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry, float softness,
+                             Rgba colour) {
   if (RasterResult r = ValidateCanvas(canvas); !r.ok()) return r;
   if (!Finite(centre.x) || !Finite(centre.y)) return {RasterStatus::kNonFiniteInput, 0};
   if (!Finite(rx) || !Finite(ry) || std::fabs(rx) > kMaxShapeSize ||
@@ -669,8 +670,8 @@ RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float 
   return {};
 }
 
-RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes,
-                               Rgba colour, const Falloff& falloff) {
+RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes, Rgba colour,
+                               const Falloff& falloff) {
   if (shapes.size() > std::size_t{kMaxShapes}) return {RasterStatus::kBadSize, -1};
   if (!Finite(falloff.centre.x) || !Finite(falloff.centre.y)) {
     return {RasterStatus::kNonFiniteInput, -1};

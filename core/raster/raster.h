@@ -126,8 +126,8 @@ RasterResult Veil(const Canvas& canvas, Rgba colour);
 // soft = max(softness, 1 / min(rx, ry)), so softness 0 still has a one-pixel AA edge and
 // softness 1 fades linearly from the centre to the rim. rx or ry <= 0 draws nothing; softness
 // outside [0, 1] is kBadSize.
-RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry,
-                             float softness, Rgba colour);
+RasterResult FillSoftEllipse(const Canvas& canvas, Vec2 centre, float rx, float ry, float softness,
+                             Rgba colour);
 
 // A falloff that scales coverage by clamp(1 - q, 0, 1), q as above for the ellipse (centre,
 // rx, ry): 1 at the centre, 0 on the rim and beyond.
@@ -139,7 +139,7 @@ struct Falloff {
 // The union of `shapes` (as FillCapsules), each pixel's coverage scaled by `falloff` before
 // the one blend: lines that fade out towards the rim with no seam where they cross (the floor
 // grid). Pixels on or outside the rim are not touched. rx or ry <= 0 draws nothing.
-RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes,
-                               Rgba colour, const Falloff& falloff);
+RasterResult FillCapsulesFaded(const Canvas& canvas, std::span<const Capsule> shapes, Rgba colour,
+                               const Falloff& falloff);
 
 }  // namespace sketchmo::raster

@@ -89,7 +89,8 @@ RasterResult DrawFloor(const Canvas& canvas, const Pose3D& pose, double floor_y,
   auto add = [&](Point3 a, Point3 b) {
     Vec2 pa = ToPixels(fit, ProjectOrbitPoint(a, pose[kPelvis], camera));
     Vec2 pb = ToPixels(fit, ProjectOrbitPoint(b, pose[kPelvis], camera));
-    lines[static_cast<std::size_t>(count++)] = {{pa.x - ox, pa.y - oy}, {pb.x - ox, pb.y - oy}, r, r};
+    lines[static_cast<std::size_t>(count++)] = {
+        {pa.x - ox, pa.y - oy}, {pb.x - ox, pb.y - oy}, r, r};
   };
   for (int i = -n; i <= n; ++i) {
     const double x = (kx + i) * style.cell_m, z = (kz + i) * style.cell_m;
@@ -98,8 +99,8 @@ RasterResult DrawFloor(const Canvas& canvas, const Pose3D& pose, double floor_y,
   }
   const Falloff fall{{at.centre.x - ox, at.centre.y - oy}, at.grid_rx, at.grid_ry};
   if (RasterResult res = FillCapsulesFaded(
-          view, std::span<const Capsule>(lines.data(), static_cast<std::size_t>(count)),
-          style.grid, fall);
+          view, std::span<const Capsule>(lines.data(), static_cast<std::size_t>(count)), style.grid,
+          fall);
       !res.ok()) {
     return res;
   }

@@ -31,11 +31,11 @@ struct FloorStyle {
 // joint centroid) and the falloff ellipse, the shadow's ellipse and alpha. The camera looks
 // around the pelvis, as ProjectOrbit. floor_y: the ground's height (metres).
 struct FloorPlacement {
-  Vec2 centre;             // below the figure, on the floor
+  Vec2 centre;  // below the figure, on the floor
   float grid_rx = 0, grid_ry = 0;
   float shadow_rx = 0, shadow_ry = 0;
   std::uint8_t shadow_alpha = 0;
-  double lift_m = 0;       // the lowest joint's height above the floor (>= 0)
+  double lift_m = 0;  // the lowest joint's height above the floor (>= 0)
 };
 RasterResult PlaceFloor(const Pose3D& pose, double floor_y, const FigureFit& fit,
                         const OrbitCamera& camera, const FloorStyle& style, FloorPlacement* out);

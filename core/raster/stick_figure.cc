@@ -149,7 +149,8 @@ RasterResult ProjectOrbit(const Pose3D& pose, const OrbitCamera& camera, Posture
       return {RasterStatus::kNonFiniteInput, j};
     }
   }
-  for (int j = 0; j < kJointCount; ++j) (*out)[j] = ProjectOrbitPoint(pose[j], pose[kPelvis], camera);
+  for (int j = 0; j < kJointCount; ++j)
+    (*out)[j] = ProjectOrbitPoint(pose[j], pose[kPelvis], camera);
   return {};
 }
 

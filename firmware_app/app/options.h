@@ -26,7 +26,7 @@ struct KioskOptions {
   std::string device;  // /dev/input/eventN ("" = find by capability)
   int rotate = 0;
   double idle_timeout_s = 90;
-  bool trail = false;  // playback: trails of the hands and feet
+  bool trail = false;               // playback: trails of the hands and feet
   int width = 1920, height = 1080;  // canvas (headless: frame size; live: the window's)
   bool windowed = false;            // live: a window instead of full screen
   std::string font = kDefaultFont;

@@ -14,7 +14,7 @@ constexpr LessonStroke HeadLoop(double cx, double cy, double r) {
   LessonStroke s;
   s.count = 17;
   // cos/sin of k * 22.5 degrees, k = 0..16 (constexpr: no libm).
-  constexpr double c[17] = {1,       0.92388, 0.70711,  0.38268,  0,        -0.38268,
+  constexpr double c[17] = {1,        0.92388,  0.70711, 0.38268,  0,        -0.38268,
                             -0.70711, -0.92388, -1,      -0.92388, -0.70711, -0.38268,
                             0,        0.38268,  0.70711, 0.92388,  1};
   for (int k = 0; k < 17; ++k) {
@@ -43,7 +43,8 @@ constexpr LessonStroke kLegAIn = Line({{130, 230}, {125, 190}, {100, 150}});
 constexpr LessonStroke kArms = Line({{150, 130}, {140, 95}, {100, 72}, {60, 100}, {45, 70}});
 constexpr LessonStroke kLegs = Line({{130, 230}, {125, 190}, {100, 150}, {75, 190}, {65, 230}});
 
-constexpr Lesson Make(const char* habit, const char* caption, std::initializer_list<LessonStroke> s) {
+constexpr Lesson Make(const char* habit, const char* caption,
+                      std::initializer_list<LessonStroke> s) {
   Lesson l{habit, caption};
   for (const LessonStroke& k : s) l.strokes[static_cast<std::size_t>(l.stroke_count++)] = k;
   return l;
@@ -56,8 +57,7 @@ constexpr Lesson kLessons[] = {
          {HeadLoop(100, 40, 20), kBodyBelowHead, kArmA, kArmB, kLegA, kLegB}),
     Make("arms-one-stroke", "Both arms can be one line through the shoulders",
          {kBody, kArms, kLegA, kLegB}),
-    Make("legs-one-stroke", "Both legs can be one upside-down V",
-         {kBody, kArmA, kArmB, kLegs}),
+    Make("legs-one-stroke", "Both legs can be one upside-down V", {kBody, kArmA, kArmB, kLegs}),
     Make("three-strokes", "Three lines are enough: the body, the arms, the legs",
          {kBody, kArms, kLegs}),
     Make("body-anywhere", "Any order, any direction: here the body comes last",

@@ -189,10 +189,11 @@ void DrawHand(Ctx& c, Vec2 tip, bool pen_down, float size) {
   c.Note(raster::FillCapsules(c.canvas, {&pen[0], 1}, kPen));
   c.Note(raster::FillCapsules(c.canvas, {&pen[1], 1}, kPenTip));
   // Fingers round the pen, the palm behind them.
-  const raster::Capsule hand[4] = {{at(0.64f, 0.26f), at(0.64f, 0.26f), 0.17f * size, 0.17f * size},
-                                   {at(0.55f, 0.18f), at(0.24f, 0.04f), 0.07f * size, 0.06f * size},
-                                   {at(0.60f, 0.30f), at(0.30f, 0.12f), 0.07f * size, 0.06f * size},
-                                   {at(0.50f, -0.06f), at(0.30f, -0.06f), 0.06f * size, 0.05f * size}};
+  const raster::Capsule hand[4] = {
+      {at(0.64f, 0.26f), at(0.64f, 0.26f), 0.17f * size, 0.17f * size},
+      {at(0.55f, 0.18f), at(0.24f, 0.04f), 0.07f * size, 0.06f * size},
+      {at(0.60f, 0.30f), at(0.30f, 0.12f), 0.07f * size, 0.06f * size},
+      {at(0.50f, -0.06f), at(0.30f, -0.06f), 0.06f * size, 0.05f * size}};
   c.Note(raster::FillCapsules(c.canvas, hand, kSkin));
 }
 
@@ -223,7 +224,8 @@ void DrawLesson(Ctx& c, const Lesson& lesson, double t) {
   for (int i = 0; i <= now.done && i < lesson.stroke_count; ++i) {
     const double fraction = i < now.done ? 1.0 : now.fraction;
     if (fraction <= 0) continue;
-    const int n = LessonStrokePoints(lesson.strokes[static_cast<std::size_t>(i)], fraction, 4.0, pts);
+    const int n =
+        LessonStrokePoints(lesson.strokes[static_cast<std::size_t>(i)], fraction, 4.0, pts);
     for (int k = 0; k < n; ++k) {
       const Vec2 v = fit.Map(pts[static_cast<std::size_t>(k)]);
       px[static_cast<std::size_t>(k)] = {v.x, v.y, width};
@@ -635,8 +637,8 @@ void DrawGhosts(Scene& s, float line_width) {
 // Where the hands and feet were over the last kTrailS seconds, thinning into the past.
 void DrawTrails(Scene& s, int frame, float width) {
   const BundleMotion& m = s.motion;
-  const int back = std::clamp(static_cast<int>(kTrailS * m.playback_fps), 1,
-                              raster::kMaxTrailPoints - 1);
+  const int back =
+      std::clamp(static_cast<int>(kTrailS * m.playback_fps), 1, raster::kMaxTrailPoints - 1);
   const int first = std::max(0, frame - back);
   const int n = frame - first + 1;
   if (n < 2) return;
@@ -644,7 +646,8 @@ void DrawTrails(Scene& s, int frame, float width) {
   for (int f = first; f <= frame; ++f) {
     const Pose3D pose = s.bundle.PlaybackFrame(m, f);
     for (std::size_t t = 0; t < std::size(kTrailJoints); ++t)
-      paths[t][static_cast<std::size_t>(f - first)] = pose[static_cast<std::size_t>(kTrailJoints[t])];
+      paths[t][static_cast<std::size_t>(f - first)] =
+          pose[static_cast<std::size_t>(kTrailJoints[t])];
   }
   const raster::StickFigureStyle style = FigureStyle(width);
   for (std::size_t t = 0; t < std::size(kTrailJoints); ++t) {
@@ -673,8 +676,8 @@ void DrawTimeline(Ctx& c, const BundleMotion& m) {
     const double at = b->keyposes[static_cast<std::size_t>(kp)].time_s;
     const float x = tl.x + tl.w * static_cast<float>(at / length);
     const float grow = GhostShare(*b, p, k) > 0 ? 0.12f * tl.h : 0.0f;
-    c.Note(raster::FillRect(c.canvas, {x - 0.003f * c.w, tl.y - grow, 0.006f * c.w, tl.h + 2 * grow},
-                            kAccent));
+    c.Note(raster::FillRect(
+        c.canvas, {x - 0.003f * c.w, tl.y - grow, 0.006f * c.w, tl.h + 2 * grow}, kAccent));
     ++marks;
   }
   c.Note(raster::FillDisc(c.canvas, {tl.x + tl.w * f, mid}, tl.h * 0.35f, kText));
@@ -682,8 +685,9 @@ void DrawTimeline(Ctx& c, const BundleMotion& m) {
     const FracRect legend{kTimeline.x0, kTimeline.y1 + 0.002f, kTimeline.x1, 0.878f};
     const RectF sw = c.Px({legend.x0, legend.y0 + 0.006f, legend.x0 + 0.004f, legend.y1 - 0.004f});
     c.Note(raster::FillRect(c.canvas, sw, kAccent));
-    c.Text(marks == 1 ? "where your posture matched: it shows as a ghost as the playhead nears it"
-                      : "where your postures matched: each shows as a ghost as the playhead nears it",
+    c.Text(marks == 1
+               ? "where your posture matched: it shows as a ghost as the playhead nears it"
+               : "where your postures matched: each shows as a ghost as the playhead nears it",
            {legend.x0 + 0.01f, legend.y0, legend.x1, legend.y1}, 0.02f, kDim, TextAlign::kLeft, 1,
            0.014f);
   }
@@ -698,7 +702,8 @@ double GhostShare(const Bundle& bundle, const PlaybackState& playback, int k) {
   if (k < 0 || k >= playback.keypose_count) return 0;
   const int kp = playback.keyposes[static_cast<std::size_t>(k)];
   if (kp < 0 || kp >= static_cast<int>(bundle.keyposes.size())) return 0;
-  const double dt = std::fabs(bundle.keyposes[static_cast<std::size_t>(kp)].time_s - playback.time_s);
+  const double dt =
+      std::fabs(bundle.keyposes[static_cast<std::size_t>(kp)].time_s - playback.time_s);
   const double u = dt / kGhostWindowS;
   return u < 1.0 ? 0.55 * (1.0 - u * u) : 0.0;
 }
@@ -715,7 +720,13 @@ raster::RasterResult DrawPlaybackScene(const raster::Canvas& canvas, const Bundl
                  static_cast<int>(std::lround(f.y1 * h)) - y0};
   };
   const int frame = FrameAt(m, p.time_s);
-  Scene s{canvas, bundle, p, m, {}, {p.azimuth, p.elevation}, px(kPlaybackFigure),
+  Scene s{canvas,
+          bundle,
+          p,
+          m,
+          {},
+          {p.azimuth, p.elevation},
+          px(kPlaybackFigure),
           bundle.PlaybackFrame(m, frame)};
   const float line_width = 0.012f * h;
   const raster::StickFigureStyle style = FigureStyle(line_width);
@@ -728,8 +739,8 @@ raster::RasterResult DrawPlaybackScene(const raster::Canvas& canvas, const Bundl
   // The floor may reach down to the timeline.
   const RectI floor_clip =
       px({kPlaybackFigure.x0, kPlaybackFigure.y0, kPlaybackFigure.x1, kTimeline.y0});
-  s.Note(raster::DrawFloor(canvas, s.now, FloorHeight(bundle, m), s.fit, s.camera, floor_clip,
-                           floor));
+  s.Note(
+      raster::DrawFloor(canvas, s.now, FloorHeight(bundle, m), s.fit, s.camera, floor_clip, floor));
   DrawGhosts(s, line_width);
   if (trail) DrawTrails(s, frame, 0.008f * h);
   Posture2D shown;

@@ -28,7 +28,8 @@ SketchStatus Read(const Lesson& lesson, LabelledSketch* out) {
   for (int i = 0; i < lesson.stroke_count; ++i) {
     auto& p = pts[static_cast<std::size_t>(i)];
     const int n = LessonStrokePoints(lesson.strokes[static_cast<std::size_t>(i)], 1.0, 0.7, p);
-    for (int k = 0; k < n; ++k) p[static_cast<std::size_t>(k)] = {300 + 3 * p[k].x, 100 + 3 * p[k].y};
+    for (int k = 0; k < n; ++k)
+      p[static_cast<std::size_t>(k)] = {300 + 3 * p[k].x, 100 + 3 * p[k].y};
     views[static_cast<std::size_t>(i)] = {p.data(), n};
   }
   return LabelSketch({views.data(), static_cast<std::size_t>(lesson.stroke_count)}, SketchParams{},
@@ -170,7 +171,8 @@ TEST(AttractLesson, TheFigureGrowsStrokeByStrokeUnderTheHand) {
   for (std::size_t i = 1; i < ink.size(); ++i)
     EXPECT_GT(ink[i], ink[i - 1]) << "more of the figure is drawn at each step";
   bool captioned = false;
-  for (int i = 0; i < text.size(); ++i) captioned |= std::string(text[i].text.data()) == lesson.caption;
+  for (int i = 0; i < text.size(); ++i)
+    captioned |= std::string(text[i].text.data()) == lesson.caption;
   EXPECT_TRUE(captioned);
 }
 

@@ -181,7 +181,8 @@ TEST(ScreenTransitions, ANewScreenFadesInOnTheFlowsTime) {
   flow.Tick(t + 1'000'000);  // long after: the text is as the screen asks
   count_not_background();
   ASSERT_EQ(static_cast<int>(alpha.size()), text.size());
-  for (int i = 0; i < text.size(); ++i) EXPECT_EQ(alpha[i], text[i].colour.a) << text[i].text.data();
+  for (int i = 0; i < text.size(); ++i)
+    EXPECT_EQ(alpha[i], text[i].colour.a) << text[i].text.data();
 }
 
 }  // namespace

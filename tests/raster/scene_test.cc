@@ -24,13 +24,13 @@ constexpr Rgba kGround{40, 40, 40, 255};
 TEST(RasterSoftEllipse, FullySoftFadesLinearlyFromTheCentre) {
   GuardedCanvas g(100, 60);
   ASSERT_TRUE(FillSoftEllipse(g.canvas(), {50.5f, 30.5f}, 20, 10, 1.0f, kWhite).ok());
-  EXPECT_EQ(g.A(50, 30), 255);  // q = 0
+  EXPECT_EQ(g.A(50, 30), 255);       // q = 0
   EXPECT_NEAR(g.A(60, 30), 128, 1);  // q = 10 / 20 = 0.5
   EXPECT_NEAR(g.A(50, 35), 128, 1);  // q = 5 / 10 = 0.5
   EXPECT_NEAR(g.A(65, 30), 64, 1);   // q = 0.75: 0.25 -> 63.75
-  EXPECT_EQ(g.A(70, 30), 0);    // on the rim
+  EXPECT_EQ(g.A(70, 30), 0);         // on the rim
   EXPECT_EQ(g.A(50, 40), 0);
-  EXPECT_EQ(g.A(80, 30), 0);    // outside
+  EXPECT_EQ(g.A(80, 30), 0);  // outside
   EXPECT_TRUE(g.GuardsIntact());
 }
 
@@ -38,7 +38,7 @@ TEST(RasterSoftEllipse, HardEdgeHasAOnePixelRamp) {
   GuardedCanvas g(100, 60);
   ASSERT_TRUE(FillSoftEllipse(g.canvas(), {50.5f, 30.5f}, 20, 10, 0.0f, kWhite).ok());
   // soft = 1 / min(rx, ry) = 0.1: full up to q = 0.9.
-  EXPECT_EQ(g.A(65, 30), 255);  // q = 0.75
+  EXPECT_EQ(g.A(65, 30), 255);       // q = 0.75
   EXPECT_NEAR(g.A(69, 30), 128, 1);  // q = 0.95: 0.05 / 0.1
   EXPECT_EQ(g.A(50, 38), 255);       // q = 0.8
   EXPECT_NEAR(g.A(50, 39), 255, 1);  // q = 0.9: just full
@@ -66,20 +66,21 @@ TEST(RasterFadedCapsules, CoverageScaledByTheFalloff) {
   GuardedCanvas g(120, 60);
   const Capsule line{{0, 30.5f}, {120, 30.5f}, 2, 2};
   ASSERT_TRUE(FillCapsulesFaded(g.canvas(), {&line, 1}, kWhite, {{60.5f, 30.5f}, 20, 20}).ok());
-  EXPECT_EQ(g.A(60, 30), 255);  // the centre
+  EXPECT_EQ(g.A(60, 30), 255);       // the centre
   EXPECT_NEAR(g.A(70, 30), 128, 1);  // q = 0.5
   EXPECT_NEAR(g.A(50, 30), 128, 1);
-  EXPECT_EQ(g.A(80, 30), 0);    // the rim
-  EXPECT_EQ(g.A(100, 30), 0);   // the line goes on, the falloff does not
-  EXPECT_EQ(g.A(60, 33), 0);    // beside the line
+  EXPECT_EQ(g.A(80, 30), 0);   // the rim
+  EXPECT_EQ(g.A(100, 30), 0);  // the line goes on, the falloff does not
+  EXPECT_EQ(g.A(60, 33), 0);   // beside the line
   EXPECT_TRUE(g.GuardsIntact());
 }
 
 TEST(RasterFadedCapsules, CrossingLinesBlendOnce) {
   GuardedCanvas g(60, 60, kGround);
   const Capsule cross[2] = {{{0, 30.5f}, {60, 30.5f}, 2, 2}, {{30.5f, 0}, {30.5f, 60}, 2, 2}};
-  ASSERT_TRUE(FillCapsulesFaded(g.canvas(), cross, {255, 255, 255, 100},
-                                {{30.5f, 30.5f}, 10000, 10000}).ok());
+  ASSERT_TRUE(
+      FillCapsulesFaded(g.canvas(), cross, {255, 255, 255, 100}, {{30.5f, 30.5f}, 10000, 10000})
+          .ok());
   // Where they cross and where only one passes, the same blend: 40 + 215 * 100 / 255 (the
   // falloff is ~1 everywhere here).
   EXPECT_EQ(g.R(30, 30), g.R(45, 30));
@@ -154,8 +155,8 @@ TEST(PlaybackFloor, ShadowLiesUnderTheFeet) {
   const double foot_y = 150 + 100 * std::cos(0.3);
   EXPECT_LT(g.R(200, static_cast<int>(foot_y)), 30);  // darkened below the figure
   EXPECT_LT(g.R(190, static_cast<int>(foot_y)), 35);
-  EXPECT_EQ(g.R(200, 60), 40);   // the head's height: no shadow
-  EXPECT_EQ(g.R(200, 150), 40);  // the pelvis
+  EXPECT_EQ(g.R(200, 60), 40);                        // the head's height: no shadow
+  EXPECT_EQ(g.R(200, 150), 40);                       // the pelvis
   EXPECT_EQ(g.R(300, static_cast<int>(foot_y)), 40);  // a metre aside: beyond the 0.4 m shadow
   FloorPlacement at;
   ASSERT_TRUE(PlaceFloor(pose, 0.0, kFit, cam, ShadowOnly(), &at).ok());
@@ -198,14 +199,15 @@ TEST(PlaybackFloor, GridTurnsWithTheOrbit) {
   EXPECT_LT(turned, straight / 3);
   // A quarter turn brings the other family of lines (z = k * 0.5 m) to the vertical: the
   // line z = -2.5 m (0.5 m behind the figure) is 50 px left of it... or right, seen from +X.
-  const int quarter = std::max(lit_rows(std::numbers::pi / 2, 250), lit_rows(std::numbers::pi / 2, 150));
+  const int quarter =
+      std::max(lit_rows(std::numbers::pi / 2, 250), lit_rows(std::numbers::pi / 2, 150));
   EXPECT_GT(quarter, 60);
 }
 
 TEST(PlaybackFloor, GridFadesTowardsItsRim) {
   GuardedCanvas g(400, 300, kGround);
-  ASSERT_TRUE(DrawFloor(g.canvas(), Standing(), 0.0, kFit, {0.0, 0.5}, {0, 0, 400, 300},
-                        GridOnly()).ok());
+  ASSERT_TRUE(
+      DrawFloor(g.canvas(), Standing(), 0.0, kFit, {0.0, 0.5}, {0, 0, 400, 300}, GridOnly()).ok());
   FloorPlacement at;
   ASSERT_TRUE(PlaceFloor(Standing(), 0.0, kFit, {0.0, 0.5}, GridOnly(), &at).ok());
   const int row = static_cast<int>(at.centre.y);
@@ -216,8 +218,9 @@ TEST(PlaybackFloor, GridFadesTowardsItsRim) {
 
 TEST(PlaybackFloor, ClippedAndBadInput) {
   GuardedCanvas g(400, 300, kGround);
-  ASSERT_TRUE(DrawFloor(g.canvas(), Standing(), 0.0, kFit, {0.0, 0.3}, {0, 0, 400, 200},
-                        ShadowOnly()).ok());
+  ASSERT_TRUE(
+      DrawFloor(g.canvas(), Standing(), 0.0, kFit, {0.0, 0.3}, {0, 0, 400, 200}, ShadowOnly())
+          .ok());
   for (int y = 200; y < 300; ++y) ASSERT_EQ(g.R(200, y), 40) << y;  // the shadow is below 200
   Pose3D bad = Standing();
   bad[kLHand].y = NAN;
@@ -235,8 +238,8 @@ TEST(PlaybackTrail, TaperedStrokeAlongThePath) {
   // A hand moving right along 1 m at the pelvis' height, seen from the front.
   Point3 path[11];
   for (int i = 0; i <= 10; ++i) path[i] = {1.0 + 0.1 * i, 1.0, -2.0};
-  ASSERT_TRUE(DrawTrail(g.canvas(), path, {1, 1, -2}, kFit, {0, 0}, {0, 0, 400, 300}, 10,
-                        kWhite).ok());
+  ASSERT_TRUE(
+      DrawTrail(g.canvas(), path, {1, 1, -2}, kFit, {0, 0}, {0, 0, 400, 300}, 10, kWhite).ok());
   // From pixel (200, 150) (oldest, width 0) to (300, 150) (newest, width 10).
   EXPECT_EQ(g.A(298, 150), 255);
   EXPECT_EQ(g.A(298, 153), 255);  // ~5 px half width near the new end: row centre 3.5 away
@@ -247,8 +250,9 @@ TEST(PlaybackTrail, TaperedStrokeAlongThePath) {
   EXPECT_EQ(g.A(150, 150), 0);
   // One point, or none: nothing.
   GuardedCanvas h(400, 300);
-  ASSERT_TRUE(DrawTrail(h.canvas(), {path, 1}, {1, 1, -2}, kFit, {0, 0}, {0, 0, 400, 300}, 10,
-                        kWhite).ok());
+  ASSERT_TRUE(
+      DrawTrail(h.canvas(), {path, 1}, {1, 1, -2}, kFit, {0, 0}, {0, 0, 400, 300}, 10, kWhite)
+          .ok());
   EXPECT_EQ(h.Sum(3), 0.0);
   Point3 too_long[kMaxTrailPoints + 1]{};
   EXPECT_EQ(DrawTrail(h.canvas(), too_long, {}, kFit, {0, 0}, {0, 0, 400, 300}, 10, kWhite).status,
@@ -261,8 +265,8 @@ TEST(PlaybackSceneAllocation, FloorAndTrailAllocateNothing) {
   for (int i = 0; i < 20; ++i) path[i] = {1.0 + 0.05 * i, 1.0, -2.0};
   sketchmo::testing::AllocationScope scope;
   ASSERT_TRUE(DrawFloor(g.canvas(), Standing(), 0.0, kFit, {0.4, 0.3}, {0, 0, 400, 300}, {}).ok());
-  ASSERT_TRUE(DrawTrail(g.canvas(), path, {1, 1, -2}, kFit, {0.4, 0.3}, {0, 0, 400, 300}, 8,
-                        kWhite).ok());
+  ASSERT_TRUE(
+      DrawTrail(g.canvas(), path, {1, 1, -2}, kFit, {0.4, 0.3}, {0, 0, 400, 300}, 8, kWhite).ok());
   ASSERT_TRUE(FillSoftEllipse(g.canvas(), {100, 100}, 50, 20, 0.5f, kWhite).ok());
   EXPECT_EQ(scope.Count(), 0u);
 }
