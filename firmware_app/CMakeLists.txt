@@ -7,7 +7,7 @@
 # systemd (libsystemd when found), behind app/heartbeat.h's seam.
 sketchmo_add_library(sketchmo_kiosk_messages SOURCES messages/messages.cc
                      PUBLIC sketchmo_retrieval sketchmo_sketch)
-sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc
+sketchmo_add_library(sketchmo_kiosk_flow SOURCES flow/layout.cc flow/flow.cc flow/lessons.cc
                      PUBLIC sketchmo_retrieval sketchmo_sketch sketchmo_bundle
                             sketchmo_kiosk_messages
                      PRIVATE sketchmo_projection)

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -48,6 +49,13 @@ double Percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
+// This thread's CPU time, in milliseconds.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 // Memory of this process from /proc/self/status, in MB.
 double StatusMb(const char* key) {
   std::ifstream in("/proc/self/status");
@@ -58,8 +66,12 @@ double StatusMb(const char* key) {
   return 0;
 }
 
-void FrameBench(benchmark::State& state, const char* session, bool text) {
+// refade: every 15th frame (0.25 s) goes back to the results and opens the first one again,
+// so that every frame is one of playback fading in (the screen transition's cost).
+void FrameBench(benchmark::State& state, const char* session, bool text, bool trail = false,
+                bool refade = false) {
   KioskOptions o = Options(session);
+  o.trail = trail;
   KioskCore core;
   std::string error;
   if (!core.Load(o, &error)) {
@@ -79,22 +91,33 @@ void FrameBench(benchmark::State& state, const char* session, bool text) {
     state.SkipWithError(error.c_str());
     return;
   }
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   std::int64_t t = replay.end_us;
   for (auto _ : state) {
     ms.clear();
+    cpu_ms.clear();
     for (int i = 0; i < kFrames; ++i) {
       t += 16'667;
       flow.Tick(t);
+      if (refade && i % 15 == 0) {
+        flow.Press(Button::kBackToResults, t);
+        flow.OpenResult(0, t);
+      }
       const auto a = Clock::now();
+      const double cpu_a = ThreadCpuMs();
       RenderFrame(flow, text ? &ttf : nullptr, &list, &frame);
       benchmark::DoNotOptimize(frame.data());
+      cpu_ms.push_back(ThreadCpuMs() - cpu_a);
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
     }
   }
   state.counters["median_ms"] = Percentile(ms, 0.5);
   state.counters["p99_ms"] = Percentile(ms, 0.99);
   state.counters["max_ms"] = Percentile(ms, 1.0);
+  // The same frames in this thread's CPU time: on a shared machine the wall-clock tail holds
+  // the time other processes ran, this does not.
+  state.counters["cpu_median_ms"] = Percentile(cpu_ms, 0.5);
+  state.counters["cpu_p99_ms"] = Percentile(cpu_ms, 0.99);
   state.SetLabel(ScreenName(flow.screen()));
 }
 
@@ -107,6 +130,15 @@ void BM_CandidatesScreenOnly(benchmark::State& s) { FrameBench(s, "eraser_undo.e
 void BM_Results(benchmark::State& s) { FrameBench(s, "sequence_of_three.evemu", true); }
 void BM_Playback(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", true); }
 void BM_PlaybackScreenOnly(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", false); }
+// Playback with the trails on as well (the floor and the ghosts are always drawn; the 10 s
+// pass the matched posture, so some frames hold a ghost).
+void BM_PlaybackTrail(benchmark::State& s) { FrameBench(s, "clean_to_playback.evemu", true, true); }
+void BM_PlaybackTrailScreenOnly(benchmark::State& s) {
+  FrameBench(s, "clean_to_playback.evemu", false, true);
+}
+void BM_PlaybackFadingIn(benchmark::State& s) {
+  FrameBench(s, "clean_to_playback.evemu", true, true, true);
+}
 void BM_Attract(benchmark::State& s) { FrameBench(s, "idle_timeout.evemu", true); }
 
 // Load the bundle, build the index, start the flow, open the font, render the first frame:
@@ -193,6 +225,9 @@ BENCHMARK(BM_CandidatesScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Results)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Playback)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlaybackScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackTrail)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackTrailScreenOnly)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaybackFadingIn)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Attract)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -46,6 +46,15 @@ enum class Msg : std::uint8_t {
   kPartialMatch,  // {matched} {count}
   kPlaybackHint,
   kPlaybackTime,  // {time} {length}
+  kPlaybackLegendOne,
+  kPlaybackLegendMany,
+  kLessonPaper,
+  kLessonHeadLoop,
+  kLessonArmsOneStroke,
+  kLessonLegsOneStroke,
+  kLessonThreeStrokes,
+  kLessonBodyAnywhere,
+  kLessonYourTurn,
   kUndo,
   kClear,
   kSearch,

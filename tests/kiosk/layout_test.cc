@@ -256,14 +256,27 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
   const int x0 = static_cast<int>(tile.x0 * c.width), x1 = static_cast<int>(tile.x1 * c.width);
   const int y0 = static_cast<int>((tile.y0 + 0.044f) * c.height);
   const int y1 = static_cast<int>((tile.y1 - 0.155f) * c.height);
+  const auto grey = [&](int x, int y) {
+    const std::uint8_t* p = c.pixels + y * c.stride_bytes + 4 * x;
+    return p[0] > 200 && p[1] > 200 && p[2] > 200 && std::abs(p[0] - p[2]) < 12;
+  };
+  // The widest grey run that is at least as tall as it is wide at its middle (the neck may
+  // lengthen it): the head's disc, not a grey body line that a posture lays across it.
   int best = 0;
   for (int y = y0; y < y1; ++y) {
-    int run = 0;
-    for (int x = x0; x < x1; ++x) {
-      const std::uint8_t* p = c.pixels + y * c.stride_bytes + 4 * x;
-      const bool grey = p[0] > 200 && p[1] > 200 && p[2] > 200 && std::abs(p[0] - p[2]) < 12;
-      run = grey ? run + 1 : 0;
-      best = std::max(best, run);
+    for (int x = x0; x < x1;) {
+      if (!grey(x, y)) {
+        ++x;
+        continue;
+      }
+      int end = x;
+      while (end < x1 && grey(end, y)) ++end;
+      const int width = end - x, mid = (x + end) / 2;
+      int top = y, bottom = y;
+      while (top > y0 && grey(mid, top - 1)) --top;
+      while (bottom + 1 < y1 && grey(mid, bottom + 1)) ++bottom;
+      if (bottom - top + 1 + 3 >= width) best = std::max(best, width);
+      x = end;
     }
   }
   return best;
