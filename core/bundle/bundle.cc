@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "core/bundle/bundle.h"
 
+#include "core/bundle/huge_pages.h"
+
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
@@ -90,7 +92,7 @@ void ReserveFromFile(sqlite3* db, double wanted, int min_bytes, std::vector<T>* 
   const double file_bytes = static_cast<double>(QueryInt(db, "PRAGMA page_count")) *
                             static_cast<double>(QueryInt(db, "PRAGMA page_size"));
   const double n = std::clamp(wanted, 0.0, min_bytes > 0 ? file_bytes / min_bytes : 0.0);
-  v->reserve(v->size() + static_cast<std::size_t>(n));
+  ReserveHuge(v, v->size() + static_cast<std::size_t>(n));
 }
 
 // Hashes every column of every row of `sql` (which must order its rows).

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "core/bundle/search_index.h"
 
+#include "core/bundle/huge_pages.h"
+
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -51,6 +53,7 @@ bool ReadChunks(sqlite3* db, const std::vector<Chunk>& chunks, std::vector<T>* o
   std::size_t total = 0;
   for (const Chunk& c : chunks) total += c.bytes;
   if (total % sizeof(T) != 0) return false;
+  ReserveHuge(out, total / sizeof(T));
   out->resize(total / sizeof(T));
   auto* dest = reinterpret_cast<std::uint8_t*>(out->data());
   for (const Chunk& c : chunks) {
@@ -100,21 +103,29 @@ std::uint64_t SearchIndexChecksum::Value() const {
 std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
                                                const std::string& content_hash) {
   const IndexImage& im = *search.index;
+  // The cells are the one part not stored as an array: made here, so the part owns them.
   std::vector<float> cells(kCellFloats);
   cells[0] = im.step;
   std::copy(im.low.begin(), im.low.end(), cells.begin() + 1);
+  const std::span<const std::uint8_t> cell_bytes = Bytes(cells);
   const std::span<const std::uint8_t> arrays[kParts] = {
-      Bytes(search.mean), Bytes(search.basis), Bytes(cells),     Bytes(im.order),
+      Bytes(search.mean), Bytes(search.basis), {},                Bytes(im.order),
       Bytes(im.rows),     Bytes(im.tiers[0]),  Bytes(im.tiers[1]), Bytes(im.tiers[2]),
       Bytes(im.boxes)};
   std::vector<SearchIndexPart> parts(1);
   SearchIndexChecksum sum;
   for (int p = 0; p < kParts; ++p) {
+    if (p == kCells) {
+      parts.push_back({kPartNames[p], {}, {cell_bytes.begin(), cell_bytes.end()}});
+      parts.back().data = parts.back().text;
+      sum.Add(parts.back().data);
+      continue;
+    }
     const std::span<const std::uint8_t> a = arrays[p];
     std::size_t at = 0;
     do {  // at least one row per part, empty or not
       const std::size_t n = std::min(kSearchIndexChunkBytes, a.size() - at);
-      parts.push_back({kPartNames[p], std::vector<std::uint8_t>(a.begin() + at, a.begin() + at + n)});
+      parts.push_back({kPartNames[p], a.subspan(at, n), {}});
       sum.Add(parts.back().data);
       at += n;
     } while (at < a.size());
@@ -126,7 +137,8 @@ std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
          << "content_hash " << content_hash << '\n'
          << "checksum " << Hex64(sum.Value()) << '\n';
   const std::string text = header.str();
-  parts[0] = {"header", std::vector<std::uint8_t>(text.begin(), text.end())};
+  parts[0] = {"header", {}, std::vector<std::uint8_t>(text.begin(), text.end())};
+  parts[0].data = parts[0].text;
   return parts;
 }
 

@@ -32,11 +32,13 @@ inline constexpr std::size_t kSearchIndexChunkBytes = std::size_t{64} << 20;
 
 struct SearchIndexPart {
   std::string name;
-  std::vector<std::uint8_t> data;
+  std::span<const std::uint8_t> data;  // into `search`, or into `text` for the header
+  std::vector<std::uint8_t> text;
 };
 
 // The search_index table's rows for `search`, header first, made for the bundle whose
-// meta.content_hash is `content_hash`.
+// meta.content_hash is `content_hash`. The parts point into `search` (no copy of a million
+// points' arrays): keep it alive while they are used.
 std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
                                                const std::string& content_hash);
 

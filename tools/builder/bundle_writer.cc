@@ -175,10 +175,13 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
   for (std::size_t i = 0; i < parts.size(); ++i) {
     sqlite3_bind_int64(si, sc::kPart + 1, static_cast<sqlite3_int64>(i));
     BindText(si, sc::kName + 1, parts[i].name);
-    if (parts[i].data.empty())  // an empty vector's data() may be null, which binds NULL
+    // Bound in place (SQLITE_STATIC: the part outlives the step); an empty part's data() may
+    // be null, which would bind NULL.
+    if (parts[i].data.empty())
       sqlite3_bind_zeroblob(si, sc::kData + 1, 0);
     else
-      BindBlob(si, sc::kData + 1, parts[i].data);
+      sqlite3_bind_blob64(si, sc::kData + 1, parts[i].data.data(), parts[i].data.size(),
+                          SQLITE_STATIC);
     if (!w.Done(si)) {
       sqlite3_finalize(si);
       return fail("search index part " + parts[i].name);
