@@ -51,7 +51,7 @@ class Statement {
 };
 
 // Hashes every column of the statement's current row, as the content hash defines it.
-void HashRow(const Statement& st, Fnv1a64* h) {
+void HashRow(const Statement& st, ContentHash* h) {
   for (int c = 0; c < st.Columns(); ++c) {
     const int type = st.Type(c);
     h->Add(&type, sizeof type);
@@ -96,7 +96,7 @@ void ReserveFromFile(sqlite3* db, double wanted, int min_bytes, std::vector<T>* 
 }
 
 // Hashes every column of every row of `sql` (which must order its rows).
-bool HashQuery(sqlite3* db, const char* sql, Fnv1a64* h) {
+bool HashQuery(sqlite3* db, const char* sql, ContentHash* h) {
   Statement st(db, sql);
   if (!st.ok()) return false;
   while (st.Step()) HashRow(st, h);
@@ -137,6 +137,13 @@ void Fnv1a64::AddString(const std::string& s) {
   Add(s.data(), s.size());
 }
 
+std::string ContentHash::Hex() const {
+  if (!lanes_) return fnv_.Hex();
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(lane_.Value()));
+  return buf;
+}
+
 std::string Fnv1a64::Hex() const {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(state));
@@ -158,12 +165,12 @@ float ReadFloat32LE(const std::uint8_t* p) {
 }
 
 std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
-  Fnv1a64 h;
   std::int64_t version = 0;
   {
     Statement st(db, "PRAGMA user_version");
     if (st.ok() && st.Step()) version = st.Int(0);
   }
+  ContentHash h(static_cast<int>(std::clamp<std::int64_t>(version, 0, 1 << 20)));
   for (const char* q : schema::kContentHashQueries) {
     // A version 1 bundle has no titles table and hashes without it.
     if (q == std::end(schema::kContentHashQueries)[-1] && version < schema::kFirstFormatWithTitles)
@@ -302,7 +309,7 @@ std::string CheckFormatVersion(sqlite3* db, int* format_version) {
   return "";
 }
 
-std::string ReadMeta(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadMeta(sqlite3* db, Bundle* b, ContentHash* hash) {
   std::map<std::string, std::string> meta;
   {
     Statement st(db, schema::meta::kSelect);
@@ -348,7 +355,7 @@ std::string ReadMeta(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   return "";
 }
 
-std::string ReadSelectedDims(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadSelectedDims(sqlite3* db, Bundle* b, ContentHash* hash) {
   namespace col = schema::dims;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no selected_dims table: ") + sqlite3_errmsg(db);
@@ -410,7 +417,7 @@ std::string ReadPoseFloats(const std::uint8_t* blob, std::size_t floats, const c
   return "";
 }
 
-std::string ReadMotions(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadMotions(sqlite3* db, Bundle* b, ContentHash* hash) {
   namespace col = schema::motions;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no motions table: ") + sqlite3_errmsg(db);
@@ -469,7 +476,7 @@ std::string ReadMotions(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   return "";
 }
 
-std::string ReadKeyposes(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadKeyposes(sqlite3* db, Bundle* b, ContentHash* hash) {
   namespace col = schema::keyposes;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no keyposes table: ") + sqlite3_errmsg(db);
@@ -520,7 +527,7 @@ std::string ReadKeyposes(sqlite3* db, Bundle* b, Fnv1a64* hash) {
   return "";
 }
 
-std::string ReadPoints(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadPoints(sqlite3* db, Bundle* b, ContentHash* hash) {
   namespace col = schema::points;
   Statement st(db, col::kSelect);
   if (!st.ok()) return std::string("no points table: ") + sqlite3_errmsg(db);
@@ -570,7 +577,7 @@ std::string ReadPoints(sqlite3* db, Bundle* b, Fnv1a64* hash) {
 }
 
 // Curated titles (format version 2 on), then a fallback title for every motion without one.
-std::string ReadTitles(sqlite3* db, Bundle* b, Fnv1a64* hash) {
+std::string ReadTitles(sqlite3* db, Bundle* b, ContentHash* hash) {
   if (b->format_version >= schema::kFirstFormatWithTitles) {
     namespace col = schema::titles;
     Statement st(db, col::kSelect);
@@ -652,10 +659,10 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
 
   Bundle b;
   std::string why = CheckFormatVersion(db, &b.format_version);
-  Fnv1a64 hash;
-  Fnv1a64* hashing = options.verify_content_hash ? &hash : nullptr;
+  ContentHash hash(b.format_version);
+  ContentHash* hashing = options.verify_content_hash ? &hash : nullptr;
   // In kContentHashQueries order, so the rows read are the rows hashed.
-  using Stage = std::string (*)(sqlite3*, Bundle*, Fnv1a64*);
+  using Stage = std::string (*)(sqlite3*, Bundle*, ContentHash*);
   for (Stage stage :
        {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints, ReadTitles}) {
     if (!why.empty()) break;

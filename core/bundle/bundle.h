@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/bundle/lane_hash.h"
 #include "core/bundle/search_index.h"
 #include "core/descriptor/descriptor.h"
 #include "core/result/result.h"
@@ -133,12 +134,37 @@ Status LoadBundle(const std::string& path, Bundle* out,
 // `error` set when a table cannot be read. Shared by the writer and the readers.
 std::string ComputeBundleContentHash(sqlite3* db, std::string* error);
 
-// Incremental FNV-1a 64, for the corpus hash and the content hash.
+// Incremental FNV-1a 64, for the corpus hash and the content hash of format 1 and 2 bundles.
 struct Fnv1a64 {
   std::uint64_t state = 0xcbf29ce484222325ull;
   void Add(const void* data, std::size_t size);
   void AddString(const std::string& s);  // length-prefixed, so "ab"+"c" != "a"+"bc"
   std::string Hex() const;
+};
+
+// The content hash of a bundle of format `version` (FORMAT.md "meta keys", content_hash):
+// FNV-1a 64 up to version 2, LaneHash64 (lane_hash.h) from version 3, over the same bytes.
+class ContentHash {
+ public:
+  explicit ContentHash(int version) : lanes_(version >= kFirstFormatWithLaneHash) {}
+  static constexpr int kFirstFormatWithLaneHash = 3;
+  void Add(const void* data, std::size_t size) {
+    if (lanes_)
+      lane_.Add(data, size);
+    else
+      fnv_.Add(data, size);
+  }
+  void AddString(const std::string& s) {  // length-prefixed
+    const std::uint64_t n = s.size();
+    Add(&n, sizeof n);
+    Add(s.data(), s.size());
+  }
+  std::string Hex() const;
+
+ private:
+  bool lanes_;
+  Fnv1a64 fnv_;
+  LaneHash64 lane_;
 };
 
 // Little-endian float32 blobs (the bundle's only number encoding).

@@ -15,13 +15,6 @@
 namespace sketchmo {
 namespace {
 
-constexpr std::uint64_t kMix = 0x9e3779b97f4a7c15ull;  // 2^64 / golden ratio, odd
-
-std::uint64_t Step(std::uint64_t lane, std::uint64_t word) {
-  lane = (lane ^ word) * kMix;
-  return lane ^ (lane >> 29);
-}
-
 // The parts after the header, in the order they are stored (FORMAT.md "Search index").
 enum Part { kMean, kBasis, kCells, kOrder, kRows, kTier0, kTier1, kTier2, kBoxes, kParts };
 constexpr const char* kPartNames[kParts] = {"mean",  "basis", "cells", "order", "rows",
@@ -80,25 +73,18 @@ void SearchIndexChecksum::Add(std::span<const std::uint8_t> data) {
   std::uint64_t w[4];
   for (; i + 32 <= data.size(); i += 32) {
     std::memcpy(w, data.data() + i, 32);
-    for (int k = 0; k < 4; ++k) lane[k] = Step(lane[k], w[k]);
+    for (int k = 0; k < 4; ++k) lane[k] = LaneStep(lane[k], w[k]);
   }
   // The tail, zero-padded; then the length, so that parts cannot trade bytes.
   std::uint8_t tail[32] = {};
   std::memcpy(tail, data.data() + i, data.size() - i);
   std::memcpy(w, tail, 32);
-  for (int k = 0; k < 4; ++k) lane[k] = Step(lane[k], w[k]);
-  lane[0] = Step(lane[0], data.size());
+  for (int k = 0; k < 4; ++k) lane[k] = LaneStep(lane[k], w[k]);
+  lane[0] = LaneStep(lane[0], data.size());
   bytes += data.size();
 }
 
-std::uint64_t SearchIndexChecksum::Value() const {
-  std::uint64_t h = bytes * kMix;
-  for (const std::uint64_t l : lane) {
-    h = (h ^ l) * kMix;
-    h ^= h >> 31;
-  }
-  return h;
-}
+std::uint64_t SearchIndexChecksum::Value() const { return LaneFinish(lane, bytes); }
 
 std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
                                                const std::string& content_hash) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bundle/lane_hash.h"
 #include "core/index/posture_index.h"
 
 struct sqlite3;
@@ -50,11 +51,10 @@ std::shared_ptr<const StoredSearch> ReadSearchIndex(sqlite3* db, std::size_t poi
                                                     const std::string& content_hash,
                                                     std::string* problem);
 
-// The checksum the header carries: over the parts after the header, in order (4 lanes of
-// 64-bit multiply-xor over little-endian words; not FNV-1a, which is 8x slower per byte).
+// The checksum the header carries: over the parts after the header, in order, each part
+// padded to 32 bytes and followed by its length (lane_hash.h's lanes).
 struct SearchIndexChecksum {
-  std::uint64_t lane[4] = {0x243f6a8885a308d3ull, 0x13198a2e03707344ull, 0xa4093822299f31d0ull,
-                           0x082efa98ec4e6c89ull};
+  std::uint64_t lane[4] = {kLaneSeeds[0], kLaneSeeds[1], kLaneSeeds[2], kLaneSeeds[3]};
   std::uint64_t bytes = 0;
   void Add(std::span<const std::uint8_t> data);
   std::uint64_t Value() const;

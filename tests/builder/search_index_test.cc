@@ -8,9 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "core/bundle/bundle.h"
 #include "core/bundle/schema.h"
@@ -245,8 +247,20 @@ TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
   const std::string none = Changed("DELETE FROM search_index");
   EXPECT_EQ(Load(none).search_problem, "");
   EXPECT_EQ(Origin(none), "built");
-  // A format 2 bundle: no table at all; its content hash is the same.
+  // A format 2 bundle: no table at all, and its content hash FNV-1a's (FORMAT.md), over the
+  // same bytes: another value.
   const std::string v2 = Changed("DROP TABLE search_index; PRAGMA user_version=2;");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(v2.c_str(), &db), SQLITE_OK);
+    std::string error;
+    const std::string fnv = ComputeBundleContentHash(db, &error);
+    ASSERT_FALSE(fnv.empty()) << error;
+    EXPECT_NE(fnv, *Test().Meta(schema::key::kContentHash));
+    const std::string sql = "UPDATE meta SET value='" + fnv + "' WHERE key='content_hash'";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
   const Bundle b = Load(v2);
   EXPECT_EQ(b.format_version, 2);
   EXPECT_EQ(b.search, nullptr);
@@ -254,6 +268,37 @@ TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
   // A format 3 bundle that lost the table: rebuilt, and said.
   const std::string lost = Changed("DROP TABLE search_index");
   EXPECT_NE(Load(lost).search_problem.find("no such table"), std::string::npos);
+}
+
+// The content hash's stream form: any split of the same bytes gives the same value, and a
+// changed byte, an added zero byte or a swapped pair of words another.
+TEST(LaneHash, SplitInvariantAndSensitive) {
+  std::vector<std::uint8_t> bytes(1000);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 37 + 11);
+  LaneHash64 whole;
+  whole.Add(bytes.data(), bytes.size());
+  for (std::size_t step : {1u, 3u, 8u, 31u, 32u, 33u, 100u}) {
+    LaneHash64 pieces;
+    for (std::size_t at = 0; at < bytes.size(); at += step)
+      pieces.Add(bytes.data() + at, std::min(step, bytes.size() - at));
+    EXPECT_EQ(pieces.Value(), whole.Value()) << step;
+  }
+  std::vector<std::uint8_t> changed = bytes;
+  changed[517] ^= 1;
+  std::vector<std::uint8_t> longer = bytes;
+  longer.push_back(0);
+  std::vector<std::uint8_t> swapped = bytes;
+  std::swap_ranges(swapped.begin(), swapped.begin() + 8, swapped.begin() + 8);
+  for (const auto* other : {&changed, &longer, &swapped}) {
+    LaneHash64 h;
+    h.Add(other->data(), other->size());
+    EXPECT_NE(h.Value(), whole.Value());
+  }
+  // Lanes of a 0- and a 1-byte stream differ from the seeds' own value.
+  LaneHash64 empty, one;
+  const std::uint8_t zero = 0;
+  one.Add(&zero, 1);
+  EXPECT_NE(empty.Value(), one.Value());
 }
 
 }  // namespace

@@ -20,6 +20,10 @@ wait_for() {
 
 # dev_up TAG FILE: a uinput device with FILE's description; sets DEV_NODE and TAG's pid file.
 dev_up() {
+  # The old file goes first: the background shell truncates it only when it gets to run, and
+  # wait_for could meanwhile find the previous device's node in it (a replugged tag then
+  # played into "": the flaky vm_replug and recording failures).
+  rm -f "/tmp/$1.dev"
   evemu-device "$2" > "/tmp/$1.dev" 2>&1 &
   echo $! > "/tmp/$1.pid"
   wait_for "/tmp/$1.dev" "/dev/input/event" 1 30 || return 1
