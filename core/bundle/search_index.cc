@@ -190,6 +190,11 @@ std::shared_ptr<const StoredSearch> ReadSearchIndex(sqlite3* db, std::size_t poi
       key != "dims" || !(in >> stored_dims) || !(in >> key) || key != "content_hash" ||
       !(in >> stored_hash) || !(in >> key) || key != "checksum" || !(in >> checksum))
     return fail("header is damaged");
+  // Both are quoted in messages that reach the journal: 16 hex digits or nothing of them.
+  const auto hex16 = [](const std::string& v) {
+    return v.size() == 16 && v.find_first_not_of("0123456789abcdef") == std::string::npos;
+  };
+  if (!hex16(stored_hash) || !hex16(checksum)) return fail("header is damaged");
   if (stored_hash != content_hash)
     return fail("made for content hash " + stored_hash + ", this bundle's is " + content_hash +
                 " (stale)");

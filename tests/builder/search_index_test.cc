@@ -178,6 +178,10 @@ TEST_F(StoredSearchIndex, ATruncatedDamagedOrOtherVersionIndexIsRebuilt) {
       {"UPDATE search_index SET data = CAST(replace(CAST(data AS TEXT), 'checksum', 'cheksum') AS BLOB)"
        " WHERE part = 0",
        "header is damaged"},
+      // A terminal escape in the hash it names: never quoted to the journal.
+      {"UPDATE search_index SET data = CAST(replace(CAST(data AS TEXT), 'content_hash ',"
+       " 'content_hash ' || char(27)) AS BLOB) WHERE part = 0",
+       "header is damaged"},
       // One byte of a row changed, the checksum not.
       {"UPDATE search_index SET data = CAST(substr(data, 1, 100) || x'7f' || substr(data, 102) AS"
        " BLOB) WHERE name = 'rows'",
