@@ -38,6 +38,7 @@ inline std::uint64_t LaneFinish(const std::uint64_t (&lane)[4], std::uint64_t by
 class LaneHash64 {
  public:
   void Add(const void* data, std::size_t size) {
+    if (size == 0) return;  // data may then be null (an empty blob), which memcpy must not get
     const auto* p = static_cast<const std::uint8_t*>(data);
     bytes_ += size;
     if (buffered_ > 0) {

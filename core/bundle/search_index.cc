@@ -77,7 +77,7 @@ void SearchIndexChecksum::Add(std::span<const std::uint8_t> data) {
   }
   // The tail, zero-padded; then the length, so that parts cannot trade bytes.
   std::uint8_t tail[32] = {};
-  std::memcpy(tail, data.data() + i, data.size() - i);
+  if (data.size() > i) std::memcpy(tail, data.data() + i, data.size() - i);  // never from null
   std::memcpy(w, tail, 32);
   for (int k = 0; k < 4; ++k) lane[k] = LaneStep(lane[k], w[k]);
   lane[0] = LaneStep(lane[0], data.size());
