@@ -282,6 +282,43 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
   return best;
 }
 
+// Results of three drawn postures: a motion that holds only some of them in order is marked
+// on its tile ("2 of 3 postures"), a full match is not.
+TEST(KioskResults, PartialMatchesAreMarkedAndFullOnesAreNot) {
+  KioskOptions o = Options("sequence_of_three.evemu");
+  KioskCore core;
+  std::string error;
+  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_EQ(core.flow->screen(), Screen::kResults);
+  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
+  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  TextList list;
+  ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
+  const auto results = core.flow->results();
+  int partial = 0, marks = 0;
+  for (const SequenceMatch& m : results) partial += m.matched < 3;
+  for (int i = 0; i < list.size(); ++i) {
+    const std::string text = list[i].text.data();
+    if (text.find(" of 3 postures") == std::string::npos) continue;
+    ++marks;
+    // On the tile of a partial match: its count, drawn inside that tile.
+    bool on_a_partial_tile = false;
+    for (std::size_t t = 0; t < results.size(); ++t) {
+      const FracRect r = TileRect(static_cast<int>(t));
+      const bool inside = list[i].x >= r.x0 * 1920 && list[i].x <= r.x1 * 1920 &&
+                          list[i].y >= r.y0 * 1080 && list[i].y <= r.y1 * 1080;
+      if (inside && results[t].matched < 3 &&
+          text == std::to_string(results[t].matched) + " of 3 postures")
+        on_a_partial_tile = true;
+    }
+    EXPECT_TRUE(on_a_partial_tile) << text;
+  }
+  EXPECT_GE(partial, 1) << "the session's results hold a partial match";
+  EXPECT_EQ(marks, partial);
+}
+
 // Candidates and results: the sketch and every figure at one scale (so one head size), the
 // sketch at tile size beside them.
 TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
