@@ -105,8 +105,10 @@ TEST_F(StoredSearchIndex, TheBuilderStoresItAndTheEngineSearchesItAsBuilt) {
   EXPECT_EQ(from_store.index_origin(), "stored");
   EXPECT_EQ(from_points.index_origin(), "built");
   // The stored image is the one Init builds, value for value.
-  const StoredSearch& a = *from_store.ExportSearch();
-  const StoredSearch& b = *from_points.ExportSearch();
+  const std::shared_ptr<const StoredSearch> exported_a = from_store.ExportSearch();
+  const std::shared_ptr<const StoredSearch> exported_b = from_points.ExportSearch();
+  const StoredSearch& a = *exported_a;  // (the shared pointers keep them alive)
+  const StoredSearch& b = *exported_b;
   EXPECT_EQ(a.mean, b.mean);
   EXPECT_EQ(a.basis, b.basis);
   EXPECT_EQ(a.index->order, b.index->order);
