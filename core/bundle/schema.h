@@ -94,7 +94,8 @@ enum Column { kMotion = 0, kTitle, kSubtitle };
 
 // Since format version 3: the stored search index (search_index.h), outside the content hash.
 namespace search_index {
-inline constexpr const char* kInsert = "INSERT INTO search_index(part, name, data) VALUES (?, ?, ?)";
+inline constexpr const char* kInsert =
+    "INSERT INTO search_index(part, name, data) VALUES (?, ?, ?)";
 enum Column { kPart = 0, kName, kData };
 }  // namespace search_index
 inline constexpr int kFirstFormatWithSearchIndex = 3;

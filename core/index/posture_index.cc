@@ -676,7 +676,8 @@ bool PostureIndex::Adopt(std::shared_ptr<const IndexImage> image, std::string* e
     std::vector<bool> seen(n, false);
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t p = image->order[i];
-      if (p >= n || seen[p]) return fail("row order is not a permutation (row " + std::to_string(i) + ")");
+      if (p >= n || seen[p])
+        return fail("row order is not a permutation (row " + std::to_string(i) + ")");
       seen[p] = true;
     }
   }

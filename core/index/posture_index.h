@@ -5,9 +5,9 @@
 // and benchmarks. All three offer a sink every point the brute-force scan offers, with bitwise
 // equal distances: they share one float distance function over the same stored rows.
 //
-// Build() allocates (once, at bundle load). The searches do not allocate: their state lives on
-// the caller's stack and in its sink, so any number of threads may search one index at once,
-// each with its own sink.
+// Build() and Adopt() allocate (once, at bundle load). The searches do not allocate: their
+// state lives on the caller's stack and in its sink, so any number of threads may search one
+// index at once, each with its own sink.
 #pragma once
 
 #include <array>

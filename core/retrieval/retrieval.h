@@ -5,10 +5,11 @@
 // (the paper's Algorithm 1, as dynamic programming over every motion that could hold them).
 // The two stages and their measured choices: RETRIEVAL.md beside this file.
 //
-// Init() allocates (index build). After it the engine is immutable: PrepareQuery(),
-// QueryPosture() and QuerySequence() are const and never allocate, so threads may share one
-// const Engine. A sequence query's working memory is the caller's QueryScratch (ozz-animation's
-// SamplingCache shape): made once per thread by Engine::MakeScratch(), then reused.
+// Init() allocates (the index, built, or adopted from the bundle's stored one). After it the
+// engine is immutable: PrepareQuery(), QueryPosture() and QuerySequence() are const and never
+// allocate, so threads may share one const Engine. A sequence query's working memory is the
+// caller's QueryScratch (ozz-animation's SamplingCache shape): made once per thread by
+// Engine::MakeScratch(), then reused.
 #pragma once
 
 #include <array>

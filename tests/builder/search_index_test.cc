@@ -57,8 +57,8 @@ class StoredSearchIndex : public ::testing::Test {
     for (std::size_t i = 0; i < parts.size(); ++i) {
       sqlite3_bind_int64(st, 1, static_cast<sqlite3_int64>(i));
       sqlite3_bind_text(st, 2, parts[i].name.c_str(), -1, SQLITE_TRANSIENT);
-      sqlite3_bind_blob(st, 3, parts[i].data.empty() ? "" : static_cast<const void*>(parts[i].data.data()),
-                        static_cast<int>(parts[i].data.size()), SQLITE_TRANSIENT);
+      const void* data = parts[i].data.empty() ? "" : static_cast<const void*>(parts[i].data.data());
+      sqlite3_bind_blob(st, 3, data, static_cast<int>(parts[i].data.size()), SQLITE_TRANSIENT);
       EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
       sqlite3_reset(st);
     }
@@ -127,7 +127,8 @@ TEST_F(StoredSearchIndex, TheBuilderStoresItAndTheEngineSearchesItAsBuilt) {
     SketchQuery q1, q2;
     ASSERT_EQ(from_store.PrepareQuery(sketch, &q1), QueryStatus::kOk);
     ASSERT_EQ(from_points.PrepareQuery(sketch, &q2), QueryStatus::kOk);
-    for (const auto method : {QueryOptions::RankMethod::kDescriptor, QueryOptions::RankMethod::kReranked}) {
+    using Method = QueryOptions::RankMethod;
+    for (const Method method : {Method::kDescriptor, Method::kReranked}) {
       QueryOptions o;
       o.method = method;
       Candidate c1[4], c2[4], c3[4];
