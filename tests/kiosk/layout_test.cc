@@ -185,20 +185,28 @@ int Overflows(const TextList& list) {
   return n;
 }
 
+// Loads the default bundle into `core` with every motion titled `title` / `subtitle`, then
+// replays case k's session and checks it ends on the case's screen.
+void LoadRetitledAndReplay(const Case& k, const std::string& title, const std::string& subtitle,
+                           KioskCore* core) {
+  const KioskOptions o = Options(k.session);
+  std::string error;
+  ASSERT_TRUE(core->Load(o, &error)) << error;
+  for (BundleMotion& m : core->bundle.motions) {
+    m.title = title;
+    m.subtitle = subtitle;
+  }
+  ReplayOutcome replay;
+  ASSERT_TRUE(ReplaySession(o, core, &replay, &error)) << error;
+  ASSERT_EQ(core->flow->screen(), k.screen);
+}
+
 void RunCases(const std::string& title, const std::string& subtitle) {
   for (const Case& k : kCases) {
     SCOPED_TRACE(k.session);
-    KioskOptions o = Options(k.session);
     KioskCore core;
-    std::string error;
-    ASSERT_TRUE(core.Load(o, &error)) << error;
-    for (BundleMotion& m : core.bundle.motions) {
-      m.title = title;
-      m.subtitle = subtitle;
-    }
-    ReplayOutcome replay;
-    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
-    ASSERT_EQ(core.flow->screen(), k.screen);
+    LoadRetitledAndReplay(k, title, subtitle, &core);
+    if (::testing::Test::HasFatalFailure()) return;
     for (const auto& [w, h] : {std::pair{1920, 1080}, std::pair{1280, 720}, std::pair{1024, 768}}) {
       const std::vector<std::string> lines = CheckScreen(*core.flow, w, h, ScreenName(k.screen));
       if (k.motion_text) {
@@ -356,16 +364,9 @@ TEST(KioskLayout, EveryScreenInEveryLanguageAndModeStaysInside) {
   int screens = 0;
   for (const Case& k : kCases) {
     SCOPED_TRACE(k.session);
-    KioskOptions o = Options(k.session);
     KioskCore core;
-    ASSERT_TRUE(core.Load(o, &error)) << error;
-    for (BundleMotion& m : core.bundle.motions) {
-      m.title = title;
-      m.subtitle = subtitle;
-    }
-    ReplayOutcome replay;
-    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
-    ASSERT_EQ(core.flow->screen(), k.screen);
+    LoadRetitledAndReplay(k, title, subtitle, &core);
+    if (HasFatalFailure()) return;
     for (int lang = 0; lang < 4; ++lang) {
       for (const Mode& mode : kModes) {
         const ScreenLook look = Apply(&core, lang, mode);
