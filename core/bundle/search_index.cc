@@ -68,24 +68,6 @@ bool ReadChunks(sqlite3* db, const std::vector<Chunk>& chunks, std::vector<T>* o
 
 }  // namespace
 
-void SearchIndexChecksum::Add(std::span<const std::uint8_t> data) {
-  std::size_t i = 0;
-  std::uint64_t w[4];
-  for (; i + 32 <= data.size(); i += 32) {
-    std::memcpy(w, data.data() + i, 32);
-    for (int k = 0; k < 4; ++k) lane[k] = LaneStep(lane[k], w[k]);
-  }
-  // The tail, zero-padded; then the length, so that parts cannot trade bytes.
-  std::uint8_t tail[32] = {};
-  if (data.size() > i) std::memcpy(tail, data.data() + i, data.size() - i);  // never from null
-  std::memcpy(w, tail, 32);
-  for (int k = 0; k < 4; ++k) lane[k] = LaneStep(lane[k], w[k]);
-  lane[0] = LaneStep(lane[0], data.size());
-  bytes += data.size();
-}
-
-std::uint64_t SearchIndexChecksum::Value() const { return LaneFinish(lane, bytes); }
-
 std::vector<SearchIndexPart> EncodeSearchIndex(const StoredSearch& search,
                                                const std::string& content_hash) {
   const IndexImage& im = *search.index;

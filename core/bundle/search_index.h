@@ -51,13 +51,19 @@ std::shared_ptr<const StoredSearch> ReadSearchIndex(sqlite3* db, std::size_t poi
                                                     const std::string& content_hash,
                                                     std::string* problem);
 
-// The checksum the header carries: over the parts after the header, in order, each part
-// padded to 32 bytes and followed by its length (lane_hash.h's lanes).
-struct SearchIndexChecksum {
-  std::uint64_t lane[4] = {kLaneSeeds[0], kLaneSeeds[1], kLaneSeeds[2], kLaneSeeds[3]};
-  std::uint64_t bytes = 0;
-  void Add(std::span<const std::uint8_t> data);
-  std::uint64_t Value() const;
+// The checksum the header carries: lane_hash.h's hash over each part after the header, in
+// order, as its byte count (8 bytes, little-endian) then its bytes.
+class SearchIndexChecksum {
+ public:
+  void Add(std::span<const std::uint8_t> part) {
+    const std::uint64_t n = part.size();
+    hash_.Add(&n, sizeof n);
+    hash_.Add(part.data(), part.size());
+  }
+  std::uint64_t Value() const { return hash_.Value(); }
+
+ private:
+  LaneHash64 hash_;
 };
 
 }  // namespace sketchmo
