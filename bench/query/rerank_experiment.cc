@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   int sequences = 0;
   app.add_option("--sequences", sequences, "simulated sequence queries");
   app.add_flag("--measures", measures, "also compare fine-measure variants (slow)");
+  int seed = 7;
+  app.add_option("--seed", seed, "simulator seed");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const Status load = LoadBundle(path, &bundle);
@@ -134,12 +136,28 @@ int main(int argc, char** argv) {
       o.pool = pool;
       variants.push_back({"reranked pool " + std::to_string(pool) + "/keypose", o});
     }
+    for (int pool : {32, 64}) {
+      o = QueryOptions{};
+      o.pool = pool;
+      o.consensus.sigma = 0;
+      variants.push_back({"reranked pool " + std::to_string(pool) + ", fit order", o});
+      o.consensus = ConsensusParams{};
+      o.consensus.one_vote_per_motion = false;
+      variants.push_back({"pool " + std::to_string(pool) + ", every item votes", o});
+      for (double sigma : {0.01, 0.015}) {
+        o.consensus = ConsensusParams{};
+        o.consensus.sigma = sigma;
+        char name[64];
+        std::snprintf(name, sizeof name, "pool %d, sigma %g", pool, sigma);
+        variants.push_back({name, o});
+      }
+    }
     o = QueryOptions{};
     o.pool_per_keypose = false;
     variants.push_back({"reranked pool 64/point", o});
   }
   const double pi = 3.14159265358979323846;
-  eval::Rng rng(7);
+  eval::Rng rng(static_cast<std::uint64_t>(seed));
   const eval::SimulatorParams sim;
   std::vector<int> top1(variants.size()), top4(variants.size()), top1s(variants.size()),
       top4s(variants.size());

@@ -274,8 +274,8 @@ IndexMethod MethodOf(const QueryOptions& options) {
   return options.brute_force ? IndexMethod::kBruteForce : options.index;
 }
 
-void WriteCandidate(const Bundle& bundle, const BestSink<kMaxTopK>::Entry& e, bool reranked,
-                    Candidate* c) {
+template <class Entry>  // a BestSink<N>::Entry, whatever N
+void WriteCandidate(const Bundle& bundle, const Entry& e, bool reranked, Candidate* c) {
   c->point = e.point;
   c->keypose = bundle.point_keypose[e.point];
   c->motion = e.motion;
@@ -312,6 +312,7 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
   SearchLabellings(index_, query, MethodOf(options), pool);
+  if (options.consensus.sigma > 0) return ConsensusReranked(query, options, k, pool, out);
   // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
   // small and FitView's bound skips most of the rest.
   BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
@@ -328,6 +329,47 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   }
   for (int i = 0; i < ranked.count(); ++i) WriteCandidate(*bundle_, ranked.entry(i), true, &out[i]);
   return ranked.count();
+}
+
+int Engine::ConsensusReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                              const BestSink<kMaxPool>& pool, std::span<Candidate> out) const {
+  using Entry = BestSink<kMaxPool>::Entry;
+  // 2. Every pooled entry that could matter, by the fine measure: the plausible ones (the
+  // consensus weighs them all, consensus.h) and those among the best 2k by fit (the list is
+  // filled in fit order after the consensus has chosen up to k).
+  BestSink<2 * kMaxTopK> ranked(2 * k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
+                                point_motion_.data());
+  std::array<Entry, kMaxPool> scored;
+  int n = 0;
+  float best = kInf;
+  for (int i = 0; i < pool.count(); ++i) {
+    Entry e = pool.entry(i);
+    const float worst = ranked.WorstDistSq();
+    float beat = worst == kInf ? kInf : std::sqrt(worst);
+    if (best != kInf) beat = std::max(beat, ConsensusFitBound(best, options.consensus));
+    else beat = kInf;
+    if (!FitView(query.joints, shapes_[e.point / kViewCount],
+                 ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
+      continue;
+    e.d2 = e.fit.error * e.fit.error;
+    ranked.Offer({e.d2, e.point, e.motion, e.labelling, 0, e.descriptor_d2, e.fit});
+    scored[static_cast<std::size_t>(n++)] = e;
+    best = std::min(best, e.fit.error);
+  }
+  std::sort(scored.begin(), scored.begin() + n, BestSink<kMaxPool>::Better);
+  std::array<ConsensusItem, kMaxPool> items;
+  for (int i = 0; i < n; ++i) {
+    const Entry& e = scored[static_cast<std::size_t>(i)];
+    items[static_cast<std::size_t>(i)] = {e.fit.error, e.motion, &shapes_[e.point / kViewCount]};
+  }
+  std::array<int, kMaxTopK> order;
+  const int count =
+      ConsensusOrder(std::span(items.data(), static_cast<std::size_t>(n)), k,
+                     options.distinct_motions, options.consensus, order);
+  for (int i = 0; i < count; ++i)
+    WriteCandidate(*bundle_, scored[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])],
+                   true, &out[static_cast<std::size_t>(i)]);
+  return count;
 }
 
 QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,

@@ -22,9 +22,14 @@
 #include "core/bundle/bundle.h"
 #include "core/descriptor/descriptor.h"
 #include "core/index/posture_index.h"
+#include "core/retrieval/consensus.h"
 #include "core/retrieval/view_fit.h"
 
 namespace sketchmo {
+namespace detail {
+template <int N>
+class BestSink;
+}  // namespace detail
 
 inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped or not
 inline constexpr int kMaxTopK = 64;
@@ -66,8 +71,11 @@ struct QueryOptions {
   bool brute_force = false;      // scan every float row (the reference); overrides `index`
   IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   RankMethod method = RankMethod::kReranked;
-  int pool = 32;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
+  int pool = 64;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
   bool pool_per_keypose = true;  // one pool entry per key posture (its nearest view); else points
+  // How the re-ranked candidates are ordered: by fit alone (sigma 0), or the consensus of the
+  // candidates that fit about equally well first (consensus.h).
+  ConsensusParams consensus;
 };
 
 // A user's choice among a sketch's candidates, pinning that sketch to that index point.
@@ -210,6 +218,9 @@ class Engine {
   // The re-ranking stage of QueryPosture.
   int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
                     std::span<Candidate> out) const;
+  // Its second step with the consensus on (consensus.h): fit the pool, then choose.
+  int ConsensusReranked(const SketchQuery& query, const QueryOptions& options, int k,
+                        const detail::BestSink<kMaxPool>& pool, std::span<Candidate> out) const;
 
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;

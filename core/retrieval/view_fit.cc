@@ -115,6 +115,14 @@ void PreparePoseShape(const Pose3D& pose, PoseShape* out) {
     out->xz += x * z;
     out->yz += y * z;
   }
+  auto bone = [&](int a, int b) {
+    return std::sqrt((pose[a].x - pose[b].x) * (pose[a].x - pose[b].x) +
+                     (pose[a].y - pose[b].y) * (pose[a].y - pose[b].y) +
+                     (pose[a].z - pose[b].z) * (pose[a].z - pose[b].z));
+  };
+  out->height = bone(kHead, kNeck) + bone(kNeck, kSpine) + bone(kSpine, kPelvis) +
+                0.5 * (bone(kPelvis, kLKnee) + bone(kLKnee, kLFoot) + bone(kPelvis, kRKnee) +
+                       bone(kRKnee, kRFoot));
   // A flat pose (all joints in a plane) has singular moments; the ridge keeps the inverse
   // finite and changes the bound by ~1e-12 of it (FitView leaves a margin far above that).
   const double ridge = 1e-12 * (out->xx + out->yy + out->zz) + 1e-300;

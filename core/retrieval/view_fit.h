@@ -30,6 +30,7 @@ struct PoseShape {
   std::array<double, 3 * kJointCount> p{};
   double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;  // sums of products of coordinates
   std::array<double, 9> inverse{};  // (moments + tiny ridge)^-1, row-major, for the bound
+  double height = 0;  // unfolded 3D body height: Head-Neck-Spine-Pelvis + mean leg (consensus.h)
 };
 
 struct ViewFit {

@@ -21,3 +21,5 @@ sketchmo_add_test(partial_test SOURCES partial_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_sketch
                        sketchmo_synthetic_bundle sketchmo_alloc_counter)
 sketchmo_add_test(best_sink_test SOURCES best_sink_test.cc LIBS sketchmo_retrieval)
+sketchmo_add_test(consensus_test SOURCES consensus_test.cc
+                  LIBS sketchmo_retrieval sketchmo_synthetic_bundle)

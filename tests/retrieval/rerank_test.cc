@@ -9,6 +9,7 @@
 #include <random>
 
 #include "core/projection/projection.h"
+#include "core/retrieval/consensus.h"
 #include "core/retrieval/retrieval.h"
 #include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
@@ -68,6 +69,7 @@ TEST_F(RerankTest, PoolOfEveryPointEqualsBruteForceByTheFineMeasure) {
     std::sort(motions.begin(), motions.end());
     for (bool brute : {false, true}) {
       QueryOptions o;
+      o.consensus.sigma = 0;  // fit order: the consensus is checked below
       o.pool = kMaxPool;
       o.pool_per_keypose = false;
       o.brute_force = brute;
@@ -88,13 +90,14 @@ TEST_F(RerankTest, PoolOfEveryPointEqualsBruteForceByTheFineMeasure) {
 }
 
 TEST_F(RerankTest, NoCandidateOfThePoolIsDroppedForAWorseOne) {
-  // Default options (a pool of 32 key postures): every pooled entry the answer leaves out is
-  // no better by the fine measure than the last one it keeps.
+  // A pool of 32 key postures in fit order: every pooled entry the answer leaves out is no
+  // better by the fine measure than the last one it keeps.
   std::mt19937 rng(4);
   for (int trial = 0; trial < 30; ++trial) {
     SketchQuery q;
     ASSERT_EQ(engine_->PrepareQuery(NoisyView(*bundle_, rng), &q), QueryStatus::kOk);
     QueryOptions o;
+    o.consensus.sigma = 0;
     o.distinct_motions = false;
     o.top_k = 8;
     std::array<Candidate, 8> c;
@@ -119,6 +122,60 @@ TEST_F(RerankTest, NoCandidateOfThePoolIsDroppedForAWorseOne) {
     }
     EXPECT_GT(left_out, 0);
   }
+}
+
+TEST_F(RerankTest, ConsensusEqualsItsOrderOverTheFullyFittedPool) {
+  // A pool of every point, each fitted without bounds, sorted as the engine sorts (squared
+  // fit, then point), then ConsensusOrder: the engine, which skips the entries its bounds
+  // show cannot matter, must give the same candidates.
+  std::mt19937 rng(6);
+  int reordered = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    SketchQuery q;
+    ASSERT_EQ(engine_->PrepareQuery(NoisyView(*bundle_, rng), &q), QueryStatus::kOk);
+    struct Fitted {
+      float d2;
+      std::uint32_t point;
+      ViewFit fit;
+    };
+    std::vector<Fitted> all;
+    for (std::uint32_t p = 0; p < bundle_->point_count(); ++p) {
+      const ViewFit f = engine_->FineFit(q, p);
+      all.push_back({f.error * f.error, p, f});
+    }
+    std::sort(all.begin(), all.end(), [](const Fitted& a, const Fitted& b) {
+      return a.d2 != b.d2 ? a.d2 < b.d2 : a.point < b.point;
+    });
+    std::vector<PoseShape> shapes(bundle_->keyposes.size());
+    for (std::size_t k = 0; k < shapes.size(); ++k)
+      PreparePoseShape(bundle_->KeyposePose(static_cast<int>(k)), &shapes[k]);
+    std::vector<ConsensusItem> items;
+    for (const Fitted& f : all)
+      items.push_back({f.fit.error, engine_->MotionOfPoint(f.point),
+                       &shapes[bundle_->point_keypose[f.point]]});
+    for (int variant = 0; variant < 4; ++variant) {
+      const bool distinct = variant % 2 == 0;
+      QueryOptions o;
+      // The default noise, and a wide one under which many entries vote (this bundle's random
+      // postures are far apart and the queries fit closely, so by default most answers have one
+      // plausible entry).
+      if (variant >= 2) o.consensus = {.sigma = 0.1, .sigma_per_fit = 1e9};
+      o.pool = kMaxPool;
+      o.pool_per_keypose = false;
+      o.distinct_motions = distinct;
+      o.top_k = distinct ? 4 : 8;
+      std::array<int, 8> want{};
+      const int n = ConsensusOrder(items, o.top_k, distinct, o.consensus, want);
+      std::array<Candidate, 8> c;
+      ASSERT_EQ(engine_->QueryPosture(q, o, c), n);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(c[i].point, all[want[i]].point) << "trial " << trial << " rank " << i;
+        EXPECT_EQ(c[i].fine, all[want[i]].fit.error);
+      }
+      reordered += want[0] != 0;
+    }
+  }
+  EXPECT_GT(reordered, 0);  // the consensus changed some answer, so the check has teeth
 }
 
 TEST_F(RerankTest, ViewRefinementRecoversAKnownAzimuthAndElevation) {

@@ -180,6 +180,8 @@ const char* RankingName(RowRanking ranking) {
       return "descriptor";
     case RowRanking::kReranked:
       return "reranked";
+    case RowRanking::kRerankedByFit:
+      return "reranked-by-fit";
   }
   return "?";
 }
@@ -187,10 +189,16 @@ const char* RankingName(RowRanking ranking) {
 namespace {
 // The row's ranking in the engine's options.
 void ApplyRanking(RowRanking ranking, QueryOptions* single, SequenceOptions* sequence) {
-  const QueryOptions::RankMethod method = ranking == RowRanking::kReranked
-                                              ? QueryOptions::RankMethod::kReranked
-                                              : QueryOptions::RankMethod::kDescriptor;
-  if (single) single->method = method;
+  const QueryOptions::RankMethod method = ranking == RowRanking::kDescriptorDistance
+                                              ? QueryOptions::RankMethod::kDescriptor
+                                              : QueryOptions::RankMethod::kReranked;
+  if (single) {
+    single->method = method;
+    if (ranking == RowRanking::kRerankedByFit) {
+      single->pool = 32;
+      single->consensus.sigma = 0;
+    }
+  }
   if (sequence) sequence->method = method;
 }
 }  // namespace

@@ -84,8 +84,10 @@ enum class FeatureKind : std::uint8_t { k2gpd, kLimbDirections, kJointCoordinate
 // kDescriptorDistance is the paper's pipeline, kReranked the engine's default (a pool by
 // descriptor, re-ranked by the fine measure, core/retrieval/RETRIEVAL.md). Rows whose queries
 // carry no joints (features made elsewhere) are ranked by descriptor either way.
-enum class RowRanking : std::uint8_t { kDescriptorDistance, kReranked };
-const char* RankingName(RowRanking ranking);  // "descriptor", "reranked"
+// kRerankedByFit is the re-ranking as first built: a pool of 32, candidates in fit order,
+// no consensus (core/retrieval/consensus.h).
+enum class RowRanking : std::uint8_t { kDescriptorDistance, kReranked, kRerankedByFit };
+const char* RankingName(RowRanking ranking);  // "descriptor", "reranked", "reranked-by-fit"
 
 // A retrieval method: an engine over its own index (a bundle sharing the main bundle's motions
 // and key postures but with its own features), or over the main bundle itself.

@@ -84,12 +84,14 @@ struct Cli {
 };
 
 // A row of the default bundle: its name suffix and how it ranks (RowRanking). The first is
-// the kiosk's method (re-ranked); the second the paper's pipeline on the same bundle.
+// the kiosk's method (re-ranked, consensus order); the second the re-ranking as first built
+// (fit order, pool 32); the last the paper's pipeline on the same bundle.
 struct RowSetup {
   const char* suffix;
   RowRanking ranking;
 };
 constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kReranked},
+                                     {"-by-fit", RowRanking::kRerankedByFit},
                                      {"-paper", RowRanking::kDescriptorDistance}};
 
 // Everything one run carries from stage to stage.
