@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The CI check of issue 6: a fixed-seed, reduced evaluation of the default bundle built from
-// the shipped corpus, through the kiosk's path. Fails when single-posture top-4 success drops
-// below a floor set from the measured figure (see kTop4Floor).
+// the shipped corpus, through the kiosk's path. Fails when single-posture top-4
+// or top-1 success drops below a floor set from the measured figure (see kTop4Floor).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -24,12 +24,16 @@ constexpr int kQueries = 100, kSequences = 20, kLsSamples = 600;
 // Measured 0.740 (s.e. 4.4 points at 100 queries) before commit 1e63732 raised the release
 // figure from 0.792 to 0.900; not re-measured under sanitizers since, so the floor stays.
 constexpr double kTop4Floor = 0.60;
+constexpr double kTop1Floor = 0.0;  // top-1 not measured under sanitizers: not checked there
 #else
 constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
 // Measured 0.922 (s.e. 1.3 points at 400 queries) once the selection skipped near-copies
 // (at --max-correlation 0.9 and at 0.75; 0.900 before); 0.88 is about 3 s.e. below, so noise
 // from a legitimate change does not trip it but a lost labelling rule or selection step does.
-constexpr double kTop4Floor = 0.88;
+// Raised with the consensus order (core/retrieval/consensus.h): measured top-1 0.873 and top-4
+// 0.943 (s.e. 1.7 and 1.2 points); the floors are about 3 s.e. below.
+constexpr double kTop4Floor = 0.91;
+constexpr double kTop1Floor = 0.82;
 #endif
 
 TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
@@ -76,6 +80,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   // regression (a broken labelling, a wrong dimension order) costs far more. Raise them when
   // the measured figure rises. Full-size figures: docs/eval/report.md.
   EXPECT_GE(top4, kTop4Floor);
+  EXPECT_GE(static_cast<double>(t.top1) / t.n, kTop1Floor);
   EXPECT_GT(seq4, 0.0);  // sequences run end to end
 }
 
