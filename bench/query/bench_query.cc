@@ -123,6 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("--top", top_k, "candidates per query");
   app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
+  double slack = sketchmo::SequenceOptions{}.found_slack;
+  app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
   app.add_option("--only", only, "time only these single-posture searches, e.g. scan,tree "
                  "(of scan, tree, brute, uint8, reranked)");
@@ -278,6 +280,7 @@ int main(int argc, char** argv) {
       sketchmo::SequenceOptions so;
       so.method = v == 0 ? sketchmo::QueryOptions::RankMethod::kDescriptor
                          : sketchmo::QueryOptions::RankMethod::kReranked;
+      if (v == 1) so.found_slack = slack;
       sketchmo::QueryStatus status;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();

@@ -113,6 +113,8 @@ int main(int argc, char** argv) {
   app.add_flag("--measures", measures, "also compare fine-measure variants (slow)");
   int seed = 7;
   app.add_option("--seed", seed, "simulator seed");
+  double slack = 1.5;
+  app.add_option("--slack", slack, "found_slack of the last sequence variant");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const Status load = LoadBundle(path, &bundle);
@@ -251,7 +253,7 @@ int main(int argc, char** argv) {
   // Sequences: 2..4 frames of one motion, >= 0.5 s apart, one view; the source motion among
   // the first 1 / 4 motions, for the paper's search and the exact, re-ranked one.
   QueryScratch scratch = engine.MakeScratch();
-  std::array<int, 2> s_top1{}, s_top4{};
+  std::array<int, 4> s_top1{}, s_top4{};
   for (int i = 0; i < sequences; ++i) {
     const int n = 2 + rng.Below(3);
     const int mi = rng.Below(static_cast<int>(bundle.motions.size()));
@@ -274,10 +276,12 @@ int main(int argc, char** argv) {
            engine.PrepareQuery(ls.joints, &sq[static_cast<std::size_t>(k)]) == QueryStatus::kOk;
     }
     if (!ok) continue;
-    for (int v = 0; v < 2; ++v) {
+    for (int v = 0; v < 4; ++v) {
       SequenceOptions so;
       so.method =
           v == 0 ? QueryOptions::RankMethod::kDescriptor : QueryOptions::RankMethod::kReranked;
+      if (v == 2) so.neighbour_views = false;
+      if (v == 3) so.found_slack = slack;
       std::array<SequenceMatch, 4> out;
       QueryStatus status;
       const int found = engine.QuerySequence(sq, {}, so, scratch, out, &status);
@@ -295,6 +299,10 @@ int main(int argc, char** argv) {
                 100.0 * s_top1[0] / sequences, 100.0 * s_top4[0] / sequences);
     std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "exact + fine (new default)",
                 100.0 * s_top1[1] / sequences, 100.0 * s_top4[1] / sequences);
+    std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "exact + fine, same view only",
+                100.0 * s_top1[2] / sequences, 100.0 * s_top4[2] / sequences);
+    std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "exact + fine, the --slack given",
+                100.0 * s_top1[3] / sequences, 100.0 * s_top4[3] / sequences);
   }
   if (measures) {
     std::printf("\nfine-measure variants on the same 32 nearest points (distinct motions):\n");
