@@ -1,14 +1,28 @@
 // SPDX-License-Identifier: MIT
-// One 2GPD computation (raw + discretisation), the cost paid per (posture, view) by the builder
-// and four times per sketch by the kiosk. Target: <= 2 us per posture, median.
+// One 2GPD computation (raw + discretisation), the cost paid per (posture, view) by the builder;
+// the bundle's selected dims only (ComputeSelected), paid four times per sketch by the kiosk
+// (target: <= 1 us per posture, median); and Engine::PrepareQuery, which adds the labellings,
+// the rotation into the index's basis and the joints for the fine measure.
+// Usage: bench_descriptor [--bundle PATH] [Google Benchmark flags]; PATH defaults to the
+// build's default bundle.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstring>
+#include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "core/bundle/bundle.h"
 #include "core/descriptor/descriptor.h"
+#include "core/retrieval/retrieval.h"
+#include "core/retrieval/view_fit.h"
+#include "core/sketch/sketch.h"
 
 namespace {
+
+std::string g_bundle_path = SKETCHMO_DEFAULT_BUNDLE_PATH;
 
 std::vector<sketchmo::Posture2D> Postures() {
   std::mt19937 rng(42);
@@ -63,6 +77,132 @@ void BM_DiscretiseOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_DiscretiseOnly);
 
+// The bundle and its engine, loaded on first use; null (with the reason printed) if it fails.
+const sketchmo::Engine* BundleEngine() {
+  static const sketchmo::Engine* engine = []() -> const sketchmo::Engine* {
+    auto* bundle = new sketchmo::Bundle;
+    const sketchmo::Status r = sketchmo::LoadBundle(g_bundle_path, bundle);
+    if (!r.ok()) {
+      std::fprintf(stderr, "bench_descriptor: %s\n", r.error.c_str());
+      return nullptr;
+    }
+    auto* e = new sketchmo::Engine;
+    std::string error;
+    if (!e->Init(bundle, &error)) {
+      std::fprintf(stderr, "bench_descriptor: %s\n", error.c_str());
+      return nullptr;
+    }
+    return e;
+  }();
+  return engine;
+}
+
+void RunSelected(benchmark::State& state, const std::vector<int>& dims,
+                 const sketchmo::DescriptorParams& params) {
+  const auto postures = Postures();
+  sketchmo::SelectedDescriptorPlan plan;
+  sketchmo::PrepareSelectedPlan(dims, &plan);
+  sketchmo::DescriptorQuantiser quantiser;
+  sketchmo::PrepareQuantiser(params, &quantiser);
+  std::vector<float> out(dims.size());
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sketchmo::ComputeSelected(postures[i++ % postures.size()], quantiser,
+                                                       plan, out.data()));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["dims"] = static_cast<double>(dims.size());
+}
+
+// The bundle's selected dims (81 on the default bundle), what PrepareQuery computes per labelling.
+void BM_SelectedBundleDims(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  RunSelected(state, e->bundle().selected_dims, e->bundle().params);
+}
+BENCHMARK(BM_SelectedBundleDims);
+
+// All 783 through the plan: its overhead over BM_Descriptor.
+void BM_SelectedAllDims(benchmark::State& state) {
+  std::vector<int> all(sketchmo::kDimensionCount);
+  std::iota(all.begin(), all.end(), 0);
+  RunSelected(state, all, sketchmo::DescriptorParams{});
+}
+BENCHMARK(BM_SelectedAllDims);
+
+// Engine::PrepareQuery on the bundle: four labellings' selected dims, each rotated, and the
+// sketch's joints for the fine measure.
+void BM_PrepareQuery(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  const auto postures = Postures();
+  sketchmo::SketchQuery q;
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e->PrepareQuery(postures[i++ % postures.size()], &q));
+    benchmark::DoNotOptimize(&q);
+  }
+}
+BENCHMARK(BM_PrepareQuery);
+
+// The same steps with the full descriptor, as PrepareQuery did before ComputeSelected.
+void BM_PrepareQueryFullDescriptor(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  const sketchmo::Bundle& b = e->bundle();
+  const auto postures = Postures();
+  sketchmo::DescriptorQuantiser quantiser;
+  sketchmo::PrepareQuantiser(b.params, &quantiser);
+  std::vector<float> selected(static_cast<size_t>(b.dims));
+  sketchmo::SketchQuery q;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto labellings = sketchmo::LeftRightLabellings(postures[i++ % postures.size()]);
+    for (int l = 0; l < sketchmo::kLabellingCount; ++l) {
+      sketchmo::Descriptor d;
+      benchmark::DoNotOptimize(sketchmo::ComputeDescriptor(labellings[l], quantiser, &d));
+      for (int k = 0; k < b.dims; ++k) selected[k] = d[b.selected_dims[k]];
+      e->SetQueryFeatures(l, selected.data(), &q);
+    }
+    benchmark::DoNotOptimize(sketchmo::PrepareSketchJoints(labellings, &q.joints));
+    benchmark::DoNotOptimize(&q);
+  }
+}
+BENCHMARK(BM_PrepareQueryFullDescriptor);
+
+// The rotation alone, four times (SetQueryFeatures): PrepareQuery's share beside the descriptor.
+void BM_RotateFourLabellings(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  std::vector<float> features(static_cast<size_t>(e->bundle().dims), 0.5f);
+  sketchmo::SketchQuery q;
+  for (auto _ : state) {
+    for (int l = 0; l < sketchmo::kLabellingCount; ++l)
+      e->SetQueryFeatures(l, features.data(), &q);
+    benchmark::DoNotOptimize(&q);
+  }
+}
+BENCHMARK(BM_RotateFourLabellings);
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Takes --bundle PATH (or --bundle=PATH) out of the arguments before Google Benchmark's own.
+  int kept = 1;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--bundle") == 0 && a + 1 < argc) {
+      g_bundle_path = argv[++a];
+    } else if (std::strncmp(argv[a], "--bundle=", 9) == 0) {
+      g_bundle_path = argv[a] + 9;
+    } else {
+      argv[kept++] = argv[a];
+    }
+  }
+  argc = kept;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -11,6 +11,7 @@ namespace sketchmo {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+constexpr double kInvPi = 1.0 / kPi;
 constexpr double kDegenerate = 1e-9;  // relative to H: below this a length counts as zero
 
 constexpr std::array<JointPair, kJointPairCount> MakeJointPairs() {
@@ -110,6 +111,133 @@ double RoughAtan2(double y, double x) {
 
 float Clamp01(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
 
+// What every family starts from: the joints as arrays, each pair's vector and length, and H.
+// Structure of arrays throughout, so that the loops vectorise with baseline SSE2.
+struct PostureBase {
+  std::array<double, kJointCount> px, py;
+  std::array<double, kJointPairCount> dx, dy, len;
+  double h, inv_h, zero;  // H, 1 / H (0 when H = 0), and below `zero` a length counts as zero
+  double PairLen(int a, int b) const { return len[kPairIndex[a][b]]; }
+};
+
+// False when a coordinate is not finite. Every pair length is needed, whatever is wanted:
+// their largest is H's fallback.
+bool PreparePostureBase(const Posture2D& p, PostureBase* out) {
+  PostureBase& b = *out;
+  bool finite = true;
+  for (const Point2& q : p) finite = finite && std::isfinite(q.x) && std::isfinite(q.y);
+  if (!finite) return false;
+  for (int j = 0; j < kJointCount; ++j) {
+    b.px[j] = p[j].x;
+    b.py[j] = p[j].y;
+  }
+  for (int a = 0, i = 0; a < kJointCount; ++a) {  // kPairs order, contiguous in b
+    for (int c = a + 1; c < kJointCount; ++c, ++i) {
+      b.dx[i] = b.px[c] - b.px[a];
+      b.dy[i] = b.py[c] - b.py[a];
+    }
+  }
+  for (int i = 0; i < kJointPairCount; ++i) b.len[i] = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i]);
+  const double longest = MaxOf(b.len);
+
+  const Point2 mid_feet = {(p[kLFoot].x + p[kRFoot].x) / 2, (p[kLFoot].y + p[kRFoot].y) / 2};
+  const double head_to_feet = Length(p[kHead], mid_feet);
+  const double unfolded = b.PairLen(kHead, kNeck) + b.PairLen(kNeck, kSpine) +
+                          b.PairLen(kSpine, kPelvis) +
+                          (b.PairLen(kPelvis, kLKnee) + b.PairLen(kLKnee, kLFoot) +
+                           b.PairLen(kPelvis, kRKnee) + b.PairLen(kRKnee, kRFoot)) /
+                              2;
+  double h = std::max(head_to_feet, 0.5 * unfolded);
+  if (h <= kDegenerate * longest) h = longest;  // a "point" body with a limb flung out
+  b.h = h;
+  b.inv_h = h > 0.0 ? 1.0 / h : 0.0;
+  b.zero = kDegenerate * h;
+  return true;
+}
+
+double PairDistance(const PostureBase& b, int i) { return std::min(b.len[i] * b.inv_h, 1.0); }
+
+Point2 PairDirection(const PostureBase& b, int i) {
+  const double inv_len = b.len[i] <= b.zero ? 0.0 : 1.0 / b.len[i];  // (0, 0) when coincident
+  return {b.dx[i] * inv_len, b.dy[i] * inv_len};
+}
+
+// The 26 lines' vectors, which are zero-length, and 1 / (base H) for the others.
+struct LineBase {
+  std::array<double, kLineCount> lx, ly, inv_base;
+  std::array<bool, kLineCount> degenerate;
+  bool any_degenerate;
+};
+
+void PrepareLines(const PostureBase& b, LineBase* out) {
+  LineBase& l = *out;
+  std::array<double, kLineCount> base;
+  for (int i = 0; i < kLineCount; ++i) {
+    l.lx[i] = b.px[kLines[i].to] - b.px[kLines[i].from];
+    l.ly[i] = b.py[kLines[i].to] - b.py[kLines[i].from];
+    base[i] = b.PairLen(kLines[i].from, kLines[i].to);
+  }
+  l.any_degenerate = false;
+  for (int i = 0; i < kLineCount; ++i) {
+    l.degenerate[i] = base[i] <= b.zero;
+    l.any_degenerate |= l.degenerate[i];
+    l.inv_base[i] = l.degenerate[i] ? 0.0 : b.inv_h / base[i];
+  }
+}
+
+// Joint j's distance from a line that is not zero-length. Twice the triangle's area over its
+// base: more accurate than Heron's formula for the thin triangles near-collinear limbs make.
+double JointLineDistance(const PostureBase& b, const LineBase& l, int line, int j) {
+  const int from = kLines[line].from;
+  const double cross = l.lx[line] * (b.py[j] - b.py[from]) - l.ly[line] * (b.px[j] - b.px[from]);
+  return std::min(std::abs(cross) * l.inv_base[line], 1.0);
+}
+
+// The same for a zero-length line, which acts as its first point.
+double JointPointDistance(const PostureBase& b, int line, int j) {
+  return std::min(b.PairLen(kLines[line].from, j) * b.inv_h, 1.0);
+}
+
+// The angle in [0, pi] between two lines of direction angles ta and tb (neither zero-length).
+double AngleBetween(double ta, double tb) {
+  const double d = std::abs(ta - tb);
+  return std::clamp(std::min(d, 2 * kPi - d), 0.0, kPi);
+}
+
+// The sector search of DiscretiseDescriptor. The nearest sector centre is the one with the
+// largest dot product. A rough angle brackets the direction between two adjacent centres; the
+// same two dot products as a full search then decide, so rounding and ties come out as they
+// would over all n_s centres.
+struct Sectors {
+  int n;
+  double per_radian;
+  const double *centre_x, *centre_y;
+};
+
+// Where u lies, in sectors, in about [n_s / 2, 3 n_s / 2].
+inline double SectorPosition(double ux, double uy, const Sectors& s) {
+  const double v = RoughAtan2(uy, ux) * s.per_radian + s.n;
+  return ((v >= 0.0) & (v < 2.0 * s.n)) ? v : 0.0;  // NaN
+}
+
+// (c + 1) / 2 of the chosen centre c, or (0.5, 0.5) for u = (0, 0).
+inline void SectorCentre(double ux, double uy, double position, const Sectors& s, float* x, float* y) {
+  const int n_s = s.n;
+  const int k = static_cast<int>(position);
+  const int lo = k - n_s * (k >= n_s);
+  const int hi = (lo + 1) * (lo + 1 != n_s);
+  const double xl = s.centre_x[lo], yl = s.centre_y[lo];
+  const double xh = s.centre_x[hi], yh = s.centre_y[hi];
+  const double dot_lo = ux * xl + uy * yl;
+  const double dot_hi = ux * xh + uy * yh;
+  const bool take_hi = (dot_hi > dot_lo) | ((dot_hi == dot_lo) & (hi < lo));
+  const float cx = static_cast<float>(((take_hi ? xh : xl) + 1) / 2);
+  const float cy = static_cast<float>(((take_hi ? yh : yl) + 1) / 2);
+  const bool none = ux == 0.0 && uy == 0.0;
+  *x = none ? 0.5f : cx;
+  *y = none ? 0.5f : cy;
+}
+
 }  // namespace
 
 bool DescriptorParams::Validate() const {
@@ -149,77 +277,26 @@ const std::array<LinePair, kLinePairCount>& LinePairTable() { return kLinePairs;
 int JointPairIndex(int a, int b) { return kPairIndex[a][b]; }
 
 DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
-  bool finite = true;
-  for (const Point2& q : p) finite = finite && std::isfinite(q.x) && std::isfinite(q.y);
-  if (!finite) return DescriptorStatus::kNonFiniteInput;
-
-  // Structure of arrays throughout, so that the loops vectorise with baseline SSE2.
-  std::array<double, kJointCount> px, py;
-  for (int j = 0; j < kJointCount; ++j) {
-    px[j] = p[j].x;
-    py[j] = p[j].y;
-  }
-
-  // Pair distances first: lines, H and the joint-line distances all reuse them.
-  std::array<double, kJointPairCount> dx, dy, len;
-  for (int a = 0, i = 0; a < kJointCount; ++a) {  // kPairs order, contiguous in b
-    for (int b = a + 1; b < kJointCount; ++b, ++i) {
-      dx[i] = px[b] - px[a];
-      dy[i] = py[b] - py[a];
-    }
-  }
-  for (int i = 0; i < kJointPairCount; ++i) len[i] = std::sqrt(dx[i] * dx[i] + dy[i] * dy[i]);
-  const double longest = MaxOf(len);
-  auto pair_len = [&](int a, int b) { return len[kPairIndex[a][b]]; };
-
-  const Point2 mid_feet = {(p[kLFoot].x + p[kRFoot].x) / 2, (p[kLFoot].y + p[kRFoot].y) / 2};
-  const double head_to_feet = Length(p[kHead], mid_feet);
-  const double unfolded = pair_len(kHead, kNeck) + pair_len(kNeck, kSpine) +
-                          pair_len(kSpine, kPelvis) +
-                          (pair_len(kPelvis, kLKnee) + pair_len(kLKnee, kLFoot) +
-                           pair_len(kPelvis, kRKnee) + pair_len(kRKnee, kRFoot)) /
-                              2;
-  double h = std::max(head_to_feet, 0.5 * unfolded);
-  if (h <= kDegenerate * longest) h = longest;  // a "point" body with a limb flung out
-  out->body_height = h;
-  const double inv_h = h > 0.0 ? 1.0 / h : 0.0;
-  const double zero = kDegenerate * h;
-
+  PostureBase b;
+  if (!PreparePostureBase(p, &b)) return DescriptorStatus::kNonFiniteInput;
+  out->body_height = b.h;
   for (int i = 0; i < kJointPairCount; ++i) {
-    out->distance[i] = std::min(len[i] * inv_h, 1.0);
-    const double inv_len = len[i] <= zero ? 0.0 : 1.0 / len[i];  // (0, 0) when coincident
-    out->direction[i] = {dx[i] * inv_len, dy[i] * inv_len};
+    out->distance[i] = PairDistance(b, i);
+    out->direction[i] = PairDirection(b, i);
   }
 
-  // Line directions as angles, so that a line-line angle is one subtraction.
-  std::array<double, kLineCount> lx, ly, base, theta, inv_base;
-  for (int l = 0; l < kLineCount; ++l) {
-    lx[l] = px[kLines[l].to] - px[kLines[l].from];
-    ly[l] = py[kLines[l].to] - py[kLines[l].from];
-    base[l] = pair_len(kLines[l].from, kLines[l].to);
-  }
-  // std::atan2 itself: a faster approximation would move angles that sit exactly on a bin edge
-  // (integer sketches make many) into the other bin.
-  for (int l = 0; l < kLineCount; ++l) theta[l] = std::atan2(ly[l], lx[l]);
-  std::array<bool, kLineCount> degenerate;  // zero-length
-  bool any_degenerate = false;
-  for (int l = 0; l < kLineCount; ++l) {
-    degenerate[l] = base[l] <= zero;
-    any_degenerate |= degenerate[l];
-    theta[l] = degenerate[l] ? 0.0 : theta[l];
-    inv_base[l] = degenerate[l] ? 0.0 : inv_h / base[l];
-  }
+  LineBase lines;
+  PrepareLines(b, &lines);
+  // Line directions as angles, so that a line-line angle is one subtraction. std::atan2
+  // itself: a faster approximation would move angles that sit exactly on a bin edge (integer
+  // sketches make many) into the other bin.
+  std::array<double, kLineCount> theta;
+  for (int l = 0; l < kLineCount; ++l) theta[l] = std::atan2(lines.ly[l], lines.lx[l]);
 
   // Every joint against every line (the 52 joint-on-own-line values are dropped below).
-  // Twice the triangle's area over its base: more accurate than Heron's formula for the thin
-  // triangles that near-collinear limbs make.
   std::array<std::array<double, kJointCount>, kLineCount> jl;
   for (int l = 0; l < kLineCount; ++l) {
-    const double ax = px[kLines[l].from], ay = py[kLines[l].from];
-    for (int j = 0; j < kJointCount; ++j) {
-      const double cross = lx[l] * (py[j] - ay) - ly[l] * (px[j] - ax);
-      jl[l][j] = std::min(std::abs(cross) * inv_base[l], 1.0);
-    }
+    for (int j = 0; j < kJointCount; ++j) jl[l][j] = JointLineDistance(b, lines, l, j);
   }
   for (int i = 0; i < kJointLineCount; ++i) {
     out->joint_line[i] = jl[kJointLines[i].line][kJointLines[i].joint];
@@ -230,22 +307,18 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
 #pragma GCC unroll 1  // unrolled, the inner loops stop vectorising and their mins turn to branches
   for (int a = 0; a < kLineCount; ++a) {
     double* angle = out->angle.data() + row;
-    for (int b = a + 1; b < kLineCount; ++b) {
-      const double d = std::abs(theta[a] - theta[b]);
-      angle[b - a - 1] = std::clamp(std::min(d, 2 * kPi - d), 0.0, kPi);
-    }
+    for (int c = a + 1; c < kLineCount; ++c) angle[c - a - 1] = AngleBetween(theta[a], theta[c]);
     row += kLineCount - 1 - a;
   }
 
-  if (any_degenerate) {
+  if (lines.any_degenerate) {
     // Rare, so off the vectorised path: a zero-length line acts as its first point.
     for (int i = 0; i < kJointLineCount; ++i) {
-      const JointPair line = kLines[kJointLines[i].line];
-      if (degenerate[kJointLines[i].line])
-        out->joint_line[i] = std::min(pair_len(line.from, kJointLines[i].joint) * inv_h, 1.0);
+      if (lines.degenerate[kJointLines[i].line])
+        out->joint_line[i] = JointPointDistance(b, kJointLines[i].line, kJointLines[i].joint);
     }
     for (int i = 0; i < kLinePairCount; ++i) {
-      if (degenerate[kLinePairs[i].first] || degenerate[kLinePairs[i].second])
+      if (lines.degenerate[kLinePairs[i].first] || lines.degenerate[kLinePairs[i].second])
         out->angle[i] = kPi / 2;
     }
   }
@@ -262,41 +335,24 @@ void DiscretiseDescriptor(const RawDescriptor& raw, const DescriptorQuantiser& q
   for (int i = 0; i < kJointLineCount; ++i) {
     d[kJointLineOffset + i] = distance_bins.UpperEdge(raw.joint_line[i]);
   }
-  const double inv_pi = 1.0 / kPi;
   for (int i = 0; i < kLinePairCount; ++i) {
-    d[kAngleOffset + i] = angle_bins.UpperEdge(raw.angle[i] * inv_pi);
+    d[kAngleOffset + i] = angle_bins.UpperEdge(raw.angle[i] * kInvPi);
   }
 
-  // The nearest sector centre is the one with the largest dot product. A rough angle brackets
-  // the direction between two adjacent centres; the same two dot products as a full search
-  // then decide, so rounding and ties come out as they would over all n_s centres.
-  const int n_s = q.params_.direction_sectors;
-  const double sectors_per_radian = n_s / (2 * kPi);
-  std::array<double, kJointPairCount> ux, uy, sector;  // sector: in about [n_s / 2, 3 n_s / 2]
+  const Sectors sectors = {q.params_.direction_sectors, q.params_.direction_sectors / (2 * kPi),
+                           q.centre_x_.data(), q.centre_y_.data()};
+  std::array<double, kJointPairCount> ux, uy, position;
   for (int i = 0; i < kJointPairCount; ++i) {
     ux[i] = raw.direction[i].x;
     uy[i] = raw.direction[i].y;
   }
+  for (int i = 0; i < kJointPairCount; ++i) position[i] = SectorPosition(ux[i], uy[i], sectors);
   for (int i = 0; i < kJointPairCount; ++i) {
-    const double s = RoughAtan2(uy[i], ux[i]) * sectors_per_radian + n_s;
-    sector[i] = ((s >= 0.0) & (s < 2.0 * n_s)) ? s : 0.0;  // NaN
-  }
-  for (int i = 0; i < kJointPairCount; ++i) {
-    const int k = static_cast<int>(sector[i]);
-    const int lo = k - n_s * (k >= n_s);
-    const int hi = (lo + 1) * (lo + 1 != n_s);
-    const double xl = q.centre_x_[lo], yl = q.centre_y_[lo];
-    const double xh = q.centre_x_[hi], yh = q.centre_y_[hi];
-    const double dot_lo = ux[i] * xl + uy[i] * yl;
-    const double dot_hi = ux[i] * xh + uy[i] * yh;
-    const bool take_hi = (dot_hi > dot_lo) | ((dot_hi == dot_lo) & (hi < lo));
-    const float cx = static_cast<float>(((take_hi ? xh : xl) + 1) / 2);
-    const float cy = static_cast<float>(((take_hi ? yh : yl) + 1) / 2);
-    const bool none = ux[i] == 0.0 && uy[i] == 0.0;
-    d[kDirectionOffset + 2 * i] = none ? 0.5f : cx;
-    d[kDirectionOffset + 2 * i + 1] = none ? 0.5f : cy;
+    SectorCentre(ux[i], uy[i], position[i], sectors, &d[kDirectionOffset + 2 * i],
+                 &d[kDirectionOffset + 2 * i + 1]);
   }
 }
+
 
 void ScaleDescriptor(const RawDescriptor& raw, Descriptor* out) {
   Descriptor& d = *out;
@@ -329,6 +385,104 @@ DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorPar
   const DescriptorStatus status = PrepareQuantiser(params, &quantiser);
   if (status != DescriptorStatus::kOk) return status;
   return ComputeDescriptor(posture, quantiser, out);
+}
+
+bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out) {
+  using Plan = SelectedDescriptorPlan;
+  if (dims.size() > static_cast<std::size_t>(kDimensionCount)) return false;
+  for (int d : dims)
+    if (d < 0 || d >= kDimensionCount) return false;
+  auto family = [](int d) {
+    return d < kDirectionOffset   ? Plan::kDistance
+           : d < kJointLineOffset ? Plan::kDirection
+           : d < kAngleOffset     ? Plan::kJointLine
+                                  : Plan::kAngle;
+  };
+  auto entry = [](std::size_t i, int a, int b) {
+    return Plan::Entry{static_cast<std::uint16_t>(i), static_cast<std::uint8_t>(a),
+                       static_cast<std::uint8_t>(b)};
+  };
+  Plan plan;
+  int n = 0;
+  std::array<bool, kLineCount> angle_line{};
+  for (int f = 0; f < Plan::kFamilyCount; ++f) {
+    for (std::size_t i = 0; i < dims.size(); ++i) {
+      const int d = dims[i];
+      if (family(d) != f) continue;
+      switch (f) {
+        case Plan::kDistance:
+          plan.entries_[n++] = entry(i, d - kDistanceOffset, 0);
+          break;
+        case Plan::kDirection:
+          plan.entries_[n++] = entry(i, (d - kDirectionOffset) / 2, (d - kDirectionOffset) % 2);
+          break;
+        case Plan::kJointLine: {
+          const JointLineEntry e = kJointLines[d - kJointLineOffset];
+          plan.entries_[n++] = entry(i, e.line, e.joint);
+          break;
+        }
+        default: {
+          const LinePair lp = kLinePairs[d - kAngleOffset];
+          plan.entries_[n++] = entry(i, lp.first, lp.second);
+          angle_line[lp.first] = angle_line[lp.second] = true;
+        }
+      }
+    }
+    plan.end_[f] = static_cast<std::uint16_t>(n);
+  }
+  for (int l = 0; l < kLineCount; ++l)
+    if (angle_line[l]) plan.angle_lines_[plan.angle_line_count_++] = static_cast<std::uint8_t>(l);
+  plan.count_ = n;
+  *out = plan;
+  return true;
+}
+
+DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuantiser& q,
+                                 const SelectedDescriptorPlan& plan, float* out) {
+  using Plan = SelectedDescriptorPlan;
+  // The same helpers as ComputeRawDescriptor and DiscretiseDescriptor, on the same doubles,
+  // so each value is bitwise the full descriptor's.
+  PostureBase b;
+  if (!PreparePostureBase(posture, &b)) return DescriptorStatus::kNonFiniteInput;
+  const Bins distance_bins(q.params_.distance_bins, q.inv_distance_bins_);
+  const Plan::Entry* e = plan.entries_.data();
+  int i = 0;
+  for (; i < plan.end_[Plan::kDistance]; ++i)
+    out[e[i].out] = distance_bins.UpperEdge(PairDistance(b, e[i].a));
+
+  const Sectors sectors = {q.params_.direction_sectors, q.params_.direction_sectors / (2 * kPi),
+                           q.centre_x_.data(), q.centre_y_.data()};
+  for (; i < plan.end_[Plan::kDirection]; ++i) {
+    const Point2 u = PairDirection(b, e[i].a);
+    float c[2];
+    SectorCentre(u.x, u.y, SectorPosition(u.x, u.y, sectors), sectors, &c[0], &c[1]);
+    out[e[i].out] = c[e[i].b];
+  }
+  if (i == plan.count_) return DescriptorStatus::kOk;  // no line wanted
+
+  LineBase lines;
+  PrepareLines(b, &lines);
+  for (; i < plan.end_[Plan::kJointLine]; ++i) {
+    const int line = e[i].a, j = e[i].b;
+    out[e[i].out] = distance_bins.UpperEdge(lines.degenerate[line]
+                                                ? JointPointDistance(b, line, j)
+                                                : JointLineDistance(b, lines, line, j));
+  }
+  // std::atan2 only for the lines some wanted angle uses (the costliest step of the whole).
+  std::array<double, kLineCount> theta;
+  for (int k = 0; k < plan.angle_line_count_; ++k) {
+    const int l = plan.angle_lines_[k];
+    theta[l] = std::atan2(lines.ly[l], lines.lx[l]);
+  }
+  const Bins angle_bins(q.params_.angle_bins, q.inv_angle_bins_);
+  for (; i < plan.end_[Plan::kAngle]; ++i) {
+    const int l1 = e[i].a, l2 = e[i].b;
+    const double angle = lines.degenerate[l1] || lines.degenerate[l2]
+                             ? kPi / 2
+                             : AngleBetween(theta[l1], theta[l2]);
+    out[e[i].out] = angle_bins.UpperEdge(angle * kInvPi);
+  }
+  return DescriptorStatus::kOk;
 }
 
 std::string DimensionName(int dim) {

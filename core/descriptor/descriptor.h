@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "core/skeleton/pose.h"
@@ -70,6 +71,8 @@ struct RawDescriptor {
   std::array<double, kLinePairCount> angle{};        // radians in [0, pi]
 };
 
+class SelectedDescriptorPlan;
+
 // The parameters with their derived tables (sector centres, bin widths), prepared once and
 // reused for every posture. Fill with PrepareQuantiser().
 class DescriptorQuantiser {
@@ -80,6 +83,8 @@ class DescriptorQuantiser {
   friend DescriptorStatus PrepareQuantiser(const DescriptorParams&, DescriptorQuantiser*);
   friend void DiscretiseDescriptor(const RawDescriptor&, const DescriptorQuantiser&,
                                    Descriptor*);
+  friend DescriptorStatus ComputeSelected(const Posture2D&, const DescriptorQuantiser&,
+                                          const SelectedDescriptorPlan&, float*);
   DescriptorParams params_;
   double inv_distance_bins_ = 0, inv_angle_bins_ = 0;
   std::array<double, DescriptorParams::kMaxSectors> centre_x_{}, centre_y_{};
@@ -120,6 +125,42 @@ DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorQua
 // The same, preparing the tables on every call: for one-off use only (tests, tools).
 DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorParams& params,
                                    Descriptor* out);
+
+// A chosen list of dimensions (a bundle's selected dims), sorted once into what each needs so
+// that ComputeSelected() computes only those (DESCRIPTOR.md "Selected dimensions only").
+// Fixed size (about 3 KB), no heap; fill with PrepareSelectedPlan().
+class SelectedDescriptorPlan {
+ public:
+  int size() const { return count_; }  // dimensions written per posture
+
+ private:
+  friend bool PrepareSelectedPlan(std::span<const int>, SelectedDescriptorPlan*);
+  friend DescriptorStatus ComputeSelected(const Posture2D&, const DescriptorQuantiser&,
+                                          const SelectedDescriptorPlan&, float*);
+  // One wanted dimension: where it goes in the output and the indices it is made from
+  // (distance: pair; direction: pair, component; joint-line: line, joint; angle: two lines).
+  struct Entry {
+    std::uint16_t out;
+    std::uint8_t a, b;
+  };
+  enum Family { kDistance, kDirection, kJointLine, kAngle, kFamilyCount };
+  std::array<Entry, kDimensionCount> entries_{};  // grouped by family, in that order
+  std::array<std::uint16_t, kFamilyCount> end_{};  // family f: [end_[f - 1], end_[f])
+  std::array<std::uint8_t, kLineCount> angle_lines_{};  // lines whose direction angle is needed
+  int angle_line_count_ = 0;
+  int count_ = 0;
+};
+
+// Plans the dimensions `dims` (each in [0, 783), any order, repeats allowed), output i being
+// dimension dims[i]. False, `out` untouched, when a dimension is out of range or there are
+// more than kDimensionCount.
+bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out);
+
+// out[i] = ComputeDescriptor(posture, quantiser)[dims[i]] for the plan's dims, bitwise, with
+// the same status (kNonFiniteInput for any non-finite joint, `out` untouched), computing only
+// what those dimensions need. Allocates nothing.
+DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuantiser& quantiser,
+                                 const SelectedDescriptorPlan& plan, float* out);
 
 // Readable name of dimension `dim` in [0, 783), e.g. "jj_dist(LHand,RFoot)",
 // "jj_dir_y(Neck,Head)", "jl_dist(Head;LFoot->Pelvis)", "ll_angle(Pelvis->Spine,Head->LHand)".

@@ -72,6 +72,10 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
     *error = "bundle descriptor parameters are out of range";
     return false;
   }
+  if (!PrepareSelectedPlan(bundle->selected_dims, &selected_)) {
+    *error = "bundle selected dimensions are out of range";
+    return false;
+  }
   // The sequence search finds a (key posture, view) from its point id without a lookup table.
   if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
   max_keyposes_ = 0;
@@ -197,11 +201,10 @@ QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) cons
   const std::array<Posture2D, 4> labellings = LeftRightLabellings(sketch);
   std::array<float, kDimensionCount> selected;
   for (int l = 0; l < kLabellingCount; ++l) {
-    Descriptor d;
-    if (ComputeDescriptor(labellings[l], quantiser_, &d) != DescriptorStatus::kOk)
+    // Only the bundle's dims, bitwise as the full descriptor has them.
+    if (ComputeSelected(labellings[l], quantiser_, selected_, selected.data()) !=
+        DescriptorStatus::kOk)
       return QueryStatus::kNonFinite;
-    for (int i = 0; i < bundle_->dims; ++i)
-      selected[i] = d[bundle_->selected_dims[i]];
     Rotate(selected.data(), out->features[l].data());
   }
   // A sketch whose joints all coincide has no shape to fit: descriptor ranking only.

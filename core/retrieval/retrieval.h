@@ -226,6 +226,7 @@ class Engine {
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
+  SelectedDescriptorPlan selected_;  // the bundle's dims, for PrepareQuery
   // The sampled points' mean (dims) and principal axes (row i = axis i, rows padded to a
   // multiple of 8 with zeros), for Rotate. The index holds the rotated points.
   std::vector<float> mean_, basis_;
