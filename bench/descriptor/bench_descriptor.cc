@@ -7,6 +7,7 @@
 // build's default bundle.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <numeric>
@@ -122,6 +123,25 @@ void BM_SelectedBundleDims(benchmark::State& state) {
   RunSelected(state, e->bundle().selected_dims, e->bundle().params);
 }
 BENCHMARK(BM_SelectedBundleDims);
+
+// The bundle's selected dims of one family (0 distances, 1 directions, 2 joint-line distances,
+// 3 angles), and 4: one distance alone, the cost every posture pays (finite check, pair
+// lengths, H). Where ComputeSelected's time goes.
+void BM_SelectedBundleFamily(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  const int family = static_cast<int>(state.range(0));
+  const int begin[] = {sketchmo::kDistanceOffset, sketchmo::kDirectionOffset,
+                       sketchmo::kJointLineOffset, sketchmo::kAngleOffset,
+                       sketchmo::kDimensionCount};
+  std::vector<int> dims;
+  for (int d : e->bundle().selected_dims)
+    if (family < 4 && d >= begin[family] && d < begin[family + 1]) dims.push_back(d);
+  if (family == 4) dims = {0};
+  state.SetLabel(std::array{"distance", "direction", "joint-line", "angle", "shared"}[family]);
+  RunSelected(state, dims, e->bundle().params);
+}
+BENCHMARK(BM_SelectedBundleFamily)->DenseRange(0, 4);
 
 // All 783 through the plan: its overhead over BM_Descriptor.
 void BM_SelectedAllDims(benchmark::State& state) {

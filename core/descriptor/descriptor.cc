@@ -70,14 +70,16 @@ double Length(Point2 a, Point2 b) {
 class Bins {
  public:
   Bins(int n, double inv_n) : n_(n), last_(n - 1), inv_n_(inv_n) {}
-  float UpperEdge(double v) const {
-    double x = v * n_;
+  float UpperEdge(double v) const { return Edge(Index(v * n_)); }
+  // The bin of x = v n: floor(x) within [0, n - 1], -1 below -1; non-decreasing in x.
+  int Index(double x) const {
     x = x < last_ ? x : last_;
     x = x > -1.0 ? x : -1.0;  // cheaper than 0 here, and keeps the cast defined
     // x >= 0: truncation is floor, and needs no SSE4.1.
-    const int k = static_cast<int>(x);
-    return static_cast<float>((k + 1) * inv_n_);
+    return static_cast<int>(x);
   }
+  float Edge(int k) const { return static_cast<float>((k + 1) * inv_n_); }
+  double count() const { return n_; }
 
  private:
   double n_, last_, inv_n_;
@@ -95,19 +97,42 @@ double MaxOf(const std::array<double, N>& v) {
   return std::max(m0, m1);
 }
 
-// atan2 within 0.007 rad (an odd cubic on the reduced octant): enough to bracket a direction
-// between two sector centres at most 2 pi / 64 = 0.098 rad apart.
-double RoughAtan2(double y, double x) {
+// atan2 from an approximation `atan` of atan(t) for t in [0, 1]: t is |y| / |x| or |x| / |y|,
+// whichever is at most 1 (0 / 1 for y = x = 0), and the octant is restored exactly.
+template <typename Atan>
+double OctantAtan2(double y, double x, Atan atan) {
   const double ax = std::abs(x), ay = std::abs(y);
   const bool swap = ay > ax;
   const double num = swap ? ax : ay;
   const double den = swap ? ay : (ax > 0.0 ? ax : 1.0);
-  const double t = num / den;
-  double phi = t * (0.9673981633974482 - 0.182 * t * t);
+  double phi = atan(num / den);
   phi = swap ? kPi / 2 - phi : phi;
   phi = x < 0.0 ? kPi - phi : phi;
   return std::copysign(phi, y);
 }
+
+// atan2 within 0.007 rad (an odd cubic on the reduced octant): enough to bracket a direction
+// between two sector centres at most 2 pi / 64 = 0.098 rad apart.
+double RoughAtan2(double y, double x) {
+  return OctantAtan2(y, x, [](double t) { return t * (0.9673981633974482 - 0.182 * t * t); });
+}
+
+// atan2 within 1e-9 rad: t P(t^2), P of degree 10 the Chebyshev interpolant of atan(t) / t on
+// [0, 1] (error 4.4e-10; rounding adds under 1e-14; measured against std::atan2 over 2e8
+// directions of every magnitude, 2.4e-10). ComputeSelected allows each angle kFineAtan2Error.
+double FineAtan2(double y, double x) {
+  return OctantAtan2(y, x, [](double t) {
+    const double s = t * t;
+    double p = 0.001057607438057242;
+    for (double c : {-0.007030669470424213, 0.021912945865448393, -0.04392841073326746,
+                     0.06685281517877424, -0.08785043282362845, 0.1105077127584966,
+                     -0.14278576024807985, 0.19999558100363982, -0.33333322488911593,
+                     0.9999999995535376})
+      p = p * s + c;
+    return t * p;
+  });
+}
+constexpr double kFineAtan2Error = 1e-7;  // 100 times FineAtan2's bound
 
 float Clamp01(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
 
@@ -162,35 +187,39 @@ Point2 PairDirection(const PostureBase& b, int i) {
   return {b.dx[i] * inv_len, b.dy[i] * inv_len};
 }
 
-// The 26 lines' vectors, which are zero-length, and 1 / (base H) for the others.
+// The 26 lines' vectors and lengths, and which are zero-length.
 struct LineBase {
-  std::array<double, kLineCount> lx, ly, inv_base;
+  std::array<double, kLineCount> lx, ly, base;
   std::array<bool, kLineCount> degenerate;
   bool any_degenerate;
 };
 
 void PrepareLines(const PostureBase& b, LineBase* out) {
   LineBase& l = *out;
-  std::array<double, kLineCount> base;
   for (int i = 0; i < kLineCount; ++i) {
     l.lx[i] = b.px[kLines[i].to] - b.px[kLines[i].from];
     l.ly[i] = b.py[kLines[i].to] - b.py[kLines[i].from];
-    base[i] = b.PairLen(kLines[i].from, kLines[i].to);
+    l.base[i] = b.PairLen(kLines[i].from, kLines[i].to);
   }
   l.any_degenerate = false;
   for (int i = 0; i < kLineCount; ++i) {
-    l.degenerate[i] = base[i] <= b.zero;
+    l.degenerate[i] = l.base[i] <= b.zero;
     l.any_degenerate |= l.degenerate[i];
-    l.inv_base[i] = l.degenerate[i] ? 0.0 : b.inv_h / base[i];
   }
+}
+
+// 1 / (|to - from| H) of a line, 0 for a zero-length one.
+double InvBase(const PostureBase& b, const LineBase& l, int line) {
+  return l.degenerate[line] ? 0.0 : b.inv_h / l.base[line];
 }
 
 // Joint j's distance from a line that is not zero-length. Twice the triangle's area over its
 // base: more accurate than Heron's formula for the thin triangles near-collinear limbs make.
-double JointLineDistance(const PostureBase& b, const LineBase& l, int line, int j) {
+double JointLineDistance(const PostureBase& b, const LineBase& l, int line, double inv_base,
+                         int j) {
   const int from = kLines[line].from;
   const double cross = l.lx[line] * (b.py[j] - b.py[from]) - l.ly[line] * (b.px[j] - b.px[from]);
-  return std::min(std::abs(cross) * l.inv_base[line], 1.0);
+  return std::min(std::abs(cross) * inv_base, 1.0);
 }
 
 // The same for a zero-length line, which acts as its first point.
@@ -294,9 +323,11 @@ DescriptorStatus ComputeRawDescriptor(const Posture2D& p, RawDescriptor* out) {
   for (int l = 0; l < kLineCount; ++l) theta[l] = std::atan2(lines.ly[l], lines.lx[l]);
 
   // Every joint against every line (the 52 joint-on-own-line values are dropped below).
+  std::array<double, kLineCount> inv_base;
+  for (int l = 0; l < kLineCount; ++l) inv_base[l] = InvBase(b, lines, l);
   std::array<std::array<double, kJointCount>, kLineCount> jl;
   for (int l = 0; l < kLineCount; ++l) {
-    for (int j = 0; j < kJointCount; ++j) jl[l][j] = JointLineDistance(b, lines, l, j);
+    for (int j = 0; j < kJointCount; ++j) jl[l][j] = JointLineDistance(b, lines, l, inv_base[l], j);
   }
   for (int i = 0; i < kJointLineCount; ++i) {
     out->joint_line[i] = jl[kJointLines[i].line][kJointLines[i].joint];
@@ -404,6 +435,8 @@ bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out)
   };
   Plan plan;
   int n = 0;
+  std::array<int, kJointPairCount> direction_slot;
+  direction_slot.fill(-1);
   std::array<bool, kLineCount> angle_line{};
   for (int f = 0; f < Plan::kFamilyCount; ++f) {
     for (std::size_t i = 0; i < dims.size(); ++i) {
@@ -413,9 +446,15 @@ bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out)
         case Plan::kDistance:
           plan.entries_[n++] = entry(i, d - kDistanceOffset, 0);
           break;
-        case Plan::kDirection:
-          plan.entries_[n++] = entry(i, (d - kDirectionOffset) / 2, (d - kDirectionOffset) % 2);
+        case Plan::kDirection: {
+          const int pair = (d - kDirectionOffset) / 2;
+          if (direction_slot[pair] < 0) {
+            direction_slot[pair] = plan.direction_pair_count_;
+            plan.direction_pairs_[plan.direction_pair_count_++] = static_cast<std::uint8_t>(pair);
+          }
+          plan.entries_[n++] = entry(i, direction_slot[pair], (d - kDirectionOffset) % 2);
           break;
+        }
         case Plan::kJointLine: {
           const JointLineEntry e = kJointLines[d - kJointLineOffset];
           plan.entries_[n++] = entry(i, e.line, e.joint);
@@ -452,35 +491,65 @@ DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuant
 
   const Sectors sectors = {q.params_.direction_sectors, q.params_.direction_sectors / (2 * kPi),
                            q.centre_x_.data(), q.centre_y_.data()};
-  for (; i < plan.end_[Plan::kDirection]; ++i) {
-    const Point2 u = PairDirection(b, e[i].a);
-    float c[2];
-    SectorCentre(u.x, u.y, SectorPosition(u.x, u.y, sectors), sectors, &c[0], &c[1]);
-    out[e[i].out] = c[e[i].b];
+  // Structure of arrays over the wanted pairs, as DiscretiseDescriptor, so the loops vectorise.
+  const int pairs = plan.direction_pair_count_;
+  std::array<double, kJointPairCount> ux, uy, position;
+  std::array<std::array<float, kJointPairCount>, 2> centre;  // x, y
+  for (int k = 0; k < pairs; ++k) {
+    const Point2 u = PairDirection(b, plan.direction_pairs_[k]);
+    ux[k] = u.x;
+    uy[k] = u.y;
   }
+  for (int k = 0; k < pairs; ++k) position[k] = SectorPosition(ux[k], uy[k], sectors);
+  for (int k = 0; k < pairs; ++k)
+    SectorCentre(ux[k], uy[k], position[k], sectors, &centre[0][k], &centre[1][k]);
+  for (; i < plan.end_[Plan::kDirection]; ++i) out[e[i].out] = centre[e[i].b][e[i].a];
   if (i == plan.count_) return DescriptorStatus::kOk;  // no line wanted
 
   LineBase lines;
   PrepareLines(b, &lines);
   for (; i < plan.end_[Plan::kJointLine]; ++i) {
     const int line = e[i].a, j = e[i].b;
-    out[e[i].out] = distance_bins.UpperEdge(lines.degenerate[line]
-                                                ? JointPointDistance(b, line, j)
-                                                : JointLineDistance(b, lines, line, j));
+    const double v = lines.degenerate[line]
+                         ? JointPointDistance(b, line, j)
+                         : JointLineDistance(b, lines, line, InvBase(b, lines, line), j);
+    out[e[i].out] = distance_bins.UpperEdge(v);
   }
-  // std::atan2 only for the lines some wanted angle uses (the costliest step of the whole).
-  std::array<double, kLineCount> theta;
-  for (int k = 0; k < plan.angle_line_count_; ++k) {
-    const int l = plan.angle_lines_[k];
-    theta[l] = std::atan2(lines.ly[l], lines.lx[l]);
+  // The lines' direction angles by FineAtan2 decide each bin unless the angle is within their
+  // error of a bin edge; only there std::atan2 (of just those lines), as the full descriptor,
+  // since then its last bit can decide. x = angle / pi n is off by at most
+  // 2 kFineAtan2Error n / pi plus roundings far below 1e-12, so within `slack`.
+  const int angle_lines = plan.angle_line_count_;
+  std::array<double, kLineCount> ax, ay, fine, approx, exact;
+  for (int k = 0; k < angle_lines; ++k) {
+    ax[k] = lines.lx[plan.angle_lines_[k]];
+    ay[k] = lines.ly[plan.angle_lines_[k]];
   }
+  for (int k = 0; k < angle_lines; ++k) fine[k] = FineAtan2(ay[k], ax[k]);
+  for (int k = 0; k < angle_lines; ++k) approx[plan.angle_lines_[k]] = fine[k];
+  std::uint32_t have_exact = 0;  // bit l: exact[l] is std::atan2 of line l
+  auto exact_angle = [&](int l) {
+    if (!(have_exact >> l & 1u)) {
+      exact[l] = std::atan2(lines.ly[l], lines.lx[l]);
+      have_exact |= 1u << l;
+    }
+    return exact[l];
+  };
   const Bins angle_bins(q.params_.angle_bins, q.inv_angle_bins_);
+  const double slack = angle_bins.count() * (kFineAtan2Error * 2 / kPi + 1e-12);
   for (; i < plan.end_[Plan::kAngle]; ++i) {
     const int l1 = e[i].a, l2 = e[i].b;
-    const double angle = lines.degenerate[l1] || lines.degenerate[l2]
-                             ? kPi / 2
-                             : AngleBetween(theta[l1], theta[l2]);
-    out[e[i].out] = angle_bins.UpperEdge(angle * kInvPi);
+    if (lines.degenerate[l1] || lines.degenerate[l2]) {
+      out[e[i].out] = angle_bins.UpperEdge(kPi / 2 * kInvPi);
+      continue;
+    }
+    const double x = AngleBetween(approx[l1], approx[l2]) * kInvPi * angle_bins.count();
+    const int k = angle_bins.Index(x - slack);
+    // NaN, which no finite line gives, would land both ends in the last bin.
+    out[e[i].out] = k == angle_bins.Index(x + slack) && !std::isnan(x)
+                        ? angle_bins.Edge(k)
+                        : angle_bins.UpperEdge(AngleBetween(exact_angle(l1), exact_angle(l2)) *
+                                               kInvPi);
   }
   return DescriptorStatus::kOk;
 }

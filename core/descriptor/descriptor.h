@@ -138,7 +138,8 @@ class SelectedDescriptorPlan {
   friend DescriptorStatus ComputeSelected(const Posture2D&, const DescriptorQuantiser&,
                                           const SelectedDescriptorPlan&, float*);
   // One wanted dimension: where it goes in the output and the indices it is made from
-  // (distance: pair; direction: pair, component; joint-line: line, joint; angle: two lines).
+  // (distance: pair; direction: slot in direction_pairs_, component; joint-line: line, joint;
+  // angle: two lines).
   struct Entry {
     std::uint16_t out;
     std::uint8_t a, b;
@@ -146,6 +147,9 @@ class SelectedDescriptorPlan {
   enum Family { kDistance, kDirection, kJointLine, kAngle, kFamilyCount };
   std::array<Entry, kDimensionCount> entries_{};  // grouped by family, in that order
   std::array<std::uint16_t, kFamilyCount> end_{};  // family f: [end_[f - 1], end_[f])
+  // The pairs whose direction is wanted, each once (both components share its sector).
+  std::array<std::uint8_t, kJointPairCount> direction_pairs_{};
+  int direction_pair_count_ = 0;
   std::array<std::uint8_t, kLineCount> angle_lines_{};  // lines whose direction angle is needed
   int angle_line_count_ = 0;
   int count_ = 0;

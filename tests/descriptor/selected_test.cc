@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <string>
@@ -26,6 +27,7 @@ namespace sketchmo {
 namespace {
 
 constexpr float kSentinel = -7.0f;  // never a descriptor value
+constexpr double kPi = std::numbers::pi;
 
 // Postures of several kinds, `kind` chosen by the caller: 0 uniform in [-1, 1]; 1 small
 // integers (coincident joints, zero-length lines, values on bin and sector edges); 2 a few
@@ -161,6 +163,40 @@ TEST(SelectedDescriptor, OtherParametersMatch) {
       ASSERT_EQ(CountDifferences(MakePosture(rng, trial % kPostureKinds), q,
                                  RandomDims(rng, 81, false)),
                 0);
+  }
+}
+
+// Two lines at an angle within 1e-17 to 1e-4 rad of a bin edge (k pi / n_a), where the last
+// bits of std::atan2 decide the bin: ComputeSelected's approximate angles must defer to it.
+TEST(SelectedDescriptor, AnglesNearBinEdgesMatch) {
+  std::mt19937 rng(12);
+  std::uniform_int_distribution<int> any_pair(0, kLinePairCount - 1);
+  std::uniform_real_distribution<double> exponent(-17.0, -4.0), length(0.1, 2.0);
+  const std::vector<int> all = AllDims();
+  for (const int bins : {16, 7, DescriptorParams::kMaxBins}) {
+    DescriptorParams params;
+    params.angle_bins = bins;
+    const DescriptorQuantiser q = Quantiser(params);
+    for (int trial = 0; trial < 3000; ++trial) {
+      Posture2D p = MakePosture(rng, 0);
+      const int pair = any_pair(rng);
+      const JointPair l1 = kLines[LinePairTable()[pair].first];
+      JointPair l2 = kLines[LinePairTable()[pair].second];
+      // Move an end of the second line that the first does not use, so the first stays put.
+      const bool move_from = l2.to == l1.from || l2.to == l1.to;
+      if (move_from) std::swap(l2.from, l2.to);
+      const int edge = std::uniform_int_distribution<int>(0, bins)(rng);
+      const double offset = trial % 7 == 0 ? 0.0
+                            : (rng() % 2 ? 1 : -1) * std::pow(10.0, exponent(rng));
+      const double theta1 = std::atan2(p[l1.to].y - p[l1.from].y, p[l1.to].x - p[l1.from].x);
+      // Reversing l2 (moving its first point) turns its direction by pi.
+      const double theta2 = theta1 + (rng() % 2 ? 1 : -1) * (edge * kPi / bins + offset) +
+                            (move_from ? kPi : 0.0);
+      const double r = length(rng);
+      p[l2.to] = {p[l2.from].x + r * std::cos(theta2), p[l2.from].y + r * std::sin(theta2)};
+      ASSERT_EQ(CountDifferences(p, q, all), 0) << "bins " << bins << " trial " << trial;
+      ASSERT_EQ(CountDifferences(p, q, {kAngleOffset + pair}), 0);
+    }
   }
 }
 
