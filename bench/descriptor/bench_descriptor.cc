@@ -34,8 +34,18 @@ std::vector<sketchmo::Posture2D> Postures() {
   return out;
 }
 
-void BM_Descriptor(benchmark::State& state) {
-  const auto postures = Postures();
+// Joints on a 5 x 5 grid: many lines parallel, perpendicular or at 45 degrees, i.e. angles
+// exactly on bin edges, where ComputeSelected falls back to std::atan2 (its slowest case).
+std::vector<sketchmo::Posture2D> GridPostures() {
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> u(-2, 2);
+  std::vector<sketchmo::Posture2D> out(256);
+  for (auto& p : out)
+    for (auto& q : p) q = {double(u(rng)), double(u(rng))};
+  return out;
+}
+
+void RunDescriptor(benchmark::State& state, const std::vector<sketchmo::Posture2D>& postures) {
   sketchmo::Descriptor d;
   sketchmo::DescriptorQuantiser quantiser;
   sketchmo::PrepareQuantiser(sketchmo::DescriptorParams{}, &quantiser);
@@ -47,6 +57,7 @@ void BM_Descriptor(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+void BM_Descriptor(benchmark::State& state) { RunDescriptor(state, Postures()); }
 BENCHMARK(BM_Descriptor);
 
 void BM_RawOnly(benchmark::State& state) {
@@ -99,8 +110,8 @@ const sketchmo::Engine* BundleEngine() {
 }
 
 void RunSelected(benchmark::State& state, const std::vector<int>& dims,
-                 const sketchmo::DescriptorParams& params) {
-  const auto postures = Postures();
+                 const sketchmo::DescriptorParams& params, bool grid = false) {
+  const auto postures = grid ? GridPostures() : Postures();
   sketchmo::SelectedDescriptorPlan plan;
   sketchmo::PrepareSelectedPlan(dims, &plan);
   sketchmo::DescriptorQuantiser quantiser;
@@ -123,6 +134,17 @@ void BM_SelectedBundleDims(benchmark::State& state) {
   RunSelected(state, e->bundle().selected_dims, e->bundle().params);
 }
 BENCHMARK(BM_SelectedBundleDims);
+
+void BM_SelectedBundleDimsGrid(benchmark::State& state) {
+  const sketchmo::Engine* e = BundleEngine();
+  if (!e) return state.SkipWithError("no bundle");
+  RunSelected(state, e->bundle().selected_dims, e->bundle().params, true);
+}
+BENCHMARK(BM_SelectedBundleDimsGrid);
+
+// The full descriptor on the same grid postures, for comparison.
+void BM_DescriptorGrid(benchmark::State& state) { RunDescriptor(state, GridPostures()); }
+BENCHMARK(BM_DescriptorGrid);
 
 // The bundle's selected dims of one family (0 distances, 1 directions, 2 joint-line distances,
 // 3 angles), and 4: one distance alone, the cost every posture pays (finite check, pair
