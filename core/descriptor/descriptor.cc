@@ -162,7 +162,8 @@ bool PreparePostureBase(const Posture2D& p, PostureBase* out) {
       b.dy[i] = b.py[c] - b.py[a];
     }
   }
-  for (int i = 0; i < kJointPairCount; ++i) b.len[i] = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i]);
+  for (int i = 0; i < kJointPairCount; ++i)
+    b.len[i] = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i]);
   const double longest = MaxOf(b.len);
 
   const Point2 mid_feet = {(p[kLFoot].x + p[kRFoot].x) / 2, (p[kLFoot].y + p[kRFoot].y) / 2};
@@ -250,7 +251,8 @@ inline double SectorPosition(double ux, double uy, const Sectors& s) {
 }
 
 // (c + 1) / 2 of the chosen centre c, or (0.5, 0.5) for u = (0, 0).
-inline void SectorCentre(double ux, double uy, double position, const Sectors& s, float* x, float* y) {
+inline void SectorCentre(double ux, double uy, double position, const Sectors& s, float* x,
+                         float* y) {
   const int n_s = s.n;
   const int k = static_cast<int>(position);
   const int lo = k - n_s * (k >= n_s);
