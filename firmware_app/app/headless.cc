@@ -180,8 +180,10 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
     const pen_session::Session rec{replay.device, replay.recorded};
     const std::string stem = std::filesystem::path(options.replay).stem().string();
     result.recorded_path = (std::filesystem::path(options.record_dir) / (stem + ".evemu")).string();
-    if (!pen_session::WriteEvemuFile(rec, result.recorded_path, &error, file_io::kModePrivate)) {
-      return Fail(error);
+    if (Status written =
+            pen_session::WriteEvemuFile(rec, result.recorded_path, file_io::kModePrivate);
+        !written.ok()) {
+      return Fail(written.error);
     }
   }
   if (!options.report.empty()) {

@@ -45,7 +45,6 @@ std::int64_t MonotonicUs() {
 void SaveRecording(const KioskOptions& o, const pen_session::EvdevDevice& device,
                    std::vector<InputEvent>* events, int* counter) {
   if (o.record_dir.empty() || events->empty()) return;
-  std::string error;
   if (Status made = file_io::EnsureDirectory(o.record_dir); !made.ok()) {
     std::fprintf(stderr, "sketchmo-kiosk: recording failed: %s\n", made.error.c_str());
     events->clear();
@@ -65,11 +64,13 @@ void SaveRecording(const KioskOptions& o, const pen_session::EvdevDevice& device
   } while (std::filesystem::symlink_status(path, ec).type() !=
                std::filesystem::file_type::not_found &&
            *counter < INT_MAX);
-  if (pen_session::WriteEvemuFile({device, *events}, path, &error, file_io::kModePrivate)) {
+  if (const Status written =
+          pen_session::WriteEvemuFile({device, *events}, path, file_io::kModePrivate);
+      written.ok()) {
     std::fprintf(stderr, "sketchmo-kiosk: recorded %zu events to %s\n", events->size(),
                  path.c_str());
   } else {
-    std::fprintf(stderr, "sketchmo-kiosk: recording failed: %s\n", error.c_str());
+    std::fprintf(stderr, "sketchmo-kiosk: recording failed: %s\n", written.error.c_str());
   }
   events->clear();
 }

@@ -244,11 +244,9 @@ Result<Session> ParseEvemu(std::string_view text, std::string_view file_name,
 }
 
 Result<Session> ReadEvemuFile(const std::string& path, const ReadLimits& limits) {
-  std::string text, error;
-  if (!ReadTextFile(path, &text, &error, limits.max_file_bytes)) {
-    return Result<Session>::Fail(error);
-  }
-  return ParseEvemu(text, path, limits);
+  const Result<std::string> text = file_io::ReadRegularFile(path, limits.max_file_bytes);
+  if (!text.ok()) return Result<Session>::Fail(text.error);
+  return ParseEvemu(*text.value, path, limits);
 }
 
 std::string FormatEvemuHeader(const EvdevDevice& d) {
@@ -306,14 +304,8 @@ std::string FormatEvemu(const Session& session) {
   return out;
 }
 
-bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error,
-                    unsigned mode) {
-  const Status written = file_io::WriteFileAtomically(path, FormatEvemu(session), mode);
-  if (!written.ok()) {
-    *error = written.error;
-    return false;
-  }
-  return true;
+Status WriteEvemuFile(const Session& session, const std::string& path, unsigned mode) {
+  return file_io::WriteFileAtomically(path, FormatEvemu(session), mode);
 }
 
 }  // namespace sketchmo::pen_session

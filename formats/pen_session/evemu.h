@@ -29,9 +29,9 @@ std::string FormatEvemu(const Session& session);
 std::string FormatEvemuHeader(const EvdevDevice& device);
 std::string FormatEvemuEvent(const InputEvent& event);
 // Writes FormatEvemu() to `path` through a temporary file and a rename (file_io.h), with
-// `mode` whatever the umask: a recording is a visitor's drawing, private by default. False with
-// `error` set when it cannot; an existing file at `path` is then left as it was.
-bool WriteEvemuFile(const Session& session, const std::string& path, std::string* error,
-                    unsigned mode = file_io::kModePrivate);
+// `mode` whatever the umask: a recording is a visitor's drawing, private by default. When it
+// cannot, the error says why and an existing file at `path` is left as it was.
+Status WriteEvemuFile(const Session& session, const std::string& path,
+                      unsigned mode = file_io::kModePrivate);
 
 }  // namespace sketchmo::pen_session

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <limits>
 
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/yaml_subset.h"
 
 namespace sketchmo::pen_session {
@@ -191,11 +192,9 @@ Result<Sessions> ParseLibinputRecord(std::string_view text, std::string_view fil
 }
 
 Result<Sessions> ReadLibinputRecordFile(const std::string& path, const ReadLimits& limits) {
-  std::string text, error;
-  if (!ReadTextFile(path, &text, &error, limits.max_file_bytes)) {
-    return Result<Sessions>::Fail(error);
-  }
-  return ParseLibinputRecord(text, path, limits);
+  const Result<std::string> text = file_io::ReadRegularFile(path, limits.max_file_bytes);
+  if (!text.ok()) return Result<Sessions>::Fail(text.error);
+  return ParseLibinputRecord(*text.value, path, limits);
 }
 
 }  // namespace sketchmo::pen_session

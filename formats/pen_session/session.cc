@@ -3,8 +3,6 @@
 
 #include <algorithm>
 
-#include "formats/file_io/file_io.h"
-
 namespace sketchmo::pen_session {
 namespace {
 
@@ -71,17 +69,6 @@ EvdevDevice EvdevDevice::FromDescription(const DeviceDescription& d) {
   dev.properties.assign(8, 0);
   if (d.direct) dev.SetProperty(evcode::kInputPropDirect);
   return dev;
-}
-
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error,
-                  std::uint64_t max_bytes) {
-  Result<std::string> r = file_io::ReadRegularFile(path, max_bytes);
-  if (!r.ok()) {
-    *error = std::move(r.error);
-    return false;
-  }
-  *text = std::move(*r.value);
-  return true;
 }
 
 std::string CheckLine(std::string_view line, const ReadLimits& limits) {

@@ -64,12 +64,6 @@ struct Session {
   std::vector<InputEvent> events;  // in file order, times as the file gives them
 };
 
-// Reads a whole regular file of at most `max_bytes` into `text`; false (and an error
-// "path: why") when it cannot, when it is not a regular file (a FIFO, /dev/zero, a folder: never
-// blocks on them) or when it is larger.
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error,
-                  std::uint64_t max_bytes = ReadLimits{}.max_file_bytes);
-
 // The checks both readers make on every line before parsing it: no NUL byte, not longer than
 // the limit. Empty when fine, else the reason (without "file:line: ").
 std::string CheckLine(std::string_view line, const ReadLimits& limits);

@@ -285,22 +285,24 @@ TEST(PenSessionLimits, RecordingsAreWrittenPrivatelyAndAtomically) {
   const Result<Session> s = ReadEvemuFile(kTap);
   ASSERT_TRUE(s.ok()) << s.error;
   const mode_t old_mask = ::umask(0);
-  std::string error;
   const std::string path = (dir / "rec.evemu").string();
-  const bool written = WriteEvemuFile(*s.value, path, &error);
+  const Status written = WriteEvemuFile(*s.value, path);
   ::umask(old_mask);
-  ASSERT_TRUE(written) << error;
+  ASSERT_TRUE(written.ok()) << written.error;
   EXPECT_EQ(fs::status(path).permissions() & fs::perms::all, fs::perms(0600));
   EXPECT_EQ(Slurp(path), FormatEvemu(*s.value));
 
   const fs::path victim = dir / "victim";
   std::ofstream(victim) << "keep me";
   fs::create_symlink(victim, dir / "link.evemu");
-  EXPECT_FALSE(WriteEvemuFile(*s.value, (dir / "link.evemu").string(), &error));
-  EXPECT_EQ(error, (dir / "link.evemu").string() + ": is a symbolic link, not a regular file");
+  const Status refused = WriteEvemuFile(*s.value, (dir / "link.evemu").string());
+  EXPECT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error,
+            (dir / "link.evemu").string() + ": is a symbolic link, not a regular file");
   EXPECT_EQ(Slurp(victim.string()), "keep me");
   fs::create_symlink(victim, dir / "old.evemu.tmp");
-  ASSERT_TRUE(WriteEvemuFile(*s.value, (dir / "old.evemu").string(), &error)) << error;
+  const Status replaced = WriteEvemuFile(*s.value, (dir / "old.evemu").string());
+  ASSERT_TRUE(replaced.ok()) << replaced.error;
   EXPECT_EQ(Slurp(victim.string()), "keep me");
   EXPECT_TRUE(fs::is_symlink(dir / "old.evemu.tmp"));
 }

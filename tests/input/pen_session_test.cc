@@ -152,8 +152,8 @@ TEST(PenSessionEvemu, RoundTripKeepsEveryEventAndTheDescription) {
       const Session original = ReadEvemuOrDie(entry.path().string());
       const std::string text = FormatEvemu(original);
       const std::string path = (out_dir / entry.path().filename()).string();
-      std::string error;
-      ASSERT_TRUE(WriteEvemuFile(original, path, &error)) << error;
+      const Status written = WriteEvemuFile(original, path);
+      ASSERT_TRUE(written.ok()) << written.error;
       const Session back = ReadEvemuOrDie(path);
       EXPECT_EQ(back.events, original.events) << entry.path();
       EXPECT_EQ(back.device, original.device) << entry.path();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/file_io/file_io.h"
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
 
@@ -75,16 +76,20 @@ TEST(PenRobustness, RandomEventStreamsKeepTheStoreConsistent) {
   }
 }
 
+std::string ReadOrDie(const std::string& path) {
+  Result<std::string> r = file_io::ReadRegularFile(path, ReadLimits{}.max_file_bytes);
+  EXPECT_TRUE(r.ok()) << r.error;
+  return r.ok() ? std::move(*r.value) : std::string();
+}
+
 bool LooksLikeAnError(const std::string& error, const std::string& file) {
   return error.rfind(file + ":", 0) == 0 && error.size() > file.size() + 3;
 }
 
 TEST(PenRobustness, MutatedFilesGiveAResultOrAnError) {
-  std::string evemu, yaml, error;
-  ASSERT_TRUE(
-      ReadTextFile(kData + "wacom-intuos4_6x9_stylus_tap-evemu_devices.evemu", &evemu, &error));
-  ASSERT_TRUE(ReadTextFile(kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml",
-                           &yaml, &error));
+  const std::string evemu = ReadOrDie(kData + "wacom-intuos4_6x9_stylus_tap-evemu_devices.evemu");
+  const std::string yaml =
+      ReadOrDie(kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml");
   std::mt19937 rng(7);
   const char junk[] = " \t\n#:-[]{},'\"|0123456789abcdefxE";
   int errors = 0, oks = 0;
@@ -123,9 +128,8 @@ TEST(PenRobustness, MutatedFilesGiveAResultOrAnError) {
 }
 
 TEST(PenRobustness, TruncatedFilesAtEveryLineStillParseOrFail) {
-  std::string text, error;
-  ASSERT_TRUE(ReadTextFile(kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml",
-                           &text, &error));
+  const std::string text =
+      ReadOrDie(kData + "libinput-yaml/wacom-intuos4_6x9_stylus_tap-evemu_devices.yml");
   int oks = 0;
   for (std::size_t cut = 0; cut < text.size(); cut = text.find('\n', cut + 1)) {
     const auto r = ParseLibinputRecord(std::string_view(text).substr(0, cut), "t.yml");

@@ -552,11 +552,11 @@ int main(int argc, char** argv) {
     PenScript pen(device.value->device, kWidth, kHeight, s.rotate, seed);
     s.script(pen);
     const std::string base = (std::filesystem::path(out_dir) / s.name).string();
-    std::string error;
     // Test fixtures, shared like any source file (a visitor's recording would be private).
-    if (!pen_session::WriteEvemuFile(pen.session(), base + ".evemu", &error,
-                                     file_io::kModeShared)) {
-      std::fprintf(stderr, "sketchmo-session-gen: %s\n", error.c_str());
+    if (const Status written =
+            pen_session::WriteEvemuFile(pen.session(), base + ".evemu", file_io::kModeShared);
+        !written.ok()) {
+      std::fprintf(stderr, "sketchmo-session-gen: %s\n", written.error.c_str());
       return 1;
     }
     json e;
