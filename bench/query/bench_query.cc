@@ -149,20 +149,21 @@ int main(int argc, char** argv) {
   const double loaded_mb = ResidentMb("VmRSS:");
   // The kiosk's engine (the scan only), then one that also builds the k-d tree to compare.
   sketchmo::Engine engine, tree_engine;
-  std::string error;
   t0 = Clock::now();
   cpu0 = ThreadCpuUs();
-  if (!engine.Init(&bundle, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+  if (const sketchmo::Status s = engine.Init(&bundle); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.error.c_str());
     return 1;
   }
   const double init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const double init_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   const double engine_mb = ResidentMb("VmRSS:") - loaded_mb;
   t0 = Clock::now();
-  if (enabled[kTree] && !tree_engine.Init(&bundle, &error, {.tree = true})) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 1;
+  if (enabled[kTree]) {
+    if (const sketchmo::Status s = tree_engine.Init(&bundle, {.tree = true}); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.error.c_str());
+      return 1;
+    }
   }
   const double tree_init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   t0 = Clock::now();
@@ -302,8 +303,8 @@ int main(int argc, char** argv) {
   }
   sketchmo::PartialMatcher partial;
   t0 = Clock::now();
-  if (!partial.Init(&bundle, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+  if (const sketchmo::Status s = partial.Init(&bundle); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.error.c_str());
     return 1;
   }
   const double partial_init_ms =

@@ -119,9 +119,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   Engine engine;
-  std::string error;
-  if (!engine.Init(&bundle, &error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+  if (const Status s = engine.Init(&bundle); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.error.c_str());
     return 1;
   }
   std::vector<Variant> variants;

@@ -164,7 +164,7 @@ float ReadFloat32LE(const std::uint8_t* p) {
   return v;
 }
 
-std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
+Result<std::string> ComputeBundleContentHash(sqlite3* db) {
   std::int64_t version = 0;
   {
     Statement st(db, "PRAGMA user_version");
@@ -176,11 +176,11 @@ std::string ComputeBundleContentHash(sqlite3* db, std::string* error) {
     if (q == std::end(schema::kContentHashQueries)[-1] && version < schema::kFirstFormatWithTitles)
       continue;
     if (!HashQuery(db, q, &h)) {
-      if (error) *error = std::string("cannot read bundle tables: ") + sqlite3_errmsg(db);
-      return "";
+      return Result<std::string>::Fail(std::string("cannot read bundle tables: ") +
+                                       sqlite3_errmsg(db));
     }
   }
-  return h.Hex();
+  return Result<std::string>::Ok(h.Hex());
 }
 
 namespace {

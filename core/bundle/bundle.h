@@ -130,9 +130,9 @@ struct BundleLoadOptions {
 Status LoadBundle(const std::string& path, Bundle* out,
                   const BundleLoadOptions& options = {});  // error: "PATH: what"
 
-// FNV-1a 64 over the bundle's content as FORMAT.md defines it, as 16 hex digits; "" with
-// `error` set when a table cannot be read. Shared by the writer and the readers.
-std::string ComputeBundleContentHash(sqlite3* db, std::string* error);
+// FNV-1a 64 over the bundle's content as FORMAT.md defines it, as 16 hex digits; fails when a
+// table cannot be read. Shared by the writer and the readers.
+Result<std::string> ComputeBundleContentHash(sqlite3* db);
 
 // Incremental FNV-1a 64, for the corpus hash and the content hash of format 1 and 2 bundles.
 struct Fnv1a64 {

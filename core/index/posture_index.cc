@@ -529,36 +529,33 @@ struct PostureIndex::Tree {
 PostureIndex::PostureIndex() = default;
 PostureIndex::~PostureIndex() = default;
 
-bool PostureIndex::Build(const float* data, std::size_t n, int dims, std::string* error,
-                         const IndexBuildOptions& options) {
+Status PostureIndex::Build(const float* data, std::size_t n, int dims,
+                           const IndexBuildOptions& options) {
   const bool sizes_ok = dims >= 1 && dims <= kMaxDims && n > 0 &&
                         n <= std::numeric_limits<std::uint32_t>::max();
   // Bad sizes are refused below, before any row is read.
   std::vector<float> copy(data, data + (sizes_ok ? n * static_cast<std::size_t>(dims) : 0));
-  return Build(std::move(copy), n, dims, error, options);
+  return Build(std::move(copy), n, dims, options);
 }
 
-bool PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims, std::string* error,
-                         const IndexBuildOptions& options) {
+Status PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims,
+                           const IndexBuildOptions& options) {
   if (dims < 1 || dims > kMaxDims) {
-    *error = "index: dims " + std::to_string(dims) + " outside 1.." + std::to_string(kMaxDims);
-    return false;
+    return Status::Fail("index: dims " + std::to_string(dims) + " outside 1.." +
+                        std::to_string(kMaxDims));
   }
   if (n == 0 || n > std::numeric_limits<std::uint32_t>::max()) {
-    *error = "index: " + std::to_string(n) + " points";
-    return false;
+    return Status::Fail("index: " + std::to_string(n) + " points");
   }
   if (owned.size() != n * static_cast<std::size_t>(dims)) {
-    *error = "index: " + std::to_string(owned.size()) + " values for " + std::to_string(n) +
-             " points of " + std::to_string(dims) + " dims";
-    return false;
+    return Status::Fail("index: " + std::to_string(owned.size()) + " values for " +
+                        std::to_string(n) + " points of " + std::to_string(dims) + " dims");
   }
   const float* data = owned.data();
   for (std::size_t i = 0; i < n * dims; ++i) {
     if (!std::isfinite(data[i])) {
-      *error = "index: point " + std::to_string(i / dims) + " dimension " +
-               std::to_string(i % dims) + " is not a finite number";
-      return false;
+      return Status::Fail("index: point " + std::to_string(i / dims) + " dimension " +
+                          std::to_string(i % dims) + " is not a finite number");
     }
   }
   tree_.reset();
@@ -648,15 +645,12 @@ bool PostureIndex::Build(std::vector<float>&& owned, std::size_t n, int dims, st
     tree->dataset.row = row_of_.data();
   }
   tree_ = std::move(tree);
-  return true;
+  return Status::Ok();
 }
 
-bool PostureIndex::Adopt(std::shared_ptr<const IndexImage> image, std::string* error,
-                         const IndexBuildOptions& options) {
-  const auto fail = [error](const std::string& why) {
-    *error = "index image: " + why;
-    return false;
-  };
+Status PostureIndex::Adopt(std::shared_ptr<const IndexImage> image,
+                           const IndexBuildOptions& options) {
+  const auto fail = [](const std::string& why) { return Status::Fail("index image: " + why); };
   if (!image) return fail("none");
   if (options.tree) return fail("has no k-d tree");
   const std::size_t n = image->points;
@@ -715,7 +709,7 @@ bool PostureIndex::Adopt(std::shared_ptr<const IndexImage> image, std::string* e
   }
   tree_.reset();
   Use(std::move(image), options);
-  return true;
+  return Status::Ok();
 }
 
 void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuildOptions& options) {

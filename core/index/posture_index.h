@@ -15,8 +15,9 @@
 #include <cstdint>
 #include <memory>
 #include <span>
-#include <string>
 #include <vector>
+
+#include "core/result/result.h"
 
 namespace sketchmo {
 
@@ -73,21 +74,19 @@ class PostureIndex {
   PostureIndex(const PostureIndex&) = delete;
   PostureIndex& operator=(const PostureIndex&) = delete;
 
-  // Indexes n points of `dims` floats each (row-major), keeping its own copy of them. False
-  // with *error when dims is outside [1, kMaxDims], n is 0, or a value is not finite.
-  bool Build(const float* data, std::size_t n, int dims, std::string* error,
-             const IndexBuildOptions& options = {});
+  // Indexes n points of `dims` floats each (row-major), keeping its own copy of them. Fails
+  // when dims is outside [1, kMaxDims], n is 0, or a value is not finite.
+  Status Build(const float* data, std::size_t n, int dims, const IndexBuildOptions& options = {});
   // The same, taking `data` (n * dims floats) over as its own storage, reordered in place: a
   // caller that made the rows for the index alone spares a copy (at bundle load every fresh
   // page costs a fault, a third of Engine::Init's time on the default bundle before).
-  bool Build(std::vector<float>&& data, std::size_t n, int dims, std::string* error,
-             const IndexBuildOptions& options = {});
+  Status Build(std::vector<float>&& data, std::size_t n, int dims,
+               const IndexBuildOptions& options = {});
   // Searches `image` (kept alive, never copied) after checking it as untrusted input: sizes,
   // `order` a permutation, every row value finite, every code a code, every box the box of its
-  // rows, and the codes of an even sample of rows those of their values. False with *error
+  // rows, and the codes of an even sample of rows those of their values. Fails saying why
   // (the caller then builds). Not with options.tree (a stored image has no tree).
-  bool Adopt(std::shared_ptr<const IndexImage> image, std::string* error,
-             const IndexBuildOptions& options = {});
+  Status Adopt(std::shared_ptr<const IndexImage> image, const IndexBuildOptions& options = {});
   // The image searched (to store it), or null before Build/Adopt.
   const std::shared_ptr<const IndexImage>& image() const { return image_; }
 

@@ -23,9 +23,11 @@ struct PartialSketch {
 
 }  // namespace
 
-bool PartialMatcher::Init(const Bundle* bundle, std::string* error) {
+Status PartialMatcher::Init(const Bundle* bundle) {
   bundle_ = bundle;
-  if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
+  Result<std::vector<std::int32_t>> point_motion = MapPointsToMotions(*bundle);
+  if (!point_motion.ok()) return Status::Fail(std::move(point_motion.error));
+  point_motion_ = std::move(*point_motion.value);
   const std::size_t n = bundle->point_count();
   projected_.assign(n * 2 * kJointCount, 0.0f);
   for (std::size_t p = 0; p < n; ++p) {
@@ -37,7 +39,7 @@ bool PartialMatcher::Init(const Bundle* bundle, std::string* error) {
       projected_[p * 2 * kJointCount + 2 * j + 1] = static_cast<float>(q[j].y);
     }
   }
-  return true;
+  return Status::Ok();
 }
 
 int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,

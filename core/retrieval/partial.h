@@ -25,8 +25,8 @@ inline constexpr int kMinPartialJoints = 8;
 
 class PartialMatcher {
  public:
-  // False with *error when the bundle's points are not in FORMAT.md's order.
-  bool Init(const Bundle* bundle, std::string* error);
+  // Fails when the bundle's points are not in FORMAT.md's order.
+  Status Init(const Bundle* bundle);
 
   // The best `out.size()` (at most kMaxTopK) candidates, one per motion, nearest first, for
   // the joints of `sketch` (any unit, y up) whose bit is set in `known_joints`. Candidate::fine

@@ -45,35 +45,35 @@ const char* QueryStatusMessage(QueryStatus status) {
   return "unknown query status";
 }
 
-bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
-                        std::string* error) {
+Result<std::vector<std::int32_t>> MapPointsToMotions(const Bundle& bundle) {
+  using Motions = Result<std::vector<std::int32_t>>;
   const std::size_t n = bundle.point_count();
   if (n != bundle.keyposes.size() * kViewCount) {
-    *error = "bundle points are not " + std::to_string(kViewCount) + " views per key posture";
-    return false;
+    return Motions::Fail("bundle points are not " + std::to_string(kViewCount) +
+                         " views per key posture");
   }
-  point_motion->resize(n);
+  std::vector<std::int32_t> point_motion(n);
   for (std::size_t p = 0; p < n; ++p) {
     const std::size_t kp = p / kViewCount;
     if (bundle.point_keypose[p] != static_cast<std::int32_t>(kp) ||
         bundle.point_view[p] != p % kViewCount + 1) {
-      *error = "bundle point " + std::to_string(p) + " is out of key posture/view order";
-      return false;
+      return Motions::Fail("bundle point " + std::to_string(p) +
+                           " is out of key posture/view order");
     }
-    (*point_motion)[p] = bundle.keyposes[kp].motion;
+    point_motion[p] = bundle.keyposes[kp].motion;
   }
-  return true;
+  return Motions::Ok(std::move(point_motion));
 }
 
-bool Engine::Init(const Bundle* bundle, std::string* error,
-                  const IndexBuildOptions& index_options) {
+Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options) {
   bundle_ = bundle;
   if (PrepareQuantiser(bundle->params, &quantiser_) != DescriptorStatus::kOk) {
-    *error = "bundle descriptor parameters are out of range";
-    return false;
+    return Status::Fail("bundle descriptor parameters are out of range");
   }
   // The sequence search finds a (key posture, view) from its point id without a lookup table.
-  if (!MapPointsToMotions(*bundle, &point_motion_, error)) return false;
+  Result<std::vector<std::int32_t>> point_motion = MapPointsToMotions(*bundle);
+  if (!point_motion.ok()) return Status::Fail(std::move(point_motion.error));
+  point_motion_ = std::move(*point_motion.value);
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
   shapes_.resize(bundle->keyposes.size());
@@ -81,16 +81,18 @@ bool Engine::Init(const Bundle* bundle, std::string* error,
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
   std::string why = bundle->search_problem;
   if (bundle->search && !index_options.tree) {
-    if (AdoptSearch(*bundle->search, &why)) {
+    Status adopted = AdoptSearch(*bundle->search);
+    if (adopted.ok()) {
       index_origin_ = "stored";
-      return true;
+      return Status::Ok();
     }
+    why = std::move(adopted.error);
   }
   index_origin_ = why.empty() ? "built" : "built: " + why;
-  return BuildSearch(index_options, error);
+  return BuildSearch(index_options);
 }
 
-bool Engine::BuildSearch(const IndexBuildOptions& index_options, std::string* error) {
+Status Engine::BuildSearch(const IndexBuildOptions& index_options) {
   const std::size_t n = bundle_->point_count();
   const int dims = bundle_->dims;
   // Principal axes of the index points (see Rotate); on the default bundle this alone took the
@@ -126,31 +128,26 @@ bool Engine::BuildSearch(const IndexBuildOptions& index_options, std::string* er
     Rotate(&bundle_->features[p * dims], row.data());
     rotated.insert(rotated.end(), row.begin(), row.begin() + dims);
   }
-  return index_.Build(std::move(rotated), n, dims, error, index_options);
+  return index_.Build(std::move(rotated), n, dims, index_options);
 }
 
-bool Engine::AdoptSearch(const StoredSearch& stored, std::string* why) {
+Status Engine::AdoptSearch(const StoredSearch& stored) {
   const int dims = bundle_->dims;
   const std::size_t padded = static_cast<std::size_t>((dims + 7) / 8 * 8);
   if (stored.mean.size() != static_cast<std::size_t>(dims) ||
       stored.basis.size() != dims * padded) {
-    *why = "stored search index: axes do not fit the bundle's dims";
-    return false;
+    return Status::Fail("stored search index: axes do not fit the bundle's dims");
   }
   bool sound = true;
   for (const float v : stored.mean) sound &= std::isfinite(v);
   for (std::size_t i = 0; i < stored.basis.size(); ++i)
     sound &= std::isfinite(stored.basis[i]) && (i % padded < static_cast<std::size_t>(dims) ||
                                                 stored.basis[i] == 0.0f);
-  if (!sound) {
-    *why = "stored search index: axes are not finite or not zero-padded";
-    return false;
-  }
+  if (!sound) return Status::Fail("stored search index: axes are not finite or not zero-padded");
   mean_ = stored.mean;
   basis_ = stored.basis;
-  if (!index_.Adopt(stored.index, why)) {
-    *why = "stored search index: " + *why;
-    return false;
+  if (const Status adopted = index_.Adopt(stored.index); !adopted.ok()) {
+    return Status::Fail("stored search index: " + adopted.error);
   }
   // The rows must be the bundle's points on these axes, bitwise as Rotate makes them: checked
   // on an even sample (every value already finite, every code and box its rows'), which also
@@ -162,12 +159,11 @@ bool Engine::AdoptSearch(const StoredSearch& stored, std::string* why) {
     Rotate(&bundle_->features[p * dims], row.data());
     if (std::memcmp(row.data(), index_.Point(static_cast<std::uint32_t>(p)),
                     sizeof(float) * dims) != 0) {
-      *why = "stored search index: point " + std::to_string(p) +
-             " is not the bundle's point on its axes";
-      return false;
+      return Status::Fail("stored search index: point " + std::to_string(p) +
+                          " is not the bundle's point on its axes");
     }
   }
-  return true;
+  return Status::Ok();
 }
 
 std::shared_ptr<const StoredSearch> Engine::ExportSearch() const {

@@ -22,6 +22,7 @@
 #include "core/bundle/bundle.h"
 #include "core/descriptor/descriptor.h"
 #include "core/index/posture_index.h"
+#include "core/result/result.h"
 #include "core/retrieval/view_fit.h"
 
 namespace sketchmo {
@@ -114,9 +115,8 @@ const char* QueryStatusMessage(QueryStatus status);
 class Engine;
 
 // Checks that `bundle` stores its points as FORMAT.md orders them (point id = key posture * 8
-// + view - 1) and gives each point's motion. False with *error otherwise (allocates).
-bool MapPointsToMotions(const Bundle& bundle, std::vector<std::int32_t>* point_motion,
-                        std::string* error);
+// + view - 1) and gives each point's motion; fails saying which point is not (allocates).
+Result<std::vector<std::int32_t>> MapPointsToMotions(const Bundle& bundle);
 
 // Working memory of one sequence query at a time: per sketch, the points found and the costs
 // of the motion being scored. Made by Engine::MakeScratch() (allocates, sized to the bundle:
@@ -145,10 +145,10 @@ class Engine {
  public:
   // Readies the search over `bundle` (not copied: it must outlive the engine): the bundle's
   // stored search index when it has a sound one (index_origin() "stored"), else one built
-  // from its points. False with *error when the bundle's points are not stored as FORMAT.md
-  // orders them. `index_options.tree` also builds the k-d tree (benchmarks; the scan is
-  // faster), and so always builds.
-  bool Init(const Bundle* bundle, std::string* error, const IndexBuildOptions& index_options = {});
+  // from its points. Fails when the bundle's points are not stored as FORMAT.md orders them.
+  // `index_options.tree` also builds the k-d tree (benchmarks; the scan is faster), and so
+  // always builds.
+  Status Init(const Bundle* bundle, const IndexBuildOptions& index_options = {});
   // "stored", or "built" with why a stored index was not used ("built: ...").
   const std::string& index_origin() const { return index_origin_; }
   // The search state, as the builder stores it in a bundle (FORMAT.md "Search index").
@@ -220,9 +220,9 @@ class Engine {
   // queries go through this one function, so equal features give bitwise-equal coordinates.
   void Rotate(const float* in, float* out) const;
   // Init's two ways to the search state: the principal axes and the index made from the
-  // points, or a stored one taken after checking it against the bundle (false with *why).
-  bool BuildSearch(const IndexBuildOptions& index_options, std::string* error);
-  bool AdoptSearch(const StoredSearch& stored, std::string* why);
+  // points, or a stored one taken after checking it against the bundle (failing with why not).
+  Status BuildSearch(const IndexBuildOptions& index_options);
+  Status AdoptSearch(const StoredSearch& stored);
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;

@@ -52,13 +52,12 @@ bool KioskCore::Load(const KioskOptions& options, std::string* error) {
     *error = load.error;
     return false;
   }
-  std::string why;
-  if (!engine.Init(&bundle, &why)) {
-    *error = options.bundle + ": " + why;
+  if (const Status init = engine.Init(&bundle); !init.ok()) {
+    *error = options.bundle + ": " + init.error;
     return false;
   }
-  if (!partial.Init(&bundle, &why)) {
-    *error = options.bundle + ": " + why;
+  if (const Status init = partial.Init(&bundle); !init.ok()) {
+    *error = options.bundle + ": " + init.error;
     return false;
   }
   retriever = std::make_unique<EngineRetriever>(&engine, &partial);

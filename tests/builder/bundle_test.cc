@@ -19,6 +19,7 @@
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
+#include "tests/support/result_assert.h"
 #include "tools/builder/build_bundle.h"
 #include "tools/builder/titles.h"
 #include "tools/mocap/motion.h"
@@ -264,9 +265,9 @@ TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
   ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "DROP TABLE titles; PRAGMA user_version=1", nullptr, nullptr, nullptr),
             SQLITE_OK);
-  std::string error;
-  const std::string hash = ComputeBundleContentHash(db, &error);
-  ASSERT_FALSE(hash.empty()) << error;
+  const Result<std::string> hashed = ComputeBundleContentHash(db);
+  ASSERT_TRUE(hashed.ok()) << hashed.error;
+  const std::string& hash = *hashed.value;
   // Dropping the table changes the hash: the stored one covered the titles.
   EXPECT_NE(hash, *TestBundle().Meta("content_hash"));
   ASSERT_EQ(sqlite3_exec(db, ("UPDATE meta SET value='" + hash + "' WHERE key='content_hash'").c_str(),
@@ -387,10 +388,7 @@ TEST(CmuLayout, BuildsFromTheFoldersAsTheyUnpackWithTheIndex) {
 
 class RealEngine : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string error;
-    ASSERT_TRUE(engine_.Init(&TestBundle(), &error)) << error;
-  }
+  void SetUp() override { ASSERT_TRUE(IsOk(engine_.Init(&TestBundle()))); }
   int MotionIndex(const std::string& name) const {
     for (std::size_t i = 0; i < TestBundle().motions.size(); ++i)
       if (TestBundle().motions[i].name == name) return static_cast<int>(i);
@@ -406,8 +404,7 @@ class RealEngine : public ::testing::Test {
 TEST_F(RealEngine, ScanAndKdTreeEqualBruteForceExactly) {
   const Bundle& b = TestBundle();
   Engine with_tree;
-  std::string error;
-  ASSERT_TRUE(with_tree.Init(&b, &error, {.tree = true})) << error;
+  ASSERT_TRUE(IsOk(with_tree.Init(&b, {.tree = true})));
   ASSERT_TRUE(with_tree.index().has_tree());
   ASSERT_FALSE(engine_.index().has_tree());
   std::mt19937 rng(4);

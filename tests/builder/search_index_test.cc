@@ -18,6 +18,7 @@
 #include "core/bundle/schema.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
+#include "tests/support/result_assert.h"
 
 namespace fs = std::filesystem;
 
@@ -78,8 +79,7 @@ class StoredSearchIndex : public ::testing::Test {
   static std::string Origin(const std::string& path) {
     const Bundle b = Load(path);
     Engine e;
-    std::string error;
-    EXPECT_TRUE(e.Init(&b, &error)) << error;
+    EXPECT_TRUE(IsOk(e.Init(&b)));
     return e.index_origin();
   }
 
@@ -99,9 +99,8 @@ TEST_F(StoredSearchIndex, TheBuilderStoresItAndTheEngineSearchesItAsBuilt) {
   Bundle plain = stored;  // the same bundle without its stored index
   plain.search = nullptr;
   Engine from_store, from_points;
-  std::string error;
-  ASSERT_TRUE(from_store.Init(&stored, &error)) << error;
-  ASSERT_TRUE(from_points.Init(&plain, &error)) << error;
+  ASSERT_TRUE(IsOk(from_store.Init(&stored)));
+  ASSERT_TRUE(IsOk(from_points.Init(&plain)));
   EXPECT_EQ(from_store.index_origin(), "stored");
   EXPECT_EQ(from_points.index_origin(), "built");
   // The stored image is the one Init builds, value for value.
@@ -242,8 +241,7 @@ TEST_F(StoredSearchIndex, AForgedIndexWithAValidChecksumIsRefusedByTheEngine) {
     const Bundle b = Load(c.path);
     ASSERT_TRUE(b.search) << b.search_problem;  // the reader cannot tell
     Engine e;
-    std::string error;
-    ASSERT_TRUE(e.Init(&b, &error)) << error;
+    ASSERT_TRUE(IsOk(e.Init(&b)));
     EXPECT_EQ(e.index_origin().rfind("built: stored search index: ", 0), 0u) << e.index_origin();
     EXPECT_NE(e.index_origin().find(c.why), std::string::npos) << e.index_origin();
   }
@@ -260,9 +258,9 @@ TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(v2.c_str(), &db), SQLITE_OK);
-    std::string error;
-    const std::string fnv = ComputeBundleContentHash(db, &error);
-    ASSERT_FALSE(fnv.empty()) << error;
+    const Result<std::string> hashed = ComputeBundleContentHash(db);
+    ASSERT_TRUE(hashed.ok()) << hashed.error;
+    const std::string& fnv = *hashed.value;
     EXPECT_NE(fnv, *Test().Meta(schema::key::kContentHash));
     const std::string sql = "UPDATE meta SET value='" + fnv + "' WHERE key='content_hash'";
     ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);

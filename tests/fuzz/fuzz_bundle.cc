@@ -70,8 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     CheckPose(bundle.KeyposePose(static_cast<int>(k)));
   }
   Engine engine;
-  std::string error;
-  if (!engine.Init(&bundle, &error)) return 0;
+  if (!engine.Init(&bundle).ok()) return 0;
   static SketchQuery query;
   if (engine.PrepareQuery(Standing(), &query) != QueryStatus::kOk) return 0;
   std::array<Candidate, 4> found;

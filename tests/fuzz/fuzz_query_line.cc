@@ -29,8 +29,7 @@ Loaded* Load() {
     std::fprintf(stderr, "fuzz_query_line: %s\n", s.error.c_str());
     sketchmo::fuzz::Die("no bundle (build the test bundle or set SKETCHMO_FUZZ_BUNDLE)");
   }
-  std::string error;
-  if (!loaded->engine.Init(&loaded->bundle, &error)) sketchmo::fuzz::Die("engine init failed");
+  if (!loaded->engine.Init(&loaded->bundle).ok()) sketchmo::fuzz::Die("engine init failed");
   return loaded.release();
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tests/support/alloc_counter.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -58,8 +59,7 @@ TEST_P(IndexVsBruteForce, KdTreeFindsTheSameDistances) {
   std::vector<float> data(n * dims);
   for (float& v : data) v = bin(rng) / 16.0f;
   PostureIndex index;
-  std::string error;
-  ASSERT_TRUE(index.Build(data.data(), n, dims, &error, {.tree = true})) << error;
+  ASSERT_TRUE(IsOk(index.Build(data.data(), n, dims, {.tree = true})));
   ASSERT_TRUE(index.has_tree());
   for (int q = 0; q < 20; ++q) {
     std::vector<float> query(dims);
@@ -93,10 +93,9 @@ TEST(PostureIndex, KeepsItsOwnCopyAndReportsTheCallersPointNumbers) {
   std::vector<float> kept(n * dims);
   for (float& v : kept) v = u(rng);
   PostureIndex index;
-  std::string error;
   {
     std::vector<float> temporary = kept;
-    ASSERT_TRUE(index.Build(temporary.data(), n, dims, &error, {.tree = true})) << error;
+    ASSERT_TRUE(IsOk(index.Build(temporary.data(), n, dims, {.tree = true})));
     std::fill(temporary.begin(), temporary.end(), 99.0f);  // then freed
   }
   for (std::uint32_t p = 0; p < n; ++p)
@@ -186,10 +185,8 @@ TEST_P(ScanVsBruteForce, SameNearestPointsAndBitwiseEqualDistances) {
   std::vector<std::unique_ptr<PostureIndex>> indexes;
   for (Kernel kernel : {Kernel::kBest, Kernel::kSse2, Kernel::kPortable}) {
     indexes.push_back(std::make_unique<PostureIndex>());
-    std::string error;
-    ASSERT_TRUE(indexes.back()->Build(data.data(), c.n, c.dims, &error,
-                                      {.tree = kernel == Kernel::kBest, .kernel = kernel}))
-        << error;
+    ASSERT_TRUE(IsOk(indexes.back()->Build(data.data(), c.n, c.dims,
+                                           {.tree = kernel == Kernel::kBest, .kernel = kernel})));
   }
   EXPECT_STREQ(indexes[1]->scan_kernel(), "sse2");
   EXPECT_STREQ(indexes[2]->scan_kernel(), "portable");
@@ -197,8 +194,7 @@ TEST_P(ScanVsBruteForce, SameNearestPointsAndBitwiseEqualDistances) {
   // leaf order and the partition order): checked, then the same answers.
   for (int from : {0, 1}) {
     indexes.push_back(std::make_unique<PostureIndex>());
-    std::string error;
-    ASSERT_TRUE(indexes.back()->Adopt(indexes[from]->image(), &error)) << error;
+    ASSERT_TRUE(IsOk(indexes.back()->Adopt(indexes[from]->image())));
     EXPECT_FALSE(indexes.back()->has_tree());
   }
   const PostureIndex& reference = *indexes[0];
@@ -268,8 +264,7 @@ TEST(PostureIndex, AllPointsEqualGiveTheLowestPointNumbers) {
   const std::size_t n = 500;
   std::vector<float> data(n * dims, 0.5f);
   PostureIndex index;
-  std::string error;
-  ASSERT_TRUE(index.Build(data.data(), n, dims, &error)) << error;
+  ASSERT_TRUE(IsOk(index.Build(data.data(), n, dims)));
   std::vector<float> query(dims, 0.75f);
   StrictTopK sink(3);
   index.Search(query.data(), sink);
@@ -285,8 +280,7 @@ TEST(PostureIndex, ScanRefinesFewPoints) {
   std::mt19937 rng(5);
   const std::vector<float> data = MakeData(c, rng);
   PostureIndex index;
-  std::string error;
-  ASSERT_TRUE(index.Build(data.data(), c.n, c.dims, &error)) << error;
+  ASSERT_TRUE(IsOk(index.Build(data.data(), c.n, c.dims)));
   StrictTopK sink(4);
   index.Search(&data[123 * c.dims], sink);
   EXPECT_EQ(std::get<1>(sink.best_[0]), 123u);
@@ -297,15 +291,13 @@ INSTANTIATE_TEST_SUITE_P(Dims, IndexVsBruteForce, ::testing::Values(3, 16, 40, 8
 
 TEST(PostureIndex, RejectsBadSizes) {
   PostureIndex index;
-  std::string error;
   std::vector<float> data(10, 0.5f);
-  EXPECT_FALSE(index.Build(data.data(), 0, 5, &error));
-  EXPECT_FALSE(index.Build(data.data(), 2, 0, &error));
-  EXPECT_FALSE(index.Build(data.data(), 2, 784, &error));
-  EXPECT_NE(error.find("dims 784"), std::string::npos) << error;
+  EXPECT_EQ(index.Build(data.data(), 0, 5).error, "index: 0 points");
+  EXPECT_EQ(index.Build(data.data(), 2, 0).error, "index: dims 0 outside 1..783");
+  EXPECT_EQ(index.Build(data.data(), 2, 784).error, "index: dims 784 outside 1..783");
   data[7] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_FALSE(index.Build(data.data(), 2, 5, &error));
-  EXPECT_EQ(error, "index: point 1 dimension 2 is not a finite number");
+  EXPECT_EQ(index.Build(data.data(), 2, 5).error,
+            "index: point 1 dimension 2 is not a finite number");
 }
 
 // A fixed-capacity sink, so the only allocations could come from the search itself.
@@ -327,14 +319,13 @@ TEST(PostureIndex, SearchAllocatesNothing) {
   std::vector<float> data(5000 * dims);
   for (float& v : data) v = u(rng);
   PostureIndex index;
-  std::string error;
-  ASSERT_TRUE(index.Build(data.data(), 5000, dims, &error));
+  ASSERT_TRUE(IsOk(index.Build(data.data(), 5000, dims)));
   std::vector<float> query(dims, 0.5f);
   std::vector<float> other(dims, 0.25f);
   const std::array<const float*, 4> queries = {query.data(), other.data(), query.data(),
                                                other.data()};
   PostureIndex with_tree;
-  ASSERT_TRUE(with_tree.Build(data.data(), 5000, dims, &error, {.tree = true}));
+  ASSERT_TRUE(IsOk(with_tree.Build(data.data(), 5000, dims, {.tree = true})));
   testing::AllocationScope scope;
   Nearest sink;
   for (int i = 0; i < 50; ++i) index.Search(query.data(), sink);

@@ -11,6 +11,7 @@
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
+#include "tests/support/result_assert.h"
 #include "tools/query/pose_query.h"
 #include "tools/query/query_json.h"
 
@@ -28,8 +29,7 @@ struct Fixture {
   Fixture() {
     const Status r = LoadBundle(SKETCHMO_TEST_BUNDLE, &bundle);
     EXPECT_TRUE(r.ok()) << r.error;
-    std::string error;
-    EXPECT_TRUE(engine.Init(&bundle, &error)) << error;
+    EXPECT_TRUE(IsOk(engine.Init(&bundle)));
   }
 };
 

@@ -11,6 +11,7 @@
 
 #include "core/projection/projection.h"
 #include "tests/retrieval/synthetic_bundle.h"
+#include "tests/support/result_assert.h"
 #include "tools/query/line_reader.h"
 #include "tools/query/query_json.h"
 
@@ -23,8 +24,7 @@ class QueryLimits : public ::testing::Test {
  protected:
   void SetUp() override {
     bundle_ = testing::MakeSyntheticBundle(6, 5);
-    std::string error;
-    ASSERT_TRUE(engine_.Init(&bundle_, &error)) << error;
+    ASSERT_TRUE(IsOk(engine_.Init(&bundle_)));
   }
 
   // A joints sketch of key posture `keypose` seen from view 3, in screen pixels.

@@ -14,6 +14,7 @@
 #include "core/sketch/sketch.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -76,8 +77,7 @@ class PartialTest : public ::testing::Test {
  protected:
   void SetUp() override {
     bundle_ = testing::MakeSyntheticBundle(30, 6);
-    std::string error;
-    ASSERT_TRUE(matcher_.Init(&bundle_, &error)) << error;
+    ASSERT_TRUE(IsOk(matcher_.Init(&bundle_)));
   }
   Bundle bundle_;
   PartialMatcher matcher_;

@@ -14,6 +14,7 @@
 #include "core/sketch/sketch.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -24,8 +25,7 @@ class RerankTest : public ::testing::Test {
   static void SetUpTestSuite() {
     bundle_ = new Bundle(testing::MakeSyntheticBundle(4, 8, 23));
     engine_ = new Engine;
-    std::string error;
-    ASSERT_TRUE(engine_->Init(bundle_, &error)) << error;
+    ASSERT_TRUE(IsOk(engine_->Init(bundle_)));
     ASSERT_EQ(bundle_->point_count(), static_cast<std::size_t>(kMaxPool));
   }
   static void TearDownTestSuite() {

@@ -15,6 +15,7 @@
 #include "core/sketch/sketch.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -30,8 +31,7 @@ class RetrievalTest : public ::testing::Test {
   static void SetUpTestSuite() {
     bundle_ = new Bundle(MakeBundle());
     engine_ = new Engine;
-    std::string error;
-    ASSERT_TRUE(engine_->Init(bundle_, &error)) << error;
+    ASSERT_TRUE(IsOk(engine_->Init(bundle_)));
     scratch_ = new QueryScratch(engine_->MakeScratch());
   }
   static void TearDownTestSuite() {

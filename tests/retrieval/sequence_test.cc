@@ -14,6 +14,7 @@
 #include "core/retrieval/retrieval.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -109,8 +110,7 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
        std::vector<std::tuple<int, int, unsigned>>{{12, 10, 31}, {20, 6, 32}}) {
     const Bundle bundle = testing::MakeSyntheticBundle(motions, keyposes, seed);
     Engine engine;
-    std::string error;
-    ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+    ASSERT_TRUE(IsOk(engine.Init(&bundle)));
     QueryScratch scratch = engine.MakeScratch();
     std::mt19937 rng(seed);
     std::uniform_int_distribution<int> pick_motion(0, motions - 1);
@@ -161,8 +161,7 @@ TEST(ExactSequences, ScoreMotionsBeyondTheNearestPointsMotions) {
   // motions of those nearest points, the exact one every motion within the radius.
   const Bundle bundle = testing::MakeSyntheticBundle(30, 8, 41);
   Engine engine;
-  std::string error;
-  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
   QueryScratch scratch = engine.MakeScratch();
   std::vector<SketchQuery> seq(2);
   ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(17), 0.3), &seq[0]),
@@ -186,8 +185,7 @@ TEST(ExactSequences, ScoreMotionsBeyondTheNearestPointsMotions) {
 TEST(ExactSequences, AllocateNothing) {
   const Bundle bundle = testing::MakeSyntheticBundle(10, 8, 5);
   Engine engine;
-  std::string error;
-  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
   QueryScratch scratch = engine.MakeScratch();
   std::array<SketchQuery, 4> seq;
   for (int i = 0; i < 4; ++i)

@@ -11,6 +11,7 @@
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
 #include "tests/retrieval/synthetic_bundle.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo {
 namespace {
@@ -67,8 +68,7 @@ void ExpectSame(const Answers& a, const Answers& b) {
 TEST(EngineThreads, TwoThreadsOnOneConstEngineAnswerAsOneThreadDoes) {
   const Bundle bundle = testing::MakeSyntheticBundle(20, 16);
   Engine engine;
-  std::string error;
-  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
   const Engine& shared = engine;
   constexpr int kQueries = 40;
   QueryScratch s0 = shared.MakeScratch(), s1 = shared.MakeScratch();

@@ -738,7 +738,7 @@ bool Build::Write() {
     bundle_.dims = static_cast<int>(selected_.size());  // what the reader takes from meta
     bundle_.params = o_.params;
     Engine engine;
-    if (!engine.Init(&bundle_, error_)) return Fail("search index: " + *error_);
+    if (const Status s = engine.Init(&bundle_); !s.ok()) return Fail("search index: " + s.error);
     bundle_.search = engine.ExportSearch();
     report_->seconds_index = Since(t_index);
   }

@@ -154,12 +154,12 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
   for (sqlite3_stmt* st : {meta, dims, mo, kp, pt, ti}) sqlite3_finalize(st);
   if (!w.Exec("COMMIT")) return fail("commit");
 
-  std::string hash_error;
-  *hash = ComputeBundleContentHash(db, &hash_error);
-  if (hash->empty()) {
-    *error = hash_error;
+  Result<std::string> hashed = ComputeBundleContentHash(db);
+  if (!hashed.ok()) {
+    *error = std::move(hashed.error);
     return false;
   }
+  *hash = std::move(*hashed.value);
   sqlite3_stmt* h = w.Prepare(schema::meta::kInsert);
   BindText(h, schema::meta::kKey + 1, schema::key::kContentHash);
   BindText(h, schema::meta::kValue + 1, *hash);

@@ -37,11 +37,10 @@ int main(int argc, char** argv) {
               b.keyposes.size(), b.point_count(), b.dims);
   // What the engine would search: the stored index after its checks, or one it builds.
   sketchmo::Engine engine;
-  std::string engine_error;
-  if (engine.Init(&b, &engine_error))
+  if (const sketchmo::Status s = engine.Init(&b); s.ok())
     std::printf("search index: %s\n", engine.index_origin().c_str());
   else
-    std::printf("search index: the engine refuses the bundle: %s\n", engine_error.c_str());
+    std::printf("search index: the engine refuses the bundle: %s\n", s.error.c_str());
   if (motions) {
     // Seconds are the frames kept from the source at the source's rate (FORMAT.md).
     std::printf("%-12s %9s %12s  %-18s %s\n", "id", "seconds", "key_postures", "format",
@@ -73,8 +72,8 @@ int main(int argc, char** argv) {
       failures += std::string(row) != "ok";
     }
     sqlite3_finalize(st);
-    std::string error;
-    const std::string hash = sketchmo::ComputeBundleContentHash(db, &error);
+    // A table that cannot be read gives no hash, and so a mismatch.
+    const std::string hash = sketchmo::ComputeBundleContentHash(db).value.value_or("");
     const std::string* stored = b.Meta("content_hash");
     const bool match = stored && *stored == hash;
     std::printf("content_hash: %s (%s)\n", hash.c_str(), match ? "matches" : "MISMATCH");

@@ -231,7 +231,10 @@ std::unique_ptr<Method> Method::FromBundle(std::string name, const Bundle* bundl
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
   m->ranking_ = ranking;
-  if (!m->engine_.Init(bundle, error)) return nullptr;
+  if (Status s = m->engine_.Init(bundle); !s.ok()) {
+    *error = std::move(s.error);
+    return nullptr;
+  }
   return m;
 }
 
@@ -266,7 +269,10 @@ std::unique_ptr<Method> Method::From2gpd(std::string name, const Bundle& base,
     for (std::size_t i = 0; i < dims.size(); ++i)
       b.features[p * dims.size() + i] =
           full[p * kDimensionCount + static_cast<std::size_t>(dims[i])];
-  if (!m->engine_.Init(&b, error)) return nullptr;
+  if (Status s = m->engine_.Init(&b); !s.ok()) {
+    *error = std::move(s.error);
+    return nullptr;
+  }
   return m;
 }
 
@@ -292,7 +298,10 @@ std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& bas
       JointCoordinateFeatures(view, out);
     }
   }
-  if (!m->engine_.Init(&b, error)) return nullptr;
+  if (Status s = m->engine_.Init(&b); !s.ok()) {
+    *error = std::move(s.error);
+    return nullptr;
+  }
   return m;
 }
 

@@ -130,9 +130,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   sketchmo::Engine engine;
-  std::string error;
-  if (!engine.Init(&bundle, &error)) {
-    std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), error.c_str());
+  if (const sketchmo::Status s = engine.Init(&bundle); !s.ok()) {
+    std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), s.error.c_str());
     return 1;
   }
   if (!example_file.empty()) {
