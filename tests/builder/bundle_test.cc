@@ -134,14 +134,13 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   builder::BuildOptions b = SmallBuild((dir / "b.sketchmo").string());
   b.threads = 2;
   builder::BuildReport ra, rb, rc;
-  std::string error;
-  ASSERT_TRUE(builder::BuildBundle(a, &ra, &error)) << error;
-  ASSERT_TRUE(builder::BuildBundle(b, &rb, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(a, &ra)));
+  ASSERT_TRUE(IsOk(builder::BuildBundle(b, &rb)));
   EXPECT_EQ(ra.content_hash, rb.content_hash);
   EXPECT_EQ(ra.content_hash.size(), 16u);
   builder::BuildOptions c = SmallBuild((dir / "c.sketchmo").string());
   c.dims = 40;
-  ASSERT_TRUE(builder::BuildBundle(c, &rc, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(c, &rc)));
   EXPECT_NE(ra.content_hash, rc.content_hash);
   Bundle loaded;
   ASSERT_TRUE(LoadBundle(a.out, &loaded).ok());
@@ -157,14 +156,13 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   // bundle says which threshold it used.
   const fs::path dir = TempDir();
   builder::BuildReport report;
-  std::string error;
   builder::BuildOptions all = SmallBuild((dir / "all.sketchmo").string());
   all.dims = kDimensionCount;
   builder::BuildOptions off = SmallBuild((dir / "off.sketchmo").string());
   off.max_correlation = 1;
   builder::BuildOptions on = SmallBuild((dir / "on.sketchmo").string());
   for (const auto* o : {&all, &off, &on})
-    ASSERT_TRUE(builder::BuildBundle(*o, &report, &error)) << error;
+    ASSERT_TRUE(IsOk(builder::BuildBundle(*o, &report)));
   Bundle b_all, b_off, b_on;
   ASSERT_TRUE(LoadBundle(all.out, &b_all).ok());
   ASSERT_TRUE(LoadBundle(off.out, &b_off).ok());
@@ -221,8 +219,7 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
   const fs::path dir = TempDir();
   const std::string out = (dir / "kept.sketchmo").string();
   builder::BuildReport report;
-  std::string error;
-  ASSERT_TRUE(builder::BuildBundle(SmallBuild(out), &report, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(SmallBuild(out), &report)));
   const auto bytes_before = fs::file_size(out);
   for (int sig : {SIGKILL, SIGTERM}) {
     const std::string tmp = KillBuildMidway(out, sig);
@@ -242,11 +239,11 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
 TEST(BuiltBundle, TitlesComeFromTheCuratedTable) {
   const Bundle& b = TestBundle();
   EXPECT_EQ(b.format_version, kBundleFormatVersion);
-  std::vector<builder::CuratedTitle> rows;
-  std::string error;
-  ASSERT_TRUE(builder::ReadTitlesTable(kAssets + "/titles.tsv", &rows, &error)) << error;
+  const Result<std::vector<builder::CuratedTitle>> rows =
+      builder::ReadTitlesTable(kAssets + "/titles.tsv");
+  ASSERT_TRUE(rows.ok()) << rows.error;
   std::map<std::string, builder::CuratedTitle> by_id;
-  for (const auto& t : rows) by_id[t.motion] = t;
+  for (const auto& t : *rows.value) by_id[t.motion] = t;
   ASSERT_FALSE(b.motions.empty());
   for (const BundleMotion& m : b.motions) {
     ASSERT_TRUE(by_id.count(m.name)) << m.name;

@@ -17,9 +17,9 @@ namespace {
 const std::string kAssets = std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu";
 
 TEST(TitlesTable, TheShippedTableNamesEveryShippedMotionOnce) {
-  std::vector<CuratedTitle> rows;
-  std::string error;
-  ASSERT_TRUE(ReadTitlesTable(kAssets + "/titles.tsv", &rows, &error)) << error;
+  const Result<std::vector<CuratedTitle>> table = ReadTitlesTable(kAssets + "/titles.tsv");
+  ASSERT_TRUE(table.ok()) << table.error;
+  const std::vector<CuratedTitle>& rows = *table.value;
   std::set<std::string> shipped;  // from the file names, independently of the table
   for (const char* sub : {"/amc", "/bvh"})
     for (const auto& e : fs::directory_iterator(kAssets + sub)) {
@@ -38,20 +38,19 @@ TEST(TitlesTable, TheShippedTableNamesEveryShippedMotionOnce) {
 }
 
 std::string ParseError(const std::string& text) {
-  std::vector<CuratedTitle> rows;
-  std::string error;
-  EXPECT_FALSE(ParseTitlesTable(text, "t.tsv", &rows, &error)) << text;
-  return error;
+  const Result<std::vector<CuratedTitle>> table = ParseTitlesTable(text, "t.tsv");
+  EXPECT_FALSE(table.ok()) << text;
+  return table.error;
 }
 
 TEST(TitlesTable, ParsesRowsCommentsAndBlankLines) {
-  std::vector<CuratedTitle> rows;
-  std::string error;
-  ASSERT_TRUE(ParseTitlesTable("# sketchmo-titles 1\r\n# note\n\nmotion\ttitle\tsubtitle\n"
-                               "49_07\tCartwheel\thands down, legs over\r\n# later\n"
-                               "87_03\tBackflip\t\n",
-                               "t.tsv", &rows, &error))
-      << error;
+  const Result<std::vector<CuratedTitle>> table =
+      ParseTitlesTable("# sketchmo-titles 1\r\n# note\n\nmotion\ttitle\tsubtitle\n"
+                       "49_07\tCartwheel\thands down, legs over\r\n# later\n"
+                       "87_03\tBackflip\t\n",
+                       "t.tsv");
+  ASSERT_TRUE(table.ok()) << table.error;
+  const std::vector<CuratedTitle>& rows = *table.value;
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].motion, "49_07");
   EXPECT_EQ(rows[0].title, "Cartwheel");
@@ -79,10 +78,9 @@ TEST(TitlesTable, RefusalsNameTheLineAndTheField) {
 }
 
 TEST(TitlesTable, MissingFileIsNamed) {
-  std::vector<CuratedTitle> rows;
-  std::string error;
-  EXPECT_FALSE(ReadTitlesTable("no/such/titles.tsv", &rows, &error));
-  EXPECT_NE(error.find("no/such/titles.tsv"), std::string::npos) << error;
+  const Result<std::vector<CuratedTitle>> table = ReadTitlesTable("no/such/titles.tsv");
+  EXPECT_FALSE(table.ok());
+  EXPECT_NE(table.error.find("no/such/titles.tsv"), std::string::npos) << table.error;
 }
 
 TEST(FallbackTitle, FirstClauseCapitalisedTheRestAsSubtitle) {

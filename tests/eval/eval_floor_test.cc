@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/bundle/bundle.h"
+#include "tests/support/result_assert.h"
 #include "tools/builder/build_bundle.h"
 #include "tools/eval/evaluation.h"
 #include "tools/eval/report.h"
@@ -42,8 +43,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   bo.progress = false;
   bo.ls_samples = kLsSamples;
   builder::BuildReport report;
-  std::string error;
-  ASSERT_TRUE(builder::BuildBundle(bo, &report, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(bo, &report)));
   Bundle bundle;
   const Status load = LoadBundle(out, &bundle);
   std::filesystem::remove(out);
@@ -61,6 +61,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   const std::vector<SingleQuery> singles = MakeSingleQueries(bundle, eo);
   const std::vector<SequenceQuery> sequences = MakeSequenceQueries(bundle, eo);
   ASSERT_EQ(singles.size(), static_cast<std::size_t>(kQueries));
+  std::string error;
   auto method = Method::FromBundle("default", &bundle, &error, RowRanking::kReranked);
   ASSERT_TRUE(method) << error;
   const MethodResult r = RunMethod(*method, singles, sequences, eo);

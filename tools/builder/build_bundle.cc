@@ -205,14 +205,13 @@ struct CuratorPair {
   double time_b;
   int line;
 };
-bool ReadLabels(const std::string& path, std::vector<CuratorPair>* out, std::string* error) {
+Result<std::vector<CuratorPair>> ReadLabels(const std::string& path) {
+  using Pairs = Result<std::vector<CuratorPair>>;
   // A regular file of bounded size: a FIFO would block, /dev/zero would fill the memory.
   constexpr std::uint64_t kMaxLabelsBytes = 64u << 20;
   Result<std::string> bytes = file_io::ReadRegularFile(path, kMaxLabelsBytes);
-  if (!bytes.ok()) {
-    *error = path + ":0: cannot read labels file: " + bytes.error;
-    return false;
-  }
+  if (!bytes.ok()) return Pairs::Fail(path + ":0: cannot read labels file: " + bytes.error);
+  std::vector<CuratorPair> out;
   std::istringstream in(*bytes.value);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -224,18 +223,17 @@ bool ReadLabels(const std::string& path, std::vector<CuratorPair>* out, std::str
     char* end_a = nullptr;
     char* end_b = nullptr;
     if (f.size() != 4) {
-      *error = path + ":" + std::to_string(n) + ": expected 4 fields motion_a,time_a,motion_b,time_b";
-      return false;
+      return Pairs::Fail(path + ":" + std::to_string(n) +
+                         ": expected 4 fields motion_a,time_a,motion_b,time_b");
     }
     const double ta = std::strtod(f[1].c_str(), &end_a), tb = std::strtod(f[3].c_str(), &end_b);
     if (f[1].empty() || *end_a || f[3].empty() || *end_b || !std::isfinite(ta) ||
         !std::isfinite(tb) || ta < 0 || tb < 0) {
-      *error = path + ":" + std::to_string(n) + ": times must be seconds >= 0";
-      return false;
+      return Pairs::Fail(path + ":" + std::to_string(n) + ": times must be seconds >= 0");
     }
-    out->push_back({f[0], ta, f[2], tb, n});
+    out.push_back({f[0], ta, f[2], tb, n});
   }
-  return true;
+  return Pairs::Ok(std::move(out));
 }
 
 // Where the index and the titles table are looked for, in order: the folders given as inputs,
@@ -297,8 +295,8 @@ std::string Num(double v) {
 
 }  // namespace
 
-bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>* files,
-                  std::string* error) {
+Result<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& inputs) {
+  using Files = Result<std::vector<InputFile>>;
   std::vector<InputFile> found;
   for (const std::string& in : inputs) {
     if (in.find_first_of("*?[") != std::string::npos) {
@@ -306,8 +304,7 @@ bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>
       const int rc = ::glob(in.c_str(), 0, nullptr, &g);
       if (rc != 0) {
         globfree(&g);
-        *error = in + ": pattern matches no file";
-        return false;
+        return Files::Fail(in + ": pattern matches no file");
       }
       for (std::size_t i = 0; i < g.gl_pathc; ++i) {
         const std::string p = g.gl_pathv[i];
@@ -322,11 +319,9 @@ bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>
     } else if (fs::is_regular_file(in)) {
       found.push_back({in, fs::path(in).filename().string()});
     } else if (std::error_code ec; fs::exists(in, ec)) {
-      *error = file_io::CheckRegularFile(in).error;  // "PATH: is a FIFO, not a regular file"
-      return false;
+      return Files::Fail(file_io::CheckRegularFile(in).error);  // "PATH: is a FIFO, not a ..."
     } else {
-      *error = in + ": no such file or folder";
-      return false;
+      return Files::Fail(in + ": no such file or folder");
     }
   }
   std::sort(found.begin(), found.end(), [](const InputFile& a, const InputFile& b) {
@@ -335,42 +330,37 @@ bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>
   found.erase(std::unique(found.begin(), found.end(),
                           [](const InputFile& a, const InputFile& b) { return a.path == b.path; }),
               found.end());
-  *files = std::move(found);
-  return true;
+  return Files::Ok(std::move(found));
 }
 
 namespace {
 
 // One build, split at its stages (BuildBundle runs them in order). Each stage that can fail
-// returns false with *error_ set; the members are what one stage hands the next.
+// returns a Status; the members are what one stage hands the next.
 class Build {
  public:
-  Build(const BuildOptions& o, BuildReport* report, std::string* error)
-      : o_(o), report_(report), error_(error) {}
+  Build(const BuildOptions& o, BuildReport* report) : o_(o), report_(report) {}
 
-  bool CheckInputs();
-  bool ReadIndexAndHashCorpus();
-  bool Parse();
+  Status CheckInputs();
+  Status ReadIndexAndHashCorpus();
+  Status Parse();
   void PlaybackAndKeyposes();
-  bool ChooseSelectionRows();
-  bool SelectDimensions();
+  Status ChooseSelectionRows();
+  Status SelectDimensions();
   void IndexPoints();
-  bool Write();
+  Status Write();
 
  private:
   struct SampleRow {
     Pose3D pose;
     double azimuth;
   };
-  bool Fail(std::string why) {
-    *error_ = std::move(why);
-    return false;
-  }
-  const Keypose* NearestKeypose(const std::string& motion, double time, int line);
+  static Status Fail(std::string why) { return Status::Fail(std::move(why)); }
+  // The key posture of `motion` nearest `time` (a labels file's line `line`).
+  Result<const Keypose*> NearestKeypose(const std::string& motion, double time, int line);
 
   const BuildOptions& o_;
   BuildReport* report_;
-  std::string* error_;
   DescriptorQuantiser quantiser_;
   std::vector<InputFile> files_;
   std::vector<CuratorPair> curator_;
@@ -389,16 +379,22 @@ class Build {
   bool keep_all_ = false;
 };
 
-bool Build::CheckInputs() {
+Status Build::CheckInputs() {
   if (o_.out.empty()) return Fail("no output path (--out)");
   if (PrepareQuantiser(o_.params, &quantiser_) != DescriptorStatus::kOk)
     return Fail(DescriptorStatusMessage(DescriptorStatus::kBadParams));
-  if (!ExpandInputs(o_.inputs, &files_, error_)) return false;
+  Result<std::vector<InputFile>> files = ExpandInputs(o_.inputs);
+  if (!files.ok()) return Fail(std::move(files.error));
+  files_ = std::move(*files.value);
   if (files_.empty()) return Fail("no motion files (.amc, .bvh, optionally .gz) in the inputs");
-  return o_.labels_csv.empty() || ReadLabels(o_.labels_csv, &curator_, error_);
+  if (o_.labels_csv.empty()) return Status::Ok();
+  Result<std::vector<CuratorPair>> labels = ReadLabels(o_.labels_csv);
+  if (!labels.ok()) return Fail(std::move(labels.error));
+  curator_ = std::move(*labels.value);
+  return Status::Ok();
 }
 
-bool Build::ReadIndexAndHashCorpus() {
+Status Build::ReadIndexAndHashCorpus() {
   const std::string index_path = FindIndex(o_, files_);
   if (!index_path.empty()) {
     mocap::ImportError ie;
@@ -406,9 +402,9 @@ bool Build::ReadIndexAndHashCorpus() {
   }
   report_->titles_table = FindTitles(o_, index_path, files_);
   if (!report_->titles_table.empty()) {
-    std::vector<CuratedTitle> rows;
-    if (!ReadTitlesTable(report_->titles_table, &rows, error_)) return false;
-    for (CuratedTitle& t : rows) titles_.emplace(t.motion, std::move(t));
+    Result<std::vector<CuratedTitle>> rows = ReadTitlesTable(report_->titles_table);
+    if (!rows.ok()) return Fail(std::move(rows.error));
+    for (CuratedTitle& t : *rows.value) titles_.emplace(t.motion, std::move(t));
   }
   for (const InputFile& f : files_) {
     // Bounded and regular files only (a FIFO named x.bvh must not hang the build); a file that
@@ -417,11 +413,11 @@ bool Build::ReadIndexAndHashCorpus() {
     corpus_.AddString(f.name);
     corpus_.AddString(bytes.ok() ? *bytes.value : std::string());
   }
-  return true;
+  return Status::Ok();
 }
 
 // In parallel. The frame rate comes from the index (--index) when it lists the motion.
-bool Build::Parse() {
+Status Build::Parse() {
   const auto t = Clock::now();
   parsed_.resize(files_.size());
   {
@@ -479,7 +475,7 @@ bool Build::Parse() {
   if (order_.empty())
     return Fail("no motion could be imported (" + std::to_string(report_->skipped.size()) +
                 " files skipped)");
-  return true;
+  return Status::Ok();
 }
 
 // Per motion, in parallel: playback frames at the bundle's rate, and the key postures.
@@ -547,25 +543,23 @@ void Build::PlaybackAndKeyposes() {
   report_->seconds_keyposes = Since(t);
 }
 
-const Keypose* Build::NearestKeypose(const std::string& motion, double time, int line) {
+Result<const Keypose*> Build::NearestKeypose(const std::string& motion, double time, int line) {
   int id = -1;
   for (std::size_t mi = 0; mi < bundle_.motions.size(); ++mi)
     if (bundle_.motions[mi].name == motion) id = static_cast<int>(mi);
-  if (id < 0) {
-    Fail(o_.labels_csv + ":" + std::to_string(line) + ": motion " + motion +
-         " is not in the inputs");
-    return nullptr;
-  }
   const Keypose* best = nullptr;
   for (const Keypose& k : keyposes_)
     if (k.motion == id && (!best || std::abs(k.time_s - time) < std::abs(best->time_s - time)))
       best = &k;
-  return best;
+  if (best) return Result<const Keypose*>::Ok(best);
+  // (A motion that is kept always has key postures.)
+  return Result<const Keypose*>::Fail(o_.labels_csv + ":" + std::to_string(line) + ": motion " +
+                                      motion + " is not in the inputs");
 }
 
 // The selection's rows: a deterministic sample of (key posture, view) rows, plus rows made for
 // the labelled similar pairs (docs/METHOD.md §3).
-bool Build::ChooseSelectionRows() {
+Status Build::ChooseSelectionRows() {
   const long long all_rows = static_cast<long long>(keyposes_.size()) * kViewCount;
   std::vector<long long> sample;  // row = keypose * kViewCount + (view - 1)
   {
@@ -618,21 +612,22 @@ bool Build::ChooseSelectionRows() {
   }
   // Curator pairs: the key postures nearest the given times, in all views.
   for (const CuratorPair& c : curator_) {
-    const Keypose* a = NearestKeypose(c.motion_a, c.time_a, c.line);
-    const Keypose* b = a ? NearestKeypose(c.motion_b, c.time_b, c.line) : nullptr;
-    if (!a || !b) return false;
+    const Result<const Keypose*> a = NearestKeypose(c.motion_a, c.time_a, c.line);
+    if (!a.ok()) return Fail(a.error);
+    const Result<const Keypose*> b = NearestKeypose(c.motion_b, c.time_b, c.line);
+    if (!b.ok()) return Fail(b.error);
     for (int v = 1; v <= kViewCount; ++v) {
-      rows_.push_back({a->pose, ViewAzimuth(v)});
-      rows_.push_back({b->pose, ViewAzimuth(v)});
+      rows_.push_back({(*a.value)->pose, ViewAzimuth(v)});
+      rows_.push_back({(*b.value)->pose, ViewAzimuth(v)});
       pairs_.push_back({static_cast<int>(rows_.size()) - 2, static_cast<int>(rows_.size()) - 1});
     }
   }
   report_->labelled_pairs = static_cast<int>(pairs_.size());
-  return true;
+  return Status::Ok();
 }
 
 // Semi-supervised Laplacian Score over the rows, then the ranking with decorrelation.
-bool Build::SelectDimensions() {
+Status Build::SelectDimensions() {
   const auto t = Clock::now();
   const int n = static_cast<int>(rows_.size());
   std::vector<float> X(rows_.size() * kDimensionCount);
@@ -667,7 +662,7 @@ bool Build::SelectDimensions() {
     return Fail("feature selection kept no dimension (every feature is constant on this corpus)");
   report_->dims = static_cast<int>(selected_.size());
   report_->seconds_selection = Since(t);
-  return true;
+  return Status::Ok();
 }
 
 // Every (key posture, view), selected dimensions only, in FORMAT.md's point order.
@@ -693,7 +688,7 @@ void Build::IndexPoints() {
   report_->seconds_descriptors = Since(t);
 }
 
-bool Build::Write() {
+Status Build::Write() {
   const auto t = Clock::now();
   for (const Keypose& k : keyposes_)
     bundle_.keyposes.push_back({k.motion, k.source_frame, k.time_s, Flatten(k.pose)});
@@ -742,27 +737,34 @@ bool Build::Write() {
     bundle_.search = engine.ExportSearch();
     report_->seconds_index = Since(t_index);
   }
-  if (!WriteBundle(o_.out, bundle_, &report_->content_hash, error_)) return false;
+  Result<std::string> written = WriteBundle(o_.out, bundle_);
+  if (!written.ok()) return Fail(std::move(written.error));
+  report_->content_hash = std::move(*written.value);
   report_->seconds_write = Since(t) - report_->seconds_index;
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace
 
-bool BuildBundle(const BuildOptions& o, BuildReport* report, std::string* error) {
+Status BuildBundle(const BuildOptions& o, BuildReport* report) {
   const auto t_start = Clock::now();
   *report = BuildReport{};
-  Build build(o, report, error);
-  if (!build.CheckInputs() || !build.ReadIndexAndHashCorpus() || !build.Parse()) return false;
+  Build build(o, report);
+  Status s = build.CheckInputs();
+  if (s.ok()) s = build.ReadIndexAndHashCorpus();
+  if (s.ok()) s = build.Parse();
+  if (!s.ok()) return s;
   build.PlaybackAndKeyposes();
-  if (!build.ChooseSelectionRows() || !build.SelectDimensions()) return false;
+  s = build.ChooseSelectionRows();
+  if (s.ok()) s = build.SelectDimensions();
+  if (!s.ok()) return s;
   build.IndexPoints();
-  if (!build.Write()) return false;
+  if (s = build.Write(); !s.ok()) return s;
   report->seconds_total = Since(t_start);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   report->peak_rss_kib = ru.ru_maxrss;
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace sketchmo::builder

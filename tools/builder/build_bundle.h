@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/descriptor/descriptor.h"
+#include "core/result/result.h"
 #include "tools/mocap/motion.h"
 
 namespace sketchmo::builder {
@@ -75,10 +76,10 @@ struct BuildReport {
 };
 
 // Builds the bundle at options.out (written to a temporary file and renamed into place only
-// when complete). Returns false with *error set on a fatal problem: no input, no motion
-// imported, a bad labels file, a skipped input file with strict, or a write failure. Files
-// skipped without strict are in report->skipped and report->skipped_files.
-bool BuildBundle(const BuildOptions& options, BuildReport* report, std::string* error);
+// when complete). Fails on a fatal problem: no input, no motion imported, a bad labels file, a
+// skipped input file with strict, or a write failure. Files skipped without strict are in
+// report->skipped and report->skipped_files, which are filled whether the build fails or not.
+Status BuildBundle(const BuildOptions& options, BuildReport* report);
 
 struct InputFile {
   std::string path;  // as found
@@ -86,8 +87,7 @@ struct InputFile {
 };
 
 // Files that `inputs` name, sorted by name then path: every .amc/.bvh (optionally .gz) found.
-// False with *error set when an input does not exist or a pattern matches nothing.
-bool ExpandInputs(const std::vector<std::string>& inputs, std::vector<InputFile>* files,
-                  std::string* error);
+// Fails when an input does not exist or a pattern matches nothing.
+Result<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& inputs);
 
 }  // namespace sketchmo::builder

@@ -58,12 +58,11 @@ void BindBlob(sqlite3_stmt* st, int i, const std::vector<std::uint8_t>& b) {
   sqlite3_bind_blob(st, i, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
 }
 
-bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* error) {
+// The content hash stored.
+Result<std::string> FillDatabase(sqlite3* db, const Bundle& b) {
+  using Hash = Result<std::string>;
   Writer w(db);
-  auto fail = [&](const std::string& what) {
-    *error = what + ": " + w.error();
-    return false;
-  };
+  auto fail = [&](const std::string& what) { return Hash::Fail(what + ": " + w.error()); };
   // No journal and no syncs while filling: the file is a private temporary until renamed, and
   // it is synced once at the end.
   if (!w.Exec("PRAGMA journal_mode=OFF; PRAGMA synchronous=OFF; PRAGMA page_size=8192;"))
@@ -113,8 +112,7 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
     sqlite3_bind_int(mo, mc::kPlaybackFrames + 1, m.playback_frames);
     const std::size_t floats = static_cast<std::size_t>(m.playback_frames) * kPoseFloats;
     if ((frame * kPoseFloats) + floats > b.playback.size()) {
-      *error = "motion " + m.name + ": playback frames beyond Bundle::playback";
-      return false;
+      return Hash::Fail("motion " + m.name + ": playback frames beyond Bundle::playback");
     }
     BindBlob(mo, mc::kJoints + 1, Blob(&b.playback[frame * kPoseFloats], floats));
     frame += static_cast<std::size_t>(m.playback_frames);
@@ -154,24 +152,21 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
   for (sqlite3_stmt* st : {meta, dims, mo, kp, pt, ti}) sqlite3_finalize(st);
   if (!w.Exec("COMMIT")) return fail("commit");
 
-  Result<std::string> hashed = ComputeBundleContentHash(db);
-  if (!hashed.ok()) {
-    *error = std::move(hashed.error);
-    return false;
-  }
-  *hash = std::move(*hashed.value);
+  Hash hashed = ComputeBundleContentHash(db);
+  if (!hashed.ok()) return hashed;
+  const std::string& hash = *hashed.value;
   sqlite3_stmt* h = w.Prepare(schema::meta::kInsert);
   BindText(h, schema::meta::kKey + 1, schema::key::kContentHash);
-  BindText(h, schema::meta::kValue + 1, *hash);
+  BindText(h, schema::meta::kValue + 1, hash);
   const bool stored = w.Done(h);
   sqlite3_finalize(h);
   if (!stored) return fail("content_hash");
   // The search index last: it names the content hash it was made for.
-  if (!b.search) return true;
+  if (!b.search) return hashed;
   namespace sc = schema::search_index;
   if (!w.Exec("BEGIN")) return fail("begin");
   sqlite3_stmt* si = w.Prepare(sc::kInsert);
-  const std::vector<SearchIndexPart> parts = EncodeSearchIndex(*b.search, *hash);
+  const std::vector<SearchIndexPart> parts = EncodeSearchIndex(*b.search, hash);
   for (std::size_t i = 0; i < parts.size(); ++i) {
     sqlite3_bind_int64(si, sc::kPart + 1, static_cast<sqlite3_int64>(i));
     BindText(si, sc::kName + 1, parts[i].name);
@@ -189,7 +184,7 @@ bool FillDatabase(sqlite3* db, const Bundle& b, std::string* hash, std::string* 
   }
   sqlite3_finalize(si);
   if (!w.Exec("COMMIT")) return fail("commit");
-  return true;
+  return hashed;
 }
 
 bool SyncPath(const std::string& path) {
@@ -206,14 +201,12 @@ std::string BundleTempPath(const std::string& path) {
   return path + ".tmp-" + std::to_string(::getpid());
 }
 
-bool WriteBundle(const std::string& path, const Bundle& bundle, std::string* content_hash,
-                 std::string* error) {
+Result<std::string> WriteBundle(const std::string& path, const Bundle& bundle) {
   const std::string tmp = BundleTempPath(path);
   std::remove(tmp.c_str());
   auto fail = [&](const std::string& what) {
-    *error = tmp + ": " + what;
     std::remove(tmp.c_str());
-    return false;
+    return Result<std::string>::Fail(tmp + ": " + what);
   };
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(tmp.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
@@ -222,17 +215,16 @@ bool WriteBundle(const std::string& path, const Bundle& bundle, std::string* con
     sqlite3_close(db);
     return fail("cannot create: " + msg);
   }
-  std::string fill_error;
-  const bool filled = FillDatabase(db, bundle, content_hash, &fill_error);
-  if (sqlite3_close(db) != SQLITE_OK && filled) return fail("cannot close");
-  if (!filled) return fail(fill_error);
+  Result<std::string> filled = FillDatabase(db, bundle);
+  if (sqlite3_close(db) != SQLITE_OK && filled.ok()) return fail("cannot close");
+  if (!filled.ok()) return fail(filled.error);
   if (!SyncPath(tmp)) return fail("cannot sync to disk");
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     return fail(std::string("cannot rename to ") + path + ": " + std::strerror(errno));
   // Make the rename itself durable.
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   SyncPath(dir.string());
-  return true;
+  return filled;
 }
 
 }  // namespace sketchmo::builder

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/bundle/bundle.h"
+#include "core/result/result.h"
 
 namespace sketchmo::builder {
 
@@ -17,9 +18,8 @@ std::string BundleTempPath(const std::string& path);
 // Writes `bundle` to `path` at kBundleFormatVersion: every field the reader fills except the
 // derived ones (BundleMotion::first_playback_frame / first_keypose / keypose_count, the
 // fallback titles of motions without curated_title, and the meta row content_hash, which is
-// computed here and also returned in *content_hash). `bundle.meta` must not hold
-// content_hash. On failure the temporary file is removed and `path` is untouched.
-bool WriteBundle(const std::string& path, const Bundle& bundle, std::string* content_hash,
-                 std::string* error);
+// computed here and also returned). `bundle.meta` must not hold content_hash. On failure the
+// temporary file is removed and `path` is untouched.
+Result<std::string> WriteBundle(const std::string& path, const Bundle& bundle);
 
 }  // namespace sketchmo::builder

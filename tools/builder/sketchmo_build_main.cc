@@ -157,11 +157,10 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   sketchmo::builder::BuildReport r;
-  std::string error;
-  const bool ok = sketchmo::builder::BuildBundle(o, &r, &error);
+  const sketchmo::Status built = sketchmo::builder::BuildBundle(o, &r);
   for (const std::string& s : r.skipped) std::fprintf(stderr, "skipped: %s\n", s.c_str());
-  if (!ok) {
-    std::fprintf(stderr, "sketchmo-build: %s\n", error.c_str());
+  if (!built.ok()) {
+    std::fprintf(stderr, "sketchmo-build: %s\n", built.error.c_str());
     return kExitFailed;
   }
   for (const auto& m : r.motions)

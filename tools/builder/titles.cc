@@ -24,14 +24,14 @@ bool IsMotionId(const std::string& s) {
 
 }  // namespace
 
-bool ParseTitlesTable(const std::string& text, const std::string& path,
-                      std::vector<CuratedTitle>* out, std::string* error) {
+Result<std::vector<CuratedTitle>> ParseTitlesTable(const std::string& text,
+                                                   const std::string& path) {
+  using Titles = Result<std::vector<CuratedTitle>>;
   std::istringstream in(text);
   std::string line;
   int n = 0;
   auto fail = [&](const std::string& what) {
-    *error = path + ":" + std::to_string(n) + ": " + what;
-    return false;
+    return Titles::Fail(path + ":" + std::to_string(n) + ": " + what);
   };
   std::vector<CuratedTitle> rows;
   std::set<std::string> seen;
@@ -72,17 +72,13 @@ bool ParseTitlesTable(const std::string& text, const std::string& path,
   if (n == 0) return fail(std::string("empty file; the first line must be '") +
                           kTitlesTableHeader + "'");
   if (!header) return fail("no column header 'motion<TAB>title<TAB>subtitle'");
-  *out = std::move(rows);
-  return true;
+  return Titles::Ok(std::move(rows));
 }
 
-bool ReadTitlesTable(const std::string& path, std::vector<CuratedTitle>* out, std::string* error) {
-  Result<std::string> bytes = file_io::ReadRegularFile(path, kMaxTableBytes);
-  if (!bytes.ok()) {
-    *error = bytes.error;
-    return false;
-  }
-  return ParseTitlesTable(*bytes.value, path, out, error);
+Result<std::vector<CuratedTitle>> ReadTitlesTable(const std::string& path) {
+  const Result<std::string> bytes = file_io::ReadRegularFile(path, kMaxTableBytes);
+  if (!bytes.ok()) return Result<std::vector<CuratedTitle>>::Fail(bytes.error);
+  return ParseTitlesTable(*bytes.value, path);
 }
 
 }  // namespace sketchmo::builder

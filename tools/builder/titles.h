@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/result/result.h"
+
 namespace sketchmo::builder {
 
 // The first line of every titles table: its format and version.
@@ -17,13 +19,13 @@ struct CuratedTitle {
   int line = 0;  // in the table, for messages
 };
 
-// Parses a table's text; false with *error "PATH:LINE: what" (naming the field) on the first
+// Parses a table's text; fails with "PATH:LINE: what" (naming the field) on the first
 // problem: a wrong or missing version line or column header, a row without exactly three
 // tab-separated fields, a bad motion id, a duplicate id, an empty, too long or non-UTF-8 title
 // or subtitle.
-bool ParseTitlesTable(const std::string& text, const std::string& path,
-                      std::vector<CuratedTitle>* out, std::string* error);
+Result<std::vector<CuratedTitle>> ParseTitlesTable(const std::string& text,
+                                                   const std::string& path);
 // Reads PATH (a bounded regular file) and parses it.
-bool ReadTitlesTable(const std::string& path, std::vector<CuratedTitle>* out, std::string* error);
+Result<std::vector<CuratedTitle>> ReadTitlesTable(const std::string& path);
 
 }  // namespace sketchmo::builder

@@ -39,7 +39,10 @@ bool BuildAndLoad(const Context& cx, builder::BuildOptions o, const std::string&
   o.threads = cx.threads;
   o.progress = false;
   builder::BuildReport report;
-  if (!builder::BuildBundle(o, &report, error)) return false;
+  if (Status built = builder::BuildBundle(o, &report); !built.ok()) {
+    *error = std::move(built.error);
+    return false;
+  }
   if (seconds) *seconds = report.seconds_total;
   const Status r = LoadBundle(o.out, out);
   fs::remove(o.out);
