@@ -61,10 +61,10 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   const std::vector<SingleQuery> singles = MakeSingleQueries(bundle, eo);
   const std::vector<SequenceQuery> sequences = MakeSequenceQueries(bundle, eo);
   ASSERT_EQ(singles.size(), static_cast<std::size_t>(kQueries));
-  std::string error;
-  auto method = Method::FromBundle("default", &bundle, &error, RowRanking::kReranked);
-  ASSERT_TRUE(method) << error;
-  const MethodResult r = RunMethod(*method, singles, sequences, eo);
+  const Result<std::unique_ptr<Method>> method =
+      Method::FromBundle("default", &bundle, RowRanking::kReranked);
+  ASSERT_TRUE(method.ok()) << method.error;
+  const MethodResult r = RunMethod(**method.value, singles, sequences, eo);
   const Tally t = TallyOf(singles, sequences, r);
   const double top4 = static_cast<double>(t.top4) / t.n;
   const double seq4 = static_cast<double>(t.seq4) / t.seq_n;

@@ -14,6 +14,7 @@
 
 #include "core/projection/projection.h"
 #include "core/sketch/sketch.h"
+#include "tests/support/result_assert.h"
 #include "tools/eval/evaluation.h"
 #include "tools/eval/report.h"
 #include "tools/eval/simulator.h"
@@ -521,10 +522,10 @@ TEST(EvalReportTest, WritesAndReadsBackResults) {
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("sketchmo-eval-test-" + std::to_string(getpid())))
           .string();
-  std::string error;
-  ASSERT_TRUE(WriteReport(dir, in, &error)) << error;
-  std::vector<ResultRow> rows;
-  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error)) << error;
+  ASSERT_TRUE(IsOk(WriteReport(dir, in)));
+  const Result<ResultsFile> read = ReadResults(dir + "/results.csv");
+  ASSERT_TRUE(read.ok()) << read.error;
+  const std::vector<ResultRow>& rows = read.value->rows;
   auto value = [&](const std::string& section, const std::string& group,
                    const std::string& metric) {
     for (const ResultRow& r : rows)
@@ -543,25 +544,24 @@ TEST(EvalReportTest, WritesAndReadsBackResults) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/view_offset.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
   // Version 1 files (same columns, fewer rows) still read; an unknown version is refused.
-  int version = 0;
-  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error, &version)) << error;
-  EXPECT_EQ(version, 2);
+  EXPECT_EQ(read.value->version, 2);
   {
     std::ofstream f(dir + "/v1.csv");
     f << "# sketchmo-eval results 1\nsection,method,dims,group,n,metric,value\n"
          "summary,default,81,all,10,single_top4,0.9\n";
   }
-  std::vector<ResultRow> old;
-  ASSERT_TRUE(ReadResults(dir + "/v1.csv", &old, &error, &version)) << error;
-  EXPECT_EQ(version, 1);
-  ASSERT_EQ(old.size(), 1u);
-  EXPECT_DOUBLE_EQ(old[0].value, 0.9);
+  const Result<ResultsFile> old = ReadResults(dir + "/v1.csv");
+  ASSERT_TRUE(old.ok()) << old.error;
+  EXPECT_EQ(old.value->version, 1);
+  ASSERT_EQ(old.value->rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(old.value->rows[0].value, 0.9);
   {
     std::ofstream f(dir + "/v3.csv");
     f << "# sketchmo-eval results 3\nsection,method,dims,group,n,metric,value\n";
   }
-  EXPECT_FALSE(ReadResults(dir + "/v3.csv", &rows, &error));
-  EXPECT_NE(error.find("results version 3, this reader reads 1 to 2"), std::string::npos) << error;
+  const Result<ResultsFile> v3 = ReadResults(dir + "/v3.csv");
+  EXPECT_FALSE(v3.ok());
+  EXPECT_EQ(v3.error, dir + "/v3.csv:1: results version 3, this reader reads 1 to 2");
   std::filesystem::remove_all(dir);
 }
 
@@ -677,10 +677,10 @@ TEST(EvalReportTest, StrictRareSequenceAndHabitTallies) {
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("sketchmo-eval-tally-" + std::to_string(getpid())))
           .string();
-  std::string error;
-  ASSERT_TRUE(WriteReport(dir, in, &error)) << error;
-  std::vector<ResultRow> rows;
-  ASSERT_TRUE(ReadResults(dir + "/results.csv", &rows, &error)) << error;
+  ASSERT_TRUE(IsOk(WriteReport(dir, in)));
+  const Result<ResultsFile> read = ReadResults(dir + "/results.csv");
+  ASSERT_TRUE(read.ok()) << read.error;
+  const std::vector<ResultRow>& rows = read.value->rows;
   auto value = [&](const std::string& section, const std::string& group, const std::string& metric,
                    int* n = nullptr) {
     for (const ResultRow& r : rows)

@@ -226,16 +226,19 @@ bool MotionHoldsInOrder(const Bundle& bundle, int motion, const std::vector<Pose
   return true;
 }
 
-std::unique_ptr<Method> Method::FromBundle(std::string name, const Bundle* bundle,
-                                           std::string* error, RowRanking ranking) {
+Result<std::unique_ptr<Method>> Method::Started(std::unique_ptr<Method> m, const Bundle* bundle) {
+  if (Status s = m->engine_.Init(bundle); !s.ok()) {
+    return Result<std::unique_ptr<Method>>::Fail(std::move(s.error));
+  }
+  return Result<std::unique_ptr<Method>>::Ok(std::move(m));
+}
+
+Result<std::unique_ptr<Method>> Method::FromBundle(std::string name, const Bundle* bundle,
+                                                   RowRanking ranking) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
   m->ranking_ = ranking;
-  if (Status s = m->engine_.Init(bundle); !s.ok()) {
-    *error = std::move(s.error);
-    return nullptr;
-  }
-  return m;
+  return Started(std::move(m), bundle);
 }
 
 namespace {
@@ -253,9 +256,9 @@ std::unique_ptr<Bundle> Skeleton(const Bundle& base) {
 }
 }  // namespace
 
-std::unique_ptr<Method> Method::From2gpd(std::string name, const Bundle& base,
-                                         const std::vector<float>& full,
-                                         const std::vector<int>& dims, std::string* error) {
+Result<std::unique_ptr<Method>> Method::From2gpd(std::string name, const Bundle& base,
+                                                 const std::vector<float>& full,
+                                                 const std::vector<int>& dims) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
   m->owned_ = Skeleton(base);
@@ -269,15 +272,11 @@ std::unique_ptr<Method> Method::From2gpd(std::string name, const Bundle& base,
     for (std::size_t i = 0; i < dims.size(); ++i)
       b.features[p * dims.size() + i] =
           full[p * kDimensionCount + static_cast<std::size_t>(dims[i])];
-  if (Status s = m->engine_.Init(&b); !s.ok()) {
-    *error = std::move(s.error);
-    return nullptr;
-  }
-  return m;
+  return Started(std::move(m), &b);
 }
 
-std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& base, FeatureKind kind,
-                                             std::string* error) {
+Result<std::unique_ptr<Method>> Method::FromFeatures(std::string name, const Bundle& base,
+                                                     FeatureKind kind) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
   m->kind_ = kind;
@@ -298,11 +297,7 @@ std::unique_ptr<Method> Method::FromFeatures(std::string name, const Bundle& bas
       JointCoordinateFeatures(view, out);
     }
   }
-  if (Status s = m->engine_.Init(&b); !s.ok()) {
-    *error = std::move(s.error);
-    return nullptr;
-  }
-  return m;
+  return Started(std::move(m), &b);
 }
 
 static_assert(kLimbDirectionDims <= kJointCoordinateDims);  // Prepare()'s buffer fits both

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/bundle/bundle.h"
+#include "core/result/result.h"
 #include "core/retrieval/retrieval.h"
 #include "tools/eval/simulator.h"
 
@@ -91,17 +92,17 @@ const char* RankingName(RowRanking ranking);  // "descriptor", "reranked"
 // and key postures but with its own features), or over the main bundle itself.
 class Method {
  public:
+  // Each fails when the engine refuses the bundle it makes (Engine::Init's message).
   // The loaded bundle as it is: the kiosk's method.
-  static std::unique_ptr<Method> FromBundle(std::string name, const Bundle* bundle,
-                                            std::string* error,
-                                            RowRanking ranking = RowRanking::kDescriptorDistance);
+  static Result<std::unique_ptr<Method>> FromBundle(
+      std::string name, const Bundle* bundle, RowRanking ranking = RowRanking::kDescriptorDistance);
   // The 2GPD restricted to `dims` (indices into the 783), from a precomputed full matrix
   // (KeyposeDescriptors) of `base`'s index points.
-  static std::unique_ptr<Method> From2gpd(std::string name, const Bundle& base,
-                                          const std::vector<float>& full,
-                                          const std::vector<int>& dims, std::string* error);
-  static std::unique_ptr<Method> FromFeatures(std::string name, const Bundle& base,
-                                              FeatureKind kind, std::string* error);
+  static Result<std::unique_ptr<Method>> From2gpd(std::string name, const Bundle& base,
+                                                  const std::vector<float>& full,
+                                                  const std::vector<int>& dims);
+  static Result<std::unique_ptr<Method>> FromFeatures(std::string name, const Bundle& base,
+                                                      FeatureKind kind);
 
   const std::string& name() const { return name_; }
   int dims() const { return engine_.bundle().dims; }
@@ -112,6 +113,9 @@ class Method {
   Engine& engine() { return engine_; }
 
  private:
+  // `m` with its engine made over `bundle`.
+  static Result<std::unique_ptr<Method>> Started(std::unique_ptr<Method> m, const Bundle* bundle);
+
   std::string name_;
   FeatureKind kind_ = FeatureKind::k2gpd;
   RowRanking ranking_ = RowRanking::kDescriptorDistance;

@@ -175,15 +175,12 @@ std::string LinePlot(const std::string& title, const std::string& x_label,
   return s.str();
 }
 
-bool WriteFile(const std::filesystem::path& p, const std::string& text, std::string* error) {
+Status WriteFile(const std::filesystem::path& p, const std::string& text) {
   std::ofstream f(p);
   f << text;
   f.close();
-  if (!f) {
-    *error = p.string() + ": cannot write";
-    return false;
-  }
-  return true;
+  if (!f) return Status::Fail(p.string() + ": cannot write");
+  return Status::Ok();
 }
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
@@ -248,61 +245,49 @@ std::string Percent(int hits, int n, bool with_interval) {
   return buf;
 }
 
-bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error,
-                 int* version) {
+Result<ResultsFile> ReadResults(const std::string& path) {
+  auto fail = [&](int line, const std::string& what) {
+    return Result<ResultsFile>::Fail(path + ":" + std::to_string(line) + ": " + what);
+  };
   std::ifstream f(path);
-  if (!f) {
-    *error = path + ":0: cannot open";
-    return false;
-  }
+  if (!f) return fail(0, "cannot open");
   std::string line;
   const std::string magic = "# sketchmo-eval results ";
-  if (!std::getline(f, line) || line.rfind(magic, 0) != 0) {
-    *error = path + ":1: not a sketchmo-eval results file";
-    return false;
-  }
+  if (!std::getline(f, line) || line.rfind(magic, 0) != 0)
+    return fail(1, "not a sketchmo-eval results file");
   // Version 2 added sections and metrics, not columns: version 1 rows read the same.
   const std::string v = line.substr(magic.size());
   int found = 0;
   for (int k = kOldestResultsVersion; k <= kResultsVersion; ++k)
     if (v == std::to_string(k)) found = k;
   if (!found) {
-    *error = path + ":1: results version " + v + ", this reader reads " +
-             std::to_string(kOldestResultsVersion) + " to " + std::to_string(kResultsVersion);
-    return false;
+    return fail(1, "results version " + v + ", this reader reads " +
+                       std::to_string(kOldestResultsVersion) + " to " +
+                       std::to_string(kResultsVersion));
   }
-  if (version) *version = found;
+  ResultsFile file;
+  file.version = found;
   std::getline(f, line);  // header
-  rows->clear();
   for (int n = 3; std::getline(f, line); ++n) {
     std::vector<std::string> c;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
     ResultRow r;
     char* end = nullptr;
-    if (c.size() != 7) {
-      *error = path + ":" + std::to_string(n) + ": expected 7 fields";
-      return false;
-    }
+    if (c.size() != 7) return fail(n, "expected 7 fields");
     r.section = c[0], r.method = c[1], r.dims = std::atoi(c[2].c_str()), r.group = c[3];
     r.n = std::atoi(c[4].c_str()), r.metric = c[5], r.value = std::strtod(c[6].c_str(), &end);
-    if (c[6].empty() || *end) {
-      *error = path + ":" + std::to_string(n) + ": value is not a number";
-      return false;
-    }
-    rows->push_back(r);
+    if (c[6].empty() || *end) return fail(n, "value is not a number");
+    file.rows.push_back(r);
   }
-  return true;
+  return Result<ResultsFile>::Ok(std::move(file));
 }
 
-bool WriteReport(const std::string& dir, const ReportInput& in, std::string* error) {
+Status WriteReport(const std::string& dir, const ReportInput& in) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) {
-    *error = dir + ": " + ec.message();
-    return false;
-  }
+  if (ec) return Status::Fail(dir + ": " + ec.message());
   const MethodResult& main = in.methods.front();
 
   // CSV of every figure.
@@ -337,7 +322,7 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
     csv << "protocol,rarity,0,all," << in.singles.size() << ",rare_queries,"
         << Share(rare, static_cast<int>(in.singles.size())) << '\n';
   }
-  if (!WriteFile(fs::path(dir) / "results.csv", csv.str(), error)) return false;
+  if (Status s = WriteFile(fs::path(dir) / "results.csv", csv.str()); !s.ok()) return s;
 
   // Dimension sweep plot: LS smallest at each size, baselines as dashed levels.
   if (!in.sweep.empty()) {
@@ -359,11 +344,11 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
     }
     std::vector<std::pair<double, std::string>> ticks;
     for (int d : {10, 20, 40, 81, 160, 320, 783}) ticks.push_back({d, std::to_string(d)});
-    if (!WriteFile(fs::path(dir) / "sweep.svg",
-                   LinePlot("Single-posture success vs selected dimensions",
-                            "selected dimensions (log scale)", ticks, x_of, 0, series),
-                   error))
-      return false;
+    if (Status s = WriteFile(fs::path(dir) / "sweep.svg",
+                             LinePlot("Single-posture success vs selected dimensions",
+                                      "selected dimensions (log scale)", ticks, x_of, 0, series));
+        !s.ok())
+      return s;
   }
   {
     std::vector<Series> series;
@@ -378,13 +363,13 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
     }
     std::vector<std::pair<double, std::string>> ticks;
     for (int b = 0; b < kOffsetBins; ++b) ticks.push_back({4.5 * b + 2.25, OffsetLabel(b)});
-    if (!WriteFile(fs::path(dir) / "view_offset.svg",
-                   LinePlot(
-                       "Single-posture top-4 success by query azimuth offset",
-                       "degrees from the nearest of the 8 database views", ticks,
-                       [](double x) { return x / 22.5; }, 0, series),
-                   error))
-      return false;
+    if (Status s = WriteFile(fs::path(dir) / "view_offset.svg",
+                             LinePlot(
+                                 "Single-posture top-4 success by query azimuth offset",
+                                 "degrees from the nearest of the 8 database views", ticks,
+                                 [](double x) { return x / 22.5; }, 0, series));
+        !s.ok())
+      return s;
   }
 
   // Markdown report.
@@ -577,7 +562,7 @@ bool WriteReport(const std::string& dir, const ReportInput& in, std::string* err
          << Percent(t.seq4, t.seq_n) << " |\n";
     }
   }
-  return WriteFile(fs::path(dir) / "report.md", md.str(), error);
+  return WriteFile(fs::path(dir) / "report.md", md.str());
 }
 
 }  // namespace sketchmo::eval

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/result/result.h"
 #include "tools/eval/evaluation.h"
 
 namespace sketchmo::eval {
@@ -71,14 +72,17 @@ struct ResultRow {
   double value = 0;
 };
 
-// Reads a results.csv of version kOldestResultsVersion..kResultsVersion (its version in
-// *version when not null); false with *error ("PATH:LINE: what") on another version or a bad
-// row.
-bool ReadResults(const std::string& path, std::vector<ResultRow>* rows, std::string* error,
-                 int* version = nullptr);
+struct ResultsFile {
+  int version = 0;  // kOldestResultsVersion..kResultsVersion
+  std::vector<ResultRow> rows;
+};
 
-// Writes results.csv, sweep.svg, view_offset.svg and report.md into `dir` (created). False
-// with *error set when a file cannot be written.
-bool WriteReport(const std::string& dir, const ReportInput& in, std::string* error);
+// Reads a results.csv of version kOldestResultsVersion..kResultsVersion; fails with
+// "PATH:LINE: what" on another version or a bad row.
+Result<ResultsFile> ReadResults(const std::string& path);
+
+// Writes results.csv, sweep.svg, view_offset.svg and report.md into `dir` (created). Fails
+// when a file cannot be written.
+Status WriteReport(const std::string& dir, const ReportInput& in);
 
 }  // namespace sketchmo::eval

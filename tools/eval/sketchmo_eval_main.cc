@@ -32,22 +32,18 @@ struct Context {
 };
 
 // Builds a bundle from the corpus with `o` (inputs and output filled here) and loads it.
-bool BuildAndLoad(const Context& cx, builder::BuildOptions o, const std::string& tag, Bundle* out,
-                  double* seconds, std::string* error) {
+Status BuildAndLoad(const Context& cx, builder::BuildOptions o, const std::string& tag, Bundle* out,
+                    double* seconds = nullptr) {
   o.inputs = {cx.corpus};
   o.out = (fs::path(cx.scratch) / (tag + ".sketchmo")).string();
   o.threads = cx.threads;
   o.progress = false;
   builder::BuildReport report;
-  if (Status built = builder::BuildBundle(o, &report); !built.ok()) {
-    *error = std::move(built.error);
-    return false;
-  }
+  if (Status built = builder::BuildBundle(o, &report); !built.ok()) return built;
   if (seconds) *seconds = report.seconds_total;
-  const Status r = LoadBundle(o.out, out);
+  Status loaded = LoadBundle(o.out, out);
   fs::remove(o.out);
-  if (!r.ok()) *error = r.error;
-  return r.ok();
+  return loaded;
 }
 
 std::vector<int> Prefix(const std::vector<int>& ranked, int k) {
@@ -105,7 +101,6 @@ struct Run {
   std::ostringstream notes;
   std::vector<float> full;                     // the 783-dim 2GPD of every index point
   std::vector<int> ranked_small, ranked_high;  // dims by Laplacian Score (needs the corpus)
-  std::string error;
 };
 
 // Stage 0: the command line. Returns -1 to go on, else the exit code.
@@ -181,21 +176,15 @@ int ParseCommandLine(int argc, char** argv, Run* run) {
 }
 
 // Stage 1: the bundle, loaded or built with sketchmo-build's defaults, and what it is.
-bool LoadOrBuildBundle(Run* run) {
-  std::string note;
-  if (!run->cli.bundle_path.empty()) {
-    const Status r = LoadBundle(run->cli.bundle_path, &run->bundle);
-    if (!r.ok()) {
-      run->error = r.error;
-      return false;
-    }
-    note = run->cli.bundle_path;
-  } else if (!BuildAndLoad(run->cx, builder::BuildOptions{}, "default", &run->bundle, nullptr,
-                           &run->error)) {
-    return false;
-  } else {
-    note = run->cx.corpus + " built with sketchmo-build's defaults";
+Status LoadOrBuildBundle(Run* run) {
+  const bool given = !run->cli.bundle_path.empty();
+  if (Status s = given ? LoadBundle(run->cli.bundle_path, &run->bundle)
+                       : BuildAndLoad(run->cx, builder::BuildOptions{}, "default", &run->bundle);
+      !s.ok()) {
+    return s;
   }
+  const std::string note =
+      given ? run->cli.bundle_path : run->cx.corpus + " built with sketchmo-build's defaults";
   const Bundle& bundle = run->bundle;
   std::ostringstream s;
   const std::string* hash = bundle.Meta("content_hash");
@@ -207,7 +196,7 @@ bool LoadOrBuildBundle(Run* run) {
   run->in.bundle_note = s.str();
   run->in.options = run->eo;
   for (const BundleMotion& m : bundle.motions) run->in.categories.push_back(m.categories);
-  return true;
+  return Status::Ok();
 }
 
 // Stage 2: the queries every method shares, and the ceiling.
@@ -227,15 +216,15 @@ MethodResult RunLogged(Method* m, const Run& run) {
 }
 
 // Stage 3: the default bundle's rows (methods[0] is the kiosk's).
-bool RunDefaultRows(Run* run) {
+Status RunDefaultRows(Run* run) {
   for (const RowSetup& row : kDefaultRows) {
-    std::unique_ptr<Method> m = Method::FromBundle(
+    const Result<std::unique_ptr<Method>> m = Method::FromBundle(
         "default-" + std::to_string(run->bundle.dims) + "-" + run->bundle.selection + row.suffix,
-        &run->bundle, &run->error, row.ranking);
-    if (!m) return false;
-    run->in.methods.push_back(RunLogged(m.get(), *run));
+        &run->bundle, row.ranking);
+    if (!m.ok()) return Status::Fail(m.error);
+    run->in.methods.push_back(RunLogged(m.value->get(), *run));
   }
-  return true;
+  return Status::Ok();
 }
 
 // Stage 4: the recomputed 2GPD of the index points, checked against the stored features.
@@ -255,12 +244,12 @@ void RecomputeDescriptors(Run* run) {
 }
 
 // Stage 5: Laplacian Scores of every dimension: the same build with all dims kept.
-bool RankByLaplacianScore(Run* run) {
-  if (run->cx.corpus.empty()) return true;
+Status RankByLaplacianScore(Run* run) {
+  if (run->cx.corpus.empty()) return Status::Ok();
   builder::BuildOptions all;
   all.dims = kDimensionCount;
   Bundle scored;
-  if (!BuildAndLoad(run->cx, all, "scores", &scored, nullptr, &run->error)) return false;
+  if (Status s = BuildAndLoad(run->cx, all, "scores", &scored); !s.ok()) return s;
   std::vector<int>& small = run->ranked_small;
   for (int d = 0; d < kDimensionCount; ++d)
     if (std::isfinite(scored.selected_scores[static_cast<std::size_t>(d)])) small.push_back(d);
@@ -279,46 +268,43 @@ bool RankByLaplacianScore(Run* run) {
                                                                               : "differ from")
              << " the bundle's selection (the builder skips dims correlated with one already "
                 "kept, --max-correlation; `ls-smallest-81-plain` is the plain ranking)\n";
-  return true;
+  return Status::Ok();
 }
 
 // Stage 6: the baseline rows, on the same queries.
-bool RunBaselines(Run* run) {
+Status RunBaselines(Run* run) {
   const Bundle& bundle = run->bundle;
   const std::vector<float>& full = run->full;
-  std::string* error = &run->error;
-  std::vector<std::unique_ptr<Method>> methods;
+  std::vector<Result<std::unique_ptr<Method>>> methods;
   std::vector<int> every(kDimensionCount);
   std::iota(every.begin(), every.end(), 0);
-  methods.push_back(Method::From2gpd("2gpd-all-783", bundle, full, every, error));
+  methods.push_back(Method::From2gpd("2gpd-all-783", bundle, full, every));
   if (!run->ranked_small.empty())
-    methods.push_back(Method::From2gpd("ls-smallest-81-plain", bundle, full,
-                                       Prefix(run->ranked_small, 81), error));
+    methods.push_back(
+        Method::From2gpd("ls-smallest-81-plain", bundle, full, Prefix(run->ranked_small, 81)));
   if (!run->ranked_high.empty())
     methods.push_back(
-        Method::From2gpd("ls-highest-81", bundle, full, Prefix(run->ranked_high, 81), error));
+        Method::From2gpd("ls-highest-81", bundle, full, Prefix(run->ranked_high, 81)));
   Rng rng(run->eo.seed * 2 + 3);
   for (int r = 0; r < run->cli.random_draws; ++r) {
     std::vector<int> dims = every;
     for (int i = 0; i < 81; ++i) std::swap(dims[i], dims[i + rng.Below(kDimensionCount - i)]);
-    methods.push_back(Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full,
-                                       Prefix(dims, 81), error));
+    methods.push_back(
+        Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full, Prefix(dims, 81)));
   }
   if (run->cli.fisher_samples > 0) {
     const std::vector<int> ranked = SketchFisherRanking(bundle, run->eo, run->cli.fisher_samples);
-    methods.push_back(
-        Method::From2gpd("sketch-fisher-81", bundle, full, Prefix(ranked, 81), error));
+    methods.push_back(Method::From2gpd("sketch-fisher-81", bundle, full, Prefix(ranked, 81)));
   }
+  methods.push_back(Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections));
   methods.push_back(
-      Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections, error));
-  methods.push_back(
-      Method::FromFeatures("joint-coordinates", bundle, FeatureKind::kJointCoordinates, error));
+      Method::FromFeatures("joint-coordinates", bundle, FeatureKind::kJointCoordinates));
   for (auto& m : methods) {
-    if (!m) return false;
-    run->in.methods.push_back(RunLogged(m.get(), *run));
-    m.reset();
+    if (!m.ok()) return Status::Fail(m.error);
+    run->in.methods.push_back(RunLogged(m.value->get(), *run));
+    m.value->reset();
   }
-  return true;
+  return Status::Ok();
 }
 
 // Dims of the --sweep list (entries below 1 are skipped).
@@ -332,29 +318,29 @@ std::vector<int> SweepDims(const std::string& list) {
 bool HasSweep(const std::string& list) { return !SweepDims(list).empty(); }
 
 // Stage 7: the builder's own selection at k dims (its decorrelation needs its sample rows).
-bool RunSweep(Run* run) {
-  if (run->ranked_small.empty()) return true;
+Status RunSweep(Run* run) {
+  if (run->ranked_small.empty()) return Status::Ok();
   for (const int k : SweepDims(run->cli.sweep_list)) {
     builder::BuildOptions at_k;
     at_k.dims = k;
     Bundle selected;
-    if (!BuildAndLoad(run->cx, at_k, "sweep", &selected, nullptr, &run->error)) return false;
-    auto m = Method::From2gpd("ls-smallest-" + std::to_string(k), run->bundle, run->full,
-                              selected.selected_dims, &run->error);
-    if (!m) return false;
+    if (Status s = BuildAndLoad(run->cx, at_k, "sweep", &selected); !s.ok()) return s;
+    const Result<std::unique_ptr<Method>> m = Method::From2gpd(
+        "ls-smallest-" + std::to_string(k), run->bundle, run->full, selected.selected_dims);
+    if (!m.ok()) return Status::Fail(m.error);
     // Single postures only: the sweep is the paper's accuracy-vs-dimension curve, and
     // sequences at hundreds of dims cost minutes (the sequence search uses the tree).
-    MethodResult r = RunMethod(*m, run->in.singles, {}, run->eo);
+    MethodResult r = RunMethod(**m.value, run->in.singles, {}, run->eo);
     r.seq_rank.clear();
     r.seq_equiv_rank.clear();
     Log(r, run->in.singles, {});
     run->in.sweep.push_back(std::move(r));
   }
-  return true;
+  return Status::Ok();
 }
 
 // Stage 8 (--tune): the default rebuilt with one build option changed at a time.
-bool RunTuning(Run* run) {
+Status RunTuning(Run* run) {
   struct Variant {
     std::string option, setting;
     builder::BuildOptions o;
@@ -393,36 +379,37 @@ bool RunTuning(Run* run) {
   for (const Variant& v : variants) {
     Bundle b;
     double secs = 0;
-    if (!BuildAndLoad(run->cx, v.o, "tune", &b, &secs, &run->error)) return false;
-    auto m = Method::FromBundle(v.option + " " + v.setting, &b, &run->error,
-                                    kDefaultRows[0].ranking);
-    if (!m) return false;
-    const MethodResult r = RunLogged(m.get(), *run);
+    if (Status s = BuildAndLoad(run->cx, v.o, "tune", &b, &secs); !s.ok()) return s;
+    const Result<std::unique_ptr<Method>> m =
+        Method::FromBundle(v.option + " " + v.setting, &b, kDefaultRows[0].ranking);
+    if (!m.ok()) return Status::Fail(m.error);
+    const MethodResult r = RunLogged(m.value->get(), *run);
     TuneRow row{v.option, v.setting, {}, secs, {}};
     row.tally = TallyOf(run->in.singles, run->in.sequences, r);
     run->in.tune.push_back(row);
   }
-  return true;
+  return Status::Ok();
 }
 
 // The default method on queries drawn with another simulator setting (same frames and views).
-bool RunWithSimulator(Run* run, const SimulatorParams& p, const std::string& what, TuneRow* row) {
-  auto m = Method::FromBundle("default", &run->bundle, &run->error, kDefaultRows[0].ranking);
-  if (!m) return false;
+Status RunWithSimulator(Run* run, const SimulatorParams& p, const std::string& what, TuneRow* row) {
+  const Result<std::unique_ptr<Method>> m =
+      Method::FromBundle("default", &run->bundle, kDefaultRows[0].ranking);
+  if (!m.ok()) return Status::Fail(m.error);
   EvalOptions o = run->eo;
   o.sim = p;
   const std::vector<SingleQuery> singles = MakeSingleQueries(run->bundle, o);
   const std::vector<SequenceQuery> seqs = MakeSequenceQueries(run->bundle, o);
-  MethodResult r = RunMethod(*m, singles, seqs, o);
+  MethodResult r = RunMethod(**m.value, singles, seqs, o);
   r.name = what;
   Log(r, singles, seqs);
   row->tally = TallyOf(singles, seqs, r);
   row->note = RefusalNote(singles);
-  return true;
+  return Status::Ok();
 }
 
 // Stage 9 (--ablation): the default method with one simulator distortion off at a time.
-bool RunAblation(Run* run) {
+Status RunAblation(Run* run) {
   std::vector<std::pair<std::string, SimulatorParams>> sims;
   auto add = [&](const std::string& what, auto change) {
     SimulatorParams p = run->eo.sim;
@@ -453,23 +440,24 @@ bool RunAblation(Run* run) {
   });
   for (const auto& [what, p] : sims) {
     TuneRow row{"simulator", what, {}, 0, {}};
-    if (!RunWithSimulator(run, p, what, &row)) return false;
+    if (Status s = RunWithSimulator(run, p, what, &row); !s.ok()) return s;
     run->in.ablation.push_back(row);
   }
-  return true;
+  return Status::Ok();
 }
 
 // Stage 10: the default method on each drawing habit (issue 11): the paper style, each habit
 // alone, the natural mix.
-bool RunHabits(Run* run) {
+Status RunHabits(Run* run) {
   for (const HabitRow h : kHabitRows) {
     SimulatorParams p = run->eo.sim;
     p.habits = HabitsOf(h);
     TuneRow row{run->in.methods.front().name, HabitName(h), {}, 0, {}};
-    if (!RunWithSimulator(run, p, std::string("habit ") + HabitName(h), &row)) return false;
+    if (Status s = RunWithSimulator(run, p, std::string("habit ") + HabitName(h), &row); !s.ok())
+      return s;
     run->in.habits.push_back(row);
   }
-  return true;
+  return Status::Ok();
 }
 
 }  // namespace
@@ -480,30 +468,39 @@ int main(int argc, char** argv) {
   run.cx.scratch =
       (fs::temp_directory_path() / ("sketchmo-eval-" + std::to_string(getpid()))).string();
   fs::create_directories(run.cx.scratch);
-  auto fail = [&](const std::string& what) {
-    std::fprintf(stderr, "sketchmo-eval: %s\n", what.c_str());
+  auto fail = [&](const Status& s) {
+    std::fprintf(stderr, "sketchmo-eval: %s\n", s.error.c_str());
     fs::remove_all(run.cx.scratch);
     return 1;
   };
-  if (!LoadOrBuildBundle(&run)) return fail(run.error);
+  if (Status s = LoadOrBuildBundle(&run); !s.ok()) return fail(s);
   MakeQueries(&run);
-  if (!RunDefaultRows(&run)) return fail(run.error);
+  if (Status s = RunDefaultRows(&run); !s.ok()) return fail(s);
   if (run.cli.baselines || !run.cx.corpus.empty()) {
     RecomputeDescriptors(&run);
     // The Laplacian Scores cost a build of all 783 dims: only when a baseline or the sweep
     // needs them (the hash-check test runs without either, also under sanitizers).
-    if ((run.cli.baselines || HasSweep(run.cli.sweep_list)) && !RankByLaplacianScore(&run))
-      return fail(run.error);
-    if (run.cli.baselines && !RunBaselines(&run)) return fail(run.error);
-    if (!RunSweep(&run)) return fail(run.error);
+    if (run.cli.baselines || HasSweep(run.cli.sweep_list)) {
+      if (Status s = RankByLaplacianScore(&run); !s.ok()) return fail(s);
+    }
+    if (run.cli.baselines) {
+      if (Status s = RunBaselines(&run); !s.ok()) return fail(s);
+    }
+    if (Status s = RunSweep(&run); !s.ok()) return fail(s);
   }
-  if (run.cli.tune && !run.cx.corpus.empty() && !RunTuning(&run)) return fail(run.error);
-  if (run.cli.ablation && !RunAblation(&run)) return fail(run.error);
-  if (run.cli.habits && !RunHabits(&run)) return fail(run.error);
+  if (run.cli.tune && !run.cx.corpus.empty()) {
+    if (Status s = RunTuning(&run); !s.ok()) return fail(s);
+  }
+  if (run.cli.ablation) {
+    if (Status s = RunAblation(&run); !s.ok()) return fail(s);
+  }
+  if (run.cli.habits) {
+    if (Status s = RunHabits(&run); !s.ok()) return fail(s);
+  }
   run.notes << "- sketches refused by LabelSketch: " << RefusalNote(run.in.singles) << "\n";
   run.in.notes = run.notes.str();
   fs::remove_all(run.cx.scratch);
-  if (!WriteReport(run.cli.out_dir, run.in, &run.error)) return fail(run.error);
+  if (Status s = WriteReport(run.cli.out_dir, run.in); !s.ok()) return fail(s);
   std::fprintf(stderr, "wrote %s/report.md\n", run.cli.out_dir.c_str());
   return 0;
 }
