@@ -41,9 +41,7 @@ Fixture& Shared() {
 query::Options WithRoot(const std::string& root, bool allow_outside = false) {
   query::Options o;
   auto reader = std::make_shared<query::PoseReader>(query::PoseFiles{root, allow_outside});
-  o.read_pose = [reader](const json& pose, Posture2D* out, std::string* error) {
-    return reader->Read(pose, out, error);
-  };
+  o.read_pose = [reader](const json& pose) { return reader->Read(pose); };
   return o;
 }
 

@@ -22,17 +22,15 @@ bool Inside(const fs::path& path, const fs::path& root) {
   return true;
 }
 
-bool ReadAngle(const nlohmann::ordered_json& pose, const char* key, double* degrees,
-               std::string* error) {
-  *degrees = 0;
-  if (!pose.contains(key)) return true;
+// The angle `key` of `pose` in degrees, 0 when not given.
+Result<double> ReadAngle(const nlohmann::ordered_json& pose, const char* key) {
+  if (!pose.contains(key)) return Result<double>::Ok(0);
   const nlohmann::ordered_json& v = pose[key];
   if (!v.is_number() || !std::isfinite(v.get<double>())) {
-    *error = std::string("pose: \"") + key + "\" must be a finite number of degrees";
-    return false;
+    return Result<double>::Fail(std::string("pose: \"") + key +
+                                "\" must be a finite number of degrees");
   }
-  *degrees = v.get<double>();
-  return true;
+  return Result<double>::Ok(v.get<double>());
 }
 
 }  // namespace
@@ -56,36 +54,33 @@ Result<std::string> ResolveExampleFile(const std::string& file, const PoseFiles&
   return R::Ok(resolved.string());
 }
 
-bool PoseReader::Read(const nlohmann::ordered_json& pose, Posture2D* out, std::string* error) {
+Result<Posture2D> PoseReader::Read(const nlohmann::ordered_json& pose) {
+  using R = Result<Posture2D>;
   if (!pose.is_object() || !pose.contains("file") || !pose["file"].is_string()) {
-    *error = "pose: needs \"file\" (a motion file under --root) and \"frame\"";
-    return false;
+    return R::Fail("pose: needs \"file\" (a motion file under --root) and \"frame\"");
   }
   if (!pose.contains("frame") || !pose["frame"].is_number_integer()) {
-    *error = "pose: \"frame\" must be an integer (the file's frame index, from 0)";
-    return false;
+    return R::Fail("pose: \"frame\" must be an integer (the file's frame index, from 0)");
   }
   for (const auto& [key, value] : pose.items()) {
     if (key != "file" && key != "frame" && key != "azimuth_deg" && key != "elevation_deg") {
-      *error = "pose: unknown field \"" + key + "\"";
-      return false;
+      return R::Fail("pose: unknown field \"" + key + "\"");
     }
   }
-  double azimuth = 0, elevation = 0;
-  if (!ReadAngle(pose, "azimuth_deg", &azimuth, error) ||
-      !ReadAngle(pose, "elevation_deg", &elevation, error))
-    return false;
+  const Result<double> azimuth_deg = ReadAngle(pose, "azimuth_deg");
+  if (!azimuth_deg.ok()) return R::Fail(azimuth_deg.error);
+  const Result<double> elevation_deg = ReadAngle(pose, "elevation_deg");
+  if (!elevation_deg.ok()) return R::Fail(elevation_deg.error);
+  const double azimuth = *azimuth_deg.value, elevation = *elevation_deg.value;
   const std::string file = pose["file"].get<std::string>();
   const Result<std::string> path = ResolveExampleFile(file, files_);
   if (!path.ok()) {
-    *error = "pose: " + path.error;
-    return false;
+    return R::Fail("pose: " + path.error);
   }
   if (*path.value != cached_path_) {
     Result<mocap::RawMotion> motion = mocap::ImportMotionFile(*path.value, 0.0);
     if (!motion.ok()) {
-      *error = "pose: " + motion.error;
-      return false;
+      return R::Fail("pose: " + motion.error);
     }
     cached_ = std::move(*motion.value);
     cached_path_ = *path.value;
@@ -94,20 +89,18 @@ bool PoseReader::Read(const nlohmann::ordered_json& pose, Posture2D* out, std::s
   const long long first = cached_.source_frame_offset;
   const long long last = first + static_cast<long long>(cached_.frames.size()) - 1;
   if (frame < first || frame > last) {
-    *error = "pose: " + file + ": frame " + std::to_string(frame) + " is out of range (" +
-             (first > 0 ? "frame 0 is the file's added reference pose; " : "") + "frames " +
-             std::to_string(first) + " to " + std::to_string(last) + ")";
-    return false;
+    return R::Fail("pose: " + file + ": frame " + std::to_string(frame) + " is out of range (" +
+                   (first > 0 ? "frame 0 is the file's added reference pose; " : "") + "frames " +
+                   std::to_string(first) + " to " + std::to_string(last) + ")");
   }
   const std::size_t i = static_cast<std::size_t>(frame - first);
   if (cached_.bad_frame[i]) {
-    *error = "pose: " + file + ": frame " + std::to_string(frame) +
-             " is a capture dropout (root at 0 0 0), not a posture";
-    return false;
+    return R::Fail("pose: " + file + ": frame " + std::to_string(frame) +
+                   " is a capture dropout (root at 0 0 0), not a posture");
   }
-  *out = elevation == 0 ? ProjectPose(cached_.frames[i], azimuth * kPi / 180)
-                        : ProjectPose(cached_.frames[i], azimuth * kPi / 180, elevation * kPi / 180);
-  return true;
+  return R::Ok(elevation == 0
+                   ? ProjectPose(cached_.frames[i], azimuth * kPi / 180)
+                   : ProjectPose(cached_.frames[i], azimuth * kPi / 180, elevation * kPi / 180));
 }
 
 }  // namespace sketchmo::query

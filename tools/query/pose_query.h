@@ -28,8 +28,8 @@ Result<std::string> ResolveExampleFile(const std::string& file, const PoseFiles&
 class PoseReader {
  public:
   explicit PoseReader(PoseFiles files) : files_(std::move(files)) {}
-  // False with *error set (naming the field, the file or the frame).
-  bool Read(const nlohmann::ordered_json& pose, Posture2D* out, std::string* error);
+  // Fails naming the field, the file or the frame.
+  Result<Posture2D> Read(const nlohmann::ordered_json& pose);
 
  private:
   PoseFiles files_;

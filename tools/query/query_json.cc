@@ -50,12 +50,11 @@ std::string LinePrefix(std::uint64_t line_number) {
 
 // An integer field of an object, in [lo, hi]. Only an integer literal counts: 3.0 or 1e12 is a
 // float to JSON and is refused, as is a value out of range (never truncated or wrapped).
-bool ReadIntField(const json& object, const char* field, std::int64_t lo, std::int64_t hi,
-                  const std::string& where, int* out, std::string* error) {
+Result<int> ReadIntField(const json& object, const char* field, std::int64_t lo, std::int64_t hi,
+                         const std::string& where) {
   const auto it = object.find(field);
   if (it == object.end()) {
-    *error = where + ": \"" + field + "\" is missing";
-    return false;
+    return Result<int>::Fail(where + ": \"" + field + "\" is missing");
   }
   bool in_range = false;
   std::int64_t value = 0;
@@ -68,12 +67,10 @@ bool ReadIntField(const json& object, const char* field, std::int64_t lo, std::i
     in_range = true;
   }
   if (!in_range || value < lo || value > hi) {
-    *error = where + ": \"" + field + "\" must be an integer in " + std::to_string(lo) + ".." +
-             std::to_string(hi);
-    return false;
+    return Result<int>::Fail(where + ": \"" + field + "\" must be an integer in " +
+                             std::to_string(lo) + ".." + std::to_string(hi));
   }
-  *out = static_cast<int>(value);
-  return true;
+  return Result<int>::Ok(static_cast<int>(value));
 }
 
 }  // namespace
@@ -100,85 +97,76 @@ std::size_t NestingDepth(std::string_view text) {
   return deepest;
 }
 
-bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error,
-                     const Limits& limits) {
+Result<Posture2D> SketchToPosture(const nlohmann::ordered_json& sketch, const Limits& limits) {
+  using R = Result<Posture2D>;
   if (!sketch.is_object()) {
-    *error = "a sketch must be an object with \"strokes\" or \"joints\"";
-    return false;
+    return R::Fail("a sketch must be an object with \"strokes\" or \"joints\"");
   }
   if (sketch.contains("joints")) {
     const json& joints = sketch["joints"];
     if (!joints.is_object()) {
-      *error = "\"joints\" must be an object of joint name -> [x, y]";
-      return false;
+      return R::Fail("\"joints\" must be an object of joint name -> [x, y]");
     }
+    Posture2D out{};
     for (int j = 0; j < kJointCount; ++j) {
       const std::string name(kJointNames[j]);
       if (!joints.contains(name)) {
-        *error = "joint " + name + " is missing";
-        return false;
+        return R::Fail("joint " + name + " is missing");
       }
       Point2 p;
       // The labeller's bound on stroke coordinates holds for joints too: 1e308 is finite, but
       // no screen is that large and the engine would answer it as some normal posture.
       if (!ReadPoint(joints[name], &p) || !(std::abs(p.x) <= kMaxCoordinatePx) ||
           !(std::abs(p.y) <= kMaxCoordinatePx)) {
-        *error = "joint " + name + " must be [x, y] with finite numbers within +-1000000 pixels";
-        return false;
+        return R::Fail("joint " + name +
+                       " must be [x, y] with finite numbers within +-1000000 pixels");
       }
-      (*out)[j] = {p.x, -p.y};  // screen y down -> y up
+      out[j] = {p.x, -p.y};  // screen y down -> y up
     }
     for (const auto& [name, v] : joints.items()) {
       bool known = false;
       for (std::string_view n : kJointNames) known |= n == name;
       if (!known) {
-        *error = "unknown joint \"" + name + "\"";
-        return false;
+        return R::Fail("unknown joint \"" + name + "\"");
       }
     }
-    return true;
+    return R::Ok(out);
   }
   if (!sketch.contains("strokes")) {
-    *error = "a sketch needs \"strokes\" or \"joints\"";
-    return false;
+    return R::Fail("a sketch needs \"strokes\" or \"joints\"");
   }
   if (sketch.contains("canvas")) {
     const json& c = sketch["canvas"];
     if (!c.is_array() || c.size() != 2 || !c[0].is_number() || !c[1].is_number() ||
         !(c[0].get<double>() > 0) || !(c[1].get<double>() > 0)) {
-      *error = "\"canvas\" must be [width, height] in pixels";
-      return false;
+      return R::Fail("\"canvas\" must be [width, height] in pixels");
     }
   }
   const json& strokes = sketch["strokes"];
   if (!strokes.is_array()) {
-    *error = "\"strokes\" must be an array of polylines";
-    return false;
+    return R::Fail("\"strokes\" must be an array of polylines");
   }
   // Counted before anything is copied; the labeller then applies its own, tighter rules.
   if (strokes.size() > static_cast<std::size_t>(limits.max_strokes)) {
-    *error = "\"strokes\" has " + std::to_string(strokes.size()) + " strokes, over the limit of " +
-             std::to_string(limits.max_strokes) + " (--max-strokes)";
-    return false;
+    return R::Fail("\"strokes\" has " + std::to_string(strokes.size()) +
+                   " strokes, over the limit of " + std::to_string(limits.max_strokes) +
+                   " (--max-strokes)");
   }
   std::vector<std::vector<Point2>> points;
   for (std::size_t s = 0; s < strokes.size(); ++s) {
     if (!strokes[s].is_array()) {
-      *error = "stroke " + std::to_string(s + 1) + " must be an array of [x, y] points";
-      return false;
+      return R::Fail("stroke " + std::to_string(s + 1) + " must be an array of [x, y] points");
     }
     if (strokes[s].size() > static_cast<std::size_t>(limits.max_points)) {
-      *error = "stroke " + std::to_string(s + 1) + " has " + std::to_string(strokes[s].size()) +
-               " points, over the limit of " + std::to_string(limits.max_points) +
-               " (--max-points)";
-      return false;
+      return R::Fail("stroke " + std::to_string(s + 1) + " has " +
+                     std::to_string(strokes[s].size()) + " points, over the limit of " +
+                     std::to_string(limits.max_points) + " (--max-points)");
     }
     points.emplace_back();
     for (const json& v : strokes[s]) {
       Point2 p;
       if (!ReadPoint(v, &p)) {
-        *error = "stroke " + std::to_string(s + 1) + " has a point that is not [x, y]";
-        return false;
+        return R::Fail("stroke " + std::to_string(s + 1) + " has a point that is not [x, y]");
       }
       points.back().push_back(p);
     }
@@ -188,11 +176,9 @@ bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::
   LabelledSketch labelled;
   const SketchStatus status = LabelSketch(views, SketchParams{}, &labelled);
   if (status != SketchStatus::kOk) {
-    *error = SketchStatusMessage(status);
-    return false;
+    return R::Fail(SketchStatusMessage(status));
   }
-  *out = labelled.joints;
-  return true;
+  return R::Ok(labelled.joints);
 }
 
 namespace {
@@ -215,15 +201,13 @@ json AnswerQuery(Engine& engine, const json& given, const json& id, const Option
 
   std::vector<SketchQuery> prepared(sketches.size());
   for (std::size_t i = 0; i < sketches.size(); ++i) {
-    Posture2D posture;
-    std::string why;
     const bool from_file = sketches[i].is_object() && sketches[i].contains("pose");
     if (from_file && !options.read_pose)
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": \"pose\" is not available here");
-    if (from_file ? !options.read_pose(sketches[i]["pose"], &posture, &why)
-                  : !SketchToPosture(sketches[i], &posture, &why, options.limits))
-      return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + why);
-    if (engine.PrepareQuery(posture, &prepared[i]) != QueryStatus::kOk)
+    const Result<Posture2D> posture = from_file ? options.read_pose(sketches[i]["pose"])
+                                                : SketchToPosture(sketches[i], options.limits);
+    if (!posture.ok()) return Refuse(id, "sketch " + std::to_string(i + 1) + ": " + posture.error);
+    if (engine.PrepareQuery(*posture.value, &prepared[i]) != QueryStatus::kOk)
       return Refuse(id, "sketch " + std::to_string(i + 1) + ": " +
                             QueryStatusMessage(QueryStatus::kNonFinite));
   }
@@ -241,24 +225,26 @@ json AnswerQuery(Engine& engine, const json& given, const json& id, const Option
       if (!p.is_object() || !p.contains("motion") || !p["motion"].is_string())
         return Refuse(id, "a pick is {\"sketch\": i, \"motion\": id, \"frame\": f, \"view\": v}");
       const std::string where = "pick " + std::to_string(n + 1);
-      int s = 0, frame = 0, view = 0;
-      std::string why;
-      if (!ReadIntField(p, "sketch", 0, static_cast<std::int64_t>(sketches.size()) - 1, where, &s,
-                        &why) ||
-          !ReadIntField(p, "frame", 0, std::numeric_limits<int>::max(), where, &frame, &why) ||
-          !ReadIntField(p, "view", 1, kViewCount, where, &view, &why))
-        return Refuse(id, why);
+      const Result<int> s =
+          ReadIntField(p, "sketch", 0, static_cast<std::int64_t>(sketches.size()) - 1, where);
+      if (!s.ok()) return Refuse(id, s.error);
+      const Result<int> frame = ReadIntField(p, "frame", 0, std::numeric_limits<int>::max(), where);
+      if (!frame.ok()) return Refuse(id, frame.error);
+      const Result<int> view = ReadIntField(p, "view", 1, kViewCount, where);
+      if (!view.ok()) return Refuse(id, view.error);
       const std::string motion = p["motion"].get<std::string>();
       int keypose = -1;
       for (const BundleMotion& m : bundle.motions) {
         if (m.name != motion) continue;
         for (int k = m.first_keypose; k < m.first_keypose + m.keypose_count; ++k)
-          if (bundle.keyposes[static_cast<std::size_t>(k)].source_frame == frame) keypose = k;
+          if (bundle.keyposes[static_cast<std::size_t>(k)].source_frame == *frame.value)
+            keypose = k;
       }
       if (keypose < 0)
         return Refuse(id, "pick: motion " + motion + " has no key posture at frame " +
-                              std::to_string(frame));
-      picks.push_back({s, static_cast<std::uint32_t>(keypose * kViewCount + view - 1)});
+                              std::to_string(*frame.value));
+      picks.push_back(
+          {*s.value, static_cast<std::uint32_t>(keypose * kViewCount + *view.value - 1)});
     }
   }
 

@@ -10,9 +10,10 @@
 #include <string>
 #include <string_view>
 
+#include "core/result/result.h"
 #include "core/retrieval/retrieval.h"
-#include "core/sketch/sketch.h"
 #include "core/skeleton/pose.h"
+#include "core/sketch/sketch.h"
 
 namespace sketchmo::query {
 
@@ -32,8 +33,7 @@ struct Options {
   Limits limits;
   // Reads a sketch's "pose" object (a frame of a motion file, QUERY.md) into a posture; unset:
   // such sketches are refused. sketchmo-query sets it to a PoseReader (pose_query.h).
-  std::function<bool(const nlohmann::ordered_json& pose, Posture2D* out, std::string* error)>
-      read_pose;
+  std::function<Result<Posture2D>(const nlohmann::ordered_json& pose)> read_pose;
 };
 
 // Answers one query line (line_number is for error messages). Never throws: any failure is
@@ -49,8 +49,8 @@ std::string AnswerOverlongLine(std::uint64_t line_number, const Options& options
 // for invalid JSON, for the prefix a parser reads before it fails. Never recurses.
 std::size_t NestingDepth(std::string_view text);
 
-// One sketch object of the protocol -> a 2D posture (y up). False with *error set.
-bool SketchToPosture(const nlohmann::ordered_json& sketch, Posture2D* out, std::string* error,
-                     const Limits& limits = Limits{});
+// One sketch object of the protocol -> a 2D posture (y up), or why not.
+Result<Posture2D> SketchToPosture(const nlohmann::ordered_json& sketch,
+                                  const Limits& limits = Limits{});
 
 }  // namespace sketchmo::query

@@ -25,24 +25,20 @@ namespace {
 
 // Opens --in for reading: a regular file only. A FIFO or a device would block or never end.
 // O_NONBLOCK keeps the open itself from waiting on a FIFO swapped in after the check; fstat on
-// the descriptor then re-checks what was opened. -1 with *error set on a refusal.
-int OpenQueries(const std::string& path, std::string* error) {
+// the descriptor then re-checks what was opened. The open descriptor, or why not.
+sketchmo::Result<int> OpenQueries(const std::string& path) {
+  using Fd = sketchmo::Result<int>;
   if (const sketchmo::Status s = sketchmo::file_io::CheckRegularFile(path); !s.ok()) {
-    *error = s.error;
-    return -1;
+    return Fd::Fail(s.error);
   }
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return -1;
-  }
+  if (fd < 0) return Fd::Fail(path + ": cannot open: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    *error = path + ": not a regular file";
     ::close(fd);
-    return -1;
+    return Fd::Fail(path + ": not a regular file");
   }
-  return fd;
+  return Fd::Ok(fd);
 }
 
 }  // namespace
@@ -110,18 +106,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   auto pose_reader = std::make_shared<sketchmo::query::PoseReader>(pose_files);
-  options.read_pose = [pose_reader](const nlohmann::ordered_json& pose, sketchmo::Posture2D* out,
-                               std::string* error) { return pose_reader->Read(pose, out, error); };
+  options.read_pose = [pose_reader](const nlohmann::ordered_json& pose) {
+    return pose_reader->Read(pose);
+  };
 
   // Input first: a refused --in is reported without waiting for the bundle to load.
   int fd = STDIN_FILENO;
   if (!in_path.empty() && in_path != "-") {
-    std::string error;
-    fd = OpenQueries(in_path, &error);
-    if (fd < 0) {
-      std::fprintf(stderr, "sketchmo-query: %s\n", error.c_str());
+    const sketchmo::Result<int> opened = OpenQueries(in_path);
+    if (!opened.ok()) {
+      std::fprintf(stderr, "sketchmo-query: %s\n", opened.error.c_str());
       return 1;
     }
+    fd = *opened.value;
   }
   sketchmo::Bundle bundle;
   const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle, load_options);
