@@ -83,9 +83,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   sketchmo::kiosk::TtfText text;
-  std::string font_error;
-  if (!text.Open(o.font, &font_error) && !o.quiet) {
-    std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font_error.c_str());
+  if (const sketchmo::Status font = text.Open(o.font); !font.ok() && !o.quiet) {
+    std::fprintf(stderr, "sketchmo-kiosk: no text on the frame: %s\n", font.error.c_str());
   }
   const auto r = sketchmo::kiosk::RunHeadless(o, &text);  // catches everything a session throws
   if (!r.ok()) {

@@ -26,6 +26,8 @@
 namespace {
 
 using namespace sketchmo::kiosk;
+using sketchmo::Result;
+using sketchmo::Status;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kFrames = 600;  // 10 s at 60 fps
@@ -66,6 +68,12 @@ double StatusMb(const char* key) {
   return 0;
 }
 
+// The session of `o` replayed into `core`, loaded first.
+Result<ReplayOutcome> LoadAndReplay(const KioskOptions& o, KioskCore* core) {
+  const Status loaded = core->Load(o);
+  return loaded.ok() ? ReplaySession(o, core) : Result<ReplayOutcome>::Fail(loaded.error);
+}
+
 // refade: every 15th frame (0.25 s) goes back to the results and opens the first one again,
 // so that every frame is one of playback fading in (the screen transition's cost).
 void FrameBench(benchmark::State& state, const char* session, bool text, bool trail = false,
@@ -73,26 +81,21 @@ void FrameBench(benchmark::State& state, const char* session, bool text, bool tr
   KioskOptions o = Options(session);
   o.trail = trail;
   KioskCore core;
-  std::string error;
-  if (!core.Load(o, &error)) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
-  ReplayOutcome replay;
-  if (!ReplaySession(o, &core, &replay, &error)) {
-    state.SkipWithError(error.c_str());
+  const Result<ReplayOutcome> replay = LoadAndReplay(o, &core);
+  if (!replay.ok()) {
+    state.SkipWithError(replay.error.c_str());
     return;
   }
   Flow& flow = *core.flow;
   FrameBuffer frame(o.width, o.height);
   TextList list;
   TtfText ttf;
-  if (text && !ttf.Open(o.font, &error)) {
-    state.SkipWithError(error.c_str());
+  if (const Status font = text ? ttf.Open(o.font) : Status::Ok(); !font.ok()) {
+    state.SkipWithError(font.error.c_str());
     return;
   }
   std::vector<double> ms, cpu_ms;
-  std::int64_t t = replay.end_us;
+  std::int64_t t = replay.value->end_us;
   for (auto _ : state) {
     ms.clear();
     cpu_ms.clear();
@@ -149,13 +152,12 @@ void BM_StartupToFirstFrame(benchmark::State& state) {
     const auto a = Clock::now();
     auto core = std::make_unique<KioskCore>();
     KioskOptions o = Options("clean_to_playback.evemu");
-    std::string error;
-    if (!core->Load(o, &error)) {
-      state.SkipWithError(error.c_str());
+    if (const Status loaded = core->Load(o); !loaded.ok()) {
+      state.SkipWithError(loaded.error.c_str());
       return;
     }
     TtfText ttf;
-    ttf.Open(o.font, &error);
+    (void)ttf.Open(o.font);  // without the font the frame has no text, as in the kiosk
     FrameBuffer frame(o.width, o.height);
     TextList list;
     core->flow->Tick(0);
@@ -176,15 +178,14 @@ void BM_StartupToFirstFrame(benchmark::State& state) {
 void BM_DrawingStrokeEndFrame(benchmark::State& state) {
   KioskOptions o = Options("drawing_in_progress.evemu");
   KioskCore core;
-  std::string error;
-  ReplayOutcome replay;
-  if (!core.Load(o, &error) || !ReplaySession(o, &core, &replay, &error)) {
-    state.SkipWithError(error.c_str());
+  const Result<ReplayOutcome> replay = LoadAndReplay(o, &core);
+  if (!replay.ok()) {
+    state.SkipWithError(replay.error.c_str());
     return;
   }
   Flow& flow = *core.flow;
   TtfText ttf;
-  ttf.Open(o.font, &error);
+  (void)ttf.Open(o.font);  // without the font the frame has no text, as in the kiosk
   FrameBuffer frame(o.width, o.height);
   TextList list;
   const int last = flow.stroke_count() - 1;
@@ -193,7 +194,7 @@ void BM_DrawingStrokeEndFrame(benchmark::State& state) {
     stroke.push_back({static_cast<float>(flow.stroke(last).points[k].x),
                       static_cast<float>(flow.stroke(last).points[k].y), 0.5f, 0});
   std::vector<double> ms;
-  std::int64_t t = replay.end_us;
+  std::int64_t t = replay.value->end_us;
   int provisional = 0;
   for (auto _ : state) {
     for (int i = 0; i < 200; ++i) {

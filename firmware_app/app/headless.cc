@@ -47,46 +47,33 @@ std::string OutputOverInput(const KioskOptions& o) {
 }
 
 // The first device of a libinput recording, or the evemu session.
-bool ReadSession(const std::string& path, const pen_session::ReadLimits& limits,
-                 pen_session::Session* out, std::string* error) {
+Result<pen_session::Session> ReadSession(const std::string& path,
+                                         const pen_session::ReadLimits& limits) {
+  using R = Result<pen_session::Session>;
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".yml" || ext == ".yaml") {
-    auto r = pen_session::ReadLibinputRecordFile(path, limits);
-    if (!r.ok()) {
-      *error = r.error;
-      return false;
-    }
-    if (r.value->empty()) {
-      *error = path + ": no device in the recording";
-      return false;
-    }
-    *out = std::move(r.value->front());
-    return true;
-  }
-  auto r = pen_session::ReadEvemuFile(path, limits);
-  if (!r.ok()) {
-    *error = r.error;
-    return false;
-  }
-  *out = std::move(*r.value);
-  return true;
+  if (ext != ".yml" && ext != ".yaml") return pen_session::ReadEvemuFile(path, limits);
+  auto r = pen_session::ReadLibinputRecordFile(path, limits);
+  if (!r.ok()) return R::Fail(std::move(r.error));
+  if (r.value->empty()) return R::Fail(path + ": no device in the recording");
+  return R::Ok(std::move(r.value->front()));
 }
 
 }  // namespace
 
-bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* out,
-                   std::string* error) {
-  pen_session::Session session;
-  if (!ReadSession(options.replay, options.session_limits, &session, error)) return false;
+Result<ReplayOutcome> ReplaySession(const KioskOptions& options, KioskCore* core) {
+  Result<pen_session::Session> read = ReadSession(options.replay, options.session_limits);
+  if (!read.ok()) return Result<ReplayOutcome>::Fail(std::move(read.error));
+  pen_session::Session& session = *read.value;
   Flow& flow = *core->flow;
   PenPipeline pen;
   PenConfig config;
   config.x_axis = static_cast<std::uint16_t>(options.x_axis);
   config.y_axis = static_cast<std::uint16_t>(options.y_axis);
-  if (!pen.Init(session.device.Description(), config, options.rotate, &flow,
-                !options.record_dir.empty(), error)) {
-    *error = options.replay + ": " + session.device.name + ": " + *error;
-    return false;
+  if (const Status bound = pen.Init(session.device.Description(), config, options.rotate, &flow,
+                                    !options.record_dir.empty());
+      !bound.ok()) {
+    return Result<ReplayOutcome>::Fail(options.replay + ": " + session.device.name + ": " +
+                                       bound.error);
   }
   // Virtual time: microseconds since the first event. Each frame is handled at its own time,
   // with the flow ticked first so timeouts and playback see the gap before it.
@@ -100,8 +87,8 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
     if (e.type == evcode::kEvSyn && e.code == evcode::kSynReport) flow.Tick(now);
     pen.Feed(e);
   }
-  out->device_lost = pen.contact();
-  if (out->device_lost) flow.DeviceLost(now);
+  const bool device_lost = pen.contact();
+  if (device_lost) flow.DeviceLost(now);
   flow.Tick(now);
   // A session that ends on a screen change would otherwise be shot mid fade-in: the replay
   // runs on until the last screen has faded in, so the final frame shows it settled.
@@ -109,13 +96,15 @@ bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* 
     now += static_cast<std::int64_t>(std::ceil(left * 1e6));
     flow.Tick(now);
   }
-  out->device_name = session.device.name;
-  out->events = static_cast<long long>(session.events.size());
-  out->end_us = now;
-  out->pen = pen.counts();
-  out->recorded = std::move(pen.recorded());
-  out->device = std::move(session.device);
-  return true;
+  ReplayOutcome out;
+  out.device_lost = device_lost;
+  out.device_name = session.device.name;
+  out.events = static_cast<long long>(session.events.size());
+  out.end_us = now;
+  out.pen = pen.counts();
+  out.recorded = std::move(pen.recorded());
+  out.device = std::move(session.device);
+  return Result<ReplayOutcome>::Ok(std::move(out));
 }
 
 namespace {
@@ -129,15 +118,17 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
       return Fail(made.error);
     }
   }
-  std::string error;
   KioskCore core;
   // A bundle that cannot be used gives the out-of-order screen, shot and reported like any.
-  if (!core.LoadOrShowOutOfOrder(options, &error)) return Fail(error);
+  if (Status loaded = core.LoadOrShowOutOfOrder(options); !loaded.ok()) {
+    return Fail(std::move(loaded.error));
+  }
   if (!options.quiet)
     for (const std::string& p : core.language_problems)
       std::fprintf(stderr, "sketchmo-kiosk: messages: %s\n", p.c_str());
-  ReplayOutcome replay;
-  if (!ReplaySession(options, &core, &replay, &error)) return Fail(error);
+  Result<ReplayOutcome> replayed = ReplaySession(options, &core);
+  if (!replayed.ok()) return Fail(std::move(replayed.error));
+  const ReplayOutcome& replay = *replayed.value;
   const Flow& flow = *core.flow;
 
   FrameBuffer frame(options.width, options.height);
@@ -167,8 +158,10 @@ Result<HeadlessRun> RunHeadlessOrThrow(const KioskOptions& options, TextPainter*
   // Everything is made before the first file is written, so a run that fails here changes no
   // output; each output is then a unique temporary file renamed over the old one.
   const std::string report_text = options.report.empty() ? "" : ReportText(result.report);
-  if (!options.screenshot.empty() && !WritePng(frame.canvas(), options.screenshot, &error)) {
-    return Fail(error);
+  if (!options.screenshot.empty()) {
+    if (Status shot = WritePng(frame.canvas(), options.screenshot); !shot.ok()) {
+      return Fail(std::move(shot.error));
+    }
   }
   if (!options.record_dir.empty()) {
     if (replay.recorded.size() >= kMaxRecordedEvents &&

@@ -34,8 +34,8 @@ struct HeadlessRun {
 Result<HeadlessRun> RunHeadless(const KioskOptions& options, TextPainter* text_painter);
 
 // The replay alone, into a loaded core (for RunHeadless and the benchmark): reads
-// options.replay, drives core->flow in virtual time. False with *error when the recording or
-// its device cannot be used.
+// options.replay, drives core->flow in virtual time. Fails when the recording or its device
+// cannot be used.
 struct ReplayOutcome {
   std::string device_name;
   long long events = 0;
@@ -47,7 +47,6 @@ struct ReplayOutcome {
   std::vector<InputEvent> recorded;  // with options.record_dir
   pen_session::EvdevDevice device;
 };
-bool ReplaySession(const KioskOptions& options, KioskCore* core, ReplayOutcome* out,
-                   std::string* error);
+Result<ReplayOutcome> ReplaySession(const KioskOptions& options, KioskCore* core);
 
 }  // namespace sketchmo::kiosk

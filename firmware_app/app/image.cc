@@ -36,11 +36,8 @@ int HexDigit(char c) {
 
 }  // namespace
 
-bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string* error) {
-  if (!raster::ValidateCanvas(canvas).ok()) {
-    *error = path + ": no frame to write";
-    return false;
-  }
+Status WritePng(const raster::Canvas& canvas, const std::string& path) {
+  if (!raster::ValidateCanvas(canvas).ok()) return Status::Fail(path + ": no frame to write");
   // Each row: filter byte 0 (none), then the RGBA bytes.
   std::vector<std::uint8_t> raw;
   raw.reserve(static_cast<std::size_t>(canvas.height) * (canvas.width * 4 + 1));
@@ -53,8 +50,7 @@ bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string
   std::vector<std::uint8_t> packed(packed_size);
   if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), 6) !=
       Z_OK) {
-    *error = path + ": zlib could not compress the frame";
-    return false;
+    return Status::Fail(path + ": zlib could not compress the frame");
   }
   packed.resize(packed_size);
   std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -67,14 +63,9 @@ bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string
   Chunk(&png, "IEND", {});
   // A unique temporary file renamed into place: nothing planted at the path is followed, and
   // an existing screenshot survives a failure.
-  const Status written = file_io::WriteFileAtomically(
+  return file_io::WriteFileAtomically(
       path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
       file_io::kModeShared);
-  if (!written.ok()) {
-    *error = written.error;
-    return false;
-  }
-  return true;
 }
 
 std::string LumaThumbnail(const raster::Canvas& canvas) {

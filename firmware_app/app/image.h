@@ -8,12 +8,13 @@
 #include <string>
 
 #include "core/raster/raster.h"
+#include "core/result/result.h"
 
 namespace sketchmo::kiosk {
 
 // Writes `canvas` as a PNG file, mode 0644, through a temporary file and a rename (file_io.h).
-// False with *error ("PATH: why") on failure; an existing file at `path` is then untouched.
-bool WritePng(const raster::Canvas& canvas, const std::string& path, std::string* error);
+// Fails with "PATH: why"; an existing file at `path` is then untouched.
+Status WritePng(const raster::Canvas& canvas, const std::string& path);
 
 inline constexpr int kThumbWidth = 32;
 inline constexpr int kThumbHeight = 18;

@@ -40,25 +40,16 @@ std::string KioskCore::LanguageCode() const {
   return k < languages.size() ? languages[k].code() : "en";
 }
 
-bool KioskCore::Load(const KioskOptions& options, std::string* error) {
-  if (options.bundle.empty()) {
-    *error = "no bundle given (--bundle FILE)";
-    return false;
-  }
+Status KioskCore::Load(const KioskOptions& options) {
+  if (options.bundle.empty()) return Status::Fail("no bundle given (--bundle FILE)");
   BundleLoadOptions load_options;
   load_options.verify_content_hash = !options.no_hash_check;
-  const Status load = LoadBundle(options.bundle, &bundle, load_options);
-  if (!load.ok()) {
-    *error = load.error;
-    return false;
-  }
+  if (Status load = LoadBundle(options.bundle, &bundle, load_options); !load.ok()) return load;
   if (const Status init = engine.Init(&bundle); !init.ok()) {
-    *error = options.bundle + ": " + init.error;
-    return false;
+    return Status::Fail(options.bundle + ": " + init.error);
   }
   if (const Status init = partial.Init(&bundle); !init.ok()) {
-    *error = options.bundle + ": " + init.error;
-    return false;
+    return Status::Fail(options.bundle + ": " + init.error);
   }
   retriever = std::make_unique<EngineRetriever>(&engine, &partial);
   flow = std::make_unique<Flow>();
@@ -68,13 +59,13 @@ bool KioskCore::Load(const KioskOptions& options, std::string* error) {
   config.idle_timeout_us = static_cast<std::int64_t>(std::llround(options.idle_timeout_s * 1e6));
   LoadLanguages(options, this, &config);
   config.trail = options.trail;
-  return flow->Init(config, &bundle, retriever.get(), error);
+  return flow->Init(config, &bundle, retriever.get());
 }
 
-bool KioskCore::LoadOrShowOutOfOrder(const KioskOptions& options, std::string* error) {
-  std::string why;
-  if (Load(options, &why)) return true;
-  out_of_order = why;
+Status KioskCore::LoadOrShowOutOfOrder(const KioskOptions& options) {
+  const Status loaded = Load(options);
+  if (loaded.ok()) return loaded;
+  out_of_order = loaded.error;
   // Nothing of a half-loaded bundle is kept: the flow of this state reads none of it.
   retriever.reset();
   bundle = Bundle{};
@@ -83,7 +74,7 @@ bool KioskCore::LoadOrShowOutOfOrder(const KioskOptions& options, std::string* e
   config.width = options.width;
   config.height = options.height;
   LoadLanguages(options, this, &config);
-  return flow->InitOutOfOrder(config, why, error);
+  return flow->InitOutOfOrder(config, out_of_order);
 }
 
 }  // namespace sketchmo::kiosk

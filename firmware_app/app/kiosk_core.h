@@ -32,13 +32,13 @@ struct KioskCore {
   // The code of the flow's current language ("en" before anything is loaded).
   std::string LanguageCode() const;
 
-  // Loads options.bundle and starts the flow at options.width x options.height. False with
-  // *error ("PATH: what") when the bundle cannot be used.
-  bool Load(const KioskOptions& options, std::string* error);
+  // Loads options.bundle and starts the flow at options.width x options.height. Fails with
+  // "PATH: what" when the bundle cannot be used.
+  Status Load(const KioskOptions& options);
   // Load(), and when the bundle cannot be used, the flow in its out-of-order state instead,
-  // with the error as its staff line (and in out_of_order). False with *error only when not
-  // even that can start (a bad canvas size). Use a fresh KioskCore for each call.
-  bool LoadOrShowOutOfOrder(const KioskOptions& options, std::string* error);
+  // with the error as its staff line (and in out_of_order). Fails only when not even that can
+  // start (a bad canvas size). Use a fresh KioskCore for each call.
+  Status LoadOrShowOutOfOrder(const KioskOptions& options);
 };
 
 }  // namespace sketchmo::kiosk

@@ -17,29 +17,26 @@ constexpr double kOrbitRadiansPerPixel = 0.01;
 
 }  // namespace
 
-bool Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,
-                std::string* error) {
+Status Flow::Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever) {
   ready_ = false;
   if (!config.Validate() || retriever == nullptr) {
-    *error = "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0, a retriever)";
-    return false;
+    return Status::Fail(
+        "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0, a retriever)");
   }
   Start(config, bundle && !bundle->motions.empty() ? bundle : nullptr, retriever);
   ready_ = true;
-  return true;
+  return Status::Ok();
 }
 
-bool Flow::InitOutOfOrder(const FlowConfig& config, const std::string& staff_note,
-                          std::string* error) {
+Status Flow::InitOutOfOrder(const FlowConfig& config, const std::string& staff_note) {
   ready_ = false;
   if (!config.Validate()) {
-    *error = "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0)";
-    return false;
+    return Status::Fail("kiosk flow: bad configuration (canvas at least 64x64, timeout > 0)");
   }
   Start(config, nullptr, nullptr);
   Enter(Screen::kOutOfOrder, 0);
   message_ = staff_note;
-  return true;  // ready_ stays false: nothing a visitor does reaches the missing engine
+  return Status::Ok();  // ready_ stays false: nothing a visitor does reaches the missing engine
 }
 
 void Flow::Start(const FlowConfig& config, const Bundle* bundle, Retriever* retriever) {

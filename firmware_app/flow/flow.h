@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/bundle/bundle.h"
+#include "core/result/result.h"
 #include "core/retrieval/retrieval.h"
 #include "core/sketch/sketch.h"
 #include "firmware_app/flow/layout.h"
@@ -121,14 +122,12 @@ struct PlaybackState {
 class Flow {
  public:
   // `bundle` may be null (no attract animation, no playback); `retriever` must outlive the
-  // flow. False (with *error) on a bad config.
-  bool Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever,
-            std::string* error);
+  // flow. Fails on a bad config.
+  Status Init(const FlowConfig& config, const Bundle* bundle, Retriever* retriever);
   // The out-of-order state, when there is no bundle to search: the flow stays on
   // Screen::kOutOfOrder, ignores all input, and message() is `staff_note` (the error, for the
-  // staff line of the screen and the report). False (with *error) on a bad config.
-  bool InitOutOfOrder(const FlowConfig& config, const std::string& staff_note,
-                      std::string* error);
+  // staff line of the screen and the report). Fails on a bad config.
+  Status InitOutOfOrder(const FlowConfig& config, const std::string& staff_note);
   bool out_of_order() const { return screen_ == Screen::kOutOfOrder; }
 
   // Pointer: a contact (pen tip, mouse button, finger) and its samples.

@@ -10,29 +10,25 @@ struct PenPipeline::Storage {
 PenPipeline::PenPipeline() : storage_(std::make_unique<Storage>()) {}
 PenPipeline::~PenPipeline() = default;
 
-bool PenPipeline::Init(const DeviceDescription& device, const PenConfig& config, int rotate,
-                       Flow* flow, bool keep_events, std::string* error) {
+Status PenPipeline::Init(const DeviceDescription& device, const PenConfig& config, int rotate,
+                         Flow* flow, bool keep_events) {
   flow_ = flow;
   counts_ = {};
   keep_ = keep_events;
   recorded_.clear();
   storage_->strokes.store().Clear();
   const PenStatus st = machine_.Init(device, config, &storage_->strokes.store());
-  if (st != PenStatus::kOk) {
-    *error = PenStatusMessage(st);
-    return false;
-  }
+  if (st != PenStatus::kOk) return Status::Fail(PenStatusMessage(st));
   // Touch screens without single-touch axes report on the multi-touch ones.
   const bool mt = machine_.mode() == InputMode::kTouch && !device.HasAbs(config.x_axis);
   const AbsInfo& ax = device.absinfo[mt ? evcode::kAbsMtPositionX : config.x_axis];
   const AbsInfo& ay = device.absinfo[mt ? evcode::kAbsMtPositionY : config.y_axis];
   if (const char* why =
           AxisMap::Problem(ax, ay, rotate, flow->config().width, flow->config().height)) {
-    *error = why;
-    return false;
+    return Status::Fail(why);
   }
   map_.Init(ax, ay, rotate, flow->config().width, flow->config().height);
-  return true;
+  return Status::Ok();
 }
 
 PointerSample PenPipeline::Sample(const PenEvent& e) const {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/input/pen_state_machine.h"
+#include "core/result/result.h"
 #include "firmware_app/flow/flow.h"
 #include "firmware_app/pen/axis_map.h"
 
@@ -40,10 +41,10 @@ class PenPipeline {
   ~PenPipeline();
   PenPipeline(const PenPipeline&) = delete;
   PenPipeline& operator=(const PenPipeline&) = delete;
-  // Binds to a device. False with *error ("what") when the state machine or axis map refuses
-  // it. `keep_events`: remember raw events for recorded() (--record-dir).
-  bool Init(const DeviceDescription& device, const PenConfig& config, int rotate, Flow* flow,
-            bool keep_events, std::string* error);
+  // Binds to a device. Fails ("what") when the state machine or axis map refuses it.
+  // `keep_events`: remember raw events for recorded() (--record-dir).
+  Status Init(const DeviceDescription& device, const PenConfig& config, int rotate, Flow* flow,
+              bool keep_events);
   // One raw event (time: microseconds on the flow's clock).
   void Feed(const InputEvent& event);
   // After libevdev's sync mode: the device's full state.

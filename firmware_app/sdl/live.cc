@@ -181,9 +181,8 @@ bool LiveKiosk::StartVideo() {
   }
   sdl_.started = true;
   presenter_ = std::make_unique<Presenter>();
-  std::string error;
-  if (!presenter_->Open(o_.windowed, &o_.width, &o_.height, &error)) {
-    std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+  if (const Status opened = presenter_->Open(o_.windowed, &o_.width, &o_.height); !opened.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s\n", opened.error.c_str());
     return false;
   }
   std::fprintf(stderr, "sketchmo-kiosk: video driver %s, canvas %dx%d\n", presenter_->driver(),
@@ -197,12 +196,11 @@ bool LiveKiosk::StartVideo() {
 
 bool LiveKiosk::LoadEngine() {
   core_ = std::make_unique<KioskCore>();
-  std::string error;
   tried_ = StampOf(o_.bundle);
   // A bundle that cannot be used keeps the kiosk up on its out-of-order screen: exiting would
   // only make systemd restart it into the same error, with a black screen in between.
-  if (!core_->LoadOrShowOutOfOrder(o_, &error)) {
-    std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+  if (const Status loaded = core_->LoadOrShowOutOfOrder(o_); !loaded.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s\n", loaded.error.c_str());
     return false;
   }
   for (const std::string& p : core_->language_problems)
@@ -224,8 +222,8 @@ bool LiveKiosk::LoadEngine() {
     std::fprintf(stderr, "sketchmo-kiosk: search index %s\n", core_->engine.index_origin().c_str());
   }
   flow_ = core_->flow.get();
-  if (!ttf_.Open(o_.font, &error))
-    std::fprintf(stderr, "sketchmo-kiosk: no text: %s\n", error.c_str());
+  if (const Status font = ttf_.Open(o_.font); !font.ok())
+    std::fprintf(stderr, "sketchmo-kiosk: no text: %s\n", font.error.c_str());
   frame_ = std::make_unique<FrameBuffer>(o_.width, o_.height);
   return true;
 }
@@ -276,11 +274,12 @@ void LiveKiosk::BindPen() {
   PenConfig config;
   config.x_axis = static_cast<std::uint16_t>(o_.x_axis);
   config.y_axis = static_cast<std::uint16_t>(o_.y_axis);
-  std::string error;
   pen_open_ = true;
-  pen_ready_ = pen_->Init(pen_device_.Description(), config, o_.rotate, flow_,
-                          !o_.record_dir.empty(), &error);
-  if (!pen_ready_) std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", pen_path_.c_str(), error.c_str());
+  const Status bound =
+      pen_->Init(pen_device_.Description(), config, o_.rotate, flow_, !o_.record_dir.empty());
+  pen_ready_ = bound.ok();
+  if (!pen_ready_)
+    std::fprintf(stderr, "sketchmo-kiosk: %s: %s\n", pen_path_.c_str(), bound.error.c_str());
 }
 
 // Out of order: every bundle_retry_s, loads the bundle again if its file changed since the
@@ -292,9 +291,8 @@ void LiveKiosk::RetryBundle(std::int64_t now) {
   if (stamp == tried_) return;
   tried_ = stamp;
   auto fresh = std::make_unique<KioskCore>();
-  std::string error;
-  if (!fresh->LoadOrShowOutOfOrder(o_, &error)) {
-    std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
+  if (const Status loaded = fresh->LoadOrShowOutOfOrder(o_); !loaded.ok()) {
+    std::fprintf(stderr, "sketchmo-kiosk: %s\n", loaded.error.c_str());
     return;
   }
   if (fresh->out_of_order.empty()) {
@@ -442,10 +440,11 @@ bool LiveKiosk::Stop() {
   heartbeat_.Stopping();
   SaveIfRecording();
   bool ok = true;
-  std::string error;
-  if (!o_.screenshot.empty() && !WritePng(frame_->canvas(), o_.screenshot, &error)) {
-    std::fprintf(stderr, "sketchmo-kiosk: %s\n", error.c_str());
-    ok = false;
+  if (!o_.screenshot.empty()) {
+    if (const Status shot = WritePng(frame_->canvas(), o_.screenshot); !shot.ok()) {
+      std::fprintf(stderr, "sketchmo-kiosk: %s\n", shot.error.c_str());
+      ok = false;
+    }
   }
   if (!o_.report.empty() && !WriteReport()) ok = false;
   std::fprintf(stderr, "sketchmo-kiosk: stopped\n");

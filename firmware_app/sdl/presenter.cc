@@ -11,7 +11,7 @@ Presenter::~Presenter() {
   if (window_) SDL_DestroyWindow(window_);
 }
 
-bool Presenter::Open(bool windowed, int* width, int* height, std::string* error) {
+Status Presenter::Open(bool windowed, int* width, int* height) {
   Uint32 flags = SDL_WINDOW_SHOWN;
   if (!windowed) {
     SDL_DisplayMode mode;
@@ -23,26 +23,18 @@ bool Presenter::Open(bool windowed, int* width, int* height, std::string* error)
   }
   window_ = SDL_CreateWindow("sketchmo", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, *width,
                              *height, flags);
-  if (!window_) {
-    *error = std::string("cannot open a window: ") + SDL_GetError();
-    return false;
-  }
+  if (!window_) return Status::Fail(std::string("cannot open a window: ") + SDL_GetError());
   renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_PRESENTVSYNC);
   if (!renderer_) renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_SOFTWARE);
-  if (!renderer_) {
-    *error = std::string("cannot create a renderer: ") + SDL_GetError();
-    return false;
-  }
+  if (!renderer_) return Status::Fail(std::string("cannot create a renderer: ") + SDL_GetError());
   texture_ = SDL_CreateTexture(renderer_, SDL_PIXELFORMAT_RGBA32, SDL_TEXTUREACCESS_STREAMING,
                                *width, *height);
-  if (!texture_) {
-    *error = std::string("cannot create the frame texture: ") + SDL_GetError();
-    return false;
-  }
+  if (!texture_)
+    return Status::Fail(std::string("cannot create the frame texture: ") + SDL_GetError());
   width_ = *width;
   height_ = *height;
   SDL_ShowCursor(SDL_DISABLE);
-  return true;
+  return Status::Ok();
 }
 
 void Presenter::Present(const std::uint8_t* rgba, int stride_bytes) {

@@ -6,7 +6,8 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
+
+#include "core/result/result.h"
 
 struct SDL_Window;
 struct SDL_Renderer;
@@ -21,8 +22,8 @@ class Presenter {
   Presenter& operator=(const Presenter&) = delete;
   ~Presenter();
   // Opens the window. Full screen: *width x *height become the display's size; windowed: they
-  // are the window's. False with *error when SDL has no usable video driver.
-  bool Open(bool windowed, int* width, int* height, std::string* error);
+  // are the window's. Fails when SDL has no usable video driver.
+  Status Open(bool windowed, int* width, int* height);
   void Present(const std::uint8_t* rgba, int stride_bytes);
   // Window pixels -> canvas pixels (they differ when the window is scaled).
   void ToCanvas(float wx, float wy, float* cx, float* cy) const;

@@ -21,24 +21,18 @@ TtfText::~TtfText() {
   if (ttf_started_) TTF_Quit();
 }
 
-bool TtfText::Open(const std::string& font_path, std::string* error) {
+Status TtfText::Open(const std::string& font_path) {
   if (!ttf_started_) {
-    if (TTF_Init() != 0) {
-      *error = std::string("SDL2_ttf: ") + TTF_GetError();
-      return false;
-    }
+    if (TTF_Init() != 0) return Status::Fail(std::string("SDL2_ttf: ") + TTF_GetError());
     ttf_started_ = true;
   }
   path_ = font_path;
   ready_ = false;
   TTF_Font* probe = TTF_OpenFont(path_.c_str(), 24);
-  if (!probe) {
-    *error = font_path + ": " + TTF_GetError();
-    return false;
-  }
+  if (!probe) return Status::Fail(font_path + ": " + TTF_GetError());
   fonts_[24] = probe;
   ready_ = true;
-  return true;
+  return Status::Ok();
 }
 
 TTF_Font* TtfText::Font(int size) {

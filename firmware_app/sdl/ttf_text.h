@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/raster/raster.h"
+#include "core/result/result.h"
 #include "firmware_app/app/frame.h"
 #include "firmware_app/render/screens.h"
 
@@ -24,8 +25,8 @@ class TtfText final : public TextPainter {
   TtfText(const TtfText&) = delete;
   TtfText& operator=(const TtfText&) = delete;
   ~TtfText();
-  // False with *error when SDL2_ttf cannot start or the font file cannot be opened.
-  bool Open(const std::string& font_path, std::string* error);
+  // Fails when SDL2_ttf cannot start or the font file cannot be opened.
+  Status Open(const std::string& font_path);
   bool ready() const override { return ready_; }
   void Draw(const TextList& text, const raster::Canvas& canvas) override;
   // TTF_SizeUTF8 and TTF_FontHeight at the size drawn (0 without a font); widths are cached.

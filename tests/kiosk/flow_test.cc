@@ -18,6 +18,7 @@
 #include "firmware_app/pen/pen_input.h"
 #include "firmware_app/flow/layout.h"
 #include "firmware_app/flow/lessons.h"
+#include "tests/support/result_assert.h"
 #include "tools/session_gen/pen_script.h"
 
 namespace sketchmo::kiosk {
@@ -106,8 +107,7 @@ class KioskFlow : public ::testing::Test {
     c.width = kW;
     c.height = kH;
     c.idle_timeout_us = 90'000'000;
-    std::string error;
-    ASSERT_TRUE(flow_.Init(c, &bundle_, &fake_, &error)) << error;
+    ASSERT_TRUE(IsOk(flow_.Init(c, &bundle_, &fake_)));
     flow_.Tick(0);
   }
   void Stroke(const std::vector<Point2>& pts) {
@@ -173,8 +173,7 @@ class KioskFlowLanguages : public KioskFlow {
     c.languages = languages;
     c.start_language = start;
     c.left_handed = left_handed;
-    std::string error;
-    ASSERT_TRUE(flow_.Init(c, &bundle_, &fake_, &error)) << error;
+    ASSERT_TRUE(IsOk(flow_.Init(c, &bundle_, &fake_)));
     flow_.Tick(0);
   }
   void TapLanguage(int k) {
@@ -290,8 +289,7 @@ TEST(KioskFlowAttract, ShowsTheCuratedMotionsWhenThereAreSome) {
   FakeRetriever fake;
   Flow flow;
   FlowConfig c;
-  std::string error;
-  ASSERT_TRUE(flow.Init(c, &b, &fake, &error)) << error;
+  ASSERT_TRUE(IsOk(flow.Init(c, &b, &fake)));
   std::int64_t t = 0;
   flow.Tick(t);
   std::vector<int> shown;
@@ -584,8 +582,7 @@ TEST(KioskFlowProvisional, CandidatesAppearOnceTheBodyAndTwoLimbsAreDrawn) {
   Bundle bundle = TinyBundle();
   ProvisionalRetriever r;
   Flow flow;
-  std::string error;
-  ASSERT_TRUE(flow.Init(FlowConfig{}, &bundle, &r, &error)) << error;
+  ASSERT_TRUE(IsOk(flow.Init(FlowConfig{}, &bundle, &r)));
   std::int64_t t = 0;
   auto stroke = [&](const std::vector<Point2>& pts) {
     flow.PointerDown({float(pts[0].x), float(pts[0].y), 0.5f, t += 100'000});
@@ -622,8 +619,7 @@ TEST_F(KioskFlow, ARecordingKeepsAtMostItsLimit) {
   d.SetAbs(evcode::kAbsY, 0, 1000);
   d.SetAbs(evcode::kAbsPressure, 0, 1023);
   PenPipeline pen;
-  std::string error;
-  ASSERT_TRUE(pen.Init(d, PenConfig{}, 0, &flow_, true, &error)) << error;
+  ASSERT_TRUE(IsOk(pen.Init(d, PenConfig{}, 0, &flow_, true)));
   InputEvent e{0, evcode::kEvAbs, evcode::kAbsX, 0};
   for (std::size_t i = 0; i < kMaxRecordedEvents + 10; ++i) {
     e.time_us = static_cast<std::int64_t>(i);
@@ -641,13 +637,13 @@ TEST_F(KioskFlow, ARecordingKeepsAtMostItsLimit) {
 TEST(KioskFlowInit, RefusesABadConfig) {
   Flow flow;
   FakeRetriever fake;
-  std::string error;
   FlowConfig c;
   c.width = 10;
-  EXPECT_FALSE(flow.Init(c, nullptr, &fake, &error));
-  EXPECT_FALSE(error.empty());
-  EXPECT_FALSE(flow.Init(FlowConfig{}, nullptr, nullptr, &error));
-  EXPECT_TRUE(flow.Init(FlowConfig{}, nullptr, &fake, &error));
+  const std::string refusal =
+      "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0, a retriever)";
+  EXPECT_EQ(flow.Init(c, nullptr, &fake).error, refusal);
+  EXPECT_EQ(flow.Init(FlowConfig{}, nullptr, nullptr).error, refusal);
+  EXPECT_TRUE(IsOk(flow.Init(FlowConfig{}, nullptr, &fake)));
 }
 
 TEST(KioskLayout, ButtonsAreOnScreenAndDoNotOverlap) {

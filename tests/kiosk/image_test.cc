@@ -10,6 +10,8 @@
 #include <iterator>
 #include <vector>
 
+#include "tests/support/result_assert.h"
+
 namespace sketchmo::kiosk {
 namespace {
 
@@ -24,8 +26,7 @@ TEST(KioskPng, DecodesBackToThePixels) {
   for (std::size_t i = 0; i < px.size(); ++i) px[i] = static_cast<std::uint8_t>(i * 37 + 11);
   const raster::Canvas c{px.data(), w, h, w * 4};
   const std::string path = (std::filesystem::path(testing::TempDir()) / "t.png").string();
-  std::string error;
-  ASSERT_TRUE(WritePng(c, path, &error)) << error;
+  ASSERT_TRUE(IsOk(WritePng(c, path)));
   std::ifstream in(path, std::ios::binary);
   const std::vector<std::uint8_t> f((std::istreambuf_iterator<char>(in)), {});
   ASSERT_GT(f.size(), 8u + 25u);
@@ -67,9 +68,9 @@ TEST(KioskPng, DecodesBackToThePixels) {
 TEST(KioskPng, ReportsAnUnwritablePath) {
   std::vector<std::uint8_t> px(16, 0);
   const raster::Canvas c{px.data(), 2, 2, 8};
-  std::string error;
-  EXPECT_FALSE(WritePng(c, "/no/such/dir/x.png", &error));
-  EXPECT_NE(error.find("/no/such/dir/x.png"), std::string::npos);
+  const Status written = WritePng(c, "/no/such/dir/x.png");
+  EXPECT_FALSE(written.ok());
+  EXPECT_NE(written.error.find("/no/such/dir/x.png"), std::string::npos);
 }
 
 TEST(KioskThumbnail, DistanceIsTheMeanLumaDifference) {

@@ -16,6 +16,7 @@
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/render/screens.h"
 #include "firmware_app/sdl/ttf_text.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -41,10 +42,9 @@ constexpr Case kCases[] = {
 TtfText& Font() {
   static TtfText text;
   static const bool opened = [] {
-    std::string error;
-    const bool ok = text.Open(kDefaultFont, &error);
-    EXPECT_TRUE(ok) << error;
-    return ok;
+    const Status font = text.Open(kDefaultFont);
+    EXPECT_TRUE(font.ok()) << font.error;
+    return font.ok();
   }();
   EXPECT_TRUE(opened);
   return text;
@@ -190,14 +190,12 @@ int Overflows(const TextList& list) {
 void LoadRetitledAndReplay(const Case& k, const std::string& title, const std::string& subtitle,
                            KioskCore* core) {
   const KioskOptions o = Options(k.session);
-  std::string error;
-  ASSERT_TRUE(core->Load(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core->Load(o)));
   for (BundleMotion& m : core->bundle.motions) {
     m.title = title;
     m.subtitle = subtitle;
   }
-  ReplayOutcome replay;
-  ASSERT_TRUE(ReplaySession(o, core, &replay, &error)) << error;
+  ASSERT_TRUE(IsOk(ReplaySession(o, core)));
   ASSERT_EQ(core->flow->screen(), k.screen);
 }
 
@@ -218,8 +216,7 @@ void RunCases(const std::string& title, const std::string& subtitle) {
 
 TEST(KioskLayout, LongestShippedTitleAndSubtitleStayInTheirPanelsOnEveryScreen) {
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(Options("idle_timeout.evemu"), &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(Options("idle_timeout.evemu"))));
   const std::string title = Widest(core.bundle, &BundleMotion::title);
   const std::string subtitle = Widest(core.bundle, &BundleMotion::subtitle);
   ASSERT_FALSE(title.empty());
@@ -240,14 +237,12 @@ TEST(KioskLayout, TitlesAtTheBundleLimitsAreShrunkWrappedOrCutButStayInside) {
 TEST(KioskLayout, WithoutFittingLongTitlesWouldLeaveTheirTiles) {
   KioskOptions o = Options("eraser_undo.evemu");
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(o)));
   for (BundleMotion& m : core.bundle.motions) {
     m.title = "Wide Wonderful Windmills, Whirling With Waves";
     m.subtitle = "spinning arms and legs, round and round, faster and faster";
   }
-  ReplayOutcome replay;
-  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
   ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
   std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
   const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
@@ -295,10 +290,8 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
 TEST(KioskResults, PartialMatchesAreMarkedAndFullOnesAreNot) {
   KioskOptions o = Options("sequence_of_three.evemu");
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(o, &error)) << error;
-  ReplayOutcome replay;
-  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(o)));
+  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
   ASSERT_EQ(core.flow->screen(), Screen::kResults);
   std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
   const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
@@ -334,10 +327,8 @@ TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
     SCOPED_TRACE(session);
     KioskOptions o = Options(session);
     KioskCore core;
-    std::string error;
-    ASSERT_TRUE(core.Load(o, &error)) << error;
-    ReplayOutcome replay;
-    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    ASSERT_TRUE(IsOk(core.Load(o)));
+    ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
     std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
     const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
     TextList list;
@@ -355,8 +346,7 @@ TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
 // motion: no line leaves its box, no box its panel (by the real font), at three canvas sizes.
 TEST(KioskLayout, EveryScreenInEveryLanguageAndModeStaysInside) {
   KioskCore probe;
-  std::string error;
-  ASSERT_TRUE(probe.Load(Options("idle_timeout.evemu"), &error)) << error;
+  ASSERT_TRUE(IsOk(probe.Load(Options("idle_timeout.evemu"))));
   ASSERT_EQ(probe.languages.size(), 4u) << "the shipped catalogues";
   ASSERT_TRUE(probe.language_problems.empty()) << probe.language_problems.front();
   const std::string title = Widest(probe.bundle, &BundleMotion::title);
@@ -399,8 +389,7 @@ TEST(KioskLayout, OutOfOrderScreenInEveryLanguageAndModeStaysInside) {
   for (const std::string language : {"en", "de", "fr", "es"}) {
     o.language = language;
     KioskCore core;
-    std::string error;
-    ASSERT_TRUE(core.LoadOrShowOutOfOrder(o, &error)) << error;
+    ASSERT_TRUE(IsOk(core.LoadOrShowOutOfOrder(o)));
     ASSERT_EQ(core.flow->screen(), Screen::kOutOfOrder);
     EXPECT_EQ(core.LanguageCode(), language) << "the visitor's language: the configured one";
     for (const Mode& mode : kModes) {
@@ -488,10 +477,8 @@ TEST(KioskLayout, HighContrastReachesSevenToOneAndLargeTextIsLarger) {
     SCOPED_TRACE(k.session);
     KioskOptions o = Options(k.session);
     KioskCore core;
-    std::string error;
-    ASSERT_TRUE(core.Load(o, &error)) << error;
-    ReplayOutcome replay;
-    ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+    ASSERT_TRUE(IsOk(core.Load(o)));
+    ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
     for (int lang = 0; lang < 4; ++lang) {
       const TextStats standard = Stats(*core.flow, Apply(&core, lang, kModes[0]));
       const TextStats large = Stats(*core.flow, Apply(&core, lang, kModes[1]));
@@ -510,8 +497,7 @@ TEST(KioskLayout, OutOfOrderScreenStaysInside) {
   o.bundle = std::string(SKETCHMO_SOURCE_DIR) + "/no/such/bundle/anywhere/at/all/" +
              std::string(80, 'x') + ".sketchmo";
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.LoadOrShowOutOfOrder(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core.LoadOrShowOutOfOrder(o)));
   ASSERT_EQ(core.flow->screen(), Screen::kOutOfOrder);
   CheckScreen(*core.flow, 1920, 1080, "out_of_order");
 }

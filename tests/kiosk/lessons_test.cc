@@ -17,6 +17,7 @@
 #include "firmware_app/app/image.h"
 #include "firmware_app/app/kiosk_core.h"
 #include "firmware_app/sdl/ttf_text.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -125,15 +126,16 @@ struct InLesson {
     o.headless = o.quiet = true;
     o.bundle = KIOSK_TEST_BUNDLE;
     o.replay = std::string(SKETCHMO_SOURCE_DIR) + "/tests/data/sessions/idle_timeout.evemu";
-    ReplayOutcome replay;
-    std::string error;
-    if (!core.Load(o, &error) || !ReplaySession(o, &core, &replay, &error)) {
-      ADD_FAILURE() << error;
+    const Status loaded = core.Load(o);
+    const Result<ReplayOutcome> replay =
+        loaded.ok() ? ReplaySession(o, &core) : Result<ReplayOutcome>::Fail(loaded.error);
+    if (!replay.ok()) {
+      ADD_FAILURE() << replay.error;
       return false;
     }
     EXPECT_EQ(core.flow->screen(), Screen::kAttract);
     EXPECT_FALSE(core.flow->attract_teaching()) << "a motion first";
-    t = replay.end_us;
+    t = replay.value->end_us;
     for (int i = 0; i < 2000 && !core.flow->attract_teaching(); ++i) core.flow->Tick(t += 10'000);
     return core.flow->attract_teaching();
   }
@@ -183,10 +185,9 @@ TEST(AttractLesson, FullFrameWithText) {
   ASSERT_TRUE(run.Start(1920, 1080));
   const KioskOptions& o = run.o;
   Flow& flow = *run.core.flow;
-  std::string error;
   flow.Tick(run.t + 3'000'000);
   TtfText font;
-  ASSERT_TRUE(font.Open(o.font, &error)) << error;
+  ASSERT_TRUE(IsOk(font.Open(o.font)));
   FrameBuffer frame(o.width, o.height);
   TextList text;
   ASSERT_TRUE(RenderFrame(flow, &font, &text, &frame).ok());
@@ -199,8 +200,7 @@ TEST(AttractLesson, FullFrameWithText) {
   EXPECT_TRUE(c.fitted);
   EXPECT_LE(font.Width(c.text.data(), static_cast<int>(c.size_px)), c.box.w);
   if (const char* dir = std::getenv("SKETCHMO_SCREENS_DIR")) {
-    ASSERT_TRUE(WritePng(frame.canvas(), std::string(dir) + "/attract_lesson.png", &error))
-        << error;
+    ASSERT_TRUE(IsOk(WritePng(frame.canvas(), std::string(dir) + "/attract_lesson.png")));
   }
 }
 

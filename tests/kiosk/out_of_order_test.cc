@@ -18,6 +18,7 @@
 #include "firmware_app/flow/flow.h"
 #include "firmware_app/render/screens.h"
 #include "firmware_app/sdl/ttf_text.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -38,8 +39,7 @@ TEST(OutOfOrderFlow, IgnoresEveryInputAndNeverTimesOut) {
   FlowConfig config;
   config.width = 640;
   config.height = 360;
-  std::string error;
-  ASSERT_TRUE(flow.InitOutOfOrder(config, "b.sketchmo: cannot open", &error)) << error;
+  ASSERT_TRUE(IsOk(flow.InitOutOfOrder(config, "b.sketchmo: cannot open")));
   EXPECT_EQ(flow.screen(), Screen::kOutOfOrder);
   EXPECT_STREQ(ScreenName(flow.screen()), "out_of_order");
   EXPECT_TRUE(flow.out_of_order());
@@ -61,7 +61,8 @@ TEST(OutOfOrderFlow, IgnoresEveryInputAndNeverTimesOut) {
   FlowConfig bad = config;
   bad.width = 10;
   Flow other;
-  EXPECT_FALSE(other.InitOutOfOrder(bad, "x", &error));
+  EXPECT_EQ(other.InitOutOfOrder(bad, "x").error,
+            "kiosk flow: bad configuration (canvas at least 64x64, timeout > 0)");
 }
 
 TEST(OutOfOrderScreen, SaysSoToVisitorsAndNamesTheErrorForStaff) {
@@ -69,12 +70,11 @@ TEST(OutOfOrderScreen, SaysSoToVisitorsAndNamesTheErrorForStaff) {
   FlowConfig config;
   config.width = 640;
   config.height = 360;
-  std::string error;
   // Long enough to need two lines at 110 characters.
   const std::string note =
       "/opt/sketchmo/default.sketchmo: points id 3: features[0] (jj_dist(Pelvis,Head)#2) is "
       "nan, not a number in [0, 1]";
-  ASSERT_TRUE(flow.InitOutOfOrder(config, note, &error)) << error;
+  ASSERT_TRUE(IsOk(flow.InitOutOfOrder(config, note)));
   std::vector<std::uint8_t> pixels(640 * 360 * 4);
   const raster::Canvas canvas{pixels.data(), 640, 360, 640 * 4};
   TextList text;

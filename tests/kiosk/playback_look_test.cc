@@ -34,11 +34,14 @@ struct Played {
   KioskCore core;
   ReplayOutcome replay;
   bool Load(const KioskOptions& o) {
-    std::string error;
-    if (!core.Load(o, &error) || !ReplaySession(o, &core, &replay, &error)) {
-      ADD_FAILURE() << error;
+    const Status loaded = core.Load(o);
+    Result<ReplayOutcome> replayed =
+        loaded.ok() ? ReplaySession(o, &core) : Result<ReplayOutcome>::Fail(loaded.error);
+    if (!replayed.ok()) {
+      ADD_FAILURE() << replayed.error;
       return false;
     }
+    replay = std::move(*replayed.value);
     return core.flow->screen() == Screen::kPlayback;
   }
 };

@@ -19,6 +19,7 @@
 #include "firmware_app/sdl/ttf_text.h"
 #include "formats/pen_session/evemu.h"
 #include "formats/pen_session/libinput_record.h"
+#include "tests/support/result_assert.h"
 
 namespace sketchmo::kiosk {
 namespace {
@@ -35,10 +36,7 @@ constexpr double kDefaultTolerance = 3.0;
 // The kiosk's own text painter, so frames (and their thumbnails) are those the kiosk shows.
 TextPainter* Text() {
   static TtfText text;
-  static const bool opened = [] {
-    std::string error;
-    return text.Open(kDefaultFont, &error);
-  }();
+  static const bool opened = [] { return text.Open(kDefaultFont).ok(); }();
   return opened ? &text : nullptr;
 }
 
@@ -175,12 +173,10 @@ TEST(KioskHeadless, LanguageButtonsSwitchTheScreenText) {
   KioskOptions o = BaseOptions();
   o.replay = kSessions + "language_switch.evemu";
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(o)));
   ASSERT_EQ(core.languages.size(), 4u);
   EXPECT_EQ(core.flow->language(), 0);
-  ReplayOutcome replay;
-  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
   ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
   EXPECT_EQ(core.LanguageCode(), "es");
   const std::vector<std::string> spanish = ScreenLines(*core.flow, &core.look);
@@ -218,8 +214,7 @@ TEST(KioskHeadless, BrokenCataloguesFallBackToEnglish) {
   o.messages_dir = dir.string();
   o.language = "de";
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(o)));
   const std::string all = [&] {
     std::string j;
     for (const std::string& p : core.language_problems) j += p + "\n";
@@ -232,8 +227,7 @@ TEST(KioskHeadless, BrokenCataloguesFallBackToEnglish) {
   EXPECT_NE(all.find("language de: not available"), std::string::npos) << all;
   ASSERT_EQ(core.languages.size(), 2u) << "en and fr (de unusable, es missing: left out)";
   EXPECT_EQ(core.LanguageCode(), "en");
-  ReplayOutcome replay;
-  ASSERT_TRUE(ReplaySession(o, &core, &replay, &error)) << error;
+  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
   ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
   EXPECT_TRUE(HasLine(ScreenLines(*core.flow, &core.look), "Is it one of these?"));
   core.flow->Press(Button::kLanguage1, core.flow->now_us());  // French: given texts, else English
@@ -254,8 +248,7 @@ TEST(KioskHeadless, AStrokeCountRefusalIsTranslatedWithItsCount) {
   o.replay = kSessions + "idle_timeout.evemu";
   o.language = "es";
   KioskCore core;
-  std::string error;
-  ASSERT_TRUE(core.Load(o, &error)) << error;
+  ASSERT_TRUE(IsOk(core.Load(o)));
   Flow& flow = *core.flow;
   std::int64_t t = 1'000'000;
   flow.Tick(t);
