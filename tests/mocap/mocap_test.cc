@@ -428,9 +428,9 @@ TEST(MocapErrors, TruncatedAnywhereNeverCrashes) {
 }
 
 TEST(MocapIndex, LoadsCmuIndex) {
-  MotionIndex index;
-  ImportError error;
-  ASSERT_TRUE(LoadMotionIndex(kAssets + "index.csv", &index, &error)) << error.ToString();
+  const Result<MotionIndex> loaded = LoadMotionIndex(kAssets + "index.csv");
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const MotionIndex& index = *loaded.value;
   EXPECT_EQ(index.entries.size(), 2435u);
   const IndexEntry* e = index.Find(87, 3);
   ASSERT_NE(e, nullptr);
@@ -446,8 +446,7 @@ TEST(MocapIndex, LoadsCmuIndex) {
       dir.Write("index.csv",
                 "\"Subject\",\"Trial #\",\"Motion "
                 "Description\",\"framerate\"\n1,1,\"walk\",120\n1,x,\"run\",120\n");
-  EXPECT_FALSE(LoadMotionIndex(bad, &index, &error));
-  EXPECT_EQ(error.ToString(), bad + ":3: bad subject or trial number");
+  EXPECT_EQ(LoadMotionIndex(bad).error, bad + ":3: bad subject or trial number");
 }
 
 // CMU's own frame counts (trials.csv of the BVH release, rows for the shipped trials) equal what
@@ -544,9 +543,9 @@ TEST(MocapCorpus, ShippedCorpusImportsBitIdentically) {
 
 // Every shipped motion imports, has an index entry, and the whole corpus parses quickly.
 TEST(MocapCorpus, ShippedCorpusImportsFast) {
-  MotionIndex index;
-  ImportError error;
-  ASSERT_TRUE(LoadMotionIndex(kAssets + "index.csv", &index, &error)) << error.ToString();
+  const Result<MotionIndex> loaded = LoadMotionIndex(kAssets + "index.csv");
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const MotionIndex& index = *loaded.value;
   std::vector<std::string> files;
   for (const char* sub : {"amc", "bvh"})
     for (const auto& e : fs::directory_iterator(kAssets + sub)) files.push_back(e.path().string());

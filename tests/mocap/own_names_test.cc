@@ -59,15 +59,14 @@ TEST(MotionIds, AnOwnAmcUsesTheSameStemsAsfElseTheOnlyOneInItsFolder) {
   const std::string asf = Slurp(test::kMocapData + "02.asf");
   std::string amc = Slurp(test::kMocapData + "02_01.amc.gz");
   amc = amc.substr(0, amc.find("\n4\n") + 1);  // frames 1 to 3
-  std::string found;
-  ImportError error;
 
   // The same stem wins over another ASF in the folder, which is not even valid here.
   dir.Write("a/jump.amc", amc);
   dir.Write("a/jump.asf", asf);
   dir.Write("a/other.asf", "not an ASF");
-  ASSERT_TRUE(FindAsfForAmc(dir.path() + "/a/jump.amc", &found, &error)) << error.ToString();
-  EXPECT_EQ(found, dir.path() + "/a/jump.asf");
+  Result<std::string> found = FindAsfForAmc(dir.path() + "/a/jump.amc");
+  ASSERT_TRUE(found.ok()) << found.error;
+  EXPECT_EQ(*found.value, dir.path() + "/a/jump.asf");
   const Result<RawMotion> jump = ImportMotionFile(dir.path() + "/a/jump.amc", 0);
   ASSERT_TRUE(jump.ok()) << jump.error;
   EXPECT_EQ(jump.value->id, "jump");
@@ -76,14 +75,16 @@ TEST(MotionIds, AnOwnAmcUsesTheSameStemsAsfElseTheOnlyOneInItsFolder) {
   dir.Write("g/jump.amc", amc);
   dir.Write("g/jump.asf.gz", test::GzipMember(asf));
   dir.Write("g/other.asf", asf);
-  ASSERT_TRUE(FindAsfForAmc(dir.path() + "/g/jump.amc", &found, &error));
-  EXPECT_EQ(found, dir.path() + "/g/jump.asf.gz");
+  found = FindAsfForAmc(dir.path() + "/g/jump.amc");
+  ASSERT_TRUE(found.ok()) << found.error;
+  EXPECT_EQ(*found.value, dir.path() + "/g/jump.asf.gz");
 
   // No ASF of its stem: the only ASF in the folder (any case of the extension).
   dir.Write("b/take 3.amc", amc);
   dir.Write("b/Performer.ASF", asf);
-  ASSERT_TRUE(FindAsfForAmc(dir.path() + "/b/take 3.amc", &found, &error));
-  EXPECT_EQ(found, dir.path() + "/b/Performer.ASF");
+  found = FindAsfForAmc(dir.path() + "/b/take 3.amc");
+  ASSERT_TRUE(found.ok()) << found.error;
+  EXPECT_EQ(*found.value, dir.path() + "/b/Performer.ASF");
   const Result<RawMotion> take = ImportMotionFile(dir.path() + "/b/take 3.amc", 0);
   ASSERT_TRUE(take.ok()) << take.error;
   EXPECT_EQ(take.value->id, "take 3");
@@ -116,9 +117,9 @@ TEST(MotionIds, AnOwnAmcUsesTheSameStemsAsfElseTheOnlyOneInItsFolder) {
 }
 
 TEST(MotionIndexes, ASketchmoIndexIsKeyedByMotionId) {
-  MotionIndex index;
-  ImportError error;
-  ASSERT_TRUE(LoadMotionIndex(kOwn + "motions.csv", &index, &error)) << error.ToString();
+  Result<MotionIndex> loaded = LoadMotionIndex(kOwn + "motions.csv");
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const MotionIndex& index = *loaded.value;
   ASSERT_EQ(index.entries.size(), 4u);
   ASSERT_NE(index.Find("walk"), nullptr);
   EXPECT_EQ(index.Find("walk")->description, "walk, then stop");
@@ -131,16 +132,16 @@ TEST(MotionIndexes, ASketchmoIndexIsKeyedByMotionId) {
   // The same index, gzip-compressed.
   TempDir dir("sketchmo_own_names");
   const std::string gz = dir.Write("motions.csv.gz", test::GzipMember(Slurp(kOwn + "motions.csv")));
-  ASSERT_TRUE(LoadMotionIndex(gz, &index, &error)) << error.ToString();
-  EXPECT_EQ(index.Find("take-1")->description, "run in a circle");
+  loaded = LoadMotionIndex(gz);
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  EXPECT_EQ(loaded.value->Find("take-1")->description, "run in a circle");
 }
 
 TEST(MotionIndexes, CmusIndexAnswersByIdAsByNumbers) {
-  MotionIndex index;
-  ImportError error;
-  ASSERT_TRUE(LoadMotionIndex(std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu/index.csv", &index,
-                              &error))
-      << error.ToString();
+  const Result<MotionIndex> loaded =
+      LoadMotionIndex(std::string(SKETCHMO_SOURCE_DIR) + "/assets/cmu/index.csv");
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const MotionIndex& index = *loaded.value;
   ASSERT_NE(index.Find("87_03"), nullptr);
   EXPECT_EQ(index.Find("87_03"), index.Find(87, 3));
   EXPECT_EQ(index.Find("87_03")->fps, 60);
@@ -179,18 +180,15 @@ TEST(MotionIndexes, BadSketchmoIndexesNameFileLineAndWhat) {
                 "1' (MOTION_INDEX.md)"},
        }) {
     const std::string path = dir.Write("index.csv", c.text);
-    MotionIndex index;
-    ImportError error;
-    EXPECT_FALSE(LoadMotionIndex(path, &index, &error)) << c.text;
-    EXPECT_EQ(dir.Stripped(error.ToString()), "index.csv:" + c.error) << c.text;
+    const Result<MotionIndex> refused = LoadMotionIndex(path);
+    EXPECT_FALSE(refused.ok()) << c.text;
+    EXPECT_EQ(dir.Stripped(refused.error), "index.csv:" + c.error) << c.text;
   }
   // Blank lines before the version line, spaces around ids and comments anywhere are fine.
-  MotionIndex index;
-  ImportError error;
-  ASSERT_TRUE(LoadMotionIndex(
-      dir.Write("ok.csv", "\n# sketchmo-index 1\n# c\nmotion , description , fps\n  walk  ,w,\n"),
-      &index, &error))
-      << error.ToString();
+  const Result<MotionIndex> loaded = LoadMotionIndex(
+      dir.Write("ok.csv", "\n# sketchmo-index 1\n# c\nmotion , description , fps\n  walk  ,w,\n"));
+  ASSERT_TRUE(loaded.ok()) << loaded.error;
+  const MotionIndex& index = *loaded.value;
   ASSERT_NE(index.Find("walk"), nullptr);
   EXPECT_EQ(index.Find("walk")->fps, 0);
 }

@@ -397,8 +397,9 @@ Status Build::CheckInputs() {
 Status Build::ReadIndexAndHashCorpus() {
   const std::string index_path = FindIndex(o_, files_);
   if (!index_path.empty()) {
-    mocap::ImportError ie;
-    if (!mocap::LoadMotionIndex(index_path, &index_, &ie)) return Fail(ie.ToString());
+    Result<mocap::MotionIndex> index = mocap::LoadMotionIndex(index_path);
+    if (!index.ok()) return Fail(std::move(index.error));
+    index_ = std::move(*index.value);
   }
   report_->titles_table = FindTitles(o_, index_path, files_);
   if (!report_->titles_table.empty()) {

@@ -89,11 +89,7 @@ void WriteJoint(const AsfSkeleton& s, int b, double scale, int depth, std::vecto
 }  // namespace
 
 Result<std::string> FindAsfFor(const std::string& amc_path) {
-  std::string asf_path;
-  mocap::ImportError error;
-  if (!mocap::FindAsfForAmc(amc_path, &asf_path, &error))
-    return Result<std::string>::Fail(error.ToString());
-  return Result<std::string>::Ok(std::move(asf_path));
+  return mocap::FindAsfForAmc(amc_path);
 }
 
 Result<std::string> AmcToBvh(std::string_view asf_text, const std::string& asf_name,

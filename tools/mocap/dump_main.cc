@@ -23,14 +23,13 @@ int main(int argc, char** argv) {
 
   namespace mc = sketchmo::mocap;
   if (!index_path.empty() && fps <= 0) {
-    mc::MotionIndex index;
-    mc::ImportError error;
-    if (!mc::LoadMotionIndex(index_path, &index, &error)) {
-      std::fprintf(stderr, "error: %s\n", error.ToString().c_str());
+    const sketchmo::Result<mc::MotionIndex> index = mc::LoadMotionIndex(index_path);
+    if (!index.ok()) {
+      std::fprintf(stderr, "error: %s\n", index.error.c_str());
       return 1;
     }
     // The file name gives the motion id (FORMATS.md "Files and names").
-    if (const mc::IndexEntry* e = index.Find(mc::MotionNameOf(file).id)) fps = e->fps;
+    if (const mc::IndexEntry* e = index.value->Find(mc::MotionNameOf(file).id)) fps = e->fps;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = mc::ImportMotionFile(file, fps);

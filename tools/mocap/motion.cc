@@ -89,7 +89,9 @@ MotionName MotionNameOf(const std::string& path) {
   return n;
 }
 
-bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportError* error) {
+namespace {
+
+bool FindAsf(const std::string& amc_path, std::string* asf_path, ImportError* error) {
   const PathParts parts = SplitPath(amc_path);
   int subject = 0, trial = 0;
   std::string subject_text;
@@ -140,6 +142,15 @@ bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportErr
                                : std::to_string(found.size()) + " .asf files (" + listed +
                                      "), so none is taken for it")};
   return false;
+}
+
+}  // namespace
+
+Result<std::string> FindAsfForAmc(const std::string& amc_path) {
+  std::string asf_path;
+  ImportError error;
+  if (!FindAsf(amc_path, &asf_path, &error)) return Result<std::string>::Fail(error.ToString());
+  return Result<std::string>::Ok(std::move(asf_path));
 }
 
 namespace detail {
@@ -193,7 +204,7 @@ bool Import(const std::string& path, const ImportOptions& options, RawMotion* ou
   if (!detail::CheckText(path, text, options.limits, e)) return false;
   if (parts.ext == ".amc") {
     std::string asf_path;
-    if (!FindAsfForAmc(path, &asf_path, e)) return false;
+    if (!FindAsf(path, &asf_path, e)) return false;
     std::string asf_text;
     if (!detail::ReadWholeFile(asf_path, options.limits, &asf_text, e)) return false;
     if (!detail::CheckText(asf_path, asf_text, options.limits, e)) return false;
@@ -373,9 +384,7 @@ bool LoadSketchmoIndex(const std::string& path, detail::LineCursor* lines, Motio
   return true;
 }
 
-}  // namespace
-
-bool LoadMotionIndex(const std::string& path, MotionIndex* out, ImportError* error) {
+bool ReadMotionIndex(const std::string& path, MotionIndex* out, ImportError* error) {
   std::string text;
   if (!detail::ReadWholeFile(path, ImportLimits{}, &text, error)) return false;
   if (!detail::CheckText(path, text, ImportLimits{}, error)) return false;
@@ -402,6 +411,15 @@ bool LoadMotionIndex(const std::string& path, MotionIndex* out, ImportError* err
     return false;
   }
   return LoadSketchmoIndex(path, &lines, out, error);
+}
+
+}  // namespace
+
+Result<MotionIndex> LoadMotionIndex(const std::string& path) {
+  MotionIndex index;
+  ImportError error;
+  if (!ReadMotionIndex(path, &index, &error)) return Result<MotionIndex>::Fail(error.ToString());
+  return Result<MotionIndex>::Ok(std::move(index));
 }
 
 }  // namespace sketchmo::mocap

@@ -96,8 +96,9 @@ MotionName MotionNameOf(const std::string& path);
 
 // The skeleton file an AMC uses (FORMATS.md "Files and names"): for a CMU trial name
 // <dir>/SS.asf, <dir>/SS.asf.gz, <dir>/../asf/SS.asf, <dir>/../asf/SS.asf.gz; for any other
-// name <dir>/STEM.asf(.gz), else the one ASF in <dir>. False with *error when there is none.
-bool FindAsfForAmc(const std::string& amc_path, std::string* asf_path, ImportError* error);
+// name <dir>/STEM.asf(.gz), else the one ASF in <dir>. Fails ("file:0: what") when there is
+// none.
+Result<std::string> FindAsfForAmc(const std::string& amc_path);
 
 // Reads one file by extension: .amc (needs a skeleton, FindAsfForAmc), .bvh; each also as .gz
 // read through zlib.
@@ -125,8 +126,8 @@ struct MotionIndex {
 inline constexpr std::string_view kSketchmoIndexMagic = "# sketchmo-index";
 inline constexpr int kSketchmoIndexVersion = 1;
 inline constexpr std::size_t kMaxIndexDescriptionBytes = 256;  // in a sketchmo index
-// Reads either format (plain or .gz), told apart by the first line (MOTION_INDEX.md). Returns
-// false with *error ("file:line: what") on a malformed row.
-bool LoadMotionIndex(const std::string& path, MotionIndex* out, ImportError* error);
+// Reads either format (plain or .gz), told apart by the first line (MOTION_INDEX.md). Fails
+// with ImportError::ToString() ("file:line: what") on a malformed row.
+Result<MotionIndex> LoadMotionIndex(const std::string& path);
 
 }  // namespace sketchmo::mocap
