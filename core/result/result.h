@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // The one result type of sketchmo's allocating layers (file readers and writers, the bundle
-// loader, the builder, the tools): a value, or an error message that names the file, line or
-// field at fault ("PATH:LINE: what", "PATH: meta.dims missing"). The fixed-size query path
-// does not use it; it reports small status enums instead (QueryStatus, SketchStatus, ...).
+// loader, the engine's Init, the builder, the evaluation, the kiosk's start-up, the tools): a
+// value, or an error message that names the file, line or field at fault ("PATH:LINE: what",
+// "PATH: meta.dims missing"). A function that can fail returns Result<T> or Status, not a bool
+// with a std::string* out-parameter. The fixed-size query path does not use it; it reports
+// small status enums instead (QueryStatus, SketchStatus, ...).
 #pragma once
 
 #include <optional>
