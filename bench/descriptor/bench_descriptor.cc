@@ -99,9 +99,9 @@ const sketchmo::Engine* BundleEngine() {
       return nullptr;
     }
     auto* e = new sketchmo::Engine;
-    std::string error;
-    if (!e->Init(bundle, &error)) {
-      std::fprintf(stderr, "bench_descriptor: %s\n", error.c_str());
+    const sketchmo::Status init = e->Init(bundle);
+    if (!init.ok()) {
+      std::fprintf(stderr, "bench_descriptor: %s\n", init.error.c_str());
       return nullptr;
     }
     return e;

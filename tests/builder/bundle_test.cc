@@ -19,6 +19,7 @@
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
+#include "tests/support/result_assert.h"
 #include "tools/builder/build_bundle.h"
 #include "tools/builder/titles.h"
 #include "tools/mocap/motion.h"
@@ -133,14 +134,13 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   builder::BuildOptions b = SmallBuild((dir / "b.sketchmo").string());
   b.threads = 2;
   builder::BuildReport ra, rb, rc;
-  std::string error;
-  ASSERT_TRUE(builder::BuildBundle(a, &ra, &error)) << error;
-  ASSERT_TRUE(builder::BuildBundle(b, &rb, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(a, &ra)));
+  ASSERT_TRUE(IsOk(builder::BuildBundle(b, &rb)));
   EXPECT_EQ(ra.content_hash, rb.content_hash);
   EXPECT_EQ(ra.content_hash.size(), 16u);
   builder::BuildOptions c = SmallBuild((dir / "c.sketchmo").string());
   c.dims = 40;
-  ASSERT_TRUE(builder::BuildBundle(c, &rc, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(c, &rc)));
   EXPECT_NE(ra.content_hash, rc.content_hash);
   Bundle loaded;
   ASSERT_TRUE(LoadBundle(a.out, &loaded).ok());
@@ -156,14 +156,13 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   // bundle says which threshold it used.
   const fs::path dir = TempDir();
   builder::BuildReport report;
-  std::string error;
   builder::BuildOptions all = SmallBuild((dir / "all.sketchmo").string());
   all.dims = kDimensionCount;
   builder::BuildOptions off = SmallBuild((dir / "off.sketchmo").string());
   off.max_correlation = 1;
   builder::BuildOptions on = SmallBuild((dir / "on.sketchmo").string());
   for (const auto* o : {&all, &off, &on})
-    ASSERT_TRUE(builder::BuildBundle(*o, &report, &error)) << error;
+    ASSERT_TRUE(IsOk(builder::BuildBundle(*o, &report)));
   Bundle b_all, b_off, b_on;
   ASSERT_TRUE(LoadBundle(all.out, &b_all).ok());
   ASSERT_TRUE(LoadBundle(off.out, &b_off).ok());
@@ -220,8 +219,7 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
   const fs::path dir = TempDir();
   const std::string out = (dir / "kept.sketchmo").string();
   builder::BuildReport report;
-  std::string error;
-  ASSERT_TRUE(builder::BuildBundle(SmallBuild(out), &report, &error)) << error;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(SmallBuild(out), &report)));
   const auto bytes_before = fs::file_size(out);
   for (int sig : {SIGKILL, SIGTERM}) {
     const std::string tmp = KillBuildMidway(out, sig);
@@ -241,11 +239,11 @@ TEST(BuiltBundle, AnInterruptedBuildNeverDamagesTheBundleInPlace) {
 TEST(BuiltBundle, TitlesComeFromTheCuratedTable) {
   const Bundle& b = TestBundle();
   EXPECT_EQ(b.format_version, kBundleFormatVersion);
-  std::vector<builder::CuratedTitle> rows;
-  std::string error;
-  ASSERT_TRUE(builder::ReadTitlesTable(kAssets + "/titles.tsv", &rows, &error)) << error;
+  const Result<std::vector<builder::CuratedTitle>> rows =
+      builder::ReadTitlesTable(kAssets + "/titles.tsv");
+  ASSERT_TRUE(rows.ok()) << rows.error;
   std::map<std::string, builder::CuratedTitle> by_id;
-  for (const auto& t : rows) by_id[t.motion] = t;
+  for (const auto& t : *rows.value) by_id[t.motion] = t;
   ASSERT_FALSE(b.motions.empty());
   for (const BundleMotion& m : b.motions) {
     ASSERT_TRUE(by_id.count(m.name)) << m.name;
@@ -264,9 +262,9 @@ TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
   ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "DROP TABLE titles; PRAGMA user_version=1", nullptr, nullptr, nullptr),
             SQLITE_OK);
-  std::string error;
-  const std::string hash = ComputeBundleContentHash(db, &error);
-  ASSERT_FALSE(hash.empty()) << error;
+  const Result<std::string> hashed = ComputeBundleContentHash(db);
+  ASSERT_TRUE(hashed.ok()) << hashed.error;
+  const std::string& hash = *hashed.value;
   // Dropping the table changes the hash: the stored one covered the titles.
   EXPECT_NE(hash, *TestBundle().Meta("content_hash"));
   ASSERT_EQ(sqlite3_exec(db, ("UPDATE meta SET value='" + hash + "' WHERE key='content_hash'").c_str(),
@@ -387,10 +385,7 @@ TEST(CmuLayout, BuildsFromTheFoldersAsTheyUnpackWithTheIndex) {
 
 class RealEngine : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string error;
-    ASSERT_TRUE(engine_.Init(&TestBundle(), &error)) << error;
-  }
+  void SetUp() override { ASSERT_TRUE(IsOk(engine_.Init(&TestBundle()))); }
   int MotionIndex(const std::string& name) const {
     for (std::size_t i = 0; i < TestBundle().motions.size(); ++i)
       if (TestBundle().motions[i].name == name) return static_cast<int>(i);
@@ -406,8 +401,7 @@ class RealEngine : public ::testing::Test {
 TEST_F(RealEngine, ScanAndKdTreeEqualBruteForceExactly) {
   const Bundle& b = TestBundle();
   Engine with_tree;
-  std::string error;
-  ASSERT_TRUE(with_tree.Init(&b, &error, {.tree = true})) << error;
+  ASSERT_TRUE(IsOk(with_tree.Init(&b, {.tree = true})));
   ASSERT_TRUE(with_tree.index().has_tree());
   ASSERT_FALSE(engine_.index().has_tree());
   std::mt19937 rng(4);

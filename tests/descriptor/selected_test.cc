@@ -290,8 +290,8 @@ TEST(SelectedDescriptor, DefaultBundleSelectionMatches) {
 // labelling, the bundle's dims picked from it, then the engine's rotation (SetQueryFeatures).
 void ExpectQueryFeaturesUnchanged(const Bundle& bundle, unsigned seed) {
   Engine engine;
-  std::string error;
-  ASSERT_TRUE(engine.Init(&bundle, &error)) << error;
+  const Status init = engine.Init(&bundle);
+  ASSERT_TRUE(init.ok()) << init.error;
   const DescriptorQuantiser q = Quantiser(bundle.params);
   std::mt19937 rng(seed);
   std::vector<float> selected(static_cast<std::size_t>(bundle.dims));

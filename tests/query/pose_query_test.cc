@@ -11,6 +11,7 @@
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
+#include "tests/support/result_assert.h"
 #include "tools/query/pose_query.h"
 #include "tools/query/query_json.h"
 
@@ -28,8 +29,7 @@ struct Fixture {
   Fixture() {
     const Status r = LoadBundle(SKETCHMO_TEST_BUNDLE, &bundle);
     EXPECT_TRUE(r.ok()) << r.error;
-    std::string error;
-    EXPECT_TRUE(engine.Init(&bundle, &error)) << error;
+    EXPECT_TRUE(IsOk(engine.Init(&bundle)));
   }
 };
 
@@ -41,9 +41,7 @@ Fixture& Shared() {
 query::Options WithRoot(const std::string& root, bool allow_outside = false) {
   query::Options o;
   auto reader = std::make_shared<query::PoseReader>(query::PoseFiles{root, allow_outside});
-  o.read_pose = [reader](const json& pose, Posture2D* out, std::string* error) {
-    return reader->Read(pose, out, error);
-  };
+  o.read_pose = [reader](const json& pose) { return reader->Read(pose); };
   return o;
 }
 
