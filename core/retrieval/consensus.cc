@@ -67,8 +67,8 @@ int ConsensusOrder(std::span<const ConsensusItem> items, int k, bool distinct_mo
   int written = 0;
   auto taken = [&](int i) {
     const std::span<const int> so_far(order.data(), static_cast<std::size_t>(written));
-    return Holds(so_far, i) ||
-           (distinct_motions && MotionTaken(items, so_far, items[static_cast<std::size_t>(i)].motion));
+    const int motion = items[static_cast<std::size_t>(i)].motion;
+    return Holds(so_far, i) || (distinct_motions && MotionTaken(items, so_far, motion));
   };
 
   // The plausible items: a prefix, since the items are sorted by fit.
@@ -95,10 +95,10 @@ int ConsensusOrder(std::span<const ConsensusItem> items, int k, bool distinct_mo
       // A motion's items share the weight of its best one, so that a motion that repeats a
       // posture (a walk's cycles) does not outvote a motion that holds it once.
       for (int j = 0; j < m; ++j) {
+        const int motion = items[static_cast<std::size_t>(j)].motion;
         double sum = 0, top = 0;
         for (int i = 0; i < m; ++i) {
-          if (items[static_cast<std::size_t>(i)].motion != items[static_cast<std::size_t>(j)].motion)
-            continue;
+          if (items[static_cast<std::size_t>(i)].motion != motion) continue;
           sum += raw[i];
           top = std::max(top, raw[i]);
         }

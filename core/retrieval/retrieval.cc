@@ -334,8 +334,8 @@ int Engine::ConsensusReranked(const SketchQuery& query, const QueryOptions& opti
   // 2. Every pooled entry that could matter, by the fine measure: the plausible ones (the
   // consensus weighs them all, consensus.h) and those among the best 2k by fit (the list is
   // filled in fit order after the consensus has chosen up to k).
-  BestSink<2 * kMaxTopK> ranked(2 * k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
-                                point_motion_.data());
+  const SinkKey key = options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint;
+  BestSink<2 * kMaxTopK> ranked(2 * k, key, point_motion_.data());
   std::array<Entry, kMaxPool> scored;
   int n = 0;
   float best = kInf;

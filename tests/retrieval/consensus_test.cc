@@ -48,7 +48,8 @@ double Height(const Pose3D& p) {
 double ReferenceDistanceSq(const Pose3D& a, const Pose3D& b) {
   auto centred = [](const Pose3D& p) {
     Point3 m{0, 0, 0};
-    for (const auto& q : p) m = {m.x + q.x / kJointCount, m.y + q.y / kJointCount, m.z + q.z / kJointCount};
+    for (const auto& q : p)
+      m = {m.x + q.x / kJointCount, m.y + q.y / kJointCount, m.z + q.z / kJointCount};
     Pose3D out = p;
     for (auto& q : out) q = {q.x - m.x, q.y - m.y, q.z - m.z};
     return out;
@@ -202,7 +203,8 @@ TEST(ConsensusOrder, EqualsThePlainReference) {
                                        std::min(sigma, params.sigma_per_fit * fine[0]),
                                        params.min_weight, params.one_vote_per_motion)
                       : ReferenceOrder(fine, motion, dist, k, distinct, 1e-9, 0.5, false);
-        EXPECT_EQ(order, want) << "trial " << trial << " sigma " << sigma << " distinct " << distinct;
+        EXPECT_EQ(order, want) << "trial " << trial << " sigma " << sigma
+                               << " distinct " << distinct;
       }
     }
   }
@@ -264,7 +266,10 @@ TEST(ConsensusOrder, KeepsOneItemPerMotionAndStopsAtTheItems) {
   std::vector<PoseShape> shapes;
   for (int i = 0; i < 4; ++i) shapes.push_back(Shape(testing::RandomPose(rng)));
   const std::vector<ConsensusItem> items = {
-      {0.05f, 7, &shapes[0]}, {0.051f, 7, &shapes[1]}, {0.052f, 3, &shapes[2]}, {0.2f, 7, &shapes[3]}};
+      {0.05f, 7, &shapes[0]},
+      {0.051f, 7, &shapes[1]},
+      {0.052f, 3, &shapes[2]},
+      {0.2f, 7, &shapes[3]}};
   std::array<int, 8> order{};
   const int n = ConsensusOrder(items, 8, true, ConsensusParams{}, order);
   ASSERT_EQ(n, 2);
