@@ -309,31 +309,11 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
   SearchLabellings(index_, query, MethodOf(options), pool);
-  if (options.consensus.sigma > 0) return ConsensusReranked(query, options, k, pool, out);
-  // 2. Each pooled entry by the fine measure, nearest first so that the k-th best is soon
-  // small and FitView's bound skips most of the rest.
-  BestSink<kMaxTopK> ranked(k, options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint,
-                            point_motion_.data());
-  for (int i = 0; i < pool.count(); ++i) {
-    BestSink<kMaxPool>::Entry e = pool.entry(i);
-    const float worst = ranked.WorstDistSq();
-    const float beat = worst == kInf ? kInf : std::sqrt(worst);
-    if (!FitView(query.joints, shapes_[e.point / kViewCount],
-                 ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
-      continue;
-    e.d2 = e.fit.error * e.fit.error;
-    ranked.Offer({e.d2, e.point, e.motion, e.labelling, 0, e.descriptor_d2, e.fit});
-  }
-  for (int i = 0; i < ranked.count(); ++i) WriteCandidate(*bundle_, ranked.entry(i), true, &out[i]);
-  return ranked.count();
-}
-
-int Engine::ConsensusReranked(const SketchQuery& query, const QueryOptions& options, int k,
-                              const BestSink<kMaxPool>& pool, std::span<Candidate> out) const {
-  using Entry = BestSink<kMaxPool>::Entry;
-  // 2. Every pooled entry that could matter, by the fine measure: the plausible ones (the
+  // 2. Every pooled entry that could matter, by the fine measure, nearest first so that the
+  // bounds are soon small and FitView skips most of the rest: the plausible ones (the
   // consensus weighs them all, consensus.h) and those among the best 2k by fit (the list is
-  // filled in fit order after the consensus has chosen up to k).
+  // filled in fit order after the consensus has chosen up to k; with sigma 0 it is all fill).
+  using Entry = BestSink<kMaxPool>::Entry;
   const SinkKey key = options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint;
   BestSink<2 * kMaxTopK> ranked(2 * k, key, point_motion_.data());
   std::array<Entry, kMaxPool> scored;
@@ -341,10 +321,10 @@ int Engine::ConsensusReranked(const SketchQuery& query, const QueryOptions& opti
   float best = kInf;
   for (int i = 0; i < pool.count(); ++i) {
     Entry e = pool.entry(i);
-    const float worst = ranked.WorstDistSq();
-    float beat = worst == kInf ? kInf : std::sqrt(worst);
-    if (best != kInf) beat = std::max(beat, ConsensusFitBound(best, options.consensus));
-    else beat = kInf;
+    const float worst = ranked.WorstDistSq();  // finite only once some entry is scored
+    const float beat = worst == kInf ? kInf
+                                     : std::max(std::sqrt(worst),
+                                                ConsensusFitBound(best, options.consensus));
     if (!FitView(query.joints, shapes_[e.point / kViewCount],
                  ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
       continue;
@@ -353,6 +333,7 @@ int Engine::ConsensusReranked(const SketchQuery& query, const QueryOptions& opti
     scored[static_cast<std::size_t>(n++)] = e;
     best = std::min(best, e.fit.error);
   }
+  // 3. The order: the consensus first, then fit (RETRIEVAL.md, stage 3).
   std::sort(scored.begin(), scored.begin() + n, BestSink<kMaxPool>::Better);
   std::array<ConsensusItem, kMaxPool> items;
   for (int i = 0; i < n; ++i) {

@@ -27,10 +27,6 @@
 #include "core/retrieval/view_fit.h"
 
 namespace sketchmo {
-namespace detail {
-template <int N>
-class BestSink;
-}  // namespace detail
 
 inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped or not
 inline constexpr int kMaxTopK = 64;
@@ -218,9 +214,6 @@ class Engine {
   // The re-ranking stage of QueryPosture.
   int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,
                     std::span<Candidate> out) const;
-  // Its second step with the consensus on (consensus.h): fit the pool, then choose.
-  int ConsensusReranked(const SketchQuery& query, const QueryOptions& options, int k,
-                        const detail::BestSink<kMaxPool>& pool, std::span<Candidate> out) const;
 
   // Squared distance from a query's best labelling to one index point.
   float BestDistSq(const SketchQuery& q, std::uint32_t point, int* labelling) const;

@@ -50,6 +50,14 @@ TtfText& Font() {
   return text;
 }
 
+// A 1920x1080 frame to render a screen into (not copyable: the canvas points at the pixels).
+struct FullHdFrame {
+  FullHdFrame() = default;
+  FullHdFrame(const FullHdFrame&) = delete;
+  std::vector<std::uint8_t> pixels = std::vector<std::uint8_t>(1920u * 1080u * 4u);
+  raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+};
+
 KioskOptions Options(const std::string& session) {
   KioskOptions o;
   o.bundle = KIOSK_TEST_BUNDLE;
@@ -185,6 +193,12 @@ int Overflows(const TextList& list) {
   return n;
 }
 
+// Loads the session's bundle into `core`, then replays the session.
+void LoadAndReplay(const KioskOptions& o, KioskCore* core) {
+  ASSERT_TRUE(IsOk(core->Load(o)));
+  ASSERT_TRUE(IsOk(ReplaySession(o, core)));
+}
+
 // Loads the default bundle into `core` with every motion titled `title` / `subtitle`, then
 // replays case k's session and checks it ends on the case's screen.
 void LoadRetitledAndReplay(const Case& k, const std::string& title, const std::string& subtitle,
@@ -235,17 +249,13 @@ TEST(KioskLayout, TitlesAtTheBundleLimitsAreShrunkWrappedOrCutButStayInside) {
 // The check can fail: the same long titles laid out without the font's metrics (one line at
 // the wanted size, as before the fitting) leave their boxes, and fitted they do not.
 TEST(KioskLayout, WithoutFittingLongTitlesWouldLeaveTheirTiles) {
-  KioskOptions o = Options("eraser_undo.evemu");
   KioskCore core;
-  ASSERT_TRUE(IsOk(core.Load(o)));
-  for (BundleMotion& m : core.bundle.motions) {
-    m.title = "Wide Wonderful Windmills, Whirling With Waves";
-    m.subtitle = "spinning arms and legs, round and round, faster and faster";
-  }
-  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
-  ASSERT_EQ(core.flow->screen(), Screen::kCandidates);
-  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
-  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  LoadRetitledAndReplay({"eraser_undo.evemu", Screen::kCandidates, true},
+                        "Wide Wonderful Windmills, Whirling With Waves",
+                        "spinning arms and legs, round and round, faster and faster", &core);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  FullHdFrame frame;
+  const raster::Canvas& canvas = frame.canvas;
   TextList list;
   ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
   EXPECT_GE(Overflows(list), 8) << "titles and subtitles of 4 tiles";
@@ -288,13 +298,12 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
 // Results of three drawn postures: a motion that holds only some of them in order is marked
 // on its tile ("2 of 3 postures"), a full match is not.
 TEST(KioskResults, PartialMatchesAreMarkedAndFullOnesAreNot) {
-  KioskOptions o = Options("sequence_of_three.evemu");
   KioskCore core;
-  ASSERT_TRUE(IsOk(core.Load(o)));
-  ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
+  LoadAndReplay(Options("sequence_of_three.evemu"), &core);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
   ASSERT_EQ(core.flow->screen(), Screen::kResults);
-  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
-  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  FullHdFrame frame;
+  const raster::Canvas& canvas = frame.canvas;
   TextList list;
   ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
   const auto results = core.flow->results();
@@ -325,12 +334,11 @@ TEST(KioskResults, PartialMatchesAreMarkedAndFullOnesAreNot) {
 TEST(KioskTiles, TheSketchAndEveryFigureShareOneScale) {
   for (const char* session : {"eraser_undo.evemu", "sequence_of_three.evemu"}) {
     SCOPED_TRACE(session);
-    KioskOptions o = Options(session);
     KioskCore core;
-    ASSERT_TRUE(IsOk(core.Load(o)));
-    ASSERT_TRUE(IsOk(ReplaySession(o, &core)));
-    std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
-    const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+    LoadAndReplay(Options(session), &core);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    FullHdFrame frame;
+    const raster::Canvas& canvas = frame.canvas;
     TextList list;
     ASSERT_TRUE(RenderScreen(*core.flow, canvas, &list, nullptr).ok());
     const int sketch = HeadDiameter(canvas, SketchTileRect());
@@ -447,8 +455,8 @@ struct TextStats {
   int lines = 0;
 };
 TextStats Stats(const Flow& flow, const ScreenLook& look) {
-  std::vector<std::uint8_t> pixels(1920u * 1080u * 4u);
-  const raster::Canvas canvas{pixels.data(), 1920, 1080, 1920 * 4};
+  FullHdFrame frame;
+  const raster::Canvas& canvas = frame.canvas;
   TextList list;
   EXPECT_TRUE(RenderScreen(flow, canvas, &list, &Font(), &look).ok());
   TextStats st;
