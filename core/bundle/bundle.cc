@@ -295,6 +295,12 @@ const std::string* Bundle::Meta(const std::string& key) const {
 
 namespace {
 
+// Dimensions a bundle of format `version` may select: [0, this).
+int MaxSelectableDim(int version) {
+  return version >= schema::kFirstFormatWithJointCoordinates ? kFeatureDimensionCount
+                                                             : kDimensionCount;
+}
+
 // The stages of LoadBundle, in order. Each reads one part of the file into `b` and returns ""
 // or what is wrong ("meta.dims missing"); LoadBundle prefixes the path.
 std::string CheckFormatVersion(sqlite3* db, int* format_version) {
@@ -341,8 +347,9 @@ std::string ReadMeta(sqlite3* db, Bundle* b, ContentHash* hash) {
       !meta_int(key::kDirectionSectors, &b->params.direction_sectors))
     return "meta: descriptor parameters missing or not numbers";
   if (!b->params.Validate()) return "meta: descriptor parameters out of range";
-  if (!meta_int(key::kDims, &b->dims) || b->dims < 1 || b->dims > kDimensionCount)
-    return "meta.dims missing or out of range 1..783";
+  const int max_dims = MaxSelectableDim(b->format_version);
+  if (!meta_int(key::kDims, &b->dims) || b->dims < 1 || b->dims > max_dims)
+    return "meta.dims missing or out of range 1.." + std::to_string(max_dims);
   b->selection = meta[key::kSelection];
   const std::string& fps = meta[key::kPlaybackFps];
   char* end = nullptr;
@@ -365,7 +372,7 @@ std::string ReadSelectedDims(sqlite3* db, Bundle* b, ContentHash* hash) {
     const std::string name = st.Text(col::kName);
     if (rank != static_cast<int>(b->selected_dims.size()))
       return "selected_dims: ranks are not 0.." + std::to_string(b->dims - 1);
-    if (dim < 0 || dim >= kDimensionCount || DimensionName(dim) != name)
+    if (dim < 0 || dim >= MaxSelectableDim(b->format_version) || DimensionName(dim) != name)
       return "selected_dims rank " + std::to_string(rank) + ": dimension " + std::to_string(dim) +
              " named '" + name + "' does not match this sketchmo's descriptor";
     b->selected_dims.push_back(dim);

@@ -23,8 +23,9 @@ namespace sketchmo {
 
 // The version written; the reader also reads every version from kOldestBundleFormatVersion
 // (FORMAT.md, "Versioning": version 1 has no titles, which then come from the descriptions;
-// versions 1 and 2 have no stored search index, which the engine then builds).
-inline constexpr int kBundleFormatVersion = 3;
+// versions 1 and 2 have no stored search index, which the engine then builds; versions 1 to 3
+// select 2GPD dimensions only).
+inline constexpr int kBundleFormatVersion = 4;
 inline constexpr int kOldestBundleFormatVersion = 1;
 // Floats per stored pose (playback frames and key postures): 12 joints x (x, y, z).
 inline constexpr int kPoseFloats = kJointCount * 3;

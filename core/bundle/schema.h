@@ -99,6 +99,9 @@ inline constexpr const char* kInsert =
 enum Column { kPart = 0, kName, kData };
 }  // namespace search_index
 inline constexpr int kFirstFormatWithSearchIndex = 3;
+// From version 4, selected_dims may name the joint coordinates (dims 783 to 804,
+// core/descriptor/DESCRIPTOR.md "Joint coordinates"); before, only the 2GPD's 783.
+inline constexpr int kFirstFormatWithJointCoordinates = 4;
 
 // Meta keys (FORMAT.md, "meta").
 namespace key {

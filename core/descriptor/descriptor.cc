@@ -181,6 +181,12 @@ bool PreparePostureBase(const Posture2D& p, PostureBase* out) {
   return true;
 }
 
+// (v / H + 1) / 2 of joint j's coordinate `axis` (0 x, 1 y) relative to the pelvis, clamped.
+float JointCoordinateValue(const PostureBase& b, int j, int axis) {
+  const double v = axis == 0 ? b.px[j] - b.px[kPelvis] : b.py[j] - b.py[kPelvis];
+  return static_cast<float>(std::clamp((v * b.inv_h + 1) / 2, 0.0, 1.0));
+}
+
 double PairDistance(const PostureBase& b, int i) { return std::min(b.len[i] * b.inv_h, 1.0); }
 
 Point2 PairDirection(const PostureBase& b, int i) {
@@ -422,14 +428,15 @@ DescriptorStatus ComputeDescriptor(const Posture2D& posture, const DescriptorPar
 
 bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out) {
   using Plan = SelectedDescriptorPlan;
-  if (dims.size() > static_cast<std::size_t>(kDimensionCount)) return false;
+  if (dims.size() > static_cast<std::size_t>(kFeatureDimensionCount)) return false;
   for (int d : dims)
-    if (d < 0 || d >= kDimensionCount) return false;
+    if (d < 0 || d >= kFeatureDimensionCount) return false;
   auto family = [](int d) {
-    return d < kDirectionOffset   ? Plan::kDistance
-           : d < kJointLineOffset ? Plan::kDirection
-           : d < kAngleOffset     ? Plan::kJointLine
-                                  : Plan::kAngle;
+    return d < kDirectionOffset        ? Plan::kDistance
+           : d < kJointLineOffset      ? Plan::kDirection
+           : d < kAngleOffset          ? Plan::kJointLine
+           : d < kJointCoordinateOffset ? Plan::kAngle
+                                       : Plan::kJointCoordinate;
   };
   auto entry = [](std::size_t i, int a, int b) {
     return Plan::Entry{static_cast<std::uint16_t>(i), static_cast<std::uint8_t>(a),
@@ -462,11 +469,15 @@ bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out)
           plan.entries_[n++] = entry(i, e.line, e.joint);
           break;
         }
-        default: {
+        case Plan::kAngle: {
           const LinePair lp = kLinePairs[d - kAngleOffset];
           plan.entries_[n++] = entry(i, lp.first, lp.second);
           angle_line[lp.first] = angle_line[lp.second] = true;
+          break;
         }
+        default:  // joint, axis
+          plan.entries_[n++] = entry(i, 1 + (d - kJointCoordinateOffset) / 2,
+                                     (d - kJointCoordinateOffset) % 2);
       }
     }
     plan.end_[f] = static_cast<std::uint16_t>(n);
@@ -487,6 +498,8 @@ DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuant
   if (!PreparePostureBase(posture, &b)) return DescriptorStatus::kNonFiniteInput;
   const Bins distance_bins(q.params_.distance_bins, q.inv_distance_bins_);
   const Plan::Entry* e = plan.entries_.data();
+  for (int k = plan.end_[Plan::kAngle]; k < plan.end_[Plan::kJointCoordinate]; ++k)
+    out[e[k].out] = JointCoordinateValue(b, e[k].a, e[k].b);
   int i = 0;
   for (; i < plan.end_[Plan::kDistance]; ++i)
     out[e[i].out] = distance_bins.UpperEdge(PairDistance(b, e[i].a));
@@ -506,7 +519,7 @@ DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuant
   for (int k = 0; k < pairs; ++k)
     SectorCentre(ux[k], uy[k], position[k], sectors, &centre[0][k], &centre[1][k]);
   for (; i < plan.end_[Plan::kDirection]; ++i) out[e[i].out] = centre[e[i].b][e[i].a];
-  if (i == plan.count_) return DescriptorStatus::kOk;  // no line wanted
+  if (i == plan.end_[Plan::kAngle]) return DescriptorStatus::kOk;  // no line wanted
 
   LineBase lines;
   PrepareLines(b, &lines);
@@ -556,10 +569,23 @@ DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuant
   return DescriptorStatus::kOk;
 }
 
+DescriptorStatus JointCoordinate(const Posture2D& posture, int dim, float* out) {
+  PostureBase b;
+  if (!IsJointCoordinateDim(dim)) return DescriptorStatus::kBadParams;
+  if (!PreparePostureBase(posture, &b)) return DescriptorStatus::kNonFiniteInput;
+  *out = JointCoordinateValue(b, 1 + (dim - kJointCoordinateOffset) / 2,
+                              (dim - kJointCoordinateOffset) % 2);
+  return DescriptorStatus::kOk;
+}
+
 std::string DimensionName(int dim) {
   auto joint = [](int j) { return std::string(kJointNames[j]); };
   auto line = [&](int l) { return joint(kLines[l].from) + "->" + joint(kLines[l].to); };
-  if (dim < 0 || dim >= kDimensionCount) return "invalid(" + std::to_string(dim) + ")";
+  if (dim < 0 || dim >= kFeatureDimensionCount) return "invalid(" + std::to_string(dim) + ")";
+  if (IsJointCoordinateDim(dim)) {
+    const int k = dim - kJointCoordinateOffset;
+    return std::string(k % 2 ? "joint_y(" : "joint_x(") + joint(1 + k / 2) + ")";
+  }
   if (dim < kDirectionOffset) {
     const JointPair q = kPairs[dim - kDistanceOffset];
     return "jj_dist(" + joint(q.from) + "," + joint(q.to) + ")";

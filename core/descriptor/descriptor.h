@@ -33,6 +33,17 @@ inline constexpr int kFeatureCount =
 inline constexpr int kDimensionCount =
     kJointPairCount * 3 + kJointLineCount + kLinePairCount;  // 783
 
+// Beyond the 2GPD, a bundle may select the joint coordinates (DESCRIPTOR.md "Joint
+// coordinates"): each joint but the pelvis, x then y, pelvis-relative over H, as
+// (v / H + 1) / 2 clamped to [0, 1]. They let the index's pool follow the joints that the
+// re-ranking stage fits (core/retrieval/RETRIEVAL.md, stage 1).
+inline constexpr int kJointCoordinateOffset = kDimensionCount;              // 783
+inline constexpr int kJointCoordinateDims = 2 * (kJointCount - 1);         // 22
+inline constexpr int kFeatureDimensionCount = kDimensionCount + kJointCoordinateDims;  // 805
+inline constexpr bool IsJointCoordinateDim(int dim) {
+  return dim >= kJointCoordinateOffset && dim < kFeatureDimensionCount;
+}
+
 inline constexpr int kDistanceOffset = 0;
 inline constexpr int kDirectionOffset = kDistanceOffset + kJointPairCount;
 inline constexpr int kJointLineOffset = kDirectionOffset + 2 * kJointPairCount;
@@ -144,8 +155,8 @@ class SelectedDescriptorPlan {
     std::uint16_t out;
     std::uint8_t a, b;
   };
-  enum Family { kDistance, kDirection, kJointLine, kAngle, kFamilyCount };
-  std::array<Entry, kDimensionCount> entries_{};  // grouped by family, in that order
+  enum Family { kDistance, kDirection, kJointLine, kAngle, kJointCoordinate, kFamilyCount };
+  std::array<Entry, kFeatureDimensionCount> entries_{};  // grouped by family, in that order
   std::array<std::uint16_t, kFamilyCount> end_{};  // family f: [end_[f - 1], end_[f])
   // The pairs whose direction is wanted, each once (both components share its sector).
   std::array<std::uint8_t, kJointPairCount> direction_pairs_{};
@@ -155,19 +166,28 @@ class SelectedDescriptorPlan {
   int count_ = 0;
 };
 
-// Plans the dimensions `dims` (each in [0, 783), any order, repeats allowed), output i being
-// dimension dims[i]. False, `out` untouched, when a dimension is out of range or there are
-// more than kDimensionCount.
+// Plans the dimensions `dims` (each in [0, kFeatureDimensionCount): the 2GPD's 783, then the
+// joint coordinates; any order, repeats allowed), output i being dimension dims[i]. False,
+// `out` untouched, when a dimension is out of range or there are more than
+// kFeatureDimensionCount.
 bool PrepareSelectedPlan(std::span<const int> dims, SelectedDescriptorPlan* out);
 
-// out[i] = ComputeDescriptor(posture, quantiser)[dims[i]] for the plan's dims, bitwise, with
-// the same status (kNonFiniteInput for any non-finite joint, `out` untouched), computing only
-// what those dimensions need. Allocates nothing.
+// out[i] = ComputeDescriptor(posture, quantiser)[dims[i]] for the plan's 2GPD dims, bitwise,
+// and JointCoordinate(posture, dims[i]) for its joint coordinates, with the same status
+// (kNonFiniteInput for any non-finite joint, `out` untouched), computing only what those
+// dimensions need. Allocates nothing.
 DescriptorStatus ComputeSelected(const Posture2D& posture, const DescriptorQuantiser& quantiser,
                                  const SelectedDescriptorPlan& plan, float* out);
 
-// Readable name of dimension `dim` in [0, 783), e.g. "jj_dist(LHand,RFoot)",
-// "jj_dir_y(Neck,Head)", "jl_dist(Head;LFoot->Pelvis)", "ll_angle(Pelvis->Spine,Head->LHand)".
+// Joint-coordinate dimension `dim` (IsJointCoordinateDim) of a posture: (v / H + 1) / 2 as a
+// float, clamped to [0, 1], v the joint's x or y minus the pelvis's and H the 2GPD's body
+// height (0.5 when H = 0). The joint is 1 + (dim - 783) / 2, x for even dim - 783. For tests
+// and tools; ComputeSelected computes the same values. kNonFiniteInput as ComputeDescriptor.
+DescriptorStatus JointCoordinate(const Posture2D& posture, int dim, float* out);
+
+// Readable name of dimension `dim` in [0, kFeatureDimensionCount), e.g. "jj_dist(LHand,RFoot)",
+// "jj_dir_y(Neck,Head)", "jl_dist(Head;LFoot->Pelvis)", "ll_angle(Pelvis->Spine,Head->LHand)",
+// "joint_x(LHand)".
 std::string DimensionName(int dim);
 
 // Index tables of the dimension order, for tests and tools.

@@ -114,7 +114,7 @@ template <int kDim>
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<EarlyExitL2, Dataset, kDim, std::uint32_t>;
 
 // Supported compile-time sizes; a bundle's dims is padded up to the first that fits.
-constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, 783};
+constexpr int kSizes[] = {16, 32, 64, 81, 96, 128, 256, PostureIndex::kMaxDims};
 
 
 // ---- The quantised scan (INDEX.md) ----
@@ -165,7 +165,7 @@ std::size_t CodeAt(int d, std::size_t p) {
   return static_cast<std::size_t>(e / 2) * kPairBytes + 2 * p + e % 2;
 }
 constexpr int kMaxCode = 127;  // 7 bits: 2c fits a byte
-// Float distances of at most 783 terms err by a relative 783 * 2^-23 < 1e-4 (each difference,
+// Float distances of at most 805 terms err by a relative 805 * 2^-23 < 1e-4 (each difference,
 // square and partial sum rounds once); 1e-3 is ten times that.
 constexpr double kBoundMargin = 1e-3;
 constexpr std::uint32_t kNoPruning = 65536;  // above every (saturated) 16-bit L
@@ -521,7 +521,7 @@ struct PostureIndex::Tree {
   std::variant<std::unique_ptr<KdTree<16>>, std::unique_ptr<KdTree<32>>,
                std::unique_ptr<KdTree<64>>, std::unique_ptr<KdTree<81>>,
                std::unique_ptr<KdTree<96>>, std::unique_ptr<KdTree<128>>,
-               std::unique_ptr<KdTree<256>>, std::unique_ptr<KdTree<783>>>
+               std::unique_ptr<KdTree<256>>, std::unique_ptr<KdTree<PostureIndex::kMaxDims>>>
       tree;
   int padded = 0;
 };

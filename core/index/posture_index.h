@@ -112,7 +112,7 @@ class PostureIndex {
   bool has_tree() const { return tree_ != nullptr; }
   // Which scan kernel this index runs ("avx2", "sse2" or "portable"), for benchmarks.
   const char* scan_kernel() const;
-  static constexpr int kMaxDims = 783;
+  static constexpr int kMaxDims = 805;  // the 2GPD and the joint coordinates (descriptor.h)
 
   // The scan's code blocks: kBlockPoints points, their first kCodeDims + kExtraCodeDims
   // coordinates as 7-bit cell numbers, two dimensions of one point side by side, in three

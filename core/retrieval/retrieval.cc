@@ -105,12 +105,20 @@ Status Engine::BuildSearch(const IndexBuildOptions& index_options) {
   constexpr std::size_t kAxisSamples = 4096;
   const std::size_t stride = (n + kAxisSamples - 1) / kAxisSamples;
   const Eigen::Index samples = static_cast<Eigen::Index>((n + stride - 1) / stride);
+  // The distance weighs joint coordinates by kJointCoordinateWeight: the axes are those of
+  // the weighted points, and each axis row is multiplied by the weights, so that Rotate maps
+  // a feature row f to axes . (w * (f - mean)).
+  std::vector<double> weight(static_cast<std::size_t>(dims), 1.0);
+  for (int i = 0; i < dims; ++i)
+    if (IsJointCoordinateDim(bundle_->selected_dims[static_cast<std::size_t>(i)]))
+      weight[static_cast<std::size_t>(i)] = kJointCoordinateWeight;
   Eigen::MatrixXd x(samples, dims);
   for (Eigen::Index r = 0; r < samples; ++r)
     for (int i = 0; i < dims; ++i)
       x(r, i) = bundle_->features[static_cast<std::size_t>(r) * stride * dims + i];
   const Eigen::RowVectorXd mean = x.colwise().mean();
   x.rowwise() -= mean;
+  for (int i = 0; i < dims; ++i) x.col(i) *= weight[static_cast<std::size_t>(i)];
   const Eigen::MatrixXd cov = x.transpose() * x;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
   mean_.resize(dims);
@@ -120,12 +128,13 @@ Status Engine::BuildSearch(const IndexBuildOptions& index_options) {
     mean_[i] = static_cast<float>(mean[i]);
     const int col = dims - 1 - i;  // eigenvalues ascend
     for (int j = 0; j < dims; ++j)
-      basis_[static_cast<std::size_t>(i) * padded + j] = static_cast<float>(eig.eigenvectors()(j, col));
+      basis_[static_cast<std::size_t>(i) * padded + j] = static_cast<float>(
+          eig.eigenvectors()(j, col) * weight[static_cast<std::size_t>(j)]);
   }
   // Appended row by row rather than zero-filled first: each fresh page is then touched once.
   std::vector<float> rotated;
   rotated.reserve(n * dims);
-  std::array<float, kDimensionCount> row;
+  std::array<float, kFeatureDimensionCount> row;
   for (std::size_t p = 0; p < n; ++p) {
     Rotate(&bundle_->features[p * dims], row.data());
     rotated.insert(rotated.end(), row.begin(), row.begin() + dims);
@@ -156,7 +165,7 @@ Status Engine::AdoptSearch(const StoredSearch& stored) {
   // catches an index made by a build of sketchmo that rounds differently.
   const std::size_t n = bundle_->point_count();
   constexpr std::size_t kSampledPoints = 64;
-  std::array<float, kDimensionCount> row;
+  std::array<float, kFeatureDimensionCount> row;
   for (std::size_t p = 0; p < n; p += std::max<std::size_t>(1, n / kSampledPoints)) {
     Rotate(&bundle_->features[p * dims], row.data());
     if (std::memcmp(row.data(), index_.Point(static_cast<std::uint32_t>(p)),
@@ -193,7 +202,7 @@ QueryScratch Engine::MakeScratch() const {
 
 QueryStatus Engine::PrepareQuery(const Posture2D& sketch, SketchQuery* out) const {
   const std::array<Posture2D, 4> labellings = LeftRightLabellings(sketch);
-  std::array<float, kDimensionCount> selected;
+  std::array<float, kFeatureDimensionCount> selected;
   for (int l = 0; l < kLabellingCount; ++l) {
     // Only the bundle's dims, bitwise as the full descriptor has them.
     if (ComputeSelected(labellings[l], quantiser_, selected_, selected.data()) !=
@@ -223,7 +232,7 @@ void Engine::Rotate(const float* in, float* out) const {
   // Eight partial sums in a fixed order: the compiler can vectorise them, and the result does
   // not depend on where the call comes from.
   constexpr int kLanes = 8;
-  alignas(32) float centred[kDimensionCount + kLanes];
+  alignas(32) float centred[kFeatureDimensionCount + kLanes];
   const int padded = (dims + kLanes - 1) / kLanes * kLanes;
   for (int j = 0; j < dims; ++j) centred[j] = in[j] - mean_[j];
   for (int j = dims; j < padded; ++j) centred[j] = 0;  // meets the basis rows' zero padding

@@ -32,11 +32,16 @@ inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
 inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-score
+// How much a joint-coordinate dimension (descriptor.h) counts in the index's distance. Their
+// differences are a few times smaller than the 2GPD's, so unweighted they would hardly steer
+// the pool; 8 was chosen on sketchmo-eval seeds 7 and 11 (RETRIEVAL.md, "Stage 1"). It is
+// folded into the principal axes, so a stored index carries the weight it was built with.
+inline constexpr float kJointCoordinateWeight = 8.0f;
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
 struct SketchQuery {
-  std::array<std::array<float, kDimensionCount>, kLabellingCount> features;
+  std::array<std::array<float, kFeatureDimensionCount>, kLabellingCount> features;
   // The labelled 2D joints, for the re-ranking stage. PrepareQuery fills them;
   // SetQueryFeatures (features made elsewhere) clears has_joints, and such queries are ranked
   // by descriptor distance whatever the options say.

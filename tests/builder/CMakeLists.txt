@@ -16,6 +16,15 @@ add_test(NAME builder_make_test_bundle
                  --index ${_assets}/index.csv --out ${SKETCHMO_TEST_BUNDLE} -q)
 set_tests_properties(builder_make_test_bundle PROPERTIES FIXTURES_SETUP test_bundle)
 
+# The paper's bundle (2GPD dims only, as every bundle before format 4), for the tests that turn
+# a bundle into an older format.
+set(SKETCHMO_PAPER_TEST_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/paper.sketchmo)
+add_test(NAME builder_make_paper_test_bundle
+         COMMAND sketchmo-build ${_assets}/amc/02_01.amc.gz ${_assets}/bvh/49_02.bvh.gz
+                 --dims 81 --no-joint-coordinates --index ${_assets}/index.csv
+                 --out ${SKETCHMO_PAPER_TEST_BUNDLE} -q)
+set_tests_properties(builder_make_paper_test_bundle PROPERTIES FIXTURES_SETUP test_bundle)
+
 # CMU's own download layouts as they unpack (tests/data/cmu_layout/README.md): the folders given
 # as they stand, the index found beside them.
 set(SKETCHMO_CMU_LAYOUT_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/cmu_layout.sketchmo)
@@ -41,6 +50,7 @@ sketchmo_add_test(builder_search_index_test SOURCES search_index_test.cc
                   PROPERTIES FIXTURES_REQUIRED test_bundle)
 target_compile_definitions(builder_search_index_test PRIVATE
                            SKETCHMO_CMU_LAYOUT_BUNDLE="${SKETCHMO_CMU_LAYOUT_BUNDLE}"
+                           SKETCHMO_PAPER_TEST_BUNDLE="${SKETCHMO_PAPER_TEST_BUNDLE}"
                            SKETCHMO_TEST_BUNDLE="${SKETCHMO_TEST_BUNDLE}")
 
 sketchmo_add_test(builder_bundle_validation_test SOURCES bundle_validation_test.cc
@@ -80,7 +90,7 @@ set_tests_properties(inspect_refuses_a_non_bundle PROPERTIES PASS_REGULAR_EXPRES
   "90_01.bvh: not a bundle")
 add_test(NAME inspect_lists_the_curated_titles COMMAND sketchmo-inspect ${SKETCHMO_TEST_BUNDLE})
 set_tests_properties(inspect_lists_the_curated_titles PROPERTIES FIXTURES_REQUIRED test_bundle
-  PASS_REGULAR_EXPRESSION "format version 3\\).*\n  05_13    \\* Little leaps / dance: small jetes and a pirouette\n")
+  PASS_REGULAR_EXPRESSION "format version 4\\).*\n  05_13    \\* Little leaps / dance: small jetes and a pirouette\n")
 
 # Hostile files (issue 16): each is skipped with PATH:LINE: why and the build goes on; before
 # the limits, 91_01 aborted the whole build with std::bad_alloc and 91_02 failed it.

@@ -63,7 +63,14 @@ TEST(BuiltBundle, HoldsEveryFormatOfTheInputs) {
   for (const BundleMotion& m : b.motions) formats.insert(m.source_format);
   EXPECT_EQ(formats, (std::set<std::string>{"amc", "bvh-3dsmax", "bvh-asfnames", "bvh-daz",
                                             "bvh-motionbuilder"}));
-  EXPECT_EQ(b.dims, 81);
+  // The selected 2GPD dims (30 by default), then the 22 joint coordinates in their order.
+  const int two_gpd = builder::BuildOptions{}.dims;
+  ASSERT_EQ(two_gpd, 30);
+  ASSERT_EQ(b.dims, two_gpd + kJointCoordinateDims);
+  for (int i = 0; i < kJointCoordinateDims; ++i)
+    EXPECT_EQ(b.selected_dims[static_cast<std::size_t>(two_gpd + i)], kJointCoordinateOffset + i);
+  for (int i = 0; i < two_gpd; ++i)
+    EXPECT_LT(b.selected_dims[static_cast<std::size_t>(i)], kDimensionCount);
   EXPECT_EQ(b.point_count(), b.keyposes.size() * 8);
   EXPECT_EQ(b.selection, "smallest");
 }
@@ -95,15 +102,24 @@ TEST(BuiltBundle, KeyposesPlaybackAndFeaturesMatchTheSourceFiles) {
         EXPECT_NEAR(kp.pose[3 * j], raw.frames[f][j].x, 1e-5);
         EXPECT_NEAR(kp.pose[3 * j + 2], raw.frames[f][j].z, 1e-5);
       }
-      // Stored features = the selected dimensions of the descriptor of each view.
+      // Stored features = the selected dimensions of the descriptor of each view of the
+      // stored (float32) key posture, and its joint coordinates.
       for (int v = 1; v <= 8; k == m.first_keypose ? ++v : v += 3) {
+        const Posture2D view = ProjectPose(b.KeyposePose(k), ViewAzimuth(v));
         Descriptor d;
-        ASSERT_EQ(ComputeDescriptor(ProjectPose(raw.frames[f], ViewAzimuth(v)), q, &d),
-                  DescriptorStatus::kOk);
+        ASSERT_EQ(ComputeDescriptor(view, q, &d), DescriptorStatus::kOk);
         const std::size_t p = static_cast<std::size_t>(k) * 8 + v - 1;
         ASSERT_EQ(b.point_view[p], v);
-        for (int i = 0; i < b.dims; ++i)
-          ASSERT_EQ(b.features[p * b.dims + i], d[b.selected_dims[i]]) << i;
+        for (int i = 0; i < b.dims; ++i) {
+          const int dim = b.selected_dims[i];
+          float want = 0;
+          if (IsJointCoordinateDim(dim)) {
+            ASSERT_EQ(JointCoordinate(view, dim, &want), DescriptorStatus::kOk);
+          } else {
+            want = d[dim];
+          }
+          ASSERT_EQ(b.features[p * b.dims + i], want) << i;
+        }
       }
     }
     // Playback frame 1 (t = 1/30 s) interpolates the source frames around it.
@@ -145,13 +161,13 @@ TEST(BuiltBundle, SameInputsAndFlagsGiveTheSameContentHash) {
   Bundle loaded;
   ASSERT_TRUE(LoadBundle(a.out, &loaded).ok());
   EXPECT_EQ(*loaded.Meta("content_hash"), ra.content_hash);
-  EXPECT_EQ(loaded.dims, 81);
+  EXPECT_EQ(loaded.dims, builder::BuildOptions{}.dims + kJointCoordinateDims);
   EXPECT_EQ(static_cast<long long>(loaded.keyposes.size()), ra.keyposes);
   fs::remove_all(dir);
 }
 
 TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsThreshold) {
-  // With the filter off the selection is the first 81 of the Laplacian Score ranking, which a
+  // With the filter off the selection is the first (default dims) of the Laplacian Score ranking, which a
   // build keeping every dimension stores in full; with the default (0.9) it is not, and the
   // bundle says which threshold it used.
   const fs::path dir = TempDir();
@@ -161,8 +177,10 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   builder::BuildOptions off = SmallBuild((dir / "off.sketchmo").string());
   off.max_correlation = 1;
   builder::BuildOptions on = SmallBuild((dir / "on.sketchmo").string());
-  for (const auto* o : {&all, &off, &on})
+  for (auto* o : {&all, &off, &on}) {
+    o->joint_coordinates = false;  // the 2GPD's selection alone
     ASSERT_TRUE(IsOk(builder::BuildBundle(*o, &report)));
+  }
   Bundle b_all, b_off, b_on;
   ASSERT_TRUE(LoadBundle(all.out, &b_all).ok());
   ASSERT_TRUE(LoadBundle(off.out, &b_off).ok());
@@ -176,11 +194,11 @@ TEST(BuiltBundle, MaxCorrelationOneKeepsThePlainRankingAndTheDefaultRecordsItsTh
   std::stable_sort(ranked.begin(), ranked.end(), [&](int a, int b) {
     return b_all.selected_scores[a] < b_all.selected_scores[b];
   });
-  ranked.resize(81);
+  ranked.resize(static_cast<std::size_t>(builder::BuildOptions{}.dims));
   std::sort(ranked.begin(), ranked.end());
   EXPECT_EQ(b_off.selected_dims, ranked);
   EXPECT_EQ(*b_off.Meta("max_correlation"), "1");
-  EXPECT_EQ(b_on.dims, 81);
+  EXPECT_EQ(b_on.dims, builder::BuildOptions{}.dims);
   EXPECT_NE(b_on.selected_dims, ranked);
   EXPECT_EQ(*b_on.Meta("max_correlation"), "0.9");
   fs::remove_all(dir);
@@ -253,11 +271,17 @@ TEST(BuiltBundle, TitlesComeFromTheCuratedTable) {
   }
 }
 
-// A version 1 bundle, as the earlier writer made it: no titles table, content hash without it.
+// A version 1 bundle, as the earlier writer made it: no titles table, content hash without it,
+// 2GPD dims only (the joint coordinates came with version 4).
 TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
   const fs::path dir = TempDir();
   const fs::path copy = dir / "v1.sketchmo";
-  fs::copy_file(SKETCHMO_TEST_BUNDLE, copy, fs::copy_options::overwrite_existing);
+  builder::BuildOptions o = SmallBuild(copy.string());
+  o.joint_coordinates = false;
+  builder::BuildReport report;
+  ASSERT_TRUE(IsOk(builder::BuildBundle(o, &report)));
+  Bundle built;
+  ASSERT_TRUE(IsOk(LoadBundle(copy.string(), &built)));
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "DROP TABLE titles; PRAGMA user_version=1", nullptr, nullptr, nullptr),
@@ -266,7 +290,7 @@ TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
   ASSERT_TRUE(hashed.ok()) << hashed.error;
   const std::string& hash = *hashed.value;
   // Dropping the table changes the hash: the stored one covered the titles.
-  EXPECT_NE(hash, *TestBundle().Meta("content_hash"));
+  EXPECT_NE(hash, *built.Meta("content_hash"));
   ASSERT_EQ(sqlite3_exec(db, ("UPDATE meta SET value='" + hash + "' WHERE key='content_hash'").c_str(),
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
@@ -275,7 +299,7 @@ TEST(BuiltBundle, VersionOneWithoutTitlesLoadsWithTitlesFromDescriptions) {
   const Status r = LoadBundle(copy.string(), &b);
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(b.format_version, 1);
-  ASSERT_EQ(b.motions.size(), TestBundle().motions.size());
+  ASSERT_EQ(b.motions.size(), built.motions.size());
   for (const BundleMotion& m : b.motions) {
     EXPECT_FALSE(m.curated_title) << m.name;
     const MotionTitle t = FallbackTitle(m.description, m.name);
@@ -326,11 +350,20 @@ std::string LoadError(const std::string& sql) {
 }
 
 TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
-  EXPECT_NE(LoadError("PRAGMA user_version=4").find(
-                "format version 4, this sketchmo reads versions 1 to 3"),
+  EXPECT_NE(LoadError("PRAGMA user_version=5").find(
+                "format version 5, this sketchmo reads versions 1 to 4"),
             std::string::npos);
   EXPECT_NE(LoadError("PRAGMA user_version=0").find(
-                "format version 0, this sketchmo reads versions 1 to 3"),
+                "format version 0, this sketchmo reads versions 1 to 4"),
+            std::string::npos);
+  // Joint coordinates in a bundle that says it is older than version 4.
+  EXPECT_NE(LoadError("PRAGMA user_version=3").find("selected_dims rank 30: dimension 783"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE meta SET value='806' WHERE key='dims'")
+                .find("meta.dims missing or out of range 1..805"),
+            std::string::npos);
+  EXPECT_NE(LoadError("UPDATE selected_dims SET dim=805, name='invalid(805)' WHERE rank=30")
+                .find("selected_dims rank 30: dimension 805"),
             std::string::npos);
   EXPECT_NE(LoadError("DROP TABLE titles").find("no titles table"), std::string::npos);
   EXPECT_NE(LoadError("INSERT INTO titles VALUES (99, 'x', '')")
@@ -348,7 +381,7 @@ TEST(BuiltBundle, ReaderRefusesMismatchesWithClearMessages) {
                 .find("does not match this sketchmo's descriptor"),
             std::string::npos);
   EXPECT_NE(LoadError("UPDATE points SET features=substr(features,1,8) WHERE id=3")
-                .find("points id 3: features blob has 8 bytes, expected 324"),
+                .find("points id 3: features blob has 8 bytes, expected 208"),
             std::string::npos);
   EXPECT_NE(LoadError("UPDATE meta SET value='7' WHERE key='direction_sectors'")
                 .find("descriptor parameters out of range"),

@@ -170,7 +170,7 @@ TEST(BundleValidation, MetaIntegersMustFit) {
   // 2^32 + 81 used to be cut to 81 and read as a sound dims value.
   EXPECT_EQ(LoadError("UPDATE meta SET value='" + std::to_string((1ll << 32) + Original().dims) +
                       "' WHERE key='dims'"),
-            "meta.dims missing or out of range 1..783");
+            "meta.dims missing or out of range 1..805");
 }
 
 // Issue 16: edits the checks above cannot see (a changed feature value still in [0, 1], a

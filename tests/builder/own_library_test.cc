@@ -246,7 +246,7 @@ TEST(OwnLibrary, HelpShowsEveryDefaultAndTheExitStatuses) {
   const ToolRun help = RunTool(SKETCHMO_BUILD_TOOL, {"--help"}, dir);
   EXPECT_EQ(help.status, 0);
   for (const char* want :
-       {"--threads INT:INT in [1 - 256]=2", "--dims INT:INT in [1 - 783]=81",
+       {"--threads INT:INT in [1 - 256]=2", "--dims INT:INT in [1 - 783]=30",
         "--max-correlation FLOAT:FLOAT in [0 - 1]=0.9", "--keypose-error FLOAT:POSITIVE=0.05",
         "--playback-fps FLOAT:FLOAT in [1 - 240]=30", "--distance-bins INT=16", "--seed UINT=1",
         "--pair-azimuth FLOAT=5", "--pair-proportion FLOAT=0.15", "--ls-samples INT:INT in [2 - 20000]=2400",

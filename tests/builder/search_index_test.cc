@@ -33,10 +33,10 @@ class StoredSearchIndex : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // A copy of the test bundle with `sql` run on it.
-  std::string Changed(const std::string& sql) {
+  // A copy of the test bundle (or of `source`) with `sql` run on it.
+  std::string Changed(const std::string& sql, const char* source = SKETCHMO_TEST_BUNDLE) {
     const std::string copy = (dir_ / "b").string() + std::to_string(copies_++) + ".sketchmo";
-    fs::copy_file(SKETCHMO_TEST_BUNDLE, copy, fs::copy_options::overwrite_existing);
+    fs::copy_file(source, copy, fs::copy_options::overwrite_existing);
     sqlite3* db = nullptr;
     EXPECT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
     char* msg = nullptr;
@@ -253,15 +253,16 @@ TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
   EXPECT_EQ(Load(none).search_problem, "");
   EXPECT_EQ(Origin(none), "built");
   // A format 2 bundle: no table at all, and its content hash FNV-1a's (FORMAT.md), over the
-  // same bytes: another value.
-  const std::string v2 = Changed("DROP TABLE search_index; PRAGMA user_version=2;");
+  // same bytes: another value. (2GPD dims only: joint coordinates came with format 4.)
+  const std::string v2 =
+      Changed("DROP TABLE search_index; PRAGMA user_version=2;", SKETCHMO_PAPER_TEST_BUNDLE);
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(v2.c_str(), &db), SQLITE_OK);
     const Result<std::string> hashed = ComputeBundleContentHash(db);
     ASSERT_TRUE(hashed.ok()) << hashed.error;
     const std::string& fnv = *hashed.value;
-    EXPECT_NE(fnv, *Test().Meta(schema::key::kContentHash));
+    EXPECT_NE(fnv, *Load(SKETCHMO_PAPER_TEST_BUNDLE).Meta(schema::key::kContentHash));
     const std::string sql = "UPDATE meta SET value='" + fnv + "' WHERE key='content_hash'";
     ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(db);

@@ -80,7 +80,12 @@ int CountDifferences(const Posture2D& p, const DescriptorQuantiser& quantiser,
   EXPECT_EQ(selected.back(), kSentinel);
   int differences = 0;
   for (std::size_t i = 0; i < dims.size(); ++i) {
-    const float expected = want == DescriptorStatus::kOk ? full[dims[i]] : kSentinel;
+    float expected = kSentinel;
+    if (want == DescriptorStatus::kOk && IsJointCoordinateDim(dims[i])) {
+      EXPECT_EQ(JointCoordinate(p, dims[i], &expected), DescriptorStatus::kOk);
+    } else if (want == DescriptorStatus::kOk) {
+      expected = full[dims[i]];
+    }
     if (std::bit_cast<std::uint32_t>(selected[i]) != std::bit_cast<std::uint32_t>(expected)) {
       ADD_FAILURE() << DimensionName(dims[i]) << " (output " << i << "): " << selected[i]
                     << " != " << expected;
@@ -91,7 +96,7 @@ int CountDifferences(const Posture2D& p, const DescriptorQuantiser& quantiser,
 }
 
 std::vector<int> AllDims() {
-  std::vector<int> dims(kDimensionCount);
+  std::vector<int> dims(kFeatureDimensionCount);  // the 2GPD and the joint coordinates
   std::iota(dims.begin(), dims.end(), 0);
   return dims;
 }
@@ -129,7 +134,7 @@ TEST(SelectedDescriptor, RandomSelectionsMatchInAnyOrderWithRepeats) {
   const DescriptorQuantiser q = Quantiser({});
   std::mt19937 rng(11);
   for (int trial = 0; trial < 600; ++trial) {
-    const int count = std::array{1, 2, 81, 200, 783}[trial % 5];
+    const int count = std::array{1, 2, 81, 200, 805}[trial % 5];
     const std::vector<int> dims = RandomDims(rng, count, trial % 2 == 1);
     ASSERT_EQ(CountDifferences(MakePosture(rng, trial % kPostureKinds), q, dims), 0)
         << "trial " << trial;
@@ -143,7 +148,7 @@ TEST(SelectedDescriptor, EachDimensionAloneMatches) {
   std::mt19937 rng(3);
   for (int kind = 0; kind < kPostureKinds; ++kind) {
     const Posture2D p = MakePosture(rng, kind);
-    for (int d = 0; d < kDimensionCount; ++d) ASSERT_EQ(CountDifferences(p, q, {d}), 0) << d;
+    for (int d = 0; d < kFeatureDimensionCount; ++d) ASSERT_EQ(CountDifferences(p, q, {d}), 0) << d;
   }
 }
 
@@ -228,11 +233,51 @@ TEST(SelectedDescriptor, PlanRefusesOutOfRangeDimensionsAndTooMany) {
   SelectedDescriptorPlan plan;
   ASSERT_TRUE(PrepareSelectedPlan(std::vector<int>{5, 700}, &plan));
   EXPECT_FALSE(PrepareSelectedPlan(std::vector<int>{1, -1}, &plan));
-  EXPECT_FALSE(PrepareSelectedPlan(std::vector<int>{kDimensionCount}, &plan));
-  EXPECT_FALSE(PrepareSelectedPlan(std::vector<int>(kDimensionCount + 1, 0), &plan));
+  EXPECT_FALSE(PrepareSelectedPlan(std::vector<int>{kFeatureDimensionCount}, &plan));
+  EXPECT_FALSE(PrepareSelectedPlan(std::vector<int>(kFeatureDimensionCount + 1, 0), &plan));
   EXPECT_EQ(plan.size(), 2);  // untouched by the refusals
-  ASSERT_TRUE(PrepareSelectedPlan(std::vector<int>(kDimensionCount, 3), &plan));
-  EXPECT_EQ(plan.size(), kDimensionCount);
+  ASSERT_TRUE(PrepareSelectedPlan(std::vector<int>(kFeatureDimensionCount, 3), &plan));
+  EXPECT_EQ(plan.size(), kFeatureDimensionCount);
+  ASSERT_TRUE(PrepareSelectedPlan(std::vector<int>{kDimensionCount, kFeatureDimensionCount - 1}, &plan));
+  EXPECT_EQ(plan.size(), 2);
+}
+
+// The joint coordinates against values worked by hand: a posture whose H is its head-to-feet
+// height, 2 (head at y = 2 above feet at 0), pelvis at (1, 1).
+TEST(SelectedDescriptor, JointCoordinatesAreThePelvisRelativeJointsOverTheBodyHeight) {
+  Posture2D p{};
+  p[kPelvis] = {1, 1};
+  p[kSpine] = {1, 1.4};
+  p[kNeck] = {1, 1.7};
+  p[kHead] = {1, 2};
+  p[kLElbow] = {0.7, 1.5};
+  p[kLHand] = {0.4, 1.3};
+  p[kRElbow] = {1.3, 1.5};
+  p[kRHand] = {5.0, 1.3};  // 4 H/2 to the right: clamped to 1
+  p[kLKnee] = {0.9, 0.5};
+  p[kLFoot] = {0.9, 0};
+  p[kRKnee] = {1.1, 0.5};
+  p[kRFoot] = {1.1, 0};
+  // H = max(|Head - mid feet| = 2, unfolded / 2 = (1 + 1) / 2 = 1) = 2.
+  auto value = [&](int joint, int axis) {
+    float v = -1;
+    EXPECT_EQ(JointCoordinate(p, kJointCoordinateOffset + 2 * (joint - 1) + axis, &v),
+              DescriptorStatus::kOk);
+    return v;
+  };
+  EXPECT_FLOAT_EQ(value(kHead, 0), 0.5f);               // (0 / 2 + 1) / 2
+  EXPECT_FLOAT_EQ(value(kHead, 1), 0.75f);              // (1 / 2 + 1) / 2
+  EXPECT_FLOAT_EQ(value(kLHand, 0), 0.35f);             // (-0.6 / 2 + 1) / 2
+  EXPECT_FLOAT_EQ(value(kLFoot, 1), 0.25f);             // (-1 / 2 + 1) / 2
+  EXPECT_FLOAT_EQ(value(kRHand, 0), 1.0f);              // (4 / 2 + 1) / 2 = 1.5, clamped
+  EXPECT_EQ(DimensionName(kJointCoordinateOffset), "joint_x(Spine)");
+  EXPECT_EQ(DimensionName(kFeatureDimensionCount - 1), "joint_y(RFoot)");
+  float v = 0;
+  EXPECT_EQ(JointCoordinate(p, kDimensionCount - 1, &v), DescriptorStatus::kBadParams);
+  // All joints on one point: H = 0, every coordinate 0.5.
+  Posture2D point{};
+  EXPECT_EQ(JointCoordinate(point, kJointCoordinateOffset + 5, &v), DescriptorStatus::kOk);
+  EXPECT_EQ(v, 0.5f);
 }
 
 TEST(SelectedDescriptor, ComputingAllocatesNothing) {
@@ -241,7 +286,7 @@ TEST(SelectedDescriptor, ComputingAllocatesNothing) {
   ASSERT_TRUE(PrepareSelectedPlan(AllDims(), &plan));
   std::mt19937 rng(9);
   const Posture2D p = MakePosture(rng, 0);
-  std::array<float, kDimensionCount> out;
+  std::array<float, kFeatureDimensionCount> out;
   testing::AllocationScope scope;
   for (int i = 0; i < 10; ++i)
     ASSERT_EQ(ComputeSelected(p, q, plan, out.data()), DescriptorStatus::kOk);
@@ -303,7 +348,14 @@ void ExpectQueryFeaturesUnchanged(const Bundle& bundle, unsigned seed) {
     for (int l = 0; l < kLabellingCount; ++l) {
       Descriptor d;
       ASSERT_EQ(ComputeDescriptor(labellings[l], q, &d), DescriptorStatus::kOk);
-      for (int i = 0; i < bundle.dims; ++i) selected[i] = d[bundle.selected_dims[i]];
+      for (int i = 0; i < bundle.dims; ++i) {
+        const int dim = bundle.selected_dims[i];
+        if (IsJointCoordinateDim(dim)) {
+          ASSERT_EQ(JointCoordinate(labellings[l], dim, &selected[i]), DescriptorStatus::kOk);
+        } else {
+          selected[i] = d[dim];
+        }
+      }
       engine.SetQueryFeatures(l, selected.data(), &want);
       for (int i = 0; i < bundle.dims; ++i)
         ASSERT_EQ(std::bit_cast<std::uint32_t>(got.features[l][i]),

@@ -26,15 +26,19 @@ constexpr int kQueries = 100, kSequences = 20, kLsSamples = 600;
 // figure from 0.792 to 0.900; not re-measured under sanitizers since, so the floor stays.
 constexpr double kTop4Floor = 0.60;
 constexpr double kTop1Floor = 0.0;  // top-1 not measured under sanitizers: not checked there
+constexpr double kSequenceTop4Floor = 0.0;  // nor sequences (20 of them): run end to end only
 #else
 constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the builder default
 // Measured 0.922 (s.e. 1.3 points at 400 queries) once the selection skipped near-copies
 // (at --max-correlation 0.9 and at 0.75; 0.900 before); 0.88 is about 3 s.e. below, so noise
 // from a legitimate change does not trip it but a lost labelling rule or selection step does.
 // Raised with the consensus order (core/retrieval/consensus.h): measured top-1 0.873 and top-4
-// 0.943 (s.e. 1.7 and 1.2 points); the floors are about 3 s.e. below.
-constexpr double kTop4Floor = 0.91;
-constexpr double kTop1Floor = 0.82;
+// 0.943 (s.e. 1.7 and 1.2 points). Raised again with the joint coordinates in the pool
+// (core/descriptor/DESCRIPTOR.md): measured top-1 0.920, top-4 0.968 and sequence top-4 0.875
+// (s.e. 1.4, 0.9 and 3.7 points); the floors are about 3 s.e. below.
+constexpr double kTop4Floor = 0.94;
+constexpr double kTop1Floor = 0.88;
+constexpr double kSequenceTop4Floor = 0.76;
 #endif
 
 TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
@@ -83,6 +87,7 @@ TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {
   EXPECT_GE(top4, kTop4Floor);
   EXPECT_GE(static_cast<double>(t.top1) / t.n, kTop1Floor);
   EXPECT_GT(seq4, 0.0);  // sequences run end to end
+  EXPECT_GE(seq4, kSequenceTop4Floor);
 }
 
 }  // namespace

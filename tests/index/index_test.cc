@@ -287,14 +287,14 @@ TEST(PostureIndex, ScanRefinesFewPoints) {
   EXPECT_LT(sink.offers_.size(), c.n / 20);
 }
 
-INSTANTIATE_TEST_SUITE_P(Dims, IndexVsBruteForce, ::testing::Values(3, 16, 40, 81, 100, 783));
+INSTANTIATE_TEST_SUITE_P(Dims, IndexVsBruteForce, ::testing::Values(3, 16, 40, 81, 100, 783, 805));
 
 TEST(PostureIndex, RejectsBadSizes) {
   PostureIndex index;
   std::vector<float> data(10, 0.5f);
   EXPECT_EQ(index.Build(data.data(), 0, 5).error, "index: 0 points");
-  EXPECT_EQ(index.Build(data.data(), 2, 0).error, "index: dims 0 outside 1..783");
-  EXPECT_EQ(index.Build(data.data(), 2, 784).error, "index: dims 784 outside 1..783");
+  EXPECT_EQ(index.Build(data.data(), 2, 0).error, "index: dims 0 outside 1..805");
+  EXPECT_EQ(index.Build(data.data(), 2, 806).error, "index: dims 806 outside 1..805");
   data[7] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(index.Build(data.data(), 2, 5).error,
             "index: point 1 dimension 2 is not a finite number");

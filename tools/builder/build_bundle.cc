@@ -84,6 +84,14 @@ std::array<float, kPoseFloats> Flatten(const Pose3D& p) {
   return out;
 }
 
+// The pose as the bundle stores it (Flatten's float32 coordinates, read back as Bundle does).
+Pose3D AsStored(const Pose3D& p) {
+  const std::array<float, kPoseFloats> f = Flatten(p);
+  Pose3D out;
+  for (int j = 0; j < kJointCount; ++j) out[j] = {f[3 * j], f[3 * j + 1], f[3 * j + 2]};
+  return out;
+}
+
 Pose3D Lerp(const Pose3D& a, const Pose3D& b, double t) {
   Pose3D out;
   for (int j = 0; j < kJointCount; ++j)
@@ -661,6 +669,8 @@ Status Build::SelectDimensions() {
   }
   if (selected_.empty())
     return Fail("feature selection kept no dimension (every feature is constant on this corpus)");
+  if (o_.joint_coordinates)
+    for (int d = kJointCoordinateOffset; d < kFeatureDimensionCount; ++d) selected_.push_back(d);
   report_->dims = static_cast<int>(selected_.size());
   report_->seconds_selection = Since(t);
   return Status::Ok();
@@ -674,15 +684,19 @@ void Build::IndexPoints() {
   bundle_.point_keypose.resize(n_points);
   bundle_.point_view.resize(n_points);
   bundle_.features.resize(n_points * dims);
+  // The values PrepareQuery computes for a sketch, by the same plan (bitwise the full 2GPD's),
+  // of the key posture as the bundle stores it (float32), so that a stored posture queried by
+  // example is at distance 0 also in the continuous joint coordinates.
+  SelectedDescriptorPlan plan;
+  (void)PrepareSelectedPlan(selected_, &plan);  // selected_ holds valid dims only
   ParallelFor(static_cast<int>(keyposes_.size()), o_.threads, [&](int k) {
+    const Pose3D stored = AsStored(keyposes_[k].pose);
     for (int v = 1; v <= kViewCount; ++v) {
-      Descriptor d{};
-      FullDescriptor(keyposes_[k].pose, ViewAzimuth(v), quantiser_, &d);
       const std::size_t p = static_cast<std::size_t>(k) * kViewCount + (v - 1);
       bundle_.point_keypose[p] = k;
       bundle_.point_view[p] = static_cast<std::uint8_t>(v);
-      for (std::size_t i = 0; i < dims; ++i)
-        bundle_.features[p * dims + i] = d[static_cast<std::size_t>(selected_[i])];
+      (void)ComputeSelected(ProjectPose(stored, ViewAzimuth(v)), quantiser_, plan,
+                            &bundle_.features[p * dims]);
     }
   });
   report_->points = static_cast<long long>(n_points);
@@ -696,7 +710,8 @@ Status Build::Write() {
   for (int d : selected_) {
     bundle_.selected_dims.push_back(d);
     bundle_.selected_names.push_back(DimensionName(d));
-    bundle_.selected_scores.push_back(scores_[static_cast<std::size_t>(d)]);
+    bundle_.selected_scores.push_back(d < kDimensionCount ? scores_[static_cast<std::size_t>(d)]
+                                                          : std::nan(""));  // not scored
   }
   const bool ls_run = rows_.size() >= 2;
   namespace key = schema::key;

@@ -26,7 +26,14 @@ struct BuildOptions {
   bool curated_titles = true;       // false: no titles table is read (titles from descriptions)
   bool search_index = true;         // store the engine's search index (FORMAT.md "Search index")
   int threads = 2;
-  int dims = 81;                    // selected dimensions; 783 or more keeps all
+  // Selected 2GPD dimensions; 783 or more keeps all. 30, with the joint coordinates beside
+  // them: as accurate as 50 or 81 on evaluation seeds 7 and 11 and the fastest of the three
+  // (docs/eval/FINDINGS.md, "The pool's features"); the paper's 81 without them.
+  int dims = 30;
+  // Append the 22 joint coordinates to the selected 2GPD dims (core/descriptor/DESCRIPTOR.md
+  // "Joint coordinates"): the pool then follows the joints that the re-ranking fits.
+  // false: the paper's 2GPD-only bundle.
+  bool joint_coordinates = true;
   bool select_highest = false;      // keep the largest Laplacian Scores (the paper's wording)
   // Skip a dimension whose |correlation| with one already selected reaches this; 1 = off.
   // 0.9 chosen on evaluation seeds 2 and 3 and the query benchmark (docs/eval/FINDINGS.md):

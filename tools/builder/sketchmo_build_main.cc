@@ -80,8 +80,11 @@ int main(int argc, char** argv) {
                "store no search index: every start of the kiosk builds it from the points "
                "(core/bundle/FORMAT.md, \"Search index\"); default: off");
   app.add_option("--threads,-j", o.threads, "worker threads")->check(CLI::Range(1, 256));
-  app.add_option("--dims", o.dims, "dimensions to select (783 keeps all)")
+  app.add_option("--dims", o.dims, "2GPD dimensions to select (783 keeps all)")
       ->check(CLI::Range(1, 783));
+  app.add_flag("!--no-joint-coordinates", o.joint_coordinates,
+               "select 2GPD dimensions only, as the paper does (default: the 22 joint "
+               "coordinates follow them, core/descriptor/DESCRIPTOR.md)");
   app.add_flag("--select-highest", o.select_highest,
                "keep the largest Laplacian Scores (the paper's literal wording); default: off");
   app.add_option("--max-correlation", o.max_correlation,

@@ -8,6 +8,7 @@
 
 #include "core/descriptor/descriptor.h"
 #include "core/projection/projection.h"
+#include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
 
 namespace sketchmo::eval {
@@ -266,9 +267,11 @@ std::unique_ptr<Bundle> Skeleton(const Bundle& base) {
 
 Result<std::unique_ptr<Method>> Method::From2gpd(std::string name, const Bundle& base,
                                                  const std::vector<float>& full,
-                                                 const std::vector<int>& dims) {
+                                                 const std::vector<int>& dims,
+                                                 RowRanking ranking) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
+  m->ranking_ = ranking;
   m->owned_ = Skeleton(base);
   Bundle& b = *m->owned_;
   b.dims = static_cast<int>(dims.size());
@@ -284,10 +287,11 @@ Result<std::unique_ptr<Method>> Method::From2gpd(std::string name, const Bundle&
 }
 
 Result<std::unique_ptr<Method>> Method::FromFeatures(std::string name, const Bundle& base,
-                                                     FeatureKind kind) {
+                                                     FeatureKind kind, RowRanking ranking) {
   auto m = std::make_unique<Method>();
   m->name_ = std::move(name);
   m->kind_ = kind;
+  m->ranking_ = ranking;
   m->owned_ = Skeleton(base);
   Bundle& b = *m->owned_;
   b.dims = kind == FeatureKind::kLimbDirections ? kLimbDirectionDims : kJointCoordinateDims;
@@ -324,6 +328,10 @@ bool Method::Prepare(const Posture2D& joints, SketchQuery* out) const {
     }
     engine_.SetQueryFeatures(l, f, out);
   }
+  // SetQueryFeatures leaves the query without joints; a re-ranked row fits them as the
+  // kiosk's queries do.
+  if (ranking_ != RowRanking::kDescriptorDistance)
+    out->has_joints = PrepareSketchJoints(labellings, &out->joints);
   return true;
 }
 

@@ -100,11 +100,14 @@ class Method {
       std::string name, const Bundle* bundle, RowRanking ranking = RowRanking::kDescriptorDistance);
   // The 2GPD restricted to `dims` (indices into the 783), from a precomputed full matrix
   // (KeyposeDescriptors) of `base`'s index points.
-  static Result<std::unique_ptr<Method>> From2gpd(std::string name, const Bundle& base,
-                                                  const std::vector<float>& full,
-                                                  const std::vector<int>& dims);
-  static Result<std::unique_ptr<Method>> FromFeatures(std::string name, const Bundle& base,
-                                                      FeatureKind kind);
+  // With a re-ranked `ranking`, the baselines' queries carry the sketch's joints too, so the
+  // same fine measure re-ranks a pool that their own features chose.
+  static Result<std::unique_ptr<Method>> From2gpd(
+      std::string name, const Bundle& base, const std::vector<float>& full,
+      const std::vector<int>& dims, RowRanking ranking = RowRanking::kDescriptorDistance);
+  static Result<std::unique_ptr<Method>> FromFeatures(
+      std::string name, const Bundle& base, FeatureKind kind,
+      RowRanking ranking = RowRanking::kDescriptorDistance);
 
   const std::string& name() const { return name_; }
   int dims() const { return engine_.bundle().dims; }

@@ -15,6 +15,8 @@
 #include <sstream>
 
 #include "core/bundle/bundle.h"
+#include "core/descriptor/descriptor.h"
+#include "core/projection/projection.h"
 #include "core/sketch/sketch.h"
 #include "tools/builder/build_bundle.h"
 #include "tools/eval/evaluation.h"
@@ -82,16 +84,29 @@ struct Cli {
   int random_draws = 3, fisher_samples = 2000;
 };
 
-// A row of the default bundle: its name suffix and how it ranks (RowRanking). The first is
-// the kiosk's method (re-ranked, consensus order); the second the re-ranking as first built
-// (fit order, pool 32); the last the paper's pipeline on the same bundle.
+// A row of the default bundle: its name suffix, how it ranks (RowRanking) and whether it
+// runs on the paper's bundle instead (81 2GPD dims, no joint coordinates: with --corpus, a
+// build with those options; with --bundle, the given bundle's 2GPD dims). The first is the
+// kiosk's method (re-ranked, consensus order); the second the re-ranking as first built (fit
+// order, pool 32); the third the kiosk's method on the paper's bundle (the default before the
+// joint coordinates); the last the paper's pipeline.
 struct RowSetup {
   const char* suffix;
   RowRanking ranking;
+  bool two_gpd_only;
 };
-constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kReranked},
-                                     {"-by-fit", RowRanking::kRerankedByFit},
-                                     {"-paper", RowRanking::kDescriptorDistance}};
+constexpr RowSetup kDefaultRows[] = {{"", RowRanking::kReranked, false},
+                                     {"-by-fit", RowRanking::kRerankedByFit, false},
+                                     {"-no-joints", RowRanking::kReranked, true},
+                                     {"-paper", RowRanking::kDescriptorDistance, true}};
+
+// The bundle's selected 2GPD dims (without the joint coordinates).
+std::vector<int> TwoGpdDims(const Bundle& bundle) {
+  std::vector<int> out;
+  for (int d : bundle.selected_dims)
+    if (d < kDimensionCount) out.push_back(d);
+  return out;
+}
 
 // Everything one run carries from stage to stage.
 struct Run {
@@ -103,6 +118,7 @@ struct Run {
   std::ostringstream notes;
   std::vector<float> full;                     // the 783-dim 2GPD of every index point
   std::vector<int> ranked_small, ranked_high;  // dims by Laplacian Score (needs the corpus)
+  Bundle paper;                                // the paper's bundle (RowSetup), with --corpus
 };
 
 // Stage 0: the command line. Returns -1 to go on, else the exit code.
@@ -217,32 +233,60 @@ MethodResult RunLogged(Method* m, const Run& run) {
   return r;
 }
 
-// Stage 3: the default bundle's rows (methods[0] is the kiosk's).
-Status RunDefaultRows(Run* run) {
-  for (const RowSetup& row : kDefaultRows) {
-    const Result<std::unique_ptr<Method>> m = Method::FromBundle(
-        "default-" + std::to_string(run->bundle.dims) + "-" + run->bundle.selection + row.suffix,
-        &run->bundle, row.ranking);
-    if (!m.ok()) return Status::Fail(m.error);
-    run->in.methods.push_back(RunLogged(m.value->get(), *run));
-  }
-  return Status::Ok();
-}
-
-// Stage 4: the recomputed 2GPD of the index points, checked against the stored features.
+// Stage 3: the recomputed 2GPD of the index points, checked against the stored features.
 void RecomputeDescriptors(Run* run) {
   const Bundle& bundle = run->bundle;
   run->full = KeyposeDescriptors(bundle);
   // The recomputed descriptors must be the builder's (they come from float32 poses).
   std::size_t differ = 0;
-  for (std::size_t p = 0; p < bundle.point_count(); ++p)
-    for (int i = 0; i < bundle.dims; ++i)
-      differ +=
-          run->full[p * kDimensionCount + static_cast<std::size_t>(bundle.selected_dims[i])] !=
-          bundle.features[p * static_cast<std::size_t>(bundle.dims) + i];
+  for (std::size_t p = 0; p < bundle.point_count(); ++p) {
+    const Posture2D view =
+        ProjectPose(bundle.KeyposePose(bundle.point_keypose[p]), ViewAzimuth(bundle.point_view[p]));
+    for (int i = 0; i < bundle.dims; ++i) {
+      const int d = bundle.selected_dims[static_cast<std::size_t>(i)];
+      float v = 0;
+      if (IsJointCoordinateDim(d)) {
+        (void)JointCoordinate(view, d, &v);
+      } else {
+        v = run->full[p * kDimensionCount + static_cast<std::size_t>(d)];
+      }
+      differ += v != bundle.features[p * static_cast<std::size_t>(bundle.dims) + i];
+    }
+  }
   run->notes << "- recomputed descriptors differ from the bundle's stored features in " << differ
              << " of " << bundle.point_count() * static_cast<std::size_t>(bundle.dims)
              << " values\n";
+}
+
+// Stage 4: the default bundle's rows (methods[0] is the kiosk's).
+Status RunDefaultRows(Run* run) {
+  const std::vector<int> two_gpd = TwoGpdDims(run->bundle);
+  const bool joints = static_cast<int>(two_gpd.size()) != run->bundle.dims;
+  const bool paper_built = !run->cx.corpus.empty();
+  if (paper_built) {
+    builder::BuildOptions paper;
+    paper.dims = 81;
+    paper.joint_coordinates = false;
+    if (Status s = BuildAndLoad(run->cx, paper, "paper", &run->paper); !s.ok()) return s;
+  }
+  for (const RowSetup& row : kDefaultRows) {
+    // Without joints and a build of its own, the paper's re-ranked row is the first row.
+    if (row.two_gpd_only && !joints && !paper_built && row.ranking == RowRanking::kReranked)
+      continue;
+    const Bundle& b = row.two_gpd_only && paper_built ? run->paper : run->bundle;
+    const std::size_t shown = row.two_gpd_only && paper_built ? b.selected_dims.size()
+                                                              : two_gpd.size();
+    const std::string name = "default-" + std::to_string(shown) +
+                             (joints && !row.two_gpd_only ? "+joints" : "") + "-" +
+                             run->bundle.selection + row.suffix;
+    const Result<std::unique_ptr<Method>> m =
+        !row.two_gpd_only ? Method::FromBundle(name, &run->bundle, row.ranking)
+        : paper_built     ? Method::FromBundle(name, &run->paper, row.ranking)
+                          : Method::From2gpd(name, run->bundle, run->full, two_gpd, row.ranking);
+    if (!m.ok()) return Status::Fail(m.error);
+    run->in.methods.push_back(RunLogged(m.value->get(), *run));
+  }
+  return Status::Ok();
 }
 
 // Stage 5: Laplacian Scores of every dimension: the same build with all dims kept.
@@ -250,6 +294,7 @@ Status RankByLaplacianScore(Run* run) {
   if (run->cx.corpus.empty()) return Status::Ok();
   builder::BuildOptions all;
   all.dims = kDimensionCount;
+  all.joint_coordinates = false;  // the scores of the 2GPD's dims
   Bundle scored;
   if (Status s = BuildAndLoad(run->cx, all, "scores", &scored); !s.ok()) return s;
   std::vector<int>& small = run->ranked_small;
@@ -264,11 +309,12 @@ Status RankByLaplacianScore(Run* run) {
     return scored.selected_scores[static_cast<std::size_t>(a)] >
            scored.selected_scores[static_cast<std::size_t>(b)];
   });
-  run->notes << "- non-constant dimensions: " << small.size() << " of 783; the " << run->bundle.dims
+  const std::vector<int> two_gpd = TwoGpdDims(run->bundle);
+  run->notes << "- non-constant dimensions: " << small.size() << " of 783; the " << two_gpd.size()
              << " smallest-LS dims "
-             << (Prefix(small, run->bundle.dims) == run->bundle.selected_dims ? "equal"
-                                                                              : "differ from")
-             << " the bundle's selection (the builder skips dims correlated with one already "
+             << (Prefix(small, static_cast<int>(two_gpd.size())) == two_gpd ? "equal"
+                                                                             : "differ from")
+             << " the bundle's 2GPD selection (the builder skips dims correlated with one already "
                 "kept, --max-correlation; `ls-smallest-81-plain` is the plain ranking)\n";
   return Status::Ok();
 }
@@ -288,11 +334,13 @@ Status RunBaselines(Run* run) {
     methods.push_back(
         Method::From2gpd("ls-highest-81", bundle, full, Prefix(run->ranked_high, 81)));
   Rng rng(run->eo.seed * 2 + 3);
+  std::vector<std::vector<int>> random_dims;
   for (int r = 0; r < run->cli.random_draws; ++r) {
     std::vector<int> dims = every;
     for (int i = 0; i < 81; ++i) std::swap(dims[i], dims[i + rng.Below(kDimensionCount - i)]);
+    random_dims.push_back(Prefix(dims, 81));
     methods.push_back(
-        Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full, Prefix(dims, 81)));
+        Method::From2gpd("random-81-" + std::to_string(r + 1), bundle, full, random_dims.back()));
   }
   if (run->cli.fisher_samples > 0) {
     const std::vector<int> ranked = SketchFisherRanking(bundle, run->eo, run->cli.fisher_samples);
@@ -301,6 +349,15 @@ Status RunBaselines(Run* run) {
   methods.push_back(Method::FromFeatures("limb-directions", bundle, FeatureKind::kLimbDirections));
   methods.push_back(
       Method::FromFeatures("joint-coordinates", bundle, FeatureKind::kJointCoordinates));
+  // The same pools re-ranked by the default's fine measure and consensus (issue 12 item 2:
+  // does the selection earn its place once the descriptor only chooses the pool?).
+  const RowRanking reranked = kDefaultRows[0].ranking;
+  methods.push_back(Method::From2gpd("2gpd-all-783-reranked", bundle, full, every, reranked));
+  for (int r = 0; r < run->cli.random_draws; ++r)
+    methods.push_back(Method::From2gpd("random-81-" + std::to_string(r + 1) + "-reranked", bundle,
+                                       full, random_dims[static_cast<std::size_t>(r)], reranked));
+  methods.push_back(Method::FromFeatures("joint-coordinates-reranked", bundle,
+                                         FeatureKind::kJointCoordinates, reranked));
   for (auto& m : methods) {
     if (!m.ok()) return Status::Fail(m.error);
     run->in.methods.push_back(RunLogged(m.value->get(), *run));
@@ -325,6 +382,7 @@ Status RunSweep(Run* run) {
   for (const int k : SweepDims(run->cli.sweep_list)) {
     builder::BuildOptions at_k;
     at_k.dims = k;
+    at_k.joint_coordinates = false;  // the paper's curve: the 2GPD alone
     Bundle selected;
     if (Status s = BuildAndLoad(run->cx, at_k, "sweep", &selected); !s.ok()) return s;
     const Result<std::unique_ptr<Method>> m = Method::From2gpd(
@@ -477,9 +535,9 @@ int main(int argc, char** argv) {
   };
   if (Status s = LoadOrBuildBundle(&run); !s.ok()) return fail(s);
   MakeQueries(&run);
+  RecomputeDescriptors(&run);
   if (Status s = RunDefaultRows(&run); !s.ok()) return fail(s);
   if (run.cli.baselines || !run.cx.corpus.empty()) {
-    RecomputeDescriptors(&run);
     // The Laplacian Scores cost a build of all 783 dims: only when a baseline or the sweep
     // needs them (the hash-check test runs without either, also under sanitizers).
     if (run.cli.baselines || HasSweep(run.cli.sweep_list)) {
