@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
+  bool partial_portable = false;
+  app.add_flag("--partial-portable", partial_portable,
+               "time the provisional queries' portable kernel (default: the best one)");
   app.add_option("--only", only, "time only these single-posture searches, e.g. scan,tree "
                  "(of scan, tree, brute, uint8, reranked)");
   CLI11_PARSE(app, argc, argv);
@@ -306,7 +309,10 @@ int main(int argc, char** argv) {
   }
   sketchmo::PartialMatcher partial;
   t0 = Clock::now();
-  if (const sketchmo::Status s = partial.Init(&bundle); !s.ok()) {
+  using PartialKernel = sketchmo::PartialMatcher::Kernel;
+  if (const sketchmo::Status s = partial.Init(
+          &bundle, partial_portable ? PartialKernel::kPortable : PartialKernel::kBest);
+      !s.ok()) {
     std::fprintf(stderr, "%s\n", s.error.c_str());
     return 1;
   }
@@ -329,7 +335,8 @@ int main(int argc, char** argv) {
     partial_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t).count());
     partial_cpu_us.push_back(ThreadCpuUs() - cpu);
   }
-  std::printf("provisional (partial figure) init %.1f ms\n", partial_init_ms);
+  std::printf("provisional (partial figure) init %.1f ms, %s kernel\n", partial_init_ms,
+              partial.kernel());
   std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
               "provisional (partial)", Percentile(partial_us, 0.5), Percentile(partial_us, 0.99),
               Percentile(partial_cpu_us, 0.5), Percentile(partial_cpu_us, 0.99));

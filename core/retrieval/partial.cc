@@ -4,41 +4,252 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "core/projection/projection.h"
 #include "core/retrieval/best_sink.h"
 #include "core/sketch/sketch.h"
 
+#if defined(__x86_64__) || defined(__i386__)
+#define SKETCHMO_X86 1
+#endif
+
+// The scan's loops are written once over a block's lanes and forced inline into each kernel,
+// so that each is vectorised for its own instruction set.
+#define SKETCHMO_LANES_INLINE [[gnu::always_inline]] inline
+
 namespace sketchmo {
 namespace {
 
-// The drawn joints of one labelling, centred on their mean, with their count and squared norm.
-struct PartialSketch {
-  std::array<float, 2 * kJointCount> s{};  // centred; 0 for joints not drawn
-  std::uint16_t mask = 0;                  // joints drawn, in the labelling's joint order
-  int n = 0;
-  double norm_sq = 0;
+// A block is one key posture's views: its points share a motion, and a bundle's point count is
+// a whole number of blocks (Init's MapPointsToMotions checks the order).
+constexpr int kLanes = kViewCount;
+constexpr std::size_t kBlockFloats = 2 * kJointCount * kLanes;
+
+// The labellings swap the arms, the legs, both or neither (sketch.h): labelling l takes the
+// body's joints from labelling 0, the arms' from labelling l & 1 and the legs' from l & 2. So
+// its sums are the body's, then one of two for the arms, then one of two for the legs: five
+// terms per point instead of four times twelve joints.
+constexpr int kParts = 3;       // the body, the arms, the legs
+constexpr int kPartJoints = 4;  // part p: joints 4p .. 4p + 3
+static_assert(kLElbow == kPartJoints && kLKnee == 2 * kPartJoints &&
+              kJointCount == kParts * kPartJoints);
+constexpr int PartSource(int labelling, int part) {
+  return part == 0 ? 0 : part == 1 ? (labelling & 1) : (labelling & 2);
+}
+constexpr bool LabellingsSplitIntoParts() {
+  for (std::size_t l = 0; l < kLabellingCount; ++l)
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const int source = PartSource(static_cast<int>(l), static_cast<int>(j) / kPartJoints);
+      if (kLabellingJoint[l][j] != kLabellingJoint[static_cast<std::size_t>(source)][j]) return false;
+    }
+  return true;
+}
+static_assert(LabellingsSplitIntoParts());
+
+// One part's joints drawn under one labelling, with the centred sketch's coordinates there.
+struct Term {
+  int count = 0;
+  std::array<int, kPartJoints> joint{};
+  std::array<float, kPartJoints> u{}, v{};
 };
+
+// A query's drawn joints, per part and labelling. The body has one term; the arms and the legs
+// two, or one when none of their joints is drawn (the labellings that differ only there are
+// then the same, and only the first is scanned: the sink would keep it on the tie anyway).
+struct Plan {
+  std::array<std::array<Term, 2>, kParts> term{};
+  std::array<int, kParts> variants{};
+  int n = 0;           // joints drawn (the same in every labelling)
+  double norm_sq = 0;  // the centred sketch's squared norm (the same too)
+};
+
+// Fails as Query does: too few joints, one not finite, or all on one point.
+bool MakePlan(const Posture2D& sketch, std::uint16_t known, Plan& plan) {
+  double mx = 0, my = 0;
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!(known >> j & 1u)) continue;
+    if (!std::isfinite(sketch[j].x) || !std::isfinite(sketch[j].y)) return false;
+    mx += sketch[j].x;
+    my += sketch[j].y;
+    ++plan.n;
+  }
+  if (plan.n < kMinPartialJoints) return false;
+  mx /= plan.n;
+  my /= plan.n;
+  std::array<float, kJointCount> u{}, v{};  // the sketch's joints, centred
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (!(known >> j & 1u)) continue;
+    u[j] = static_cast<float>(sketch[static_cast<int>(j)].x) - static_cast<float>(mx);
+    v[j] = static_cast<float>(sketch[static_cast<int>(j)].y) - static_cast<float>(my);
+    plan.norm_sq += double{u[j]} * u[j] + double{v[j]} * v[j];
+  }
+  if (!(plan.norm_sq > 0)) return false;
+  for (int part = 0; part < kParts; ++part) {
+    int drawn = 0;
+    for (int variant = 0; variant < (part == 0 ? 1 : 2); ++variant) {
+      const auto& labelling = kLabellingJoint[static_cast<std::size_t>(PartSource(3 * variant, part))];
+      Term& t = plan.term[static_cast<std::size_t>(part)][static_cast<std::size_t>(variant)];
+      for (int j = kPartJoints * part; j < kPartJoints * (part + 1); ++j) {
+        const int src = labelling[static_cast<std::size_t>(j)];
+        if (!(known >> src & 1u)) continue;
+        const std::size_t k = static_cast<std::size_t>(t.count++);
+        t.joint[k] = j;
+        t.u[k] = u[static_cast<std::size_t>(src)];
+        t.v[k] = v[static_cast<std::size_t>(src)];
+      }
+      drawn += t.count;
+    }
+    plan.variants[static_cast<std::size_t>(part)] = part > 0 && drawn > 0 ? 2 : 1;
+  }
+  return true;
+}
+
+// A block's 8 points' values of one quantity, as one vector (GCC's vector extension: the
+// compiler lowers it to two SSE registers in the portable kernel, one AVX2 register in the other).
+// (Never passed or returned by value: that would depend on the caller's instruction set.)
+using Lanes = float __attribute__((vector_size(sizeof(float) * kLanes)));
+
+// A block's sums for one labelling, per point. With the sketch centred, a = sum s.q and
+// b = sum s x q need no centring of q, and the similarity's residual is
+// |s|^2 - (a^2 + b^2) / |q - mean q|^2.
+struct Sums {
+  Lanes sx{}, sy{}, qq{}, a{}, b{};
+};
+
+// Adds a term's joints in joint order, each as the plain per-point loop did (so each point's
+// sums are the plain loop's floats).
+SKETCHMO_LANES_INLINE void AddTerm(const float* block, const Term& t, Sums& s) {
+  for (int k = 0; k < t.count; ++k) {
+    const float* p = block + 2 * kLanes * t.joint[static_cast<std::size_t>(k)];
+    Lanes x, y;
+    std::memcpy(&x, p, sizeof x);
+    std::memcpy(&y, p + kLanes, sizeof y);
+    const float u = t.u[static_cast<std::size_t>(k)], v = t.v[static_cast<std::size_t>(k)];
+    s.sx += x;
+    s.sy += y;
+    s.qq += x * x + y * y;
+    s.a += u * x + v * y;
+    s.b += v * x - u * y;
+  }
+}
+
+// A conservative float test of whether some point of the block may be nearer than the sink's
+// bound w: fine < w <=> residual < w^2 |s|^2 <=> a^2 + b^2 > c |q - mean q|^2, c = (1 - w^2)|s|^2.
+// The float sums' rounding moves either side by a few 1e-7 |s|^2 sum q^2 (a^2 + b^2 is at most
+// |s|^2 |q - mean q|^2 and n |mean q|^2 at most sum q^2); the margin, 1e-4 |s|^2 sum q^2, is far
+// above that, so every point the measure would take is passed on (and a few more).
+constexpr double kGateMargin = 1e-4;
+struct Gate {
+  bool open = true;  // w > 1: every point may enter (the measure is at most 1)
+  float c = 0, margin = 0;
+};
+Gate MakeGate(float w, double norm_sq) {
+  if (!(w <= 1.0f)) return {};
+  return {false, static_cast<float>((1.0 - double{w} * w) * norm_sq),
+          static_cast<float>(kGateMargin * norm_sq)};
+}
+
+SKETCHMO_LANES_INLINE bool MayEnter(const Sums& s, const Gate& gate, float inv_n) {
+  if (gate.open) return true;
+  const Lanes q_norm = s.qq - (s.sx * s.sx + s.sy * s.sy) * inv_n;
+  const auto enter = s.a * s.a + s.b * s.b + gate.margin * s.qq >= gate.c * q_norm;
+  int any = 0;
+  for (int i = 0; i < kLanes; ++i) any |= enter[i];
+  return any != 0;
+}
+
+using Top = detail::BestSink<kMaxTopK>;
+
+// The measure of each point of a block that passed the gate, as the plain loop computed it
+// (in double from the float sums), offered to the sink.
+void OfferBlock(const Sums& s, const Plan& plan, std::uint32_t first, int labelling,
+                const std::int32_t* point_motion, Top& top) {
+  for (int i = 0; i < kLanes; ++i) {
+    const double q_norm = s.qq[i] - (double{s.sx[i]} * s.sx[i] + double{s.sy[i]} * s.sy[i]) / plan.n;
+    const double residual =
+        q_norm > 1e-12
+            ? std::max(0.0, plan.norm_sq - (double{s.a[i]} * s.a[i] + double{s.b[i]} * s.b[i]) / q_norm)
+            : plan.norm_sq;
+    // RMS over the drawn joints, relative to the sketch's own RMS spread: scale-free.
+    const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
+    if (!(fine < top.WorstDistSq())) continue;
+    const std::uint32_t point = first + static_cast<std::uint32_t>(i);
+    top.Offer({fine, point, point_motion[point], labelling, 0, fine, ViewFit{}});
+  }
+}
+
+// Every block, every labelling scanned. The gate is the sink's bound for the block's motion
+// (a motion already held is kept at its best), renewed when the motion changes or the sink
+// takes something.
+SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std::size_t count,
+                                      const std::int32_t* point_motion, Top& top) {
+  const float inv_n = 1.0f / static_cast<float>(plan.n);
+  Gate gate;
+  std::int32_t gate_motion = -1;
+  for (std::size_t k = 0; k < count; ++k) {
+    const float* block = blocks + k * kBlockFloats;
+    const std::uint32_t first = static_cast<std::uint32_t>(k * kLanes);
+    if (point_motion[first] != gate_motion) {
+      gate_motion = point_motion[first];
+      gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
+    }
+    Sums body{};
+    AddTerm(block, plan.term[0][0], body);
+    for (int arms = 0; arms < plan.variants[1]; ++arms) {
+      Sums with_arms = body;
+      AddTerm(block, plan.term[1][static_cast<std::size_t>(arms)], with_arms);
+      for (int legs = 0; legs < plan.variants[2]; ++legs) {
+        Sums s = with_arms;
+        AddTerm(block, plan.term[2][static_cast<std::size_t>(legs)], s);
+        if (!MayEnter(s, gate, inv_n)) continue;
+        OfferBlock(s, plan, first, arms | legs << 1, point_motion, top);
+        gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
+      }
+    }
+  }
+}
+
+void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
+                  const std::int32_t* point_motion, Top& top) {
+  ScanBlocks(plan, blocks, count, point_motion, top);
+}
+
+#if SKETCHMO_X86
+// The same loops with a block's 8 lanes in one AVX2 register. Without FMA, so both kernels
+// round alike (the tests compare them bitwise).
+__attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blocks,
+                                               std::size_t count, const std::int32_t* point_motion,
+                                               Top& top) {
+  ScanBlocks(plan, blocks, count, point_motion, top);
+}
+#endif
 
 }  // namespace
 
-Status PartialMatcher::Init(const Bundle* bundle) {
+Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
   bundle_ = bundle;
   Result<std::vector<std::int32_t>> point_motion = MapPointsToMotions(*bundle);
   if (!point_motion.ok()) return Status::Fail(std::move(point_motion.error));
   point_motion_ = std::move(*point_motion.value);
-  const std::size_t n = bundle->point_count();
-  projected_.assign(n * 2 * kJointCount, 0.0f);
+  const std::size_t n = bundle->point_count();  // kLanes per key posture (checked)
+  blocks_.assign(n * 2 * kJointCount, 0.0f);
   for (std::size_t p = 0; p < n; ++p) {
-    const std::size_t kp = p / kViewCount;
-    const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(kp)),
+    const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(p / kLanes)),
                                     ViewAzimuth(bundle->point_view[p]));
+    float* block = &blocks_[p / kLanes * kBlockFloats + p % kLanes];
     for (int j = 0; j < kJointCount; ++j) {
-      projected_[p * 2 * kJointCount + 2 * j] = static_cast<float>(q[j].x);
-      projected_[p * 2 * kJointCount + 2 * j + 1] = static_cast<float>(q[j].y);
+      block[2 * kLanes * j] = static_cast<float>(q[j].x);
+      block[2 * kLanes * j + kLanes] = static_cast<float>(q[j].y);
     }
   }
+  avx2_ = false;
+#if SKETCHMO_X86
+  avx2_ = kernel == Kernel::kBest && __builtin_cpu_supports("avx2");
+#else
+  (void)kernel;
+#endif
   return Status::Ok();
 }
 
@@ -46,69 +257,21 @@ int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,
                           std::span<Candidate> out) const {
   if (out.size() > static_cast<std::size_t>(kMaxTopK)) out = out.first(kMaxTopK);
   if (!bundle_ || out.empty()) return 0;
-  // The four labellings permute the sketch's joints (and which of them are drawn).
-  std::array<PartialSketch, kLabellingCount> labelled{};
-  for (int l = 0; l < kLabellingCount; ++l) {
-    PartialSketch& ps = labelled[static_cast<std::size_t>(l)];
-    double mx = 0, my = 0;
-    for (int j = 0; j < kJointCount; ++j) {
-      const int src = kLabellingJoint[static_cast<std::size_t>(l)][static_cast<std::size_t>(j)];
-      if (!(known_joints >> src & 1u)) continue;
-      if (!std::isfinite(sketch[src].x) || !std::isfinite(sketch[src].y)) return 0;
-      ps.mask |= static_cast<std::uint16_t>(1u << j);
-      ps.s[static_cast<std::size_t>(2 * j)] = static_cast<float>(sketch[src].x);
-      ps.s[static_cast<std::size_t>(2 * j + 1)] = static_cast<float>(sketch[src].y);
-      mx += sketch[src].x;
-      my += sketch[src].y;
-      ++ps.n;
-    }
-    if (ps.n < kMinPartialJoints) return 0;
-    mx /= ps.n;
-    my /= ps.n;
-    for (int j = 0; j < kJointCount; ++j) {
-      if (!(ps.mask >> j & 1u)) continue;
-      ps.s[static_cast<std::size_t>(2 * j)] -= static_cast<float>(mx);
-      ps.s[static_cast<std::size_t>(2 * j + 1)] -= static_cast<float>(my);
-      ps.norm_sq += double{ps.s[static_cast<std::size_t>(2 * j)]} * ps.s[static_cast<std::size_t>(2 * j)] +
-                    double{ps.s[static_cast<std::size_t>(2 * j + 1)]} * ps.s[static_cast<std::size_t>(2 * j + 1)];
-    }
-    if (!(ps.norm_sq > 0)) return 0;
-  }
+  Plan plan;
+  if (!MakePlan(sketch, known_joints, plan)) return 0;
 
   // One entry per motion at its best point; the ranking distance is the measure itself.
-  detail::BestSink<kMaxTopK> top(static_cast<int>(out.size()), detail::SinkKey::kMotion,
-                                 point_motion_.data());
-  const std::size_t n = point_count();
-  for (std::size_t p = 0; p < n; ++p) {
-    const float* q = &projected_[p * 2 * kJointCount];
-    for (int l = 0; l < kLabellingCount; ++l) {
-      const PartialSketch& ps = labelled[static_cast<std::size_t>(l)];
-      // Similarity Procrustes of the pose's drawn joints onto the sketch's: with the sketch
-      // centred, a = sum s.q and b = sum s x q need no centring of q; the residual is
-      // |s|^2 - (a^2 + b^2) / |q - mean q|^2.
-      float sx = 0, sy = 0, qq = 0, a = 0, b = 0;
-      for (int j = 0; j < kJointCount; ++j) {
-        if (!(ps.mask >> j & 1u)) continue;
-        const float x = q[2 * j], y = q[2 * j + 1];
-        const float u = ps.s[static_cast<std::size_t>(2 * j)],
-                    v = ps.s[static_cast<std::size_t>(2 * j + 1)];
-        sx += x;
-        sy += y;
-        qq += x * x + y * y;
-        a += u * x + v * y;
-        b += v * x - u * y;
-      }
-      const double q_norm = qq - (double{sx} * sx + double{sy} * sy) / ps.n;
-      const double residual =
-          q_norm > 1e-12 ? std::max(0.0, ps.norm_sq - (double{a} * a + double{b} * b) / q_norm)
-                         : ps.norm_sq;
-      // RMS over the drawn joints, relative to the sketch's own RMS spread: scale-free.
-      const float fine = static_cast<float>(std::sqrt(residual / ps.norm_sq));
-      if (!(fine < top.WorstDistSq())) continue;
-      const std::uint32_t point = static_cast<std::uint32_t>(p);
-      top.Offer({fine, point, point_motion_[p], l, 0, fine, ViewFit{}});
-    }
+  Top top(static_cast<int>(out.size()), detail::SinkKey::kMotion, point_motion_.data());
+  const std::size_t blocks = point_count() / kLanes;
+#if SKETCHMO_X86
+  if (avx2_) {
+    ScanAvx2(plan, blocks_.data(), blocks, point_motion_.data(), top);
+  } else {
+    ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
   }
+#else
+  ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
+#endif
   for (int i = 0; i < top.count(); ++i) {
     const auto& e = top.entry(i);
     Candidate& c = out[static_cast<std::size_t>(i)];

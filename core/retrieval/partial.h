@@ -6,8 +6,10 @@
 // refinement: the RMS distance of the drawn joints after a 2D similarity alignment (translation,
 // rotation, scale), over the sketch's size, best of the four left/right labellings.
 //
-// Init() allocates (the projected joints of every point, 96 bytes each). Query() is const,
-// never allocates and keeps no state, so threads may share one matcher.
+// Init() allocates (the projected joints of every point, 96 bytes each, in blocks of one key
+// posture's kViewCount views, each coordinate's 8 values together). Query() is const, never
+// allocates and keeps no state, so threads may share one matcher. It scans every point with an
+// AVX2 kernel when the CPU has one, else a portable one; both compute the same floats.
 #pragma once
 
 #include <cstdint>
@@ -25,8 +27,11 @@ inline constexpr int kMinPartialJoints = 8;
 
 class PartialMatcher {
  public:
+  // The scan's kernel: the best this machine runs, or the portable one (tests compare them).
+  enum class Kernel : std::uint8_t { kBest, kPortable };
+
   // Fails when the bundle's points are not in FORMAT.md's order.
-  Status Init(const Bundle* bundle);
+  Status Init(const Bundle* bundle, Kernel kernel = Kernel::kBest);
 
   // The best `out.size()` (at most kMaxTopK) candidates, one per motion, nearest first, for
   // the joints of `sketch` (any unit, y up) whose bit is set in `known_joints`. Candidate::fine
@@ -36,12 +41,17 @@ class PartialMatcher {
   int Query(const Posture2D& sketch, std::uint16_t known_joints,
             std::span<Candidate> out) const;
 
-  std::size_t point_count() const { return projected_.size() / (2 * kJointCount); }
+  std::size_t point_count() const { return point_motion_.size(); }
+  // "avx2" or "portable", for benchmarks and tests.
+  const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
 
  private:
   const Bundle* bundle_ = nullptr;
-  std::vector<float> projected_;  // per point: x0, y0, x1, y1, ... in its view, pelvis at 0
+  // Per key posture (kViewCount points, its views in order), per joint: the views' x, then
+  // their y, in each view's projection, pelvis at 0.
+  std::vector<float> blocks_;
   std::vector<std::int32_t> point_motion_;
+  bool avx2_ = false;
 };
 
 }  // namespace sketchmo
