@@ -42,7 +42,8 @@ constexpr bool LabellingsSplitIntoParts() {
   for (std::size_t l = 0; l < kLabellingCount; ++l)
     for (std::size_t j = 0; j < kJointCount; ++j) {
       const int source = PartSource(static_cast<int>(l), static_cast<int>(j) / kPartJoints);
-      if (kLabellingJoint[l][j] != kLabellingJoint[static_cast<std::size_t>(source)][j]) return false;
+      if (kLabellingJoint[l][j] != kLabellingJoint[static_cast<std::size_t>(source)][j])
+        return false;
     }
   return true;
 }
@@ -89,7 +90,9 @@ bool MakePlan(const Posture2D& sketch, std::uint16_t known, Plan& plan) {
   for (int part = 0; part < kParts; ++part) {
     int drawn = 0;
     for (int variant = 0; variant < (part == 0 ? 1 : 2); ++variant) {
-      const auto& labelling = kLabellingJoint[static_cast<std::size_t>(PartSource(3 * variant, part))];
+      // Variant 1 takes the part's joints as labelling 3 (both swapped) does.
+      const int source = PartSource(variant == 0 ? 0 : kLabellingCount - 1, part);
+      const auto& labelling = kLabellingJoint[static_cast<std::size_t>(source)];
       Term& t = plan.term[static_cast<std::size_t>(part)][static_cast<std::size_t>(variant)];
       for (int j = kPartJoints * part; j < kPartJoints * (part + 1); ++j) {
         const int src = labelling[static_cast<std::size_t>(j)];
@@ -106,32 +109,58 @@ bool MakePlan(const Posture2D& sketch, std::uint16_t known, Plan& plan) {
   return true;
 }
 
-// A block's 8 points' values of one quantity, as one vector (GCC's vector extension: the
-// compiler lowers it to two SSE registers in the portable kernel, one AVX2 register in the other).
-// (Never passed or returned by value: that would depend on the caller's instruction set.)
-using Lanes = float __attribute__((vector_size(sizeof(float) * kLanes)));
+// W floats of one quantity, one per point, as one vector (GCC's vector extension): W = 4 in
+// the portable kernel (an SSE2 register on x86-64), 8 in the AVX2 one. Never passed or
+// returned by value, which would depend on the caller's instruction set.
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<4> {
+  typedef float type __attribute__((vector_size(16)));
+};
+template <>
+struct VecOf<8> {
+  typedef float type __attribute__((vector_size(32)));
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
 
-// A block's sums for one labelling, per point. With the sketch centred, a = sum s.q and
+// One labelling's sums for one block, per point. With the sketch centred, a = sum s.q and
 // b = sum s x q need no centring of q, and the similarity's residual is
 // |s|^2 - (a^2 + b^2) / |q - mean q|^2.
+struct LaneSums {
+  std::array<float, kLanes> sx, sy, qq, a, b;
+};
+template <int W>
 struct Sums {
-  Lanes sx{}, sy{}, qq{}, a{}, b{};
+  static constexpr int kChunks = kLanes / W;
+  Vec<W> sx[kChunks]{}, sy[kChunks]{}, qq[kChunks]{}, a[kChunks]{}, b[kChunks]{};
+  void Store(LaneSums& out) const {
+    std::memcpy(out.sx.data(), sx, sizeof sx);
+    std::memcpy(out.sy.data(), sy, sizeof sy);
+    std::memcpy(out.qq.data(), qq, sizeof qq);
+    std::memcpy(out.a.data(), a, sizeof a);
+    std::memcpy(out.b.data(), b, sizeof b);
+  }
 };
 
 // Adds a term's joints in joint order, each as the plain per-point loop did (so each point's
 // sums are the plain loop's floats).
-SKETCHMO_LANES_INLINE void AddTerm(const float* block, const Term& t, Sums& s) {
+template <int W>
+SKETCHMO_LANES_INLINE void AddTerm(const float* block, const Term& t, Sums<W>& s) {
   for (int k = 0; k < t.count; ++k) {
     const float* p = block + 2 * kLanes * t.joint[static_cast<std::size_t>(k)];
-    Lanes x, y;
-    std::memcpy(&x, p, sizeof x);
-    std::memcpy(&y, p + kLanes, sizeof y);
     const float u = t.u[static_cast<std::size_t>(k)], v = t.v[static_cast<std::size_t>(k)];
-    s.sx += x;
-    s.sy += y;
-    s.qq += x * x + y * y;
-    s.a += u * x + v * y;
-    s.b += v * x - u * y;
+    for (int c = 0; c < Sums<W>::kChunks; ++c) {
+      Vec<W> x, y;
+      std::memcpy(&x, p + W * c, sizeof x);
+      std::memcpy(&y, p + kLanes + W * c, sizeof y);
+      s.sx[c] += x;
+      s.sy[c] += y;
+      s.qq[c] += x * x + y * y;
+      s.a[c] += u * x + v * y;
+      s.b[c] += v * x - u * y;
+    }
   }
 }
 
@@ -151,12 +180,15 @@ Gate MakeGate(float w, double norm_sq) {
           static_cast<float>(kGateMargin * norm_sq)};
 }
 
-SKETCHMO_LANES_INLINE bool MayEnter(const Sums& s, const Gate& gate, float inv_n) {
+template <int W>
+SKETCHMO_LANES_INLINE bool MayEnter(const Sums<W>& s, const Gate& gate, float inv_n) {
   if (gate.open) return true;
-  const Lanes q_norm = s.qq - (s.sx * s.sx + s.sy * s.sy) * inv_n;
-  const auto enter = s.a * s.a + s.b * s.b + gate.margin * s.qq >= gate.c * q_norm;
   int any = 0;
-  for (int i = 0; i < kLanes; ++i) any |= enter[i];
+  for (int c = 0; c < Sums<W>::kChunks; ++c) {
+    const Vec<W> q_norm = s.qq[c] - (s.sx[c] * s.sx[c] + s.sy[c] * s.sy[c]) * inv_n;
+    const auto enter = s.a[c] * s.a[c] + s.b[c] * s.b[c] + gate.margin * s.qq[c] >= gate.c * q_norm;
+    for (int i = 0; i < W; ++i) any |= enter[i];
+  }
   return any != 0;
 }
 
@@ -164,13 +196,15 @@ using Top = detail::BestSink<kMaxTopK>;
 
 // The measure of each point of a block that passed the gate, as the plain loop computed it
 // (in double from the float sums), offered to the sink.
-void OfferBlock(const Sums& s, const Plan& plan, std::uint32_t first, int labelling,
+void OfferBlock(const LaneSums& s, const Plan& plan, std::uint32_t first, int labelling,
                 const std::int32_t* point_motion, Top& top) {
   for (int i = 0; i < kLanes; ++i) {
-    const double q_norm = s.qq[i] - (double{s.sx[i]} * s.sx[i] + double{s.sy[i]} * s.sy[i]) / plan.n;
+    const double q_norm =
+        s.qq[i] - (double{s.sx[i]} * s.sx[i] + double{s.sy[i]} * s.sy[i]) / plan.n;
     const double residual =
         q_norm > 1e-12
-            ? std::max(0.0, plan.norm_sq - (double{s.a[i]} * s.a[i] + double{s.b[i]} * s.b[i]) / q_norm)
+            ? std::max(0.0,
+                       plan.norm_sq - (double{s.a[i]} * s.a[i] + double{s.b[i]} * s.b[i]) / q_norm)
             : plan.norm_sq;
     // RMS over the drawn joints, relative to the sketch's own RMS spread: scale-free.
     const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
@@ -183,6 +217,7 @@ void OfferBlock(const Sums& s, const Plan& plan, std::uint32_t first, int labell
 // Every block, every labelling scanned. The gate is the sink's bound for the block's motion
 // (a motion already held is kept at its best), renewed when the motion changes or the sink
 // takes something.
+template <int W>
 SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std::size_t count,
                                       const std::int32_t* point_motion, Top& top) {
   const float inv_n = 1.0f / static_cast<float>(plan.n);
@@ -195,16 +230,18 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
       gate_motion = point_motion[first];
       gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
     }
-    Sums body{};
+    Sums<W> body;
     AddTerm(block, plan.term[0][0], body);
     for (int arms = 0; arms < plan.variants[1]; ++arms) {
-      Sums with_arms = body;
+      Sums<W> with_arms = body;
       AddTerm(block, plan.term[1][static_cast<std::size_t>(arms)], with_arms);
       for (int legs = 0; legs < plan.variants[2]; ++legs) {
-        Sums s = with_arms;
+        Sums<W> s = with_arms;
         AddTerm(block, plan.term[2][static_cast<std::size_t>(legs)], s);
         if (!MayEnter(s, gate, inv_n)) continue;
-        OfferBlock(s, plan, first, arms | legs << 1, point_motion, top);
+        LaneSums lanes;
+        s.Store(lanes);
+        OfferBlock(lanes, plan, first, arms | legs << 1, point_motion, top);
         gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
       }
     }
@@ -213,16 +250,16 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
 
 void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
                   const std::int32_t* point_motion, Top& top) {
-  ScanBlocks(plan, blocks, count, point_motion, top);
+  ScanBlocks<4>(plan, blocks, count, point_motion, top);
 }
 
 #if SKETCHMO_X86
 // The same loops with a block's 8 lanes in one AVX2 register. Without FMA, so both kernels
 // round alike (the tests compare them bitwise).
 __attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blocks,
-                                               std::size_t count, const std::int32_t* point_motion,
-                                               Top& top) {
-  ScanBlocks(plan, blocks, count, point_motion, top);
+                                              std::size_t count, const std::int32_t* point_motion,
+                                              Top& top) {
+  ScanBlocks<8>(plan, blocks, count, point_motion, top);
 }
 #endif
 

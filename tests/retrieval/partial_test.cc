@@ -3,6 +3,8 @@
 // reference written again here: the same measure computed with explicit centring, over every
 // point, with the distinct-motion rule applied by sorting. Both scan kernels (the best this
 // machine runs and the portable one) are checked, and against each other.
+#include "core/retrieval/partial.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "core/projection/projection.h"
-#include "core/retrieval/partial.h"
 #include "core/sketch/sketch.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
@@ -189,8 +190,7 @@ INSTANTIATE_TEST_SUITE_P(Kernels, PartialTest,
                          ::testing::Values(PartialMatcher::Kernel::kBest,
                                            PartialMatcher::Kernel::kPortable),
                          [](const auto& info) {
-                           return info.param == PartialMatcher::Kernel::kBest ? "Best"
-                                                                              : "Portable";
+                           return info.param == PartialMatcher::Kernel::kBest ? "Best" : "Portable";
                          });
 
 // The kernels round alike (no FMA, the same operations in the same order), so they agree to
