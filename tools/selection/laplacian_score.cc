@@ -21,9 +21,13 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 // Rows per Gram block. Fixed, so that the rounding of every block product (and therefore the
 // result) does not depend on the thread count.
 constexpr int kBlockRows = 128;
-// Slack on Gram-trick distances when collecting kNN candidates, relative to the squared norms;
-// far above the rounding of a double dot product, so no true neighbour is missed.
-constexpr double kCandidateSlack = 1e-8;
+// Slack on Gram-trick distances when collecting kNN candidates, relative to the squared norms.
+// The Gram products are float (twice the speed of double): a dot product of d <= 783 float
+// terms errs by at most about d * 2^-24 * (|a|^2 + |b|^2) / 2 < 2.4e-5 (|a|^2 + |b|^2), and a
+// true neighbour can be off by twice that against the k-th candidate; 1e-3 is 20 times more,
+// so no true neighbour is missed, and the exact re-ranking makes the result the same as with
+// double products (the builder's content hash is unchanged).
+constexpr double kCandidateSlack = 1e-3;
 // f~'Df~ at or below this fraction of sum_i D_i f_i^2 counts as constant (SELECTION.md).
 constexpr double kConstantRelEps = 1e-24;
 
@@ -138,6 +142,7 @@ std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
   xc.rowwise() -= xc.colwise().mean();
   const Eigen::VectorXd norms = xc.rowwise().squaredNorm();
   const double max_norm = norms.maxCoeff();
+  const Eigen::MatrixXf xf = xc.cast<float>();
 
   std::vector<std::vector<Neighbour>> knn(m);
   const int blocks = (m + kBlockRows - 1) / kBlockRows;
@@ -148,10 +153,10 @@ std::vector<std::vector<Neighbour>> NearestNeighbours(const float* X, int d,
     std::vector<Neighbour> cand;
     const int r0 = b * kBlockRows;
     const int rn = std::min(kBlockRows, m - r0);
-    const RowMatrix gram = xc.middleRows(r0, rn) * xc.transpose();
+    const Eigen::MatrixXf gram = xf.middleRows(r0, rn) * xf.transpose();
     for (int li = 0; li < rn; ++li) {
       const int i = r0 + li;
-      for (int j = 0; j < m; ++j) g[j] = norms[i] + norms[j] - 2 * gram(li, j);
+      for (int j = 0; j < m; ++j) g[j] = norms[i] + norms[j] - 2.0 * gram(li, j);
       int o = 0;
       for (int j = 0; j < m; ++j)
         if (j != i) order[o++] = j;
