@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -209,18 +210,21 @@ struct ScanState {
   // Whether box `at` (kBoxDims lows, then highs) may hold a point nearer than the worst for
   // some query: its float lower bound (rounding far below kBoundMargin) against box_limit.
   bool BoxIn(std::size_t at) const {
+    for (const float* q : queries)
+      if (BoxBound(at, q) <= box_limit) return true;
+    return false;
+  }
+  // The float lower bound of box `at` for query q (its squared distance over kBoxDims).
+  float BoxBound(std::size_t at, const float* q) const {
     const float* lo = box + at * 2 * kBoxDims;
     const float* hi = lo + kBoxDims;
-    for (const float* q : queries) {
-      float lb = 0;
-      for (int d = 0; d < box_dims; ++d) {  // (a query has only `dims` values)
-        const float below = lo[d] - q[d], above = q[d] - hi[d];
-        const float gap = below > 0 ? below : above > 0 ? above : 0;
-        lb += gap * gap;
-      }
-      if (lb <= box_limit) return true;
+    float lb = 0;
+    for (int d = 0; d < box_dims; ++d) {  // (a query has only `dims` values)
+      const float below = lo[d] - q[d], above = q[d] - hi[d];
+      const float gap = below > 0 ? below : above > 0 ? above : 0;
+      lb += gap * gap;
     }
-    return false;
+    return lb;
   }
 
   // The block starting at `first_row`, with L[q][i] for query q and the block's point i:
@@ -249,30 +253,48 @@ struct QueryCells {
   std::array<std::array<std::uint16_t, kAllPairs>, PostureIndex::kMaxQueries> above{}, below{};
 };
 
-// Visits the blocks in seed-then-rest order, calling block(b) for each whose box (and whose
-// group's box) may hold a point nearer than the worst: first the first block of every group,
-// spread over the whole index, to give the sink a worst distance soon; then the rest in order.
+// Groups ranked at once: their bounds and numbers on the stack (32 KB); a larger index is
+// ranked in runs of this many groups.
+constexpr std::size_t kRankedGroups = 4096;
+
+// Visits the blocks group by group, nearest group box first (its lower bound, the least over
+// the queries), calling block(b) for each block whose box may hold a point nearer than the
+// worst. Visiting the near groups first gives the sink its final worst distance soon (in
+// storage order it came, for the slowest queries, only after most of the index), and once a
+// group's bound passes the worst, so does every later group's: the visit stops there.
 template <class BlockFn>
 inline void VisitBlocks(ScanState& state, BlockFn&& block) {
   const std::size_t blocks = state.blocks;
   const std::size_t groups = (blocks + kGroupBlocks - 1) / kGroupBlocks;
-  for (std::size_t b = 0; b < blocks; b += kGroupBlocks)
-    if (state.BoxIn(b)) block(b);
-  for (std::size_t g = 0; g < groups; ++g) {
-    if (!state.BoxIn(blocks + g)) continue;
-    // The group's blocks whose boxes are in, their first two tiers fetched ahead: the blocks
-    // visited are scattered, so a cache miss per tier would otherwise stall every block.
-    std::size_t in[kGroupBlocks];
+  for (std::size_t run = 0; run < groups; run += kRankedGroups) {
+    // Bound (as its bits: a float >= 0 orders as its bits do) above, group number below.
+    std::uint64_t ranked[kRankedGroups];
     std::size_t count = 0;
-    const std::size_t end = std::min(blocks, (g + 1) * kGroupBlocks);
-    for (std::size_t b = g * kGroupBlocks + 1; b < end; ++b) {
-      if (!state.BoxIn(b)) continue;
-      in[count++] = b;
-      __builtin_prefetch(state.codes.Pair(b, 0));
-      const std::uint8_t* tier1 = state.codes.Pair(b, kTierFirstDim[1] / 2);
-      for (int line = 0; line < kBlock * kTierDims[1]; line += 64) __builtin_prefetch(tier1 + line);
+    for (std::size_t g = run; g < std::min(groups, run + kRankedGroups); ++g) {
+      float lb = std::numeric_limits<float>::infinity();
+      for (const float* q : state.queries) lb = std::min(lb, state.BoxBound(blocks + g, q));
+      if (!(lb <= state.box_limit)) continue;
+      ranked[count++] = static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(lb)) << 32 | g;
     }
-    for (std::size_t i = 0; i < count; ++i) block(in[i]);
+    std::sort(ranked, ranked + count);
+    for (std::size_t r = 0; r < count; ++r) {
+      if (!(std::bit_cast<float>(static_cast<std::uint32_t>(ranked[r] >> 32)) <= state.box_limit))
+        break;
+      const std::size_t g = static_cast<std::uint32_t>(ranked[r]);
+      // The group's blocks whose boxes are in, their first two tiers fetched ahead: the blocks
+      // visited are scattered, so a cache miss per tier would otherwise stall every block.
+      std::size_t in[kGroupBlocks];
+      std::size_t n_in = 0;
+      const std::size_t end = std::min(blocks, (g + 1) * kGroupBlocks);
+      for (std::size_t b = g * kGroupBlocks; b < end; ++b) {
+        if (!state.BoxIn(b)) continue;
+        in[n_in++] = b;
+        __builtin_prefetch(state.codes.Pair(b, 0));
+        const std::uint8_t* tier1 = state.codes.Pair(b, kTierFirstDim[1] / 2);
+        for (int line = 0; line < kBlock * kTierDims[1]; line += 64) __builtin_prefetch(tier1 + line);
+      }
+      for (std::size_t i = 0; i < n_in; ++i) block(in[i]);
+    }
   }
 }
 
