@@ -2,7 +2,8 @@
 // Single-posture query latency on a bundle: PrepareQuery (4 labellings) + QueryPosture
 // (distinct motions) ranked by descriptor (the paper) with each exact search of core/index
 // (the quantised scan, the k-d tree, the float brute force), a plain quantised scan that is not
-// exact (the memory-bound floor of any full scan), and re-ranked by the fine measure; plus
+// exact (the memory-bound floor of any full scan), and re-ranked by the fine measure; the scan
+// and the re-ranked query again split over two threads (IndexBuildOptions::search_threads); plus
 // load, index build (start-up) and peak memory. Exits 1 if an exact search disagrees with the
 // brute force (points or bitwise distances).
 // Prints median and p99 over the queries of one run. Query postures are key postures of the
@@ -29,11 +30,14 @@ using Clock = std::chrono::steady_clock;
 
 // This thread's CPU time: unlike the wall clock, it does not count time spent descheduled,
 // which is most of a p99 on a loaded machine.
-double ThreadCpuUs() {
+double CpuUs(clockid_t clock) {
   timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
 }
+double ThreadCpuUs() { return CpuUs(CLOCK_THREAD_CPUTIME_ID); }
+// Every thread's: a split query's helper included (the other threads sleep meanwhile).
+double ProcessCpuUs() { return CpuUs(CLOCK_PROCESS_CPUTIME_ID); }
 
 // Resident memory now and at its peak, MB (Linux /proc).
 double ResidentMb(const char* field) {
@@ -127,7 +131,7 @@ int main(int argc, char** argv) {
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
   app.add_option("--only", only, "time only these single-posture searches, e.g. scan,tree "
-                 "(of scan, tree, brute, uint8, reranked)");
+                 "(of scan, tree, brute, uint8, reranked, scan2, reranked2)");
   CLI11_PARSE(app, argc, argv);
 
   sketchmo::Bundle bundle;
@@ -140,17 +144,20 @@ int main(int argc, char** argv) {
   }
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const double load_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
-  enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kVariants };
+  enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kScan2, kReranked2, kVariants };
   const char* names[kVariants] = {"descriptor: scan (new)", "descriptor: k-d tree",
                                   "descriptor: brute float", "brute uint8 (not exact)",
-                                  "re-ranked (pool + fine)"};
-  const char* keys[kVariants] = {"scan", "tree", "brute", "uint8", "reranked"};
+                                  "re-ranked (pool + fine)", "descriptor: scan, 2 threads",
+                                  "re-ranked, 2 threads"};
+  const char* keys[kVariants] = {"scan", "tree", "brute", "uint8", "reranked", "scan2",
+                                 "reranked2"};
   bool enabled[kVariants];
   for (int v = 0; v < kVariants; ++v)
     enabled[v] = only.empty() || ("," + only + ",").find(std::string(",") + keys[v] + ",") != std::string::npos;
   const double loaded_mb = ResidentMb("VmRSS:");
-  // The kiosk's engine (the scan only), then one that also builds the k-d tree to compare.
-  sketchmo::Engine engine, tree_engine;
+  // The kiosk's engine (the scan only), then one that also builds the k-d tree to compare,
+  // and one whose scans take a helper thread.
+  sketchmo::Engine engine, tree_engine, split_engine;
   t0 = Clock::now();
   cpu0 = ThreadCpuUs();
   if (const sketchmo::Status s = engine.Init(&bundle); !s.ok()) {
@@ -168,6 +175,12 @@ int main(int argc, char** argv) {
     }
   }
   const double tree_init_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (enabled[kScan2] || enabled[kReranked2]) {
+    if (const sketchmo::Status s = split_engine.Init(&bundle, {.search_threads = 2}); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.error.c_str());
+      return 1;
+    }
+  }
   t0 = Clock::now();
   QuantisedBruteForce quantised;
   if (enabled[kQuantised]) quantised.Build(engine.index());
@@ -185,10 +198,11 @@ int main(int argc, char** argv) {
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
   std::printf("load %.1f ms wall, %.1f ms CPU (resident %.0f MB); Engine::Init with the scan "
-              "%.1f ms wall, %.1f ms CPU (+%.0f MB), with the k-d tree too %.1f ms; quantised "
-              "brute force codes %.1f ms; scan kernel %s\n",
-              load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb, tree_init_ms,
-              quantised_ms, engine.index().scan_kernel());
+              "%.1f ms wall, %.1f ms CPU (+%.0f MB, index %s), with the k-d tree too %.1f ms; "
+              "quantised brute force codes %.1f ms; scan kernel %s\n",
+              load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb,
+              engine.index_origin().c_str(), tree_init_ms, quantised_ms,
+              engine.index().scan_kernel());
   // The target (issue 13): open to first query ready, i.e. load + Init (the kiosk makes its
   // scratch later; the first query is timed below with the others).
   std::printf("open to first query ready: %.1f ms wall, %.1f ms CPU\n", load_ms + init_ms,
@@ -199,7 +213,7 @@ int main(int argc, char** argv) {
   // is the kiosk's default (pool + fine measure, with the scan).
   std::vector<std::vector<sketchmo::Candidate>> outs(
       kVariants, std::vector<sketchmo::Candidate>(static_cast<std::size_t>(top_k)));
-  std::vector<double> prepare_us, us[kVariants], cpu_us[kVariants];
+  std::vector<double> prepare_us, us[kVariants], cpu_us[kVariants], all_cpu_us[kVariants];
   int disagree = 0;
   std::uint32_t sink_point = 0;  // keeps the quantised scan's answer alive
   sketchmo::SketchQuery q;
@@ -211,9 +225,13 @@ int main(int argc, char** argv) {
       o.pool = pool;
       o.brute_force = v == kBrute;
       o.index = v == kTree ? sketchmo::IndexMethod::kTree : sketchmo::IndexMethod::kScan;
-      o.method = v == kReranked ? sketchmo::QueryOptions::RankMethod::kReranked
-                                : sketchmo::QueryOptions::RankMethod::kDescriptor;
-      const sketchmo::Engine& e = v == kTree ? tree_engine : engine;
+      o.method = v == kReranked || v == kReranked2
+                     ? sketchmo::QueryOptions::RankMethod::kReranked
+                     : sketchmo::QueryOptions::RankMethod::kDescriptor;
+      const sketchmo::Engine& e = v == kTree                      ? tree_engine
+                                  : v == kScan2 || v == kReranked2 ? split_engine
+                                                                   : engine;
+      const double all_cpu = ProcessCpuUs();
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();
       e.PrepareQuery(postures[i], &q);
@@ -225,31 +243,45 @@ int main(int argc, char** argv) {
       }
       const auto t_done = Clock::now();
       cpu_us[v].push_back(ThreadCpuUs() - cpu);
+      all_cpu_us[v].push_back(ProcessCpuUs() - all_cpu);
       us[v].push_back(std::chrono::duration<double, std::micro>(t_done - t).count());
       if (prepare_us.size() == static_cast<std::size_t>(i))
         prepare_us.push_back(std::chrono::duration<double, std::micro>(t_prepared - t).count());
     }
     // Exact means the same points at bitwise equal distances.
     for (int c = 0; c < top_k && enabled[kBrute]; ++c) {
-      for (int v : {kScan, kTree})
+      for (int v : {kScan, kTree, kScan2})
         disagree += enabled[v] && (outs[v][c].point != outs[kBrute][c].point ||
                                    outs[v][c].distance != outs[kBrute][c].distance ||
                                    outs[v][c].labelling != outs[kBrute][c].labelling);
     }
+    // The split re-ranked query against the one-thread one (itself exact: rerank_test).
+    for (int c = 0; c < top_k && enabled[kReranked] && enabled[kReranked2]; ++c)
+      disagree += outs[kReranked2][c].point != outs[kReranked][c].point ||
+                  outs[kReranked2][c].fine != outs[kReranked][c].fine ||
+                  outs[kReranked2][c].labelling != outs[kReranked][c].labelling;
   }
   if (sink_point == 0xffffffffu) std::printf(" ");
   std::printf("PrepareQuery median %8.1f us (included below)\n", Percentile(prepare_us, 0.5));
-  for (int v = 0; v < kVariants; ++v)
-    if (enabled[v]) std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
+  for (int v = 0; v < kVariants; ++v) {
+    if (!enabled[v]) continue;
+    std::printf("%-28s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)",
                 names[v], Percentile(us[v], 0.5), Percentile(us[v], 0.99),
                 Percentile(cpu_us[v], 0.5), Percentile(cpu_us[v], 0.99));
+    // The caller's thread above; both threads' here.
+    if (v == kScan2 || v == kReranked2)
+      std::printf(" (both threads: median %8.1f, p99 %8.1f)", Percentile(all_cpu_us[v], 0.5),
+                  Percentile(all_cpu_us[v], 0.99));
+    std::printf("\n");
+  }
   if (only.empty())
     std::printf("medians over the scan's: k-d tree %.2fx, brute float %.2fx, brute uint8 %.2fx\n",
                 Percentile(us[kTree], 0.5) / Percentile(us[kScan], 0.5),
                 Percentile(us[kBrute], 0.5) / Percentile(us[kScan], 0.5),
                 Percentile(us[kQuantised], 0.5) / Percentile(us[kScan], 0.5));
-  std::printf("candidates where the scan or the tree differ from brute force (point, labelling "
-              "or bitwise distance): %d of %d\n", disagree, 2 * queries * top_k);
+  std::printf("candidates where the scan (one or two threads) or the tree differ from brute force "
+              "(point, labelling or bitwise distance), or the split re-ranked query from the "
+              "one-thread one: %d of %d\n", disagree, 4 * queries * top_k);
 
   // Sequences of 4 sketches: 4 key postures of one motion in time order (at least a key
   // posture apart), one random azimuth with joint jitter; PrepareQuery x 4 + QuerySequence,

@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <thread>
 #include <variant>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -18,6 +20,37 @@
 #endif
 
 namespace sketchmo {
+namespace index_internal {
+
+// The least worst distance that any part of a split search has had, as the bits of a float
+// >= 0 (which order as the floats do). Each part tightens it with its own sink's worst and
+// prunes by the least of the two: every value it ever holds is a bound the answer is within
+// (see SearchManySplit), so reading a stale one is only less pruning, and relaxed order will do.
+class SharedWorst {
+ public:
+  float Load() const { return std::bit_cast<float>(bits_.load(std::memory_order_relaxed)); }
+  void Tighten(float worst) {
+    const std::uint32_t b = std::bit_cast<std::uint32_t>(worst);
+    std::uint32_t held = bits_.load(std::memory_order_relaxed);
+    while (b < held && !bits_.compare_exchange_weak(held, b, std::memory_order_relaxed)) {
+    }
+  }
+
+ private:
+  std::atomic<std::uint32_t> bits_{std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity())};
+};
+
+// What the two parts of a split search share, on the caller's stack: the next ranked group
+// position to take (VisitBlocks), the worst, and what the helper did (written by the helper,
+// read by the caller after it has left the search).
+struct SplitScan {
+  std::atomic<std::size_t> next{0};
+  SharedWorst worst;
+  std::size_t helper_groups = 0;
+};
+
+}  // namespace index_internal
+
 namespace {
 
 // The dataset as nanoflann sees it: n points of `padded` dims, reading zeros past `dims`.
@@ -182,6 +215,12 @@ std::uint8_t CellOf(double v, double low, double step, int max_cell = kMaxCode) 
   return static_cast<std::uint8_t>(std::min(c, static_cast<double>(max_cell)));
 }
 
+using index_internal::SplitScan;
+
+// Four floats, one per query (GCC's vector extension: SSE on x86-64, NEON on ARM).
+using BoxLanes = float __attribute__((vector_size(16)));
+static_assert(kBoxDims == 4 && PostureIndex::kMaxQueries == 4);
+
 // One search's scan state, on the caller's stack.
 struct ScanState {
   std::span<const float* const> queries;
@@ -195,13 +234,32 @@ struct ScanState {
   const float* box;  // per block then per group: kBoxDims lows, then kBoxDims highs
   std::size_t blocks;
   Codes codes;
-  int box_dims;  // min(dims, kBoxDims)
-  float worst = 0;
+  // The queries' first kBoxDims coordinates, dimension by dimension, a query per lane (query 0
+  // again in unused lanes, zeros past dims): the box bounds of all queries at once.
+  std::array<BoxLanes, kBoxDims> box_query;
+  SplitScan* split = nullptr;  // shared with the other part of a split search, else null
+  float worst = 0;             // the sink's worst, or the shared one when that is less
   std::uint32_t threshold = 0;  // skip a point whose L >= threshold
   float box_limit = 0;          // skip a box whose float lower bound is above this
+  std::size_t groups_visited = 0;
 
+  // After the sink has changed.
   void UpdateWorst() {
-    worst = sink->WorstDistSq();
+    float w = sink->WorstDistSq();
+    if (split) {
+      split->worst.Tighten(w);
+      w = std::min(w, split->worst.Load());
+    }
+    SetWorst(w);
+  }
+  // Takes the other part's worst when it is less.
+  void Refresh() {
+    if (!split) return;
+    const float w = split->worst.Load();
+    if (w < worst) SetWorst(w);
+  }
+  void SetWorst(float w) {
+    worst = w;
     const double t = std::ceil(static_cast<double>(worst) * inv_step_sq);
     threshold = t < kNoPruning ? static_cast<std::uint32_t>(t) : kNoPruning;
     box_limit = static_cast<float>(worst * (1 + kBoundMargin));
@@ -210,21 +268,26 @@ struct ScanState {
   // Whether box `at` (kBoxDims lows, then highs) may hold a point nearer than the worst for
   // some query: its float lower bound (rounding far below kBoundMargin) against box_limit.
   bool BoxIn(std::size_t at) const {
-    for (const float* q : queries)
-      if (BoxBound(at, q) <= box_limit) return true;
-    return false;
+    const auto in = BoxBounds(at) <= box_limit;
+    return (in[0] | in[1] | in[2] | in[3]) != 0;
   }
-  // The float lower bound of box `at` for query q (its squared distance over kBoxDims).
-  float BoxBound(std::size_t at, const float* q) const {
+  // The float lower bounds of box `at` for each query (its squared distance over kBoxDims; a
+  // coordinate the points lack spans everything, so adds 0).
+  BoxLanes BoxBounds(std::size_t at) const {
     const float* lo = box + at * 2 * kBoxDims;
     const float* hi = lo + kBoxDims;
-    float lb = 0;
-    for (int d = 0; d < box_dims; ++d) {  // (a query has only `dims` values)
-      const float below = lo[d] - q[d], above = q[d] - hi[d];
-      const float gap = below > 0 ? below : above > 0 ? above : 0;
+    BoxLanes lb = {0, 0, 0, 0};
+    for (int d = 0; d < kBoxDims; ++d) {
+      const BoxLanes below = lo[d] - box_query[d], above = box_query[d] - hi[d];
+      const BoxLanes gap = below > 0 ? below : above > 0 ? above : 0;
       lb += gap * gap;
     }
     return lb;
+  }
+  // Their least.
+  float BoxBound(std::size_t at) const {
+    const BoxLanes lb = BoxBounds(at);
+    return std::min(std::min(lb[0], lb[1]), std::min(lb[2], lb[3]));
   }
 
   // The block starting at `first_row`, with L[q][i] for query q and the block's point i:
@@ -236,7 +299,8 @@ struct ScanState {
       for (std::size_t q = 0; q < queries.size(); ++q) {
         if (L[q][i] >= threshold) continue;
         sink->SetQuery(static_cast<int>(q));
-        const float limit = sink->WorstDistSqFor(order[row]);
+        // (At most worst: a split search's shared worst may be below the sink's own.)
+        const float limit = std::min(sink->WorstDistSqFor(order[row]), worst);
         const float d2 = PartialDistSq(queries[q], head + row * kHead, rows + row * dims, dims,
                                        limit);
         if (d2 < limit) {
@@ -257,44 +321,73 @@ struct QueryCells {
 // ranked in runs of this many groups.
 constexpr std::size_t kRankedGroups = 4096;
 
-// Visits the blocks group by group, nearest group box first (its lower bound, the least over
-// the queries), calling block(b) for each block whose box may hold a point nearer than the
-// worst. Visiting the near groups first gives the sink its final worst distance soon (in
-// storage order it came, for the slowest queries, only after most of the index), and once a
-// group's bound passes the worst, so does every later group's: the visit stops there.
+// Groups [first, end) as keys nearest first: the box bound (the least over the queries, as its
+// bits: a float >= 0 orders as its bits do) above, the group number below. Every key differs,
+// so the two parts of a split search, ranking the same groups, get the same list.
+void RankGroups(const ScanState& state, std::size_t first, std::size_t end,
+                std::uint64_t* ranked) {
+  for (std::size_t g = first; g < end; ++g) {
+    const float lb = state.BoxBound(state.blocks + g);
+    ranked[g - first] = static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(lb)) << 32 | g;
+  }
+  std::sort(ranked, ranked + (end - first));
+}
+
+// Group g's blocks whose boxes are in, their first two tiers fetched ahead (the blocks
+// visited are scattered, so a cache miss per tier would otherwise stall every block).
+template <class BlockFn>
+inline void VisitGroup(ScanState& state, std::size_t g, BlockFn&& block) {
+  ++state.groups_visited;
+  std::size_t in[kGroupBlocks];
+  std::size_t count = 0;
+  const std::size_t end = std::min(state.blocks, (g + 1) * kGroupBlocks);
+  for (std::size_t b = g * kGroupBlocks; b < end; ++b) {
+    if (!state.BoxIn(b)) continue;
+    in[count++] = b;
+    __builtin_prefetch(state.codes.Pair(b, 0));
+    const std::uint8_t* tier1 = state.codes.Pair(b, kTierFirstDim[1] / 2);
+    for (int line = 0; line < kBlock * kTierDims[1]; line += 64) __builtin_prefetch(tier1 + line);
+  }
+  for (std::size_t i = 0; i < count; ++i) block(in[i]);
+}
+
+// Visits the blocks group by group, nearest group box first, calling block(b) for each block
+// whose box may hold a point nearer than the worst. Visiting the near groups first gives the
+// sink its final worst distance soon (in storage order it came, for the slowest queries, only
+// after most of the index), and once a group's bound passes the worst, so does every later
+// group's of its run: the visit skips the rest. In a split search the two parts take ranked
+// positions from one counter, so each group is visited by one of them (or skipped by a bound).
 template <class BlockFn>
 inline void VisitBlocks(ScanState& state, BlockFn&& block) {
-  const std::size_t blocks = state.blocks;
-  const std::size_t groups = (blocks + kGroupBlocks - 1) / kGroupBlocks;
-  for (std::size_t run = 0; run < groups; run += kRankedGroups) {
-    // Bound (as its bits: a float >= 0 orders as its bits do) above, group number below.
-    std::uint64_t ranked[kRankedGroups];
-    std::size_t count = 0;
-    for (std::size_t g = run; g < std::min(groups, run + kRankedGroups); ++g) {
-      float lb = std::numeric_limits<float>::infinity();
-      for (const float* q : state.queries) lb = std::min(lb, state.BoxBound(blocks + g, q));
-      if (!(lb <= state.box_limit)) continue;
-      ranked[count++] = static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(lb)) << 32 | g;
+  const std::size_t groups = (state.blocks + kGroupBlocks - 1) / kGroupBlocks;
+  std::atomic<std::size_t>* shared = state.split ? &state.split->next : nullptr;
+  std::size_t own = 0;
+  const auto take = [&] { return shared ? shared->fetch_add(1, std::memory_order_relaxed) : own++; };
+  const auto skip_to = [&](std::size_t end) {
+    if (!shared) {
+      own = end;
+      return;
     }
-    std::sort(ranked, ranked + count);
-    for (std::size_t r = 0; r < count; ++r) {
-      if (!(std::bit_cast<float>(static_cast<std::uint32_t>(ranked[r] >> 32)) <= state.box_limit))
-        break;
-      const std::size_t g = static_cast<std::uint32_t>(ranked[r]);
-      // The group's blocks whose boxes are in, their first two tiers fetched ahead: the blocks
-      // visited are scattered, so a cache miss per tier would otherwise stall every block.
-      std::size_t in[kGroupBlocks];
-      std::size_t n_in = 0;
-      const std::size_t end = std::min(blocks, (g + 1) * kGroupBlocks);
-      for (std::size_t b = g * kGroupBlocks; b < end; ++b) {
-        if (!state.BoxIn(b)) continue;
-        in[n_in++] = b;
-        __builtin_prefetch(state.codes.Pair(b, 0));
-        const std::uint8_t* tier1 = state.codes.Pair(b, kTierFirstDim[1] / 2);
-        for (int line = 0; line < kBlock * kTierDims[1]; line += 64) __builtin_prefetch(tier1 + line);
-      }
-      for (std::size_t i = 0; i < n_in; ++i) block(in[i]);
+    std::size_t at = shared->load(std::memory_order_relaxed);
+    while (at < end && !shared->compare_exchange_weak(at, end, std::memory_order_relaxed)) {
     }
+  };
+  std::uint64_t ranked[kRankedGroups];
+  std::size_t ranked_run = groups;  // the run `ranked` holds (none yet)
+  for (std::size_t at = take(); at < groups; at = take()) {
+    const std::size_t run = at / kRankedGroups * kRankedGroups;
+    const std::size_t run_end = std::min(groups, run + kRankedGroups);
+    if (run != ranked_run) {
+      RankGroups(state, run, run_end, ranked);
+      ranked_run = run;
+    }
+    state.Refresh();
+    const std::uint64_t key = ranked[at - run];
+    if (!(std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32)) <= state.box_limit)) {
+      skip_to(run_end);
+      continue;
+    }
+    VisitGroup(state, static_cast<std::uint32_t>(key), block);
   }
 }
 
@@ -514,7 +607,7 @@ std::size_t BoxCount(std::size_t n) {
 }
 
 // Box b's kBoxDims lows then highs over rows (n x dims, storage order); a coordinate the rows
-// lack spans everything (never read: BoxIn stops at dims).
+// lack spans everything (so it adds 0 to a bound).
 void BoxOf(const float* rows, std::size_t n, int dims, std::size_t b, float* out) {
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   const bool group = b >= blocks;
@@ -735,6 +828,7 @@ Status PostureIndex::Adopt(std::shared_ptr<const IndexImage> image,
 }
 
 void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuildOptions& options) {
+  helper_.reset();
   image_ = std::move(image);
   n_ = image_->points;
   dims_ = image_->dims;
@@ -751,6 +845,7 @@ void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuild
 #else
   (void)options;
 #endif
+  if (options.search_threads >= 2) helper_ = std::make_unique<Helper>(this);
 }
 
 const char* PostureIndex::scan_kernel() const {
@@ -790,10 +885,94 @@ void PostureIndex::SearchMany(std::span<const float* const> queries, ResultSink&
     case IndexMethod::kScan:
       break;
   }
-  ScanMany(queries, sink);
+  ScanMany(queries, sink, nullptr);
 }
 
-void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& sink) const {
+// The helper thread of split searches (IndexBuildOptions::search_threads 2): started by
+// Build/Adopt, asleep in a futex wait between searches (std::atomic::wait), so that no thread
+// is made on the query path. It takes ranked groups from the same counter as the caller, so a
+// helper that the system runs late does less of the search, not none of it more slowly.
+struct PostureIndex::Helper {
+  explicit Helper(const PostureIndex* owner) : index(owner), thread([this] { Run(); }) {}
+  ~Helper() {
+    stop.store(true);
+    go.fetch_add(1);
+    go.notify_one();
+    thread.join();
+  }
+  Helper(const Helper&) = delete;
+  Helper& operator=(const Helper&) = delete;
+
+  // Hands the helper a search: false (nothing done) when another caller's search has it.
+  bool Start(std::span<const float* const> q, ResultSink* s, SplitScan* sp) {
+    if (busy.exchange(true, std::memory_order_acquire)) return false;
+    std::copy(q.begin(), q.end(), queries.begin());
+    query_count = q.size();
+    sink = s;
+    split = sp;
+    open.store(true);  // after the job: the helper reads it only when it sees it open
+    go.fetch_add(1);
+    go.notify_one();
+    return true;
+  }
+  // After the caller's part: the helper takes no more of this search, and the caller waits
+  // until it has left it (it may be inside a group), so the job's stack may go.
+  void Finish() {
+    open.store(false);
+    for (int a = active.load(); a != 0; a = active.load()) active.wait(a);
+    busy.store(false, std::memory_order_release);
+  }
+
+  void Run() {
+    std::uint32_t seen = 0;
+    while (true) {
+      go.wait(seen);
+      seen = go.load();
+      if (stop.load()) return;
+      // The caller closes (open false) before it checks active; sequentially consistent
+      // order, so either the caller sees the helper active and waits, or the helper sees the
+      // search closed and leaves it alone. (Entering a search twice is harmless: the counter
+      // is shared, and the offers to the sink a set.)
+      active.fetch_add(1);
+      if (open.load())
+        split->helper_groups +=
+            index->ScanMany(std::span(queries.data(), query_count), *sink, split);
+      active.fetch_sub(1);
+      active.notify_one();
+    }
+  }
+
+  const PostureIndex* index;
+  std::array<const float*, kMaxQueries> queries{};
+  std::size_t query_count = 0;
+  ResultSink* sink = nullptr;
+  SplitScan* split = nullptr;
+  std::atomic<bool> busy{false}, open{false}, stop{false};
+  std::atomic<int> active{0};
+  std::atomic<std::uint32_t> go{0};
+  std::thread thread;  // last: it starts once the rest is made
+};
+
+int PostureIndex::search_threads() const { return helper_ ? 2 : 1; }
+
+std::size_t PostureIndex::SearchManySplit(std::span<const float* const> queries,
+                                          ResultSink& first, ResultSink& second,
+                                          IndexMethod method) const {
+  const bool scan = method == IndexMethod::kAuto || method == IndexMethod::kScan ||
+                    (method == IndexMethod::kTree && !tree_);
+  if (queries.size() > static_cast<std::size_t>(kMaxQueries)) queries = queries.first(kMaxQueries);
+  SplitScan split;
+  if (!helper_ || !scan || n_ == 0 || queries.empty() || !helper_->Start(queries, &second, &split)) {
+    SearchMany(queries, first, method);
+    return 0;
+  }
+  ScanMany(queries, first, &split);
+  helper_->Finish();
+  return split.helper_groups;
+}
+
+std::size_t PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& sink,
+                                   SplitScan* split) const {
   QueryCells cells;
   const int coded = std::min(dims_, kAllCodes);
   for (std::size_t q = 0; q < queries.size(); ++q) {
@@ -812,13 +991,22 @@ void PostureIndex::ScanMany(std::span<const float* const> queries, ResultSink& s
                     im.tiers[2].empty() ? 8 : kAllPairs};
   ScanState state{queries, im.rows.data(), head_.data(), im.order.data(), dims_, n_,
                   4 * (1 + kBoundMargin) / (static_cast<double>(im.step) * im.step), &sink,
-                  im.boxes.data(), codes.blocks, codes, std::min(dims_, kBoxDims)};
+                  im.boxes.data(), codes.blocks, codes, {}, split};
+  for (int d = 0; d < std::min(dims_, kBoxDims); ++d)
+    for (int lane = 0; lane < kMaxQueries; ++lane)
+      state.box_query[d][lane] = queries[lane < static_cast<int>(queries.size()) ? lane : 0][d];
   state.UpdateWorst();
 #if SKETCHMO_X86
-  if (avx2_) return ScanAvx2(codes, cells, state);
-  if (sse2_) return ScanSse2(codes, cells, state);
+  if (avx2_) {
+    ScanAvx2(codes, cells, state);
+  } else if (sse2_) {
+    ScanSse2(codes, cells, state);
+  } else
 #endif
-  ScanPortable(codes, cells, state);
+  {
+    ScanPortable(codes, cells, state);
+  }
+  return state.groups_visited;
 }
 
 void PostureIndex::BruteForceMany(std::span<const float* const> queries, ResultSink& sink) const {

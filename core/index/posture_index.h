@@ -5,9 +5,10 @@
 // and benchmarks. All three offer a sink every point the brute-force scan offers, with bitwise
 // equal distances: they share one float distance function over the same stored rows.
 //
-// Build() and Adopt() allocate (once, at bundle load). The searches do not allocate: their
-// state lives on the caller's stack and in its sink, so any number of threads may search one
-// index at once, each with its own sink.
+// Build() and Adopt() allocate (once, at bundle load), and start the helper thread of split
+// searches when asked to. The searches do not allocate: their state lives on the caller's stack
+// and in its sinks, so any number of threads may search one index at once, each with its own
+// sinks (one split search at a time gets the helper; the others search alone).
 #pragma once
 
 #include <array>
@@ -20,6 +21,9 @@
 #include "core/result/result.h"
 
 namespace sketchmo {
+namespace index_internal {
+struct SplitScan;  // what the two parts of a split search share (posture_index.cc)
+}
 
 // Receives candidate points during a search. The search skips every point whose squared
 // distance is not below WorstDistSq(), so a sink that keeps "the best k of something" makes
@@ -49,6 +53,10 @@ struct IndexBuildOptions {
   // The scan's kernel: the best this machine runs (AVX2, else SSE2), or a lesser one (tests
   // compare them).
   enum class Kernel : std::uint8_t { kBest, kSse2, kPortable } kernel = Kernel::kBest;
+  // 2: start a helper thread that takes part in SearchManySplit's scans (a large index: the
+  // split costs a thread wake-up, tens of microseconds, so it pays only for scans of a
+  // millisecond or more; INDEX.md). 1: none, SearchManySplit searches alone.
+  int search_threads = 1;
 };
 
 // What Build computes from the points (INDEX.md), as a bundle may store it
@@ -102,6 +110,17 @@ class PostureIndex {
   static constexpr int kMaxQueries = 4;
   void SearchMany(std::span<const float* const> queries, ResultSink& sink,
                   IndexMethod method = IndexMethod::kAuto) const;
+  // The same search over this thread and the helper thread (search_threads 2), each offering
+  // its part of the points to its own sink (`first` here, `second` there) and pruning by the
+  // least worst of the two: a point is skipped only when it is beyond one sink's k-th, so the
+  // answer of a k-best sink is the k best of what the two sinks hold (the caller merges them;
+  // core/retrieval's BestSink::Merge says why). Searches with `first` alone, leaving `second`
+  // untouched, without a helper, when another split search has it, or for the brute force or
+  // the tree. Returns how many groups of blocks the helper scanned (benchmarks, tests).
+  std::size_t SearchManySplit(std::span<const float* const> queries, ResultSink& first,
+                              ResultSink& second, IndexMethod method = IndexMethod::kAuto) const;
+  // 2 with a helper thread, else 1.
+  int search_threads() const;
 
   // Point `point`'s row (the `dims` values given to Build).
   const float* Point(std::uint32_t point) const {
@@ -123,7 +142,10 @@ class PostureIndex {
 
  private:
   struct Tree;
-  void ScanMany(std::span<const float* const> queries, ResultSink& sink) const;
+  struct Helper;
+  // The scan, or one part of a split scan (`split` shared by both); returns the groups visited.
+  std::size_t ScanMany(std::span<const float* const> queries, ResultSink& sink,
+                       index_internal::SplitScan* split) const;
   void BruteForceMany(std::span<const float* const> queries, ResultSink& sink) const;
 
   // Makes head_, row_of_ and the kernel choice for image_.
@@ -140,6 +162,7 @@ class PostureIndex {
   bool avx2_ = false, sse2_ = false;
   std::size_t n_ = 0;
   int dims_ = 0;
+  std::unique_ptr<Helper> helper_;  // last: stopped before the rest goes
 };
 
 }  // namespace sketchmo

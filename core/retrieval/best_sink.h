@@ -116,6 +116,26 @@ class BestSink final : public ResultSink {
   int count() const { return count_; }
   const Entry& entry(int i) const { return slot_entry_[order_[i]]; }
 
+  // An empty sink that keeps what this one keeps (k, key, cap), for the other part of a split
+  // search (PostureIndex::SearchManySplit).
+  BestSink Empty() const { return BestSink(k_, key_, point_motion_, cap_); }
+
+  // Offers `other`'s entries: after a split search, this sink then holds what one sink
+  // searching alone would. Why: the entries that may be kept together (at most k, one per key,
+  // at most `cap` per motion; a key lies in one motion) are the independent sets of a laminar
+  // matroid, and the sink holds the greedy basis G(S) of the set S offered, in any order (the
+  // class comment). Let E be every (point, labelling) at its distance: one sink ends with G(E).
+  // Let A and B be what the two parts offered their sinks. (1) An entry of G(E) is offered by
+  // its part: a part skips only entries beyond some sink's k-th (its own, or the other's through
+  // the shared worst: k entries held are independent, and G(E)'s k-th is no worse than any such
+  // set's, by the greedy basis's optimality), or not nearer than its key's held entry (then not
+  // in G(E)). (2) An entry of G(E) in A is in G(A): no better entries of E span it, so no better
+  // ones of A. Hence G(E) lies in G(A) + G(B), and this sink, holding G(A) and offered G(B),
+  // ends with G(A + G(B)): the greedy basis of a part of E that holds G(E), which is G(E).
+  void Merge(const BestSink& other) {
+    for (int i = 0; i < other.count(); ++i) Offer(other.entry(i));
+  }
+
  private:
   // Open addressing with linear probing and backward-shift deletion, at most N keys in 2N or
   // more cells, so a probe run stays short and the table never fills.

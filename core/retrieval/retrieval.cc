@@ -83,7 +83,7 @@ Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
   std::string why = bundle->search_problem;
   if (bundle->search && !index_options.tree) {
-    Status adopted = AdoptSearch(*bundle->search);
+    Status adopted = AdoptSearch(*bundle->search, index_options);
     if (adopted.ok()) {
       index_origin_ = "stored";
       return Status::Ok();
@@ -133,7 +133,7 @@ Status Engine::BuildSearch(const IndexBuildOptions& index_options) {
   return index_.Build(std::move(rotated), n, dims, index_options);
 }
 
-Status Engine::AdoptSearch(const StoredSearch& stored) {
+Status Engine::AdoptSearch(const StoredSearch& stored, const IndexBuildOptions& index_options) {
   const int dims = bundle_->dims;
   const std::size_t padded = static_cast<std::size_t>((dims + 7) / 8 * 8);
   if (stored.mean.size() != static_cast<std::size_t>(dims) ||
@@ -148,7 +148,7 @@ Status Engine::AdoptSearch(const StoredSearch& stored) {
   if (!sound) return Status::Fail("stored search index: axes are not finite or not zero-padded");
   mean_ = stored.mean;
   basis_ = stored.basis;
-  if (const Status adopted = index_.Adopt(stored.index); !adopted.ok()) {
+  if (const Status adopted = index_.Adopt(stored.index, index_options); !adopted.ok()) {
     return Status::Fail("stored search index: " + adopted.error);
   }
   // The rows must be the bundle's points on these axes, bitwise as Rotate makes them: checked
@@ -260,11 +260,24 @@ namespace {
 
 // The four labellings of `query` into one sink, which keeps each key's best.
 // (The index calls sink.SetQuery(l) before offering a point for labelling l.)
-void SearchLabellings(const PostureIndex& index, const SketchQuery& query, IndexMethod method,
-                      ResultSink& sink) {
+std::array<const float*, kLabellingCount> Labellings(const SketchQuery& query) {
   std::array<const float*, kLabellingCount> queries;
   for (int l = 0; l < kLabellingCount; ++l) queries[l] = query.features[l].data();
-  index.SearchMany(queries, sink, method);
+  return queries;
+}
+void SearchLabellings(const PostureIndex& index, const SketchQuery& query, IndexMethod method,
+                      ResultSink& sink) {
+  index.SearchMany(Labellings(query), sink, method);
+}
+// The same into a k-best sink, over two threads when the index has a helper: the other part
+// fills a second sink, merged into this one (BestSink::Merge says why that is exact).
+template <int N>
+void SearchLabellings(const PostureIndex& index, const SketchQuery& query, IndexMethod method,
+                      BestSink<N>& sink) {
+  if (index.search_threads() < 2) return index.SearchMany(Labellings(query), sink, method);
+  BestSink<N> second = sink.Empty();
+  index.SearchManySplit(Labellings(query), sink, second, method);
+  sink.Merge(second);
 }
 
 IndexMethod MethodOf(const QueryOptions& options) {

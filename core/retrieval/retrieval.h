@@ -151,7 +151,8 @@ class Engine {
   // stored search index when it has a sound one (index_origin() "stored"), else one built
   // from its points. Fails when the bundle's points are not stored as FORMAT.md orders them.
   // `index_options.tree` also builds the k-d tree (benchmarks; the scan is faster), and so
-  // always builds.
+  // always builds; `index_options.search_threads` 2 splits the posture queries' scans over a
+  // helper thread (large bundles; sequence queries search on the calling thread alone).
   Status Init(const Bundle* bundle, const IndexBuildOptions& index_options = {});
   // "stored", or "built" with why a stored index was not used ("built: ...").
   const std::string& index_origin() const { return index_origin_; }
@@ -226,7 +227,7 @@ class Engine {
   // Init's two ways to the search state: the principal axes and the index made from the
   // points, or a stored one taken after checking it against the bundle (failing with why not).
   Status BuildSearch(const IndexBuildOptions& index_options);
-  Status AdoptSearch(const StoredSearch& stored);
+  Status AdoptSearch(const StoredSearch& stored, const IndexBuildOptions& index_options);
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
