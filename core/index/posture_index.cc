@@ -296,16 +296,19 @@ struct ScanState {
     const std::size_t end = std::min(first_row + kBlock, n);
     for (std::size_t row = first_row; row < end; ++row) {
       const std::size_t i = row - first_row;
+      // The point's limit, asked once for all its queries until the sink changes. (At most
+      // worst: a split search's shared worst may be below the sink's own.)
+      float limit = -1;
       for (std::size_t q = 0; q < queries.size(); ++q) {
         if (L[q][i] >= threshold) continue;
         sink->SetQuery(static_cast<int>(q));
-        // (At most worst: a split search's shared worst may be below the sink's own.)
-        const float limit = std::min(sink->WorstDistSqFor(order[row]), worst);
+        if (limit < 0) limit = std::min(sink->WorstDistSqFor(order[row]), worst);
         const float d2 = PartialDistSq(queries[q], head + row * kHead, rows + row * dims, dims,
                                        limit);
         if (d2 < limit) {
           sink->Add(d2, order[row]);
           UpdateWorst();
+          limit = -1;
         }
       }
     }

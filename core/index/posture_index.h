@@ -35,7 +35,9 @@ class ResultSink {
   virtual float WorstDistSq() const = 0;
   // The same bound for one point, which may be tighter: a sink that keeps one entry per key
   // posture refuses a point whose key it already holds nearer. The scan asks before refining
-  // a point in float, so the points it would refuse cost no distance (exact either way).
+  // a point in float, so the points it would refuse cost no distance (exact either way). It
+  // may depend on the point, not on the query (SetQuery): the scan asks once for all of a
+  // point's queries, again only after an Add.
   virtual float WorstDistSqFor(std::uint32_t /*point*/) const { return WorstDistSq(); }
   // SearchMany calls this before offering a point for query `query` (its place in the span).
   virtual void SetQuery(int /*query*/) {}
