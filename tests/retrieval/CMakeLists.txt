@@ -11,6 +11,11 @@ sketchmo_add_test(retrieval_thread_test SOURCES thread_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_synthetic_bundle
                        Threads::Threads
                   PROPERTIES LABELS tsan)
+if(SKETCHMO_DEFAULT_BUNDLE)
+  target_compile_definitions(retrieval_thread_test PRIVATE
+                             SKETCHMO_DEFAULT_BUNDLE_PATH="${CMAKE_BINARY_DIR}/default.sketchmo")
+  add_dependencies(retrieval_thread_test sketchmo_default_bundle)
+endif()
 sketchmo_add_test(rerank_test SOURCES rerank_test.cc
                   LIBS sketchmo_retrieval sketchmo_projection sketchmo_sketch
                        sketchmo_synthetic_bundle sketchmo_alloc_counter)

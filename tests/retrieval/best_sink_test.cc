@@ -53,29 +53,45 @@ std::vector<Offer> Reference(std::vector<Offer> offers, int k, SinkKey key, int 
   return kept;
 }
 
+// One trial's sink and offers: up to 3000 points in motions that own runs of key postures, as
+// in a bundle; the key kind by trial number, a cap on odd trials; few distinct distances, so
+// ties are common, and every point offered up to 4 times.
+struct Trial {
+  std::vector<std::int32_t> motion;
+  SinkKey key;
+  int k, cap;
+  std::vector<Offer> offers;
+};
+Trial RandomTrial(std::mt19937& rng, int trial) {
+  Trial t;
+  const int points = std::uniform_int_distribution<int>(1, 3000)(rng);
+  const int motions = std::uniform_int_distribution<int>(1, 40)(rng);
+  t.motion.resize(static_cast<std::size_t>(points));
+  for (int p = 0; p < points; ++p)
+    t.motion[static_cast<std::size_t>(p)] = (p / kViewCount) % motions;
+  t.key = static_cast<SinkKey>(trial % 3);
+  t.k = std::uniform_int_distribution<int>(1, 256)(rng);
+  t.cap = trial % 2 ? std::uniform_int_distribution<int>(1, 8)(rng) : 0;
+  const int levels = std::uniform_int_distribution<int>(1, 50)(rng);
+  const int count = std::uniform_int_distribution<int>(0, 2000)(rng);
+  for (int i = 0; i < count; ++i) {
+    t.offers.push_back({static_cast<float>(std::uniform_int_distribution<int>(0, levels)(rng)),
+                        static_cast<std::uint32_t>(
+                            std::uniform_int_distribution<int>(0, points - 1)(rng)),
+                        std::uniform_int_distribution<int>(0, 3)(rng)});
+  }
+  return t;
+}
+
 TEST(BestSink, KeepsWhatTheGreedyReferenceKeepsInAnyOrder) {
   std::mt19937 rng(5);
   int checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int points = std::uniform_int_distribution<int>(1, 3000)(rng);
-    const int motions = std::uniform_int_distribution<int>(1, 40)(rng);
-    std::vector<std::int32_t> motion(static_cast<std::size_t>(points));
-    // Motions own runs of key postures, as in a bundle.
-    for (int p = 0; p < points; ++p)
-      motion[static_cast<std::size_t>(p)] = (p / kViewCount) % motions;
-    const SinkKey key = static_cast<SinkKey>(trial % 3);
-    const int k = std::uniform_int_distribution<int>(1, 256)(rng);
-    const int cap = trial % 2 ? std::uniform_int_distribution<int>(1, 8)(rng) : 0;
-    // Few distinct distances, so ties are common; every point offered up to 4 times.
-    const int levels = std::uniform_int_distribution<int>(1, 50)(rng);
-    std::vector<Offer> offers;
-    const int count = std::uniform_int_distribution<int>(0, 2000)(rng);
-    for (int i = 0; i < count; ++i) {
-      offers.push_back({static_cast<float>(std::uniform_int_distribution<int>(0, levels)(rng)),
-                        static_cast<std::uint32_t>(
-                            std::uniform_int_distribution<int>(0, points - 1)(rng)),
-                        std::uniform_int_distribution<int>(0, 3)(rng)});
-    }
+    Trial t = RandomTrial(rng, trial);
+    const std::vector<std::int32_t>& motion = t.motion;
+    const SinkKey key = t.key;
+    const int k = t.k, cap = t.cap;
+    std::vector<Offer>& offers = t.offers;
     const std::vector<Offer> want = Reference(offers, k, key, cap, motion);
     for (int shuffle = 0; shuffle < 2; ++shuffle) {
       std::shuffle(offers.begin(), offers.end(), rng);
@@ -113,6 +129,34 @@ TEST(BestSink, KeepsWhatTheGreedyReferenceKeepsInAnyOrder) {
     }
   }
   EXPECT_EQ(checked, 600);
+}
+
+TEST(BestSink, TwoSinksMergedKeepWhatOneKeeps) {
+  // A split search's two parts (PostureIndex::SearchManySplit): each offer goes to one sink or
+  // the other (some to both), an Empty() copy of the first; the merge keeps the reference's.
+  std::mt19937 rng(6);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Trial t = RandomTrial(rng, trial);
+    const std::vector<Offer> want = Reference(t.offers, t.k, t.key, t.cap, t.motion);
+    Sink first(t.k, t.key, t.motion.data(), t.cap);
+    Sink second = first.Empty();
+    for (const Offer& o : t.offers) {
+      const int to = std::uniform_int_distribution<int>(0, 9)(rng);  // 0: both
+      for (Sink* s : {&first, &second}) {
+        if (to == 0 || (to % 2 == 1) == (s == &first)) {
+          s->set_labelling(o.labelling);
+          s->Add(o.d2, o.point);
+        }
+      }
+    }
+    first.Merge(second);
+    ASSERT_EQ(first.count(), static_cast<int>(want.size())) << "trial " << trial;
+    for (int i = 0; i < first.count(); ++i) {
+      ASSERT_EQ(first.entry(i).d2, want[i].d2) << "trial " << trial << " rank " << i;
+      ASSERT_EQ(first.entry(i).point, want[i].point) << "trial " << trial << " rank " << i;
+      ASSERT_EQ(first.entry(i).labelling, want[i].labelling) << "trial " << trial;
+    }
+  }
 }
 
 }  // namespace
