@@ -326,6 +326,8 @@ TEST(PostureIndex, SearchAllocatesNothing) {
                                                other.data()};
   PostureIndex with_tree;
   ASSERT_TRUE(IsOk(with_tree.Build(data.data(), 5000, dims, {.tree = true})));
+  PostureIndex split;  // its helper thread is made here, not by the searches
+  ASSERT_TRUE(IsOk(split.Build(data.data(), 5000, dims, {.search_threads = 2})));
   testing::AllocationScope scope;
   Nearest sink;
   for (int i = 0; i < 50; ++i) index.Search(query.data(), sink);
@@ -333,6 +335,11 @@ TEST(PostureIndex, SearchAllocatesNothing) {
     Nearest many;
     with_tree.SearchMany(queries, many, m);
     EXPECT_LT(many.best, std::numeric_limits<float>::infinity());
+  }
+  for (int i = 0; i < 50; ++i) {
+    Nearest first, second;
+    split.SearchManySplit(queries, first, second);
+    EXPECT_LT(std::min(first.best, second.best), std::numeric_limits<float>::infinity());
   }
   EXPECT_EQ(scope.Count(), 0u);
   EXPECT_LT(sink.best, std::numeric_limits<float>::infinity());

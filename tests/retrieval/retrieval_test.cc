@@ -182,10 +182,13 @@ TEST_F(RetrievalTest, QueryAllocatesNothingAfterSetUp) {
   std::array<Candidate, 8> c;
   QueryOptions o;
   o.top_k = 8;
+  Engine split;  // its scans split over a helper thread, made by Init
+  ASSERT_TRUE(IsOk(split.Init(bundle_, {.search_threads = 2})));
   testing::AllocationScope scope;
   for (int i = 0; i < 20; ++i) {
     ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
     ASSERT_EQ(engine_->QueryPosture(q, o, c), 8);
+    ASSERT_EQ(split.QueryPosture(q, o, c), 8);
   }
   EXPECT_EQ(scope.Count(), 0u);
 }
