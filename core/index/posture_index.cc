@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <system_error>
 #include <thread>
 #include <variant>
 
@@ -848,7 +849,14 @@ void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuild
 #else
   (void)options;
 #endif
-  if (options.search_threads >= 2) helper_ = std::make_unique<Helper>(this);
+  // A system that cannot start the thread gets an index that searches alone (search_threads 1).
+  if (options.search_threads >= 2) {
+    try {
+      helper_ = std::make_unique<Helper>(this);
+    } catch (const std::system_error&) {
+      helper_.reset();
+    }
+  }
 }
 
 const char* PostureIndex::scan_kernel() const {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -32,6 +33,11 @@ inline constexpr int kLabellingCount = 4;  // arms swapped or not x legs swapped
 inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
 inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-score
+// From this many index points on, the kiosk splits each posture query's scan over two threads
+// (IndexBuildOptions::search_threads): there one thread's scan p99 nears the 5 ms target,
+// while below it stays under 1 ms and a split buys little for a fifth more CPU (README
+// "Benchmarks").
+inline constexpr std::size_t kSplitSearchPoints = 500'000;
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).

@@ -45,7 +45,8 @@ Status KioskCore::Load(const KioskOptions& options) {
   BundleLoadOptions load_options;
   load_options.verify_content_hash = !options.no_hash_check;
   if (Status load = LoadBundle(options.bundle, &bundle, load_options); !load.ok()) return load;
-  if (const Status init = engine.Init(&bundle); !init.ok()) {
+  const int search_threads = bundle.point_count() >= kSplitSearchPoints ? 2 : 1;
+  if (const Status init = engine.Init(&bundle, {.search_threads = search_threads}); !init.ok()) {
     return Status::Fail(options.bundle + ": " + init.error);
   }
   if (const Status init = partial.Init(&bundle); !init.ok()) {
