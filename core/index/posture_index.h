@@ -55,9 +55,9 @@ struct IndexBuildOptions {
   // The scan's kernel: the best this machine runs (AVX2, else SSE2), or a lesser one (tests
   // compare them).
   enum class Kernel : std::uint8_t { kBest, kSse2, kPortable } kernel = Kernel::kBest;
-  // 2: start a helper thread that takes part in SearchManySplit's scans (a large index: the
-  // split costs a thread wake-up, tens of microseconds, so it pays only for scans of a
-  // millisecond or more; INDEX.md). 1: none, SearchManySplit searches alone.
+  // 2: start a helper thread that takes part in SearchManySplit's scans (it costs a wake-up
+  // per search and about a third more CPU; INDEX.md "Two threads"). 1: none, SearchManySplit
+  // searches alone.
   int search_threads = 1;
 };
 

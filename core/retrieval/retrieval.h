@@ -34,10 +34,10 @@ inline constexpr int kMaxTopK = 64;
 inline constexpr int kMaxSequence = 8;
 inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-score
 // From this many index points on, the kiosk splits each posture query's scan over two threads
-// (IndexBuildOptions::search_threads): there one thread's scan p99 nears the 5 ms target,
-// while below it stays under 1 ms and a split buys little for a fifth more CPU (README
-// "Benchmarks").
-inline constexpr std::size_t kSplitSearchPoints = 500'000;
+// (IndexBuildOptions::search_threads). Measured (README "Benchmarks"), the split shortens the
+// query at every size, for a third more CPU; one thread's re-ranked p99 is 0.55 ms at 39k
+// points, inside the 1 ms target, and 1.24 ms at 173k, past it (0.74 ms split).
+inline constexpr std::size_t kSplitSearchPoints = 100'000;
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
