@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
-  app.add_option("--only", only, "time only these single-posture searches, e.g. scan,tree "
+  app.add_option("--only", only,
+                 "time only these single-posture searches, e.g. scan,tree "
                  "(of scan, tree, brute, uint8, reranked, scan2, reranked2)");
   CLI11_PARSE(app, argc, argv);
 
@@ -145,12 +146,12 @@ int main(int argc, char** argv) {
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   const double load_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kScan2, kReranked2, kVariants };
-  const char* names[kVariants] = {"descriptor: scan (new)", "descriptor: k-d tree",
+  const char* names[kVariants] = {"descriptor: scan (new)",  "descriptor: k-d tree",
                                   "descriptor: brute float", "brute uint8 (not exact)",
                                   "re-ranked (pool + fine)", "descriptor: scan, 2 threads",
                                   "re-ranked, 2 threads"};
-  const char* keys[kVariants] = {"scan", "tree", "brute", "uint8", "reranked", "scan2",
-                                 "reranked2"};
+  const char* keys[kVariants] = {"scan",     "tree",  "brute",    "uint8",
+                                 "reranked", "scan2", "reranked2"};
   bool enabled[kVariants];
   for (int v = 0; v < kVariants; ++v)
     enabled[v] = only.empty() || ("," + only + ",").find(std::string(",") + keys[v] + ",") != std::string::npos;
@@ -197,12 +198,12 @@ int main(int argc, char** argv) {
   }
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
-  std::printf("load %.1f ms wall, %.1f ms CPU (resident %.0f MB); Engine::Init with the scan "
-              "%.1f ms wall, %.1f ms CPU (+%.0f MB, index %s), with the k-d tree too %.1f ms; "
-              "quantised brute force codes %.1f ms; scan kernel %s\n",
-              load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb,
-              engine.index_origin().c_str(), tree_init_ms, quantised_ms,
-              engine.index().scan_kernel());
+  std::printf(
+      "load %.1f ms wall, %.1f ms CPU (resident %.0f MB); Engine::Init with the scan "
+      "%.1f ms wall, %.1f ms CPU (+%.0f MB, index %s), with the k-d tree too %.1f ms; "
+      "quantised brute force codes %.1f ms; scan kernel %s\n",
+      load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb,
+      engine.index_origin().c_str(), tree_init_ms, quantised_ms, engine.index().scan_kernel());
   // The target (issue 13): open to first query ready, i.e. load + Init (the kiosk makes its
   // scratch later; the first query is timed below with the others).
   std::printf("open to first query ready: %.1f ms wall, %.1f ms CPU\n", load_ms + init_ms,
@@ -228,7 +229,7 @@ int main(int argc, char** argv) {
       o.method = v == kReranked || v == kReranked2
                      ? sketchmo::QueryOptions::RankMethod::kReranked
                      : sketchmo::QueryOptions::RankMethod::kDescriptor;
-      const sketchmo::Engine& e = v == kTree                      ? tree_engine
+      const sketchmo::Engine& e = v == kTree                       ? tree_engine
                                   : v == kScan2 || v == kReranked2 ? split_engine
                                                                    : engine;
       const double all_cpu = ProcessCpuUs();
@@ -279,9 +280,11 @@ int main(int argc, char** argv) {
                 Percentile(us[kTree], 0.5) / Percentile(us[kScan], 0.5),
                 Percentile(us[kBrute], 0.5) / Percentile(us[kScan], 0.5),
                 Percentile(us[kQuantised], 0.5) / Percentile(us[kScan], 0.5));
-  std::printf("candidates where the scan (one or two threads) or the tree differ from brute force "
-              "(point, labelling or bitwise distance), or the split re-ranked query from the "
-              "one-thread one: %d of %d\n", disagree, 4 * queries * top_k);
+  std::printf(
+      "candidates where the scan (one or two threads) or the tree differ from brute force "
+      "(point, labelling or bitwise distance), or the split re-ranked query from the "
+      "one-thread one: %d of %d\n",
+      disagree, 4 * queries * top_k);
 
   // Sequences of 4 sketches: 4 key postures of one motion in time order (at least a key
   // posture apart), one random azimuth with joint jitter; PrepareQuery x 4 + QuerySequence,

@@ -38,7 +38,8 @@ class SharedWorst {
   }
 
  private:
-  std::atomic<std::uint32_t> bits_{std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity())};
+  std::atomic<std::uint32_t> bits_{
+      std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity())};
 };
 
 // What the two parts of a split search share, on the caller's stack: the next ranked group
@@ -238,8 +239,8 @@ struct ScanState {
   // The queries' first kBoxDims coordinates, dimension by dimension, a query per lane (query 0
   // again in unused lanes, zeros past dims): the box bounds of all queries at once.
   std::array<BoxLanes, kBoxDims> box_query;
-  SplitScan* split = nullptr;  // shared with the other part of a split search, else null
-  float worst = 0;             // the sink's worst, or the shared one when that is less
+  SplitScan* split = nullptr;   // shared with the other part of a split search, else null
+  float worst = 0;              // the sink's worst, or the shared one when that is less
   std::uint32_t threshold = 0;  // skip a point whose L >= threshold
   float box_limit = 0;          // skip a box whose float lower bound is above this
   std::size_t groups_visited = 0;
@@ -328,8 +329,7 @@ constexpr std::size_t kRankedGroups = 4096;
 // Groups [first, end) as keys nearest first: the box bound (the least over the queries, as its
 // bits: a float >= 0 orders as its bits do) above, the group number below. Every key differs,
 // so the two parts of a split search, ranking the same groups, get the same list.
-void RankGroups(const ScanState& state, std::size_t first, std::size_t end,
-                std::uint64_t* ranked) {
+void RankGroups(const ScanState& state, std::size_t first, std::size_t end, std::uint64_t* ranked) {
   for (std::size_t g = first; g < end; ++g) {
     const float lb = state.BoxBound(state.blocks + g);
     ranked[g - first] = static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(lb)) << 32 | g;
@@ -366,7 +366,9 @@ inline void VisitBlocks(ScanState& state, BlockFn&& block) {
   const std::size_t groups = (state.blocks + kGroupBlocks - 1) / kGroupBlocks;
   std::atomic<std::size_t>* shared = state.split ? &state.split->next : nullptr;
   std::size_t own = 0;
-  const auto take = [&] { return shared ? shared->fetch_add(1, std::memory_order_relaxed) : own++; };
+  const auto take = [&] {
+    return shared ? shared->fetch_add(1, std::memory_order_relaxed) : own++;
+  };
   const auto skip_to = [&](std::size_t end) {
     if (!shared) {
       own = end;
@@ -966,14 +968,14 @@ struct PostureIndex::Helper {
 
 int PostureIndex::search_threads() const { return helper_ ? 2 : 1; }
 
-std::size_t PostureIndex::SearchManySplit(std::span<const float* const> queries,
-                                          ResultSink& first, ResultSink& second,
-                                          IndexMethod method) const {
+std::size_t PostureIndex::SearchManySplit(std::span<const float* const> queries, ResultSink& first,
+                                          ResultSink& second, IndexMethod method) const {
   const bool scan = method == IndexMethod::kAuto || method == IndexMethod::kScan ||
                     (method == IndexMethod::kTree && !tree_);
   if (queries.size() > static_cast<std::size_t>(kMaxQueries)) queries = queries.first(kMaxQueries);
   SplitScan split;
-  if (!helper_ || !scan || n_ == 0 || queries.empty() || !helper_->Start(queries, &second, &split)) {
+  if (!helper_ || !scan || n_ == 0 || queries.empty() ||
+      !helper_->Start(queries, &second, &split)) {
     SearchMany(queries, first, method);
     return 0;
   }
@@ -1000,9 +1002,19 @@ std::size_t PostureIndex::ScanMany(std::span<const float* const> queries, Result
   const Codes codes{{im.tiers[0].data(), im.tiers[1].data(), im.tiers[2].data()},
                     im.tiers[0].size() / (kBlock * kTierDims[0]),
                     im.tiers[2].empty() ? 8 : kAllPairs};
-  ScanState state{queries, im.rows.data(), head_.data(), im.order.data(), dims_, n_,
-                  4 * (1 + kBoundMargin) / (static_cast<double>(im.step) * im.step), &sink,
-                  im.boxes.data(), codes.blocks, codes, {}, split};
+  ScanState state{queries,
+                  im.rows.data(),
+                  head_.data(),
+                  im.order.data(),
+                  dims_,
+                  n_,
+                  4 * (1 + kBoundMargin) / (static_cast<double>(im.step) * im.step),
+                  &sink,
+                  im.boxes.data(),
+                  codes.blocks,
+                  codes,
+                  {},
+                  split};
   for (int d = 0; d < std::min(dims_, kBoxDims); ++d)
     for (int lane = 0; lane < kMaxQueries; ++lane)
       state.box_query[d][lane] = queries[lane < static_cast<int>(queries.size()) ? lane : 0][d];

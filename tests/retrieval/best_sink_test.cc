@@ -75,10 +75,10 @@ Trial RandomTrial(std::mt19937& rng, int trial) {
   const int levels = std::uniform_int_distribution<int>(1, 50)(rng);
   const int count = std::uniform_int_distribution<int>(0, 2000)(rng);
   for (int i = 0; i < count; ++i) {
-    t.offers.push_back({static_cast<float>(std::uniform_int_distribution<int>(0, levels)(rng)),
-                        static_cast<std::uint32_t>(
-                            std::uniform_int_distribution<int>(0, points - 1)(rng)),
-                        std::uniform_int_distribution<int>(0, 3)(rng)});
+    t.offers.push_back(
+        {static_cast<float>(std::uniform_int_distribution<int>(0, levels)(rng)),
+         static_cast<std::uint32_t>(std::uniform_int_distribution<int>(0, points - 1)(rng)),
+         std::uniform_int_distribution<int>(0, 3)(rng)});
   }
   return t;
 }

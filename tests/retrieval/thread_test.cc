@@ -157,9 +157,9 @@ std::size_t ExpectSplitIsBruteForce(const PostureIndex& index, const std::vector
 
 TEST(SplitSearch, MergedSinksHoldWhatTheBruteForceFinds) {
   std::mt19937 rng(3);
-  const SplitCase cases[] = {{1, SinkKey::kPoint, 0},  {4, SinkKey::kMotion, 0},
+  const SplitCase cases[] = {{1, SinkKey::kPoint, 0},     {4, SinkKey::kMotion, 0},
                              {64, SinkKey::kKeypose, 16}, {256, SinkKey::kPoint, 0},
-                             {32, SinkKey::kPoint, 2},  {8, SinkKey::kKeypose, 0}};
+                             {32, SinkKey::kPoint, 2},    {8, SinkKey::kKeypose, 0}};
   std::size_t helped = 0;
   for (const std::size_t n : {1, 16, 17, 700, 6000, 60000}) {
     for (const int dims : {3, 81}) {
@@ -167,11 +167,11 @@ TEST(SplitSearch, MergedSinksHoldWhatTheBruteForceFinds) {
       std::vector<std::int32_t> motion(n);  // motions own runs of key postures
       for (std::size_t p = 0; p < n; ++p)
         motion[p] = static_cast<std::int32_t>(p / kViewCount / 40);
-      for (const auto kernel : {IndexBuildOptions::Kernel::kBest,
-                                IndexBuildOptions::Kernel::kPortable}) {
+      for (const auto kernel :
+           {IndexBuildOptions::Kernel::kBest, IndexBuildOptions::Kernel::kPortable}) {
         PostureIndex index;
-        ASSERT_TRUE(IsOk(index.Build(data.data(), n, dims,
-                                     {.kernel = kernel, .search_threads = 2})));
+        ASSERT_TRUE(
+            IsOk(index.Build(data.data(), n, dims, {.kernel = kernel, .search_threads = 2})));
         ASSERT_EQ(index.search_threads(), 2);
         for (const SplitCase& c : cases) {
           const std::size_t h = ExpectSplitIsBruteForce(index, data, motion, c, rng);
@@ -195,7 +195,8 @@ TEST(SplitSearch, TwoCallersShareOneHelper) {
   ASSERT_TRUE(IsOk(index.Build(data.data(), n, dims, {.search_threads = 2})));
   auto run = [&](unsigned seed) {
     std::mt19937 r(seed);
-    for (int i = 0; i < 30; ++i) ExpectSplitIsBruteForce(index, data, motion, {8, SinkKey::kPoint, 0}, r);
+    for (int i = 0; i < 30; ++i)
+      ExpectSplitIsBruteForce(index, data, motion, {8, SinkKey::kPoint, 0}, r);
   };
   std::thread a(run, 1u), b(run, 2u);
   a.join();
