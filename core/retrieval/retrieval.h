@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -37,6 +38,11 @@ inline constexpr int kMaxPool = 256;  // candidates the re-ranking stage may re-
 // the pool; 8 was chosen on sketchmo-eval seeds 7 and 11 (RETRIEVAL.md, "Stage 1"). It is
 // folded into the principal axes, so a stored index carries the weight it was built with.
 inline constexpr float kJointCoordinateWeight = 8.0f;
+// From this many index points on, the kiosk splits each posture query's scan over two threads
+// (IndexBuildOptions::search_threads). Measured (README "Benchmarks"), the split shortens the
+// query at every size, for a third more CPU; one thread's re-ranked p99 is 0.55 ms at 39k
+// points, inside the 1 ms target, and 1.24 ms at 173k, past it (0.74 ms split).
+inline constexpr std::size_t kSplitSearchPoints = 100'000;
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
@@ -156,7 +162,8 @@ class Engine {
   // stored search index when it has a sound one (index_origin() "stored"), else one built
   // from its points. Fails when the bundle's points are not stored as FORMAT.md orders them.
   // `index_options.tree` also builds the k-d tree (benchmarks; the scan is faster), and so
-  // always builds.
+  // always builds; `index_options.search_threads` 2 splits the posture queries' scans over a
+  // helper thread (large bundles; sequence queries search on the calling thread alone).
   Status Init(const Bundle* bundle, const IndexBuildOptions& index_options = {});
   // "stored", or "built" with why a stored index was not used ("built: ...").
   const std::string& index_origin() const { return index_origin_; }
@@ -231,7 +238,7 @@ class Engine {
   // Init's two ways to the search state: the principal axes and the index made from the
   // points, or a stored one taken after checking it against the bundle (failing with why not).
   Status BuildSearch(const IndexBuildOptions& index_options);
-  Status AdoptSearch(const StoredSearch& stored);
+  Status AdoptSearch(const StoredSearch& stored, const IndexBuildOptions& index_options);
 
   const Bundle* bundle_ = nullptr;
   DescriptorQuantiser quantiser_;
