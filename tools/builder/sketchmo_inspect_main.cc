@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 
 #include "core/bundle/bundle.h"
@@ -57,9 +58,13 @@ int main(int argc, char** argv) {
     std::printf("  %-8s %c %s / %s\n", m.name.c_str(), m.curated_title ? '*' : ' ',
                 m.title.c_str(), m.subtitle.c_str());
   std::printf("selected dimensions (rank, dim, name, Laplacian Score):\n");
-  for (int i = 0; i < b.dims; ++i)
-    std::printf("  %3d %4d %-44s %.6g\n", i, b.selected_dims[i], b.selected_names[i].c_str(),
-                b.selected_scores[i]);
+  for (int i = 0; i < b.dims; ++i) {
+    // The joint coordinates, and constant dims of a 783 build, have no score.
+    char score[32] = "not scored";
+    if (!std::isnan(b.selected_scores[i]))
+      std::snprintf(score, sizeof score, "%.6g", b.selected_scores[i]);
+    std::printf("  %3d %4d %-44s %s\n", i, b.selected_dims[i], b.selected_names[i].c_str(), score);
+  }
 
   sqlite3* db = nullptr;
   int failures = 0;
