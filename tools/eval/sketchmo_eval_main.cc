@@ -273,16 +273,15 @@ Status RunDefaultRows(Run* run) {
     // Without joints and a build of its own, the paper's re-ranked row is the first row.
     if (row.two_gpd_only && !joints && !paper_built && row.ranking == RowRanking::kReranked)
       continue;
-    const Bundle& b = row.two_gpd_only && paper_built ? run->paper : run->bundle;
-    const std::size_t shown = row.two_gpd_only && paper_built ? b.selected_dims.size()
-                                                              : two_gpd.size();
+    const bool on_paper = row.two_gpd_only && paper_built;
+    const std::size_t shown = on_paper ? run->paper.selected_dims.size() : two_gpd.size();
     const std::string name = "default-" + std::to_string(shown) +
                              (joints && !row.two_gpd_only ? "+joints" : "") + "-" +
                              run->bundle.selection + row.suffix;
     const Result<std::unique_ptr<Method>> m =
-        !row.two_gpd_only ? Method::FromBundle(name, &run->bundle, row.ranking)
-        : paper_built     ? Method::FromBundle(name, &run->paper, row.ranking)
-                          : Method::From2gpd(name, run->bundle, run->full, two_gpd, row.ranking);
+        row.two_gpd_only && !paper_built
+            ? Method::From2gpd(name, run->bundle, run->full, two_gpd, row.ranking)
+            : Method::FromBundle(name, on_paper ? &run->paper : &run->bundle, row.ranking);
     if (!m.ok()) return Status::Fail(m.error);
     run->in.methods.push_back(RunLogged(m.value->get(), *run));
   }
