@@ -138,16 +138,6 @@ int main(int argc, char** argv) {
                  "(of scan, tree, brute, uint8, reranked, scan2, reranked2)");
   CLI11_PARSE(app, argc, argv);
 
-  sketchmo::Bundle bundle;
-  auto t0 = Clock::now();
-  double cpu0 = ThreadCpuUs();
-  const sketchmo::Status load = sketchmo::LoadBundle(path, &bundle);
-  if (!load.ok()) {
-    std::fprintf(stderr, "%s\n", load.error.c_str());
-    return 1;
-  }
-  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  const double load_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   enum Variant { kScan, kTree, kBrute, kQuantised, kReranked, kScan2, kReranked2, kVariants };
   const char* names[kVariants] = {"descriptor: scan (new)",  "descriptor: k-d tree",
                                   "descriptor: brute float", "brute uint8 (not exact)",
@@ -158,6 +148,19 @@ int main(int argc, char** argv) {
   bool enabled[kVariants];
   for (int v = 0; v < kVariants; ++v)
     enabled[v] = only.empty() || ("," + only + ",").find(std::string(",") + keys[v] + ",") != std::string::npos;
+  // Loaded as the kiosk loads it (LoadForSearch: no second copy of the features when the
+  // stored index fits), unless the k-d tree, built from the features, is to be timed too.
+  sketchmo::Bundle bundle;
+  auto t0 = Clock::now();
+  double cpu0 = ThreadCpuUs();
+  const sketchmo::Status load =
+      sketchmo::LoadBundle(path, &bundle, {.all_features = enabled[kTree]});
+  if (!load.ok()) {
+    std::fprintf(stderr, "%s\n", load.error.c_str());
+    return 1;
+  }
+  const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double load_cpu_ms = (ThreadCpuUs() - cpu0) / 1000;
   const double loaded_mb = ResidentMb("VmRSS:");
   // The kiosk's engine (the scan only), then one that also builds the k-d tree to compare,
   // and one whose scans take a helper thread.
@@ -202,10 +205,11 @@ int main(int argc, char** argv) {
   std::printf("bundle %s: %zu motions, %zu key postures, %zu points, %d dims\n", path.c_str(),
               bundle.motions.size(), bundle.keyposes.size(), bundle.point_count(), bundle.dims);
   std::printf(
-      "load %.1f ms wall, %.1f ms CPU (resident %.0f MB); Engine::Init with the scan "
+      "load %.1f ms wall, %.1f ms CPU (resident %.0f MB, %s); Engine::Init with the scan "
       "%.1f ms wall, %.1f ms CPU (+%.0f MB, index %s), with the k-d tree too %.1f ms; "
       "quantised brute force codes %.1f ms; scan kernel %s\n",
-      load_ms, load_cpu_ms, loaded_mb, init_ms, init_cpu_ms, engine_mb,
+      load_ms, load_cpu_ms, loaded_mb,
+      bundle.all_features ? "every point's features" : "spot-check features only", init_ms, init_cpu_ms, engine_mb,
       engine.index_origin().c_str(), tree_init_ms, quantised_ms, engine.index().scan_kernel());
   // The target (issue 13): open to first query ready, i.e. load + Init (the kiosk makes its
   // scratch later; the first query is timed below with the others).

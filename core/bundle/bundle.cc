@@ -50,26 +50,46 @@ class Statement {
   bool ok_ = false;
 };
 
-// Hashes every column of the statement's current row, as the content hash defines it.
+// Hashes every column of the statement's current row, as the content hash defines it. The
+// row's bytes are gathered and hashed in one call (the hash is split-invariant): a call per
+// column was a sixth of a 754k-point bundle's open.
 void HashRow(const Statement& st, ContentHash* h) {
+  std::uint8_t gathered[1024];
+  std::size_t used = 0;
+  const auto add = [&](const void* data, std::size_t size) {
+    if (used + size > sizeof gathered) {
+      h->Add(gathered, used);
+      used = 0;
+    }
+    if (size > sizeof gathered) {
+      h->Add(data, size);
+    } else if (size > 0) {
+      std::memcpy(gathered + used, data, size);
+      used += size;
+    }
+  };
   for (int c = 0; c < st.Columns(); ++c) {
     const int type = st.Type(c);
-    h->Add(&type, sizeof type);
+    add(&type, sizeof type);
     if (type == SQLITE_INTEGER) {
       const std::int64_t v = st.Int(c);
-      h->Add(&v, sizeof v);
+      add(&v, sizeof v);
     } else if (type == SQLITE_FLOAT) {
       const double v = st.Real(c);
-      h->Add(&v, sizeof v);
+      add(&v, sizeof v);
     } else if (type == SQLITE_BLOB) {
       int size = 0;
       const std::uint8_t* p = st.Blob(c, &size);
-      h->Add(&size, sizeof size);
-      h->Add(p, static_cast<std::size_t>(size));
+      add(&size, sizeof size);
+      add(p, static_cast<std::size_t>(size));
     } else {
-      h->AddString(st.Text(c));
+      const std::string text = st.Text(c);
+      const std::uint64_t n = text.size();  // length-prefixed, as ContentHash::AddString
+      add(&n, sizeof n);
+      add(text.data(), text.size());
     }
   }
+  h->Add(gathered, used);
 }
 
 // A query's single value (a count, a sum, a maximum), 0 when it has none.
@@ -285,6 +305,14 @@ Pose3D Bundle::KeyposePose(int keypose) const {
   const auto& src = keyposes[static_cast<std::size_t>(keypose)].pose;
   for (int j = 0; j < kJointCount; ++j) p[j] = {src[3 * j], src[3 * j + 1], src[3 * j + 2]};
   return p;
+}
+
+const float* Bundle::PointFeatures(std::size_t p) const {
+  const std::size_t d = static_cast<std::size_t>(dims);
+  if (all_features) return p < point_count() ? &features[p * d] : nullptr;
+  const std::size_t stride = SpotCheckStride(point_count());
+  if (p % stride != 0 || (p / stride + 1) * d > features.size()) return nullptr;
+  return &features[p / stride * d];
 }
 
 const std::string* Bundle::Meta(const std::string& key) const {
@@ -541,7 +569,11 @@ std::string ReadPoints(sqlite3* db, Bundle* b, ContentHash* hash) {
   const double points = QueryReal(db, "SELECT max(id) + 1 FROM points");
   ReserveFromFile(db, points, b->dims * 4, &b->point_keypose);
   ReserveFromFile(db, points, b->dims * 4, &b->point_view);
-  ReserveFromFile(db, points * b->dims, 4, &b->features);
+  // Without all features: the spot-check rows of as many points as the ids promise (a count
+  // that lies makes the ids fail below).
+  const std::size_t stride = b->all_features ? 1 : SpotCheckStride(static_cast<std::size_t>(points));
+  ReserveFromFile(db, std::ceil(points / static_cast<double>(stride)) * b->dims, 4, &b->features);
+  std::array<float, kFeatureDimensionCount> values;
   while (st.Step()) {
     if (hash) HashRow(st, hash);
     const std::int64_t id = st.Int(col::kId);
@@ -563,10 +595,8 @@ std::string ReadPoints(sqlite3* db, Bundle* b, ContentHash* hash) {
     b->point_view.push_back(static_cast<std::uint8_t>(view));
     // The 2GPD is a histogram in [0, 1]; one NaN would make every distance NaN and every
     // query answer nothing. The row is checked whole (a loop the compiler vectorises), and
-    // searched for its first bad value only when it has one.
-    const std::size_t at = b->features.size();
-    b->features.resize(at + static_cast<std::size_t>(b->dims));
-    float* values = b->features.data() + at;
+    // searched for its first bad value only when it has one. Appended after (not read into a
+    // zero-filled row), so each fresh page is written once.
     bool in_range = true;
     for (int i = 0; i < b->dims; ++i) {
       values[i] = ReadFloat32LE(blob + 4 * i);
@@ -578,6 +608,8 @@ std::string ReadPoints(sqlite3* db, Bundle* b, ContentHash* hash) {
                b->selected_names[static_cast<std::size_t>(i)] + ") is " + Number(values[i]) +
                ", not a number in [0, 1]";
     }
+    if (static_cast<std::size_t>(id) % stride == 0)
+      b->features.insert(b->features.end(), values.begin(), values.begin() + b->dims);
   }
   if (b->point_keypose.empty()) return "the bundle has no index points";
   return "";
@@ -648,6 +680,20 @@ std::string CheckRegularFile(const std::string& path) {
   return std::string("is ") + what + ", not a regular file";
 }
 
+// Derived data with its own checks: a stored index that does not fit is left out (the
+// engine builds one), never a reason to refuse the bundle. Called before the points are read,
+// so it takes their count from their ids (which ReadPoints then checks are 0..n-1).
+void ReadStoredSearch(sqlite3* db, const std::string& path, const BundleLoadOptions& options,
+                      Bundle* b) {
+  if (b->format_version < schema::kFirstFormatWithSearchIndex) return;
+  const std::string* content_hash = b->Meta(schema::key::kContentHash);
+  const std::int64_t points = QueryInt(db, "SELECT max(id) + 1 FROM points");
+  b->search = ReadSearchIndex(db, static_cast<std::size_t>(std::max<std::int64_t>(points, 0)),
+                              b->dims, content_hash ? *content_hash : "", &b->search_problem);
+  if (!b->search_problem.empty()) b->search_problem = path + ": " + b->search_problem;
+  b->all_features = options.all_features || !b->search;
+}
+
 }  // namespace
 
 Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions& options) {
@@ -668,24 +714,22 @@ Status LoadBundle(const std::string& path, Bundle* out, const BundleLoadOptions&
   std::string why = CheckFormatVersion(db, &b.format_version);
   ContentHash hash(b.format_version);
   ContentHash* hashing = options.verify_content_hash ? &hash : nullptr;
-  // In kContentHashQueries order, so the rows read are the rows hashed.
+  // In kContentHashQueries order, so the rows read are the rows hashed. The stored search
+  // index (outside the hash) is read before the points: whether it fits decides which
+  // features the points stage keeps.
   using Stage = std::string (*)(sqlite3*, Bundle*, ContentHash*);
-  for (Stage stage :
-       {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes, ReadPoints, ReadTitles}) {
+  for (Stage stage : {ReadMeta, ReadSelectedDims, ReadMotions, ReadKeyposes}) {
+    if (!why.empty()) break;
+    why = stage(db, &b, hashing);
+  }
+  if (why.empty()) ReadStoredSearch(db, path, options, &b);
+  for (Stage stage : {ReadPoints, ReadTitles}) {
     if (!why.empty()) break;
     why = stage(db, &b, hashing);
   }
   // Last, so a file that fails a check above is named by that check.
   if (why.empty() && hashing) why = CheckContentHash(b, hash.Hex());
   if (!why.empty()) return Status::Fail(path + ": " + why);
-  // Derived data with its own checks: a stored index that does not fit is left out (the
-  // engine builds one), never a reason to refuse the bundle.
-  if (b.format_version >= schema::kFirstFormatWithSearchIndex) {
-    const std::string* content_hash = b.Meta(schema::key::kContentHash);
-    b.search = ReadSearchIndex(db, b.point_count(), b.dims, content_hash ? *content_hash : "",
-                               &b.search_problem);
-    if (!b.search_problem.empty()) b.search_problem = path + ": " + b.search_problem;
-  }
   *out = std::move(b);
   return Status::Ok();
 }

@@ -71,10 +71,14 @@ struct Bundle {
   std::vector<float> playback;  // all motions' frames, 12 x 3 floats each
 
   // Index points: point i is (point_keypose[i], point_view[i]) with features at
-  // features[i * dims .. (i + 1) * dims).
+  // features[i * dims .. (i + 1) * dims), or, when all_features is false, at PointFeatures(i).
   std::vector<std::int32_t> point_keypose;
   std::vector<std::uint8_t> point_view;
   std::vector<float> features;
+  // False for a bundle loaded with BundleLoadOptions::all_features false whose stored search
+  // index the reader accepted: `features` then holds only the spot-check points' rows
+  // (SpotCheckStride), in point order.
+  bool all_features = true;
 
   // The stored search index (FORMAT.md "Search index"), null when the file has none or one
   // that does not fit it; then search_problem says why (empty: none stored). The writer
@@ -83,6 +87,8 @@ struct Bundle {
   std::string search_problem;
 
   std::size_t point_count() const { return point_keypose.size(); }
+  // Point p's features (dims floats), or null when the bundle was loaded without them.
+  const float* PointFeatures(std::size_t p) const;
   // Frame f of a motion's playback as a Pose3D.
   Pose3D PlaybackFrame(const BundleMotion& m, int f) const;
   Pose3D KeyposePose(int keypose) const;
@@ -122,7 +128,21 @@ struct BundleLoadOptions {
   // Recompute the content hash and refuse the bundle when it differs from meta.content_hash.
   // On by default; its cost is in FORMAT.md ("Content hash at load").
   bool verify_content_hash = true;
+  // Keep every point's features. False: when the stored search index passes the reader's
+  // checks, keep only the spot-check points' (the engine searches the index's own rows, so
+  // the features would be a second copy of the largest array: 157 MB at 754k points of 52
+  // dims). Every row is still read, checked and hashed. LoadForSearch (core/retrieval) reads
+  // the bundle again in full when the engine refuses the stored index.
+  bool all_features = true;
 };
+
+// The points whose features a bundle holds when loaded without all of them: every
+// SpotCheckStride(points)-th from 0, the ones the engine rotates by a stored index's axes and
+// compares with the index's rows (about kSpotCheckPoints of them).
+inline constexpr std::size_t kSpotCheckPoints = 64;
+inline std::size_t SpotCheckStride(std::size_t points) {
+  return points / kSpotCheckPoints > 1 ? points / kSpotCheckPoints : 1;
+}
 
 // Opens PATH read-only (a regular file only: a FIFO, device or folder is refused without
 // blocking), checks the format version, descriptor version and parameters, every blob's size,

@@ -40,6 +40,9 @@ struct Chunk {
   std::size_t bytes;
 };
 
+// Appended through a small buffer rather than read into a zero-filled vector: each fresh page
+// of a million points' rows is then written once (zeroing first was a fifth of a 750k-point
+// bundle's open, perf).
 template <typename T>
 bool ReadChunks(sqlite3* db, const std::vector<Chunk>& chunks, std::vector<T>* out,
                 SearchIndexChecksum* sum) {
@@ -47,23 +50,34 @@ bool ReadChunks(sqlite3* db, const std::vector<Chunk>& chunks, std::vector<T>* o
   for (const Chunk& c : chunks) total += c.bytes;
   if (total % sizeof(T) != 0) return false;
   ReserveHuge(out, total / sizeof(T));
-  out->resize(total / sizeof(T));
-  auto* dest = reinterpret_cast<std::uint8_t*>(out->data());
+  constexpr std::size_t kBufferValues = 16384 / sizeof(T);
+  T buffer[kBufferValues];
+  std::size_t carry = 0;  // bytes of a value split between two chunks, at buffer's start
   for (const Chunk& c : chunks) {
     sqlite3_blob* blob = nullptr;
     if (sqlite3_blob_open(db, "main", "search_index", "data", c.rowid, 0, &blob) != SQLITE_OK) {
       sqlite3_blob_close(blob);
       return false;
     }
-    const bool ok = static_cast<std::size_t>(sqlite3_blob_bytes(blob)) == c.bytes &&
-                    (c.bytes == 0 || sqlite3_blob_read(blob, dest, static_cast<int>(c.bytes), 0) ==
-                                         SQLITE_OK);
+    bool ok = static_cast<std::size_t>(sqlite3_blob_bytes(blob)) == c.bytes;
+    sum->AddCount(c.bytes);
+    auto* bytes = reinterpret_cast<std::uint8_t*>(buffer);
+    for (std::size_t at = 0; ok && at < c.bytes;) {
+      const std::size_t n = std::min(sizeof buffer - carry, c.bytes - at);
+      ok = sqlite3_blob_read(blob, bytes + carry, static_cast<int>(n), static_cast<int>(at)) ==
+           SQLITE_OK;
+      if (!ok) break;
+      sum->AddBytes({bytes + carry, n});
+      at += n;
+      const std::size_t whole = (carry + n) / sizeof(T);
+      out->insert(out->end(), buffer, buffer + whole);
+      carry = (carry + n) % sizeof(T);
+      std::memmove(bytes, bytes + whole * sizeof(T), carry);
+    }
     sqlite3_blob_close(blob);
     if (!ok) return false;
-    sum->Add({dest, c.bytes});
-    dest += c.bytes;
   }
-  return true;
+  return carry == 0;
 }
 
 }  // namespace

@@ -56,10 +56,12 @@ std::shared_ptr<const StoredSearch> ReadSearchIndex(sqlite3* db, std::size_t poi
 class SearchIndexChecksum {
  public:
   void Add(std::span<const std::uint8_t> part) {
-    const std::uint64_t n = part.size();
-    hash_.Add(&n, sizeof n);
-    hash_.Add(part.data(), part.size());
+    AddCount(part.size());
+    AddBytes(part);
   }
+  // The same in pieces: a part's count, then its bytes in any number of calls.
+  void AddCount(std::uint64_t n) { hash_.Add(&n, sizeof n); }
+  void AddBytes(std::span<const std::uint8_t> bytes) { hash_.Add(bytes.data(), bytes.size()); }
   std::uint64_t Value() const { return hash_.Value(); }
 
  private:

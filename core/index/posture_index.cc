@@ -840,9 +840,14 @@ void PostureIndex::Use(std::shared_ptr<const IndexImage> image, const IndexBuild
   dims_ = image_->dims;
   row_of_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) row_of_[image_->order[i]] = static_cast<std::uint32_t>(i);
-  head_.assign(n_ * kHead, 0.0f);
-  for (std::size_t i = 0; i < n_; ++i)
-    std::copy_n(&image_->rows[i * dims_], std::min(dims_, kHead), &head_[i * kHead]);
+  // Appended row by row (zeros past a short row's dims), so each fresh page is written once.
+  head_.clear();
+  head_.reserve(n_ * kHead);
+  const int head = std::min(dims_, kHead);
+  for (std::size_t i = 0; i < n_; ++i) {
+    head_.insert(head_.end(), &image_->rows[i * dims_], &image_->rows[i * dims_] + head);
+    head_.insert(head_.end(), static_cast<std::size_t>(kHead - head), 0.0f);
+  }
   avx2_ = sse2_ = false;
 #if SKETCHMO_X86
   using Kernel = IndexBuildOptions::Kernel;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 
+#include "core/bundle/huge_pages.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/best_sink.h"
 #include "core/sketch/sketch.h"
@@ -271,15 +272,19 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
   if (!point_motion.ok()) return Status::Fail(std::move(point_motion.error));
   point_motion_ = std::move(*point_motion.value);
   const std::size_t n = bundle->point_count();  // kLanes per key posture (checked)
-  blocks_.assign(n * 2 * kJointCount, 0.0f);
+  // Made a block at a time and appended, so each fresh page is written once (zero-filling
+  // first cost a tenth of a 750k-point bundle's open).
+  blocks_.clear();
+  ReserveHuge(&blocks_, n * 2 * kJointCount);
+  std::array<float, kBlockFloats> block;
   for (std::size_t p = 0; p < n; ++p) {
     const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(p / kLanes)),
                                     ViewAzimuth(bundle->point_view[p]));
-    float* block = &blocks_[p / kLanes * kBlockFloats + p % kLanes];
     for (int j = 0; j < kJointCount; ++j) {
-      block[2 * kLanes * j] = static_cast<float>(q[j].x);
-      block[2 * kLanes * j + kLanes] = static_cast<float>(q[j].y);
+      block[2 * kLanes * j + p % kLanes] = static_cast<float>(q[j].x);
+      block[2 * kLanes * j + kLanes + p % kLanes] = static_cast<float>(q[j].y);
     }
+    if (p % kLanes == kLanes - 1) blocks_.insert(blocks_.end(), block.begin(), block.end());
   }
   avx2_ = false;
 #if SKETCHMO_X86

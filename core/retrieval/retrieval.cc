@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "core/bundle/huge_pages.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/best_sink.h"
 #include "core/retrieval/view_fit.h"
@@ -78,9 +79,15 @@ Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options
   point_motion_ = std::move(*point_motion.value);
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
-  shapes_.resize(bundle->keyposes.size());
-  for (std::size_t k = 0; k < shapes_.size(); ++k)
-    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
+  // Appended, not resized and then filled: each fresh page is written once (94k key postures
+  // are 39 MB of shapes).
+  shapes_.clear();
+  ReserveHuge(&shapes_, bundle->keyposes.size());
+  for (std::size_t k = 0; k < bundle->keyposes.size(); ++k) {
+    PoseShape shape;
+    PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shape);
+    shapes_.push_back(shape);
+  }
   std::string why = bundle->search_problem;
   if (bundle->search && !index_options.tree) {
     Status adopted = AdoptSearch(*bundle->search, index_options);
@@ -90,8 +97,26 @@ Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options
     }
     why = std::move(adopted.error);
   }
+  // Loaded with only the spot-check points' features (BundleLoadOptions::all_features false),
+  // the bundle has nothing to build from: LoadForSearch then reads it again in full.
+  if (!bundle->all_features)
+    return Status::Fail("cannot build a search index: the bundle was loaded without its "
+                        "points' features" + (why.empty() ? "" : " (" + why + ")"));
   index_origin_ = why.empty() ? "built" : "built: " + why;
   return BuildSearch(index_options);
+}
+
+Status LoadForSearch(const std::string& path, BundleLoadOptions load_options, Bundle* bundle,
+                     Engine* engine) {
+  load_options.all_features = false;
+  for (;;) {
+    if (Status loaded = LoadBundle(path, bundle, load_options); !loaded.ok()) return loaded;
+    const int threads = bundle->point_count() >= kSplitSearchPoints ? 2 : 1;
+    Status init = engine->Init(bundle, {.search_threads = threads});
+    if (!init.ok() && load_options.all_features) return Status::Fail(path + ": " + init.error);
+    if (init.ok()) return init;
+    load_options.all_features = true;  // the engine refused the stored index: build one
+  }
 }
 
 Status Engine::BuildSearch(const IndexBuildOptions& index_options) {
@@ -163,11 +188,13 @@ Status Engine::AdoptSearch(const StoredSearch& stored, const IndexBuildOptions& 
   // The rows must be the bundle's points on these axes, bitwise as Rotate makes them: checked
   // on an even sample (every value already finite, every code and box its rows'), which also
   // catches an index made by a build of sketchmo that rounds differently.
+  // (The spot-check points: the ones a bundle loaded without all its features still holds.)
   const std::size_t n = bundle_->point_count();
-  constexpr std::size_t kSampledPoints = 64;
   std::array<float, kFeatureDimensionCount> row;
-  for (std::size_t p = 0; p < n; p += std::max<std::size_t>(1, n / kSampledPoints)) {
-    Rotate(&bundle_->features[p * dims], row.data());
+  for (std::size_t p = 0; p < n; p += SpotCheckStride(n)) {
+    const float* features = bundle_->PointFeatures(p);
+    if (!features) return Status::Fail("stored search index: point " + std::to_string(p) + "'s features were not loaded");
+    Rotate(features, row.data());
     if (std::memcmp(row.data(), index_.Point(static_cast<std::uint32_t>(p)),
                     sizeof(float) * dims) != 0) {
       return Status::Fail("stored search index: point " + std::to_string(p) +

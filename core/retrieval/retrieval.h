@@ -253,4 +253,13 @@ class Engine {
   std::string index_origin_;
 };
 
+// Opens the bundle at PATH into `bundle` and readies `engine` on it, as the kiosk does: the
+// scan split over two threads from kSplitSearchPoints on, and the bundle read without a second
+// copy of its points' features when its stored search index passes the reader's checks
+// (BundleLoadOptions::all_features false; FORMAT.md "Loading without every point's features").
+// When the engine then refuses that index, the bundle is read again in full and the engine
+// builds its own. Errors: "PATH: what", LoadBundle's or the engine's.
+Status LoadForSearch(const std::string& path, BundleLoadOptions load_options, Bundle* bundle,
+                     Engine* engine);
+
 }  // namespace sketchmo

@@ -44,11 +44,8 @@ Status KioskCore::Load(const KioskOptions& options) {
   if (options.bundle.empty()) return Status::Fail("no bundle given (--bundle FILE)");
   BundleLoadOptions load_options;
   load_options.verify_content_hash = !options.no_hash_check;
-  if (Status load = LoadBundle(options.bundle, &bundle, load_options); !load.ok()) return load;
-  const int search_threads = bundle.point_count() >= kSplitSearchPoints ? 2 : 1;
-  if (const Status init = engine.Init(&bundle, {.search_threads = search_threads}); !init.ok()) {
-    return Status::Fail(options.bundle + ": " + init.error);
-  }
+  if (Status init = LoadForSearch(options.bundle, load_options, &bundle, &engine); !init.ok())
+    return init;
   if (const Status init = partial.Init(&bundle); !init.ok()) {
     return Status::Fail(options.bundle + ": " + init.error);
   }

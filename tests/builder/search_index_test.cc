@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -274,6 +275,172 @@ TEST_F(StoredSearchIndex, BundlesWithoutOneAreSearchedAsBefore) {
   // A format 3 bundle that lost the table: rebuilt, and said.
   const std::string lost = Changed("DROP TABLE search_index");
   EXPECT_NE(Load(lost).search_problem.find("no such table"), std::string::npos);
+}
+
+// The kiosk's load (BundleLoadOptions::all_features false): with a stored index the reader
+// accepts, only the spot-check points' features are kept, and the engine answers as on the
+// bundle loaded in full.
+TEST_F(StoredSearchIndex, ALoadWithoutAllFeaturesKeepsTheSpotChecksAndAnswersTheSame) {
+  const Bundle& full = Test();
+  Bundle lean;
+  ASSERT_TRUE(IsOk(LoadBundle(SKETCHMO_TEST_BUNDLE, &lean, {.all_features = false})));
+  ASSERT_TRUE(lean.search);
+  EXPECT_FALSE(lean.all_features);
+  const std::size_t n = full.point_count(), d = static_cast<std::size_t>(full.dims);
+  ASSERT_EQ(lean.point_count(), n);
+  const std::size_t stride = SpotCheckStride(n);
+  ASSERT_GT(stride, 1u);  // else the test bundle keeps every row and tests nothing
+  EXPECT_EQ(lean.features.size(), (n + stride - 1) / stride * d);
+  for (std::size_t p = 0; p < n; ++p) {
+    const float* row = lean.PointFeatures(p);
+    if (p % stride != 0) {
+      EXPECT_EQ(row, nullptr) << p;
+      continue;
+    }
+    ASSERT_NE(row, nullptr) << p;
+    EXPECT_EQ(std::vector<float>(row, row + d),
+              std::vector<float>(&full.features[p * d], &full.features[(p + 1) * d]))
+        << p;
+  }
+  EXPECT_EQ(full.PointFeatures(n), nullptr);
+  // Everything else as loaded in full.
+  EXPECT_EQ(lean.playback, full.playback);
+  EXPECT_EQ(lean.point_keypose, full.point_keypose);
+  EXPECT_EQ(lean.point_view, full.point_view);
+  Engine e_lean, e_full;
+  ASSERT_TRUE(IsOk(e_lean.Init(&lean)));
+  ASSERT_TRUE(IsOk(e_full.Init(&full)));
+  EXPECT_EQ(e_lean.index_origin(), "stored");
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(full.keyposes.size()) - 1);
+  std::uniform_real_distribution<double> azimuth(0, 6.283185307179586);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Posture2D sketch = ProjectPose(full.KeyposePose(pick(rng)), azimuth(rng));
+    SketchQuery q1, q2;
+    ASSERT_EQ(e_lean.PrepareQuery(sketch, &q1), QueryStatus::kOk);
+    ASSERT_EQ(e_full.PrepareQuery(sketch, &q2), QueryStatus::kOk);
+    Candidate c1[4], c2[4];
+    const int n1 = e_lean.QueryPosture(q1, {}, c1), n2 = e_full.QueryPosture(q2, {}, c2);
+    ASSERT_EQ(n1, n2);
+    for (int i = 0; i < n1; ++i) {
+      EXPECT_EQ(c1[i].point, c2[i].point);
+      EXPECT_EQ(c1[i].fine, c2[i].fine);
+    }
+  }
+  // A k-d tree is built from the features, which this bundle does not hold: refused, saying so.
+  Engine tree;
+  const Status refused = tree.Init(&lean, {.tree = true});
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.error.find("without its points' features"), std::string::npos) << refused.error;
+}
+
+TEST_F(StoredSearchIndex, ALoadWithoutAllFeaturesStillChecksAndHashesEveryRow) {
+  // A feature value out of range, and one changed within range, in rows that are not kept.
+  const std::size_t stride = SpotCheckStride(Test().point_count());
+  const std::string id = std::to_string(stride + 1);
+  const std::string nan_row = Changed(
+      "UPDATE points SET features = x'0000c07f' || substr(features, 5) WHERE id = " + id);
+  Bundle b;
+  Status r = LoadBundle(nan_row, &b, {.all_features = false});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("points id " + id + ": features[0]"), std::string::npos) << r.error;
+  const std::string changed = Changed(
+      "UPDATE points SET features = x'0000003f' || substr(features, 5) WHERE id = " + id);
+  r = LoadBundle(changed, &b, {.all_features = false});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("differs from meta.content_hash"), std::string::npos) << r.error;
+}
+
+// LoadForSearch, the kiosk's open: lean when the stored index fits, read again in full when the
+// engine refuses it, and in full from the start when the reader does.
+TEST_F(StoredSearchIndex, LoadForSearchReadsTheBundleAgainWhenTheEngineRefusesTheIndex) {
+  Bundle b;
+  Engine e;
+  ASSERT_TRUE(IsOk(LoadForSearch(SKETCHMO_TEST_BUNDLE, {}, &b, &e)));
+  EXPECT_FALSE(b.all_features);
+  EXPECT_EQ(e.index_origin(), "stored");
+
+  const Bundle& t = Test();
+  StoredSearch s = *t.search;
+  auto image = std::make_shared<IndexImage>(*s.index);
+  image->order[1] = image->order[0];  // passes the reader, not the engine
+  s.index = image;
+  const std::string forged = WithStoredSearch(s, *t.Meta(schema::key::kContentHash));
+  Bundle fb;
+  Engine fe;
+  ASSERT_TRUE(IsOk(LoadForSearch(forged, {}, &fb, &fe)));
+  EXPECT_TRUE(fb.all_features);
+  EXPECT_EQ(fb.features, t.features);
+  EXPECT_EQ(fe.index_origin().rfind("built: stored search index: ", 0), 0u) << fe.index_origin();
+  EXPECT_NE(fe.index_origin().find("not a permutation"), std::string::npos) << fe.index_origin();
+  // It answers as the engine on the sound bundle.
+  const Posture2D sketch = ProjectPose(t.KeyposePose(3), 0.7);
+  SketchQuery q1, q2;
+  ASSERT_EQ(e.PrepareQuery(sketch, &q1), QueryStatus::kOk);
+  ASSERT_EQ(fe.PrepareQuery(sketch, &q2), QueryStatus::kOk);
+  Candidate c1[4], c2[4];
+  const int n1 = e.QueryPosture(q1, {}, c1);
+  ASSERT_EQ(fe.QueryPosture(q2, {}, c2), n1);
+  for (int i = 0; i < n1; ++i) EXPECT_EQ(c1[i].point, c2[i].point);
+
+  const std::string none = Changed("DELETE FROM search_index");
+  Bundle nb;
+  Engine ne;
+  ASSERT_TRUE(IsOk(LoadForSearch(none, {}, &nb, &ne)));
+  EXPECT_TRUE(nb.all_features);
+  EXPECT_EQ(ne.index_origin(), "built");
+  // A file that does not load is named, as LoadBundle names it.
+  const Status missing = LoadForSearch((dir_ / "missing.sketchmo").string(), {}, &nb, &ne);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error.rfind((dir_ / "missing.sketchmo").string() + ": ", 0), 0u) << missing.error;
+}
+
+// A part split into chunks at any byte (a value across two chunks) reads as one array.
+TEST_F(StoredSearchIndex, APartSplitWithinAValueReadsWhole) {
+  const Bundle& t = Test();
+  const std::string hash = *t.Meta(schema::key::kContentHash);
+  std::vector<SearchIndexPart> parts = EncodeSearchIndex(*t.search, hash);
+  // The rows part, in three chunks cut inside values.
+  std::vector<SearchIndexPart> split;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].name != "rows") {
+      split.push_back(parts[i]);
+      continue;
+    }
+    const std::span<const std::uint8_t> all = parts[i].data;
+    ASSERT_GT(all.size(), 100u);
+    const std::size_t cuts[] = {0, 42, all.size() / 2 + 1, all.size()};
+    for (int c = 0; c < 3; ++c)
+      split.push_back({"rows", all.subspan(cuts[c], cuts[c + 1] - cuts[c]), {}});
+  }
+  SearchIndexChecksum sum;
+  for (std::size_t i = 1; i < split.size(); ++i) sum.Add(split[i].data);
+  char checksum[17];
+  std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(sum.Value()));
+  std::string header(split[0].data.begin(), split[0].data.end());
+  header = header.substr(0, header.find("checksum ")) + "checksum " + checksum + "\n";
+  const std::string copy = Changed("DELETE FROM search_index");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, schema::search_index::kInsert, -1, &st, nullptr), SQLITE_OK);
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    sqlite3_bind_int64(st, 1, static_cast<sqlite3_int64>(i));
+    sqlite3_bind_text(st, 2, split[i].name.c_str(), -1, SQLITE_TRANSIENT);
+    if (i == 0)
+      sqlite3_bind_blob(st, 3, header.data(), static_cast<int>(header.size()), SQLITE_TRANSIENT);
+    else
+      sqlite3_bind_blob(st, 3, split[i].data.empty() ? "" : static_cast<const void*>(split[i].data.data()),
+                        static_cast<int>(split[i].data.size()), SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_reset(st);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  const Bundle b = Load(copy);
+  ASSERT_TRUE(b.search) << b.search_problem;
+  EXPECT_EQ(b.search->index->rows, t.search->index->rows);
+  EXPECT_EQ(Origin(copy), "stored");
 }
 
 // The content hash's stream form: any split of the same bytes gives the same value, and a

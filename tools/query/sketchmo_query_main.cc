@@ -121,14 +121,10 @@ int main(int argc, char** argv) {
     fd = *opened.value;
   }
   sketchmo::Bundle bundle;
-  const sketchmo::Status load = sketchmo::LoadBundle(bundle_path, &bundle, load_options);
-  if (!load.ok()) {
-    std::fprintf(stderr, "sketchmo-query: %s\n", load.error.c_str());
-    return 1;
-  }
   sketchmo::Engine engine;
-  if (const sketchmo::Status s = engine.Init(&bundle); !s.ok()) {
-    std::fprintf(stderr, "sketchmo-query: %s: %s\n", bundle_path.c_str(), s.error.c_str());
+  if (const sketchmo::Status s = sketchmo::LoadForSearch(bundle_path, load_options, &bundle, &engine);
+      !s.ok()) {
+    std::fprintf(stderr, "sketchmo-query: %s\n", s.error.c_str());
     return 1;
   }
   if (!example_file.empty()) {
