@@ -59,7 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // behind it (what a bundle with a recomputed hash could still hold) would go unfuzzed.
   BundleLoadOptions options;
   options.verify_content_hash = false;
-  const Status loaded = LoadBundle(path, &bundle, options);
+  // As the kiosk opens it: without all features when the stored index fits, again in full
+  // when the engine refuses that index.
+  Engine engine;
+  const Status loaded = LoadForSearch(path, options, &bundle, &engine);
   if (!loaded.ok()) return 0;
   for (const BundleMotion& m : bundle.motions) {
     if (m.playback_frames <= 0) fuzz::Die("accepted motion without playback frames");
@@ -69,8 +72,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::size_t k = 0; k < bundle.keyposes.size(); ++k) {
     CheckPose(bundle.KeyposePose(static_cast<int>(k)));
   }
-  Engine engine;
-  if (!engine.Init(&bundle).ok()) return 0;
   static SketchQuery query;
   if (engine.PrepareQuery(Standing(), &query) != QueryStatus::kOk) return 0;
   std::array<Candidate, 4> found;
