@@ -9,3 +9,9 @@ add_executable(rerank_experiment rerank_experiment.cc)
 target_link_libraries(rerank_experiment PRIVATE sketchmo_eval sketchmo_retrieval sketchmo_sketch
                       sketchmo_bundle CLI11::CLI11 sketchmo_warnings)
 target_include_directories(rerank_experiment PRIVATE ${SKETCHMO_SOURCE_DIR})
+
+# The pool variants of RETRIEVAL.md's "The pool's second search" (sketchmo-eval's queries).
+add_executable(pool_experiment pool_experiment.cc)
+target_link_libraries(pool_experiment PRIVATE sketchmo_eval sketchmo_retrieval sketchmo_bundle
+                      CLI11::CLI11 sketchmo_warnings)
+target_include_directories(pool_experiment PRIVATE ${SKETCHMO_SOURCE_DIR})

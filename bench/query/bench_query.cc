@@ -118,7 +118,8 @@ double Percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   std::string path;
   int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool,
-      sequences = 300;
+      scan_pool = sketchmo::QueryOptions{}.scan_pool,
+      scan_per_motion = sketchmo::QueryOptions{}.scan_per_motion, sequences = 300;
   bool partial_bench = true;
   std::string only;
   CLI::App app{"bench_query: single-posture query latency"};
@@ -126,6 +127,8 @@ int main(int argc, char** argv) {
   app.add_option("--queries", queries, "number of queries");
   app.add_option("--top", top_k, "candidates per query");
   app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
+  app.add_option("--scan-pool", scan_pool, "key postures the full-joint scan adds (scan_pool)");
+  app.add_option("--scan-per-motion", scan_per_motion, "their per-motion cap (scan_per_motion)");
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
@@ -227,6 +230,8 @@ int main(int argc, char** argv) {
       sketchmo::QueryOptions o;
       o.top_k = top_k;
       o.pool = pool;
+      o.scan_pool = scan_pool;
+      o.scan_per_motion = scan_per_motion;
       o.brute_force = v == kBrute;
       o.index = v == kTree ? sketchmo::IndexMethod::kTree : sketchmo::IndexMethod::kScan;
       o.method = v == kReranked || v == kReranked2

@@ -9,10 +9,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <string>
 #include <vector>
 
+#include "bench/query/thread_cpu.h"
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
@@ -23,12 +23,7 @@
 namespace {
 
 using namespace sketchmo;
-
-double CpuUs() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e6 + t.tv_nsec / 1e3;
-}
+using bench::ThreadCpuUs;
 
 struct Variant {
   std::string name;
@@ -187,9 +182,9 @@ int main(int argc, char** argv) {
     SketchQuery q;
     if (engine.PrepareQuery(ls.joints, &q) != QueryStatus::kOk) continue;
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      const double t = CpuUs();
+      const double t = ThreadCpuUs();
       const int found = engine.QueryPosture(q, variants[v].options, c);
-      cpu[v] += CpuUs() - t;
+      cpu[v] += ThreadCpuUs() - t;
       bool ok1 = false, ok4 = false, ok1s = false, ok4s = false;
       for (int k = 0; k < found; ++k) {
         const double e = eval::PoseError(pose, bundle.KeyposePose(c[k].keypose), true);

@@ -115,6 +115,10 @@ class BestSink final : public ResultSink {
 
   int count() const { return count_; }
   const Entry& entry(int i) const { return slot_entry_[order_[i]]; }
+  // Whether an entry of `point`'s key (the point, its key posture or its motion) is held.
+  bool Holds(std::uint32_t point) const {
+    return slot_of_.Find(KeyOf(point, point_motion_[point])) >= 0;
+  }
 
   // An empty sink that keeps what this one keeps (k, key, cap), for the other part of a split
   // search (PostureIndex::SearchManySplit).

@@ -192,12 +192,14 @@ SKETCHMO_LANES_INLINE bool MayEnter(const Sums<W>& s, const Gate& gate, float in
   return any != 0;
 }
 
-using Top = detail::BestSink<kMaxTopK>;
+using Top = detail::BestSink<kMaxTopK>;       // Query: one entry per motion
+using PoolTop = detail::BestSink<kMaxPool>;   // QueryKeyposes: one per key posture
 
 // The measure of each point of a block that passed the gate, as the plain loop computed it
 // (in double from the float sums), offered to the sink.
+template <class Sink>
 void OfferBlock(const LaneSums& s, const Plan& plan, std::uint32_t first, int labelling,
-                const std::int32_t* point_motion, Top& top) {
+                const std::int32_t* point_motion, Sink& top) {
   for (int i = 0; i < kLanes; ++i) {
     const double q_norm =
         s.qq[i] - (double{s.sx[i]} * s.sx[i] + double{s.sy[i]} * s.sy[i]) / plan.n;
@@ -214,19 +216,22 @@ void OfferBlock(const LaneSums& s, const Plan& plan, std::uint32_t first, int la
   }
 }
 
-// Every block, every labelling scanned. The gate is the sink's bound for the block's motion
-// (a motion already held is kept at its best), renewed when the motion changes or the sink
-// takes something.
-template <int W>
+// Every block, every labelling scanned. The gate is the sink's bound for the block's key (a
+// motion or key posture already held is kept at its best), renewed when the sink takes
+// something and when the key changes: with `per_block` (a sink by key posture) at every
+// block, whose key posture no sink holds yet, so its bound is the k-th's.
+template <int W, class Sink>
 SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std::size_t count,
-                                      const std::int32_t* point_motion, Top& top) {
+                                      const std::int32_t* point_motion, bool per_block, Sink& top) {
   const float inv_n = 1.0f / static_cast<float>(plan.n);
   Gate gate;
   std::int32_t gate_motion = -1;
   for (std::size_t k = 0; k < count; ++k) {
     const float* block = blocks + k * kBlockFloats;
     const std::uint32_t first = static_cast<std::uint32_t>(k * kLanes);
-    if (point_motion[first] != gate_motion) {
+    if (per_block) {
+      gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
+    } else if (point_motion[first] != gate_motion) {
       gate_motion = point_motion[first];
       gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
     }
@@ -248,20 +253,34 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
   }
 }
 
+template <class Sink>
 void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
-                  const std::int32_t* point_motion, Top& top) {
-  ScanBlocks<4>(plan, blocks, count, point_motion, top);
+                  const std::int32_t* point_motion, bool per_block, Sink& top) {
+  ScanBlocks<4>(plan, blocks, count, point_motion, per_block, top);
 }
 
 #if SKETCHMO_X86
 // The same loops with a block's 8 lanes in one AVX2 register. Without FMA, so both kernels
 // round alike (the tests compare them bitwise).
+template <class Sink>
 __attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blocks,
                                               std::size_t count, const std::int32_t* point_motion,
-                                              Top& top) {
-  ScanBlocks<8>(plan, blocks, count, point_motion, top);
+                                              bool per_block, Sink& top) {
+  ScanBlocks<8>(plan, blocks, count, point_motion, per_block, top);
 }
 #endif
+
+// Every block with the best kernel this build and machine run.
+template <class Sink>
+void ScanAll(const Plan& plan, const float* blocks, std::size_t count,
+             const std::int32_t* point_motion, bool avx2, bool per_block, Sink& top) {
+#if SKETCHMO_X86
+  if (avx2) return ScanAvx2(plan, blocks, count, point_motion, per_block, top);
+#else
+  (void)avx2;
+#endif
+  ScanPortable(plan, blocks, count, point_motion, per_block, top);
+}
 
 }  // namespace
 
@@ -290,37 +309,47 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
   return Status::Ok();
 }
 
+namespace {
+
+// A sink's entry as a candidate: Candidate::fine is the measure, distance 0.
+template <class Entry>
+Candidate PartialCandidate(const Entry& e) {
+  Candidate c;
+  c.point = e.point;
+  c.keypose = static_cast<int>(e.point / kViewCount);
+  c.motion = e.motion;
+  c.view = static_cast<int>(e.point % kViewCount) + 1;
+  c.labelling = e.labelling;
+  c.fine = e.d2;
+  c.azimuth = static_cast<float>(ViewAzimuth(c.view));
+  return c;
+}
+
+}  // namespace
+
 int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,
                           std::span<Candidate> out) const {
   if (out.size() > static_cast<std::size_t>(kMaxTopK)) out = out.first(kMaxTopK);
   if (!bundle_ || out.empty()) return 0;
   Plan plan;
   if (!MakePlan(sketch, known_joints, plan)) return 0;
-
   // One entry per motion at its best point; the ranking distance is the measure itself.
   Top top(static_cast<int>(out.size()), detail::SinkKey::kMotion, point_motion_.data());
-  const std::size_t blocks = point_count() / kLanes;
-#if SKETCHMO_X86
-  if (avx2_) {
-    ScanAvx2(plan, blocks_.data(), blocks, point_motion_.data(), top);
-  } else {
-    ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
-  }
-#else
-  ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
-#endif
-  for (int i = 0; i < top.count(); ++i) {
-    const auto& e = top.entry(i);
-    Candidate& c = out[static_cast<std::size_t>(i)];
-    c = Candidate{};
-    c.point = e.point;
-    c.keypose = static_cast<int>(e.point / kViewCount);
-    c.motion = e.motion;
-    c.view = static_cast<int>(e.point % kViewCount) + 1;
-    c.labelling = e.labelling;
-    c.fine = e.d2;
-    c.azimuth = static_cast<float>(ViewAzimuth(c.view));
-  }
+  ScanAll(plan, blocks_.data(), point_count() / kLanes, point_motion_.data(), avx2_, false, top);
+  for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));
+  return top.count();
+}
+
+int PartialMatcher::QueryKeyposes(const Posture2D& sketch, std::uint16_t known_joints,
+                                  int per_motion, std::span<Candidate> out) const {
+  if (out.size() > static_cast<std::size_t>(kMaxPool)) out = out.first(kMaxPool);
+  if (!bundle_ || out.empty()) return 0;
+  Plan plan;
+  if (!MakePlan(sketch, known_joints, plan)) return 0;
+  PoolTop top(static_cast<int>(out.size()), detail::SinkKey::kKeypose, point_motion_.data(),
+              std::max(0, per_motion));
+  ScanAll(plan, blocks_.data(), point_count() / kLanes, point_motion_.data(), avx2_, true, top);
+  for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));
   return top.count();
 }
 

@@ -41,6 +41,13 @@ class PartialMatcher {
   int Query(const Posture2D& sketch, std::uint16_t known_joints,
             std::span<Candidate> out) const;
 
+  // The same measure over the key postures instead of the motions: the best `out.size()` (at
+  // most kMaxPool) key postures, each at its best point, with at most `per_motion` of one
+  // motion (0: no cap), nearest first. The re-ranking stage's second pool (QueryOptions::
+  // scan_pool) takes them with every joint known.
+  int QueryKeyposes(const Posture2D& sketch, std::uint16_t known_joints, int per_motion,
+                    std::span<Candidate> out) const;
+
   std::size_t point_count() const { return point_motion_.size(); }
   // "avx2" or "portable", for benchmarks and tests.
   const char* kernel() const { return avx2_ ? "avx2" : "portable"; }

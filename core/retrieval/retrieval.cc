@@ -10,6 +10,7 @@
 
 #include "core/projection/projection.h"
 #include "core/retrieval/best_sink.h"
+#include "core/retrieval/partial.h"
 #include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
 
@@ -81,6 +82,9 @@ Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options
   shapes_.resize(bundle->keyposes.size());
   for (std::size_t k = 0; k < shapes_.size(); ++k)
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
+  auto scan = std::make_shared<PartialMatcher>();
+  if (Status s = scan->Init(bundle); !s.ok()) return s;
+  scan_ = std::move(scan);
   std::string why = bundle->search_problem;
   if (bundle->search && !index_options.tree) {
     Status adopted = AdoptSearch(*bundle->search, index_options);
@@ -331,18 +335,39 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   BestSink<kMaxPool> pool(pool_size, options.pool_per_keypose ? SinkKey::kKeypose : SinkKey::kPoint,
                           point_motion_.data(), options.distinct_motions ? pool_size / k : 0);
   SearchLabellings(index_, query, MethodOf(options), pool);
+  using Entry = BestSink<kMaxPool>::Entry;
+  std::array<Entry, kMaxPool> pooled;
+  int pooled_count = 0;
+  for (int i = 0; i < pool.count(); ++i) pooled[static_cast<std::size_t>(pooled_count++)] = pool.entry(i);
+  // 1b. The full-joint scan's best key postures that the descriptor pool missed.
+  const int scan_count = std::clamp(options.scan_pool, 0, kMaxPool - pool_size);
+  if (scan_count > 0) {
+    Posture2D drawn;  // the sketch as drawn (labelling 0), centred: the scan centres it anyway
+    for (int j = 0; j < kJointCount; ++j)
+      drawn[j] = {query.joints.centred[0][static_cast<std::size_t>(2 * j)],
+                  query.joints.centred[0][static_cast<std::size_t>(2 * j + 1)]};
+    std::array<Candidate, kMaxPool> scanned;
+    const int found = scan_->QueryKeyposes(drawn, (1u << kJointCount) - 1, options.scan_per_motion,
+                                           std::span(scanned.data(), static_cast<std::size_t>(scan_count)));
+    for (int i = 0; i < found; ++i) {
+      const Candidate& c = scanned[static_cast<std::size_t>(i)];
+      if (pool.Holds(c.point)) continue;
+      int l = 0;
+      const float d2 = BestDistSq(query, c.point, &l);
+      pooled[static_cast<std::size_t>(pooled_count++)] = {d2, c.point, c.motion, l, 0, d2, ViewFit{}};
+    }
+  }
   // 2. Every pooled entry that could matter, by the fine measure, nearest first so that the
   // bounds are soon small and FitView skips most of the rest: the plausible ones (the
   // consensus weighs them all, consensus.h) and those among the best 2k by fit (the list is
   // filled in fit order after the consensus has chosen up to k; with sigma 0 it is all fill).
-  using Entry = BestSink<kMaxPool>::Entry;
   const SinkKey key = options.distinct_motions ? SinkKey::kMotion : SinkKey::kPoint;
   BestSink<2 * kMaxTopK> ranked(2 * k, key, point_motion_.data());
   std::array<Entry, kMaxPool> scored;
   int n = 0;
   float best = kInf;
-  for (int i = 0; i < pool.count(); ++i) {
-    Entry e = pool.entry(i);
+  for (int i = 0; i < pooled_count; ++i) {
+    Entry e = pooled[static_cast<std::size_t>(i)];
     const float worst = ranked.WorstDistSq();  // finite only once some entry is scored
     const float beat = worst == kInf ? kInf
                                      : std::max(std::sqrt(worst),

@@ -81,6 +81,13 @@ struct QueryOptions {
   RankMethod method = RankMethod::kReranked;
   int pool = 64;  // top_k..kMaxPool: how many nearest entries by descriptor are re-ranked
   bool pool_per_keypose = true;  // one pool entry per key posture (its nearest view); else points
+  // Entries of a second search that join the pool before the fine measure: the best
+  // `scan_pool` key postures by the similarity residual of all 12 joints at their database
+  // views (PartialMatcher::QueryKeyposes, a scan of every point), at most `scan_per_motion` of
+  // one motion (0: no cap), those the descriptor pool already holds left out. At most
+  // kMaxPool - pool; 0 is the descriptor pool alone.
+  int scan_pool = 0;
+  int scan_per_motion = 0;
   // How the re-ranked candidates are ordered: by fit alone (sigma 0), or the consensus of the
   // candidates that fit about equally well first (consensus.h).
   ConsensusParams consensus;
@@ -128,6 +135,7 @@ enum class QueryStatus : std::uint8_t {
 const char* QueryStatusMessage(QueryStatus status);
 
 class Engine;
+class PartialMatcher;
 
 // Checks that `bundle` stores its points as FORMAT.md orders them (point id = key posture * 8
 // + view - 1) and gives each point's motion; fails saying which point is not (allocates).
@@ -249,6 +257,9 @@ class Engine {
   PostureIndex index_;
   std::vector<std::int32_t> point_motion_;
   std::vector<PoseShape> shapes_;  // per key posture, for the fine measure
+  // The full-joint scan of the pool's second search (QueryOptions::scan_pool). Shared, so the
+  // engine stays copyable with partial.h (which needs this header) declared only.
+  std::shared_ptr<const PartialMatcher> scan_;
   int max_keyposes_ = 0;
   std::string index_origin_;
 };

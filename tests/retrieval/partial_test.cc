@@ -154,6 +154,54 @@ TEST_P(PartialTest, MatchesThePlainReferenceOnAnotherBundle) {
   ExpectMatchesReference(other, matcher, 8, 9);
 }
 
+// QueryKeyposes against the reference by key posture: each key posture at its best point and
+// labelling, sorted, at most `cap` of one motion (greedy, as the sink keeps them).
+TEST_P(PartialTest, KeyposesMatchThePlainReferenceWithAndWithoutAMotionCap) {
+  std::mt19937 rng(17);
+  int capped = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Posture2D sketch = JitteredSketch(bundle_, rng, 0.5 * trial);
+    const std::uint16_t mask = trial % 3 == 0 ? kBody | kArms | kLegs : kMasks[trial % 8];
+    std::vector<Ref> per_keypose;  // motion and measure of each key posture
+    for (std::size_t kp = 0; kp < bundle_.keyposes.size(); ++kp) {
+      double best = 1e30;
+      for (std::size_t p = kp * kViewCount; p < (kp + 1) * kViewCount; ++p)
+        for (int l = 0; l < 4; ++l) best = std::min(best, MeasureAt(bundle_, sketch, mask, p, l));
+      per_keypose.push_back({bundle_.keyposes[kp].motion, best});
+    }
+    std::sort(per_keypose.begin(), per_keypose.end(),
+              [](const Ref& x, const Ref& y) { return x.fine < y.fine; });
+    for (const int cap : {0, 2}) {
+      std::vector<double> want;
+      std::vector<int> held(bundle_.motions.size(), 0);
+      for (const Ref& r : per_keypose) {
+        if (want.size() == 20) break;
+        if (cap > 0 && held[static_cast<std::size_t>(r.motion)] == cap) continue;
+        ++held[static_cast<std::size_t>(r.motion)];
+        want.push_back(r.fine);
+      }
+      std::array<Candidate, 20> got{};
+      ASSERT_EQ(matcher_.QueryKeyposes(sketch, mask, cap, got), 20);
+      std::vector<int> motions(bundle_.motions.size(), 0);
+      for (int i = 0; i < 20; ++i) {
+        EXPECT_NEAR(got[i].fine, want[static_cast<std::size_t>(i)], 1e-4)
+            << "trial " << trial << " cap " << cap << " rank " << i;
+        EXPECT_NEAR(got[i].fine, MeasureAt(bundle_, sketch, mask, got[i].point, got[i].labelling),
+                    1e-4);
+        EXPECT_EQ(bundle_.point_keypose[got[i].point], got[i].keypose);
+        for (int j = 0; j < i; ++j) EXPECT_NE(got[j].keypose, got[i].keypose);
+        ++motions[static_cast<std::size_t>(got[i].motion)];
+      }
+      const int most = *std::max_element(motions.begin(), motions.end());
+      if (cap > 0) {
+        EXPECT_LE(most, cap);
+      }
+      capped += cap == 0 && most > 2;  // the cap had something to do
+    }
+  }
+  EXPECT_GT(capped, 0);
+}
+
 TEST_P(PartialTest, FindsTheDrawnPostureFirstFromItsBodyAndArmsAlone) {
   for (int kp = 0; kp < static_cast<int>(bundle_.keyposes.size()); kp += 7) {
     // Drawn from view 3, scaled and moved like a sketch; legs not drawn yet.
@@ -181,8 +229,12 @@ TEST_P(PartialTest, RefusesTooFewJointsAndNonFiniteOnes) {
 TEST_P(PartialTest, QueryDoesNotAllocate) {
   const Posture2D sketch = ProjectPose(bundle_.KeyposePose(3), 1.0);
   std::array<Candidate, 4> got{};
+  std::array<Candidate, kMaxPool> keyposes{};
   testing::AllocationScope scope;
-  for (int i = 0; i < 10; ++i) matcher_.Query(sketch, kBody | kLegs, got);
+  for (int i = 0; i < 10; ++i) {
+    matcher_.Query(sketch, kBody | kLegs, got);
+    matcher_.QueryKeyposes(sketch, kBody | kArms | kLegs, 4, keyposes);
+  }
   EXPECT_EQ(scope.Count(), 0u);
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/projection/projection.h"
 #include "core/retrieval/consensus.h"
+#include "core/retrieval/partial.h"
 #include "core/retrieval/retrieval.h"
 #include "core/retrieval/view_fit.h"
 #include "core/sketch/sketch.h"
@@ -124,6 +125,60 @@ TEST_F(RerankTest, NoCandidateOfThePoolIsDroppedForAWorseOne) {
   }
 }
 
+TEST_F(RerankTest, TheScanJoinsThePoolAndNothingOfTheUnionIsDroppedForAWorseOne) {
+  // A pool of 4 key postures by descriptor and the 8 best by the full-joint scan: the answer in
+  // fit order is the union's (each key posture at the point its search gave) best by the fine
+  // measure, and the scan's key postures the descriptor pool missed do enter it.
+  PartialMatcher scan;
+  ASSERT_TRUE(IsOk(scan.Init(bundle_)));
+  std::mt19937 rng(8);
+  int from_scan = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Posture2D sketch = NoisyView(*bundle_, rng);
+    SketchQuery q;
+    ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
+    QueryOptions desc;
+    desc.method = QueryOptions::RankMethod::kDescriptor;
+    desc.distinct_motions = false;
+    desc.top_k = kMaxTopK;
+    std::array<Candidate, kMaxTopK> d;
+    const int nd = engine_->QueryPosture(q, desc, d);
+    std::map<int, std::uint32_t> pool;  // key posture -> point
+    for (int i = 0; i < nd && pool.size() < 4; ++i) pool.emplace(d[i].keypose, d[i].point);
+    ASSERT_EQ(pool.size(), 4u);
+    std::map<int, std::uint32_t> both = pool;
+    std::array<Candidate, 8> s;
+    ASSERT_EQ(scan.QueryKeyposes(sketch, (1u << kJointCount) - 1, 0, s), 8);
+    std::vector<float> scan_only;
+    for (const Candidate& c : s) {
+      if (!both.emplace(c.keypose, c.point).second) continue;
+      scan_only.push_back(engine_->FineFit(q, c.point).error);
+    }
+    std::vector<float> want;
+    for (const auto& [kp, point] : both) want.push_back(engine_->FineFit(q, point).error);
+    std::sort(want.begin(), want.end());
+    QueryOptions o;
+    o.consensus.sigma = 0;
+    o.distinct_motions = false;
+    o.pool = 4;
+    o.scan_pool = 8;
+    o.top_k = 4;  // the pool is at least top_k
+    std::array<Candidate, 4> c;
+    ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(c[i].fine, want[static_cast<std::size_t>(i)]) << "trial " << trial << " rank " << i;
+      EXPECT_EQ(c[i].point, both.at(c[i].keypose)) << "trial " << trial << " rank " << i;
+      EXPECT_EQ(c[i].fine, engine_->FineFit(q, c[i].point).error);
+      from_scan += std::find(scan_only.begin(), scan_only.end(), c[i].fine) != scan_only.end();
+    }
+    // Without the scan, the pool is the descriptor's 4 alone.
+    o.scan_pool = 0;
+    ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
+    for (int i = 0; i < 4; ++i) EXPECT_TRUE(pool.count(c[i].keypose)) << "trial " << trial;
+  }
+  EXPECT_GT(from_scan, 0);  // the scan added answers the descriptor pool lacked
+}
+
 TEST_F(RerankTest, ConsensusEqualsItsOrderOverTheFullyFittedPool) {
   // A pool of every point, each fitted without bounds, sorted as the engine sorts (squared
   // fit, then point), then ConsensusOrder: the engine, which skips the entries its bounds
@@ -227,12 +282,16 @@ TEST_F(RerankTest, RerankedQueryAllocatesNothing) {
   const Posture2D sketch = NoisyView(*bundle_, rng);
   SketchQuery q;
   std::array<Candidate, 4> c;
-  QueryOptions o;
+  QueryOptions o, scanned;
   o.pool = kMaxPool;
+  scanned.pool = 16;
+  scanned.scan_pool = 64;
+  scanned.scan_per_motion = 8;
   testing::AllocationScope scope;
   for (int i = 0; i < 10; ++i) {
     ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
     ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
+    ASSERT_EQ(engine_->QueryPosture(q, scanned, c), 4);
   }
   EXPECT_EQ(scope.Count(), 0u);
   EXPECT_GE(c[0].fine, 0.0f);
