@@ -17,6 +17,7 @@
 #include <ctime>
 #include <cstring>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "core/bundle/bundle.h"
@@ -366,20 +367,29 @@ int main(int argc, char** argv) {
       static_cast<std::uint16_t>(body | 1u << sketchmo::kLElbow | 1u << sketchmo::kLHand |
                                  1u << sketchmo::kRElbow | 1u << sketchmo::kRHand |
                                  1u << sketchmo::kLKnee | 1u << sketchmo::kLFoot)};
-  std::vector<double> partial_us, partial_cpu_us;
+  std::vector<double> partial_us, partial_cpu_us, pool_scan_cpu_us;
   std::array<sketchmo::Candidate, 4> provisional{};
+  // The re-ranking pool's second search alone (QueryOptions::scan_pool): every joint known.
+  std::array<sketchmo::Candidate, sketchmo::kMaxPool> scanned{};
+  const int scan_count = std::clamp(scan_pool, 1, sketchmo::kMaxPool);
   for (int i = 0; i < queries; ++i) {
-    const double cpu = ThreadCpuUs();
+    double cpu = ThreadCpuUs();
     const auto t = Clock::now();
     partial.Query(postures[i], masks[i % 2], provisional);
     partial_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t).count());
     partial_cpu_us.push_back(ThreadCpuUs() - cpu);
+    cpu = ThreadCpuUs();
+    partial.QueryKeyposes(postures[i], (1u << sketchmo::kJointCount) - 1, scan_per_motion,
+                          std::span(scanned.data(), static_cast<std::size_t>(scan_count)));
+    pool_scan_cpu_us.push_back(ThreadCpuUs() - cpu);
   }
   std::printf("provisional (partial figure) init %.1f ms, %s kernel\n", partial_init_ms,
               partial.kernel());
   std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
               "provisional (partial)", Percentile(partial_us, 0.5), Percentile(partial_us, 0.99),
               Percentile(partial_cpu_us, 0.5), Percentile(partial_cpu_us, 0.99));
+  std::printf("pool scan, %d key postures    CPU time: median %8.1f, p99 %8.1f us\n", scan_count,
+              Percentile(pool_scan_cpu_us, 0.5), Percentile(pool_scan_cpu_us, 0.99));
   std::printf("peak resident memory %.0f MB\n", ResidentMb("VmHWM:"));
   return disagree == 0 ? 0 : 1;
 }

@@ -253,10 +253,99 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
   }
 }
 
+// With every joint drawn, a point's sums of x, y and |q|^2 are the same in every labelling
+// (they run over all its joints), so Init stores each point's |q - mean q|^2 and sum |q|^2
+// (`norms`: per block, the lanes' first, then their second), and only a and b are summed per
+// labelling: the body's once, the arms' and the legs' once per variant, then added. Half the
+// work of ScanBlocks for the same measure (to float rounding: the order of the sums differs).
+template <int W>
+struct Products {
+  static constexpr int kChunks = kLanes / W;
+  Vec<W> a[kChunks]{}, b[kChunks]{};
+};
+template <int W>
+SKETCHMO_LANES_INLINE void AddProducts(const float* block, const Term& t, Products<W>& s) {
+  for (int k = 0; k < t.count; ++k) {
+    const float* p = block + 2 * kLanes * t.joint[static_cast<std::size_t>(k)];
+    const float u = t.u[static_cast<std::size_t>(k)], v = t.v[static_cast<std::size_t>(k)];
+    for (int c = 0; c < Products<W>::kChunks; ++c) {
+      Vec<W> x, y;
+      std::memcpy(&x, p + W * c, sizeof x);
+      std::memcpy(&y, p + kLanes + W * c, sizeof y);
+      s.a[c] += u * x + v * y;
+      s.b[c] += v * x - u * y;
+    }
+  }
+}
+
+// One labelling of a block (the arms' and the legs' variants given): the gate, then the
+// measure of each point of a block that passed it, offered to the sink.
+template <int W, class Sink>
+SKETCHMO_LANES_INLINE void OfferLabelling(const Plan& plan, const Products<W>& body,
+                                          const Products<W>& arms, const Products<W>& legs,
+                                          const float* norm, std::uint32_t first, int labelling,
+                                          const std::int32_t* point_motion, Gate& gate, Sink& top) {
+  Products<W> s;
+  int any = 0;
+  for (int c = 0; c < Products<W>::kChunks; ++c) {
+    s.a[c] = body.a[c] + arms.a[c] + legs.a[c];
+    s.b[c] = body.b[c] + arms.b[c] + legs.b[c];
+    Vec<W> q_norm, qq;
+    std::memcpy(&q_norm, norm + W * c, sizeof q_norm);
+    std::memcpy(&qq, norm + kLanes + W * c, sizeof qq);
+    const auto enter = s.a[c] * s.a[c] + s.b[c] * s.b[c] + gate.margin * qq >= gate.c * q_norm;
+    for (int i = 0; i < W; ++i) any |= enter[i];
+  }
+  if (!gate.open && !any) return;
+  std::array<float, kLanes> a, b;
+  std::memcpy(a.data(), s.a, sizeof s.a);
+  std::memcpy(b.data(), s.b, sizeof s.b);
+  for (std::size_t i = 0; i < kLanes; ++i) {
+    const double q_norm = norm[i];
+    const double ab = double{a[i]} * a[i] + double{b[i]} * b[i];
+    const double residual =
+        q_norm > 1e-12 ? std::max(0.0, plan.norm_sq - ab / q_norm) : plan.norm_sq;
+    const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
+    if (!(fine < top.WorstDistSq())) continue;
+    const std::uint32_t point = first + static_cast<std::uint32_t>(i);
+    top.Offer({fine, point, point_motion[point], labelling, 0, fine, ViewFit{}});
+  }
+  gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
+}
+
+template <int W, class Sink>
+SKETCHMO_LANES_INLINE void ScanBlocksAllJoints(const Plan& plan, const float* blocks,
+                                               const float* norms, std::size_t count,
+                                               const std::int32_t* point_motion, Sink& top) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const float* block = blocks + k * kBlockFloats;
+    const float* norm = norms + k * 2 * kLanes;
+    const std::uint32_t first = static_cast<std::uint32_t>(k * kLanes);
+    Gate gate = MakeGate(top.WorstDistSq(), plan.norm_sq);  // no sink holds this key posture yet
+    // Named, not an array: the compiler keeps them in registers.
+    Products<W> body, arms0, arms1, legs0, legs1;
+    AddProducts(block, plan.term[0][0], body);
+    AddProducts(block, plan.term[1][0], arms0);
+    AddProducts(block, plan.term[1][1], arms1);
+    AddProducts(block, plan.term[2][0], legs0);
+    AddProducts(block, plan.term[2][1], legs1);
+    // Labelling l swaps the arms when l & 1, the legs when l & 2 (arms | legs << 1).
+    OfferLabelling(plan, body, arms0, legs0, norm, first, 0, point_motion, gate, top);
+    OfferLabelling(plan, body, arms1, legs0, norm, first, 1, point_motion, gate, top);
+    OfferLabelling(plan, body, arms0, legs1, norm, first, 2, point_motion, gate, top);
+    OfferLabelling(plan, body, arms1, legs1, norm, first, 3, point_motion, gate, top);
+  }
+}
+
 template <class Sink>
 void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
                   const std::int32_t* point_motion, bool per_block, Sink& top) {
   ScanBlocks<4>(plan, blocks, count, point_motion, per_block, top);
+}
+template <class Sink>
+void ScanPortableAllJoints(const Plan& plan, const float* blocks, const float* norms,
+                           std::size_t count, const std::int32_t* point_motion, Sink& top) {
+  ScanBlocksAllJoints<4>(plan, blocks, norms, count, point_motion, top);
 }
 
 #if SKETCHMO_X86
@@ -267,6 +356,13 @@ __attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blo
                                               std::size_t count, const std::int32_t* point_motion,
                                               bool per_block, Sink& top) {
   ScanBlocks<8>(plan, blocks, count, point_motion, per_block, top);
+}
+template <class Sink>
+__attribute__((target("avx2"))) void ScanAvx2AllJoints(const Plan& plan, const float* blocks,
+                                                       const float* norms, std::size_t count,
+                                                       const std::int32_t* point_motion,
+                                                       Sink& top) {
+  ScanBlocksAllJoints<8>(plan, blocks, norms, count, point_motion, top);
 }
 #endif
 
@@ -291,14 +387,22 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
   point_motion_ = std::move(*point_motion.value);
   const std::size_t n = bundle->point_count();  // kLanes per key posture (checked)
   blocks_.assign(n * 2 * kJointCount, 0.0f);
+  norms_.assign(n * 2, 0.0f);
   for (std::size_t p = 0; p < n; ++p) {
     const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(p / kLanes)),
                                     ViewAzimuth(bundle->point_view[p]));
     float* block = &blocks_[p / kLanes * kBlockFloats + p % kLanes];
+    double sx = 0, sy = 0, qq = 0;
     for (int j = 0; j < kJointCount; ++j) {
       block[2 * kLanes * j] = static_cast<float>(q[j].x);
       block[2 * kLanes * j + kLanes] = static_cast<float>(q[j].y);
+      // The floats the scan reads, summed in double.
+      const double x = block[2 * kLanes * j], y = block[2 * kLanes * j + kLanes];
+      sx += x, sy += y, qq += x * x + y * y;
     }
+    float* norm = &norms_[p / kLanes * 2 * kLanes + p % kLanes];
+    norm[0] = static_cast<float>(qq - (sx * sx + sy * sy) / kJointCount);
+    norm[kLanes] = static_cast<float>(qq);
   }
   avx2_ = false;
 #if SKETCHMO_X86
@@ -348,7 +452,20 @@ int PartialMatcher::QueryKeyposes(const Posture2D& sketch, std::uint16_t known_j
   if (!MakePlan(sketch, known_joints, plan)) return 0;
   PoolTop top(static_cast<int>(out.size()), detail::SinkKey::kKeypose, point_motion_.data(),
               std::max(0, per_motion));
-  ScanAll(plan, blocks_.data(), point_count() / kLanes, point_motion_.data(), avx2_, true, top);
+  const std::size_t blocks = point_count() / kLanes;
+  if (plan.n < kJointCount) {
+    ScanAll(plan, blocks_.data(), blocks, point_motion_.data(), avx2_, true, top);
+  } else {
+#if SKETCHMO_X86
+    if (avx2_) {
+      ScanAvx2AllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+    } else {
+      ScanPortableAllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+    }
+#else
+    ScanPortableAllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+#endif
+  }
   for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));
   return top.count();
 }

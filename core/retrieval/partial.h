@@ -7,7 +7,8 @@
 // rotation, scale), over the sketch's size, best of the four left/right labellings.
 //
 // Init() allocates (the projected joints of every point, 96 bytes each, in blocks of one key
-// posture's kViewCount views, each coordinate's 8 values together). Query() is const, never
+// posture's kViewCount views, each coordinate's 8 values together, and two sums per point, 8
+// bytes). Query() is const, never
 // allocates and keeps no state, so threads may share one matcher. It scans every point with an
 // AVX2 kernel when the CPU has one, else a portable one; both compute the same floats.
 #pragma once
@@ -57,6 +58,9 @@ class PartialMatcher {
   // Per key posture (kViewCount points, its views in order), per joint: the views' x, then
   // their y, in each view's projection, pelvis at 0.
   std::vector<float> blocks_;
+  // Per block: each point's |q - mean q|^2 over all its joints, then its sum |q|^2 (8 bytes
+  // per point), for QueryKeyposes with every joint known.
+  std::vector<float> norms_;
   std::vector<std::int32_t> point_motion_;
   bool avx2_ = false;
 };

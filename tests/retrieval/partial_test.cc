@@ -271,6 +271,15 @@ TEST(PartialKernels, AgreeBitwise) {
         EXPECT_EQ(a[i].labelling, b[i].labelling);
         EXPECT_EQ(a[i].fine, b[i].fine);  // bitwise
       }
+      // By key posture too (with every joint drawn, its own kernel).
+      std::array<Candidate, 24> ka{}, kb{};
+      ASSERT_EQ(best.QueryKeyposes(sketch, mask, 3, ka), 24);
+      ASSERT_EQ(portable.QueryKeyposes(sketch, mask, 3, kb), 24);
+      for (int i = 0; i < 24; ++i) {
+        EXPECT_EQ(ka[i].point, kb[i].point);
+        EXPECT_EQ(ka[i].labelling, kb[i].labelling);
+        EXPECT_EQ(ka[i].fine, kb[i].fine);
+      }
     }
   }
 }
