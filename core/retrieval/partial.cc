@@ -387,22 +387,14 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
   point_motion_ = std::move(*point_motion.value);
   const std::size_t n = bundle->point_count();  // kLanes per key posture (checked)
   blocks_.assign(n * 2 * kJointCount, 0.0f);
-  norms_.assign(n * 2, 0.0f);
   for (std::size_t p = 0; p < n; ++p) {
     const Posture2D q = ProjectPose(bundle->KeyposePose(static_cast<int>(p / kLanes)),
                                     ViewAzimuth(bundle->point_view[p]));
     float* block = &blocks_[p / kLanes * kBlockFloats + p % kLanes];
-    double sx = 0, sy = 0, qq = 0;
     for (int j = 0; j < kJointCount; ++j) {
       block[2 * kLanes * j] = static_cast<float>(q[j].x);
       block[2 * kLanes * j + kLanes] = static_cast<float>(q[j].y);
-      // The floats the scan reads, summed in double.
-      const double x = block[2 * kLanes * j], y = block[2 * kLanes * j + kLanes];
-      sx += x, sy += y, qq += x * x + y * y;
     }
-    float* norm = &norms_[p / kLanes * 2 * kLanes + p % kLanes];
-    norm[0] = static_cast<float>(qq - (sx * sx + sy * sy) / kJointCount);
-    norm[kLanes] = static_cast<float>(qq);
   }
   avx2_ = false;
 #if SKETCHMO_X86
@@ -410,6 +402,23 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
 #else
   (void)kernel;
 #endif
+  // Each point's sums over all its joints, from the floats the scan reads, in double.
+  norms_.clear();
+  norms_.reserve(n * 2);
+  for (std::size_t k = 0; k < n / kLanes; ++k) {
+    std::array<double, kLanes> q_norm{}, qq{};
+    for (int i = 0; i < kLanes; ++i) {
+      double sx = 0, sy = 0;
+      for (int j = 0; j < kJointCount; ++j) {
+        const double x = blocks_[k * kBlockFloats + 2 * kLanes * j + i];
+        const double y = blocks_[k * kBlockFloats + 2 * kLanes * j + kLanes + i];
+        sx += x, sy += y, qq[i] += x * x + y * y;
+      }
+      q_norm[i] = qq[i] - (sx * sx + sy * sy) / kJointCount;
+    }
+    for (const double v : q_norm) norms_.push_back(static_cast<float>(v));
+    for (const double v : qq) norms_.push_back(static_cast<float>(v));
+  }
   return Status::Ok();
 }
 

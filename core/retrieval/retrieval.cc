@@ -77,14 +77,18 @@ Status Engine::Init(const Bundle* bundle, const IndexBuildOptions& index_options
   Result<std::vector<std::int32_t>> point_motion = MapPointsToMotions(*bundle);
   if (!point_motion.ok()) return Status::Fail(std::move(point_motion.error));
   point_motion_ = std::move(*point_motion.value);
+  // The pool's second search (QueryOptions::scan_pool), on bundles small enough for it.
+  scan_.reset();
+  if (point_motion_.size() <= kScanPoolMaxPoints) {
+    auto scan = std::make_shared<PartialMatcher>();
+    if (Status s = scan->Init(bundle); !s.ok()) return s;
+    scan_ = std::move(scan);
+  }
   max_keyposes_ = 0;
   for (const BundleMotion& m : bundle->motions) max_keyposes_ = std::max(max_keyposes_, m.keypose_count);
   shapes_.resize(bundle->keyposes.size());
   for (std::size_t k = 0; k < shapes_.size(); ++k)
     PreparePoseShape(bundle->KeyposePose(static_cast<int>(k)), &shapes_[k]);
-  auto scan = std::make_shared<PartialMatcher>();
-  if (Status s = scan->Init(bundle); !s.ok()) return s;
-  scan_ = std::move(scan);
   std::string why = bundle->search_problem;
   if (bundle->search && !index_options.tree) {
     Status adopted = AdoptSearch(*bundle->search, index_options);
@@ -340,7 +344,7 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   int pooled_count = 0;
   for (int i = 0; i < pool.count(); ++i) pooled[static_cast<std::size_t>(pooled_count++)] = pool.entry(i);
   // 1b. The full-joint scan's best key postures that the descriptor pool missed.
-  const int scan_count = std::clamp(options.scan_pool, 0, kMaxPool - pool_size);
+  const int scan_count = scan_ ? std::clamp(options.scan_pool, 0, kMaxPool - pool_size) : 0;
   if (scan_count > 0) {
     Posture2D drawn;  // the sketch as drawn (labelling 0), centred: the scan centres it anyway
     for (int j = 0; j < kJointCount; ++j)

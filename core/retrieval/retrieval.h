@@ -43,6 +43,12 @@ inline constexpr float kJointCoordinateWeight = 8.0f;
 // query at every size, for a third more CPU; one thread's re-ranked p99 is 0.55 ms at 39k
 // points, inside the 1 ms target, and 1.24 ms at 173k, past it (0.74 ms split).
 inline constexpr std::size_t kSplitSearchPoints = 100'000;
+// Up to this many index points, the engine keeps the full-joint scan of the pool's second
+// search (QueryOptions::scan_pool; 8 bytes of sums + 96 of projected joints per point, about
+// 11 ms of Init on the default bundle). The scan visits every point (about 0.2 ms CPU at 39k
+// points), so on bigger bundles it would cost more than the query's budget: there the pool is
+// the descriptor's alone, whatever scan_pool says.
+inline constexpr std::size_t kScanPoolMaxPoints = 100'000;
 
 // A sketch ready for search: the selected dimensions of its descriptor in each labelling,
 // expressed in the engine's internal basis (see Engine::Rotate).
@@ -85,8 +91,9 @@ struct QueryOptions {
   // `scan_pool` key postures by the similarity residual of all 12 joints at their database
   // views (PartialMatcher::QueryKeyposes, a scan of every point), at most `scan_per_motion` of
   // one motion (0: no cap), those the descriptor pool already holds left out. At most
-  // kMaxPool - pool; 0 is the descriptor pool alone.
-  int scan_pool = 0;
+  // kMaxPool - pool; 0 is the descriptor pool alone, and so is any bundle of more than
+  // kScanPoolMaxPoints points.
+  int scan_pool = 32;  // RETRIEVAL.md, "The pool's second search"
   int scan_per_motion = 0;
   // How the re-ranked candidates are ordered: by fit alone (sigma 0), or the consensus of the
   // candidates that fit about equally well first (consensus.h).
@@ -202,6 +209,9 @@ class Engine {
 
   const Bundle& bundle() const { return *bundle_; }
   const PostureIndex& index() const { return index_; }
+  // The full-joint scan of the pool's second search (a PartialMatcher over this bundle, so the
+  // kiosk's provisional candidates may share it); null above kScanPoolMaxPoints points.
+  const PartialMatcher* scan() const { return scan_.get(); }
   int MotionOfPoint(std::uint32_t point) const { return point_motion_[point]; }
   // The fine measure of `query` (which must have joints) at index point `point`: the best fit
   // of its key posture near its view. For tests and tools; QueryPosture uses the same code.

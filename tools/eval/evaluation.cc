@@ -197,6 +197,7 @@ void ApplyRanking(RowRanking ranking, QueryOptions* single, SequenceOptions* seq
     single->method = method;
     if (ranking == RowRanking::kRerankedByFit) {
       single->pool = 32;
+      single->scan_pool = 0;
       single->consensus.sigma = 0;
     }
   }

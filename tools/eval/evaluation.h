@@ -85,8 +85,8 @@ enum class FeatureKind : std::uint8_t { k2gpd, kLimbDirections, kJointCoordinate
 // kDescriptorDistance is the paper's pipeline, kReranked the engine's default (a pool by
 // descriptor, re-ranked by the fine measure, core/retrieval/RETRIEVAL.md). Rows whose queries
 // carry no joints (features made elsewhere) are ranked by descriptor either way.
-// kRerankedByFit is the re-ranking as first built: a pool of 32, candidates in fit order,
-// no consensus (core/retrieval/consensus.h).
+// kRerankedByFit is the re-ranking as first built: a pool of the 32 nearest by descriptor (no
+// second search), candidates in fit order, no consensus (core/retrieval/consensus.h).
 enum class RowRanking : std::uint8_t { kDescriptorDistance, kReranked, kRerankedByFit };
 const char* RankingName(RowRanking ranking);  // "descriptor", "reranked", "reranked-by-fit"
 
