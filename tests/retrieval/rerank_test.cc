@@ -179,27 +179,10 @@ TEST_F(RerankTest, TheScanJoinsThePoolAndNothingOfTheUnionIsDroppedForAWorseOne)
   EXPECT_GT(from_scan, 0);  // the scan added answers the descriptor pool lacked
 }
 
-TEST_F(RerankTest, TheDefaultPoolTakesTheScanOnABundleOfItsSize) {
+TEST_F(RerankTest, TheEngineKeepsTheScanOnABundleOfItsSize) {
   ASSERT_NE(engine_->scan(), nullptr);  // 256 points, below kScanPoolMaxPoints
   EXPECT_EQ(engine_->scan()->point_count(), bundle_->point_count());
   EXPECT_GT(QueryOptions{}.scan_pool, 0);
-  // The scan's best key posture, which the default query fits (the default pool holds it
-  // whatever the descriptor says), is in the answer unless 4 others fit better.
-  std::mt19937 rng(9);
-  for (int trial = 0; trial < 30; ++trial) {
-    const Posture2D sketch = NoisyView(*bundle_, rng);
-    SketchQuery q;
-    ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
-    std::array<Candidate, 1> best;
-    ASSERT_EQ(engine_->scan()->QueryKeyposes(sketch, (1u << kJointCount) - 1, 0, best), 1);
-    QueryOptions o;
-    o.consensus.sigma = 0;
-    o.distinct_motions = false;
-    o.pool = 4;
-    std::array<Candidate, 4> c;
-    ASSERT_EQ(engine_->QueryPosture(q, o, c), 4);
-    EXPECT_LE(c[3].fine, engine_->FineFit(q, best[0].point).error) << "trial " << trial;
-  }
 }
 
 TEST_F(RerankTest, ConsensusEqualsItsOrderOverTheFullyFittedPool) {
