@@ -254,86 +254,122 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
 }
 
 // With every joint drawn, a point's sums of x, y and |q|^2 are the same in every labelling
-// (they run over all its joints), so Init stores each point's |q - mean q|^2 and sum |q|^2
-// (`norms`: per block, the lanes' first, then their second), and only a and b are summed per
-// labelling: the body's once, the arms' and the legs' once per variant, then added. Half the
-// work of ScanBlocks for the same measure (to float rounding: the order of the sums differs).
+// (they run over all its joints), and a key posture's 8 views are turns about the vertical
+// axis: x_v = X cos a_v - Z sin a_v, y = Y (ProjectPose). So a = sum s.q and b = sum s x q at
+// view v are cos a_v UX - sin a_v UZ + VY and cos a_v VX - sin a_v VZ - UY, from six sums over
+// the key posture's 3D joints (UX = sum u X, ...): the body's once, the arms' and the legs' once
+// per variant, then added per labelling. Init stores, per group of kLanes key postures (one
+// per lane), each joint's X, Y and Z (pelvis at 0), then each key posture's sum |P|^2, then
+// per view each point's |q - mean q|^2 (`kGroupFloats`). The measure is the block scan's, to
+// float rounding.
+constexpr std::size_t kGroupPoseFloats = 3 * kJointCount * kLanes;
+constexpr std::size_t kGroupFloats = kGroupPoseFloats + kLanes + kViewCount * kLanes;
+
 template <int W>
-struct Products {
+struct PoseSums {
   static constexpr int kChunks = kLanes / W;
-  Vec<W> a[kChunks]{}, b[kChunks]{};
+  Vec<W> ux[kChunks]{}, uz[kChunks]{}, vy[kChunks]{}, vx[kChunks]{}, vz[kChunks]{}, uy[kChunks]{};
 };
 template <int W>
-SKETCHMO_LANES_INLINE void AddProducts(const float* block, const Term& t, Products<W>& s) {
+SKETCHMO_LANES_INLINE void AddPoseTerm(const float* group, const Term& t, PoseSums<W>& s) {
   for (int k = 0; k < t.count; ++k) {
-    const float* p = block + 2 * kLanes * t.joint[static_cast<std::size_t>(k)];
+    const float* p = group + 3 * kLanes * t.joint[static_cast<std::size_t>(k)];
     const float u = t.u[static_cast<std::size_t>(k)], v = t.v[static_cast<std::size_t>(k)];
-    for (int c = 0; c < Products<W>::kChunks; ++c) {
-      Vec<W> x, y;
+    for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+      Vec<W> x, y, z;
       std::memcpy(&x, p + W * c, sizeof x);
       std::memcpy(&y, p + kLanes + W * c, sizeof y);
-      s.a[c] += u * x + v * y;
-      s.b[c] += v * x - u * y;
+      std::memcpy(&z, p + 2 * kLanes + W * c, sizeof z);
+      s.ux[c] += u * x;
+      s.uz[c] += u * z;
+      s.vy[c] += v * y;
+      s.vx[c] += v * x;
+      s.vz[c] += v * z;
+      s.uy[c] += u * y;
     }
   }
 }
 
-// One labelling of a block (the arms' and the legs' variants given): the gate, then the
-// measure of each point of a block that passed it, offered to the sink.
+// One labelling of a group (the arms' and the legs' variants given), view by view: the gate
+// (as MakeGate's, with the margin over sum |P|^2, which bounds every view's sum |q|^2), then
+// the measure of each valid lane's point, offered to the sink.
 template <int W, class Sink>
-SKETCHMO_LANES_INLINE void OfferLabelling(const Plan& plan, const Products<W>& body,
-                                          const Products<W>& arms, const Products<W>& legs,
-                                          const float* norm, std::uint32_t first, int labelling,
-                                          const std::int32_t* point_motion, Gate& gate, Sink& top) {
-  Products<W> s;
-  int any = 0;
-  for (int c = 0; c < Products<W>::kChunks; ++c) {
-    s.a[c] = body.a[c] + arms.a[c] + legs.a[c];
-    s.b[c] = body.b[c] + arms.b[c] + legs.b[c];
-    Vec<W> q_norm, qq;
-    std::memcpy(&q_norm, norm + W * c, sizeof q_norm);
-    std::memcpy(&qq, norm + kLanes + W * c, sizeof qq);
-    const auto enter = s.a[c] * s.a[c] + s.b[c] * s.b[c] + gate.margin * qq >= gate.c * q_norm;
-    for (int i = 0; i < W; ++i) any |= enter[i];
+SKETCHMO_LANES_INLINE void OfferPoseLabelling(const Plan& plan, const PoseSums<W>& body,
+                                              const PoseSums<W>& arms, const PoseSums<W>& legs,
+                                              const float* group, const float* cos_sin,
+                                              std::uint32_t first_keypose, int valid,
+                                              int labelling, const std::int32_t* point_motion,
+                                              Gate& gate, Sink& top) {
+  PoseSums<W> s;
+  for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+    s.ux[c] = body.ux[c] + arms.ux[c] + legs.ux[c];
+    s.uz[c] = body.uz[c] + arms.uz[c] + legs.uz[c];
+    s.vy[c] = body.vy[c] + arms.vy[c] + legs.vy[c];
+    s.vx[c] = body.vx[c] + arms.vx[c] + legs.vx[c];
+    s.vz[c] = body.vz[c] + arms.vz[c] + legs.vz[c];
+    s.uy[c] = body.uy[c] + arms.uy[c] + legs.uy[c];
   }
-  if (!gate.open && !any) return;
-  std::array<float, kLanes> a, b;
-  std::memcpy(a.data(), s.a, sizeof s.a);
-  std::memcpy(b.data(), s.b, sizeof s.b);
-  for (std::size_t i = 0; i < kLanes; ++i) {
-    const double q_norm = norm[i];
-    const double ab = double{a[i]} * a[i] + double{b[i]} * b[i];
-    const double residual =
-        q_norm > 1e-12 ? std::max(0.0, plan.norm_sq - ab / q_norm) : plan.norm_sq;
-    const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
-    if (!(fine < top.WorstDistSq())) continue;
-    const std::uint32_t point = first + static_cast<std::uint32_t>(i);
-    top.Offer({fine, point, point_motion[point], labelling, 0, fine, ViewFit{}});
+  const float* pp = group + kGroupPoseFloats;
+  for (int view = 0; view < kViewCount; ++view) {
+    const float ca = cos_sin[2 * view], sa = cos_sin[2 * view + 1];
+    const float* q_norm = pp + kLanes + view * kLanes;
+    Vec<W> a[PoseSums<W>::kChunks], b[PoseSums<W>::kChunks];
+    int any = 0;
+    for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+      a[c] = ca * s.ux[c] - sa * s.uz[c] + s.vy[c];
+      b[c] = ca * s.vx[c] - sa * s.vz[c] - s.uy[c];
+      Vec<W> qn, p2;
+      std::memcpy(&qn, q_norm + W * c, sizeof qn);
+      std::memcpy(&p2, pp + W * c, sizeof p2);
+      const auto enter = a[c] * a[c] + b[c] * b[c] + gate.margin * p2 >= gate.c * qn;
+      for (int i = 0; i < W; ++i) any |= enter[i];
+    }
+    if (!gate.open && !any) continue;
+    std::array<float, kLanes> fa, fb;
+    std::memcpy(fa.data(), a, sizeof a);
+    std::memcpy(fb.data(), b, sizeof b);
+    for (int i = 0; i < valid; ++i) {
+      const double qn = q_norm[i];
+      const double ab = double{fa[static_cast<std::size_t>(i)]} * fa[static_cast<std::size_t>(i)] +
+                        double{fb[static_cast<std::size_t>(i)]} * fb[static_cast<std::size_t>(i)];
+      const double residual = qn > 1e-12 ? std::max(0.0, plan.norm_sq - ab / qn) : plan.norm_sq;
+      const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
+      if (!(fine < top.WorstDistSq())) continue;
+      const std::uint32_t point =
+          (first_keypose + static_cast<std::uint32_t>(i)) * kViewCount + static_cast<std::uint32_t>(view);
+      top.Offer({fine, point, point_motion[point], labelling, 0, fine, ViewFit{}});
+    }
+    gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
   }
-  gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
 }
 
+// The gate is the sink's k-th, which bounds every key posture's (the sink keeps each at its
+// best), renewed whenever the sink may have taken something.
 template <int W, class Sink>
-SKETCHMO_LANES_INLINE void ScanBlocksAllJoints(const Plan& plan, const float* blocks,
-                                               const float* norms, std::size_t count,
-                                               const std::int32_t* point_motion, Sink& top) {
-  for (std::size_t k = 0; k < count; ++k) {
-    const float* block = blocks + k * kBlockFloats;
-    const float* norm = norms + k * 2 * kLanes;
-    const std::uint32_t first = static_cast<std::uint32_t>(k * kLanes);
-    Gate gate = MakeGate(top.WorstDistSq(), plan.norm_sq);  // no sink holds this key posture yet
+SKETCHMO_LANES_INLINE void ScanPosesAllJoints(const Plan& plan, const float* groups,
+                                              const float* cos_sin, std::size_t keyposes,
+                                              const std::int32_t* point_motion, Sink& top) {
+  for (std::size_t g = 0; g * kLanes < keyposes; ++g) {
+    const float* group = groups + g * kGroupFloats;
+    const std::uint32_t first = static_cast<std::uint32_t>(g * kLanes);
+    const int valid = static_cast<int>(std::min<std::size_t>(kLanes, keyposes - g * kLanes));
+    Gate gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
     // Named, not an array: the compiler keeps them in registers.
-    Products<W> body, arms0, arms1, legs0, legs1;
-    AddProducts(block, plan.term[0][0], body);
-    AddProducts(block, plan.term[1][0], arms0);
-    AddProducts(block, plan.term[1][1], arms1);
-    AddProducts(block, plan.term[2][0], legs0);
-    AddProducts(block, plan.term[2][1], legs1);
+    PoseSums<W> body, arms0, arms1, legs0, legs1;
+    AddPoseTerm(group, plan.term[0][0], body);
+    AddPoseTerm(group, plan.term[1][0], arms0);
+    AddPoseTerm(group, plan.term[1][1], arms1);
+    AddPoseTerm(group, plan.term[2][0], legs0);
+    AddPoseTerm(group, plan.term[2][1], legs1);
     // Labelling l swaps the arms when l & 1, the legs when l & 2 (arms | legs << 1).
-    OfferLabelling(plan, body, arms0, legs0, norm, first, 0, point_motion, gate, top);
-    OfferLabelling(plan, body, arms1, legs0, norm, first, 1, point_motion, gate, top);
-    OfferLabelling(plan, body, arms0, legs1, norm, first, 2, point_motion, gate, top);
-    OfferLabelling(plan, body, arms1, legs1, norm, first, 3, point_motion, gate, top);
+    OfferPoseLabelling(plan, body, arms0, legs0, group, cos_sin, first, valid, 0, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms1, legs0, group, cos_sin, first, valid, 1, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms0, legs1, group, cos_sin, first, valid, 2, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms1, legs1, group, cos_sin, first, valid, 3, point_motion,
+                       gate, top);
   }
 }
 
@@ -343,9 +379,9 @@ void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
   ScanBlocks<4>(plan, blocks, count, point_motion, per_block, top);
 }
 template <class Sink>
-void ScanPortableAllJoints(const Plan& plan, const float* blocks, const float* norms,
-                           std::size_t count, const std::int32_t* point_motion, Sink& top) {
-  ScanBlocksAllJoints<4>(plan, blocks, norms, count, point_motion, top);
+void ScanPortableAllJoints(const Plan& plan, const float* groups, const float* cos_sin,
+                           std::size_t keyposes, const std::int32_t* point_motion, Sink& top) {
+  ScanPosesAllJoints<4>(plan, groups, cos_sin, keyposes, point_motion, top);
 }
 
 #if SKETCHMO_X86
@@ -358,11 +394,11 @@ __attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blo
   ScanBlocks<8>(plan, blocks, count, point_motion, per_block, top);
 }
 template <class Sink>
-__attribute__((target("avx2"))) void ScanAvx2AllJoints(const Plan& plan, const float* blocks,
-                                                       const float* norms, std::size_t count,
+__attribute__((target("avx2"))) void ScanAvx2AllJoints(const Plan& plan, const float* groups,
+                                                       const float* cos_sin, std::size_t keyposes,
                                                        const std::int32_t* point_motion,
                                                        Sink& top) {
-  ScanBlocksAllJoints<8>(plan, blocks, norms, count, point_motion, top);
+  ScanPosesAllJoints<8>(plan, groups, cos_sin, keyposes, point_motion, top);
 }
 #endif
 
@@ -402,22 +438,37 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
 #else
   (void)kernel;
 #endif
-  // Each point's sums over all its joints, from the floats the scan reads, in double.
-  norms_.clear();
-  norms_.reserve(n * 2);
-  for (std::size_t k = 0; k < n / kLanes; ++k) {
-    std::array<double, kLanes> q_norm{}, qq{};
-    for (int i = 0; i < kLanes; ++i) {
-      double sx = 0, sy = 0;
-      for (int j = 0; j < kJointCount; ++j) {
-        const double x = blocks_[k * kBlockFloats + 2 * kLanes * j + i];
-        const double y = blocks_[k * kBlockFloats + 2 * kLanes * j + kLanes + i];
-        sx += x, sy += y, qq[i] += x * x + y * y;
-      }
-      q_norm[i] = qq[i] - (sx * sx + sy * sy) / kJointCount;
+  // The all-joints scan's groups: kLanes key postures each (the last one padded with lanes
+  // that are never offered), pelvis-relative 3D joints, sum |P|^2, and each view's |q - q mean|^2
+  // of the projection in double.
+  const std::size_t keyposes = n / kLanes;
+  groups_.assign((keyposes + kLanes - 1) / kLanes * kGroupFloats, 0.0f);
+  for (std::size_t k = 0; k < keyposes; ++k) {
+    const Pose3D pose = bundle->KeyposePose(static_cast<int>(k));
+    float* group = &groups_[k / kLanes * kGroupFloats];
+    const std::size_t lane = k % kLanes;
+    double pp = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+      const float x = static_cast<float>(pose[j].x - pose[kPelvis].x);
+      const float y = static_cast<float>(pose[j].y - pose[kPelvis].y);
+      const float z = static_cast<float>(pose[j].z - pose[kPelvis].z);
+      group[3 * kLanes * j + lane] = x;
+      group[3 * kLanes * j + kLanes + lane] = y;
+      group[3 * kLanes * j + 2 * kLanes + lane] = z;
+      pp += double{x} * x + double{y} * y + double{z} * z;
     }
-    for (const double v : q_norm) norms_.push_back(static_cast<float>(v));
-    for (const double v : qq) norms_.push_back(static_cast<float>(v));
+    group[kGroupPoseFloats + lane] = static_cast<float>(pp);
+    for (int view = 0; view < kViewCount; ++view) {
+      const Posture2D q = ProjectPose(pose, ViewAzimuth(view + 1));
+      double sx = 0, sy = 0, qq = 0;
+      for (const Point2& p : q) sx += p.x, sy += p.y, qq += p.x * p.x + p.y * p.y;
+      group[kGroupPoseFloats + kLanes + view * kLanes + lane] =
+          static_cast<float>(qq - (sx * sx + sy * sy) / kJointCount);
+    }
+  }
+  for (int view = 0; view < kViewCount; ++view) {
+    cos_sin_[2 * view] = static_cast<float>(std::cos(ViewAzimuth(view + 1)));
+    cos_sin_[2 * view + 1] = static_cast<float>(std::sin(ViewAzimuth(view + 1)));
   }
   return Status::Ok();
 }
@@ -467,12 +518,12 @@ int PartialMatcher::QueryKeyposes(const Posture2D& sketch, std::uint16_t known_j
   } else {
 #if SKETCHMO_X86
     if (avx2_) {
-      ScanAvx2AllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+      ScanAvx2AllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
     } else {
-      ScanPortableAllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+      ScanPortableAllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
     }
 #else
-    ScanPortableAllJoints(plan, blocks_.data(), norms_.data(), blocks, point_motion_.data(), top);
+    ScanPortableAllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
 #endif
   }
   for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));

@@ -7,18 +7,20 @@
 // rotation, scale), over the sketch's size, best of the four left/right labellings.
 //
 // Init() allocates (the projected joints of every point, 96 bytes each, in blocks of one key
-// posture's kViewCount views, each coordinate's 8 values together, and two sums per point, 8
-// bytes). Query() is const, never
+// posture's kViewCount views, each coordinate's 8 values together; and for the pool's scan each
+// key posture's 3D joints and sums, 180 bytes). Query() is const, never
 // allocates and keeps no state, so threads may share one matcher. It scans every point with an
 // AVX2 kernel when the CPU has one, else a portable one; both compute the same floats.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/bundle/bundle.h"
+#include "core/projection/projection.h"
 #include "core/retrieval/retrieval.h"
 
 namespace sketchmo {
@@ -58,9 +60,11 @@ class PartialMatcher {
   // Per key posture (kViewCount points, its views in order), per joint: the views' x, then
   // their y, in each view's projection, pelvis at 0.
   std::vector<float> blocks_;
-  // Per block: each point's |q - mean q|^2 over all its joints, then its sum |q|^2 (8 bytes
-  // per point), for QueryKeyposes with every joint known.
-  std::vector<float> norms_;
+  // For QueryKeyposes with every joint known (partial.cc, ScanPosesAllJoints): per group of
+  // 8 key postures their 3D joints and sums (45 floats per key posture), and the 8 views'
+  // cosines and sines of the azimuth.
+  std::vector<float> groups_;
+  std::array<float, 2 * kViewCount> cos_sin_{};
   std::vector<std::int32_t> point_motion_;
   bool avx2_ = false;
 };
