@@ -17,6 +17,7 @@
 #include <ctime>
 #include <cstring>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "core/bundle/bundle.h"
@@ -118,7 +119,8 @@ double Percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   std::string path;
   int queries = 2000, top_k = 4, pool = sketchmo::QueryOptions{}.pool,
-      sequences = 300;
+      scan_pool = sketchmo::QueryOptions{}.scan_pool,
+      scan_per_motion = sketchmo::QueryOptions{}.scan_per_motion, sequences = 300;
   bool partial_bench = true;
   std::string only;
   CLI::App app{"bench_query: single-posture query latency"};
@@ -126,6 +128,8 @@ int main(int argc, char** argv) {
   app.add_option("--queries", queries, "number of queries");
   app.add_option("--top", top_k, "candidates per query");
   app.add_option("--pool", pool, "re-ranking pool (QueryOptions::pool)");
+  app.add_option("--scan-pool", scan_pool, "key postures the full-joint scan adds (scan_pool)");
+  app.add_option("--scan-per-motion", scan_per_motion, "their per-motion cap (scan_per_motion)");
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
@@ -231,6 +235,8 @@ int main(int argc, char** argv) {
       sketchmo::QueryOptions o;
       o.top_k = top_k;
       o.pool = pool;
+      o.scan_pool = scan_pool;
+      o.scan_per_motion = scan_per_motion;
       o.brute_force = v == kBrute;
       o.index = v == kTree ? sketchmo::IndexMethod::kTree : sketchmo::IndexMethod::kScan;
       o.method = v == kReranked || v == kReranked2
@@ -365,20 +371,29 @@ int main(int argc, char** argv) {
       static_cast<std::uint16_t>(body | 1u << sketchmo::kLElbow | 1u << sketchmo::kLHand |
                                  1u << sketchmo::kRElbow | 1u << sketchmo::kRHand |
                                  1u << sketchmo::kLKnee | 1u << sketchmo::kLFoot)};
-  std::vector<double> partial_us, partial_cpu_us;
+  std::vector<double> partial_us, partial_cpu_us, pool_scan_cpu_us;
   std::array<sketchmo::Candidate, 4> provisional{};
+  // The re-ranking pool's second search alone (QueryOptions::scan_pool): every joint known.
+  std::array<sketchmo::Candidate, sketchmo::kMaxPool> scanned{};
+  const int scan_count = std::clamp(scan_pool, 1, sketchmo::kMaxPool);
   for (int i = 0; i < queries; ++i) {
-    const double cpu = ThreadCpuUs();
+    double cpu = ThreadCpuUs();
     const auto t = Clock::now();
     partial.Query(postures[i], masks[i % 2], provisional);
     partial_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t).count());
     partial_cpu_us.push_back(ThreadCpuUs() - cpu);
+    cpu = ThreadCpuUs();
+    partial.QueryKeyposes(postures[i], (1u << sketchmo::kJointCount) - 1, scan_per_motion,
+                          std::span(scanned.data(), static_cast<std::size_t>(scan_count)));
+    pool_scan_cpu_us.push_back(ThreadCpuUs() - cpu);
   }
   std::printf("provisional (partial figure) init %.1f ms, %s kernel\n", partial_init_ms,
               partial.kernel());
   std::printf("%-26s median %8.1f us   p99 %8.1f us   (CPU time: median %8.1f, p99 %8.1f)\n",
               "provisional (partial)", Percentile(partial_us, 0.5), Percentile(partial_us, 0.99),
               Percentile(partial_cpu_us, 0.5), Percentile(partial_cpu_us, 0.99));
+  std::printf("pool scan, %d key postures    CPU time: median %8.1f, p99 %8.1f us\n", scan_count,
+              Percentile(pool_scan_cpu_us, 0.5), Percentile(pool_scan_cpu_us, 0.99));
   std::printf("peak resident memory %.0f MB\n", ResidentMb("VmHWM:"));
   return disagree == 0 ? 0 : 1;
 }

@@ -193,12 +193,14 @@ SKETCHMO_LANES_INLINE bool MayEnter(const Sums<W>& s, const Gate& gate, float in
   return any != 0;
 }
 
-using Top = detail::BestSink<kMaxTopK>;
+using Top = detail::BestSink<kMaxTopK>;       // Query: one entry per motion
+using PoolTop = detail::BestSink<kMaxPool>;   // QueryKeyposes: one per key posture
 
 // The measure of each point of a block that passed the gate, as the plain loop computed it
 // (in double from the float sums), offered to the sink.
+template <class Sink>
 void OfferBlock(const LaneSums& s, const Plan& plan, std::uint32_t first, int labelling,
-                const std::int32_t* point_motion, Top& top) {
+                const std::int32_t* point_motion, Sink& top) {
   for (int i = 0; i < kLanes; ++i) {
     const double q_norm =
         s.qq[i] - (double{s.sx[i]} * s.sx[i] + double{s.sy[i]} * s.sy[i]) / plan.n;
@@ -215,19 +217,22 @@ void OfferBlock(const LaneSums& s, const Plan& plan, std::uint32_t first, int la
   }
 }
 
-// Every block, every labelling scanned. The gate is the sink's bound for the block's motion
-// (a motion already held is kept at its best), renewed when the motion changes or the sink
-// takes something.
-template <int W>
+// Every block, every labelling scanned. The gate is the sink's bound for the block's key (a
+// motion or key posture already held is kept at its best), renewed when the sink takes
+// something and when the key changes: with `per_block` (a sink by key posture) at every
+// block, whose key posture no sink holds yet, so its bound is the k-th's.
+template <int W, class Sink>
 SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std::size_t count,
-                                      const std::int32_t* point_motion, Top& top) {
+                                      const std::int32_t* point_motion, bool per_block, Sink& top) {
   const float inv_n = 1.0f / static_cast<float>(plan.n);
   Gate gate;
   std::int32_t gate_motion = -1;
   for (std::size_t k = 0; k < count; ++k) {
     const float* block = blocks + k * kBlockFloats;
     const std::uint32_t first = static_cast<std::uint32_t>(k * kLanes);
-    if (point_motion[first] != gate_motion) {
+    if (per_block) {
+      gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
+    } else if (point_motion[first] != gate_motion) {
       gate_motion = point_motion[first];
       gate = MakeGate(top.WorstDistSqFor(first), plan.norm_sq);
     }
@@ -249,20 +254,166 @@ SKETCHMO_LANES_INLINE void ScanBlocks(const Plan& plan, const float* blocks, std
   }
 }
 
+// With every joint drawn, a point's sums of x, y and |q|^2 are the same in every labelling
+// (they run over all its joints), and a key posture's 8 views are turns about the vertical
+// axis: x_v = X cos a_v - Z sin a_v, y = Y (ProjectPose). So a = sum s.q and b = sum s x q at
+// view v are cos a_v UX - sin a_v UZ + VY and cos a_v VX - sin a_v VZ - UY, from six sums over
+// the key posture's 3D joints (UX = sum u X, ...): the body's once, the arms' and the legs' once
+// per variant, then added per labelling. Init stores, per group of kLanes key postures (one
+// per lane), each joint's X, Y and Z (pelvis at 0), then each key posture's sum |P|^2, then
+// per view each point's |q - mean q|^2 (`kGroupFloats`). The measure is the block scan's, to
+// float rounding.
+constexpr std::size_t kGroupPoseFloats = 3 * kJointCount * kLanes;
+constexpr std::size_t kGroupFloats = kGroupPoseFloats + kLanes + kViewCount * kLanes;
+
+template <int W>
+struct PoseSums {
+  static constexpr int kChunks = kLanes / W;
+  Vec<W> ux[kChunks]{}, uz[kChunks]{}, vy[kChunks]{}, vx[kChunks]{}, vz[kChunks]{}, uy[kChunks]{};
+};
+template <int W>
+SKETCHMO_LANES_INLINE void AddPoseTerm(const float* group, const Term& t, PoseSums<W>& s) {
+  for (int k = 0; k < t.count; ++k) {
+    const float* p = group + 3 * kLanes * t.joint[static_cast<std::size_t>(k)];
+    const float u = t.u[static_cast<std::size_t>(k)], v = t.v[static_cast<std::size_t>(k)];
+    for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+      Vec<W> x, y, z;
+      std::memcpy(&x, p + W * c, sizeof x);
+      std::memcpy(&y, p + kLanes + W * c, sizeof y);
+      std::memcpy(&z, p + 2 * kLanes + W * c, sizeof z);
+      s.ux[c] += u * x;
+      s.uz[c] += u * z;
+      s.vy[c] += v * y;
+      s.vx[c] += v * x;
+      s.vz[c] += v * z;
+      s.uy[c] += u * y;
+    }
+  }
+}
+
+// One labelling of a group (the arms' and the legs' variants given), view by view: the gate
+// (as MakeGate's, with the margin over sum |P|^2, which bounds every view's sum |q|^2), then
+// the measure of each valid lane's point, offered to the sink.
+template <int W, class Sink>
+SKETCHMO_LANES_INLINE void OfferPoseLabelling(const Plan& plan, const PoseSums<W>& body,
+                                              const PoseSums<W>& arms, const PoseSums<W>& legs,
+                                              const float* group, const float* cos_sin,
+                                              std::uint32_t first_keypose, int valid,
+                                              int labelling, const std::int32_t* point_motion,
+                                              Gate& gate, Sink& top) {
+  PoseSums<W> s;
+  for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+    s.ux[c] = body.ux[c] + arms.ux[c] + legs.ux[c];
+    s.uz[c] = body.uz[c] + arms.uz[c] + legs.uz[c];
+    s.vy[c] = body.vy[c] + arms.vy[c] + legs.vy[c];
+    s.vx[c] = body.vx[c] + arms.vx[c] + legs.vx[c];
+    s.vz[c] = body.vz[c] + arms.vz[c] + legs.vz[c];
+    s.uy[c] = body.uy[c] + arms.uy[c] + legs.uy[c];
+  }
+  const float* pp = group + kGroupPoseFloats;
+  for (int view = 0; view < kViewCount; ++view) {
+    const float ca = cos_sin[2 * view], sa = cos_sin[2 * view + 1];
+    const float* q_norm = pp + kLanes + view * kLanes;
+    Vec<W> a[PoseSums<W>::kChunks], b[PoseSums<W>::kChunks];
+    int any = 0;
+    for (int c = 0; c < PoseSums<W>::kChunks; ++c) {
+      a[c] = ca * s.ux[c] - sa * s.uz[c] + s.vy[c];
+      b[c] = ca * s.vx[c] - sa * s.vz[c] - s.uy[c];
+      Vec<W> qn, p2;
+      std::memcpy(&qn, q_norm + W * c, sizeof qn);
+      std::memcpy(&p2, pp + W * c, sizeof p2);
+      const auto enter = a[c] * a[c] + b[c] * b[c] + gate.margin * p2 >= gate.c * qn;
+      for (int i = 0; i < W; ++i) any |= enter[i];
+    }
+    if (!gate.open && !any) continue;
+    std::array<float, kLanes> fa, fb;
+    std::memcpy(fa.data(), a, sizeof a);
+    std::memcpy(fb.data(), b, sizeof b);
+    for (int i = 0; i < valid; ++i) {
+      const double qn = q_norm[i];
+      const double ab = double{fa[static_cast<std::size_t>(i)]} * fa[static_cast<std::size_t>(i)] +
+                        double{fb[static_cast<std::size_t>(i)]} * fb[static_cast<std::size_t>(i)];
+      const double residual = qn > 1e-12 ? std::max(0.0, plan.norm_sq - ab / qn) : plan.norm_sq;
+      const float fine = static_cast<float>(std::sqrt(residual / plan.norm_sq));
+      if (!(fine < top.WorstDistSq())) continue;
+      const std::uint32_t point =
+          (first_keypose + static_cast<std::uint32_t>(i)) * kViewCount + static_cast<std::uint32_t>(view);
+      top.Offer({fine, point, point_motion[point], labelling, 0, fine, ViewFit{}});
+    }
+    gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
+  }
+}
+
+// The gate is the sink's k-th, which bounds every key posture's (the sink keeps each at its
+// best), renewed whenever the sink may have taken something.
+template <int W, class Sink>
+SKETCHMO_LANES_INLINE void ScanPosesAllJoints(const Plan& plan, const float* groups,
+                                              const float* cos_sin, std::size_t keyposes,
+                                              const std::int32_t* point_motion, Sink& top) {
+  for (std::size_t g = 0; g * kLanes < keyposes; ++g) {
+    const float* group = groups + g * kGroupFloats;
+    const std::uint32_t first = static_cast<std::uint32_t>(g * kLanes);
+    const int valid = static_cast<int>(std::min<std::size_t>(kLanes, keyposes - g * kLanes));
+    Gate gate = MakeGate(top.WorstDistSq(), plan.norm_sq);
+    // Named, not an array: the compiler keeps them in registers.
+    PoseSums<W> body, arms0, arms1, legs0, legs1;
+    AddPoseTerm(group, plan.term[0][0], body);
+    AddPoseTerm(group, plan.term[1][0], arms0);
+    AddPoseTerm(group, plan.term[1][1], arms1);
+    AddPoseTerm(group, plan.term[2][0], legs0);
+    AddPoseTerm(group, plan.term[2][1], legs1);
+    // Labelling l swaps the arms when l & 1, the legs when l & 2 (arms | legs << 1).
+    OfferPoseLabelling(plan, body, arms0, legs0, group, cos_sin, first, valid, 0, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms1, legs0, group, cos_sin, first, valid, 1, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms0, legs1, group, cos_sin, first, valid, 2, point_motion,
+                       gate, top);
+    OfferPoseLabelling(plan, body, arms1, legs1, group, cos_sin, first, valid, 3, point_motion,
+                       gate, top);
+  }
+}
+
+template <class Sink>
 void ScanPortable(const Plan& plan, const float* blocks, std::size_t count,
-                  const std::int32_t* point_motion, Top& top) {
-  ScanBlocks<4>(plan, blocks, count, point_motion, top);
+                  const std::int32_t* point_motion, bool per_block, Sink& top) {
+  ScanBlocks<4>(plan, blocks, count, point_motion, per_block, top);
+}
+template <class Sink>
+void ScanPortableAllJoints(const Plan& plan, const float* groups, const float* cos_sin,
+                           std::size_t keyposes, const std::int32_t* point_motion, Sink& top) {
+  ScanPosesAllJoints<4>(plan, groups, cos_sin, keyposes, point_motion, top);
 }
 
 #if SKETCHMO_X86
 // The same loops with a block's 8 lanes in one AVX2 register. Without FMA, so both kernels
 // round alike (the tests compare them bitwise).
+template <class Sink>
 __attribute__((target("avx2"))) void ScanAvx2(const Plan& plan, const float* blocks,
                                               std::size_t count, const std::int32_t* point_motion,
-                                              Top& top) {
-  ScanBlocks<8>(plan, blocks, count, point_motion, top);
+                                              bool per_block, Sink& top) {
+  ScanBlocks<8>(plan, blocks, count, point_motion, per_block, top);
+}
+template <class Sink>
+__attribute__((target("avx2"))) void ScanAvx2AllJoints(const Plan& plan, const float* groups,
+                                                       const float* cos_sin, std::size_t keyposes,
+                                                       const std::int32_t* point_motion,
+                                                       Sink& top) {
+  ScanPosesAllJoints<8>(plan, groups, cos_sin, keyposes, point_motion, top);
 }
 #endif
+
+// Every block with the best kernel this build and machine run.
+template <class Sink>
+void ScanAll(const Plan& plan, const float* blocks, std::size_t count,
+             const std::int32_t* point_motion, bool avx2, bool per_block, Sink& top) {
+#if SKETCHMO_X86
+  if (avx2) return ScanAvx2(plan, blocks, count, point_motion, per_block, top);
+#else
+  (void)avx2;
+#endif
+  ScanPortable(plan, blocks, count, point_motion, per_block, top);
+}
 
 }  // namespace
 
@@ -292,8 +443,58 @@ Status PartialMatcher::Init(const Bundle* bundle, Kernel kernel) {
 #else
   (void)kernel;
 #endif
+  // The all-joints scan's groups: kLanes key postures each (the last one padded with lanes
+  // that are never offered), pelvis-relative 3D joints, sum |P|^2, and each view's |q - q mean|^2
+  // of the projection in double.
+  const std::size_t keyposes = n / kLanes;
+  groups_.assign((keyposes + kLanes - 1) / kLanes * kGroupFloats, 0.0f);
+  for (std::size_t k = 0; k < keyposes; ++k) {
+    const Pose3D pose = bundle->KeyposePose(static_cast<int>(k));
+    float* group = &groups_[k / kLanes * kGroupFloats];
+    const std::size_t lane = k % kLanes;
+    double pp = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+      const float x = static_cast<float>(pose[j].x - pose[kPelvis].x);
+      const float y = static_cast<float>(pose[j].y - pose[kPelvis].y);
+      const float z = static_cast<float>(pose[j].z - pose[kPelvis].z);
+      group[3 * kLanes * j + lane] = x;
+      group[3 * kLanes * j + kLanes + lane] = y;
+      group[3 * kLanes * j + 2 * kLanes + lane] = z;
+      pp += double{x} * x + double{y} * y + double{z} * z;
+    }
+    group[kGroupPoseFloats + lane] = static_cast<float>(pp);
+    for (int view = 0; view < kViewCount; ++view) {
+      const Posture2D q = ProjectPose(pose, ViewAzimuth(view + 1));
+      double sx = 0, sy = 0, qq = 0;
+      for (const Point2& p : q) sx += p.x, sy += p.y, qq += p.x * p.x + p.y * p.y;
+      group[kGroupPoseFloats + kLanes + view * kLanes + lane] =
+          static_cast<float>(qq - (sx * sx + sy * sy) / kJointCount);
+    }
+  }
+  for (int view = 0; view < kViewCount; ++view) {
+    cos_sin_[2 * view] = static_cast<float>(std::cos(ViewAzimuth(view + 1)));
+    cos_sin_[2 * view + 1] = static_cast<float>(std::sin(ViewAzimuth(view + 1)));
+  }
   return Status::Ok();
 }
+
+namespace {
+
+// A sink's entry as a candidate: Candidate::fine is the measure, distance 0.
+template <class Entry>
+Candidate PartialCandidate(const Entry& e) {
+  Candidate c;
+  c.point = e.point;
+  c.keypose = static_cast<int>(e.point / kViewCount);
+  c.motion = e.motion;
+  c.view = static_cast<int>(e.point % kViewCount) + 1;
+  c.labelling = e.labelling;
+  c.fine = e.d2;
+  c.azimuth = static_cast<float>(ViewAzimuth(c.view));
+  return c;
+}
+
+}  // namespace
 
 int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,
                           std::span<Candidate> out) const {
@@ -301,31 +502,36 @@ int PartialMatcher::Query(const Posture2D& sketch, std::uint16_t known_joints,
   if (!bundle_ || out.empty()) return 0;
   Plan plan;
   if (!MakePlan(sketch, known_joints, plan)) return 0;
-
   // One entry per motion at its best point; the ranking distance is the measure itself.
   Top top(static_cast<int>(out.size()), detail::SinkKey::kMotion, point_motion_.data());
+  ScanAll(plan, blocks_.data(), point_count() / kLanes, point_motion_.data(), avx2_, false, top);
+  for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));
+  return top.count();
+}
+
+int PartialMatcher::QueryKeyposes(const Posture2D& sketch, std::uint16_t known_joints,
+                                  int per_motion, std::span<Candidate> out) const {
+  if (out.size() > static_cast<std::size_t>(kMaxPool)) out = out.first(kMaxPool);
+  if (!bundle_ || out.empty()) return 0;
+  Plan plan;
+  if (!MakePlan(sketch, known_joints, plan)) return 0;
+  PoolTop top(static_cast<int>(out.size()), detail::SinkKey::kKeypose, point_motion_.data(),
+              std::max(0, per_motion));
   const std::size_t blocks = point_count() / kLanes;
-#if SKETCHMO_X86
-  if (avx2_) {
-    ScanAvx2(plan, blocks_.data(), blocks, point_motion_.data(), top);
+  if (plan.n < kJointCount) {
+    ScanAll(plan, blocks_.data(), blocks, point_motion_.data(), avx2_, true, top);
   } else {
-    ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
-  }
+#if SKETCHMO_X86
+    if (avx2_) {
+      ScanAvx2AllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
+    } else {
+      ScanPortableAllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
+    }
 #else
-  ScanPortable(plan, blocks_.data(), blocks, point_motion_.data(), top);
+    ScanPortableAllJoints(plan, groups_.data(), cos_sin_.data(), blocks, point_motion_.data(), top);
 #endif
-  for (int i = 0; i < top.count(); ++i) {
-    const auto& e = top.entry(i);
-    Candidate& c = out[static_cast<std::size_t>(i)];
-    c = Candidate{};
-    c.point = e.point;
-    c.keypose = static_cast<int>(e.point / kViewCount);
-    c.motion = e.motion;
-    c.view = static_cast<int>(e.point % kViewCount) + 1;
-    c.labelling = e.labelling;
-    c.fine = e.d2;
-    c.azimuth = static_cast<float>(ViewAzimuth(c.view));
   }
+  for (int i = 0; i < top.count(); ++i) out[static_cast<std::size_t>(i)] = PartialCandidate(top.entry(i));
   return top.count();
 }
 
