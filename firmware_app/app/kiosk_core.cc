@@ -46,10 +46,14 @@ Status KioskCore::Load(const KioskOptions& options) {
   load_options.verify_content_hash = !options.no_hash_check;
   if (Status init = LoadForSearch(options.bundle, load_options, &bundle, &engine); !init.ok())
     return init;
-  if (const Status init = partial.Init(&bundle); !init.ok()) {
-    return Status::Fail(options.bundle + ": " + init.error);
+  const PartialMatcher* provisional = engine.scan();
+  if (!provisional) {
+    if (const Status init = partial.Init(&bundle); !init.ok()) {
+      return Status::Fail(options.bundle + ": " + init.error);
+    }
+    provisional = &partial;
   }
-  retriever = std::make_unique<EngineRetriever>(&engine, &partial);
+  retriever = std::make_unique<EngineRetriever>(&engine, provisional);
   flow = std::make_unique<Flow>();
   FlowConfig config;
   config.width = options.width;

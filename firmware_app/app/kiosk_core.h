@@ -19,7 +19,9 @@ namespace sketchmo::kiosk {
 struct KioskCore {
   Bundle bundle;
   Engine engine;
-  PartialMatcher partial;  // provisional candidates while drawing
+  // Provisional candidates while drawing: the engine's own matcher (Engine::scan()) where it
+  // keeps one, else this one, so a bundle's points are never projected into two.
+  PartialMatcher partial;
   std::unique_ptr<EngineRetriever> retriever;
   std::unique_ptr<Flow> flow;
   // Why the kiosk is out of order ("PATH: what"), or "" when it is in service.
