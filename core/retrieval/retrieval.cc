@@ -17,6 +17,8 @@ namespace sketchmo {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+// The sequence DP's price of a sketch left out (BestOrderedMatch says why this much).
+constexpr float kSkip = 1000.0f;
 using detail::BestSink;
 using detail::SinkKey;
 
@@ -193,6 +195,7 @@ QueryScratch Engine::MakeScratch() const {
   s.found_.assign(s.points_ * kMaxSequence, 0);
   s.found_d2_.assign(s.points_ * kMaxSequence, kInf);
   s.motion_mask_.assign(s.motions_, 0);
+  s.bounds_.assign(s.motions_, {});
   const std::size_t cells = static_cast<std::size_t>(max_keyposes_) * kViewCount * kMaxSequence;
   s.cost_.assign(cells, kInf);
   s.best_.assign(cells, kInf);
@@ -444,14 +447,13 @@ void Engine::SketchCosts(const BundleMotion& m, std::span<const SketchQuery> ske
 }
 
 bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
-                              QueryScratch& scratch, SequenceMatch* match) const {
+                              QueryScratch& scratch, SequenceMatch* match, float* total) const {
   // DP over the motion's key postures in time order. best[i][cell] is the least cost of an
   // ordered match of a subsequence of sketches 0..i that ends with sketch i at `cell`
   // (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match always
   // beats a partial one and partial matches rank by how many sketches they found. Larger
   // than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of them), small
   // enough that float keeps the costs exact to ~1e-4.
-  constexpr float kSkip = 1000.0f;
   const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
   const int cells = m.keypose_count * kViewCount;
   const float* cost = scratch.cost_.data();
@@ -510,6 +512,7 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
     }
   }
   if (best_i < 0) return false;
+  if (total) *total = best_total;
   match->motion = motion;
   match->keypose.fill(-1);
   match->view.fill(0);
@@ -583,8 +586,10 @@ class RadiusSink final : public ResultSink {
 // Inserts into the ranked output (more sketches found first, then lower cost), keeping at
 // most `limit`; returns the new count.
 int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int written, int limit) {
+  // Ties go to the lower motion, so the list does not depend on the order of the inserts.
   auto better = [](const SequenceMatch& a, const SequenceMatch& b) {
-    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+    if (a.matched != b.matched) return a.matched > b.matched;
+    return a.cost != b.cost ? a.cost < b.cost : a.motion < b.motion;
   };
   if (limit < 1) return 0;
   if (written < limit) {
@@ -630,7 +635,7 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
   }
 }
 
-void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
                         std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const {
   const int cells = m.keypose_count * kViewCount;
   const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
@@ -643,9 +648,17 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
     const float* d2 = &scratch.found_d2_[i * points];
     int& c = cursor[i];
     while (c < scratch.found_count_[i] && found[c] < first) ++c;
+    std::uint32_t bound_keypose = ~0u;  // the points of a key posture are consecutive
+    float bound = 0;
     for (; c < scratch.found_count_[i] && found[c] < end; ++c) {
       const std::uint32_t p = found[c];
-      if (sketches[i].has_joints) {
+      if (sketches[i].has_joints && lower) {
+        if (p / kViewCount != bound_keypose) {
+          bound_keypose = p / kViewCount;
+          bound = FitLowerBound(sketches[i].joints, shapes_[bound_keypose]);
+        }
+        cost[p - first] = bound;
+      } else if (sketches[i].has_joints) {
         ViewFit fit;
         FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1), kInf,
                 &fit);
@@ -673,15 +686,52 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       const int m = point_motion_[p.point];
       pinned = pinned == -1 || pinned == m ? m : -2;
     }
+    // 1. Every motion where some sketch is found, with a lower bound on its match: the DP
+    // over FitLowerBound's costs. Its matched count is the exact one's (it depends only on
+    // which cells are found), and its least total is at most the exact DP's (float sums and
+    // minima are monotone in the costs).
+    using MotionBound = QueryScratch::MotionBound;
+    int bounded = 0;
     std::array<int, kMaxSequence> cursor{};
     for (std::size_t mi = 0; mi < scratch.motions_; ++mi) {
       if (!scratch.motion_mask_[mi]) continue;
       scratch.motion_mask_[mi] = 0;  // reset for the next query as we go
       const int motion = static_cast<int>(mi);
       if (pinned != -1 && pinned != motion) continue;
-      FoundCosts(bundle_->motions[mi], sketches, cursor, scratch);
+      MotionBound& b = scratch.bounds_[static_cast<std::size_t>(bounded)];
+      b.start = cursor;
+      FoundCosts(bundle_->motions[mi], sketches, true, cursor, scratch);
       SequenceMatch match;
-      if (BestOrderedMatch(motion, n, options, scratch, &match))
+      float total = 0;
+      if (!BestOrderedMatch(motion, n, options, scratch, &match, &total)) continue;
+      b.motion = motion;
+      b.matched = match.matched;
+      // The exact match's cost is its path's sum, which differs from the DP's total (less the
+      // sketches left out) by at most ~3n roundings of the total: a margin of 4e-6 of it
+      // (33 float ulps) keeps this below the exact cost.
+      const double t = total;
+      b.cost = static_cast<float>(t - static_cast<double>(kSkip) * (n - match.matched) - 4e-6 * t);
+      ++bounded;
+    }
+    // 2. The fine measure, motion by motion from the least bound on, until a motion's bound
+    // is worse than the limit-th exact match (then so are the rest's): the answer of fitting
+    // every motion, since a motion is skipped only when its exact match could not enter.
+    const auto bounds = std::span(scratch.bounds_).first(static_cast<std::size_t>(bounded));
+    std::sort(bounds.begin(), bounds.end(), [](const MotionBound& a, const MotionBound& b) {
+      if (a.matched != b.matched) return a.matched > b.matched;
+      return a.cost != b.cost ? a.cost < b.cost : a.motion < b.motion;
+    });
+    for (const MotionBound& b : bounds) {
+      if (limit < 1) break;
+      if (written == limit) {
+        const SequenceMatch& last = out[static_cast<std::size_t>(limit - 1)];
+        if (b.matched < last.matched || (b.matched == last.matched && b.cost > last.cost)) break;
+      }
+      cursor = b.start;
+      FoundCosts(bundle_->motions[static_cast<std::size_t>(b.motion)], sketches, false, cursor,
+                 scratch);
+      SequenceMatch match;
+      if (BestOrderedMatch(b.motion, n, options, scratch, &match))
         written = InsertRanked(match, out, written, limit);
     }
     const std::size_t points = bundle_->point_count();

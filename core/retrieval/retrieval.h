@@ -154,6 +154,14 @@ class QueryScratch {
   std::array<int, kMaxSequence> found_count_{};
   std::vector<float> found_d2_;
   std::vector<std::uint8_t> motion_mask_;  // per motion: which sketches are found there
+  // Per motion found (kReranked): a lower bound on its match (the DP over FitLowerBound's
+  // costs) and where its points start in each sketch's list.
+  struct MotionBound {
+    int motion = 0, matched = 0;
+    float cost = 0;
+    std::array<int, kMaxSequence> start{};
+  };
+  std::vector<MotionBound> bounds_;
 };
 
 class Engine {
@@ -216,12 +224,15 @@ class Engine {
   // costs of motion m from them.
   void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                const SequenceOptions& options, QueryScratch& scratch) const;
-  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
+  // With `lower`, each found cell's cost is FitLowerBound's for its key posture, a lower bound
+  // on the fine measure that FoundCosts gives it otherwise.
+  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
                   std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const;
   // The least-cost ordered match of the sketches in motion `motion` (DP over its key
-  // postures); false when no sketch is found there.
+  // postures); false when no sketch is found there. *total (if given): the DP's least total,
+  // each sketch left out counted as kSkip.
   bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,
-                        QueryScratch& scratch, SequenceMatch* match) const;
+                        QueryScratch& scratch, SequenceMatch* match, float* total = nullptr) const;
 
   // The re-ranking stage of QueryPosture.
   int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,

@@ -63,7 +63,43 @@ double Explained(const PoseShape& pose, const Moments& m, const View& v) {
   return (re * re + im * im) / q2;
 }
 
+// Labelling l's moments, and a lower bound on the residual of any view's fit in it: no
+// similarity of any orthographic view fits better than the best linear map of the 3D joints
+// onto the sketch, |S|^2 - sum over rows r of m_r M^-1 m_r^T (less a margin for rounding).
+double LabellingBound(const SketchJoints& sketch, const PoseShape& pose, int l, Moments* out) {
+  Moments& ml = *out;
+  ml.fill(0);
+  for (int j = 0; j < kJointCount; ++j) {
+    const double sx = sketch.centred[l][2 * j], sy = sketch.centred[l][2 * j + 1];
+    const double* p = &pose.p[3 * j];
+    ml[0] += sx * p[0];
+    ml[1] += sx * p[1];
+    ml[2] += sx * p[2];
+    ml[3] += sy * p[0];
+    ml[4] += sy * p[1];
+    ml[5] += sy * p[2];
+  }
+  double explained = 0;
+  for (int r = 0; r < 2; ++r) {
+    const double* mr = &ml[3 * r];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) explained += mr[i] * pose.inverse[3 * i + k] * mr[k];
+  }
+  return (sketch.norm_sq - explained) * (1 - 1e-9) - 1e-12 * sketch.norm_sq;
+}
+
 }  // namespace
+
+float FitLowerBound(const SketchJoints& sketch, const PoseShape& pose) {
+  double least = std::numeric_limits<double>::infinity();
+  Moments m;
+  for (int l = 0; l < kFitLabellings; ++l)
+    least = std::min(least, LabellingBound(sketch, pose, l, &m));
+  // FitView's error is float(sqrt(residual / scale)) of a residual above every labelling's
+  // bound; the same expression of the least bound is no larger (rounding is monotone).
+  const double scale = sketch.height * sketch.height * kJointCount;
+  return static_cast<float>(std::sqrt(std::max(0.0, least) / scale));
+}
 
 bool PrepareSketchJoints(const std::array<Posture2D, kFitLabellings>& labellings,
                          SketchJoints* out) {
@@ -153,27 +189,7 @@ bool FitView(const SketchJoints& sketch, const PoseShape& pose, double centre_az
   std::array<double, kFitLabellings> bound;
   bool any = false;
   for (int l = 0; l < kFitLabellings; ++l) {
-    Moments& ml = m[l];
-    ml.fill(0);
-    for (int j = 0; j < kJointCount; ++j) {
-      const double sx = sketch.centred[l][2 * j], sy = sketch.centred[l][2 * j + 1];
-      const double* p = &pose.p[3 * j];
-      ml[0] += sx * p[0];
-      ml[1] += sx * p[1];
-      ml[2] += sx * p[2];
-      ml[3] += sy * p[0];
-      ml[4] += sy * p[1];
-      ml[5] += sy * p[2];
-    }
-    // Lower bound: no similarity of any orthographic view fits better than the best linear
-    // map of the 3D joints onto the sketch, |S|^2 - sum over rows r of m_r M^-1 m_r^T.
-    double explained = 0;
-    for (int r = 0; r < 2; ++r) {
-      const double* mr = &ml[3 * r];
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) explained += mr[i] * pose.inverse[3 * i + k] * mr[k];
-    }
-    bound[l] = (sketch.norm_sq - explained) * (1 - 1e-9) - 1e-12 * sketch.norm_sq;
+    bound[l] = LabellingBound(sketch, pose, l, &m[l]);
     any |= bound[l] < beat_residual;
   }
   if (!any) return false;

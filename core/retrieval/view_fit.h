@@ -55,4 +55,9 @@ void PreparePoseShape(const Pose3D& pose, PoseShape* out);
 bool FitView(const SketchJoints& sketch, const PoseShape& pose, double centre_azimuth, float beat,
              ViewFit* fit);
 
+// A lower bound on FitView's error for `pose`, whatever the centre azimuth (the best linear
+// map of its 3D joints onto the sketch, best labelling): its moments alone, none of its view
+// search.
+float FitLowerBound(const SketchJoints& sketch, const PoseShape& pose);
+
 }  // namespace sketchmo
