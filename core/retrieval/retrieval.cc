@@ -583,6 +583,26 @@ class RadiusSink final : public ResultSink {
   int* count_;
 };
 
+// Per sketch i, the fit a cell of sketch i must beat to be on a match of `matched` sketches
+// costing at most `cost`: cost less the matched - 1 least costs (`least`, per sketch) of the
+// other sketches, with a margin above the rounding of the float sums (8 terms: 5e-7
+// relative), rounded up so that a fit at or above it gives a match above `cost`.
+void SketchBeats(const std::array<float, kMaxSequence>& least, int matched, int n, float cost,
+                 std::array<float, kMaxSequence>& beat) {
+  const double limit = static_cast<double>(cost) * (1 + 1e-5) + 1e-6;
+  for (int i = 0; i < n; ++i) {
+    std::array<float, kMaxSequence> others;
+    int count = 0;
+    for (int j = 0; j < n; ++j)
+      if (j != i) others[static_cast<std::size_t>(count++)] = least[static_cast<std::size_t>(j)];
+    const int take = std::min(count, matched - 1);
+    std::partial_sort(others.begin(), others.begin() + take, others.begin() + count);
+    double rest = 0;
+    for (int j = 0; j < take; ++j) rest += others[static_cast<std::size_t>(j)];
+    beat[static_cast<std::size_t>(i)] = std::nextafter(static_cast<float>(limit - rest), kInf);
+  }
+}
+
 // Inserts into the ranked output (more sketches found first, then lower cost), keeping at
 // most `limit`; returns the new count.
 int InsertRanked(const SequenceMatch& match, std::span<SequenceMatch> out, int written, int limit) {
@@ -636,6 +656,7 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
 }
 
 void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
+                        std::array<float, kMaxSequence>& limit,
                         std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const {
   const int cells = m.keypose_count * kViewCount;
   const std::uint32_t first = static_cast<std::uint32_t>(m.first_keypose) * kViewCount;
@@ -649,7 +670,7 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
     int& c = cursor[i];
     while (c < scratch.found_count_[i] && found[c] < first) ++c;
     std::uint32_t bound_keypose = ~0u;  // the points of a key posture are consecutive
-    float bound = 0;
+    float bound = 0, least = kInf;
     for (; c < scratch.found_count_[i] && found[c] < end; ++c) {
       const std::uint32_t p = found[c];
       if (sketches[i].has_joints && lower) {
@@ -659,14 +680,17 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
         }
         cost[p - first] = bound;
       } else if (sketches[i].has_joints) {
+        // A fit that cannot beat the limit leaves its cell out (see QuerySequence).
         ViewFit fit;
-        FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1), kInf,
-                &fit);
-        cost[p - first] = fit.error;
+        if (FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1),
+                    limit[i], &fit))
+          cost[p - first] = fit.error;
       } else {
         cost[p - first] = std::sqrt(d2[p]);
       }
+      least = std::min(least, cost[p - first]);
     }
+    if (lower) limit[i] = least;
   }
 }
 
@@ -700,7 +724,7 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       if (pinned != -1 && pinned != motion) continue;
       MotionBound& b = scratch.bounds_[static_cast<std::size_t>(bounded)];
       b.start = cursor;
-      FoundCosts(bundle_->motions[mi], sketches, true, cursor, scratch);
+      FoundCosts(bundle_->motions[mi], sketches, true, b.least, cursor, scratch);
       SequenceMatch match;
       float total = 0;
       if (!BestOrderedMatch(motion, n, options, scratch, &match, &total)) continue;
@@ -727,9 +751,18 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
         const SequenceMatch& last = out[static_cast<std::size_t>(limit - 1)];
         if (b.matched < last.matched || (b.matched == last.matched && b.cost > last.cost)) break;
       }
+      // Within a motion that can only tie the limit-th match's matched count, a cell is
+      // left out when its fit plus the least costs of the other sketches such a match holds
+      // passes that match's cost: no match through it could enter. The motion's best match
+      // keeps every cell, so it is the same (the same path too: a cell left out was on no
+      // path as good); a worse one may change, but cannot enter either way.
+      std::array<float, kMaxSequence> beat;
+      beat.fill(kInf);
+      if (written == limit && b.matched == out[static_cast<std::size_t>(limit - 1)].matched)
+        SketchBeats(b.least, b.matched, n, out[static_cast<std::size_t>(limit - 1)].cost, beat);
       cursor = b.start;
-      FoundCosts(bundle_->motions[static_cast<std::size_t>(b.motion)], sketches, false, cursor,
-                 scratch);
+      FoundCosts(bundle_->motions[static_cast<std::size_t>(b.motion)], sketches, false, beat,
+                 cursor, scratch);
       SequenceMatch match;
       if (BestOrderedMatch(b.motion, n, options, scratch, &match))
         written = InsertRanked(match, out, written, limit);

@@ -160,6 +160,7 @@ class QueryScratch {
     int motion = 0, matched = 0;
     float cost = 0;
     std::array<int, kMaxSequence> start{};
+    std::array<float, kMaxSequence> least{};  // each sketch's least bound there (or infinity)
   };
   std::vector<MotionBound> bounds_;
 };
@@ -225,9 +226,11 @@ class Engine {
   void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                const SequenceOptions& options, QueryScratch& scratch) const;
   // With `lower`, each found cell's cost is FitLowerBound's for its key posture, a lower bound
-  // on the fine measure that FoundCosts gives it otherwise.
+  // on the fine measure that FoundCosts gives it otherwise, and limit[i] gets sketch i's
+  // least; else a cell whose fit is not below limit[i] is left out (infinite).
   void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
-                  std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const;
+                  std::array<float, kMaxSequence>& limit, std::array<int, kMaxSequence>& cursor,
+                  QueryScratch& scratch) const;
   // The least-cost ordered match of the sketches in motion `motion` (DP over its key
   // postures); false when no sketch is found there. *total (if given): the DP's least total,
   // each sketch left out counted as kSkip.

@@ -100,9 +100,34 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     out.push_back({static_cast<int>(mi), best_matched, best - kSkip * (n - best_matched)});
   }
   std::sort(out.begin(), out.end(), [](const Reference& a, const Reference& b) {
-    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+    if (a.matched != b.matched) return a.matched > b.matched;
+    return a.cost != b.cost ? a.cost < b.cost : a.motion < b.motion;
   });
   return out;
+}
+
+// Trial `trial`'s sketches on a synthetic bundle of key posture count `keyposes` per motion:
+// 2 to 4 key postures of one motion in order, seen from one random view with joint jitter;
+// every fourth trial draws its second sketch from a random motion. Returns the motion drawn.
+int DrawSequence(const Engine& engine, int keyposes, int trial, std::mt19937& rng,
+                 std::vector<SketchQuery>* seq) {
+  const Bundle& bundle = engine.bundle();
+  std::uniform_int_distribution<int> pick_motion(0, static_cast<int>(bundle.motions.size()) - 1);
+  std::uniform_real_distribution<double> az(0, 6.283), jitter(-0.03, 0.03);
+  const int n = 2 + trial % 3;
+  const int motion = pick_motion(rng);
+  const BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion)];
+  const double a = az(rng);
+  seq->assign(static_cast<std::size_t>(n), SketchQuery{});
+  for (int i = 0; i < n; ++i) {
+    const int kp = trial % 4 == 3 && i == 1
+                       ? pick_motion(rng) * keyposes + i
+                       : m.first_keypose + i * (m.keypose_count - 1) / (n - 1);
+    Posture2D p = ProjectPose(bundle.KeyposePose(kp), a, 0.1);
+    for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
+    EXPECT_EQ(engine.PrepareQuery(p, &(*seq)[static_cast<std::size_t>(i)]), QueryStatus::kOk);
+  }
+  return motion;
 }
 
 TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
@@ -113,22 +138,10 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
     ASSERT_TRUE(IsOk(engine.Init(&bundle)));
     QueryScratch scratch = engine.MakeScratch();
     std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> pick_motion(0, motions - 1);
-    std::uniform_real_distribution<double> az(0, 6.283), jitter(-0.03, 0.03);
     for (int trial = 0; trial < 12; ++trial) {
-      const int n = 2 + trial % 3;
-      const BundleMotion& m = bundle.motions[static_cast<std::size_t>(pick_motion(rng))];
-      const double a = az(rng);
-      std::vector<SketchQuery> seq(static_cast<std::size_t>(n));
-      for (int i = 0; i < n; ++i) {
-        // Mostly in order; trial % 4 == 3 draws a random key posture of another motion.
-        const int kp = trial % 4 == 3 && i == 1
-                           ? pick_motion(rng) * keyposes + i
-                           : m.first_keypose + i * (m.keypose_count - 1) / (n - 1);
-        Posture2D p = ProjectPose(bundle.KeyposePose(kp), a, 0.1);
-        for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
-        ASSERT_EQ(engine.PrepareQuery(p, &seq[static_cast<std::size_t>(i)]), QueryStatus::kOk);
-      }
+      std::vector<SketchQuery> seq;
+      DrawSequence(engine, keyposes, trial, rng, &seq);
+      const int n = static_cast<int>(seq.size());
       SequenceOptions o;
       o.top_k = kMaxTopK;
       o.candidates_per_sketch = 8;  // a small radius: few motions hold every sketch
@@ -153,6 +166,56 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
         EXPECT_EQ(out[0].matched, n);
       }
     }
+  }
+}
+
+// The search fits motions from the least lower bound on and stops, and leaves out cells, once
+// nothing more can enter the top_k: its first k matches must be, field by field, those of a
+// list long enough that nothing is left out (top_k 64 > every motion), and the reference's.
+TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
+  for (const auto& [motions, keyposes, seed] :
+       std::vector<std::tuple<int, int, unsigned>>{{24, 10, 51}, {40, 6, 52}}) {
+    const Bundle bundle = testing::MakeSyntheticBundle(motions, keyposes, seed);
+    Engine engine;
+    ASSERT_TRUE(IsOk(engine.Init(&bundle)));
+    QueryScratch scratch = engine.MakeScratch();
+    std::mt19937 rng(seed);
+    int compared = 0;
+    for (int trial = 0; trial < 16; ++trial) {
+      std::vector<SketchQuery> seq;
+      DrawSequence(engine, keyposes, trial, rng, &seq);
+      for (const auto& [candidates, slack] :
+           std::vector<std::pair<int, double>>{{8, 1.1}, {16, 1.5}, {32, 2.0}}) {
+        SequenceOptions o;
+        o.candidates_per_sketch = candidates;
+        o.found_slack = slack;
+        o.top_k = kMaxTopK;
+        std::array<SequenceMatch, kMaxTopK> full, head;
+        QueryStatus status;
+        const int all = engine.QuerySequence(seq, {}, o, scratch, full, &status);
+        ASSERT_EQ(status, QueryStatus::kOk);
+        const std::vector<Reference> ref = ExhaustiveReference(engine, seq, o);
+        ASSERT_EQ(all, static_cast<int>(ref.size())) << "trial " << trial;
+        for (int k = 1; k <= 4; ++k) {
+          o.top_k = k;
+          const int got = engine.QuerySequence(seq, {}, o, scratch, head, &status);
+          ASSERT_EQ(got, std::min(k, all)) << "trial " << trial << " top " << k;
+          for (int r = 0; r < got; ++r) {
+            const SequenceMatch &a = head[r], &b = full[r];
+            EXPECT_EQ(a.motion, b.motion) << "trial " << trial << " top " << k << " rank " << r;
+            EXPECT_EQ(a.matched, ref[r].matched);
+            EXPECT_NEAR(a.cost, ref[r].cost, 2e-3);
+            EXPECT_EQ(a.matched, b.matched);
+            EXPECT_EQ(a.cost, b.cost);
+            EXPECT_EQ(a.keypose, b.keypose);
+            EXPECT_EQ(a.view, b.view);
+            EXPECT_EQ(a.distance, b.distance);
+          }
+          compared += got;
+        }
+      }
+    }
+    EXPECT_GT(compared, 16 * 3 * 6);  // most lists hold 4 motions
   }
 }
 
