@@ -98,8 +98,8 @@ struct SequenceOptions {
   IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   // A sketch counts as found in a motion when its distance there is at most this times the
   // distance of its candidates_per_sketch-th nearest point overall; the motions of those
-  // points are the ones searched.
-  double found_slack = 1.1;
+  // points are the ones searched. 1.2 (1.1 before): RETRIEVAL.md "Sequences".
+  double found_slack = 1.2;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
   // kDescriptor (the paper, as first built): the motions of each sketch's
   // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
