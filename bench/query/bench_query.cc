@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
+  int cap = sketchmo::SequenceOptions{}.found_cap;
+  app.add_option("--cap", cap, "the exact sequence search's found_cap (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
   bool partial_portable = false;
   app.add_flag("--partial-portable", partial_portable,
@@ -320,6 +322,7 @@ int main(int argc, char** argv) {
       so.method = v == 0 ? sketchmo::QueryOptions::RankMethod::kDescriptor
                          : sketchmo::QueryOptions::RankMethod::kReranked;
       if (v == 1) so.found_slack = slack;
+      if (v == 1) so.found_cap = cap;
       sketchmo::QueryStatus status;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();

@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "simulator seed");
   double slack = 1.5;
   app.add_option("--slack", slack, "found_slack of the last sequence variant");
+  int cap = SequenceOptions{}.found_cap;
+  app.add_option("--cap", cap, "found_cap of the last sequence variant");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const Status load = LoadBundle(path, &bundle);
@@ -281,6 +283,7 @@ int main(int argc, char** argv) {
           v == 0 ? QueryOptions::RankMethod::kDescriptor : QueryOptions::RankMethod::kReranked;
       if (v == 2) so.neighbour_views = false;
       if (v == 3) so.found_slack = slack;
+      if (v == 3) so.found_cap = cap;
       std::array<SequenceMatch, 4> out;
       QueryStatus status;
       const int found = engine.QuerySequence(sq, {}, so, scratch, out, &status);

@@ -383,7 +383,8 @@ QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
   // CandidateMotions keeps one motion per pick in a fixed-size array.
   if (picks.size() > static_cast<std::size_t>(kMaxSequence)) return QueryStatus::kTooManyPicks;
   if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
-      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0))
+      options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0) ||
+      options.found_cap < 0)
     return QueryStatus::kBadOptions;
   for (const Pick& p : picks) {
     if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count())
@@ -559,8 +560,9 @@ class RadiusSink final : public ResultSink {
   }
   // The search keeps d2 < worst, the record d2 <= Limit().
   float WorstDistSq() const override { return std::nextafter(Limit(), kInf); }
-  // Ends the search: the squared radius, with the points beyond it dropped from the record.
-  float Radius() {
+  // Ends the search: the squared radius, with the points beyond it dropped from the record,
+  // and beyond the `cap` nearest (by distance, then point; cap 0 keeps all).
+  float Radius(int cap) {
     const float r = nearest_.count() ? Limit() : 0;
     int kept = 0;
     for (int c = 0; c < *count_; ++c) {
@@ -569,6 +571,14 @@ class RadiusSink final : public ResultSink {
       } else {
         d2_[found_[c]] = kInf;
       }
+    }
+    if (cap > 0 && kept > cap) {
+      const float* d2 = d2_;
+      std::nth_element(found_, found_ + cap, found_ + kept, [d2](std::uint32_t a, std::uint32_t b) {
+        return d2[a] != d2[b] ? d2[a] < d2[b] : a < b;
+      });
+      for (int c = cap; c < kept; ++c) d2_[found_[c]] = kInf;
+      kept = cap;
     }
     *count_ = kept;
     return r;
@@ -646,7 +656,7 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
       RadiusSink sink(options.candidates_per_sketch, slack * slack, point_motion_.data(), d2,
                       found, &count);
       SearchLabellings(index_, sketches[i], options.index, sink);
-      sink.Radius();
+      sink.Radius(options.found_cap);
     }
     std::sort(found, found + count);  // in point order = motion by motion, key postures in time
     for (int c = 0; c < count; ++c)

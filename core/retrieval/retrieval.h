@@ -100,6 +100,10 @@ struct SequenceOptions {
   // distance of its candidates_per_sketch-th nearest point overall; the motions of those
   // points are the ones searched. 1.2 (1.1 before): RETRIEVAL.md "Sequences".
   double found_slack = 1.2;
+  // At most this many points found per sketch, the nearest (by distance, then point): a sketch
+  // far from every point has a wide radius that holds much of the index, and the cap keeps
+  // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap.
+  int found_cap = 768;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
   // kDescriptor (the paper, as first built): the motions of each sketch's
   // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every

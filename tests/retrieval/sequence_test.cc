@@ -58,6 +58,18 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     std::sort(sorted.begin(), sorted.end());
     radius[i] = sorted[o.candidates_per_sketch - 1] * static_cast<float>(o.found_slack);
   }
+  // Found: within the radius, and among the found_cap nearest of those (distance, then point).
+  // 1e-6 relative: the engine's distances are float sums in another order.
+  std::vector<std::vector<bool>> is_found(n, std::vector<bool>(b.point_count(), false));
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<float, std::uint32_t>> within;
+    for (std::uint32_t p = 0; p < b.point_count(); ++p)
+      if (d[i][p] <= radius[i] * (1 + 1e-6f)) within.push_back({d[i][p], p});
+    std::sort(within.begin(), within.end());
+    if (o.found_cap > 0 && within.size() > static_cast<std::size_t>(o.found_cap))
+      within.resize(static_cast<std::size_t>(o.found_cap));
+    for (const auto& [dist, p] : within) is_found[i][p] = true;
+  }
   std::vector<Reference> out;
   for (std::size_t mi = 0; mi < b.motions.size(); ++mi) {
     const BundleMotion& m = b.motions[mi];
@@ -68,8 +80,7 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     bool any = false;
     for (int i = 0; i < n; ++i) {
       for (std::uint32_t p = first; p < end; ++p) {
-        // 1e-6 relative: the engine's distances are float sums in another order.
-        if (d[i][p] <= radius[i] * (1 + 1e-6f)) {
+        if (is_found[i][p]) {
           found[i].push_back({p, engine.FineFit(seq[i], p).error});
           any = true;
         }
@@ -171,7 +182,8 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
 
 // The search fits motions from the least lower bound on and stops, and leaves out cells, once
 // nothing more can enter the top_k: its first k matches must be, field by field, those of a
-// list long enough that nothing is left out (top_k 64 > every motion), and the reference's.
+// list long enough that nothing is left out (top_k 64 > every motion), and the reference's,
+// with and without a cap on the points found per sketch.
 TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
   for (const auto& [motions, keyposes, seed] :
        std::vector<std::tuple<int, int, unsigned>>{{24, 10, 51}, {40, 6, 52}}) {
@@ -184,11 +196,12 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
     for (int trial = 0; trial < 16; ++trial) {
       std::vector<SketchQuery> seq;
       DrawSequence(engine, keyposes, trial, rng, &seq);
-      for (const auto& [candidates, slack] :
-           std::vector<std::pair<int, double>>{{8, 1.1}, {16, 1.5}, {32, 2.0}}) {
+      for (const auto& [candidates, slack, cap] : std::vector<std::tuple<int, double, int>>{
+               {8, 1.1, 0}, {16, 1.5, 0}, {32, 2.0, 0}, {16, 2.0, 40}}) {
         SequenceOptions o;
         o.candidates_per_sketch = candidates;
         o.found_slack = slack;
+        o.found_cap = cap;
         o.top_k = kMaxTopK;
         std::array<SequenceMatch, kMaxTopK> full, head;
         QueryStatus status;
@@ -215,8 +228,45 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
         }
       }
     }
-    EXPECT_GT(compared, 16 * 3 * 6);  // most lists hold 4 motions
+    EXPECT_GT(compared, 16 * 4 * 6);  // most lists hold 4 motions
   }
+}
+
+TEST(ExactSequences, TheCapKeepsOnlyTheNearestFoundPoints) {
+  // A wide radius over a small bundle holds most points; a cap of 40 per sketch must then
+  // leave some motions unscored (the reference above checks which).
+  const Bundle bundle = testing::MakeSyntheticBundle(24, 10, 61);
+  Engine engine;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
+  QueryScratch scratch = engine.MakeScratch();
+  std::mt19937 rng(61);
+  int fewer = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    std::vector<SketchQuery> seq;
+    DrawSequence(engine, 10, trial, rng, &seq);
+    SequenceOptions o;
+    o.top_k = kMaxTopK;
+    o.candidates_per_sketch = 16;
+    o.found_slack = 3.0;
+    std::array<SequenceMatch, kMaxTopK> out;
+    QueryStatus status;
+    o.found_cap = 0;
+    const int all = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+    o.found_cap = 40;
+    const int capped = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+    EXPECT_LE(capped, all);
+    fewer += capped < all;
+  }
+  EXPECT_GT(fewer, 0);
+  SequenceOptions bad;
+  bad.found_cap = -1;
+  std::array<SketchQuery, 1> one;
+  ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(3), 0.5), &one[0]),
+            QueryStatus::kOk);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  EXPECT_EQ(engine.QuerySequence(one, {}, bad, scratch, out, &status), 0);
+  EXPECT_EQ(status, QueryStatus::kBadOptions);
 }
 
 TEST(ExactSequences, ScoreMotionsBeyondTheNearestPointsMotions) {
