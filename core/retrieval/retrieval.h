@@ -98,8 +98,8 @@ struct SequenceOptions {
   IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   // A sketch counts as found in a motion when its distance there is at most this times the
   // distance of its candidates_per_sketch-th nearest point overall; the motions of those
-  // points are the ones searched. 1.2 (1.1 before): RETRIEVAL.md "Sequences".
-  double found_slack = 1.2;
+  // points are the ones searched. 1.15 (1.1 before): RETRIEVAL.md "Sequences".
+  double found_slack = 1.15;
   // At most this many points found per sketch, the nearest (by distance, then point): a sketch
   // far from every point has a wide radius that holds much of the index, and the cap keeps
   // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap.
