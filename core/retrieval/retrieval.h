@@ -112,8 +112,12 @@ struct SequenceOptions {
   IndexMethod index = IndexMethod::kAuto;  // which exact search (same results, speed differs)
   // A sketch counts as found in a motion when its distance there is at most this times the
   // distance of its candidates_per_sketch-th nearest point overall; the motions of those
-  // points are the ones searched.
-  double found_slack = 1.1;
+  // points are the ones searched. 1.15 (1.1 before): RETRIEVAL.md "Sequences".
+  double found_slack = 1.15;
+  // At most this many points found per sketch, the nearest (by distance, then point): a sketch
+  // far from every point has a wide radius that holds much of the index, and the cap keeps
+  // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap.
+  int found_cap = 768;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
   // kDescriptor (the paper, as first built): the motions of each sketch's
   // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
@@ -169,6 +173,15 @@ class QueryScratch {
   std::array<int, kMaxSequence> found_count_{};
   std::vector<float> found_d2_;
   std::vector<std::uint8_t> motion_mask_;  // per motion: which sketches are found there
+  // Per motion found (kReranked): a lower bound on its match (the DP over FitLowerBound's
+  // costs) and where its points start in each sketch's list.
+  struct MotionBound {
+    int motion = 0, matched = 0;
+    float cost = 0;
+    std::array<int, kMaxSequence> start{};
+    std::array<float, kMaxSequence> least{};  // each sketch's least bound there (or infinity)
+  };
+  std::vector<MotionBound> bounds_;
 };
 
 class Engine {
@@ -234,12 +247,17 @@ class Engine {
   // costs of motion m from them.
   void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                const SequenceOptions& options, QueryScratch& scratch) const;
-  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches,
-                  std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const;
+  // With `lower`, each found cell's cost is FitLowerBound's for its key posture, a lower bound
+  // on the fine measure that FoundCosts gives it otherwise, and limit[i] gets sketch i's
+  // least; else a cell whose fit is not below limit[i] is left out (infinite).
+  void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
+                  std::array<float, kMaxSequence>& limit, std::array<int, kMaxSequence>& cursor,
+                  QueryScratch& scratch) const;
   // The least-cost ordered match of the sketches in motion `motion` (DP over its key
-  // postures); false when no sketch is found there.
+  // postures); false when no sketch is found there. *total (if given): the DP's least total,
+  // each sketch left out counted as kSkip.
   bool BestOrderedMatch(int motion, int sketch_count, const SequenceOptions& options,
-                        QueryScratch& scratch, SequenceMatch* match) const;
+                        QueryScratch& scratch, SequenceMatch* match, float* total = nullptr) const;
 
   // The re-ranking stage of QueryPosture.
   int QueryReranked(const SketchQuery& query, const QueryOptions& options, int k,

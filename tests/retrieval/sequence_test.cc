@@ -58,6 +58,18 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     std::sort(sorted.begin(), sorted.end());
     radius[i] = sorted[o.candidates_per_sketch - 1] * static_cast<float>(o.found_slack);
   }
+  // Found: within the radius, and among the found_cap nearest of those (distance, then point).
+  // 1e-6 relative: the engine's distances are float sums in another order.
+  std::vector<std::vector<bool>> is_found(n, std::vector<bool>(b.point_count(), false));
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<float, std::uint32_t>> within;
+    for (std::uint32_t p = 0; p < b.point_count(); ++p)
+      if (d[i][p] <= radius[i] * (1 + 1e-6f)) within.push_back({d[i][p], p});
+    std::sort(within.begin(), within.end());
+    if (o.found_cap > 0 && within.size() > static_cast<std::size_t>(o.found_cap))
+      within.resize(static_cast<std::size_t>(o.found_cap));
+    for (const auto& [dist, p] : within) is_found[i][p] = true;
+  }
   std::vector<Reference> out;
   for (std::size_t mi = 0; mi < b.motions.size(); ++mi) {
     const BundleMotion& m = b.motions[mi];
@@ -68,8 +80,7 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     bool any = false;
     for (int i = 0; i < n; ++i) {
       for (std::uint32_t p = first; p < end; ++p) {
-        // 1e-6 relative: the engine's distances are float sums in another order.
-        if (d[i][p] <= radius[i] * (1 + 1e-6f)) {
+        if (is_found[i][p]) {
           found[i].push_back({p, engine.FineFit(seq[i], p).error});
           any = true;
         }
@@ -100,9 +111,34 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     out.push_back({static_cast<int>(mi), best_matched, best - kSkip * (n - best_matched)});
   }
   std::sort(out.begin(), out.end(), [](const Reference& a, const Reference& b) {
-    return a.matched != b.matched ? a.matched > b.matched : a.cost < b.cost;
+    if (a.matched != b.matched) return a.matched > b.matched;
+    return a.cost != b.cost ? a.cost < b.cost : a.motion < b.motion;
   });
   return out;
+}
+
+// Trial `trial`'s sketches on a synthetic bundle of key posture count `keyposes` per motion:
+// 2 to 4 key postures of one motion in order, seen from one random view with joint jitter;
+// every fourth trial draws its second sketch from a random motion. Returns the motion drawn.
+int DrawSequence(const Engine& engine, int keyposes, int trial, std::mt19937& rng,
+                 std::vector<SketchQuery>* seq) {
+  const Bundle& bundle = engine.bundle();
+  std::uniform_int_distribution<int> pick_motion(0, static_cast<int>(bundle.motions.size()) - 1);
+  std::uniform_real_distribution<double> az(0, 6.283), jitter(-0.03, 0.03);
+  const int n = 2 + trial % 3;
+  const int motion = pick_motion(rng);
+  const BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion)];
+  const double a = az(rng);
+  seq->assign(static_cast<std::size_t>(n), SketchQuery{});
+  for (int i = 0; i < n; ++i) {
+    const int kp = trial % 4 == 3 && i == 1
+                       ? pick_motion(rng) * keyposes + i
+                       : m.first_keypose + i * (m.keypose_count - 1) / (n - 1);
+    Posture2D p = ProjectPose(bundle.KeyposePose(kp), a, 0.1);
+    for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
+    EXPECT_EQ(engine.PrepareQuery(p, &(*seq)[static_cast<std::size_t>(i)]), QueryStatus::kOk);
+  }
+  return motion;
 }
 
 TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
@@ -113,22 +149,10 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
     ASSERT_TRUE(IsOk(engine.Init(&bundle)));
     QueryScratch scratch = engine.MakeScratch();
     std::mt19937 rng(seed);
-    std::uniform_int_distribution<int> pick_motion(0, motions - 1);
-    std::uniform_real_distribution<double> az(0, 6.283), jitter(-0.03, 0.03);
     for (int trial = 0; trial < 12; ++trial) {
-      const int n = 2 + trial % 3;
-      const BundleMotion& m = bundle.motions[static_cast<std::size_t>(pick_motion(rng))];
-      const double a = az(rng);
-      std::vector<SketchQuery> seq(static_cast<std::size_t>(n));
-      for (int i = 0; i < n; ++i) {
-        // Mostly in order; trial % 4 == 3 draws a random key posture of another motion.
-        const int kp = trial % 4 == 3 && i == 1
-                           ? pick_motion(rng) * keyposes + i
-                           : m.first_keypose + i * (m.keypose_count - 1) / (n - 1);
-        Posture2D p = ProjectPose(bundle.KeyposePose(kp), a, 0.1);
-        for (auto& q : p) q = {q.x + jitter(rng), q.y + jitter(rng)};
-        ASSERT_EQ(engine.PrepareQuery(p, &seq[static_cast<std::size_t>(i)]), QueryStatus::kOk);
-      }
+      std::vector<SketchQuery> seq;
+      DrawSequence(engine, keyposes, trial, rng, &seq);
+      const int n = static_cast<int>(seq.size());
       SequenceOptions o;
       o.top_k = kMaxTopK;
       o.candidates_per_sketch = 8;  // a small radius: few motions hold every sketch
@@ -154,6 +178,95 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
       }
     }
   }
+}
+
+// The search fits motions from the least lower bound on and stops, and leaves out cells, once
+// nothing more can enter the top_k: its first k matches must be, field by field, those of a
+// list long enough that nothing is left out (top_k 64 > every motion), and the reference's,
+// with and without a cap on the points found per sketch.
+TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
+  for (const auto& [motions, keyposes, seed] :
+       std::vector<std::tuple<int, int, unsigned>>{{24, 10, 51}, {40, 6, 52}}) {
+    const Bundle bundle = testing::MakeSyntheticBundle(motions, keyposes, seed);
+    Engine engine;
+    ASSERT_TRUE(IsOk(engine.Init(&bundle)));
+    QueryScratch scratch = engine.MakeScratch();
+    std::mt19937 rng(seed);
+    int compared = 0;
+    for (int trial = 0; trial < 16; ++trial) {
+      std::vector<SketchQuery> seq;
+      DrawSequence(engine, keyposes, trial, rng, &seq);
+      for (const auto& [candidates, slack, cap] : std::vector<std::tuple<int, double, int>>{
+               {8, 1.1, 0}, {16, 1.5, 0}, {32, 2.0, 0}, {16, 2.0, 40}}) {
+        SequenceOptions o;
+        o.candidates_per_sketch = candidates;
+        o.found_slack = slack;
+        o.found_cap = cap;
+        o.top_k = kMaxTopK;
+        std::array<SequenceMatch, kMaxTopK> full, head;
+        QueryStatus status;
+        const int all = engine.QuerySequence(seq, {}, o, scratch, full, &status);
+        ASSERT_EQ(status, QueryStatus::kOk);
+        const std::vector<Reference> ref = ExhaustiveReference(engine, seq, o);
+        ASSERT_EQ(all, static_cast<int>(ref.size())) << "trial " << trial;
+        for (int k = 1; k <= 4; ++k) {
+          o.top_k = k;
+          const int got = engine.QuerySequence(seq, {}, o, scratch, head, &status);
+          ASSERT_EQ(got, std::min(k, all)) << "trial " << trial << " top " << k;
+          for (int r = 0; r < got; ++r) {
+            const SequenceMatch &a = head[r], &b = full[r];
+            EXPECT_EQ(a.motion, b.motion) << "trial " << trial << " top " << k << " rank " << r;
+            EXPECT_EQ(a.matched, ref[r].matched);
+            EXPECT_NEAR(a.cost, ref[r].cost, 2e-3);
+            EXPECT_EQ(a.matched, b.matched);
+            EXPECT_EQ(a.cost, b.cost);
+            EXPECT_EQ(a.keypose, b.keypose);
+            EXPECT_EQ(a.view, b.view);
+            EXPECT_EQ(a.distance, b.distance);
+          }
+          compared += got;
+        }
+      }
+    }
+    EXPECT_GT(compared, 16 * 4 * 6);  // most lists hold 4 motions
+  }
+}
+
+TEST(ExactSequences, TheCapKeepsOnlyTheNearestFoundPoints) {
+  // A wide radius over a small bundle holds most points; a cap of 40 per sketch must then
+  // leave some motions unscored (the reference above checks which).
+  const Bundle bundle = testing::MakeSyntheticBundle(24, 10, 61);
+  Engine engine;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
+  QueryScratch scratch = engine.MakeScratch();
+  std::mt19937 rng(61);
+  int fewer = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    std::vector<SketchQuery> seq;
+    DrawSequence(engine, 10, trial, rng, &seq);
+    SequenceOptions o;
+    o.top_k = kMaxTopK;
+    o.candidates_per_sketch = 16;
+    o.found_slack = 3.0;
+    std::array<SequenceMatch, kMaxTopK> out;
+    QueryStatus status;
+    o.found_cap = 0;
+    const int all = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+    o.found_cap = 40;
+    const int capped = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+    EXPECT_LE(capped, all);
+    fewer += capped < all;
+  }
+  EXPECT_GT(fewer, 0);
+  SequenceOptions bad;
+  bad.found_cap = -1;
+  std::array<SketchQuery, 1> one;
+  ASSERT_EQ(engine.PrepareQuery(ProjectPose(bundle.KeyposePose(3), 0.5), &one[0]),
+            QueryStatus::kOk);
+  std::array<SequenceMatch, 4> out;
+  QueryStatus status;
+  EXPECT_EQ(engine.QuerySequence(one, {}, bad, scratch, out, &status), 0);
+  EXPECT_EQ(status, QueryStatus::kBadOptions);
 }
 
 TEST(ExactSequences, ScoreMotionsBeyondTheNearestPointsMotions) {
