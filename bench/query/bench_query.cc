@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
+  float complete = sketchmo::SequenceOptions{}.complete_fine;
+  app.add_option("--complete", complete, "the exact sequence search's complete_fine (SequenceOptions)");
   int cap = sketchmo::SequenceOptions{}.found_cap;
   app.add_option("--cap", cap, "the exact sequence search's found_cap (SequenceOptions)");
   app.add_option("--partial", partial_bench, "also time provisional (partial) queries (1/0)");
@@ -333,6 +335,7 @@ int main(int argc, char** argv) {
                          : sketchmo::QueryOptions::RankMethod::kReranked;
       if (v == 1) so.found_slack = slack;
       if (v == 1) so.found_cap = cap;
+      if (v == 1) so.complete_fine = complete;
       sketchmo::QueryStatus status;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();

@@ -112,6 +112,8 @@ int main(int argc, char** argv) {
   app.add_option("--slack", slack, "found_slack of the last sequence variant");
   int cap = SequenceOptions{}.found_cap;
   app.add_option("--cap", cap, "found_cap of the last sequence variant");
+  float complete = SequenceOptions{}.complete_fine;
+  app.add_option("--complete", complete, "complete_fine of the last sequence variant");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const Status load = LoadBundle(path, &bundle);
@@ -279,6 +281,7 @@ int main(int argc, char** argv) {
       if (v == 2) so.neighbour_views = false;
       if (v == 3) so.found_slack = slack;
       if (v == 3) so.found_cap = cap;
+      if (v == 3) so.complete_fine = complete;
       std::array<SequenceMatch, 4> out;
       QueryStatus status;
       const int found = engine.QuerySequence(sq, {}, so, scratch, out, &status);

@@ -722,6 +722,7 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
 }
 
 void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
+                        std::uint32_t complete, float complete_fine,
                         std::array<float, kMaxSequence>& limit,
                         std::array<int, kMaxSequence>& cursor, QueryScratch& scratch) const {
   const int cells = m.keypose_count * kViewCount;
@@ -737,6 +738,7 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
     while (c < scratch.found_count_[i] && found[c] < first) ++c;
     std::uint32_t bound_keypose = ~0u;  // the points of a key posture are consecutive
     float bound = 0, least = kInf;
+    const int found_from = c;
     for (; c < scratch.found_count_[i] && found[c] < end; ++c) {
       const std::uint32_t p = found[c];
       if (sketches[i].has_joints && lower) {
@@ -755,6 +757,29 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
         cost[p - first] = std::sqrt(d2[p]);
       }
       least = std::min(least, cost[p - first]);
+    }
+    // A sketch found nowhere in m: the cells within complete_fine (a key posture whose bound
+    // passes it has none).
+    if ((complete >> i & 1u) && c == found_from) {
+      const float within = std::nextafter(complete_fine, kInf);  // FitView: error < beat
+      for (int k = 0; k < m.keypose_count; ++k) {
+        const std::uint32_t keypose = static_cast<std::uint32_t>(m.first_keypose + k);
+        const float bound = FitLowerBound(sketches[i].joints, shapes_[keypose]);
+        if (!(bound <= complete_fine)) continue;
+        for (int v = 0; v < kViewCount; ++v) {
+          float& cell = cost[k * kViewCount + v];
+          if (cell != kInf) continue;  // found by its descriptor distance
+          if (lower) {
+            cell = bound;
+          } else {
+            ViewFit fit;
+            if (FitView(sketches[i].joints, shapes_[keypose], ViewAzimuth(v + 1),
+                        std::min(limit[i], within), &fit))
+              cell = fit.error;
+          }
+          least = std::min(least, cell);
+        }
+      }
     }
     if (lower) limit[i] = least;
   }
@@ -776,10 +801,18 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       const int m = point_motion_[p.point];
       pinned = pinned == -1 || pinned == m ? m : -2;
     }
+    // Sketches that may also be found by their fine error (SequenceOptions::complete_fine).
+    std::uint32_t complete = 0;
+    for (int i = 0; i < n && options.complete_fine > 0; ++i) {
+      bool picked = false;
+      for (const Pick& p : picks) picked |= p.sketch == i;
+      if (sketches[static_cast<std::size_t>(i)].has_joints && !picked) complete |= 1u << i;
+    }
     // 1. Every motion where some sketch is found, with a lower bound on its match: the DP
     // over FitLowerBound's costs. Its matched count is the exact one's (it depends only on
-    // which cells are found), and its least total is at most the exact DP's (float sums and
-    // minima are monotone in the costs).
+    // which cells are found; with complete_fine, at least the exact one's: a cell whose bound
+    // is within it may not fit within it), and its least total is at most the exact DP's
+    // (float sums and minima are monotone in the costs).
     using MotionBound = QueryScratch::MotionBound;
     int bounded = 0;
     std::array<int, kMaxSequence> cursor{};
@@ -790,7 +823,8 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       if (pinned != -1 && pinned != motion) continue;
       MotionBound& b = scratch.bounds_[static_cast<std::size_t>(bounded)];
       b.start = cursor;
-      FoundCosts(bundle_->motions[mi], sketches, true, b.least, cursor, scratch);
+      FoundCosts(bundle_->motions[mi], sketches, true, complete, options.complete_fine, b.least,
+                 cursor, scratch);
       SequenceMatch match;
       float total = 0;
       if (!BestOrderedMatch(motion, n, options, scratch, &match, &total)) continue;
@@ -827,8 +861,8 @@ int Engine::QuerySequence(std::span<const SketchQuery> sketches, std::span<const
       if (written == limit && b.matched == out[static_cast<std::size_t>(limit - 1)].matched)
         SketchBeats(b.least, b.matched, n, out[static_cast<std::size_t>(limit - 1)].cost, beat);
       cursor = b.start;
-      FoundCosts(bundle_->motions[static_cast<std::size_t>(b.motion)], sketches, false, beat,
-                 cursor, scratch);
+      FoundCosts(bundle_->motions[static_cast<std::size_t>(b.motion)], sketches, false, complete,
+                 options.complete_fine, beat, cursor, scratch);
       SequenceMatch match;
       if (BestOrderedMatch(b.motion, n, options, scratch, &match))
         written = InsertRanked(match, out, written, limit);

@@ -118,6 +118,11 @@ struct SequenceOptions {
   // far from every point has a wide radius that holds much of the index, and the cap keeps
   // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap.
   int found_cap = 768;
+  // Within a motion where some sketch is found, a sketch (with joints, not pinned by a pick)
+  // also counts as found at any key posture view of that motion where its fine error is at
+  // most this. A drawn posture of the source motion often lies just past the descriptor
+  // radius while the motion's other sketches are found (RETRIEVAL.md "Sequences"). 0: off.
+  float complete_fine = 0.0f;
   bool neighbour_views = true;  // later sketches may match the views next to the previous one
   // kDescriptor (the paper, as first built): the motions of each sketch's
   // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
@@ -249,8 +254,11 @@ class Engine {
                const SequenceOptions& options, QueryScratch& scratch) const;
   // With `lower`, each found cell's cost is FitLowerBound's for its key posture, a lower bound
   // on the fine measure that FoundCosts gives it otherwise, and limit[i] gets sketch i's
-  // least; else a cell whose fit is not below limit[i] is left out (infinite).
+  // least; else a cell whose fit is not below limit[i] is left out (infinite). The sketches
+  // of `complete` (a bit each) are also found at every other cell of m whose fine error is at
+  // most `complete_fine` (SequenceOptions::complete_fine).
   void FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sketches, bool lower,
+                  std::uint32_t complete, float complete_fine,
                   std::array<float, kMaxSequence>& limit, std::array<int, kMaxSequence>& cursor,
                   QueryScratch& scratch) const;
   // The least-cost ordered match of the sketches in motion `motion` (DP over its key

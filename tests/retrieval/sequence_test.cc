@@ -87,6 +87,14 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
       }
     }
     if (!any) continue;
+    // complete_fine: a sketch found nowhere in this motion is found where it fits within it.
+    for (int i = 0; i < n && o.complete_fine > 0; ++i) {
+      if (!found[i].empty() || !seq[i].has_joints) continue;
+      for (std::uint32_t p = first; p < end; ++p) {
+        const float error = engine.FineFit(seq[i], p).error;
+        if (error <= o.complete_fine) found[i].push_back({p, error});
+      }
+    }
     float best = 1e30f;
     int best_matched = 0;
     std::function<void(int, int, int, float, int)> walk = [&](int i, int last_kp, int last_view,
@@ -196,12 +204,18 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
     for (int trial = 0; trial < 16; ++trial) {
       std::vector<SketchQuery> seq;
       DrawSequence(engine, keyposes, trial, rng, &seq);
-      for (const auto& [candidates, slack, cap] : std::vector<std::tuple<int, double, int>>{
-               {8, 1.1, 0}, {16, 1.5, 0}, {32, 2.0, 0}, {16, 2.0, 40}}) {
+      for (const auto& [candidates, slack, cap, complete] :
+           std::vector<std::tuple<int, double, int, float>>{{8, 1.1, 0, 0.0f},
+                                                            {16, 1.5, 0, 0.0f},
+                                                            {32, 2.0, 0, 0.0f},
+                                                            {16, 2.0, 40, 0.0f},
+                                                            {8, 1.1, 0, 0.06f},
+                                                            {8, 1.1, 40, 0.15f}}) {
         SequenceOptions o;
         o.candidates_per_sketch = candidates;
         o.found_slack = slack;
         o.found_cap = cap;
+        o.complete_fine = complete;
         o.top_k = kMaxTopK;
         std::array<SequenceMatch, kMaxTopK> full, head;
         QueryStatus status;
@@ -230,6 +244,54 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
     }
     EXPECT_GT(compared, 16 * 4 * 6);  // most lists hold 4 motions
   }
+}
+
+// complete_fine turns the drawn motion from a partial match into a full one when one of its
+// sketches lies past the found radius: here the single nearest point, and the middle sketch
+// drawn with a large jitter, so that its nearest point is often in another motion.
+TEST(ExactSequences, CompletionFindsTheSketchesAMotionLacks) {
+  const Bundle bundle = testing::MakeSyntheticBundle(30, 8, 61);
+  Engine engine;
+  ASSERT_TRUE(IsOk(engine.Init(&bundle)));
+  QueryScratch scratch = engine.MakeScratch();
+  std::mt19937 rng(61);
+  std::uniform_int_distribution<int> pick_motion(0, static_cast<int>(bundle.motions.size()) - 1);
+  std::uniform_real_distribution<double> az(0, 6.283), small(-0.02, 0.02), large(-0.15, 0.15);
+  int completed = 0, partial_before = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int motion = pick_motion(rng);
+    const BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion)];
+    const double a = az(rng);
+    std::vector<SketchQuery> seq(3);
+    for (int i = 0; i < 3; ++i) {
+      Posture2D p = ProjectPose(bundle.KeyposePose(m.first_keypose + i * (m.keypose_count - 1) / 2), a);
+      for (auto& q : p) q = {q.x + (i == 1 ? large : small)(rng), q.y + (i == 1 ? large : small)(rng)};
+      ASSERT_EQ(engine.PrepareQuery(p, &seq[static_cast<std::size_t>(i)]), QueryStatus::kOk);
+    }
+    const auto matched = [&](float complete) {
+      SequenceOptions o;
+      o.candidates_per_sketch = 1;
+      o.found_slack = 1.0;
+      o.top_k = kMaxTopK;
+      o.complete_fine = complete;
+      std::array<SequenceMatch, kMaxTopK> out;
+      QueryStatus status;
+      const int found = engine.QuerySequence(seq, {}, o, scratch, out, &status);
+      EXPECT_EQ(status, QueryStatus::kOk);
+      for (int r = 0; r < found; ++r)
+        if (out[r].motion == motion) return out[r].matched;
+      return 0;
+    };
+    const int before = matched(0.0f), after = matched(1.0f);
+    EXPECT_GE(after, before) << "trial " << trial;
+    partial_before += before > 0 && before < 3;
+    completed += before > 0 && before < 3 && after == 3;
+  }
+  EXPECT_GT(partial_before, 0);  // else the jitter is too small to test anything
+  // A threshold of 1 body height finds every sketch the motion lacks; a sketch that is found
+  // in it, but only out of order, is not completed (so not all of them).
+  EXPECT_GE(2 * completed, partial_before);
+  EXPECT_GT(completed, 0);
 }
 
 TEST(ExactSequences, TheCapKeepsOnlyTheNearestFoundPoints) {
