@@ -88,6 +88,54 @@ TEST(QueryByExample, PosesInASequence) {
   EXPECT_EQ(a["motions"][0]["matched"], 2);
 }
 
+// --found-slack and --complete-fine reach the sequence search: the answer's motions are the
+// engine's under the same options, and a wider radius or completion changes them for three
+// postures of different motions.
+TEST(QueryOptions, TheSequenceSearchTakesTheFoundSlackAndCompletion) {
+  const json line = {{"id", "mixed"},
+                     {"sketches", {{{"pose", {{"file", "bvh/49_02.bvh.gz"}, {"frame", 200}}}},
+                                   {{"pose", {{"file", "bvh/02_02.bvh.gz"}, {"frame", 100}}}},
+                                   {{"pose", {{"file", "bvh/01_02.bvh.gz"}, {"frame", 300}}}}}}};
+  Engine& engine = Shared().engine;
+  std::vector<SketchQuery> prepared(3);
+  for (std::size_t i = 0; i < prepared.size(); ++i) {
+    const Result<Posture2D> p = WithRoot(kAssets).read_pose(line["sketches"][i]["pose"]);
+    ASSERT_TRUE(p.ok()) << p.error;
+    ASSERT_EQ(engine.PrepareQuery(*p.value, &prepared[i]), QueryStatus::kOk);
+  }
+  std::vector<std::vector<std::string>> answers;
+  for (const auto& [slack, complete] :
+       std::vector<std::pair<double, float>>{{1.0, 0.0f}, {10.0, 0.0f}, {1.0, 1.0f}}) {
+    query::Options o = WithRoot(kAssets);
+    o.found_slack = slack;
+    o.complete_fine = complete;
+    const json a = Ask(line.dump(), o);
+    ASSERT_TRUE(a["ok"].get<bool>()) << a.dump();
+    SequenceOptions so;
+    so.found_slack = slack;
+    so.complete_fine = complete;
+    QueryScratch scratch = engine.MakeScratch();
+    std::array<SequenceMatch, 4> want;
+    QueryStatus status;
+    const int n = engine.QuerySequence(prepared, {}, so, scratch, want, &status);
+    ASSERT_EQ(status, QueryStatus::kOk);
+    ASSERT_EQ(a["motions"].size(), static_cast<std::size_t>(n));
+    std::vector<std::string> got;
+    for (int i = 0; i < n; ++i) {
+      const json& m = a["motions"][static_cast<std::size_t>(i)];
+      EXPECT_EQ(m["motion"], Shared().bundle.motions[static_cast<std::size_t>(want[i].motion)].name);
+      EXPECT_EQ(m["matched"], want[i].matched);
+      EXPECT_NEAR(m["cost"].get<double>(), want[i].cost, 1e-4);
+      got.push_back(m.dump());
+    }
+    answers.push_back(got);
+  }
+  // At slack 1 some motions hold only two of the three; a wider radius and completion each
+  // make them full matches (so the answers differ, and the flags are not ignored).
+  EXPECT_NE(answers[0], answers[1]);
+  EXPECT_NE(answers[0], answers[2]);
+}
+
 std::string ErrorOf(const json& a) {
   EXPECT_FALSE(a["ok"].get<bool>()) << a.dump();
   return a.value("error", std::string());

@@ -265,6 +265,8 @@ json AnswerQuery(Engine& engine, const json& given, const json& id, const Option
   if (prepared.size() >= 2) {
     SequenceOptions so;
     so.top_k = options.top_k;
+    so.found_slack = options.found_slack;
+    so.complete_fine = options.complete_fine;
     std::vector<SequenceMatch> matches(static_cast<std::size_t>(kMaxTopK));
     QueryStatus status;
     QueryScratch scratch = engine.MakeScratch();

@@ -30,6 +30,11 @@ struct Options {
   int top_k = 4;
   bool several_per_motion = false;
   bool brute_force = false;
+  // The sequence search's found radius and its completion by the fine measure
+  // (SequenceOptions; QUERY.md "Options"): an offline search can afford wider ones than the
+  // kiosk.
+  double found_slack = SequenceOptions{}.found_slack;
+  float complete_fine = SequenceOptions{}.complete_fine;
   Limits limits;
   // Reads a sketch's "pose" object (a frame of a motion file, QUERY.md) into a posture; unset:
   // such sketches are refused. sketchmo-query sets it to a PoseReader (pose_query.h).

@@ -60,6 +60,13 @@ int main(int argc, char** argv) {
   app.add_flag("--several-per-motion", options.several_per_motion,
                "allow several candidates from one motion");
   app.add_flag("--brute-force", options.brute_force, "scan every point (reference search)");
+  app.add_option("--found-slack", options.found_slack,
+                 "sequences: a sketch is found within this times its 64th nearest distance")
+      ->check(CLI::Range(1.0, 10.0));
+  app.add_option("--complete-fine", options.complete_fine,
+                 "sequences: a sketch a motion lacks is also found where its fine error is at "
+                 "most this (0: off)")
+      ->check(CLI::Range(0.0, 1.0));
   bool no_hash_check = false;
   app.add_flag("--no-hash-check", no_hash_check,
                "load without recomputing the content hash (core/bundle/FORMAT.md)");
