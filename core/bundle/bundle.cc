@@ -569,9 +569,9 @@ std::string ReadPoints(sqlite3* db, Bundle* b, ContentHash* hash) {
   const double points = QueryReal(db, "SELECT max(id) + 1 FROM points");
   ReserveFromFile(db, points, b->dims * 4, &b->point_keypose);
   ReserveFromFile(db, points, b->dims * 4, &b->point_view);
-  // Without all features: the spot-check rows of as many points as the ids promise (a count
-  // that lies makes the ids fail below).
-  const std::size_t stride = b->all_features ? 1 : SpotCheckStride(static_cast<std::size_t>(points));
+  // Without all features (so with a stored index the reader accepted, made for as many points
+  // as the ids promise; a count that lies makes the ids fail below): the spot-check rows.
+  const std::size_t stride = b->all_features ? 1 : SpotCheckStride(b->search->index->points);
   ReserveFromFile(db, std::ceil(points / static_cast<double>(stride)) * b->dims, 4, &b->features);
   std::array<float, kFeatureDimensionCount> values;
   while (st.Step()) {

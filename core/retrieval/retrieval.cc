@@ -122,9 +122,9 @@ Status LoadForSearch(const std::string& path, BundleLoadOptions load_options, Bu
   for (;;) {
     if (Status loaded = LoadBundle(path, bundle, load_options); !loaded.ok()) return loaded;
     const int threads = bundle->point_count() >= kSplitSearchPoints ? 2 : 1;
-    Status init = engine->Init(bundle, {.search_threads = threads});
-    if (!init.ok() && load_options.all_features) return Status::Fail(path + ": " + init.error);
+    const Status init = engine->Init(bundle, {.search_threads = threads});
     if (init.ok()) return init;
+    if (bundle->all_features) return Status::Fail(path + ": " + init.error);
     load_options.all_features = true;  // the engine refused the stored index: build one
   }
 }
