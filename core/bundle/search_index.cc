@@ -34,15 +34,16 @@ std::string Hex64(std::uint64_t v) {
   return buf;
 }
 
-// A part's bytes into `out` (a vector of T sized to fit exactly), chunk by chunk.
+// One row of a part: its rowid and its blob's size.
 struct Chunk {
   sqlite3_int64 rowid;
   std::size_t bytes;
 };
 
-// Appended through a small buffer rather than read into a zero-filled vector: each fresh page
-// of a million points' rows is then written once (zeroing first was a fifth of a 750k-point
-// bundle's open, perf).
+// A part's bytes appended to `out` (empty), chunk by chunk, through a small buffer rather than
+// read into a zero-filled vector: each fresh page of a million points' rows is then written
+// once (zeroing first was a fifth of a 750k-point bundle's open, perf). False when a chunk
+// cannot be read or the bytes are not a whole number of T.
 template <typename T>
 bool ReadChunks(sqlite3* db, const std::vector<Chunk>& chunks, std::vector<T>* out,
                 SearchIndexChecksum* sum) {
