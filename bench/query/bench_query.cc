@@ -133,6 +133,9 @@ int main(int argc, char** argv) {
   app.add_option("--sequences", sequences, "4-sketch sequence queries");
   double slack = sketchmo::SequenceOptions{}.found_slack;
   app.add_option("--slack", slack, "the exact sequence search's found_slack (SequenceOptions)");
+  int scan_found = sketchmo::SequenceOptions{}.scan_found;
+  app.add_option("--scan-found", scan_found,
+                 "the exact sequence search's scan_found (SequenceOptions)");
   float complete = sketchmo::SequenceOptions{}.complete_fine;
   app.add_option("--complete", complete, "the exact sequence search's complete_fine (SequenceOptions)");
   int cap = sketchmo::SequenceOptions{}.found_cap;
@@ -336,6 +339,7 @@ int main(int argc, char** argv) {
       if (v == 1) so.found_slack = slack;
       if (v == 1) so.found_cap = cap;
       if (v == 1) so.complete_fine = complete;
+      if (v == 1) so.scan_found = scan_found;
       sketchmo::QueryStatus status;
       const double cpu = ThreadCpuUs();
       const auto t = Clock::now();

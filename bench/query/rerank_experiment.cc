@@ -106,6 +106,12 @@ int main(int argc, char** argv) {
   int sequences = 0;
   app.add_option("--sequences", sequences, "simulated sequence queries");
   app.add_flag("--measures", measures, "also compare fine-measure variants (slow)");
+  std::string view_rule = "neighbours";
+  app.add_option("--views", view_rule, "view rule of the last sequence variant")
+      ->check(CLI::IsMember({"same", "neighbours", "one-camera"}));
+  bool diagnose = false;
+  app.add_flag("--diagnose", diagnose,
+               "say why the last sequence variant misses the source motion's top 4");
   int seed = 7;
   app.add_option("--seed", seed, "simulator seed");
   double slack = 1.5;
@@ -114,6 +120,8 @@ int main(int argc, char** argv) {
   app.add_option("--cap", cap, "found_cap of the last sequence variant");
   float complete = SequenceOptions{}.complete_fine;
   app.add_option("--complete", complete, "complete_fine of the last sequence variant");
+  int scan_found = SequenceOptions{}.scan_found;
+  app.add_option("--scan-found", scan_found, "scan_found of the last sequence variant");
   CLI11_PARSE(app, argc, argv);
   Bundle bundle;
   const Status load = LoadBundle(path, &bundle);
@@ -144,11 +152,18 @@ int main(int argc, char** argv) {
       o.consensus = ConsensusParams{};
       o.consensus.one_vote_per_motion = false;
       variants.push_back({"pool " + std::to_string(pool) + ", every item votes", o});
-      for (double sigma : {0.01, 0.015}) {
+      for (double sigma : {0.0125, 0.015, 0.025}) {
         o.consensus = ConsensusParams{};
         o.consensus.sigma = sigma;
         char name[64];
         std::snprintf(name, sizeof name, "pool %d, sigma %g", pool, sigma);
+        variants.push_back({name, o});
+      }
+      for (double per_fit : {0.25, 0.35, 0.75}) {
+        o.consensus = ConsensusParams{};
+        o.consensus.sigma_per_fit = per_fit;
+        char name[64];
+        std::snprintf(name, sizeof name, "pool %d, sigma per fit %g", pool, per_fit);
         variants.push_back({name, o});
       }
     }
@@ -250,8 +265,13 @@ int main(int argc, char** argv) {
                 100.0 * top4s[v] / queries, cpu[v] / queries);
   // Sequences: 2..4 frames of one motion, >= 0.5 s apart, one view; the source motion among
   // the first 1 / 4 motions, for the paper's search and the exact, re-ranked one.
+  const SequenceOptions::ViewRule views =
+      view_rule == "same"         ? SequenceOptions::ViewRule::kSame
+      : view_rule == "one-camera" ? SequenceOptions::ViewRule::kOneCamera
+                                  : SequenceOptions::ViewRule::kNeighbours;
   QueryScratch scratch = engine.MakeScratch();
   std::array<int, 4> s_top1{}, s_top4{};
+  std::array<int, 3> misses{};
   for (int i = 0; i < sequences; ++i) {
     const int n = 2 + rng.Below(3);
     const int mi = rng.Below(static_cast<int>(bundle.motions.size()));
@@ -278,21 +298,66 @@ int main(int argc, char** argv) {
       SequenceOptions so;
       so.method =
           v == 0 ? QueryOptions::RankMethod::kDescriptor : QueryOptions::RankMethod::kReranked;
-      if (v == 2) so.neighbour_views = false;
+      if (v == 2) so.views = SequenceOptions::ViewRule::kSame;
+      if (v == 3) so.views = views;
       if (v == 3) so.found_slack = slack;
       if (v == 3) so.found_cap = cap;
       if (v == 3) so.complete_fine = complete;
+      if (v == 3) so.scan_found = scan_found;
       std::array<SequenceMatch, 4> out;
       QueryStatus status;
       const int found = engine.QuerySequence(sq, {}, so, scratch, out, &status);
+      bool hit = false;
       for (int r = 0; r < found; ++r) {
         if (out[r].motion != mi) continue;
         s_top1[v] += r == 0;
         s_top4[v] += 1;
+        hit = true;
         break;
+      }
+      if (v == 3 && diagnose && !hit) {
+        // Where the source motion is in a list of 64, and how it and the first answer matched.
+        std::array<SequenceMatch, kMaxTopK> all;
+        so.top_k = kMaxTopK;
+        const int all_found = engine.QuerySequence(sq, {}, so, scratch, all, &status);
+        int rank = -1;
+        for (int r = 0; r < all_found; ++r)
+          if (all[r].motion == mi) rank = r;
+        ++misses[rank < 0 ? 0 : all[rank].matched < n ? 1 : 2];
+        std::printf("miss n=%d: source %s rank %d matched %d/%d cost %.3f; first %d/%d cost %.3f"
+                    " views",
+                    n, bundle.motions[static_cast<std::size_t>(mi)].name.c_str(), rank,
+                    rank < 0 ? 0 : all[rank].matched, n, rank < 0 ? 0.0 : all[rank].cost,
+                    all[0].matched, n, all[0].cost);
+        for (int k = 0; k < n; ++k) std::printf(" %d", all[0].view[k]);
+        if (rank >= 0) {
+          std::printf(" / source views");
+          for (int k = 0; k < n; ++k) std::printf(" %d", all[rank].view[k]);
+        }
+        std::printf(" (true %.0f deg)", az * 180 / pi);
+        // Each sketch's fine error at its own frame, the view fitted about the true one, and
+        // the first answer's per-sketch costs.
+        std::printf("\n   own frames");
+        for (int k = 0; k < n; ++k) {
+          PoseShape shape;
+          PreparePoseShape(bundle.PlaybackFrame(m, frames[k] + k * gap), &shape);
+          ViewFit fit;
+          FitView(sq[static_cast<std::size_t>(k)].joints, shape, az, 1e9f, &fit);
+          std::printf(" %.3f", fit.error);
+        }
+        std::printf(" | first");
+        for (int k = 0; k < n; ++k) std::printf(" %.3f", all[0].distance[k]);
+        if (rank >= 0) {
+          std::printf(" | source");
+          for (int k = 0; k < n; ++k) std::printf(" %.3f", all[rank].distance[k]);
+        }
+        std::printf("\n");
       }
     }
   }
+  if (diagnose)
+    std::printf("misses: source absent %d, partial %d, full but ranked past 4 %d\n", misses[0],
+                misses[1], misses[2]);
   if (sequences > 0) {
     std::printf("\n%d sequences (2..4 sketches), source motion in the top 1 / top 4:\n", sequences);
     std::printf("%-32s top1 %6.1f%%  top4 %6.1f%%\n", "descriptor (paper)",

@@ -20,10 +20,13 @@ namespace sketchmo {
 inline constexpr int kMaxConsensus = 64;  // plausible candidates compared pairwise, at most
 
 struct ConsensusParams {
-  // The fit's noise, in the fine measure's units (RMS joint distance / body height). A
-  // candidate with fit f weighs exp(-(f^2 - f0^2) / (2 sigma^2)) against the best fit f0.
-  // 0 turns the consensus off (the order is the fit's).
-  double sigma = 0.0125;
+  // The fit's noise, in the fine measure's units (FitPosture: RMS joint distance plus half the
+  // across-bone error, over body height). A candidate with fit f weighs
+  // exp(-(f^2 - f0^2) / (2 sigma^2)) against the best fit f0. 0 turns the consensus off (the
+  // order is the fit's). 0.015 since the bone term (0.0125 for the joint error alone); 0.02
+  // ranked more sketches first but put a key posture 0.11 body heights from the one drawn
+  // ahead of it in the clean demo session (RETRIEVAL.md, "Stage 2: across-bone error").
+  double sigma = 0.015;
   // ... but never above this times the best fit: the best fit's residual bounds the drawing's
   // noise, so a sketch that some candidate fits exactly (a key posture queried by example) is
   // precise, and its exact match stays first.

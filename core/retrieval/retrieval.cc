@@ -260,8 +260,8 @@ void Engine::SetQueryFeatures(int labelling, const float* features, SketchQuery*
 
 ViewFit Engine::FineFit(const SketchQuery& query, std::uint32_t point) const {
   ViewFit fit;
-  FitView(query.joints, shapes_[point / kViewCount], ViewAzimuth(point % kViewCount + 1), kInf,
-          &fit);
+  FitPosture(query.joints, shapes_[point / kViewCount], ViewAzimuth(point % kViewCount + 1),
+             kInf, &fit);
   return fit;
 }
 
@@ -331,6 +331,16 @@ IndexMethod MethodOf(const QueryOptions& options) {
   return options.brute_force ? IndexMethod::kBruteForce : options.index;
 }
 
+// The sketch as drawn (labelling 0), centred: what the full-joint scan takes (it centres it
+// anyway).
+Posture2D DrawnJoints(const SketchQuery& query) {
+  Posture2D drawn;
+  for (int j = 0; j < kJointCount; ++j)
+    drawn[j] = {query.joints.centred[0][static_cast<std::size_t>(2 * j)],
+                query.joints.centred[0][static_cast<std::size_t>(2 * j + 1)]};
+  return drawn;
+}
+
 template <class Entry>  // a BestSink<N>::Entry, whatever N
 void WriteCandidate(const Bundle& bundle, const Entry& e, bool reranked, Candidate* c) {
   c->point = e.point;
@@ -376,12 +386,9 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
   // 1b. The full-joint scan's best key postures that the descriptor pool missed.
   const int scan_count = scan_ ? std::clamp(options.scan_pool, 0, kMaxPool - pool_size) : 0;
   if (scan_count > 0) {
-    Posture2D drawn;  // the sketch as drawn (labelling 0), centred: the scan centres it anyway
-    for (int j = 0; j < kJointCount; ++j)
-      drawn[j] = {query.joints.centred[0][static_cast<std::size_t>(2 * j)],
-                  query.joints.centred[0][static_cast<std::size_t>(2 * j + 1)]};
     std::array<Candidate, kMaxPool> scanned;
-    const int found = scan_->QueryKeyposes(drawn, (1u << kJointCount) - 1, options.scan_per_motion,
+    const int found = scan_->QueryKeyposes(DrawnJoints(query), (1u << kJointCount) - 1,
+                                           options.scan_per_motion,
                                            std::span(scanned.data(), static_cast<std::size_t>(scan_count)));
     for (int i = 0; i < found; ++i) {
       const Candidate& c = scanned[static_cast<std::size_t>(i)];
@@ -406,8 +413,8 @@ int Engine::QueryReranked(const SketchQuery& query, const QueryOptions& options,
     const float beat = worst == kInf ? kInf
                                      : std::max(std::sqrt(worst),
                                                 ConsensusFitBound(best, options.consensus));
-    if (!FitView(query.joints, shapes_[e.point / kViewCount],
-                 ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
+    if (!FitPosture(query.joints, shapes_[e.point / kViewCount],
+                    ViewAzimuth(e.point % kViewCount + 1), beat, &e.fit))
       continue;
     e.d2 = e.fit.error * e.fit.error;
     ranked.Offer({e.d2, e.point, e.motion, e.labelling, 0, e.descriptor_d2, e.fit});
@@ -440,7 +447,7 @@ QueryStatus Engine::ValidateSequence(std::span<const SketchQuery> sketches,
   if (picks.size() > static_cast<std::size_t>(kMaxSequence)) return QueryStatus::kTooManyPicks;
   if (options.top_k < 1 || options.candidates_per_sketch < 1 ||
       options.candidates_per_sketch > kMaxTopK || !(options.found_slack >= 1.0) ||
-      options.found_cap < 0)
+      options.found_cap < 0 || options.scan_found < 0 || options.scan_found > kMaxPool)
     return QueryStatus::kBadOptions;
   for (const Pick& p : picks) {
     if (p.sketch < 0 || p.sketch >= n || p.point >= bundle_->point_count())
@@ -503,21 +510,29 @@ void Engine::SketchCosts(const BundleMotion& m, std::span<const SketchQuery> ske
   }
 }
 
-bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
-                              QueryScratch& scratch, SequenceMatch* match, float* total) const {
-  // DP over the motion's key postures in time order. best[i][cell] is the least cost of an
-  // ordered match of a subsequence of sketches 0..i that ends with sketch i at `cell`
-  // (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match always
-  // beats a partial one and partial matches rank by how many sketches they found. Larger
-  // than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of them), small
-  // enough that float keeps the costs exact to ~1e-4.
-  const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
-  const int cells = m.keypose_count * kViewCount;
-  const float* cost = scratch.cost_.data();
-  float* best = scratch.best_.data();
-  std::int32_t* back = scratch.back_.data();
+namespace {
+
+// The sequence DP over one motion's cells (BestOrderedMatch), for one view rule: `window` -1
+// admits every view (kSame, kNeighbours), w 0..7 only views w + 1 and w + 2 (kOneCamera).
+// Returns the least total; *end_i, *end_cell: where its match ends (-1 when none).
+float OrderedDp(int keyposes, int n, SequenceOptions::ViewRule rule, int window,
+                const float* cost, float* best, std::int32_t* back, int* end_i, int* end_cell) {
+  const int cells = keyposes * kViewCount;
+  auto in_window = [window](int v) {  // v 0..7
+    return window < 0 || v == window || v == (window + 1) % kViewCount;
+  };
+  // May sketch i match view v after sketch j matched view v2 (both 0..7)?
+  auto follows = [rule, &in_window](int v, int v2) {
+    switch (rule) {
+      case SequenceOptions::ViewRule::kSame: return v == v2;
+      case SequenceOptions::ViewRule::kNeighbours: return NeighbourViews(v + 1, v2 + 1);
+      case SequenceOptions::ViewRule::kOneCamera: return in_window(v2);
+    }
+    return false;
+  };
   float best_total = kInf;
-  int best_i = -1, best_cell = -1;
+  *end_i = -1;
+  *end_cell = -1;
   // run_min[j][v]: least best of sketch j over the key postures before the current one in
   // view v, with the cell it came from; updated after each key posture, so the DP costs
   // O(key postures x views x sketches^2) per motion.
@@ -525,7 +540,7 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
   std::array<std::array<int, kViewCount>, kMaxSequence> run_arg;
   for (auto& r : run_min) r.fill(kInf);
   for (auto& r : run_arg) r.fill(-1);
-  for (int kp = 0; kp < m.keypose_count; ++kp) {
+  for (int kp = 0; kp < keyposes; ++kp) {
     for (int i = 0; i < n; ++i) {
       for (int v = 0; v < kViewCount; ++v) {
         const int c = kp * kViewCount + v;
@@ -533,12 +548,12 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
         best[at] = kInf;
         back[at] = -1;
         const float own = cost[at];
-        if (own == kInf) continue;
+        if (own == kInf || !in_window(v)) continue;
         float prev = kSkip * i;  // nothing matched before sketch i
         int prev_at = -1;
         for (int j = 0; j < i; ++j) {
           for (int v2 = 0; v2 < kViewCount; ++v2) {
-            if (options.neighbour_views ? !NeighbourViews(v + 1, v2 + 1) : v != v2) continue;
+            if (!follows(v, v2)) continue;
             const float value = run_min[j][v2] + kSkip * (i - j - 1);
             if (value < prev) {
               prev = value;
@@ -551,8 +566,8 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
         const float total = best[at] + kSkip * (n - 1 - i);
         if (total < best_total) {
           best_total = total;
-          best_i = i;
-          best_cell = c;
+          *end_i = i;
+          *end_cell = c;
         }
       }
     }
@@ -567,6 +582,47 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
         }
       }
     }
+  }
+  return best_total;
+}
+
+}  // namespace
+
+bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
+                              QueryScratch& scratch, SequenceMatch* match, float* total) const {
+  // DP over the motion's key postures in time order. best[i][cell] is the least cost of an
+  // ordered match of a subsequence of sketches 0..i that ends with sketch i at `cell`
+  // (= keypose * 8 + view - 1); every sketch left out costs kSkip, so a full match always
+  // beats a partial one and partial matches rank by how many sketches they found. Larger
+  // than any sum of matched distances (each at most sqrt(783) < 28, at most 8 of them), small
+  // enough that float keeps the costs exact to ~1e-4.
+  const BundleMotion& m = bundle_->motions[static_cast<std::size_t>(motion)];
+  const int cells = m.keypose_count * kViewCount;
+  const float* cost = scratch.cost_.data();
+  float* best = scratch.best_.data();
+  std::int32_t* back = scratch.back_.data();
+  int best_i = -1, best_cell = -1;
+  float best_total = kInf;
+  if (options.views != SequenceOptions::ViewRule::kOneCamera) {
+    best_total = OrderedDp(m.keypose_count, n, options.views, -1, cost, best, back, &best_i,
+                           &best_cell);
+  } else {
+    // One camera: every matched view is one of two neighbours, the pair the camera's azimuth
+    // lies between. The least window (the first on a tie) is run again for its path.
+    int best_window = -1;
+    for (int w = 0; w < kViewCount; ++w) {
+      const float t =
+          OrderedDp(m.keypose_count, n, options.views, w, cost, best, back, &best_i, &best_cell);
+      if (t < best_total) {
+        best_total = t;
+        best_window = w;
+      }
+    }
+    if (best_window >= 0)
+      OrderedDp(m.keypose_count, n, options.views, best_window, cost, best, back, &best_i,
+                &best_cell);
+    else
+      best_i = -1;
   }
   if (best_i < 0) return false;
   if (total) *total = best_total;
@@ -713,11 +769,27 @@ void Engine::FindAll(std::span<const SketchQuery> sketches, std::span<const Pick
                       found, &count);
       SearchLabellings(index_, sketches[i], options.index, sink);
       sink.Radius(options.found_cap);
+      if (scan_ && options.scan_found > 0 && sketches[i].has_joints)
+        AddScanFound(sketches[i], options.scan_found, d2, found, &count);
     }
     std::sort(found, found + count);  // in point order = motion by motion, key postures in time
     for (int c = 0; c < count; ++c)
       scratch.motion_mask_[static_cast<std::size_t>(point_motion_[found[c]])] |=
           static_cast<std::uint8_t>(1u << i);
+  }
+}
+
+void Engine::AddScanFound(const SketchQuery& sketch, int keyposes, float* d2,
+                          std::uint32_t* found, int* count) const {
+  std::array<Candidate, kMaxPool> scanned;
+  const int n = scan_->QueryKeyposes(DrawnJoints(sketch), (1u << kJointCount) - 1, 0,
+                                     std::span(scanned.data(), static_cast<std::size_t>(keyposes)));
+  for (int c = 0; c < n; ++c) {
+    const std::uint32_t p = scanned[static_cast<std::size_t>(c)].point;
+    if (d2[p] != kInf) continue;  // within the radius already
+    int l = 0;
+    d2[p] = BestDistSq(sketch, p, &l);
+    found[(*count)++] = p;
   }
 }
 
@@ -750,8 +822,8 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
       } else if (sketches[i].has_joints) {
         // A fit that cannot beat the limit leaves its cell out (see QuerySequence).
         ViewFit fit;
-        if (FitView(sketches[i].joints, shapes_[p / kViewCount], ViewAzimuth(p % kViewCount + 1),
-                    limit[i], &fit))
+        if (FitPosture(sketches[i].joints, shapes_[p / kViewCount],
+                       ViewAzimuth(p % kViewCount + 1), limit[i], &fit))
           cost[p - first] = fit.error;
       } else {
         cost[p - first] = std::sqrt(d2[p]);
@@ -761,7 +833,7 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
     // A sketch found nowhere in m: the cells within complete_fine (a key posture whose bound
     // passes it has none).
     if ((complete >> i & 1u) && c == found_from) {
-      const float within = std::nextafter(complete_fine, kInf);  // FitView: error < beat
+      const float within = std::nextafter(complete_fine, kInf);  // FitPosture: error < beat
       for (int k = 0; k < m.keypose_count; ++k) {
         const std::uint32_t keypose = static_cast<std::uint32_t>(m.first_keypose + k);
         const float bound = FitLowerBound(sketches[i].joints, shapes_[keypose]);
@@ -773,8 +845,8 @@ void Engine::FoundCosts(const BundleMotion& m, std::span<const SketchQuery> sket
             cell = bound;
           } else {
             ViewFit fit;
-            if (FitView(sketches[i].joints, shapes_[keypose], ViewAzimuth(v + 1),
-                        std::min(limit[i], within), &fit))
+            if (FitPosture(sketches[i].joints, shapes_[keypose], ViewAzimuth(v + 1),
+                           std::min(limit[i], within), &fit))
               cell = fit.error;
           }
           least = std::min(least, cell);

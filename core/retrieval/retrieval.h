@@ -68,8 +68,9 @@ struct Candidate {
   int view = 0;       // 1..8
   float distance = 0;  // Euclidean, over the selected dimensions
   int labelling = 0;   // which of the four labellings matched (0 = as drawn)
-  // The fine measure (RETRIEVAL.md), when the candidate was re-ranked: RMS joint distance
-  // over the sketch's unfolded body height at the fitted view, else -1. With re-ranking,
+  // The fine measure (RETRIEVAL.md; FitPosture), when the candidate was re-ranked: RMS joint
+  // distance plus kBoneWeight x the across-bone error, over the sketch's unfolded body height
+  // at the fitted view, else -1. With re-ranking,
   // `labelling` is the one that fitted best.
   float fine = -1;
   float azimuth = 0, elevation = 0;  // the fitted view, radians (re-ranked only)
@@ -116,14 +117,28 @@ struct SequenceOptions {
   double found_slack = 1.15;
   // At most this many points found per sketch, the nearest (by distance, then point): a sketch
   // far from every point has a wide radius that holds much of the index, and the cap keeps
-  // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap.
-  int found_cap = 768;
+  // its cost bounded (RETRIEVAL.md "Sequences"). 0: no cap. 512 since the scan's key
+  // postures (scan_found) join the found points (768 before).
+  int found_cap = 512;
   // Within a motion where some sketch is found, a sketch (with joints, not pinned by a pick)
   // also counts as found at any key posture view of that motion where its fine error is at
   // most this. A drawn posture of the source motion often lies just past the descriptor
   // radius while the motion's other sketches are found (RETRIEVAL.md "Sequences"). 0: off.
   float complete_fine = 0.0f;
-  bool neighbour_views = true;  // later sketches may match the views next to the previous one
+  // Per sketch with joints (not pinned by a pick), the best `scan_found` key postures by the
+  // full-joint scan (PartialMatcher::QueryKeyposes, the pool's second search) also count as
+  // found, each at its best database view, whatever its descriptor distance: the scan's
+  // measure is close to the fine one, so it finds the drawn posture where the descriptor's
+  // radius misses it (RETRIEVAL.md "Sequences"). 0..kMaxPool; 0 (and any bundle without the
+  // scan, above kScanPoolMaxPoints points): the radius alone. 64: chosen on rerank_experiment
+  // seeds 7 and 11.
+  int scan_found = 64;
+  // Which database views the sketches of one match may take: kSame, one view for all;
+  // kNeighbours, each the previous one's or next to it (a chain may drift around the circle);
+  // kOneCamera, two neighbouring views for all, those the one camera's azimuth lies between
+  // (RETRIEVAL.md "Sequences").
+  enum class ViewRule : std::uint8_t { kSame, kNeighbours, kOneCamera };
+  ViewRule views = ViewRule::kNeighbours;
   // kDescriptor (the paper, as first built): the motions of each sketch's
   // candidates_per_sketch nearest points, scored by descriptor distance. kReranked: every
   // motion where some sketch is found (an exact range search), each found sketch scored by
@@ -252,6 +267,10 @@ class Engine {
   // costs of motion m from them.
   void FindAll(std::span<const SketchQuery> sketches, std::span<const Pick> picks,
                const SequenceOptions& options, QueryScratch& scratch) const;
+  // SequenceOptions::scan_found: the scan's best `keyposes` key postures for `sketch` join its
+  // found points (`count` of them in `found`, their squared distances in `d2`).
+  void AddScanFound(const SketchQuery& sketch, int keyposes, float* d2, std::uint32_t* found,
+                    int* count) const;
   // With `lower`, each found cell's cost is FitLowerBound's for its key posture, a lower bound
   // on the fine measure that FoundCosts gives it otherwise, and limit[i] gets sketch i's
   // least; else a cell whose fit is not below limit[i] is left out (infinite). The sketches

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/skeleton/skeleton.h"
+
 namespace sketchmo {
 namespace {
 
@@ -251,6 +253,47 @@ bool FitView(const SketchJoints& sketch, const PoseShape& pose, double centre_az
   fit->elevation = static_cast<float>(kFitElevationMin + (kFitElevationMax - kFitElevationMin) *
                                                              best.ke / kElevationSteps);
   fit->labelling = best_l;
+  return fit->error < beat;
+}
+
+float AcrossBoneError(const SketchJoints& sketch, const PoseShape& pose, const ViewFit& fit) {
+  const double ca = std::cos(fit.azimuth), sa = std::sin(fit.azimuth);
+  const double ce = std::cos(fit.elevation), se = std::sin(fit.elevation);
+  // The projection as Explained's (u right, w up), then the similarity z = conj(C) / |Q|^2
+  // that maps it onto the centred sketch.
+  std::array<double, 2 * kJointCount> q;
+  double re = 0, im = 0, q2 = 0;
+  const auto& s = sketch.centred[static_cast<std::size_t>(fit.labelling)];
+  for (int j = 0; j < kJointCount; ++j) {
+    const double x = pose.p[3 * j], y = pose.p[3 * j + 1], z = pose.p[3 * j + 2];
+    const double u = ca * x - sa * z, w = ce * y - se * (sa * x + ca * z);
+    q[2 * j] = u;
+    q[2 * j + 1] = w;
+    re += s[2 * j] * u + s[2 * j + 1] * w;
+    im += s[2 * j] * w - s[2 * j + 1] * u;
+    q2 += u * u + w * w;
+  }
+  if (!(q2 > 0) || !(sketch.height > 0)) return 0;
+  const double zr = re / q2, zi = -im / q2;
+  double sum = 0;
+  for (const JointPair& b : kBones) {
+    const double bx = q[2 * b.to] - q[2 * b.from], by = q[2 * b.to + 1] - q[2 * b.from + 1];
+    const double cx = zr * bx - zi * by, cy = zr * by + zi * bx;  // the pose's bone, mapped
+    const double dx = (s[2 * b.to] - s[2 * b.from]) - cx;
+    const double dy = (s[2 * b.to + 1] - s[2 * b.from + 1]) - cy;
+    const double length = std::hypot(cx, cy);
+    // A bone seen end on has no direction: all of its difference counts.
+    const double across = length > 1e-9 * sketch.height ? (dy * cx - dx * cy) / length
+                                                         : std::hypot(dx, dy);
+    sum += across * across;
+  }
+  return static_cast<float>(std::sqrt(sum / kBoneCount) / sketch.height);
+}
+
+bool FitPosture(const SketchJoints& sketch, const PoseShape& pose, double centre_azimuth,
+                float beat, ViewFit* fit) {
+  if (!FitView(sketch, pose, centre_azimuth, beat, fit)) return false;
+  fit->error = static_cast<float>(fit->error + kBoneWeight * AcrossBoneError(sketch, pose, *fit));
   return fit->error < beat;
 }
 

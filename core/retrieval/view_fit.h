@@ -55,6 +55,23 @@ void PreparePoseShape(const Pose3D& pose, PoseShape* out);
 bool FitView(const SketchJoints& sketch, const PoseShape& pose, double centre_azimuth, float beat,
              ViewFit* fit);
 
+// How much the across-bone error counts in the fine measure (FitPosture). A drawn bone's
+// length is loose (people draw limbs too long or too short), its direction much less so; the
+// joint error alone lets a wrong length pull every joint below it. Chosen on rerank_experiment
+// seeds 7 and 11 (RETRIEVAL.md, "Stage 2: across-bone error").
+inline constexpr double kBoneWeight = 0.5;
+
+// The sketch's bones against the pose's, projected at `fit`'s view and labelling and mapped by
+// that view's best similarity: per bone, the part of the difference across the pose's bone
+// (its length left out), RMS over the bones, over the sketch's height.
+float AcrossBoneError(const SketchJoints& sketch, const PoseShape& pose, const ViewFit& fit);
+
+// The fine measure: FitView's fit, its error then raised by kBoneWeight x AcrossBoneError at
+// the fitted view. It is never below FitView's error, so FitView's skip and FitLowerBound stay
+// sound for it. Returns false when FitView does, or when the sum is not below `beat`.
+bool FitPosture(const SketchJoints& sketch, const PoseShape& pose, double centre_azimuth,
+                float beat, ViewFit* fit);
+
 // A lower bound on FitView's error for `pose`, whatever the centre azimuth (the best linear
 // map of its 3D joints onto the sketch, best labelling): its moments alone, none of its view
 // search.

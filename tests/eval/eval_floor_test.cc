@@ -35,10 +35,12 @@ constexpr int kQueries = 400, kSequences = 80, kLsSamples = 2400;  // 2400 = the
 // Raised with the consensus order (core/retrieval/consensus.h): measured top-1 0.873 and top-4
 // 0.943 (s.e. 1.7 and 1.2 points). Raised again with the joint coordinates in the pool
 // (core/descriptor/DESCRIPTOR.md): measured top-1 0.920, top-4 0.968 and sequence top-4 0.875
-// (s.e. 1.4, 0.9 and 3.7 points); the floors are about 3 s.e. below.
+// (s.e. 1.4, 0.9 and 3.7 points); the floors are about 3 s.e. below. The sequence floor was
+// raised with the scan's key postures and the bone term in the fine measure
+// (core/retrieval/RETRIEVAL.md): measured 0.917, 0.968 and 0.887 (s.e. 3.5 points).
 constexpr double kTop4Floor = 0.94;
 constexpr double kTop1Floor = 0.88;
-constexpr double kSequenceTop4Floor = 0.76;
+constexpr double kSequenceTop4Floor = 0.78;
 #endif
 
 TEST(EvalFloorTest, DefaultBundleSinglePostureTop4AboveFloor) {

@@ -273,8 +273,9 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
     const std::uint8_t* p = c.pixels + y * c.stride_bytes + 4 * x;
     return p[0] > 200 && p[1] > 200 && p[2] > 200 && std::abs(p[0] - p[2]) < 12;
   };
-  // The widest grey run that is at least as tall as it is wide at its middle (the neck may
-  // lengthen it): the head's disc, not a grey body line that a posture lays across it.
+  // The head's disc: the largest of each grey run's width and its height at its middle,
+  // whichever is less. A grey body line laid across or along the disc lengthens only one of
+  // them (a line alone is thin one way), and the run through the disc's centre gives both.
   int best = 0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1;) {
@@ -288,7 +289,7 @@ int HeadDiameter(const raster::Canvas& c, const FracRect& tile) {
       int top = y, bottom = y;
       while (top > y0 && grey(mid, top - 1)) --top;
       while (bottom + 1 < y1 && grey(mid, bottom + 1)) ++bottom;
-      if (bottom - top + 1 + 3 >= width) best = std::max(best, width);
+      best = std::max(best, std::min(width, bottom - top + 1));
       x = end;
     }
   }

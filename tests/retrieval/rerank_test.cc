@@ -269,6 +269,88 @@ TEST_F(RerankTest, ScaleRotationAndTranslationOfTheSketchDoNotMatter) {
     EXPECT_NEAR(engine_->FineFit(a, p).error, engine_->FineFit(b, p).error, 1e-5) << p;
 }
 
+// The across-bone error, written plainly: the pose projected at the fitted view, the best
+// scale and rotation found by least squares in real arithmetic, then each bone's difference
+// from the sketch's measured across the mapped bone.
+double PlainAcrossBoneError(const Posture2D& sketch, const Pose3D& pose, const ViewFit& fit) {
+  const Posture2D q = ProjectPose(pose, fit.azimuth, fit.elevation);
+  double sx = 0, sy = 0, qx = 0, qy = 0;
+  for (int j = 0; j < kJointCount; ++j) sx += sketch[j].x, sy += sketch[j].y, qx += q[j].x, qy += q[j].y;
+  sx /= kJointCount, sy /= kJointCount, qx /= kJointCount, qy /= kJointCount;
+  // Minimise sum |s_j - (a q_j + b perp(q_j))|^2: a = sum s.q / |q|^2, b = sum s x q... in
+  // components: a = sum (s.q) / sum |q|^2, b = sum (q x s) / sum |q|^2.
+  double dot = 0, cross = 0, qq = 0;
+  for (int j = 0; j < kJointCount; ++j) {
+    const double ax = sketch[j].x - sx, ay = sketch[j].y - sy, bx = q[j].x - qx, by = q[j].y - qy;
+    dot += ax * bx + ay * by;
+    cross += bx * ay - by * ax;
+    qq += bx * bx + by * by;
+  }
+  const double a = dot / qq, b = cross / qq;
+  auto len = [&](int i, int j) {
+    return std::hypot(sketch[i].x - sketch[j].x, sketch[i].y - sketch[j].y);
+  };
+  const double height = len(kHead, kNeck) + len(kNeck, kSpine) + len(kSpine, kPelvis) +
+                        (len(kPelvis, kLKnee) + len(kLKnee, kLFoot) + len(kPelvis, kRKnee) +
+                         len(kRKnee, kRFoot)) / 2;
+  double sum = 0;
+  for (const JointPair& bone : kBones) {
+    const double vx = q[bone.to].x - q[bone.from].x, vy = q[bone.to].y - q[bone.from].y;
+    const double mx = a * vx - b * vy, my = a * vy + b * vx;  // mapped by the similarity
+    const double dx = sketch[bone.to].x - sketch[bone.from].x - mx;
+    const double dy = sketch[bone.to].y - sketch[bone.from].y - my;
+    const double across = (mx * dy - my * dx) / std::hypot(mx, my);
+    sum += across * across;
+  }
+  return std::sqrt(sum / kBoneCount) / height;
+}
+
+TEST_F(RerankTest, TheAcrossBoneErrorMatchesAPlainComputationAndIgnoresLength) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Posture2D sketch = NoisyView(*bundle_, rng);
+    SketchQuery q;
+    ASSERT_EQ(engine_->PrepareQuery(sketch, &q), QueryStatus::kOk);
+    const int kp = trial * 7 % static_cast<int>(bundle_->keyposes.size());
+    PoseShape shape;
+    PreparePoseShape(bundle_->KeyposePose(kp), &shape);
+    ViewFit fit;
+    ASSERT_TRUE(FitView(q.joints, shape, ViewAzimuth(trial % 8 + 1), 1e9f, &fit));
+    const auto labelled = LeftRightLabellings(sketch);
+    EXPECT_NEAR(AcrossBoneError(q.joints, shape, fit),
+                PlainAcrossBoneError(labelled[static_cast<std::size_t>(fit.labelling)],
+                                     bundle_->KeyposePose(kp), fit),
+                1e-6)
+        << trial;
+    // The fine measure is FitView's error plus the weighted bone term, never below FitView's.
+    ViewFit posture;
+    ASSERT_TRUE(FitPosture(q.joints, shape, ViewAzimuth(trial % 8 + 1), 1e9f, &posture));
+    EXPECT_NEAR(posture.error, fit.error + kBoneWeight * AcrossBoneError(q.joints, shape, fit),
+                1e-6);
+    EXPECT_GE(posture.error, fit.error);
+  }
+  // A key posture's exact projection has no bone error (but for the view lattice's step); a forearm drawn 30% too long moves
+  // the hand along the bone and costs far less than the same move across it.
+  const Pose3D pose = bundle_->KeyposePose(9);
+  const Posture2D exact = ProjectPose(pose, 0.3, 0.1);
+  PoseShape shape;
+  PreparePoseShape(pose, &shape);
+  auto bone_error = [&](const Posture2D& p) {
+    SketchQuery q;
+    EXPECT_EQ(engine_->PrepareQuery(p, &q), QueryStatus::kOk);
+    ViewFit fit;
+    EXPECT_TRUE(FitView(q.joints, shape, 0.3, 1e9f, &fit));
+    EXPECT_EQ(fit.labelling, 0);
+    return AcrossBoneError(q.joints, shape, fit);
+  };
+  EXPECT_LT(bone_error(exact), 1e-3);
+  const double fx = exact[kLHand].x - exact[kLElbow].x, fy = exact[kLHand].y - exact[kLElbow].y;
+  Posture2D along = exact, across = exact;
+  along[kLHand] = {exact[kLHand].x + 0.3 * fx, exact[kLHand].y + 0.3 * fy};
+  across[kLHand] = {exact[kLHand].x - 0.3 * fy, exact[kLHand].y + 0.3 * fx};
+  EXPECT_LT(3 * bone_error(along), bone_error(across));
+}
+
 TEST_F(RerankTest, FeaturesMadeElsewhereAreRankedByDescriptor) {
   SketchQuery q;
   for (int l = 0; l < kLabellingCount; ++l)

@@ -238,6 +238,7 @@ TEST_F(RetrievalTest, SequenceInOrderFindsItsMotionFirstAndReversedDoesNot) {
     SequenceOptions strict;
     strict.candidates_per_sketch = 8;
     strict.found_slack = 1.0;
+    strict.scan_found = 0;  // the radius alone (the scan's 64 best hold most of this bundle)
     const int n = engine_->QuerySequence(seq, {}, strict, *scratch_, out, &status);
     for (int i = 0; i < n; ++i) {
       if (out[i].motion == m) {
@@ -262,6 +263,7 @@ TEST_F(RetrievalTest, ASketchFoundNowhereGivesAFlaggedPartialMatch) {
   SequenceOptions strict;
   strict.candidates_per_sketch = 8;
   strict.found_slack = 1.0;
+  strict.scan_found = 0;  // else the scan finds the random sketch somewhere in every motion
   strict.top_k = 64;
   std::array<SequenceMatch, 64> out;
   QueryStatus status;

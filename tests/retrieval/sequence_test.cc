@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/projection/projection.h"
+#include "core/retrieval/partial.h"
 #include "core/retrieval/retrieval.h"
 #include "tests/retrieval/synthetic_bundle.h"
 #include "tests/support/alloc_counter.h"
@@ -69,6 +70,16 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     if (o.found_cap > 0 && within.size() > static_cast<std::size_t>(o.found_cap))
       within.resize(static_cast<std::size_t>(o.found_cap));
     for (const auto& [dist, p] : within) is_found[i][p] = true;
+    // scan_found: the full-joint scan's best key postures (each at its best point) too.
+    // partial_test checks the scan itself against a plain reference.
+    if (o.scan_found > 0 && seq[i].has_joints && engine.scan()) {
+      Posture2D drawn;
+      for (int j = 0; j < kJointCount; ++j)
+        drawn[j] = {seq[i].joints.centred[0][2 * j], seq[i].joints.centred[0][2 * j + 1]};
+      std::vector<Candidate> scanned(static_cast<std::size_t>(o.scan_found));
+      const int count = engine.scan()->QueryKeyposes(drawn, (1u << kJointCount) - 1, 0, scanned);
+      for (int c = 0; c < count; ++c) is_found[i][scanned[static_cast<std::size_t>(c)].point] = true;
+    }
   }
   std::vector<Reference> out;
   for (std::size_t mi = 0; mi < b.motions.size(); ++mi) {
@@ -97,6 +108,15 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     }
     float best = 1e30f;
     int best_matched = 0;
+    // The view rule: kOneCamera takes each of the 8 pairs of neighbouring views in turn (every
+    // matched view one of the pair), the other two each later view against the previous one.
+    int window = -1;
+    const auto allowed = [&](int view, int last_view) {
+      if (window >= 0) return view - 1 == window || view - 1 == (window + 1) % 8;
+      if (last_view <= 0) return true;
+      return o.views == SequenceOptions::ViewRule::kSame ? view == last_view
+                                                          : NeighbourViews(view, last_view);
+    };
     std::function<void(int, int, int, float, int)> walk = [&](int i, int last_kp, int last_view,
                                                               float cost, int matched) {
       if (i == n) {
@@ -111,11 +131,16 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
       for (const auto& [p, c] : found[i]) {
         const int kp = static_cast<int>(p / 8), view = static_cast<int>(p % 8) + 1;
         if (kp <= last_kp) continue;
-        if (last_view > 0 && !NeighbourViews(view, last_view)) continue;
+        if (!allowed(view, last_view)) continue;
         walk(i + 1, kp, view, cost + c, matched + 1);
       }
     };
-    walk(0, -1, 0, 0.0f, 0);
+    if (o.views == SequenceOptions::ViewRule::kOneCamera) {
+      for (window = 0; window < 8; ++window) walk(0, -1, 0, 0.0f, 0);
+    } else {
+      walk(0, -1, 0, 0.0f, 0);
+    }
+    if (best_matched == 0) continue;  // found only where no view pair holds it (kOneCamera)
     out.push_back({static_cast<int>(mi), best_matched, best - kSkip * (n - best_matched)});
   }
   std::sort(out.begin(), out.end(), [](const Reference& a, const Reference& b) {
@@ -150,8 +175,14 @@ int DrawSequence(const Engine& engine, int keyposes, int trial, std::mt19937& rn
 }
 
 TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
-  for (const auto& [motions, keyposes, seed] :
-       std::vector<std::tuple<int, int, unsigned>>{{12, 10, 31}, {20, 6, 32}}) {
+  using Rule = SequenceOptions::ViewRule;
+  for (const auto& [motions, keyposes, seed, rule] :
+       std::vector<std::tuple<int, int, unsigned, Rule>>{{12, 10, 31, Rule::kNeighbours},
+                                                          {20, 6, 32, Rule::kNeighbours},
+                                                          {12, 10, 33, Rule::kSame},
+                                                          {12, 10, 34, Rule::kOneCamera},
+                                                          {20, 6, 35, Rule::kOneCamera}}) {
+    SCOPED_TRACE(static_cast<int>(rule));
     const Bundle bundle = testing::MakeSyntheticBundle(motions, keyposes, seed);
     Engine engine;
     ASSERT_TRUE(IsOk(engine.Init(&bundle)));
@@ -164,6 +195,7 @@ TEST(ExactSequences, MatchAnExhaustiveReferenceOnSmallBundles) {
       SequenceOptions o;
       o.top_k = kMaxTopK;
       o.candidates_per_sketch = 8;  // a small radius: few motions hold every sketch
+      o.views = rule;
       const std::vector<Reference> ref = ExhaustiveReference(engine, seq, o);
       std::array<SequenceMatch, kMaxTopK> out;
       QueryStatus status;
@@ -246,10 +278,10 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
   }
 }
 
-// complete_fine turns the drawn motion from a partial match into a full one when one of its
-// sketches lies past the found radius: here the single nearest point, and the middle sketch
+// complete_fine, and the scan's key postures (scan_found), turn the drawn motion from a
+// partial match into a full one when one of its sketches lies past the found radius: here the single nearest point, and the middle sketch
 // drawn with a large jitter, so that its nearest point is often in another motion.
-TEST(ExactSequences, CompletionFindsTheSketchesAMotionLacks) {
+TEST(ExactSequences, CompletionAndTheScanFindTheSketchesAMotionLacks) {
   const Bundle bundle = testing::MakeSyntheticBundle(30, 8, 61);
   Engine engine;
   ASSERT_TRUE(IsOk(engine.Init(&bundle)));
@@ -257,7 +289,7 @@ TEST(ExactSequences, CompletionFindsTheSketchesAMotionLacks) {
   std::mt19937 rng(61);
   std::uniform_int_distribution<int> pick_motion(0, static_cast<int>(bundle.motions.size()) - 1);
   std::uniform_real_distribution<double> az(0, 6.283), small(-0.02, 0.02), large(-0.15, 0.15);
-  int completed = 0, partial_before = 0;
+  int completed = 0, partial_before = 0, scan_completed = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const int motion = pick_motion(rng);
     const BundleMotion& m = bundle.motions[static_cast<std::size_t>(motion)];
@@ -268,12 +300,13 @@ TEST(ExactSequences, CompletionFindsTheSketchesAMotionLacks) {
       for (auto& q : p) q = {q.x + (i == 1 ? large : small)(rng), q.y + (i == 1 ? large : small)(rng)};
       ASSERT_EQ(engine.PrepareQuery(p, &seq[static_cast<std::size_t>(i)]), QueryStatus::kOk);
     }
-    const auto matched = [&](float complete) {
+    const auto matched = [&](float complete, int scan_found) {
       SequenceOptions o;
       o.candidates_per_sketch = 1;
       o.found_slack = 1.0;
       o.top_k = kMaxTopK;
       o.complete_fine = complete;
+      o.scan_found = scan_found;
       std::array<SequenceMatch, kMaxTopK> out;
       QueryStatus status;
       const int found = engine.QuerySequence(seq, {}, o, scratch, out, &status);
@@ -282,16 +315,22 @@ TEST(ExactSequences, CompletionFindsTheSketchesAMotionLacks) {
         if (out[r].motion == motion) return out[r].matched;
       return 0;
     };
-    const int before = matched(0.0f), after = matched(1.0f);
+    const int before = matched(0.0f, 0), after = matched(1.0f, 0);
+    const int scanned = matched(0.0f, 8);
     EXPECT_GE(after, before) << "trial " << trial;
+    EXPECT_GE(scanned, before) << "trial " << trial;
     partial_before += before > 0 && before < 3;
     completed += before > 0 && before < 3 && after == 3;
+    scan_completed += before > 0 && before < 3 && scanned == 3;
   }
   EXPECT_GT(partial_before, 0);  // else the jitter is too small to test anything
   // A threshold of 1 body height finds every sketch the motion lacks; a sketch that is found
   // in it, but only out of order, is not completed (so not all of them).
   EXPECT_GE(2 * completed, partial_before);
   EXPECT_GT(completed, 0);
+  // The full-joint scan's 8 best key postures (of 240) find the jittered sketch where the
+  // descriptor's single nearest point does not, most of the time.
+  EXPECT_GE(2 * scan_completed, partial_before);
 }
 
 TEST(ExactSequences, TheCapKeepsOnlyTheNearestFoundPoints) {
@@ -310,6 +349,7 @@ TEST(ExactSequences, TheCapKeepsOnlyTheNearestFoundPoints) {
     o.top_k = kMaxTopK;
     o.candidates_per_sketch = 16;
     o.found_slack = 3.0;
+    o.scan_found = 0;  // the cap's effect alone (the scan would add motions back)
     std::array<SequenceMatch, kMaxTopK> out;
     QueryStatus status;
     o.found_cap = 0;
