@@ -342,7 +342,7 @@ int main(int argc, char** argv) {
           PoseShape shape;
           PreparePoseShape(bundle.PlaybackFrame(m, frames[k] + k * gap), &shape);
           ViewFit fit;
-          FitView(sq[static_cast<std::size_t>(k)].joints, shape, az, 1e9f, &fit);
+          FitPosture(sq[static_cast<std::size_t>(k)].joints, shape, az, 1e9f, &fit);
           std::printf(" %.3f", fit.error);
         }
         std::printf(" | first");
