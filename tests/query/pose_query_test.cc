@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "core/bundle/bundle.h"
 #include "core/projection/projection.h"
@@ -88,10 +89,10 @@ TEST(QueryByExample, PosesInASequence) {
   EXPECT_EQ(a["motions"][0]["matched"], 2);
 }
 
-// --found-slack and --complete-fine reach the sequence search: the answer's motions are the
+// --found-slack, --complete-fine and --scan-found reach the sequence search: the answer's motions are the
 // engine's under the same options, and a wider radius or completion changes them for three
 // postures of different motions.
-TEST(QueryOptions, TheSequenceSearchTakesTheFoundSlackAndCompletion) {
+TEST(QueryOptions, TheSequenceSearchTakesTheFoundSlackCompletionAndScan) {
   const json line = {{"id", "mixed"},
                      {"sketches", {{{"pose", {{"file", "bvh/49_02.bvh.gz"}, {"frame", 200}}}},
                                    {{"pose", {{"file", "bvh/02_02.bvh.gz"}, {"frame", 100}}}},
@@ -104,16 +105,18 @@ TEST(QueryOptions, TheSequenceSearchTakesTheFoundSlackAndCompletion) {
     ASSERT_EQ(engine.PrepareQuery(*p.value, &prepared[i]), QueryStatus::kOk);
   }
   std::vector<std::vector<std::string>> answers;
-  for (const auto& [slack, complete] :
-       std::vector<std::pair<double, float>>{{1.0, 0.0f}, {10.0, 0.0f}, {1.0, 1.0f}}) {
+  for (const auto& [slack, complete, scan] : std::vector<std::tuple<double, float, int>>{
+           {1.0, 0.0f, 0}, {10.0, 0.0f, 0}, {1.0, 1.0f, 0}, {1.0, 0.0f, 256}}) {
     query::Options o = WithRoot(kAssets);
     o.found_slack = slack;
     o.complete_fine = complete;
+    o.scan_found = scan;
     const json a = Ask(line.dump(), o);
     ASSERT_TRUE(a["ok"].get<bool>()) << a.dump();
     SequenceOptions so;
     so.found_slack = slack;
     so.complete_fine = complete;
+    so.scan_found = scan;
     QueryScratch scratch = engine.MakeScratch();
     std::array<SequenceMatch, 4> want;
     QueryStatus status;
@@ -130,10 +133,12 @@ TEST(QueryOptions, TheSequenceSearchTakesTheFoundSlackAndCompletion) {
     }
     answers.push_back(got);
   }
-  // At slack 1 some motions hold only two of the three; a wider radius and completion each
-  // make them full matches (so the answers differ, and the flags are not ignored).
+  // At slack 1 without the scan some motions hold only two of the three; a wider radius,
+  // completion and the scan's key postures each make them full matches (so the answers
+  // differ, and the flags are not ignored).
   EXPECT_NE(answers[0], answers[1]);
   EXPECT_NE(answers[0], answers[2]);
+  EXPECT_NE(answers[0], answers[3]);
 }
 
 std::string ErrorOf(const json& a) {

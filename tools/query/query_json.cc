@@ -267,6 +267,7 @@ json AnswerQuery(Engine& engine, const json& given, const json& id, const Option
     so.top_k = options.top_k;
     so.found_slack = options.found_slack;
     so.complete_fine = options.complete_fine;
+    so.scan_found = options.scan_found;
     std::vector<SequenceMatch> matches(static_cast<std::size_t>(kMaxTopK));
     QueryStatus status;
     QueryScratch scratch = engine.MakeScratch();

@@ -30,11 +30,12 @@ struct Options {
   int top_k = 4;
   bool several_per_motion = false;
   bool brute_force = false;
-  // The sequence search's found radius and its completion by the fine measure
+  // The sequence search's found radius, the scan's key postures and completion by the fine measure
   // (SequenceOptions; QUERY.md "Options"): an offline search can afford wider ones than the
   // kiosk.
   double found_slack = SequenceOptions{}.found_slack;
   float complete_fine = SequenceOptions{}.complete_fine;
+  int scan_found = SequenceOptions{}.scan_found;  // the full-joint scan's key postures per sketch
   Limits limits;
   // Reads a sketch's "pose" object (a frame of a motion file, QUERY.md) into a posture; unset:
   // such sketches are refused. sketchmo-query sets it to a PoseReader (pose_query.h).

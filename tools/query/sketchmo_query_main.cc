@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
                  "sequences: a sketch a motion lacks is also found where its fine error is at "
                  "most this (0: off)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--scan-found", options.scan_found,
+                 "sequences: a sketch is also found at the full-joint scan's N best key postures "
+                 "(0: off)")
+      ->check(CLI::Range(0, sketchmo::kMaxPool))
+      ->capture_default_str();
   bool no_hash_check = false;
   app.add_flag("--no-hash-check", no_hash_check,
                "load without recomputing the content hash (core/bundle/FORMAT.md)");
