@@ -93,6 +93,57 @@ Fit GridFit(const std::array<Posture2D, 4>& sketch, const Pose3D& pose, double c
 
 }  // namespace
 
+// The sketch labeller's error per joint, in drawn body heights: each labelled joint against the
+// simulator's distorted joint (SimulatedSketch::drawn, before the strokes are drawn), best of
+// the four left/right labellings, for the paper style and for arms and legs each in one stroke.
+// Each sketch's posture, view and distortions come from generators seeded by its index, so the
+// two habits draw the same figures.
+int PrintJointErrors(const Bundle& bundle, int sketches, std::uint64_t seed) {
+  const eval::HabitRow rows[2] = {eval::HabitRow::kPaper, eval::HabitRow::kArmsAndLegsOneStroke};
+  std::array<std::array<double, kJointCount>, 2> sum{};
+  std::array<int, 2> count{};
+  for (int r = 0; r < 2; ++r) {
+    eval::SimulatorParams sim;
+    sim.habits = eval::HabitsOf(rows[r]);
+    for (int q = 0; q < sketches; ++q) {
+      eval::Rng pick(seed * 1'000'003 + static_cast<std::uint64_t>(q));
+      const BundleMotion& m =
+          bundle.motions[static_cast<std::size_t>(pick.Below(static_cast<int>(bundle.motions.size())))];
+      const Pose3D pose = bundle.PlaybackFrame(m, pick.Below(m.playback_frames));
+      const double az = pick.Uniform(0, 2 * 3.14159265358979323846);
+      const double el = pick.Uniform(-15, 25) * 3.14159265358979323846 / 180;
+      eval::Rng distort(seed * 1'000'003 + static_cast<std::uint64_t>(q) + 500'000'000);
+      const eval::SimulatedSketch s = eval::SimulateSketch(pose, az, el, sim, distort);
+      std::vector<StrokeView> views;
+      for (const auto& st : s.strokes) views.push_back({st.data(), static_cast<int>(st.size())});
+      LabelledSketch ls;
+      if (LabelSketch(views, SketchParams{}, &ls) != SketchStatus::kOk) continue;
+      const auto labellings = LeftRightLabellings(ls.joints);
+      std::size_t best = 0;
+      double least = 1e300;
+      for (std::size_t l = 0; l < labellings.size(); ++l) {
+        double e = 0;
+        for (int j = 0; j < kJointCount; ++j)
+          e += std::hypot(labellings[l][j].x - s.drawn[j].x, labellings[l][j].y - s.drawn[j].y);
+        if (e < least) least = e, best = l;
+      }
+      for (int j = 0; j < kJointCount; ++j)
+        sum[static_cast<std::size_t>(r)][static_cast<std::size_t>(j)] +=
+            std::hypot(labellings[best][j].x - s.drawn[j].x, labellings[best][j].y - s.drawn[j].y) /
+            s.height_px;
+      ++count[static_cast<std::size_t>(r)];
+    }
+  }
+  std::printf("labelled joint error, drawn body heights (%d / %d sketches labelled):\n", count[0],
+              count[1]);
+  std::printf("%-8s %8s %12s\n", "joint", "paper", "arms+legs");
+  for (int j = 0; j < kJointCount; ++j)
+    std::printf("%-8s %8.4f %12.4f\n", std::string(kJointNames[static_cast<std::size_t>(j)]).c_str(),
+                sum[0][static_cast<std::size_t>(j)] / std::max(1, count[0]),
+                sum[1][static_cast<std::size_t>(j)] / std::max(1, count[1]));
+  return 0;
+}
+
 int main(int argc, char** argv) {
   std::string path;
   int queries = 1000;
@@ -109,6 +160,10 @@ int main(int argc, char** argv) {
   std::string view_rule = "neighbours";
   app.add_option("--views", view_rule, "view rule of the last sequence variant")
       ->check(CLI::IsMember({"same", "neighbours", "one-camera"}));
+  int joint_errors = 0;
+  app.add_option("--joint-errors", joint_errors,
+                 "only: the labeller's mean error per joint for N sketches, paper style against "
+                 "arms and legs each in one stroke (the same postures and views)");
   bool diagnose = false;
   app.add_flag("--diagnose", diagnose,
                "say why the last sequence variant misses the source motion's top 4");
@@ -172,6 +227,7 @@ int main(int argc, char** argv) {
     variants.push_back({"reranked pool 64/point", o});
   }
   const double pi = 3.14159265358979323846;
+  if (joint_errors > 0) return PrintJointErrors(bundle, joint_errors, seed);
   eval::Rng rng(static_cast<std::uint64_t>(seed));
   const eval::SimulatorParams sim;
   std::vector<int> top1(variants.size()), top4(variants.size()), top1s(variants.size()),
