@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/query/thread_cpu.h"
@@ -207,18 +208,19 @@ int main(int argc, char** argv) {
       o.consensus = ConsensusParams{};
       o.consensus.one_vote_per_motion = false;
       variants.push_back({"pool " + std::to_string(pool) + ", every item votes", o});
-      for (double sigma : {0.0125, 0.015, 0.025}) {
-        o.consensus = ConsensusParams{};
+      // The consensus's noise, then its cap per best fit, each varied alone.
+      const ConsensusParams d;
+      for (const auto& [sigma, per_fit] : std::vector<std::pair<double, double>>{
+               {0.0125, d.sigma_per_fit}, {0.015, d.sigma_per_fit}, {0.025, d.sigma_per_fit},
+               {d.sigma, 0.25}, {d.sigma, 0.35}, {d.sigma, 0.75}}) {
+        o.consensus = d;
         o.consensus.sigma = sigma;
-        char name[64];
-        std::snprintf(name, sizeof name, "pool %d, sigma %g", pool, sigma);
-        variants.push_back({name, o});
-      }
-      for (double per_fit : {0.25, 0.35, 0.75}) {
-        o.consensus = ConsensusParams{};
         o.consensus.sigma_per_fit = per_fit;
         char name[64];
-        std::snprintf(name, sizeof name, "pool %d, sigma per fit %g", pool, per_fit);
+        if (per_fit == d.sigma_per_fit)
+          std::snprintf(name, sizeof name, "pool %d, sigma %g", pool, sigma);
+        else
+          std::snprintf(name, sizeof name, "pool %d, sigma per fit %g", pool, per_fit);
         variants.push_back({name, o});
       }
     }

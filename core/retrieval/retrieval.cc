@@ -608,7 +608,8 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
                            &best_cell);
   } else {
     // One camera: every matched view is one of two neighbours, the pair the camera's azimuth
-    // lies between. The least window (the first on a tie) is run again for its path.
+    // lies between. The least window (the first on a tie) is run again for its path; with no
+    // window holding a match, the last run left best_i at -1.
     int best_window = -1;
     for (int w = 0; w < kViewCount; ++w) {
       const float t =
@@ -621,8 +622,6 @@ bool Engine::BestOrderedMatch(int motion, int n, const SequenceOptions& options,
     if (best_window >= 0)
       OrderedDp(m.keypose_count, n, options.views, best_window, cost, best, back, &best_i,
                 &best_cell);
-    else
-      best_i = -1;
   }
   if (best_i < 0) return false;
   if (total) *total = best_total;

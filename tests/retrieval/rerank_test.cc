@@ -277,8 +277,8 @@ double PlainAcrossBoneError(const Posture2D& sketch, const Pose3D& pose, const V
   double sx = 0, sy = 0, qx = 0, qy = 0;
   for (int j = 0; j < kJointCount; ++j) sx += sketch[j].x, sy += sketch[j].y, qx += q[j].x, qy += q[j].y;
   sx /= kJointCount, sy /= kJointCount, qx /= kJointCount, qy /= kJointCount;
-  // Minimise sum |s_j - (a q_j + b perp(q_j))|^2: a = sum s.q / |q|^2, b = sum s x q... in
-  // components: a = sum (s.q) / sum |q|^2, b = sum (q x s) / sum |q|^2.
+  // The least squares of sum |s_j - (a q_j + b perp(q_j))|^2, q and s centred:
+  // a = sum (s.q) / sum |q|^2, b = sum (q x s) / sum |q|^2.
   double dot = 0, cross = 0, qq = 0;
   for (int j = 0; j < kJointCount; ++j) {
     const double ax = sketch[j].x - sx, ay = sketch[j].y - sy, bx = q[j].x - qx, by = q[j].y - qy;

@@ -140,7 +140,6 @@ std::vector<Reference> ExhaustiveReference(const Engine& engine, std::span<const
     } else {
       walk(0, -1, 0, 0.0f, 0);
     }
-    if (best_matched == 0) continue;  // found only where no view pair holds it (kOneCamera)
     out.push_back({static_cast<int>(mi), best_matched, best - kSkip * (n - best_matched)});
   }
   std::sort(out.begin(), out.end(), [](const Reference& a, const Reference& b) {
@@ -279,8 +278,9 @@ TEST(ExactSequences, AShortListIsTheHeadOfTheFullOne) {
 }
 
 // complete_fine, and the scan's key postures (scan_found), turn the drawn motion from a
-// partial match into a full one when one of its sketches lies past the found radius: here the single nearest point, and the middle sketch
-// drawn with a large jitter, so that its nearest point is often in another motion.
+// partial match into a full one when one of its sketches lies past the found radius: here the
+// single nearest point, and the middle sketch drawn with a large jitter, so that its nearest
+// point is often in another motion.
 TEST(ExactSequences, CompletionAndTheScanFindTheSketchesAMotionLacks) {
   const Bundle bundle = testing::MakeSyntheticBundle(30, 8, 61);
   Engine engine;
